@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.18)
+project(proxima VERSION 0.1.0 DESCRIPTION
+  "Force estimation and NMPC for multirotors close to surfaces" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(PROXIMA_BUILD_TESTS "Build the test suites" ON)
+option(PROXIMA_BUILD_APPS "Build the proxima command line" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/ProximaLibrary.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.0 REQUIRED)
+
+add_subdirectory(models)
+add_subdirectory(control)
+add_subdirectory(datasets)
+if(PROXIMA_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+install(EXPORT proximaTargets NAMESPACE proxima::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/proxima)
+configure_package_config_file(cmake/proximaConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/proximaConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/proxima)
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/proximaConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/proximaConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/proximaConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/proxima)
+
+if(PROXIMA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

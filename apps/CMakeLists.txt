@@ -1,0 +1,2 @@
+add_subdirectory(closed_loop)
+add_subdirectory(cli)

@@ -1,0 +1,17 @@
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# The command's pieces as a library, so the tests can link them too.
+add_library(proxima_cli_commands STATIC
+  simulate_command.cc
+  vehicle_file.cc
+  yaml_config.cc)
+target_include_directories(proxima_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(proxima_cli_commands
+  PUBLIC proxima::closed_loop CLI11::CLI11 yaml-cpp)
+target_compile_options(proxima_cli_commands PRIVATE ${PROXIMA_WARNINGS})
+
+add_executable(proxima main.cc)
+target_link_libraries(proxima PRIVATE proxima_cli_commands)
+target_compile_options(proxima PRIVATE ${PROXIMA_WARNINGS})
+install(TARGETS proxima RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

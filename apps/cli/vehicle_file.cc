@@ -1,0 +1,75 @@
+#include "vehicle_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include <yaml-cpp/yaml.h>
+
+#include "input_error.h"
+
+namespace proxima::cli {
+namespace {
+
+double ReadNumber(const std::string& path, const YAML::Node& node,
+                  const std::string& key) {
+  const YAML::Mark mark = node.Mark();
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) ||
+      !std::isfinite(value)) {
+    throw InputFileError(path, mark.line + 1, mark.column + 1,
+                         "'" + key + "' must be a finite number");
+  }
+  return value;
+}
+
+}  // namespace
+
+VehicleParameters ReadVehicleFile(const std::string& path,
+                                  VehicleParameters defaults) {
+  std::ifstream file(path);
+  if (!file) throw InputFileError(path, 0, 0, "cannot open vehicle file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(file);
+  } catch (const YAML::Exception& e) {
+    throw InputFileError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+  if (!root.IsMap()) {
+    throw InputFileError(path, 1, 1, "a vehicle file must be a map of key: value");
+  }
+  VehicleParameters v = defaults;
+  const std::map<std::string, double*> scalars = {
+      {"mass", &v.mass},
+      {"arm_length", &v.arm_length},
+      {"rotor_radius", &v.rotor_radius},
+      {"thrust_coefficient", &v.thrust_coefficient},
+      {"torque_to_thrust", &v.torque_to_thrust},
+      {"max_rotor_thrust", &v.max_rotor_thrust},
+      {"motor_time_constant", &v.motor_time_constant},
+      {"top_offset", &v.top_offset},
+      {"linear_drag", &v.linear_drag}};
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    const YAML::Mark mark = entry.first.Mark();
+    if (const auto it = scalars.find(key); it != scalars.end()) {
+      *it->second = ReadNumber(path, entry.second, key);
+    } else if (key == "inertia") {
+      if (!entry.second.IsSequence() || entry.second.size() != 3) {
+        throw InputFileError(path, mark.line + 1, mark.column + 1,
+                             "'inertia' must be a list [Jxx, Jyy, Jzz] in kg m^2");
+      }
+      for (int i = 0; i < 3; ++i) {
+        v.inertia[i] = ReadNumber(path, entry.second[i], "inertia");
+      }
+    } else {
+      throw InputFileError(path, mark.line + 1, mark.column + 1,
+                           "unknown vehicle key '" + key + "'");
+    }
+  }
+  std::string error;
+  if (!v.IsValid(&error)) throw InputFileError(path, 0, 0, error);
+  return v;
+}
+
+}  // namespace proxima::cli

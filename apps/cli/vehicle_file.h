@@ -1,0 +1,21 @@
+#ifndef PROXIMA_APPS_CLI_VEHICLE_FILE_H_
+#define PROXIMA_APPS_CLI_VEHICLE_FILE_H_
+
+#include <string>
+
+#include "proxima/models/vehicle_parameters.h"
+
+namespace proxima::cli {
+
+/// Reads a vehicle YAML: a flat map whose keys are VehicleParameters fields
+/// (mass, arm_length, rotor_radius, inertia: [x, y, z], thrust_coefficient,
+/// torque_to_thrust, max_rotor_thrust, motor_time_constant, top_offset,
+/// linear_drag); absent keys keep their defaults. Throws InputFileError
+/// naming the file, line and column of an unknown key, a non-number, or a
+/// value that breaks VehicleParameters::IsValid.
+VehicleParameters ReadVehicleFile(const std::string& path,
+                                  VehicleParameters defaults = {});
+
+}  // namespace proxima::cli
+
+#endif  // PROXIMA_APPS_CLI_VEHICLE_FILE_H_

@@ -1,0 +1,73 @@
+#ifndef PROXIMA_CLOSED_LOOP_SIMULATION_H_
+#define PROXIMA_CLOSED_LOOP_SIMULATION_H_
+
+#include <memory>
+#include <string>
+
+#include "proxima/closed_loop/ceiling_approach.h"
+#include "proxima/closed_loop/outer_loop.h"
+#include "proxima/control/attitude_controller.h"
+#include "proxima/control/position_pid.h"
+#include "proxima/datasets/flight_log.h"
+#include "proxima/models/motion_capture.h"
+#include "proxima/models/multirotor_plant.h"
+
+namespace proxima {
+
+/// Which outer-loop controller flies the vehicle.
+enum class ControllerKind { kPid };
+
+/// Parses "pid"; throws std::invalid_argument naming the accepted values.
+ControllerKind ParseControllerKind(const std::string& name);
+std::string ControllerKindName(ControllerKind kind);
+
+/// A closed-loop flight under a ceiling (design.md, "Physics").
+struct SimulationOptions {
+  PlantOptions plant;
+  MotionCaptureOptions mocap;
+  AttitudeControllerOptions attitude;
+  PositionPidOptions pid;
+  CeilingApproach approach;
+  ControllerKind controller = ControllerKind::kPid;
+  double duration = 14.0;          ///< [s]
+  double plant_rate = 1000.0;      ///< plant and attitude loop [Hz]
+  double controller_rate = 100.0;  ///< outer loop and log rows [Hz]
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Outcome of a flight; errors are of the true distance while holding.
+struct SimulationSummary {
+  double hold_start = 0.0;          ///< [s]
+  double mean_distance_error = 0.0;  ///< true minus commanded distance [m]
+  double std_distance_error = 0.0;   ///< [m]
+  double mean_position_error = 0.0;  ///< Euclidean, as the paper's Fig. 6 [m]
+  double std_position_error = 0.0;   ///< [m]
+  double contact_time = 0.0;         ///< total time touching the ceiling [s]
+  /// In contact during at least 90 % of the last second of the flight.
+  bool ended_stuck = false;
+  double mean_hold_power = 0.0;    ///< electrical, while holding [W]
+  double mean_hold_current = 0.0;  ///< [A]
+  double mean_hover_power = 0.0;   ///< during the initial hover [W]
+  int mocap_frames = 0;
+  int mocap_dropped = 0;
+  int saturated_steps = 0;  ///< plant steps whose allocation saturated
+};
+
+struct SimulationResult {
+  /// v1 log at the controller rate, with the truth columns and extras:
+  /// x_ref,y_ref,z_ref, x_true,y_true,z_true, power, contact, t_capture.
+  FlightLog log;
+  SimulationSummary summary;
+};
+
+/// Runs one flight. Throws std::invalid_argument for invalid options.
+SimulationResult Simulate(const SimulationOptions& options);
+
+/// Runs one flight with a caller-supplied outer loop (e.g. an NMPC).
+SimulationResult Simulate(const SimulationOptions& options,
+                          OuterLoopController* controller);
+
+}  // namespace proxima
+
+#endif  // PROXIMA_CLOSED_LOOP_SIMULATION_H_

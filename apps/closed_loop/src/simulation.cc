@@ -1,0 +1,200 @@
+#include "proxima/closed_loop/simulation.h"
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "proxima/control/control_allocator.h"
+#include "proxima/datasets/flight_log_schema.h"
+#include "proxima/models/constants.h"
+#include "proxima/models/rotation.h"
+
+namespace proxima {
+namespace {
+
+// Running mean and variance (Welford).
+class RunningStats {
+ public:
+  void Add(double v) {
+    ++n_;
+    const double d = v - mean_;
+    mean_ += d / n_;
+    m2_ += d * (v - mean_);
+  }
+  double mean() const { return mean_; }
+  double stddev() const { return n_ > 1 ? std::sqrt(m2_ / (n_ - 1)) : 0.0; }
+
+ private:
+  long n_ = 0;
+  double mean_ = 0.0, m2_ = 0.0;
+};
+
+const std::vector<std::string>& LogColumns() {
+  static const std::vector<std::string> columns = {
+      "t",       "x",       "y",       "z",         "vx",      "vy",
+      "vz",      "roll",    "pitch",   "yaw",       "thrust",  "voltage",
+      "current", "fx_true", "fy_true", "fz_true",   "ceiling_distance",
+      "x_ref",   "y_ref",   "z_ref",   "x_true",    "y_true",  "z_true",
+      "power",   "contact", "t_capture"};
+  return columns;
+}
+
+}  // namespace
+
+ControllerKind ParseControllerKind(const std::string& name) {
+  if (name == "pid") return ControllerKind::kPid;
+  throw std::invalid_argument("unknown controller '" + name +
+                              "' (expected pid)");
+}
+
+std::string ControllerKindName(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kPid:
+      return "pid";
+  }
+  return "unknown";
+}
+
+bool SimulationOptions::IsValid(std::string* error) const {
+  if (!plant.IsValid(error) || !mocap.IsValid(error) ||
+      !attitude.IsValid(error) || !pid.IsValid(error) ||
+      !approach.IsValid(error)) {
+    return false;
+  }
+  if (!plant.has_ceiling) {
+    *error = "the ceiling approach needs a ceiling (plant.has_ceiling)";
+    return false;
+  }
+  if (!(duration > 0.0) || !(plant_rate > 0.0) || !(controller_rate > 0.0)) {
+    *error = "duration, plant_rate and controller_rate must be > 0";
+    return false;
+  }
+  const double ratio = plant_rate / controller_rate;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+    *error = "plant_rate must be a whole multiple of controller_rate, got " +
+             std::to_string(plant_rate) + " / " +
+             std::to_string(controller_rate);
+    return false;
+  }
+  const double start_z = plant.ceiling_height - plant.vehicle.top_offset -
+                         approach.start_distance;
+  if (!(start_z > plant.ground_height)) {
+    *error = "the start position (start_distance below the ceiling) is not "
+             "above the ground";
+    return false;
+  }
+  return true;
+}
+
+SimulationResult Simulate(const SimulationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  PidOuterLoop pid(options.pid, options.plant.vehicle.mass);
+  return Simulate(options, &pid);
+}
+
+SimulationResult Simulate(const SimulationOptions& options,
+                          OuterLoopController* controller) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const VehicleParameters& vehicle = options.plant.vehicle;
+  const double ceiling = options.plant.ceiling_height;
+  const CeilingApproach& approach = options.approach;
+
+  const PositionReference start =
+      approach.ReferenceAt(0.0, ceiling, vehicle.top_offset);
+  MultirotorPlant plant(options.plant,
+                        MultirotorPlant::HoverState(vehicle, start.position));
+  MotionCaptureSensor mocap(options.mocap);
+  AttitudeController attitude(options.attitude, vehicle.inertia);
+  const ControlAllocator allocator(vehicle);
+
+  SimulationResult result;
+  FlightLog& log = result.log;
+  for (const std::string& name : LogColumns()) log.AddColumn(name);
+  log.SetMetadata(kMassMetadataKey, std::to_string(vehicle.mass));
+  log.SetMetadata("controller", ControllerKindName(options.controller));
+  log.SetMetadata("ceiling_height_m", std::to_string(ceiling));
+  log.SetMetadata("target_distance_m", std::to_string(approach.target_distance));
+  log.SetMetadata("ceiling_model",
+                  CeilingModelName(options.plant.proximity.ceiling_model));
+  log.SetMetadata("seed", std::to_string(options.mocap.seed));
+
+  const double dt = 1.0 / options.plant_rate;
+  const long steps = std::lround(options.duration * options.plant_rate);
+  const long controller_every =
+      std::lround(options.plant_rate / options.controller_rate);
+  const double controller_dt = controller_every * dt;
+  const long last_second_start = steps - std::lround(options.plant_rate);
+  long last_second_contact = 0;
+
+  Eigen::Vector4d u(vehicle.mass * kGravity, 0.0, 0.0, approach.yaw);
+  RunningStats distance_error, position_error, hold_power, hold_current,
+      hover_power;
+  SimulationSummary& summary = result.summary;
+  summary.hold_start = approach.HoldStart();
+
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    const PositionReference reference =
+        approach.ReferenceAt(t, ceiling, vehicle.top_offset);
+    mocap.Observe(t, plant.state());
+    if (k % controller_every == 0) {
+      const std::optional<MotionCaptureSample> frame = mocap.Latest(t);
+      if (frame) {
+        u = controller->Update(t, *frame, reference, controller_dt);
+        const PlantOutputs& out = plant.outputs();
+        const PlantState& s = plant.state();
+        log.AppendRow({t,
+                       frame->position.x(), frame->position.y(),
+                       frame->position.z(), frame->velocity.x(),
+                       frame->velocity.y(), frame->velocity.z(),
+                       frame->euler.x(), frame->euler.y(), frame->euler.z(),
+                       u[0], out.battery.voltage, out.battery.current,
+                       out.external_force.x(), out.external_force.y(),
+                       out.external_force.z(), out.ceiling_distance,
+                       reference.position.x(), reference.position.y(),
+                       reference.position.z(), s.position.x(), s.position.y(),
+                       s.position.z(), out.electrical_power,
+                       out.ceiling_contact ? 1.0 : 0.0, frame->capture_time});
+      }
+    }
+    const Eigen::Quaterniond desired = QuaternionFromEulerZyx(u[1], u[2], u[3]);
+    const Eigen::Vector3d torque = attitude.Update(
+        desired, plant.state().attitude, plant.state().body_rates, dt);
+    const Allocation allocation = allocator.Allocate(u[0], torque);
+    if (allocation.saturated) ++summary.saturated_steps;
+    plant.Step(allocation.rotor_speeds, dt);
+
+    const PlantOutputs& out = plant.outputs();
+    const double t_end = t + dt;
+    if (out.ceiling_contact) {
+      summary.contact_time += dt;
+      if (k >= last_second_start) ++last_second_contact;
+    }
+    if (t_end <= approach.hover_time) hover_power.Add(out.electrical_power);
+    if (t_end >= summary.hold_start) {
+      distance_error.Add(out.ceiling_distance - approach.target_distance);
+      const PositionReference r =
+          approach.ReferenceAt(t_end, ceiling, vehicle.top_offset);
+      position_error.Add((plant.state().position - r.position).norm());
+      hold_power.Add(out.electrical_power);
+      hold_current.Add(out.battery.current);
+    }
+  }
+  summary.mean_distance_error = distance_error.mean();
+  summary.std_distance_error = distance_error.stddev();
+  summary.mean_position_error = position_error.mean();
+  summary.std_position_error = position_error.stddev();
+  summary.mean_hold_power = hold_power.mean();
+  summary.mean_hold_current = hold_current.mean();
+  summary.mean_hover_power = hover_power.mean();
+  summary.ended_stuck =
+      last_second_contact >= 0.9 * std::min(steps, std::lround(options.plant_rate));
+  summary.mocap_frames = mocap.frames_captured();
+  summary.mocap_dropped = mocap.frames_dropped();
+  return result;
+}
+
+}  // namespace proxima

@@ -1,0 +1,6 @@
+proxima_add_library(control
+  SOURCES
+    src/attitude_controller.cc
+    src/control_allocator.cc
+    src/position_pid.cc
+  DEPENDS proxima::models)

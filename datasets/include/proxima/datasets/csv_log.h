@@ -1,0 +1,48 @@
+#ifndef PROXIMA_DATASETS_CSV_LOG_H_
+#define PROXIMA_DATASETS_CSV_LOG_H_
+
+#include <istream>
+#include <stdexcept>
+#include <string>
+
+#include "proxima/datasets/flight_log.h"
+
+namespace proxima {
+
+/// A malformed log: the message reads "file:line:column: rule broken".
+/// Line and column are 1-based; 0 means "not at one place".
+class LogFormatError : public std::runtime_error {
+ public:
+  LogFormatError(const std::string& file, int line, int column,
+                 const std::string& rule);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+  const std::string& rule() const { return rule_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string rule_;
+};
+
+/// Reads a v1 CSV flight log. Rules (each broken one throws LogFormatError):
+/// a header row of unique, non-empty names including every required column;
+/// every row has as many cells as the header; every cell is a number; required
+/// columns are finite; optional columns are finite or empty/"nan" (missing);
+/// time strictly increases; at least one data row. Lines starting with '#'
+/// are comments, `# key: value` lines metadata. Blank lines are skipped,
+/// CRLF line ends and a UTF-8 byte-order mark are accepted.
+FlightLog ReadCsvLog(const std::string& path);
+/// The same from a stream; `source_name` is used in error messages.
+FlightLog ParseCsvLog(std::istream& input, const std::string& source_name);
+
+/// Writes a log as v1 CSV (metadata first, shortest round-trip numbers).
+/// Throws std::runtime_error naming the path if it cannot be written.
+void WriteCsvLog(const FlightLog& log, const std::string& path);
+void WriteCsvLog(const FlightLog& log, std::ostream& output);
+
+}  // namespace proxima
+
+#endif  // PROXIMA_DATASETS_CSV_LOG_H_

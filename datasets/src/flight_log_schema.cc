@@ -1,0 +1,35 @@
+#include "proxima/datasets/flight_log_schema.h"
+
+namespace proxima {
+
+const std::vector<ColumnSpec>& RequiredLogColumns() {
+  static const std::vector<ColumnSpec> columns = {
+      {"t", "s", "time, strictly increasing"},
+      {"x", "m", "position, world frame, z up"},
+      {"y", "m", ""},
+      {"z", "m", ""},
+      {"vx", "m/s", "velocity, world frame"},
+      {"vy", "m/s", ""},
+      {"vz", "m/s", ""},
+      {"roll", "rad", "ZYX Euler angles, body forward-left-up"},
+      {"pitch", "rad", ""},
+      {"yaw", "rad", ""},
+      {"thrust", "N", "commanded collective thrust"},
+  };
+  return columns;
+}
+
+const std::vector<ColumnSpec>& OptionalLogColumns() {
+  static const std::vector<ColumnSpec> columns = {
+      {"throttle", "-", "normalised collective throttle, 0..1"},
+      {"voltage", "V", "battery voltage"},
+      {"current", "A", "battery current"},
+      {"fx_true", "N", "true external force, world frame (simulation only)"},
+      {"fy_true", "N", ""},
+      {"fz_true", "N", ""},
+      {"ceiling_distance", "m", "vehicle top to ceiling (simulation only)"},
+  };
+  return columns;
+}
+
+}  // namespace proxima

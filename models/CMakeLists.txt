@@ -1,0 +1,10 @@
+proxima_add_library(models
+  SOURCES
+    src/battery.cc
+    src/integrators.cc
+    src/motion_capture.cc
+    src/multirotor_plant.cc
+    src/proximity_effect.cc
+    src/rotation.cc
+    src/vehicle_parameters.cc
+  DEPENDS Eigen3::Eigen Ceres::ceres)

@@ -1,0 +1,51 @@
+#ifndef PROXIMA_MODELS_PROXIMITY_EFFECT_H_
+#define PROXIMA_MODELS_PROXIMITY_EFFECT_H_
+
+#include <string>
+
+namespace proxima {
+
+/// How a rotor's thrust grows near a ceiling, at fixed rotor speed.
+enum class CeilingModel {
+  kNone,
+  /// k_c(s) = 1/2 + 1/2 sqrt(1 + alpha / (8 s^2)), s = d / R (momentum theory,
+  /// as in public Crazyflie and JSK aerial-robot code).
+  kMomentumTheory,
+  /// k_c(s) = 1 / (1 - (1 / (4 s))^2): the inverted Cheeseman-Bennett form,
+  /// a stronger stress model with a pole at d = R / 4.
+  kInvertedCheesemanBennett,
+};
+
+/// Parses "none", "momentum" or "stress"; throws std::invalid_argument.
+CeilingModel ParseCeilingModel(const std::string& name);
+/// The name ParseCeilingModel() accepts for a model.
+std::string CeilingModelName(CeilingModel model);
+
+/// Ceiling and ground effect on each rotor's thrust (design.md, "Physics").
+struct ProximityEffectOptions {
+  CeilingModel ceiling_model = CeilingModel::kMomentumTheory;
+  double alpha = 1.0;  ///< momentum-theory coefficient [-] (0.43..1.6 seen)
+  /// Momentum model: s = d / R is clamped to at least this [-].
+  double min_ceiling_ratio = 0.2;
+  /// Stress model: s is clamped to at least this, away from its pole [-].
+  double min_stress_ratio = 0.3;
+  bool ground_effect = true;
+  /// Ground effect: z / R is clamped to at least this [-].
+  double min_ground_ratio = 0.5;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Thrust factor k_c >= 1 of a rotor whose plane is `distance` [m] below the
+/// ceiling; 1 for CeilingModel::kNone.
+double CeilingThrustFactor(double distance, double rotor_radius,
+                           const ProximityEffectOptions& options);
+
+/// Cheeseman-Bennett factor 1 / (1 - (R / (4 z))^2) of a rotor whose plane is
+/// `height` [m] above the ground; 1 when ground effect is off.
+double GroundThrustFactor(double height, double rotor_radius,
+                          const ProximityEffectOptions& options);
+
+}  // namespace proxima
+
+#endif  // PROXIMA_MODELS_PROXIMITY_EFFECT_H_
