@@ -1,2 +1,52 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# proxima_add_test(<name> SOURCES ... DEPENDS ...): one gtest executable whose
+# cases ctest runs one by one (so `ctest -j` spreads them over the cores).
+function(proxima_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_options(${name} PRIVATE ${PROXIMA_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+proxima_add_test(models_test
+  SOURCES
+    models/battery_test.cc
+    models/integrators_test.cc
+    models/motion_capture_test.cc
+    models/multirotor_plant_test.cc
+    models/proximity_effect_test.cc
+    models/rotation_test.cc
+    models/translational_model_test.cc
+  DEPENDS proxima::models)
+
+proxima_add_test(control_test
+  SOURCES
+    control/attitude_controller_test.cc
+    control/control_allocator_test.cc
+    control/position_pid_test.cc
+  DEPENDS proxima::control)
+
+proxima_add_test(datasets_test
+  SOURCES
+    datasets/csv_log_test.cc
+    datasets/flight_log_test.cc
+  DEPENDS proxima::datasets)
+
+proxima_add_test(closed_loop_test
+  SOURCES closed_loop/simulation_test.cc
+  DEPENDS proxima::closed_loop)
+
+if(PROXIMA_BUILD_APPS)
+  proxima_add_test(cli_test
+    SOURCES apps/cli_test.cc
+    DEPENDS proxima::datasets)
+  target_compile_definitions(cli_test PRIVATE
+    PROXIMA_CLI="$<TARGET_FILE:proxima>")
+  add_dependencies(cli_test proxima)
+endif()
+
+add_subdirectory(packaging)

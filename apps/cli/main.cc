@@ -2,6 +2,7 @@
 // writes results. Exit codes are in input_error.h.
 #include <cstdio>
 #include <exception>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,9 +16,12 @@ int main(int argc, char** argv) {
       "proxima: force estimation and NMPC for multirotors close to surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "proxima 0.1.0");
-  AddSimulateCommand(&app);
+  const std::vector<Command> commands = {AddSimulateCommand(&app)};
   try {
     app.parse(argc, argv);
+    for (const Command& command : commands) {
+      if (command.app->parsed()) command.run();
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -20,6 +20,7 @@ struct SimulateArguments {
   double mass = 0.0;
   bool no_ground_effect = false;
   std::string output;
+  std::string config;
 };
 
 void PrintSummary(const SimulateArguments& args,
@@ -67,13 +68,13 @@ void RunSimulate(SimulateArguments& args) {
 
 }  // namespace
 
-void AddSimulateCommand(CLI::App* app) {
+Command AddSimulateCommand(CLI::App* app) {
   CLI::App* sub = app->add_subcommand(
       "simulate",
       "Closed-loop flight: hover below a ceiling, climb to a distance, hold");
   auto args = std::make_shared<SimulateArguments>();
   SimulationOptions& o = args->options;
-  AddYamlConfigOption(sub);
+  AddConfigOption(sub, &args->config);
   sub->add_option("--controller", args->controller, "Outer-loop controller")
       ->check(CLI::IsMember({"pid"}))
       ->capture_default_str();
@@ -137,7 +138,10 @@ void AddSimulateCommand(CLI::App* app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("-o,--output", args->output, "Write the flight log (v1 CSV)");
-  sub->callback([args] { RunSimulate(*args); });
+  return {sub, [sub, args] {
+            ApplyYamlConfig(sub, args->config);
+            RunSimulate(*args);
+          }};
 }
 
 }  // namespace proxima::cli

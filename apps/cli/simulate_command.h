@@ -1,12 +1,12 @@
 #ifndef PROXIMA_APPS_CLI_SIMULATE_COMMAND_H_
 #define PROXIMA_APPS_CLI_SIMULATE_COMMAND_H_
 
-#include <CLI/CLI.hpp>
+#include "command.h"
 
 namespace proxima::cli {
 
 /// Registers `proxima simulate`: one closed-loop flight under a ceiling.
-void AddSimulateCommand(CLI::App* app);
+Command AddSimulateCommand(CLI::App* app);
 
 }  // namespace proxima::cli
 

@@ -1,29 +1,21 @@
 #ifndef PROXIMA_APPS_CLI_YAML_CONFIG_H_
 #define PROXIMA_APPS_CLI_YAML_CONFIG_H_
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace proxima::cli {
 
-/// Lets a subcommand read its options from a YAML file (`--config FILE`):
-/// a flat map from long option names (without dashes) to a scalar or a
-/// list. Flags on the command line override the file. An unknown key, a
-/// nested map or a YAML syntax error is a CLI::ConfigError naming the file,
-/// line and column.
-class YamlConfig : public CLI::Config {
- public:
-  explicit YamlConfig(const CLI::App* app) : app_(app) {}
-  std::string to_config(const CLI::App* app, bool default_also,
-                        bool write_description,
-                        std::string prefix) const override;
-  std::vector<CLI::ConfigItem> from_config(std::istream& input) const override;
+/// Adds `--config FILE.yaml` to a subcommand; the path lands in *path.
+void AddConfigOption(CLI::App* app, std::string* path);
 
- private:
-  const CLI::App* app_;
-};
-
-/// Adds `--config FILE.yaml` to a subcommand.
-void AddYamlConfigOption(CLI::App* app);
+/// Applies a YAML config to a parsed subcommand: a flat map from long option
+/// names (without dashes) to a scalar or a list. Options given on the
+/// command line win. Values pass the options' own validators. An unknown
+/// key, a nested map, a bad value or a YAML syntax error throws
+/// CLI::ConfigError reading "file:line:column: rule".
+void ApplyYamlConfig(CLI::App* app, const std::string& path);
 
 }  // namespace proxima::cli
 

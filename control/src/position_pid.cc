@@ -4,8 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "proxima/models/constants.h"
-#include "proxima/models/rotation.h"
 
 namespace proxima {
 
@@ -55,14 +56,14 @@ void PositionPid::Reset() {
 
 Eigen::Vector2d TiltForThrustDirection(const Eigen::Vector3d& thrust_direction,
                                        double yaw) {
-  const Eigen::Vector3d b3 = thrust_direction.normalized();
-  const Eigen::Vector3d heading(std::cos(yaw), std::sin(yaw), 0.0);
-  const Eigen::Vector3d b2 = b3.cross(heading).normalized();
-  Eigen::Matrix3d r;
-  r << b2.cross(b3), b2, b3;
-  const Eigen::Vector3d euler =
-      EulerZyxFromQuaternion(Eigen::Quaterniond(r));
-  return euler.head<2>();
+  // Rz(yaw) Ry(pitch) Rx(roll) e_z = b3  <=>  Ry(pitch) Rx(roll) e_z = c with
+  // c = Rz(-yaw) b3 = [sin(pitch) cos(roll), -sin(roll), cos(pitch) cos(roll)].
+  const Eigen::Vector3d c =
+      Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) *
+      thrust_direction.normalized();
+  const double roll = std::atan2(-c.y(), std::hypot(c.x(), c.z()));
+  const double pitch = std::atan2(c.x(), c.z());
+  return {roll, pitch};
 }
 
 Eigen::Vector4d PositionPid::Update(const Eigen::Vector3d& position,

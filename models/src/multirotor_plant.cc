@@ -12,8 +12,10 @@ namespace {
 
 // Layout of the packed plant state.
 constexpr int kPos = 0, kVel = 3, kQuat = 6, kRates = 10, kRotors = 13;
-// A point closer than this to a plane counts as touching it [m].
-constexpr double kContactTolerance = 1e-9;
+// A point closer than this to a plane counts as touching it [m]: large
+// enough that attitude jitter of a vehicle pressed to the ceiling does not
+// read as lift-off, small against any distance of interest.
+constexpr double kContactTolerance = 1e-6;
 
 }  // namespace
 

@@ -17,7 +17,8 @@ struct IntegratorOptions {
   int steps_per_interval = 2;
   /// Newton iterations allowed on the implicit stage equations (GL4 only).
   int max_newton_iterations = 10;
-  /// Newton stops when max |dK| <= tolerance * (1 + max |K|) (GL4 only).
+  /// Newton stops when the stage residual max |K - f(x + h A K)| is at most
+  /// tolerance * (1 + max |K|) (GL4 only).
   double newton_tolerance = 1e-12;
 
   bool IsValid(std::string* error) const;
@@ -149,23 +150,22 @@ class GaussLegendre4 {
   bool SolveStages(const double* x, const double* u, const double* p,
                    double h, StageVector* k, StageMatrix* newton_matrix) const {
     double f0[n_];
-    Eigen::Matrix<double, n_, n_> jac;
-    if (!EvaluateWithStateJacobian(model_, x, u, p, f0, &jac)) return false;
+    if (!model_(x, u, p, f0)) return false;
     for (int r = 0; r < n_; ++r) (*k)[r] = (*k)[n_ + r] = f0[r];
-    bool converged = false;
     for (int iter = 0;; ++iter) {
       StageVector residual;
       if (!StageResidual(x, u, p, h, *k, &residual, newton_matrix)) {
         return false;
       }
-      if (converged) return true;
+      if (residual.template lpNorm<Eigen::Infinity>() <=
+          options_.newton_tolerance *
+              (1.0 + k->template lpNorm<Eigen::Infinity>())) {
+        return true;
+      }
       if (iter == options_.max_newton_iterations) return false;
       const StageVector delta = -newton_matrix->partialPivLu().solve(residual);
       if (!delta.allFinite()) return false;
       *k += delta;
-      converged = delta.template lpNorm<Eigen::Infinity>() <=
-                  options_.newton_tolerance *
-                      (1.0 + k->template lpNorm<Eigen::Infinity>());
     }
   }
 

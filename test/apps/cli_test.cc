@@ -1,0 +1,128 @@
+// End-to-end tests of the proxima command line: exit codes, messages, files.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "proxima/datasets/csv_log.h"
+
+namespace proxima {
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult Proxima(const std::string& arguments) {
+  const std::string command = std::string(PROXIMA_CLI) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  CommandResult run{-1, ""};
+  if (!pipe) return run;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
+    run.output.append(buffer.data(), n);
+  }
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const CommandResult run = Proxima("--help");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.output.find("simulate"), std::string::npos);
+  const CommandResult sub = Proxima("simulate --help");
+  EXPECT_EQ(sub.exit_code, 0);
+  EXPECT_NE(sub.output.find("--ceiling-distance"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(Proxima("").exit_code, 2);
+  const CommandResult unknown = Proxima("simulate --no-such-option");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("--no-such-option"), std::string::npos);
+  const CommandResult bad_value = Proxima("simulate --alpha fast");
+  EXPECT_EQ(bad_value.exit_code, 2);
+  EXPECT_NE(bad_value.output.find("--alpha"), std::string::npos);
+  const CommandResult bad_model = Proxima("simulate --ceiling-model vortex");
+  EXPECT_EQ(bad_model.exit_code, 2);
+  EXPECT_NE(bad_model.output.find("vortex"), std::string::npos);
+}
+
+TEST(Cli, SimulateWritesAV1LogAndASummary) {
+  const std::string log_path = TempPath("flight.csv");
+  const CommandResult run = Proxima("simulate --controller pid -d 0.01 -T 10 --seed 3 -o " + log_path);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("ended stuck: yes"), std::string::npos) << run.output;
+  const FlightLog log = ReadCsvLog(log_path);
+  EXPECT_NEAR(log.num_rows(), 1000.0, 2.0);
+  EXPECT_TRUE(log.HasColumn("fz_true"));
+  EXPECT_TRUE(log.HasColumn("ceiling_distance"));
+  EXPECT_EQ(log.Metadata("seed"), "3");
+}
+
+TEST(Cli, OptionsComeFromYamlAndFlagsOverrideThem) {
+  const std::string config = TempPath("sim.yaml");
+  WriteFile(config, "ceiling-distance: 0.11\nduration: 9\nalpha: 1.6\n");
+  const CommandResult run = Proxima("simulate --config " + config + " --alpha 0.43");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("0.110 m below the ceiling"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("alpha 0.43"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("to 9.00 s"), std::string::npos) << run.output;
+}
+
+TEST(Cli, BadConfigNamesFileLineAndColumn) {
+  const std::string config = TempPath("bad.yaml");
+  WriteFile(config, "duration: 9\n  ceiling-distanse: 0.11\n");
+  CommandResult run = Proxima("simulate --config " + config);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find(config + ":2:"), std::string::npos) << run.output;
+  WriteFile(config, "duration: 9\nceiling-distanse: 0.11\n");
+  run = Proxima("simulate --config " + config);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find(config + ":2:1: unknown option 'ceiling-distanse'"),
+            std::string::npos) << run.output;
+}
+
+TEST(Cli, VehicleFileIsReadAndCheckedStrictly) {
+  const std::string vehicle = TempPath("vehicle.yaml");
+  WriteFile(vehicle, "mass: 1.6\ninertia: [0.015, 0.015, 0.028]\n");
+  const std::string log_path = TempPath("flight.csv");
+  CommandResult run = Proxima("simulate -T 9 --vehicle " + vehicle + " -o " + log_path);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(ReadCsvLog(log_path).Metadata("mass_kg").value().substr(0, 3), "1.6");
+  WriteFile(vehicle, "mass: 1.6\nmas: 2\n");
+  run = Proxima("simulate --vehicle " + vehicle);
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find(vehicle + ":2:1: unknown vehicle key 'mas'"), std::string::npos)
+      << run.output;
+  WriteFile(vehicle, "mass: heavy\n");
+  run = Proxima("simulate --vehicle " + vehicle);
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find(":1:7: 'mass' must be a finite number"), std::string::npos)
+      << run.output;
+}
+
+TEST(Cli, UnwritableOutputFails) {
+  const CommandResult run = Proxima("simulate -T 9 -o /nonexistent/dir/flight.csv");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("/nonexistent/dir/flight.csv"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace proxima

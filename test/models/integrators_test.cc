@@ -1,0 +1,189 @@
+#include "proxima/models/integrators.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "finite_difference.h"
+#include "proxima/models/translational_model.h"
+
+namespace proxima {
+namespace {
+
+// A nonlinear test model (damped, driven pendulum) for order and Newton tests:
+// x = [angle, rate], u = [torque], p = [damping].
+struct PendulumModel {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumInputs = 1;
+  static constexpr int kNumParameters = 1;
+  template <typename T>
+  bool operator()(const T* x, const T* u, const T* p, T* xdot) const {
+    using std::sin;
+    xdot[0] = x[1];
+    xdot[1] = -9.0 * sin(x[0]) - p[0] * x[1] + u[0];
+    return true;
+  }
+};
+
+// Drives one finite-difference and order test over every integrator type.
+template <class Integrator>
+class IntegratorTest : public ::testing::Test {};
+using IntegratorTypes =
+    ::testing::Types<ExplicitRk4<TranslationalModel>,
+                     GaussLegendre4<TranslationalModel>>;
+TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes);
+
+TYPED_TEST(IntegratorTest, JacobiansMatchFiniteDifferences) {
+  const TypeParam integrator;
+  Eigen::Matrix<double, 9, 1> x;
+  x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
+  Eigen::Vector4d u(14.0, 0.1, -0.2, 0.7);
+  Eigen::Vector2d p(1.3, 0.4);
+  const double dt = 0.01;
+  double x_next[9];
+  DiscreteJacobians<9, 4, 2> jac;
+  ASSERT_TRUE(Linearize(integrator, x.data(), u.data(), p.data(), dt, x_next,
+                        &jac));
+  Eigen::VectorXd z(15);
+  z << x, u, p;
+  const double h = 1e-5;
+  const Eigen::MatrixXd numeric = testing::CentralDifference(
+      [&](const Eigen::VectorXd& zv) {
+        Eigen::VectorXd out(9);
+        EXPECT_TRUE(integrator.Step(zv.data(), zv.data() + 9, zv.data() + 13,
+                                    dt, out.data()));
+        return out;
+      },
+      z, h);
+  Eigen::MatrixXd analytic(9, 15);
+  analytic << jac.state, jac.input, jac.parameter;
+  EXPECT_LE((numeric - analytic).cwiseAbs().maxCoeff(),
+            testing::CentralDifferenceTolerance(h, 20.0));
+}
+
+TYPED_TEST(IntegratorTest, ExactForConstantAccelerationWithoutDrag) {
+  const TypeParam integrator;
+  Eigen::Matrix<double, 9, 1> x = Eigen::Matrix<double, 9, 1>::Zero();
+  x[state::kVx] = 0.5;
+  x[state::kFz] = 1.0;
+  const Eigen::Vector4d u(10.0, 0.0, 0.3, 0.0);
+  const auto p = MakeModelParameters(1.0);
+  double x_next[9];
+  const double dt = 0.4;
+  ASSERT_TRUE(integrator.Step(x.data(), u.data(), p.data(), dt, x_next));
+  const double ax = 10.0 * std::sin(0.3);
+  const double az = 10.0 * std::cos(0.3) + 1.0 - kGravity;
+  EXPECT_NEAR(x_next[state::kPx], 0.5 * dt + 0.5 * ax * dt * dt, 1e-13);
+  EXPECT_NEAR(x_next[state::kPz], 0.5 * az * dt * dt, 1e-13);
+  EXPECT_NEAR(x_next[state::kVz], az * dt, 1e-13);
+}
+
+// Error of one interval of length dt with n steps against a reference.
+template <template <class> class Method, class Model, int N>
+double IntervalError(int steps, double dt, const Eigen::Matrix<double, N, 1>& x0,
+                     const double* u, const double* p,
+                     const Eigen::Matrix<double, N, 1>& reference) {
+  IntegratorOptions options;
+  options.steps_per_interval = steps;
+  const Method<Model> integrator(Model(), options);
+  Eigen::Matrix<double, N, 1> x;
+  EXPECT_TRUE(integrator.Step(x0.data(), u, p, dt, x.data()));
+  return (x - reference).norm();
+}
+
+template <template <class> class Method>
+void ExpectOrderFour() {
+  // Pendulum: reference from the same method with many more steps.
+  const Eigen::Vector2d x0(1.0, 0.0);
+  const double u[1] = {0.5}, p[1] = {0.3};
+  const double dt = 1.0;
+  Eigen::Vector2d reference;
+  {
+    IntegratorOptions fine;
+    fine.steps_per_interval = 4096;
+    const Method<PendulumModel> integrator(PendulumModel(), fine);
+    ASSERT_TRUE(integrator.Step(x0.data(), u, p, dt, reference.data()));
+  }
+  const double e1 = IntervalError<Method, PendulumModel, 2>(16, dt, x0, u, p, reference);
+  const double e2 = IntervalError<Method, PendulumModel, 2>(32, dt, x0, u, p, reference);
+  const double order = std::log2(e1 / e2);
+  EXPECT_NEAR(order, 4.0, 0.3) << "errors " << e1 << " " << e2;
+
+  // Translational model with drag: exact solution is exponential.
+  Eigen::Matrix<double, 9, 1> y0 = Eigen::Matrix<double, 9, 1>::Zero();
+  y0[state::kVx] = 2.0;
+  const double uu[4] = {0.0, 0.0, 0.0, 0.0};
+  const auto pp = MakeModelParameters(1.0, 3.0);  // v' = -3 v - g e_z
+  const double t = 1.0;
+  Eigen::Matrix<double, 9, 1> exact = y0;
+  exact[state::kVx] = 2.0 * std::exp(-3.0 * t);
+  exact[state::kPx] = 2.0 / 3.0 * (1.0 - std::exp(-3.0 * t));
+  const double vz_inf = -kGravity / 3.0;
+  exact[state::kVz] = vz_inf * (1.0 - std::exp(-3.0 * t));
+  exact[state::kPz] = vz_inf * (t - (1.0 - std::exp(-3.0 * t)) / 3.0);
+  const double d1 = IntervalError<Method, TranslationalModel, 9>(8, t, y0, uu, pp.data(), exact);
+  const double d2 = IntervalError<Method, TranslationalModel, 9>(16, t, y0, uu, pp.data(), exact);
+  EXPECT_NEAR(std::log2(d1 / d2), 4.0, 0.3) << "errors " << d1 << " " << d2;
+}
+
+TEST(ExplicitRk4, ConvergesWithOrderFour) { ExpectOrderFour<ExplicitRk4>(); }
+TEST(GaussLegendre4, ConvergesWithOrderFour) { ExpectOrderFour<GaussLegendre4>(); }
+
+TEST(GaussLegendre4, ReportsNewtonFailureOnNonlinearStages) {
+  IntegratorOptions options;
+  options.max_newton_iterations = 1;
+  const GaussLegendre4<PendulumModel> integrator(PendulumModel(), options);
+  const double x[2] = {1.0, 0.0}, u[1] = {0.0}, p[1] = {0.0};
+  double x_next[2];
+  EXPECT_FALSE(integrator.Step(x, u, p, 0.5, x_next));
+  options.max_newton_iterations = 20;
+  const GaussLegendre4<PendulumModel> patient(PendulumModel(), options);
+  EXPECT_TRUE(patient.Step(x, u, p, 0.5, x_next));
+}
+
+TEST(GaussLegendre4, OneNewtonIterationIsExactForThePaperModel) {
+  IntegratorOptions options;
+  options.max_newton_iterations = 1;
+  const GaussLegendre4<TranslationalModel> integrator(TranslationalModel(),
+                                                      options);
+  Eigen::Matrix<double, 9, 1> x = Eigen::Matrix<double, 9, 1>::Zero();
+  x[state::kVx] = 1.0;
+  const Eigen::Vector4d u(15.0, 0.1, 0.2, 0.3);
+  const auto p = MakeModelParameters(1.4, 0.5);
+  double x_next[9];
+  EXPECT_TRUE(integrator.Step(x.data(), u.data(), p.data(), 0.01, x_next));
+}
+
+TEST(GaussLegendre4, SymplecticPendulumKeepsEnergyBetterThanRk4) {
+  // Undamped, undriven: GL4 conserves the quadratic invariants' neighbourhood.
+  const double u[1] = {0.0}, p[1] = {0.0};
+  auto energy = [](const Eigen::Vector2d& s) {
+    return 0.5 * s[1] * s[1] - 9.0 * std::cos(s[0]);
+  };
+  IntegratorOptions options;
+  options.steps_per_interval = 1;
+  const GaussLegendre4<PendulumModel> gl(PendulumModel(), options);
+  const ExplicitRk4<PendulumModel> rk(PendulumModel(), options);
+  Eigen::Vector2d a(2.0, 0.0), b(2.0, 0.0);
+  const double e0 = energy(a);
+  for (int k = 0; k < 2000; ++k) {
+    Eigen::Vector2d na, nb;
+    ASSERT_TRUE(gl.Step(a.data(), u, p, 0.1, na.data()));
+    ASSERT_TRUE(rk.Step(b.data(), u, p, 0.1, nb.data()));
+    a = na;
+    b = nb;
+  }
+  EXPECT_LT(std::abs(energy(a) - e0), std::abs(energy(b) - e0));
+}
+
+TEST(IntegratorOptions, Validates) {
+  std::string error;
+  EXPECT_TRUE(IntegratorOptions().IsValid(&error));
+  IntegratorOptions bad;
+  bad.steps_per_interval = 0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("steps_per_interval"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace proxima

@@ -1,0 +1,83 @@
+#include "proxima/models/translational_model.h"
+
+#include <gtest/gtest.h>
+
+#include "finite_difference.h"
+#include "proxima/models/autodiff.h"
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+using Vector9 = Eigen::Matrix<double, 9, 1>;
+
+TEST(TranslationalModel, HoverIsAnEquilibrium) {
+  const TranslationalModel model;
+  const auto p = MakeModelParameters(1.4);
+  Vector9 x = Vector9::Zero();
+  x[state::kPz] = 1.0;
+  const double u[4] = {1.4 * kGravity, 0.0, 0.0, 0.3};
+  double xdot[9];
+  ASSERT_TRUE(model(x.data(), u, p.data(), xdot));
+  for (double v : xdot) EXPECT_NEAR(v, 0.0, 1e-12);
+}
+
+TEST(TranslationalModel, ExternalForceEntersAsForceOverMass) {
+  const TranslationalModel model;
+  const auto p = MakeModelParameters(2.0);
+  Vector9 x = Vector9::Zero();
+  x[state::kFx] = 1.0;
+  x[state::kFz] = 2.0 * kGravity;  // holds the vehicle up with no thrust
+  const double u[4] = {0.0, 0.0, 0.0, 0.0};
+  double xdot[9];
+  ASSERT_TRUE(model(x.data(), u, p.data(), xdot));
+  EXPECT_DOUBLE_EQ(xdot[state::kVx], 0.5);
+  EXPECT_NEAR(xdot[state::kVz], 0.0, 1e-12);
+}
+
+TEST(TranslationalModel, PositivePitchTiltsThrustForwardPositiveRollRight) {
+  const TranslationalModel model;
+  const auto p = MakeModelParameters(1.0);
+  const Vector9 x = Vector9::Zero();
+  double xdot[9];
+  const double pitch[4] = {10.0, 0.0, 0.2, 0.0};
+  ASSERT_TRUE(model(x.data(), pitch, p.data(), xdot));
+  EXPECT_NEAR(xdot[state::kVx], 10.0 * std::sin(0.2), 1e-12);
+  const double roll[4] = {10.0, 0.2, 0.0, 0.0};
+  ASSERT_TRUE(model(x.data(), roll, p.data(), xdot));
+  EXPECT_NEAR(xdot[state::kVy], -10.0 * std::sin(0.2), 1e-12);  // FLU: -y is right
+}
+
+TEST(TranslationalModel, RejectsNonPositiveMass) {
+  const TranslationalModel model;
+  const auto p = MakeModelParameters(0.0);
+  const Vector9 x = Vector9::Zero();
+  const double u[4] = {1.0, 0.0, 0.0, 0.0};
+  double xdot[9];
+  EXPECT_FALSE(model(x.data(), u, p.data(), xdot));
+}
+
+TEST(TranslationalModel, StateJacobianMatchesFiniteDifferences) {
+  const TranslationalModel model;
+  const auto p = MakeModelParameters(1.3, 0.2);
+  const double u[4] = {14.0, 0.1, -0.2, 0.7};
+  Vector9 x;
+  x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
+  double xdot[9];
+  Eigen::Matrix<double, 9, 9> jacobian;
+  ASSERT_TRUE(EvaluateWithStateJacobian(model, x.data(), u, p.data(), xdot,
+                                        &jacobian));
+  const double h = 1e-5;
+  const Eigen::MatrixXd numeric = testing::CentralDifference(
+      [&](const Eigen::VectorXd& xv) {
+        Eigen::VectorXd out(9);
+        model(xv.data(), u, p.data(), out.data());
+        return out;
+      },
+      x, h);
+  EXPECT_LE((numeric - jacobian).cwiseAbs().maxCoeff(),
+            testing::CentralDifferenceTolerance(h, 10.0));
+}
+
+}  // namespace
+}  // namespace proxima

@@ -1,0 +1,19 @@
+# Installs the build tree into a scratch prefix and builds a tiny consumer
+# against it with find_package(proxima).
+set(prefix ${CMAKE_CURRENT_BINARY_DIR}/install)
+set(consumer_build ${CMAKE_CURRENT_BINARY_DIR}/consumer-build)
+add_test(NAME packaging.install
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${prefix})
+add_test(NAME packaging.consumer_configure
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B ${consumer_build}
+          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+add_test(NAME packaging.consumer_build
+  COMMAND ${CMAKE_COMMAND} --build ${consumer_build})
+add_test(NAME packaging.consumer_run COMMAND ${consumer_build}/proxima_consumer)
+set_tests_properties(packaging.install PROPERTIES FIXTURES_SETUP proxima_installed)
+set_tests_properties(packaging.consumer_configure PROPERTIES
+  FIXTURES_REQUIRED proxima_installed FIXTURES_SETUP consumer_configured)
+set_tests_properties(packaging.consumer_build PROPERTIES
+  FIXTURES_REQUIRED consumer_configured FIXTURES_SETUP consumer_built)
+set_tests_properties(packaging.consumer_run PROPERTIES
+  FIXTURES_REQUIRED consumer_built PASS_REGULAR_EXPRESSION "hover thrust 13.7")
