@@ -20,6 +20,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.0 REQUIRED)
 
 add_subdirectory(models)
+add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(datasets)
 if(PROXIMA_BUILD_APPS)

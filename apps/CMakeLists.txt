@@ -1,2 +1,3 @@
 add_subdirectory(closed_loop)
+add_subdirectory(offline)
 add_subdirectory(cli)

@@ -23,6 +23,14 @@ proxima_add_test(models_test
     models/translational_model_test.cc
   DEPENDS proxima::models)
 
+proxima_add_test(estimation_test
+  SOURCES
+    estimation/estimator_oracle_test.cc
+    estimation/estimator_options_test.cc
+    estimation/estimator_simulation_test.cc
+    estimation/residuals_test.cc
+  DEPENDS proxima::estimation proxima::offline proxima::closed_loop)
+
 proxima_add_test(control_test
   SOURCES
     control/attitude_controller_test.cc
@@ -50,3 +58,4 @@ if(PROXIMA_BUILD_APPS)
 endif()
 
 add_subdirectory(packaging)
+add_subdirectory(benchmarks)

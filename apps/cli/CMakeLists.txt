@@ -3,12 +3,14 @@ find_package(yaml-cpp REQUIRED)
 
 # The command's pieces as a library, so the tests can link them too.
 add_library(proxima_cli_commands STATIC
+  estimate_command.cc
+  estimator_config.cc
   simulate_command.cc
   vehicle_file.cc
   yaml_config.cc)
 target_include_directories(proxima_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(proxima_cli_commands
-  PUBLIC proxima::closed_loop CLI11::CLI11 yaml-cpp)
+  PUBLIC proxima::closed_loop proxima::offline CLI11::CLI11 yaml-cpp)
 target_compile_options(proxima_cli_commands PRIVATE ${PROXIMA_WARNINGS})
 
 add_executable(proxima main.cc)

@@ -8,6 +8,7 @@
 
 #include "input_error.h"
 #include "proxima/datasets/csv_log.h"
+#include "estimate_command.h"
 #include "simulate_command.h"
 
 int main(int argc, char** argv) {
@@ -16,7 +17,8 @@ int main(int argc, char** argv) {
       "proxima: force estimation and NMPC for multirotors close to surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "proxima 0.1.0");
-  const std::vector<Command> commands = {AddSimulateCommand(&app)};
+  const std::vector<Command> commands = {AddSimulateCommand(&app),
+                                         AddEstimateCommand(&app)};
   try {
     app.parse(argc, argv);
     for (const Command& command : commands) {

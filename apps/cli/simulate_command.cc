@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "proxima/closed_loop/simulation.h"
 #include "proxima/datasets/csv_log.h"
@@ -21,6 +22,7 @@ struct SimulateArguments {
   bool no_ground_effect = false;
   std::string output;
   std::string config;
+  std::vector<double> force_step;
 };
 
 void PrintSummary(const SimulateArguments& args,
@@ -59,6 +61,9 @@ void RunSimulate(SimulateArguments& args) {
   o.controller = ParseControllerKind(args.controller);
   o.plant.proximity.ceiling_model = ParseCeilingModel(args.ceiling_model);
   o.plant.proximity.ground_effect = !args.no_ground_effect;
+  if (!args.force_step.empty()) {
+    o.force_step = Eigen::Vector3d(args.force_step[0], args.force_step[1], args.force_step[2]);
+  }
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("simulate", error);
   const SimulationResult result = Simulate(o);
@@ -130,12 +135,26 @@ Command AddSimulateCommand(CLI::App* app) {
                   "Probability that a frame is dropped [0, 1)")
       ->check(CLI::Range(0.0, 0.99))
       ->capture_default_str();
+  sub->add_option("--mocap-outliers", o.mocap.outlier_probability,
+                  "Probability that a frame is a glitch of --mocap-outlier-size [0, 1)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  sub->add_option("--mocap-outlier-size", o.mocap.outlier_size,
+                  "Position jump of a glitch [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("--plant-rate", o.plant_rate, "Plant and attitude loop rate [Hz]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--controller-rate", o.controller_rate,
                   "Outer loop and log rate [Hz]")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--force-step", args->force_step,
+                  "External force step FX FY FZ (world frame) [N]")
+      ->expected(3);
+  sub->add_option("--force-step-time", o.force_step_time,
+                  "When the force step starts [s]")
       ->capture_default_str();
   sub->add_option("-o,--output", args->output, "Write the flight log (v1 CSV)");
   return {sub, [sub, args] {

@@ -48,7 +48,10 @@ VehicleParameters ReadVehicleFile(const std::string& path,
       {"max_rotor_thrust", &v.max_rotor_thrust},
       {"motor_time_constant", &v.motor_time_constant},
       {"top_offset", &v.top_offset},
-      {"linear_drag", &v.linear_drag}};
+      {"linear_drag", &v.linear_drag},
+      {"throttle_max_thrust", &v.thrust_model.max_thrust},
+      {"throttle_curve", &v.thrust_model.curve},
+      {"throttle_reference_voltage", &v.thrust_model.reference_voltage}};
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     const YAML::Mark mark = entry.first.Mark();

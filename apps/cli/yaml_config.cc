@@ -3,7 +3,6 @@
 #include <fstream>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
 
 namespace proxima::cli {
 namespace {
@@ -40,7 +39,8 @@ void AddConfigOption(CLI::App* app, std::string* path) {
       ->check(CLI::ExistingFile);
 }
 
-void ApplyYamlConfig(CLI::App* app, const std::string& path) {
+void ApplyYamlConfig(CLI::App* app, const std::string& path,
+                     const std::map<std::string, ConfigSection>& sections) {
   if (path.empty()) return;
   std::ifstream input(path);
   if (!input) throw CLI::ConfigError(path + ":0:0: cannot open config file");
@@ -58,6 +58,13 @@ void ApplyYamlConfig(CLI::App* app, const std::string& path) {
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     const std::string where = Where(path, entry.first.Mark());
+    if (const auto section = sections.find(key); section != sections.end()) {
+      if (!entry.second.IsMap()) {
+        throw CLI::ConfigError(where + "'" + key + "' must be a map");
+      }
+      section->second(entry.second, path);
+      continue;
+    }
     CLI::Option* option = app->get_option_no_throw("--" + key);
     if (option == nullptr || key == "config" || key == "help") {
       throw CLI::ConfigError(where + "unknown option '" + key + "' for '" +

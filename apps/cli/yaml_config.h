@@ -1,21 +1,29 @@
 #ifndef PROXIMA_APPS_CLI_YAML_CONFIG_H_
 #define PROXIMA_APPS_CLI_YAML_CONFIG_H_
 
+#include <functional>
+#include <map>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
 
 namespace proxima::cli {
 
 /// Adds `--config FILE.yaml` to a subcommand; the path lands in *path.
 void AddConfigOption(CLI::App* app, std::string* path);
 
-/// Applies a YAML config to a parsed subcommand: a flat map from long option
-/// names (without dashes) to a scalar or a list. Options given on the
-/// command line win. Values pass the options' own validators. An unknown
-/// key, a nested map, a bad value or a YAML syntax error throws
-/// CLI::ConfigError reading "file:line:column: rule".
-void ApplyYamlConfig(CLI::App* app, const std::string& path);
+/// Handles a named map in a config file: (node, file path).
+using ConfigSection = std::function<void(const YAML::Node&, const std::string&)>;
+
+/// Applies a YAML config to a parsed subcommand: a map from long option
+/// names (without dashes) to a scalar or a list, plus the named `sections`
+/// (maps handed to their handler). Options given on the command line win.
+/// Values pass the options' own validators. An unknown key, a misplaced
+/// map, a bad value or a YAML syntax error throws CLI::ConfigError reading
+/// "file:line:column: rule".
+void ApplyYamlConfig(CLI::App* app, const std::string& path,
+                     const std::map<std::string, ConfigSection>& sections = {});
 
 }  // namespace proxima::cli
 

@@ -67,6 +67,11 @@ LogFormatError::LogFormatError(const std::string& file, int line, int column,
       rule_(rule) {}
 
 FlightLog ParseCsvLog(std::istream& input, const std::string& source_name) {
+  return ParseCsvLog(input, source_name, CsvReadOptions());
+}
+
+FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
+                      const CsvReadOptions& options) {
   FlightLog log;
   std::vector<std::string> header;
   std::vector<bool> required;
@@ -101,8 +106,15 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name) {
                                "duplicate column name '" + cells[c] + "'");
         }
       }
+      std::vector<std::string> required_names;
       for (const ColumnSpec& spec : RequiredLogColumns()) {
-        if (!seen.count(spec.name)) {
+        std::string name = spec.name;
+        if (name == "thrust" && options.throttle_may_replace_thrust &&
+            !seen.count(name) && seen.count("throttle")) {
+          name = "throttle";
+        }
+        required_names.push_back(name);
+        if (!seen.count(name)) {
           throw LogFormatError(
               source_name, line_number, 0,
               std::string("missing required column '") + spec.name + "' [" +
@@ -114,8 +126,8 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name) {
       for (std::size_t c = 0; c < header.size(); ++c) {
         log.AddColumn(header[c]);
         bool is_required = false;
-        for (const ColumnSpec& spec : RequiredLogColumns()) {
-          is_required = is_required || header[c] == spec.name;
+        for (const std::string& name : required_names) {
+          is_required = is_required || header[c] == name;
         }
         required.push_back(is_required);
         if (header[c] == "t") time_index = static_cast<int>(c);
@@ -183,11 +195,15 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name) {
 }
 
 FlightLog ReadCsvLog(const std::string& path) {
+  return ReadCsvLog(path, CsvReadOptions());
+}
+
+FlightLog ReadCsvLog(const std::string& path, const CsvReadOptions& options) {
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     throw LogFormatError(path, 0, 0, "cannot open file for reading");
   }
-  return ParseCsvLog(file, path);
+  return ParseCsvLog(file, path, options);
 }
 
 void WriteCsvLog(const FlightLog& log, std::ostream& output) {

@@ -1,6 +1,15 @@
 #include "proxima/models/integrators.h"
 
+#include <stdexcept>
+
 namespace proxima {
+
+IntegratorKind ParseIntegratorKind(const std::string& name) {
+  if (name == "gl4") return IntegratorKind::kGaussLegendre4;
+  if (name == "rk4") return IntegratorKind::kRk4;
+  throw std::invalid_argument("unknown integrator '" + name +
+                              "' (expected gl4 or rk4)");
+}
 
 bool IntegratorOptions::IsValid(std::string* error) const {
   if (steps_per_interval < 1) {

@@ -16,6 +16,12 @@ bool MotionCaptureOptions::IsValid(std::string* error) const {
     *error = "motion capture noise levels and latency must be >= 0";
     return false;
   }
+  if (!(outlier_probability >= 0.0 && outlier_probability < 1.0) ||
+      !(outlier_size >= 0.0)) {
+    *error = "motion capture outlier_probability must be in [0, 1) and "
+             "outlier_size >= 0";
+    return false;
+  }
   if (!(drop_probability >= 0.0 && drop_probability < 1.0)) {
     *error = "motion capture drop_probability must be in [0, 1), got " +
              std::to_string(drop_probability);
@@ -50,6 +56,11 @@ void MotionCaptureSensor::Observe(double time, const PlantState& truth) {
       sample.euler[i] = euler[i] + options_.attitude_noise * normal_(rng_);
     }
     sample.euler[2] = WrapAngle(sample.euler[2]);
+    if (options_.outlier_probability > 0.0 &&
+        uniform_(rng_) < options_.outlier_probability) {
+      const Eigen::Vector3d direction(normal_(rng_), normal_(rng_), normal_(rng_));
+      sample.position += options_.outlier_size * direction.normalized();
+    }
     if (uniform_(rng_) < options_.drop_probability) {
       ++frames_dropped_;
       continue;

@@ -40,6 +40,7 @@ bool VehicleParameters::IsValid(std::string* error) const {
     *error = "vehicle parameters top_offset and linear_drag must be >= 0";
     return false;
   }
+  if (thrust_model.IsSet() && !thrust_model.IsValid(error)) return false;
   if (4.0 * max_rotor_thrust <= mass * kGravity) {
     std::ostringstream message;
     message << "vehicle cannot hover: 4 * max_rotor_thrust = "

@@ -66,6 +66,10 @@ bool SimulationOptions::IsValid(std::string* error) const {
     *error = "the ceiling approach needs a ceiling (plant.has_ceiling)";
     return false;
   }
+  if (!force_step.allFinite() || !std::isfinite(force_step_time)) {
+    *error = "force_step and force_step_time must be finite";
+    return false;
+  }
   if (!(duration > 0.0) || !(plant_rate > 0.0) || !(controller_rate > 0.0)) {
     *error = "duration, plant_rate and controller_rate must be > 0";
     return false;
@@ -104,7 +108,18 @@ SimulationResult Simulate(const SimulationOptions& options,
 
   const PositionReference start =
       approach.ReferenceAt(0.0, ceiling, vehicle.top_offset);
-  MultirotorPlant plant(options.plant,
+  PlantOptions plant_options = options.plant;
+  if (!options.force_step.isZero()) {
+    const auto base = options.plant.disturbance;
+    const Eigen::Vector3d step = options.force_step;
+    const double step_time = options.force_step_time;
+    plant_options.disturbance = [base, step, step_time](double t) {
+      Eigen::Vector3d f = base ? base(t) : Eigen::Vector3d::Zero();
+      if (t >= step_time) f += step;
+      return f;
+    };
+  }
+  MultirotorPlant plant(plant_options,
                         MultirotorPlant::HoverState(vehicle, start.position));
   MotionCaptureSensor mocap(options.mocap);
   AttitudeController attitude(options.attitude, vehicle.inertia);

@@ -38,6 +38,16 @@ FlightLog ReadCsvLog(const std::string& path);
 /// The same from a stream; `source_name` is used in error messages.
 FlightLog ParseCsvLog(std::istream& input, const std::string& source_name);
 
+/// Relaxations of the v1 rules for callers that can fill in a column.
+struct CsvReadOptions {
+  /// Accept a log with `throttle` but no `thrust` (the caller converts it
+  /// with a thrust model); `throttle` then counts as required.
+  bool throttle_may_replace_thrust = false;
+};
+FlightLog ReadCsvLog(const std::string& path, const CsvReadOptions& options);
+FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
+                      const CsvReadOptions& options);
+
 /// Writes a log as v1 CSV (metadata first, shortest round-trip numbers).
 /// Throws std::runtime_error naming the path if it cannot be written.
 void WriteCsvLog(const FlightLog& log, const std::string& path);

@@ -11,6 +11,15 @@
 
 namespace proxima {
 
+/// Models may declare `static constexpr bool kLinearInState = true` when
+/// xdot = f(x, u, p) is affine in x for fixed u and p: GL4's stage equations
+/// are then linear, and one Newton step solves them exactly.
+template <class Model, class = void>
+struct IsLinearInState : std::false_type {};
+template <class Model>
+struct IsLinearInState<Model, std::void_t<decltype(Model::kLinearInState)>>
+    : std::bool_constant<Model::kLinearInState> {};
+
 /// Options shared by the integrators.
 struct IntegratorOptions {
   /// Integration steps per call (per shooting interval); paper: 2.
@@ -76,8 +85,10 @@ class ExplicitRk4 {
 /// double precision. For a Jet scalar the derivatives are not pushed through
 /// the Newton iterations: one final Newton step is taken in the Jet type from
 /// the converged stages, which by the implicit function theorem gives exactly
-/// dK/d(x, u, p) = -(dG/dK)^-1 dG/d(x, u, p) (as ACADO's integrators do).
-/// For models that are linear in the state, one Newton iteration is exact.
+/// dK/d(x, u, p) = -(dG/dK)^-1 dG/d(x, u, p) (as ACADO's integrators do),
+/// with the factorisation of dG/dK that Newton already has. For models that
+/// declare kLinearInState, one Newton iteration is exact and is not checked
+/// by a second residual evaluation. Jets of Jets are not supported.
 template <class Model>
 class GaussLegendre4 {
  public:
@@ -99,19 +110,25 @@ class GaussLegendre4 {
     for (int i = 0; i < Model::kNumParameters; ++i) p0[i] = ScalarPart(p[i]);
     T xs[n];
     for (int i = 0; i < n; ++i) xs[i] = x[i];
+    // For a model linear in the state, dG/dK depends on (u, p, h) only: one
+    // factorisation serves every step of the interval.
+    StageLu lu;
+    bool factorised = false;
     for (int s = 0; s < options_.steps_per_interval; ++s) {
       double x0[n];
       for (int i = 0; i < n; ++i) x0[i] = ScalarPart(xs[i]);
       StageVector k;
-      StageMatrix newton_matrix;
-      if (!SolveStages(x0, u0, p0, h, &k, &newton_matrix)) return false;
+      if (IsLinearInState<Model>::value && factorised) {
+        if (!LinearStages(x0, u0, p0, h, lu, &k)) return false;
+      } else if (!SolveStages(x0, u0, p0, h, &k, &lu)) {
+        return false;
+      }
+      factorised = true;
       T kt[2 * n];
       if constexpr (std::is_same_v<T, double>) {
         for (int i = 0; i < 2 * n; ++i) kt[i] = k[i];
       } else {
-        if (!ImplicitFunctionStep(xs, u, p, h, k, newton_matrix, kt)) {
-          return false;
-        }
+        if (!ImplicitFunctionStep(xs, u, p, h, k, lu, kt)) return false;
       }
       for (int i = 0; i < n; ++i) xs[i] += h * 0.5 * (kt[i] + kt[n + i]);
     }
@@ -129,6 +146,11 @@ class GaussLegendre4 {
   static constexpr int n_ = Model::kNumStates;
   using StageVector = Eigen::Matrix<double, 2 * n_, 1>;
   using StageMatrix = Eigen::Matrix<double, 2 * n_, 2 * n_>;
+  using StageLu = Eigen::PartialPivLU<StageMatrix>;
+
+  // The derivative vector type of a Jet (its size fixes the solve's width).
+  template <typename J>
+  static auto ScalarDerivatives(const J& jet) -> decltype(jet.v);
 
   // Butcher tableau of the two-stage Gauss-Legendre method.
   static double A(int i, int j) {
@@ -145,28 +167,49 @@ class GaussLegendre4 {
     }
   }
 
-  // Newton on G(K) = K - f(x + h A K) = 0. On success *newton_matrix holds
-  // dG/dK at the converged stages (needed for the sensitivities).
+  // Newton on G(K) = K - f(x + h A K) = 0. On success *lu factorises dG/dK
+  // at the converged stages (needed for the sensitivities).
   bool SolveStages(const double* x, const double* u, const double* p,
-                   double h, StageVector* k, StageMatrix* newton_matrix) const {
+                   double h, StageVector* k, StageLu* lu) const {
     double f0[n_];
     if (!model_(x, u, p, f0)) return false;
     for (int r = 0; r < n_; ++r) (*k)[r] = (*k)[n_ + r] = f0[r];
+    StageMatrix newton_matrix;
     for (int iter = 0;; ++iter) {
       StageVector residual;
-      if (!StageResidual(x, u, p, h, *k, &residual, newton_matrix)) {
+      if (!StageResidual(x, u, p, h, *k, &residual, &newton_matrix)) {
         return false;
       }
-      if (residual.template lpNorm<Eigen::Infinity>() <=
-          options_.newton_tolerance *
-              (1.0 + k->template lpNorm<Eigen::Infinity>())) {
-        return true;
-      }
+      const bool converged =
+          residual.template lpNorm<Eigen::Infinity>() <=
+          options_.newton_tolerance * (1.0 + k->template lpNorm<Eigen::Infinity>());
+      lu->compute(newton_matrix);
+      if (converged) return true;
       if (iter == options_.max_newton_iterations) return false;
-      const StageVector delta = -newton_matrix->partialPivLu().solve(residual);
+      const StageVector delta = -lu->solve(residual);
       if (!delta.allFinite()) return false;
       *k += delta;
+      // Linear stage equations: the step is exact and dG/dK does not change.
+      if (IsLinearInState<Model>::value) return true;
     }
+  }
+
+  // The exact stages of a model linear in the state, from a factorisation of
+  // dG/dK: one Newton step from K = f(x).
+  bool LinearStages(const double* x, const double* u, const double* p, double h,
+                    const StageLu& lu, StageVector* k) const {
+    double f0[n_];
+    if (!model_(x, u, p, f0)) return false;
+    for (int r = 0; r < n_; ++r) (*k)[r] = (*k)[n_ + r] = f0[r];
+    StageVector residual;
+    for (int i = 0; i < 2; ++i) {
+      double stage[n_], f[n_];
+      StageState(x, *k, h, i, stage);
+      if (!model_(stage, u, p, f)) return false;
+      for (int r = 0; r < n_; ++r) residual[i * n_ + r] = (*k)[i * n_ + r] - f[r];
+    }
+    *k -= lu.solve(residual);
+    return k->allFinite();
   }
 
   // G(K) and dG/dK = I - h (A kron J(X_i)) row block by row block.
@@ -193,20 +236,25 @@ class GaussLegendre4 {
   // K_T = K* - (dG/dK)^-1 G(K*, x_T, u_T, p_T): exact first derivatives.
   template <typename T>
   bool ImplicitFunctionStep(const T* x, const T* u, const T* p, double h,
-                            const StageVector& k,
-                            const StageMatrix& newton_matrix, T* kt) const {
-    T residual[2 * n_];
+                            const StageVector& k, const StageLu& lu, T* kt) const {
+    constexpr int nd = decltype(ScalarDerivatives(std::declval<T>()))::RowsAtCompileTime;
+    StageVector value;
+    Eigen::Matrix<double, 2 * n_, nd> derivative;
     for (int i = 0; i < 2; ++i) {
       T stage[n_], f[n_];
       StageState(x, k, h, i, stage);
       if (!model_(stage, u, p, f)) return false;
-      for (int r = 0; r < n_; ++r) residual[i * n_ + r] = T(k[i * n_ + r]) - f[r];
+      for (int r = 0; r < n_; ++r) {
+        const T g = T(k[i * n_ + r]) - f[r];
+        value[i * n_ + r] = g.a;
+        derivative.row(i * n_ + r) = g.v.transpose();
+      }
     }
-    const StageMatrix inverse = newton_matrix.inverse();
+    const StageVector value_step = lu.solve(value);
+    const Eigen::Matrix<double, 2 * n_, nd> derivative_step = lu.solve(derivative);
     for (int r = 0; r < 2 * n_; ++r) {
-      T correction(0.0);
-      for (int c = 0; c < 2 * n_; ++c) correction += inverse(r, c) * residual[c];
-      kt[r] = T(k[r]) - correction;
+      kt[r].a = k[r] - value_step[r];
+      kt[r].v = -derivative_step.row(r).transpose();
     }
     return true;
   }
@@ -247,6 +295,47 @@ bool Linearize(const Integrator& integrator, const double* x, const double* u,
   }
   return true;
 }
+
+/// Which integrator discretises a model.
+enum class IntegratorKind { kGaussLegendre4, kRk4 };
+
+/// Parses "gl4" or "rk4"; throws std::invalid_argument naming both.
+IntegratorKind ParseIntegratorKind(const std::string& name);
+
+/// The discrete map x_next = F(x, u, p; dt) of a model with an integrator
+/// chosen at run time, and its Jacobians. What the estimators and the
+/// controller hold.
+template <class Model>
+class DiscreteDynamics {
+ public:
+  using Jacobians = DiscreteJacobians<Model::kNumStates, Model::kNumInputs,
+                                      Model::kNumParameters>;
+
+  explicit DiscreteDynamics(IntegratorKind kind = IntegratorKind::kGaussLegendre4,
+                            IntegratorOptions options = {}, Model model = Model())
+      : kind_(kind), rk4_(model, options), gl4_(model, options) {}
+
+  bool Step(const double* x, const double* u, const double* p, double dt,
+            double* x_next) const {
+    return kind_ == IntegratorKind::kRk4 ? rk4_.Step(x, u, p, dt, x_next)
+                                         : gl4_.Step(x, u, p, dt, x_next);
+  }
+
+  bool Linearize(const double* x, const double* u, const double* p, double dt,
+                 double* x_next, Jacobians* jacobians) const {
+    return kind_ == IntegratorKind::kRk4
+               ? proxima::Linearize(rk4_, x, u, p, dt, x_next, jacobians)
+               : proxima::Linearize(gl4_, x, u, p, dt, x_next, jacobians);
+  }
+
+  IntegratorKind kind() const { return kind_; }
+  const Model& model() const { return gl4_.model(); }
+
+ private:
+  IntegratorKind kind_;
+  ExplicitRk4<Model> rk4_;
+  GaussLegendre4<Model> gl4_;
+};
 
 }  // namespace proxima
 

@@ -22,6 +22,10 @@ struct MotionCaptureOptions {
   double velocity_noise = 0.005;
   double latency = 0.007;           ///< capture to delivery [s]
   double drop_probability = 0.01;   ///< chance a frame is lost [0, 1)
+  /// Chance that a frame is a glitch: its position jumps by outlier_size in
+  /// a random direction (a marker swap or reflection) [0, 1).
+  double outlier_probability = 0.0;
+  double outlier_size = 0.05;  ///< [m]
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;

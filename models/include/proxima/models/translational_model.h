@@ -22,6 +22,10 @@ struct TranslationalModel {
   static constexpr int kNumStates = state::kSize;
   static constexpr int kNumInputs = input::kSize;
   static constexpr int kNumParameters = parameter::kSize;
+  /// Estimators measure the first kNumMeasuredStates states (p, v) directly.
+  static constexpr int kNumMeasuredStates = 6;
+  /// xdot is affine in x for fixed u and p (see IsLinearInState).
+  static constexpr bool kLinearInState = true;
 
   /// Evaluates xdot = f(x, u, p). Returns false if the mass is not positive.
   template <typename T>

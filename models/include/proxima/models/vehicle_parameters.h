@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "proxima/models/thrust_model.h"
+
 namespace proxima {
 
 /// Physical description of an X-layout quadrotor (defaults: DJI F450 class,
@@ -21,6 +23,9 @@ struct VehicleParameters {
   double motor_time_constant = 0.02;    ///< first-order motor lag [s]
   double top_offset = 0.06;    ///< vehicle top above the rotor plane [m]
   double linear_drag = 0.0;    ///< body drag force per speed [N s/m]
+  /// Throttle-to-thrust map, for logs that have throttle but no thrust
+  /// (unset until calibrated).
+  ThrustModel thrust_model;
 
   /// Rotor speed that gives max_rotor_thrust in free air [rad/s].
   double MaxRotorSpeed() const;

@@ -32,6 +32,10 @@ struct SimulationOptions {
   double duration = 14.0;          ///< [s]
   double plant_rate = 1000.0;      ///< plant and attitude loop [Hz]
   double controller_rate = 100.0;  ///< outer loop and log rows [Hz]
+  /// A step of external force (world frame) applied from force_step_time
+  /// on, on top of plant.disturbance; for testing estimators [N, s].
+  Eigen::Vector3d force_step = Eigen::Vector3d::Zero();
+  double force_step_time = 0.0;
 
   bool IsValid(std::string* error) const;
 };

@@ -1,0 +1,109 @@
+#include "estimator_config.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include <yaml-cpp/yaml.h>
+
+#include "input_error.h"
+#include "proxima/models/state_layout.h"
+
+namespace proxima::cli {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(const std::string& path) : path_(path) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& rule) const {
+    const YAML::Mark m = node.Mark();
+    throw InputFileError(path_, m.line + 1, m.column + 1, rule);
+  }
+  double Number(const YAML::Node& node, const std::string& key) const {
+    double v = 0.0;
+    if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || std::isnan(v)) {
+      Fail(node, "'" + key + "' must be a number");
+    }
+    return v;
+  }
+  int Integer(const YAML::Node& node, const std::string& key) const {
+    int v = 0;
+    if (!node.IsScalar() || !YAML::convert<int>::decode(node, v)) {
+      Fail(node, "'" + key + "' must be an integer");
+    }
+    return v;
+  }
+  std::string Text(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, "'" + key + "' must be a word");
+    return node.as<std::string>();
+  }
+  Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key, int size) const {
+    if (!node.IsSequence() || static_cast<int>(node.size()) != size) {
+      Fail(node, "'" + key + "' must be a list of " + std::to_string(size) + " numbers");
+    }
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i) v[i] = Number(node[i], key);
+    return v;
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
+                          EstimatorOptions* o) {
+  const Reader read(path);
+  constexpr int nx = state::kSize, ny = 10;
+  using Setter = std::function<void(const YAML::Node&, const std::string&)>;
+  const std::map<std::string, Setter> setters = {
+      {"window", [&](auto& n, auto& k) { o->window = read.Integer(n, k); }},
+      {"dt", [&](auto& n, auto& k) { o->dt = read.Number(n, k); }},
+      {"integrator",
+       [&](auto& n, auto& k) {
+         try {
+           o->integrator = ParseIntegratorKind(read.Text(n, k));
+         } catch (const std::invalid_argument& e) {
+           read.Fail(n, e.what());
+         }
+       }},
+      {"integrator_steps", [&](auto& n, auto& k) { o->integrator_steps = read.Integer(n, k); }},
+      {"measurement_weight",
+       [&](auto& n, auto& k) { o->measurement_weight = read.Vector(n, k, ny); }},
+      {"process_weight", [&](auto& n, auto& k) { o->process_weight = read.Vector(n, k, nx); }},
+      {"arrival_weight", [&](auto& n, auto& k) { o->arrival_weight = read.Vector(n, k, nx); }},
+      {"state_lower", [&](auto& n, auto& k) { o->state_lower = read.Vector(n, k, nx); }},
+      {"state_upper", [&](auto& n, auto& k) { o->state_upper = read.Vector(n, k, nx); }},
+      {"arrival_update",
+       [&](auto& n, auto& k) {
+         try {
+           o->arrival_update = ParseArrivalCostUpdate(read.Text(n, k));
+         } catch (const std::invalid_argument& e) {
+           read.Fail(n, e.what());
+         }
+       }},
+      {"max_iterations", [&](auto& n, auto& k) { o->max_iterations = read.Integer(n, k); }},
+      {"loss",
+       [&](auto& n, auto& k) {
+         try {
+           o->loss = ParseRobustLoss(read.Text(n, k));
+         } catch (const std::invalid_argument& e) {
+           read.Fail(n, e.what());
+         }
+       }},
+      {"loss_scale", [&](auto& n, auto& k) { o->loss_scale = read.Number(n, k); }},
+      {"max_gap", [&](auto& n, auto& k) { o->max_gap = read.Number(n, k); }},
+  };
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    const auto it = setters.find(key);
+    if (it == setters.end()) read.Fail(entry.first, "unknown estimator key '" + key + "'");
+    it->second(entry.second, key);
+  }
+  std::string error;
+  if (!o->IsValid(nx, ny, &error)) read.Fail(root, error);
+}
+
+}  // namespace proxima::cli

@@ -1,0 +1,71 @@
+#ifndef PROXIMA_OFFLINE_LOG_ESTIMATION_H_
+#define PROXIMA_OFFLINE_LOG_ESTIMATION_H_
+
+#include <functional>
+#include <string>
+
+#include "proxima/datasets/flight_log.h"
+#include "proxima/estimation/estimator_options.h"
+
+namespace proxima {
+
+enum class EstimatorKind { kMhe, kEkf };
+enum class EstimationMode {
+  /// Causal: the estimate a controller would have had at each sample.
+  kFilter,
+  /// Offline fixed-interval estimate: the MHE's residuals over long
+  /// overlapping windows solved to convergence, each sample taken from the
+  /// middle of a window (so it sees as much future as past).
+  kSmooth,
+};
+
+/// "mhe"/"ekf" and "filter"/"smooth"; throw std::invalid_argument.
+EstimatorKind ParseEstimatorKind(const std::string& name);
+EstimationMode ParseEstimationMode(const std::string& name);
+
+struct LogEstimationOptions {
+  EstimatorKind estimator = EstimatorKind::kMhe;
+  EstimationMode mode = EstimationMode::kFilter;
+  EstimatorOptions estimator_options = DefaultEstimatorOptions();
+  double mass = 0.0;         ///< vehicle mass [kg], required
+  double linear_drag = 0.0;  ///< [N s/m]
+  /// Estimator rate: the log is decimated to the first sample at or after
+  /// each tick of this grid, and each interval keeps its own dt. 0 uses
+  /// every sample [Hz].
+  double rate = 100.0;
+  /// Smoothing window (nodes); samples are emitted from its middle half.
+  int smoothing_window = 400;
+  /// Called with the fraction done, now and then.
+  std::function<void(double)> progress;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Per-run statistics.
+struct LogEstimationSummary {
+  int steps = 0;            ///< estimator samples
+  int resets = 0;
+  int solver_failures = 0;
+  int iteration_limits = 0;
+  int on_bound = 0;         ///< samples whose newest estimate sat on a bound
+  double solve_median = 0.0, solve_p99 = 0.0, solve_max = 0.0;  ///< [s]
+  bool has_truth = false;
+  double rms_error[3] = {0.0, 0.0, 0.0};  ///< force vs f*_true, per axis [N]
+};
+
+struct LogEstimationResult {
+  /// Columns t, fx, fy, fz, sigma_fx, sigma_fy, sigma_fz, status (a code:
+  /// 0 converged, 1 iteration limit, 2 reset, 3 solver failure), on_bound,
+  /// x, y, z, vx, vy, vz (estimated), and fx_true... when the log has them.
+  /// sigma is NaN where no covariance was computed (smoothing).
+  FlightLog estimate;
+  LogEstimationSummary summary;
+};
+
+/// Runs an estimator over a v1 log (columns t, x..yaw, thrust). Throws
+/// std::invalid_argument for invalid options.
+LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions& options);
+
+}  // namespace proxima
+
+#endif  // PROXIMA_OFFLINE_LOG_ESTIMATION_H_

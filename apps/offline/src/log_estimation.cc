@@ -1,0 +1,225 @@
+#include "proxima/offline/log_estimation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "proxima/estimation/ekf_observer.h"
+#include "proxima/estimation/moving_horizon_estimator.h"
+
+namespace proxima {
+namespace {
+
+using Measurement = MovingHorizonEstimator::Measurement;
+
+const char* const kMeasurementColumns[] = {"x",  "y",      "z",     "vx",   "vy",
+                                           "vz", "thrust", "roll", "pitch", "yaw"};
+const char* const kTruthColumns[] = {"fx_true", "fy_true", "fz_true"};
+
+// Rows of the log the estimator sees: the first at or after each grid tick.
+std::vector<size_t> SelectRows(const std::vector<double>& t, double rate) {
+  std::vector<size_t> rows;
+  double next = -std::numeric_limits<double>::infinity();
+  for (size_t r = 0; r < t.size(); ++r) {
+    if (rate > 0.0 && t[r] < next - 1e-9) continue;
+    rows.push_back(r);
+    if (rate > 0.0) next = std::max(next + 1.0 / rate, t[r] + 0.5 / rate);
+  }
+  return rows;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+int StatusCode(EstimatorStatus status) { return static_cast<int>(status); }
+
+class OutputTable {
+ public:
+  OutputTable(bool has_truth) : has_truth_(has_truth) {
+    for (const char* c : {"t", "fx", "fy", "fz", "sigma_fx", "sigma_fy", "sigma_fz",
+                          "status", "on_bound", "x", "y", "z", "vx", "vy", "vz"}) {
+      log_.AddColumn(c);
+    }
+    if (has_truth) {
+      for (const char* c : kTruthColumns) log_.AddColumn(c);
+    }
+  }
+  void Add(double t, const Eigen::VectorXd& x, const Eigen::MatrixXd& covariance,
+           EstimatorStatus status, bool on_bound, const double* truth) {
+    std::vector<double> row = {t, x[state::kFx], x[state::kFy], x[state::kFz]};
+    for (int i = 0; i < 3; ++i) {
+      row.push_back(covariance.size() ? std::sqrt(std::max(0.0, covariance(6 + i, 6 + i)))
+                                      : std::nan(""));
+    }
+    row.push_back(StatusCode(status));
+    row.push_back(on_bound ? 1.0 : 0.0);
+    for (int i = 0; i < 6; ++i) row.push_back(x[i]);
+    if (has_truth_) row.insert(row.end(), truth, truth + 3);
+    log_.AppendRow(row);
+  }
+  FlightLog& log() { return log_; }
+
+ private:
+  bool has_truth_;
+  FlightLog log_;
+};
+
+}  // namespace
+
+EstimatorKind ParseEstimatorKind(const std::string& name) {
+  if (name == "mhe") return EstimatorKind::kMhe;
+  if (name == "ekf") return EstimatorKind::kEkf;
+  throw std::invalid_argument("unknown estimator '" + name + "' (expected mhe or ekf)");
+}
+
+EstimationMode ParseEstimationMode(const std::string& name) {
+  if (name == "filter") return EstimationMode::kFilter;
+  if (name == "smooth") return EstimationMode::kSmooth;
+  throw std::invalid_argument("unknown mode '" + name + "' (expected filter or smooth)");
+}
+
+bool LogEstimationOptions::IsValid(std::string* error) const {
+  if (!(mass > 0.0) || !std::isfinite(mass)) {
+    *error = "the vehicle mass is missing or not positive (give --mass, --vehicle "
+             "or a '# mass_kg:' line in the log)";
+    return false;
+  }
+  if (!(rate >= 0.0)) {
+    *error = "estimator rate must be >= 0 Hz";
+    return false;
+  }
+  if (mode == EstimationMode::kSmooth && estimator != EstimatorKind::kMhe) {
+    *error = "smoothing needs the MHE (--estimator mhe)";
+    return false;
+  }
+  if (smoothing_window < 8) {
+    *error = "smoothing window must be >= 8 nodes";
+    return false;
+  }
+  return estimator_options.IsValid(state::kSize, Measurement::RowsAtCompileTime, error);
+}
+
+LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  std::vector<const std::vector<double>*> measured;
+  for (const char* c : kMeasurementColumns) measured.push_back(&log.Column(c));
+  const std::vector<double>& t = log.Column("t");
+  bool has_truth = true;
+  for (const char* c : kTruthColumns) has_truth = has_truth && log.HasColumn(c);
+
+  const std::vector<size_t> rows = SelectRows(t, options.rate);
+  auto measurement = [&](size_t r) {
+    Measurement y;
+    for (int i = 0; i < y.size(); ++i) y[i] = (*measured[i])[r];
+    return y;
+  };
+  auto truth = [&](size_t r, double* out) {
+    for (int i = 0; i < 3; ++i) out[i] = has_truth ? log.Column(kTruthColumns[i])[r] : 0.0;
+  };
+  const Eigen::VectorXd parameters = Eigen::Vector2d(options.mass, options.linear_drag);
+
+  LogEstimationResult result;
+  LogEstimationSummary& s = result.summary;
+  OutputTable table(has_truth);
+  std::vector<double> solve_times;
+  EstimatorOptions estimator_options = options.estimator_options;
+  auto report = [&](size_t done) {
+    if (options.progress && (done % 200 == 0 || done == rows.size())) {
+      options.progress(static_cast<double>(done) / rows.size());
+    }
+  };
+  auto count = [&](const EstimatorSummary& e) {
+    s.resets += e.status == EstimatorStatus::kReset;
+    s.solver_failures += e.status == EstimatorStatus::kSolverFailure;
+    s.iteration_limits += e.status == EstimatorStatus::kIterationLimit;
+    s.on_bound += e.on_bound;
+    solve_times.push_back(e.solve_time);
+  };
+
+  if (options.mode == EstimationMode::kFilter) {
+    std::unique_ptr<MovingHorizonEstimator> mhe;
+    std::unique_ptr<EkfForceObserver> ekf;
+    if (options.estimator == EstimatorKind::kMhe) {
+      mhe = std::make_unique<MovingHorizonEstimator>(estimator_options, parameters);
+    } else {
+      ekf = std::make_unique<EkfForceObserver>(estimator_options, parameters);
+    }
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const size_t r = rows[i];
+      const EstimatorSummary e = mhe ? mhe->Update(t[r], measurement(r))
+                                     : ekf->Update(t[r], measurement(r));
+      count(e);
+      double f[3];
+      truth(r, f);
+      table.Add(t[r], e.state, e.covariance, e.status, e.on_bound, f);
+      report(i + 1);
+    }
+  } else {
+    // Windows of W nodes solved every W/2 samples; each emits the samples
+    // in its middle half (the first window from its start, the last to the end).
+    const int window = options.smoothing_window;
+    const int stride = window / 2;
+    estimator_options.window = window;
+    estimator_options.max_iterations = std::max(estimator_options.max_iterations, 20);
+    estimator_options.compute_covariance = false;
+    MovingHorizonEstimator mhe(estimator_options, parameters);
+    size_t emitted = 0;  // rows[emitted] is the next sample to write
+    size_t since_solve = 0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const size_t r = rows[i];
+      mhe.Push(t[r], measurement(r));
+      ++since_solve;
+      const bool last = i + 1 == rows.size();
+      const bool segment_ends =
+          last || t[rows[i + 1]] - t[r] > estimator_options.max_gap ||
+          !(t[rows[i + 1]] > t[r]);
+      const bool full = mhe.window_size() == window;
+      if ((full && since_solve >= static_cast<size_t>(stride)) || segment_ends) {
+        const EstimatorSummary e = mhe.Solve();
+        count(e);
+        since_solve = 0;
+        // Emit up to the window's three-quarter point, or all of it where
+        // the segment ends. Node k of the window holds rows[first + k].
+        const size_t end = segment_ends ? i + 1 : i + 1 - window / 4;
+        const size_t first = i + 1 - mhe.window_size();
+        for (; emitted < end; ++emitted) {
+          const int k = static_cast<int>(emitted - first);
+          double f[3];
+          truth(rows[emitted], f);
+          const Eigen::VectorXd x = mhe.NodeState(k);
+          const bool on_bound = (x.array() <= estimator_options.state_lower.array()).any() ||
+                                (x.array() >= estimator_options.state_upper.array()).any();
+          table.Add(t[rows[emitted]], x, Eigen::MatrixXd(), e.status, on_bound, f);
+        }
+      }
+      report(i + 1);
+    }
+  }
+
+  result.estimate = std::move(table.log());
+  s.steps = static_cast<int>(rows.size());
+  s.solve_median = Percentile(solve_times, 0.5);
+  s.solve_p99 = Percentile(solve_times, 0.99);
+  s.solve_max = solve_times.empty() ? 0.0 : *std::max_element(solve_times.begin(), solve_times.end());
+  s.has_truth = has_truth;
+  if (has_truth) {
+    const FlightLog& out = result.estimate;
+    const char* names[] = {"fx", "fy", "fz"};
+    for (int a = 0; a < 3; ++a) {
+      const auto& e = out.Column(names[a]);
+      const auto& f = out.Column(kTruthColumns[a]);
+      double sum = 0.0;
+      for (size_t k = 0; k < e.size(); ++k) sum += (e[k] - f[k]) * (e[k] - f[k]);
+      s.rms_error[a] = e.empty() ? 0.0 : std::sqrt(sum / e.size());
+    }
+  }
+  return result;
+}
+
+}  // namespace proxima

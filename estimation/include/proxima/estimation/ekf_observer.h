@@ -1,0 +1,165 @@
+#ifndef PROXIMA_ESTIMATION_EKF_OBSERVER_H_
+#define PROXIMA_ESTIMATION_EKF_OBSERVER_H_
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "proxima/estimation/estimator_options.h"
+#include "proxima/estimation/estimator_summary.h"
+#include "proxima/models/integrators.h"
+#include "proxima/models/translational_model.h"
+
+namespace proxima {
+
+/// Extended Kalman filter over the same model, state and weights as the MHE:
+/// the usual disturbance observer of MAV controllers, and the baseline the
+/// MHE is measured against.
+///
+/// The weights are read as inverse covariances. The measured inputs drive the
+/// prediction; their noise (variance 1 / input weight) enters the process
+/// noise through the input Jacobian, which makes the filter the exact
+/// marginal of the MHE's problem for a linear model. A measured state with
+/// zero weight is treated as unmeasured. States are clipped to their bounds
+/// after each update (and the summary says so).
+template <class Model>
+class BasicEkfObserver {
+ public:
+  static constexpr int kNx = Model::kNumStates;
+  static constexpr int kNu = Model::kNumInputs;
+  static constexpr int kNm = Model::kNumMeasuredStates;
+  static constexpr int kNy = kNm + kNu;
+  using Measurement = Eigen::Matrix<double, kNy, 1>;
+  using StateMatrix = Eigen::Matrix<double, kNx, kNx>;
+
+  /// Throws std::invalid_argument for options that do not fit the model,
+  /// non-finite parameters, or a zero input weight.
+  BasicEkfObserver(const EstimatorOptions& options, const Eigen::VectorXd& parameters,
+                   Model model = Model())
+      : options_(options),
+        parameters_(parameters),
+        dynamics_(options.integrator,
+                  [&] {
+                    IntegratorOptions io;
+                    io.steps_per_interval = options.integrator_steps;
+                    return io;
+                  }(),
+                  model) {
+    std::string error;
+    if (!options_.IsValid(kNx, kNy, &error)) throw std::invalid_argument(error);
+    if (parameters_.size() != Model::kNumParameters || !parameters_.allFinite()) {
+      throw std::invalid_argument("EKF needs " + std::to_string(Model::kNumParameters) +
+                                  " finite model parameters");
+    }
+    if ((options_.measurement_weight.tail(kNu).array() <= 0.0).any()) {
+      throw std::invalid_argument("EKF needs positive input weights (input noise)");
+    }
+  }
+
+  /// Predicts to `time` with the previous sample's inputs, then corrects with
+  /// the measured states of y.
+  EstimatorSummary Update(double time, const Measurement& y) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!y.allFinite() || !std::isfinite(time)) {
+      throw std::invalid_argument("EKF sample at t = " + std::to_string(time) +
+                                  " is not finite");
+    }
+    EstimatorSummary summary;
+    summary.status = EstimatorStatus::kConverged;
+    const double dt = time - time_;
+    if (!initialized_ || !(dt > 0.0) || dt > options_.max_gap) {
+      summary.status = EstimatorStatus::kReset;
+      summary.message = !initialized_ ? "reset: first sample"
+                                      : "reset: gap or non-increasing time";
+      for (int i = 0; i < kNx; ++i) x_[i] = i < kNm ? y[i] : 0.0;
+      ClipToBounds();
+      covariance_ = options_.arrival_weight.cwiseInverse().asDiagonal();
+      initialized_ = true;
+    } else if (!Predict(dt)) {
+      summary.status = EstimatorStatus::kSolverFailure;
+      summary.message = "model evaluation failed; estimate not predicted";
+    }
+    Correct(y);
+    time_ = time;
+    input_ = y.template tail<kNu>();
+    summary.active_bounds = ClipToBounds();
+    summary.time = time;
+    summary.state = x_;
+    summary.input = input_;
+    summary.covariance = covariance_;
+    summary.on_bound = summary.active_bounds.cwiseAbs().sum() > 0;
+    summary.window_size = 1;
+    summary.solve_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return summary;
+  }
+
+  void Reset() { initialized_ = false; }
+  const Eigen::Matrix<double, kNx, 1>& state() const { return x_; }
+  const StateMatrix& covariance() const { return covariance_; }
+
+ private:
+  bool Predict(double dt) {
+    typename DiscreteDynamics<Model>::Jacobians d;
+    Eigen::Matrix<double, kNx, 1> next;
+    if (!dynamics_.Linearize(x_.data(), input_.data(), parameters_.data(), dt,
+                             next.data(), &d)) {
+      return false;
+    }
+    const Eigen::Matrix<double, kNx, 1> process_variance =
+        options_.process_weight.cwiseInverse() * (dt / options_.dt);
+    const Eigen::Matrix<double, kNu, 1> input_variance =
+        options_.measurement_weight.tail(kNu).cwiseInverse();
+    covariance_ = d.state * covariance_ * d.state.transpose() +
+                  d.input * input_variance.asDiagonal() * d.input.transpose();
+    covariance_.diagonal() += process_variance;
+    x_ = next;
+    return true;
+  }
+
+  void Correct(const Measurement& y) {
+    for (int i = 0; i < kNm; ++i) {  // sequential scalar updates (diagonal R)
+      const double weight = options_.measurement_weight[i];
+      if (weight <= 0.0) continue;
+      const double innovation_variance = covariance_(i, i) + 1.0 / weight;
+      const Eigen::Matrix<double, kNx, 1> gain = covariance_.col(i) / innovation_variance;
+      x_ += gain * (y[i] - x_[i]);
+      covariance_ -= gain * covariance_.row(i);
+    }
+    covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+  }
+
+  Eigen::VectorXi ClipToBounds() {
+    Eigen::VectorXi active = Eigen::VectorXi::Zero(kNx);
+    for (int i = 0; i < kNx; ++i) {
+      if (x_[i] <= options_.state_lower[i]) {
+        x_[i] = options_.state_lower[i];
+        active[i] = -1;
+      } else if (x_[i] >= options_.state_upper[i]) {
+        x_[i] = options_.state_upper[i];
+        active[i] = 1;
+      }
+    }
+    return active;
+  }
+
+  EstimatorOptions options_;
+  Eigen::VectorXd parameters_;
+  DiscreteDynamics<Model> dynamics_;
+  Eigen::Matrix<double, kNx, 1> x_ = Eigen::Matrix<double, kNx, 1>::Zero();
+  Eigen::Matrix<double, kNu, 1> input_ = Eigen::Matrix<double, kNu, 1>::Zero();
+  StateMatrix covariance_ = StateMatrix::Identity();
+  double time_ = 0.0;
+  bool initialized_ = false;
+};
+
+/// The force observer of the translational model x = [p, v, F].
+using EkfForceObserver = BasicEkfObserver<TranslationalModel>;
+extern template class BasicEkfObserver<TranslationalModel>;
+
+}  // namespace proxima
+
+#endif  // PROXIMA_ESTIMATION_EKF_OBSERVER_H_

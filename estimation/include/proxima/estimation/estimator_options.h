@@ -1,0 +1,85 @@
+#ifndef PROXIMA_ESTIMATION_ESTIMATOR_OPTIONS_H_
+#define PROXIMA_ESTIMATION_ESTIMATOR_OPTIONS_H_
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "proxima/models/integrators.h"
+
+namespace proxima {
+
+/// How the arrival cost is carried when a node leaves the window.
+enum class ArrivalCostUpdate {
+  /// EKF step in square-root information form on the node that leaves
+  /// (Kuhl et al. 2011): exact marginalisation for a linear model.
+  kEkf,
+  /// Keep the initial weight; centre it on the current estimate.
+  kFrozen,
+};
+
+/// Robust loss on the measurement residuals.
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+/// Throw std::invalid_argument naming the accepted values.
+ArrivalCostUpdate ParseArrivalCostUpdate(const std::string& name);
+RobustLoss ParseRobustLoss(const std::string& name);
+
+/// Weights and tuning shared by the moving-horizon estimator and the EKF.
+///
+/// Weights are cost weights on squared residuals, ||r||^2_W = r^T W r
+/// (diagonal). A weight is the inverse variance of the noise it models, so
+/// the EKF uses their inverses as covariances. The measurement vector is
+/// y = [measured states (p, v), inputs (thrust, roll, pitch, yaw)].
+struct EstimatorOptions {
+  int window = 40;    ///< MHE nodes N [-]
+  double dt = 0.01;   ///< nominal interval, for which process_weight is given [s]
+  IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
+  int integrator_steps = 2;  ///< steps per interval [-]
+
+  /// Diagonal weights: measurement (ny), process noise per nominal interval
+  /// (nx; on an interval of length dt_k it is scaled by dt / dt_k, i.e. a
+  /// random walk of fixed intensity), and the initial arrival cost (nx).
+  Eigen::VectorXd measurement_weight;
+  Eigen::VectorXd process_weight;
+  Eigen::VectorXd arrival_weight;
+  /// Bounds on the states (nx; +-infinity for none).
+  Eigen::VectorXd state_lower;
+  Eigen::VectorXd state_upper;
+
+  ArrivalCostUpdate arrival_update = ArrivalCostUpdate::kEkf;
+  /// Solver iterations per update: 1-2 is the real-time mode, more
+  /// converges (the update stops early when converged).
+  int max_iterations = 2;
+  RobustLoss loss = RobustLoss::kNone;
+  /// Where the robust loss departs from the square, in units of the weighted
+  /// residual (standard deviations when the weights are inverse variances).
+  double loss_scale = 3.0;
+  /// Compute the covariance of the newest state on every update.
+  bool compute_covariance = false;
+  /// A longer time between samples than this restarts the estimator [s].
+  double max_gap = 0.25;
+
+  /// Checks sizes against the model (nx states, ny measurements) and values.
+  bool IsValid(int nx, int ny, std::string* error) const;
+};
+
+/// Table I of the paper for the translational model, read literally: V, W
+/// and P_L are the cost weights; -6 <= Fz <= 2 N.
+EstimatorOptions PaperEstimatorOptions();
+
+/// Table I with V read as a covariance (cost weight V^-1, i.e. standard
+/// deviations 5 cm, 5 cm/s, 1 mN, 0.05 rad); W and P_L as in the paper.
+EstimatorOptions PaperInverseEstimatorOptions();
+
+/// proxima's default for the translational model: weights from noise levels
+/// that hold across vehicles and rates (see the README for how they were
+/// chosen), the paper's window and bounds.
+EstimatorOptions DefaultEstimatorOptions();
+
+/// "paper", "paper-inverse" or "default"; throws std::invalid_argument.
+EstimatorOptions EstimatorPreset(const std::string& name);
+
+}  // namespace proxima
+
+#endif  // PROXIMA_ESTIMATION_ESTIMATOR_OPTIONS_H_

@@ -1,0 +1,169 @@
+#ifndef PROXIMA_ESTIMATION_RESIDUALS_H_
+#define PROXIMA_ESTIMATION_RESIDUALS_H_
+
+#include <cmath>
+
+#include <ceres/sized_cost_function.h>
+
+#include <Eigen/Core>
+
+#include "proxima/models/integrators.h"
+
+namespace proxima {
+
+/// The layout of a Ceres Jacobian block (row-major; a single column is the
+/// same in either order, and Eigen insists on column-major for it).
+template <int R, int C>
+using JacobianBlock =
+    Eigen::Matrix<double, R, C, (C == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
+
+/// Mutable data of one estimation node that the residuals read: the node's
+/// measurement and the length of the interval to the next node. Residuals
+/// hold a pointer, so sliding the window only rewrites this data.
+template <int NY>
+struct NodeData {
+  Eigen::Matrix<double, NY, 1> measurement = Eigen::Matrix<double, NY, 1>::Zero();
+  double time = 0.0;
+  double dt_next = 0.0;  ///< [s]; valid for all but the newest node
+};
+
+/// r = sqrt(V) (y - h(x, u)) with h(x, u) = [x_0..x_{m-1}, u]: the measured
+/// states and the measured inputs.
+template <class Model>
+class MeasurementResidual
+    : public ceres::SizedCostFunction<Model::kNumMeasuredStates + Model::kNumInputs,
+                                      Model::kNumStates, Model::kNumInputs> {
+ public:
+  static constexpr int kNy = Model::kNumMeasuredStates + Model::kNumInputs;
+  MeasurementResidual(const NodeData<kNy>* node,
+                      const Eigen::Matrix<double, kNy, 1>& sqrt_weight)
+      : node_(node), sqrt_weight_(sqrt_weight) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    constexpr int m = Model::kNumMeasuredStates, nx = Model::kNumStates,
+                  nu = Model::kNumInputs;
+    const double* x = parameters[0];
+    const double* u = parameters[1];
+    for (int i = 0; i < m; ++i) {
+      residuals[i] = sqrt_weight_[i] * (node_->measurement[i] - x[i]);
+    }
+    for (int i = 0; i < nu; ++i) {
+      residuals[m + i] = sqrt_weight_[m + i] * (node_->measurement[m + i] - u[i]);
+    }
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<JacobianBlock<kNy, nx>> j(jacobians[0]);
+      j.setZero();
+      for (int i = 0; i < m; ++i) j(i, i) = -sqrt_weight_[i];
+    }
+    if (jacobians && jacobians[1]) {
+      Eigen::Map<JacobianBlock<kNy, nu>> j(jacobians[1]);
+      j.setZero();
+      for (int i = 0; i < nu; ++i) j(m + i, i) = -sqrt_weight_[m + i];
+    }
+    return true;
+  }
+
+ private:
+  const NodeData<kNy>* node_;
+  Eigen::Matrix<double, kNy, 1> sqrt_weight_;
+};
+
+/// r = sqrt(W dt / dt_k) (x_{k+1} - F(x_k, u_k; dt_k)): the process noise of
+/// the interval from node k, a random walk of fixed intensity whatever dt_k.
+/// Jacobians of F are exact (Jets through the integrator, with the implicit
+/// function theorem for GL4).
+template <class Model>
+class ProcessResidual
+    : public ceres::SizedCostFunction<Model::kNumStates, Model::kNumStates,
+                                      Model::kNumInputs, Model::kNumStates> {
+ public:
+  static constexpr int kNx = Model::kNumStates, kNu = Model::kNumInputs;
+  static constexpr int kNy = Model::kNumMeasuredStates + Model::kNumInputs;
+  ProcessResidual(const NodeData<kNy>* node, const DiscreteDynamics<Model>* dynamics,
+                  const double* parameters,
+                  const Eigen::Matrix<double, kNx, 1>& sqrt_weight, double nominal_dt)
+      : node_(node),
+        dynamics_(dynamics),
+        parameters_(parameters),
+        sqrt_weight_(sqrt_weight),
+        nominal_dt_(nominal_dt) {}
+
+  /// sqrt of the weight on the interval's residual.
+  Eigen::Matrix<double, kNx, 1> ScaledSqrtWeight() const {
+    return sqrt_weight_ * std::sqrt(nominal_dt_ / node_->dt_next);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* x = parameters[0];
+    const double* u = parameters[1];
+    const double* x_next = parameters[2];
+    const Eigen::Matrix<double, kNx, 1> w = ScaledSqrtWeight();
+    double predicted[kNx];
+    const bool need_jacobians =
+        jacobians && (jacobians[0] || jacobians[1] || jacobians[2]);
+    typename DiscreteDynamics<Model>::Jacobians d;
+    const bool ok =
+        need_jacobians
+            ? dynamics_->Linearize(x, u, parameters_, node_->dt_next, predicted, &d)
+            : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted);
+    if (!ok) return false;
+    for (int i = 0; i < kNx; ++i) residuals[i] = w[i] * (x_next[i] - predicted[i]);
+    if (!need_jacobians) return true;
+    if (jacobians[0]) {
+      Eigen::Map<JacobianBlock<kNx, kNx>> j(jacobians[0]);
+      j = -(w.asDiagonal() * d.state);
+    }
+    if (jacobians[1]) {
+      Eigen::Map<JacobianBlock<kNx, kNu>> j(jacobians[1]);
+      j = -(w.asDiagonal() * d.input);
+    }
+    if (jacobians[2]) {
+      Eigen::Map<JacobianBlock<kNx, kNx>> j(jacobians[2]);
+      j = w.asDiagonal();
+    }
+    return true;
+  }
+
+ private:
+  const NodeData<kNy>* node_;
+  const DiscreteDynamics<Model>* dynamics_;
+  const double* parameters_;
+  Eigen::Matrix<double, kNx, 1> sqrt_weight_;
+  double nominal_dt_;
+};
+
+/// Quadratic prior on the first node, ||R (x - center)||^2, with R upper
+/// triangular (the square-root information of the arrival cost).
+template <int NX>
+struct ArrivalCost {
+  Eigen::Matrix<double, NX, 1> center = Eigen::Matrix<double, NX, 1>::Zero();
+  Eigen::Matrix<double, NX, NX> sqrt_information =
+      Eigen::Matrix<double, NX, NX>::Identity();
+};
+
+/// r = R (x_0 - center), reading an ArrivalCost that the estimator updates.
+template <int NX>
+class ArrivalResidual : public ceres::SizedCostFunction<NX, NX> {
+ public:
+  explicit ArrivalResidual(const ArrivalCost<NX>* arrival) : arrival_(arrival) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const Eigen::Map<const Eigen::Matrix<double, NX, 1>> x(parameters[0]);
+    Eigen::Map<Eigen::Matrix<double, NX, 1>> r(residuals);
+    r = arrival_->sqrt_information * (x - arrival_->center);
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<JacobianBlock<NX, NX>> j(jacobians[0]);
+      j = arrival_->sqrt_information;
+    }
+    return true;
+  }
+
+ private:
+  const ArrivalCost<NX>* arrival_;
+};
+
+}  // namespace proxima
+
+#endif  // PROXIMA_ESTIMATION_RESIDUALS_H_

@@ -1,0 +1,5 @@
+# Benchmarks: built with the tests, run by ./bench.sh, never by ctest.
+find_package(benchmark REQUIRED)
+add_executable(estimator_benchmark estimator_benchmark.cc)
+target_link_libraries(estimator_benchmark PRIVATE proxima::estimation proxima::closed_loop
+                      benchmark::benchmark)

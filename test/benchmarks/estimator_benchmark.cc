@@ -1,0 +1,98 @@
+// Per-step cost of the estimators on the paper's problem (N = 40, 9 states
+// + 4 inputs per node, GL4 with 2 steps) over a simulated ceiling flight.
+// Reports median, p99 and max per update (Google Benchmark's repetitions
+// and percentile counters).
+#include <algorithm>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "proxima/closed_loop/simulation.h"
+#include "proxima/estimation/ekf_observer.h"
+#include "proxima/estimation/moving_horizon_estimator.h"
+
+namespace proxima {
+namespace {
+
+const FlightLog& Flight() {
+  static const FlightLog log = [] {
+    SimulationOptions o;
+    o.approach.target_distance = 0.06;
+    o.duration = 14.0;
+    return Simulate(o).log;
+  }();
+  return log;
+}
+
+std::vector<std::pair<double, MovingHorizonEstimator::Measurement>> Samples() {
+  const FlightLog& log = Flight();
+  const char* columns[] = {"x", "y", "z", "vx", "vy", "vz", "thrust", "roll", "pitch", "yaw"};
+  std::vector<std::pair<double, MovingHorizonEstimator::Measurement>> samples;
+  for (size_t r = 0; r < log.num_rows(); ++r) {
+    MovingHorizonEstimator::Measurement y;
+    for (int i = 0; i < 10; ++i) y[i] = log.Column(columns[i])[r];
+    samples.push_back({log.Column("t")[r], y});
+  }
+  return samples;
+}
+
+// Times each update after the window has filled; reports percentiles.
+template <class Estimator>
+void RunUpdates(benchmark::State& state, const EstimatorOptions& options) {
+  const auto samples = Samples();
+  const Eigen::VectorXd p = Eigen::Vector2d(1.4, 0.0);
+  std::vector<double> times;
+  for (auto _ : state) {
+    Estimator estimator(options, p);
+    for (size_t k = 0; k < samples.size(); ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      const EstimatorSummary s = estimator.Update(samples[k].first, samples[k].second);
+      const double dt =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      benchmark::DoNotOptimize(s.state.data());
+      if (k >= static_cast<size_t>(options.window)) times.push_back(dt);
+    }
+  }
+  std::sort(times.begin(), times.end());
+  auto at = [&](double q) { return 1e3 * times[static_cast<size_t>(q * (times.size() - 1))]; };
+  state.counters["median_ms"] = at(0.5);
+  state.counters["p99_ms"] = at(0.99);
+  state.counters["max_ms"] = 1e3 * times.back();
+}
+
+EstimatorOptions Options(int iterations, bool covariance, IntegratorKind integrator) {
+  EstimatorOptions o = DefaultEstimatorOptions();
+  o.max_iterations = iterations;
+  o.compute_covariance = covariance;
+  o.integrator = integrator;
+  return o;
+}
+
+void BM_MheRealTime(benchmark::State& state) {
+  RunUpdates<MovingHorizonEstimator>(
+      state, Options(static_cast<int>(state.range(0)), state.range(1) != 0,
+                     IntegratorKind::kGaussLegendre4));
+}
+BENCHMARK(BM_MheRealTime)
+    ->ArgNames({"iterations", "covariance"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Args({10, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+void BM_MheRk4(benchmark::State& state) {
+  RunUpdates<MovingHorizonEstimator>(state, Options(2, false, IntegratorKind::kRk4));
+}
+BENCHMARK(BM_MheRk4)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_Ekf(benchmark::State& state) {
+  RunUpdates<EkfForceObserver>(state, Options(1, true, IntegratorKind::kGaussLegendre4));
+}
+BENCHMARK(BM_Ekf)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace proxima
+
+BENCHMARK_MAIN();

@@ -1,0 +1,59 @@
+#include "proxima/estimation/estimator_options.h"
+
+#include <gtest/gtest.h>
+
+#include "proxima/estimation/moving_horizon_estimator.h"
+
+namespace proxima {
+namespace {
+
+TEST(EstimatorOptions, PresetsAreValidAndMatchThePaper) {
+  std::string error;
+  for (const char* name : {"default", "paper", "paper-inverse"}) {
+    EXPECT_TRUE(EstimatorPreset(name).IsValid(9, 10, &error)) << name << ": " << error;
+  }
+  const EstimatorOptions paper = PaperEstimatorOptions();
+  EXPECT_EQ(paper.window, 40);
+  EXPECT_DOUBLE_EQ(paper.dt, 0.01);
+  EXPECT_DOUBLE_EQ(paper.measurement_weight[0], 25e-4);
+  EXPECT_DOUBLE_EQ(paper.measurement_weight[6], 1e-6);
+  EXPECT_DOUBLE_EQ(paper.process_weight[8], 1.0 / 8.0);
+  EXPECT_DOUBLE_EQ(paper.arrival_weight[8], 0.001);
+  EXPECT_DOUBLE_EQ(paper.state_lower[8], -6.0);
+  EXPECT_DOUBLE_EQ(paper.state_upper[8], 2.0);
+  EXPECT_DOUBLE_EQ(PaperInverseEstimatorOptions().measurement_weight[0], 400.0);
+  EXPECT_THROW(EstimatorPreset("tuned"), std::invalid_argument);
+}
+
+TEST(EstimatorOptions, BadOptionsNameTheRuleBroken) {
+  std::string error;
+  EstimatorOptions o = DefaultEstimatorOptions();
+  o.process_weight.resize(3);
+  EXPECT_FALSE(o.IsValid(9, 10, &error));
+  EXPECT_NE(error.find("process_weight has 3 entries"), std::string::npos) << error;
+  o = DefaultEstimatorOptions();
+  o.state_lower[8] = 5.0;
+  EXPECT_FALSE(o.IsValid(9, 10, &error));
+  EXPECT_NE(error.find("lower < upper"), std::string::npos) << error;
+  o = DefaultEstimatorOptions();
+  o.window = 1;
+  EXPECT_THROW(MovingHorizonEstimator(o, Eigen::Vector2d(1.4, 0.0)), std::invalid_argument);
+  EXPECT_THROW(MovingHorizonEstimator(DefaultEstimatorOptions(), Eigen::Vector3d(1, 2, 3)),
+               std::invalid_argument);
+}
+
+TEST(MovingHorizonEstimator, RejectsNonFiniteSamplesAndResetsOnTimeGoingBack) {
+  MovingHorizonEstimator mhe(DefaultEstimatorOptions(), Eigen::Vector2d(1.4, 0.0));
+  MovingHorizonEstimator::Measurement y = MovingHorizonEstimator::Measurement::Zero();
+  y[6] = 13.7;
+  EXPECT_EQ(mhe.Update(0.0, y).status, EstimatorStatus::kReset);
+  EXPECT_NE(mhe.Update(0.01, y).status, EstimatorStatus::kReset);
+  const EstimatorSummary back = mhe.Update(0.005, y);
+  EXPECT_EQ(back.status, EstimatorStatus::kReset);
+  EXPECT_NE(back.message.find("time did not increase"), std::string::npos);
+  y[0] = std::nan("");
+  EXPECT_THROW(mhe.Update(0.02, y), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace proxima
