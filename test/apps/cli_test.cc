@@ -126,3 +126,110 @@ TEST(Cli, UnwritableOutputFails) {
 
 }  // namespace
 }  // namespace proxima
+
+namespace proxima {
+namespace {
+
+// A short simulated log to estimate on (written once per test).
+std::string SimulatedLog(const std::string& extra = "") {
+  const std::string path = TempPath("flight.csv");
+  const CommandResult run =
+      Proxima("simulate -T 8 --ceiling-model none --force-step 0 0 -1 --force-step-time 4 " +
+              extra + " -o " + path);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  return path;
+}
+
+TEST(CliEstimate, WritesTheForceWithUncertaintyAndASummary) {
+  const std::string log = SimulatedLog();
+  const std::string out = TempPath("estimate.csv");
+  for (const char* estimator : {"mhe", "ekf"}) {
+    const CommandResult run =
+        Proxima(std::string("estimate ") + log + " -o " + out + " --estimator " + estimator);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("mass 1.400 kg from the log's # mass_kg line"), std::string::npos)
+        << run.output;
+    EXPECT_NE(run.output.find("solve time       median"), std::string::npos);
+    EXPECT_NE(run.output.find("RMS error        fx"), std::string::npos);
+    EXPECT_EQ(run.output.find("["), std::string::npos) << "no progress bar off a terminal";
+    std::ifstream file(out);
+    std::string header;
+    while (std::getline(file, header) && header[0] == '#') {
+    }
+    EXPECT_EQ(header.rfind("t,fx,fy,fz,sigma_fx,sigma_fy,sigma_fz,status,on_bound,x,y,z,vx,vy,vz",
+                           0),
+              0u)
+        << header;
+  }
+}
+
+TEST(CliEstimate, MassMustComeFromSomewhere) {
+  const std::string log = TempPath("nomass.csv");
+  WriteFile(log, "t,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n0,0,0,1,0,0,0,0,0,0,13.7\n"
+                 "0.01,0,0,1,0,0,0,0,0,0,13.7\n");
+  const CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("mass is unknown"), std::string::npos) << run.output;
+  EXPECT_EQ(Proxima("estimate " + log + " --mass 1.4 -o " + TempPath("e.csv")).exit_code, 0);
+}
+
+TEST(CliEstimate, ThrottleOnlyLogsNeedAThrustModel) {
+  const std::string log = TempPath("throttle.csv");
+  WriteFile(log, "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,throttle\n"
+                 "0,0,0,1,0,0,0,0,0,0,0.5\n0.01,0,0,1,0,0,0,0,0,0,0.5\n");
+  CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("no 'thrust' column: give a thrust model"), std::string::npos)
+      << run.output;
+  const std::string vehicle = TempPath("vehicle.yaml");
+  WriteFile(vehicle, "mass: 1.4\nthrottle_max_thrust: 35.0\nthrottle_curve: 0.38\n");
+  run = Proxima("estimate " + log + " --vehicle " + vehicle + " -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+}
+
+TEST(CliEstimate, BadLogsNameLineAndColumn) {
+  const std::string log = TempPath("bad.csv");
+  WriteFile(log, "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n"
+                 "0,0,0,1,0,0,0,0,0,0,13.7\n0.01,0,0,oops,0,0,0,0,0,0,13.7\n");
+  const CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find(log + ":4:4: 'oops' is not a number in column 'z'"),
+            std::string::npos)
+      << run.output;
+}
+
+TEST(CliEstimate, EstimatorTuningFromTheConfigSection) {
+  const std::string log = SimulatedLog();
+  const std::string config = TempPath("estimate.yaml");
+  WriteFile(config, "estimator: mhe\nestimator:\n  window: 20\n");
+  CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  EXPECT_NE(run.exit_code, 0) << "duplicate key";
+  WriteFile(config, "preset: paper\nestimator:\n  window: 20\n  loss: cauchy\n");
+  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("preset paper"), std::string::npos) << run.output;
+  WriteFile(config, "estimator:\n  window: 20\n  windw: 3\n");
+  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find(config + ":3:3: unknown estimator key 'windw'"), std::string::npos)
+      << run.output;
+  WriteFile(config, "estimator:\n  process_weight: [1, 2]\n");
+  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("'process_weight' must be a list of 9 numbers"), std::string::npos)
+      << run.output;
+}
+
+TEST(CliEstimate, SmoothModeWritesEveryStep) {
+  const std::string log = SimulatedLog();
+  const std::string out = TempPath("smooth.csv");
+  const CommandResult run = Proxima("estimate " + log + " --mode smooth -o " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream file(out);
+  size_t rows = 0;
+  for (std::string line; std::getline(file, line);) rows += !line.empty() && line[0] != '#';
+  EXPECT_EQ(rows - 1, ReadCsvLog(log).num_rows());
+}
+
+}  // namespace
+}  // namespace proxima
