@@ -38,6 +38,15 @@ class Reader {
     if (!node.IsScalar()) Fail(node, "'" + key + "' must be a word");
     return node.as<std::string>();
   }
+  // A word parsed by one of the library's Parse* functions.
+  template <class Parse>
+  auto Choice(const YAML::Node& node, const std::string& key, Parse parse) const {
+    try {
+      return parse(Text(node, key));
+    } catch (const std::invalid_argument& e) {
+      Fail(node, e.what());
+    }
+  }
   Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key, int size) const {
     if (!node.IsSequence() || static_cast<int>(node.size()) != size) {
       Fail(node, "'" + key + "' must be a list of " + std::to_string(size) + " numbers");
@@ -61,14 +70,7 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
   const std::map<std::string, Setter> setters = {
       {"window", [&](auto& n, auto& k) { o->window = read.Integer(n, k); }},
       {"dt", [&](auto& n, auto& k) { o->dt = read.Number(n, k); }},
-      {"integrator",
-       [&](auto& n, auto& k) {
-         try {
-           o->integrator = ParseIntegratorKind(read.Text(n, k));
-         } catch (const std::invalid_argument& e) {
-           read.Fail(n, e.what());
-         }
-       }},
+      {"integrator", [&](auto& n, auto& k) { o->integrator = read.Choice(n, k, ParseIntegratorKind); }},
       {"integrator_steps", [&](auto& n, auto& k) { o->integrator_steps = read.Integer(n, k); }},
       {"measurement_weight",
        [&](auto& n, auto& k) { o->measurement_weight = read.Vector(n, k, ny); }},
@@ -76,23 +78,9 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
       {"arrival_weight", [&](auto& n, auto& k) { o->arrival_weight = read.Vector(n, k, nx); }},
       {"state_lower", [&](auto& n, auto& k) { o->state_lower = read.Vector(n, k, nx); }},
       {"state_upper", [&](auto& n, auto& k) { o->state_upper = read.Vector(n, k, nx); }},
-      {"arrival_update",
-       [&](auto& n, auto& k) {
-         try {
-           o->arrival_update = ParseArrivalCostUpdate(read.Text(n, k));
-         } catch (const std::invalid_argument& e) {
-           read.Fail(n, e.what());
-         }
-       }},
+      {"arrival_update", [&](auto& n, auto& k) { o->arrival_update = read.Choice(n, k, ParseArrivalCostUpdate); }},
       {"max_iterations", [&](auto& n, auto& k) { o->max_iterations = read.Integer(n, k); }},
-      {"loss",
-       [&](auto& n, auto& k) {
-         try {
-           o->loss = ParseRobustLoss(read.Text(n, k));
-         } catch (const std::invalid_argument& e) {
-           read.Fail(n, e.what());
-         }
-       }},
+      {"loss", [&](auto& n, auto& k) { o->loss = read.Choice(n, k, ParseRobustLoss); }},
       {"loss_scale", [&](auto& n, auto& k) { o->loss_scale = read.Number(n, k); }},
       {"max_gap", [&](auto& n, auto& k) { o->max_gap = read.Number(n, k); }},
   };

@@ -118,6 +118,23 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
   return true;
 }
 
+IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options) {
+  IntegratorOptions integrator;
+  integrator.steps_per_interval = options.integrator_steps;
+  return integrator;
+}
+
+void CheckEstimatorSetup(const EstimatorOptions& options,
+                         const Eigen::VectorXd& parameters, int nx, int ny, int np) {
+  std::string error;
+  if (!options.IsValid(nx, ny, &error)) throw std::invalid_argument(error);
+  if (parameters.size() != np || !parameters.allFinite()) {
+    throw std::invalid_argument("estimator needs " + std::to_string(np) +
+                                " finite model parameters, got " +
+                                std::to_string(parameters.size()));
+  }
+}
+
 EstimatorOptions PaperEstimatorOptions() {
   EstimatorOptions o;
   o.measurement_weight = PaperV();

@@ -86,7 +86,7 @@ double IntervalError(int steps, double dt, const Eigen::Matrix<double, N, 1>& x0
   IntegratorOptions options;
   options.steps_per_interval = steps;
   const Method<Model> integrator(Model(), options);
-  Eigen::Matrix<double, N, 1> x;
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
   EXPECT_TRUE(integrator.Step(x0.data(), u, p, dt, x.data()));
   return (x - reference).norm();
 }

@@ -41,19 +41,8 @@ class BasicEkfObserver {
                    Model model = Model())
       : options_(options),
         parameters_(parameters),
-        dynamics_(options.integrator,
-                  [&] {
-                    IntegratorOptions io;
-                    io.steps_per_interval = options.integrator_steps;
-                    return io;
-                  }(),
-                  model) {
-    std::string error;
-    if (!options_.IsValid(kNx, kNy, &error)) throw std::invalid_argument(error);
-    if (parameters_.size() != Model::kNumParameters || !parameters_.allFinite()) {
-      throw std::invalid_argument("EKF needs " + std::to_string(Model::kNumParameters) +
-                                  " finite model parameters");
-    }
+        dynamics_(options.integrator, EstimatorIntegratorOptions(options), model) {
+    CheckEstimatorSetup(options_, parameters_, kNx, kNy, Model::kNumParameters);
     if ((options_.measurement_weight.tail(kNu).array() <= 0.0).any()) {
       throw std::invalid_argument("EKF needs positive input weights (input noise)");
     }

@@ -64,6 +64,14 @@ struct EstimatorOptions {
   bool IsValid(int nx, int ny, std::string* error) const;
 };
 
+/// The integrator options of an estimator (its steps per interval).
+IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options);
+
+/// Throws std::invalid_argument unless the options fit a model with nx
+/// states and ny measurements and `parameters` holds np finite values.
+void CheckEstimatorSetup(const EstimatorOptions& options,
+                         const Eigen::VectorXd& parameters, int nx, int ny, int np);
+
 /// Table I of the paper for the translational model, read literally: V, W
 /// and P_L are the cost weights; -6 <= Fz <= 2 N.
 EstimatorOptions PaperEstimatorOptions();

@@ -130,20 +130,8 @@ BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(
     const EstimatorOptions& options, const Eigen::VectorXd& parameters, Model model)
     : options_(options),
       parameters_(parameters),
-      dynamics_(options.integrator,
-                [&] {
-                  IntegratorOptions io;
-                  io.steps_per_interval = options.integrator_steps;
-                  return io;
-                }(),
-                model) {
-  std::string error;
-  if (!options_.IsValid(kNx, kNy, &error)) throw std::invalid_argument(error);
-  if (parameters_.size() != Model::kNumParameters || !parameters_.allFinite()) {
-    throw std::invalid_argument("estimator needs " +
-                                std::to_string(Model::kNumParameters) +
-                                " finite model parameters");
-  }
+      dynamics_(options.integrator, EstimatorIntegratorOptions(options), model) {
+  CheckEstimatorSetup(options_, parameters_, kNx, kNy, Model::kNumParameters);
   measurement_sqrt_weight_ = options_.measurement_weight.cwiseSqrt();
   process_sqrt_weight_ = options_.process_weight.cwiseSqrt();
   initial_arrival_.sqrt_information =

@@ -1,6 +1,7 @@
 #ifndef PROXIMA_MODELS_INTEGRATORS_H_
 #define PROXIMA_MODELS_INTEGRATORS_H_
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <type_traits>
@@ -33,6 +34,16 @@ struct IntegratorOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// Copies a step's result out; false (and nothing copied) if it is not finite.
+template <int N, typename T>
+bool CopyIfFinite(const T* from, T* to) {
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(ScalarPart(from[i]))) return false;
+  }
+  std::copy(from, from + N, to);
+  return true;
+}
+
 /// Classic explicit Runge-Kutta of order 4 over a model functor.
 ///
 /// Step() is templated on the scalar, so Jets pass straight through it.
@@ -64,11 +75,7 @@ class ExplicitRk4 {
         xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       }
     }
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(ScalarPart(xs[i]))) return false;
-      x_next[i] = xs[i];
-    }
-    return true;
+    return CopyIfFinite<n>(xs, x_next);
   }
 
   const Model& model() const { return model_; }
@@ -132,11 +139,7 @@ class GaussLegendre4 {
       }
       for (int i = 0; i < n; ++i) xs[i] += h * 0.5 * (kt[i] + kt[n + i]);
     }
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(ScalarPart(xs[i]))) return false;
-      x_next[i] = xs[i];
-    }
-    return true;
+    return CopyIfFinite<n>(xs, x_next);
   }
 
   const Model& model() const { return model_; }
