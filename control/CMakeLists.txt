@@ -3,4 +3,5 @@ proxima_add_library(control
     src/attitude_controller.cc
     src/control_allocator.cc
     src/position_pid.cc
+    src/structured_qp.cc
   DEPENDS proxima::models)

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(NLopt REQUIRED)
 include(GoogleTest)
 
 # proxima_add_test(<name> SOURCES ... DEPENDS ...): one gtest executable whose
@@ -36,7 +37,8 @@ proxima_add_test(control_test
     control/attitude_controller_test.cc
     control/control_allocator_test.cc
     control/position_pid_test.cc
-  DEPENDS proxima::control)
+    control/structured_qp_test.cc
+  DEPENDS proxima::control NLopt::nlopt)
 
 proxima_add_test(datasets_test
   SOURCES

@@ -1,0 +1,138 @@
+#ifndef PROXIMA_CONTROL_STRUCTURED_QP_H_
+#define PROXIMA_CONTROL_STRUCTURED_QP_H_
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace proxima {
+
+/// Stage k of the optimal-control QP
+///   min  sum_k 1/2 x_k'Q x_k + q'x_k + 1/2 u_k'R u_k + r'u_k
+///        + 1/2 x_N'Q_N x_N + q_N'x_N
+///   s.t. x_{k+1} = A x_k + B u_k + b,  x_0 given,  lower <= u_k <= upper.
+/// Bounds may be infinite.
+template <int NX, int NU>
+struct QpStage {
+  Eigen::Matrix<double, NX, NX> Q = Eigen::Matrix<double, NX, NX>::Zero();
+  Eigen::Matrix<double, NX, 1> q = Eigen::Matrix<double, NX, 1>::Zero();
+  Eigen::Matrix<double, NU, NU> R = Eigen::Matrix<double, NU, NU>::Identity();
+  Eigen::Matrix<double, NU, 1> r = Eigen::Matrix<double, NU, 1>::Zero();
+  Eigen::Matrix<double, NX, NX> A = Eigen::Matrix<double, NX, NX>::Identity();
+  Eigen::Matrix<double, NX, NU> B = Eigen::Matrix<double, NX, NU>::Zero();
+  Eigen::Matrix<double, NX, 1> b = Eigen::Matrix<double, NX, 1>::Zero();
+  Eigen::Matrix<double, NU, 1> lower =
+      Eigen::Matrix<double, NU, 1>::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Matrix<double, NU, 1> upper =
+      Eigen::Matrix<double, NU, 1>::Constant(std::numeric_limits<double>::infinity());
+};
+
+enum class QpStatus {
+  kSolved,          ///< KKT conditions met to the tolerance
+  kIterationLimit,  ///< the interior point ran out of iterations
+  kInfeasible,      ///< a lower bound exceeds its upper bound
+  kNumericalFailure,  ///< a factorisation failed or a value is not finite
+};
+std::string QpStatusName(QpStatus status);
+
+struct QpOptions {
+  int max_iterations = 50;
+  double tolerance = 1e-9;  ///< on the KKT residuals and the duality measure
+  bool IsValid(std::string* error) const;
+};
+
+/// Solves the QP above by a primal-dual interior point (Mehrotra
+/// predictor-corrector) whose Newton systems are solved by a Riccati
+/// recursion over the stages: O(N (NX + NU)^3) per iteration, no dense KKT
+/// matrix. All storage is allocated at construction; Solve() allocates
+/// nothing.
+template <int NX, int NU>
+class StructuredQpSolver {
+ public:
+  using StateVector = Eigen::Matrix<double, NX, 1>;
+  using InputVector = Eigen::Matrix<double, NU, 1>;
+  using StateMatrix = Eigen::Matrix<double, NX, NX>;
+
+  StructuredQpSolver(int horizon, QpOptions options = {});
+
+  /// The problem data, filled by the caller: stages 0..N-1 and the terminal
+  /// cost (Q_N, q_N).
+  std::vector<QpStage<NX, NU>>& stages() { return stages_; }
+  const std::vector<QpStage<NX, NU>>& stages() const { return stages_; }
+  StateMatrix& terminal_Q() { return terminal_Q_; }
+  StateVector& terminal_q() { return terminal_q_; }
+  const StateMatrix& terminal_Q() const { return terminal_Q_; }
+  const StateVector& terminal_q() const { return terminal_q_; }
+
+  /// Solves from x_0 = x0. On kSolved, x(k), u(k), and the multipliers are
+  /// the optimum.
+  QpStatus Solve(const StateVector& x0);
+
+  /// The unconstrained (bounds ignored) solution by one Riccati recursion.
+  QpStatus SolveUnconstrained(const StateVector& x0);
+
+  const StateVector& x(int k) const { return x_[k]; }
+  const InputVector& u(int k) const { return u_[k]; }
+  /// Multiplier of the dynamics x_k = A x_{k-1} + ... (k >= 1).
+  const StateVector& costate(int k) const { return nu_[k]; }
+  /// Multipliers of the lower and upper input bounds of stage k.
+  const InputVector& lower_multiplier(int k) const { return lambda_lower_[k]; }
+  const InputVector& upper_multiplier(int k) const { return lambda_upper_[k]; }
+  /// Feedback gain K_k and feed-forward k_k of the last Riccati recursion
+  /// (u_k = K_k x_k + k_k for the unconstrained problem).
+  const Eigen::Matrix<double, NU, NX>& gain(int k) const { return gain_[k]; }
+  const InputVector& feedforward(int k) const { return feedforward_[k]; }
+  int iterations() const { return iterations_; }
+  int horizon() const { return horizon_; }
+
+ private:
+  // Factorises the Riccati recursion, with the barrier's diagonal added to
+  // the input Hessians or not.
+  bool Factorize(bool with_barrier);
+  // Solves the LQ problem with linear terms (lin_x, lin_u), dynamics offsets
+  // and initial state on the current factorisation.
+  void RiccatiSolve(const std::vector<StateVector>& lin_x,
+                    const std::vector<InputVector>& lin_u,
+                    const std::vector<StateVector>& offset, const StateVector& x_init,
+                    std::vector<StateVector>* xs, std::vector<InputVector>* us,
+                    std::vector<StateVector>* costates);
+  void ComputeResiduals();
+  // The multiplier steps for an input step and complementarity residuals.
+  void DualSteps();
+  double StepLength() const;
+  double DualityMeasure(double alpha) const;
+
+  int horizon_;
+  QpOptions options_;
+  std::vector<QpStage<NX, NU>> stages_;
+  StateMatrix terminal_Q_ = StateMatrix::Zero();
+  StateVector terminal_q_ = StateVector::Zero();
+
+  // Iterates.
+  std::vector<StateVector> x_, nu_;
+  std::vector<InputVector> u_, slack_lower_, slack_upper_, lambda_lower_, lambda_upper_;
+  std::vector<InputVector> has_lower_, has_upper_;  // 1 where the bound is finite
+  // Residuals and Newton steps.
+  std::vector<StateVector> res_x_, res_dyn_, dx_, dnu_;
+  std::vector<InputVector> res_u_, res_u_mod_, du_, dll_, dlu_;
+  std::vector<InputVector> res_comp_lower_, res_comp_upper_;
+  // Riccati recursion.
+  std::vector<StateMatrix> P_;
+  std::vector<StateVector> p_;
+  std::vector<Eigen::Matrix<double, NU, NX>> gain_;
+  std::vector<InputVector> feedforward_;
+  std::vector<Eigen::LLT<Eigen::Matrix<double, NU, NU>>> input_hessian_;
+  int iterations_ = 0;
+  int num_inequalities_ = 0;
+};
+
+extern template class StructuredQpSolver<6, 4>;
+
+}  // namespace proxima
+
+#endif  // PROXIMA_CONTROL_STRUCTURED_QP_H_
