@@ -2,6 +2,8 @@ proxima_add_library(control
   SOURCES
     src/attitude_controller.cc
     src/control_allocator.cc
+    src/nmpc_options.cc
+    src/nonlinear_mpc.cc
     src/position_pid.cc
     src/structured_qp.cc
   DEPENDS proxima::models)

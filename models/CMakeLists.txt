@@ -6,6 +6,7 @@ proxima_add_library(models
     src/multirotor_plant.cc
     src/proximity_effect.cc
     src/rotation.cc
+    src/statistics.cc
     src/thrust_model.cc
     src/vehicle_parameters.cc
   DEPENDS Eigen3::Eigen Ceres::ceres)

@@ -111,7 +111,7 @@ void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
                                      : "every sample",
               s.resets, s.solver_failures, s.on_bound);
   std::printf("  solve time       median %.3f ms  p99 %.3f ms  max %.3f ms\n",
-              1e3 * s.solve_median, 1e3 * s.solve_p99, 1e3 * s.solve_max);
+              1e3 * s.solve_time.median, 1e3 * s.solve_time.p99, 1e3 * s.solve_time.max);
   if (s.has_truth) {
     std::printf("  RMS error        fx %.4f N  fy %.4f N  fz %.4f N  (against f*_true)\n",
                 s.rms_error[0], s.rms_error[1], s.rms_error[2]);
@@ -135,9 +135,10 @@ Command AddEstimateCommand(CLI::App* app) {
       ->check(CLI::IsMember({"mhe", "ekf"}))
       ->capture_default_str();
   sub->add_option("--preset", args->preset,
-                  "Estimator tuning: default, paper (Table I as weights) or "
-                  "paper-inverse (V read as a covariance)")
-      ->check(CLI::IsMember({"default", "paper", "paper-inverse"}))
+                  "Estimator tuning: default, fast (3x force process noise, as the "
+                  "Force-NMPC uses), paper (Table I as weights) or paper-inverse "
+                  "(V read as a covariance)")
+      ->check(CLI::IsMember({"default", "fast", "paper", "paper-inverse"}))
       ->capture_default_str();
   sub->add_option("--mode", args->mode,
                   "filter (causal, as on the vehicle) or smooth (offline, "

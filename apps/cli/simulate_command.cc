@@ -23,6 +23,8 @@ struct SimulateArguments {
   std::string output;
   std::string config;
   std::vector<double> force_step;
+  std::string nominal_input = "equilibrium";
+  std::string r_order = "paper";
 };
 
 void PrintSummary(const SimulateArguments& args,
@@ -46,6 +48,13 @@ void PrintSummary(const SimulateArguments& args,
               s.mean_hold_power, s.mean_hover_power, change, s.mean_hold_current);
   std::printf("  motion capture   %d frames, %d dropped; mixer saturated on %d steps\n",
               s.mocap_frames, s.mocap_dropped, s.saturated_steps);
+  if (s.nmpc_time.count > 0) {
+    std::printf("  NMPC step        median %.3f ms  p99 %.3f ms  max %.3f ms; %d fallbacks\n",
+                1e3 * s.nmpc_time.median, 1e3 * s.nmpc_time.p99, 1e3 * s.nmpc_time.max,
+                s.controller_fallbacks);
+    std::printf("  MHE step         median %.3f ms  p99 %.3f ms  max %.3f ms\n",
+                1e3 * s.mhe_time.median, 1e3 * s.mhe_time.p99, 1e3 * s.mhe_time.max);
+  }
   if (!args.output.empty()) {
     std::printf("  log              %s (%zu rows)\n", args.output.c_str(),
                 result.log.num_rows());
@@ -59,6 +68,9 @@ void RunSimulate(SimulateArguments& args) {
   }
   if (args.mass > 0.0) o.plant.vehicle.mass = args.mass;
   o.controller = ParseControllerKind(args.controller);
+  o.nmpc.dt = 1.0 / o.controller_rate;  // one interval per control step
+  o.nmpc.nominal_input = ParseNominalInput(args.nominal_input);
+  o.nmpc.input_weight_order = ParseInputWeightOrder(args.r_order);
   o.plant.proximity.ceiling_model = ParseCeilingModel(args.ceiling_model);
   o.plant.proximity.ground_effect = !args.no_ground_effect;
   if (!args.force_step.empty()) {
@@ -81,7 +93,23 @@ Command AddSimulateCommand(CLI::App* app) {
   SimulationOptions& o = args->options;
   AddConfigOption(sub, &args->config);
   sub->add_option("--controller", args->controller, "Outer-loop controller")
-      ->check(CLI::IsMember({"pid"}))
+      ->check(CLI::IsMember({"pid", "nmpc", "force-nmpc"}))
+      ->capture_default_str();
+  sub->add_option("--switch-time", o.force_switch_time,
+                  "Force-NMPC: when the force estimate starts being used [s]")
+      ->capture_default_str();
+  sub->add_option("--nominal-input", args->nominal_input,
+                  "NMPC input-cost centre: equilibrium (for the force estimate) or hover")
+      ->check(CLI::IsMember({"equilibrium", "hover"}))
+      ->capture_default_str();
+  sub->add_option("--r-order", args->r_order,
+                  "How Table II's R maps to the inputs: paper [thrust, roll, pitch, yaw] "
+                  "or symmetric [roll, pitch, thrust, yaw]")
+      ->check(CLI::IsMember({"symmetric", "paper"}))
+      ->capture_default_str();
+  sub->add_option("--sqp-iterations", o.nmpc.max_sqp_iterations,
+                  "NMPC SQP iterations per step (1 = real-time iteration)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("-d,--ceiling-distance", o.approach.target_distance,
                   "Distance to hold, vehicle top to ceiling [m]")

@@ -170,12 +170,19 @@ EstimatorOptions DefaultEstimatorOptions() {
   return o;
 }
 
+EstimatorOptions FastEstimatorOptions() {
+  EstimatorOptions o = DefaultEstimatorOptions();
+  o.process_weight.tail<3>().setConstant(1.0 / (0.3 * 0.3));
+  return o;
+}
+
 EstimatorOptions EstimatorPreset(const std::string& name) {
+  if (name == "fast") return FastEstimatorOptions();
   if (name == "paper") return PaperEstimatorOptions();
   if (name == "paper-inverse") return PaperInverseEstimatorOptions();
   if (name == "default") return DefaultEstimatorOptions();
   throw std::invalid_argument("unknown estimator preset '" + name +
-                              "' (expected default, paper or paper-inverse)");
+                              "' (expected default, fast, paper or paper-inverse)");
 }
 
 }  // namespace proxima

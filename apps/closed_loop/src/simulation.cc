@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "proxima/closed_loop/nmpc_outer_loop.h"
 #include "proxima/control/control_allocator.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/models/constants.h"
@@ -36,7 +37,7 @@ const std::vector<std::string>& LogColumns() {
       "vz",      "roll",    "pitch",   "yaw",       "thrust",  "voltage",
       "current", "fx_true", "fy_true", "fz_true",   "ceiling_distance",
       "x_ref",   "y_ref",   "z_ref",   "x_true",    "y_true",  "z_true",
-      "power",   "contact", "t_capture"};
+      "power",   "contact", "t_capture", "fx_est", "fy_est", "fz_est"};
   return columns;
 }
 
@@ -44,14 +45,20 @@ const std::vector<std::string>& LogColumns() {
 
 ControllerKind ParseControllerKind(const std::string& name) {
   if (name == "pid") return ControllerKind::kPid;
+  if (name == "nmpc") return ControllerKind::kNmpc;
+  if (name == "force-nmpc") return ControllerKind::kForceNmpc;
   throw std::invalid_argument("unknown controller '" + name +
-                              "' (expected pid)");
+                              "' (expected pid, nmpc or force-nmpc)");
 }
 
 std::string ControllerKindName(ControllerKind kind) {
   switch (kind) {
     case ControllerKind::kPid:
       return "pid";
+    case ControllerKind::kNmpc:
+      return "nmpc";
+    case ControllerKind::kForceNmpc:
+      return "force-nmpc";
   }
   return "unknown";
 }
@@ -59,7 +66,13 @@ std::string ControllerKindName(ControllerKind kind) {
 bool SimulationOptions::IsValid(std::string* error) const {
   if (!plant.IsValid(error) || !mocap.IsValid(error) ||
       !attitude.IsValid(error) || !pid.IsValid(error) ||
-      !approach.IsValid(error)) {
+      !approach.IsValid(error) || !nmpc.IsValid(error) ||
+      !estimator.IsValid(9, 10, error)) {
+    return false;
+  }
+  if (controller != ControllerKind::kPid &&
+      std::abs(nmpc.dt * controller_rate - 1.0) > 1e-9) {
+    *error = "the NMPC's dt must be the control period 1 / controller_rate";
     return false;
   }
   if (!plant.has_ceiling) {
@@ -94,8 +107,22 @@ bool SimulationOptions::IsValid(std::string* error) const {
 SimulationResult Simulate(const SimulationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  PidOuterLoop pid(options.pid, options.plant.vehicle.mass);
-  return Simulate(options, &pid);
+  const VehicleParameters& vehicle = options.plant.vehicle;
+  if (options.controller == ControllerKind::kPid) {
+    PidOuterLoop pid(options.pid, vehicle.mass);
+    return Simulate(options, &pid);
+  }
+  const CeilingApproach approach = options.approach;
+  const double ceiling = options.plant.ceiling_height, offset = vehicle.top_offset;
+  NmpcOuterLoop nmpc(
+      options.nmpc, options.estimator, vehicle.mass, vehicle.linear_drag,
+      [approach, ceiling, offset](double t) { return approach.ReferenceAt(t, ceiling, offset); },
+      options.controller == ControllerKind::kForceNmpc, options.force_switch_time);
+  SimulationResult result = Simulate(options, &nmpc);
+  result.summary.nmpc_time = ComputePercentiles(nmpc.nmpc_times());
+  result.summary.mhe_time = ComputePercentiles(nmpc.mhe_times());
+  result.summary.controller_fallbacks = nmpc.nmpc_failures();
+  return result;
 }
 
 SimulationResult Simulate(const SimulationOptions& options,
@@ -159,6 +186,8 @@ SimulationResult Simulate(const SimulationOptions& options,
       const std::optional<MotionCaptureSample> frame = mocap.Latest(t);
       if (frame) {
         u = controller->Update(t, *frame, reference, controller_dt);
+        const Eigen::Vector3d force = controller->ForceEstimate().value_or(
+            Eigen::Vector3d::Constant(std::nan("")));
         const PlantOutputs& out = plant.outputs();
         const PlantState& s = plant.state();
         log.AppendRow({t,
@@ -172,7 +201,8 @@ SimulationResult Simulate(const SimulationOptions& options,
                        reference.position.x(), reference.position.y(),
                        reference.position.z(), s.position.x(), s.position.y(),
                        s.position.z(), out.electrical_power,
-                       out.ceiling_contact ? 1.0 : 0.0, frame->capture_time});
+                       out.ceiling_contact ? 1.0 : 0.0, frame->capture_time,
+                       force.x(), force.y(), force.z()});
       }
     }
     const Eigen::Quaterniond desired = QuaternionFromEulerZyx(u[1], u[2], u[3]);

@@ -7,6 +7,7 @@
 
 #include "proxima/estimation/ekf_observer.h"
 #include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/models/statistics.h"
 
 namespace proxima {
 namespace {
@@ -27,13 +28,6 @@ std::vector<size_t> SelectRows(const std::vector<double>& t, double rate) {
     if (rate > 0.0) next = std::max(next + 1.0 / rate, t[r] + 0.5 / rate);
   }
   return rows;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
-  return v[i];
 }
 
 int StatusCode(EstimatorStatus status) { return static_cast<int>(status); }
@@ -204,9 +198,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
 
   result.estimate = std::move(table.log());
   s.steps = static_cast<int>(rows.size());
-  s.solve_median = Percentile(solve_times, 0.5);
-  s.solve_p99 = Percentile(solve_times, 0.99);
-  s.solve_max = solve_times.empty() ? 0.0 : *std::max_element(solve_times.begin(), solve_times.end());
+  s.solve_time = ComputePercentiles(std::move(solve_times));
   s.has_truth = has_truth;
   if (has_truth) {
     const FlightLog& out = result.estimate;

@@ -76,6 +76,14 @@ class StructuredQpSolver {
   /// The unconstrained (bounds ignored) solution by one Riccati recursion.
   QpStatus SolveUnconstrained(const StateVector& x0);
 
+  /// SolveUnconstrained in two phases, for real-time iterations: everything
+  /// that does not depend on x0 (the factorisation and the backward pass),
+  /// then the forward sweep from x0, O(N (NX + NU)^2).
+  QpStatus PrepareUnconstrained();
+  void FeedbackUnconstrained(const StateVector& x0);
+  /// True if every input of the current solution is within its bounds.
+  bool InputsWithinBounds() const;
+
   const StateVector& x(int k) const { return x_[k]; }
   const InputVector& u(int k) const { return u_[k]; }
   /// Multiplier of the dynamics x_k = A x_{k-1} + ... (k >= 1).
@@ -99,6 +107,12 @@ class StructuredQpSolver {
   void RiccatiSolve(const std::vector<StateVector>& lin_x,
                     const std::vector<InputVector>& lin_u,
                     const std::vector<StateVector>& offset, const StateVector& x_init,
+                    std::vector<StateVector>* xs, std::vector<InputVector>* us,
+                    std::vector<StateVector>* costates);
+  void BackwardPass(const std::vector<StateVector>& lin_x,
+                    const std::vector<InputVector>& lin_u,
+                    const std::vector<StateVector>& offset);
+  void ForwardSweep(const std::vector<StateVector>& offset, const StateVector& x_init,
                     std::vector<StateVector>* xs, std::vector<InputVector>* us,
                     std::vector<StateVector>* costates);
   void ComputeResiduals();

@@ -59,6 +59,14 @@ void StructuredQpSolver<NX, NU>::RiccatiSolve(
     const std::vector<StateVector>& offset, const StateVector& x_init,
     std::vector<StateVector>* xs, std::vector<InputVector>* us,
     std::vector<StateVector>* costates) {
+  BackwardPass(lin_x, lin_u, offset);
+  ForwardSweep(offset, x_init, xs, us, costates);
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::BackwardPass(const std::vector<StateVector>& lin_x,
+                                              const std::vector<InputVector>& lin_u,
+                                              const std::vector<StateVector>& offset) {
   p_[horizon_] = lin_x[horizon_];
   for (int k = horizon_ - 1; k >= 0; --k) {
     const QpStage<NX, NU>& s = stages_[k];
@@ -67,6 +75,14 @@ void StructuredQpSolver<NX, NU>::RiccatiSolve(
     feedforward_[k] = -input_hessian_[k].solve(g);
     p_[k] = lin_x[k] + s.A.transpose() * carried + gain_[k].transpose() * g;
   }
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::ForwardSweep(const std::vector<StateVector>& offset,
+                                              const StateVector& x_init,
+                                              std::vector<StateVector>* xs,
+                                              std::vector<InputVector>* us,
+                                              std::vector<StateVector>* costates) {
   (*xs)[0] = x_init;
   for (int k = 0; k < horizon_; ++k) {
     const QpStage<NX, NU>& s = stages_[k];
@@ -77,7 +93,7 @@ void StructuredQpSolver<NX, NU>::RiccatiSolve(
 }
 
 template <int NX, int NU>
-QpStatus StructuredQpSolver<NX, NU>::SolveUnconstrained(const StateVector& x0) {
+QpStatus StructuredQpSolver<NX, NU>::PrepareUnconstrained() {
   iterations_ = 1;
   if (!Factorize(false)) return QpStatus::kNumericalFailure;
   for (int k = 1; k < horizon_; ++k) res_x_[k] = stages_[k].q;
@@ -88,8 +104,32 @@ QpStatus StructuredQpSolver<NX, NU>::SolveUnconstrained(const StateVector& x0) {
     lambda_lower_[k].setZero();
     lambda_upper_[k].setZero();
   }
-  RiccatiSolve(res_x_, res_u_, res_dyn_, x0, &x_, &u_, &nu_);
+  BackwardPass(res_x_, res_u_, res_dyn_);
+  return p_[0].allFinite() ? QpStatus::kSolved : QpStatus::kNumericalFailure;
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::FeedbackUnconstrained(const StateVector& x0) {
+  ForwardSweep(res_dyn_, x0, &x_, &u_, &nu_);
+}
+
+template <int NX, int NU>
+QpStatus StructuredQpSolver<NX, NU>::SolveUnconstrained(const StateVector& x0) {
+  const QpStatus status = PrepareUnconstrained();
+  if (status != QpStatus::kSolved) return status;
+  FeedbackUnconstrained(x0);
   return x_[horizon_].allFinite() ? QpStatus::kSolved : QpStatus::kNumericalFailure;
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::InputsWithinBounds() const {
+  for (int k = 0; k < horizon_; ++k) {
+    const QpStage<NX, NU>& s = stages_[k];
+    if ((u_[k].array() < s.lower.array()).any() || (u_[k].array() > s.upper.array()).any()) {
+      return false;
+    }
+  }
+  return true;
 }
 
 template <int NX, int NU>

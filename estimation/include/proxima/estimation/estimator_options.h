@@ -85,7 +85,13 @@ EstimatorOptions PaperInverseEstimatorOptions();
 /// chosen), the paper's window and bounds.
 EstimatorOptions DefaultEstimatorOptions();
 
-/// "paper", "paper-inverse" or "default"; throws std::invalid_argument.
+/// The default with three times the force process noise (0.3 N per 10 ms):
+/// a 1 N step is tracked in 0.08 s instead of 0.2 s, at 2.5 times the noise.
+/// What the Force-NMPC uses: under a ceiling, the estimate's lag acts as
+/// negative damping (the force grows by ~31 N/m of approach at 1 cm).
+EstimatorOptions FastEstimatorOptions();
+
+/// "default", "fast", "paper" or "paper-inverse"; throws std::invalid_argument.
 EstimatorOptions EstimatorPreset(const std::string& name);
 
 }  // namespace proxima

@@ -1,6 +1,8 @@
 #ifndef PROXIMA_CLOSED_LOOP_OUTER_LOOP_H_
 #define PROXIMA_CLOSED_LOOP_OUTER_LOOP_H_
 
+#include <optional>
+
 #include <Eigen/Core>
 
 #include "proxima/control/position_pid.h"
@@ -19,6 +21,8 @@ class OuterLoopController {
                                  const MotionCaptureSample& measurement,
                                  const PositionReference& reference,
                                  double dt) = 0;
+  /// The controller's external-force estimate, if it has one [N].
+  virtual std::optional<Eigen::Vector3d> ForceEstimate() const { return std::nullopt; }
 };
 
 /// The PID position controller behind the OuterLoopController interface.

@@ -7,7 +7,10 @@
 #include "proxima/closed_loop/ceiling_approach.h"
 #include "proxima/closed_loop/outer_loop.h"
 #include "proxima/control/attitude_controller.h"
+#include "proxima/control/nmpc_options.h"
 #include "proxima/control/position_pid.h"
+#include "proxima/estimation/estimator_options.h"
+#include "proxima/models/statistics.h"
 #include "proxima/datasets/flight_log.h"
 #include "proxima/models/motion_capture.h"
 #include "proxima/models/multirotor_plant.h"
@@ -15,9 +18,13 @@
 namespace proxima {
 
 /// Which outer-loop controller flies the vehicle.
-enum class ControllerKind { kPid };
+enum class ControllerKind {
+  kPid,        ///< the PX4-like cascade
+  kNmpc,       ///< nominal NMPC (no force)
+  kForceNmpc,  ///< NMPC with the NMHE's force from force_switch_time on
+};
 
-/// Parses "pid"; throws std::invalid_argument naming the accepted values.
+/// Parses "pid", "nmpc" or "force-nmpc"; throws std::invalid_argument.
 ControllerKind ParseControllerKind(const std::string& name);
 std::string ControllerKindName(ControllerKind kind);
 
@@ -27,6 +34,11 @@ struct SimulationOptions {
   MotionCaptureOptions mocap;
   AttitudeControllerOptions attitude;
   PositionPidOptions pid;
+  NmpcOptions nmpc;
+  EstimatorOptions estimator = FastEstimatorOptions();  ///< the Force-NMPC's MHE
+  /// Force-NMPC starts using the force estimate at this time [s] (the
+  /// paper's switch from the nominal NMPC); 0 uses it throughout.
+  double force_switch_time = 0.0;
   CeilingApproach approach;
   ControllerKind controller = ControllerKind::kPid;
   double duration = 14.0;          ///< [s]
@@ -56,11 +68,15 @@ struct SimulationSummary {
   int mocap_frames = 0;
   int mocap_dropped = 0;
   int saturated_steps = 0;  ///< plant steps whose allocation saturated
+  Percentiles nmpc_time;   ///< per control step, feedback + preparation [s]
+  Percentiles mhe_time;    ///< per control step [s]
+  int controller_fallbacks = 0;  ///< NMPC steps that applied the fallback input
 };
 
 struct SimulationResult {
   /// v1 log at the controller rate, with the truth columns and extras:
-  /// x_ref,y_ref,z_ref, x_true,y_true,z_true, power, contact, t_capture.
+  /// x_ref,y_ref,z_ref, x_true,y_true,z_true, power, contact, t_capture,
+  /// and fx_est,fy_est,fz_est (NaN without an estimator).
   FlightLog log;
   SimulationSummary summary;
 };

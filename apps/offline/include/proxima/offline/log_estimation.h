@@ -6,6 +6,7 @@
 
 #include "proxima/datasets/flight_log.h"
 #include "proxima/estimation/estimator_options.h"
+#include "proxima/models/statistics.h"
 
 namespace proxima {
 
@@ -48,7 +49,7 @@ struct LogEstimationSummary {
   int solver_failures = 0;
   int iteration_limits = 0;
   int on_bound = 0;         ///< samples whose newest estimate sat on a bound
-  double solve_median = 0.0, solve_p99 = 0.0, solve_max = 0.0;  ///< [s]
+  Percentiles solve_time;  ///< per solve [s]
   bool has_truth = false;
   double rms_error[3] = {0.0, 0.0, 0.0};  ///< force vs f*_true, per axis [N]
 };

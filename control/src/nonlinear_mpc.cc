@@ -1,0 +1,215 @@
+#include "proxima/control/nonlinear_mpc.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "proxima/control/position_pid.h"
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+IntegratorOptions StepsPerInterval(int steps) {
+  IntegratorOptions o;
+  o.steps_per_interval = steps;
+  return o;
+}
+
+}  // namespace
+
+const char* NmpcStatusName(NmpcStatus status) {
+  switch (status) {
+    case NmpcStatus::kSolved:
+      return "solved";
+    case NmpcStatus::kIterationLimit:
+      return "iteration_limit";
+    case NmpcStatus::kQpFailure:
+      return "qp_failure";
+    case NmpcStatus::kModelFailure:
+      return "model_failure";
+  }
+  return "unknown";
+}
+
+NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, double linear_drag)
+    : options_(options),
+      mass_(mass),
+      dynamics_(options.integrator, StepsPerInterval(options.integrator_steps)),
+      qp_(std::max(options.horizon, 1), options.qp) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument(error);
+  if (!(mass > 0.0) || !std::isfinite(mass) || !(linear_drag >= 0.0)) {
+    throw std::invalid_argument("NMPC needs mass > 0 and linear_drag >= 0");
+  }
+  parameters_ << mass, linear_drag, 0.0, 0.0, 0.0;
+  const double weight_unit = mass * kGravity;
+  input_weight_ = options_.InputWeightInInputOrder();
+  input_weight_[0] /= weight_unit * weight_unit;
+  const int n = options_.horizon;
+  x_.assign(n + 1, State::Zero());
+  reference_.assign(n + 1, State::Zero());
+  reference_yaw_.assign(n + 1, 0.0);
+  u_.assign(n, Eigen::Vector4d::Zero());
+  lower_.assign(n, Eigen::Vector4d::Zero());
+  upper_.assign(n, Eigen::Vector4d::Zero());
+}
+
+void NonlinearMpc::SetReference(int k, const State& state, double yaw) {
+  reference_.at(k) = state;
+  reference_yaw_.at(k) = yaw;
+  prepared_ = false;
+}
+
+void NonlinearMpc::SetSetpoint(const State& state, double yaw) {
+  for (int k = 0; k <= options_.horizon; ++k) SetReference(k, state, yaw);
+}
+
+void NonlinearMpc::SetForce(const Eigen::Vector3d& force) {
+  parameters_.tail<3>() = force;
+  prepared_ = false;
+}
+
+Eigen::Vector4d NonlinearMpc::NominalInputAt(int k) const {
+  const double yaw = reference_yaw_[k];
+  if (options_.nominal_input == NominalInput::kHover) {
+    return {mass_ * kGravity, 0.0, 0.0, yaw};
+  }
+  const Eigen::Vector3d thrust = Eigen::Vector3d(0, 0, mass_ * kGravity) - parameters_.tail<3>();
+  const Eigen::Vector2d tilt = TiltForThrustDirection(thrust, yaw);
+  return {thrust.norm(), tilt[0], tilt[1], yaw};
+}
+
+void NonlinearMpc::InitializeGuess(const State& x0) {
+  for (auto& x : x_) x = x0;
+  for (int k = 0; k < options_.horizon; ++k) u_[k] = NominalInputAt(k);
+  initialized_ = true;
+}
+
+bool NonlinearMpc::Linearize() {
+  auto& stages = qp_.stages();
+  const double unit = mass_ * kGravity;
+  typename DiscreteDynamics<ForceParameterizedModel>::Jacobians jac;
+  for (int k = 0; k < options_.horizon; ++k) {
+    QpStage<6, 4>& s = stages[k];
+    State next;
+    if (!dynamics_.Linearize(x_[k].data(), u_[k].data(), parameters_.data(), options_.dt,
+                             next.data(), &jac)) {
+      return false;
+    }
+    s.A = jac.state;
+    s.B = jac.input;
+    s.b = next - x_[k + 1];
+    s.Q = options_.state_weight.asDiagonal();
+    s.q = options_.state_weight.cwiseProduct(x_[k] - reference_[k]);
+    s.R = input_weight_.asDiagonal();
+    s.r = input_weight_.cwiseProduct(u_[k] - NominalInputAt(k));
+    const double yaw = reference_yaw_[k];
+    lower_[k] << options_.min_thrust * unit, -options_.max_tilt, -options_.max_tilt,
+        yaw - options_.max_yaw_error;
+    upper_[k] << options_.max_thrust * unit, options_.max_tilt, options_.max_tilt,
+        yaw + options_.max_yaw_error;
+    s.lower = lower_[k] - u_[k];
+    s.upper = upper_[k] - u_[k];
+  }
+  const int n = options_.horizon;
+  qp_.terminal_Q() = options_.terminal_weight.asDiagonal();
+  qp_.terminal_q() = options_.terminal_weight.cwiseProduct(x_[n] - reference_[n]);
+  return true;
+}
+
+void NonlinearMpc::Preparation() {
+  if (!initialized_) return;  // the first Feedback() initialises from x0
+  // Shift by one interval; the last node repeats its input.
+  const int n = options_.horizon;
+  for (int k = 0; k < n; ++k) x_[k] = x_[k + 1];
+  for (int k = 0; k + 1 < n; ++k) u_[k] = u_[k + 1];
+  State last;
+  if (!dynamics_.Step(x_[n - 1].data(), u_[n - 1].data(), parameters_.data(), options_.dt,
+                      last.data())) {
+    last = x_[n - 1];
+  }
+  x_[n] = last;
+  prepared_ = Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved;
+}
+
+void NonlinearMpc::ApplyStep() {
+  for (int k = 0; k < options_.horizon; ++k) {
+    x_[k + 1] += qp_.x(k + 1);
+    u_[k] += qp_.u(k);
+  }
+}
+
+NmpcSummary NonlinearMpc::Fallback(NmpcSummary summary, const State& x0) {
+  summary.fallback_used = true;
+  // The previous plan's input for now, clipped; then start afresh.
+  Eigen::Vector4d u = initialized_ ? u_[0] : NominalInputAt(0);
+  if (!u.allFinite()) u = NominalInputAt(0);
+  summary.input = u.cwiseMax(lower_[0]).cwiseMin(upper_[0]);
+  if (!summary.input.allFinite()) summary.input = NominalInputAt(0);
+  if (x0.allFinite()) {
+    InitializeGuess(x0);
+  } else {
+    initialized_ = false;
+  }
+  prepared_ = false;
+  return summary;
+}
+
+NmpcSummary NonlinearMpc::Feedback(const State& x0) {
+  NmpcSummary summary;
+  if (!x0.allFinite()) {
+    summary.status = NmpcStatus::kModelFailure;
+    return Fallback(summary, x0);
+  }
+  if (!initialized_) InitializeGuess(x0);
+  if (!prepared_) {
+    prepared_ = Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved;
+    if (!prepared_) {
+      summary.status = NmpcStatus::kModelFailure;
+      return Fallback(summary, x0);
+    }
+  }
+  for (int iteration = 0; iteration < options_.max_sqp_iterations; ++iteration) {
+    const State dx0 = iteration == 0 ? State(x0 - x_[0]) : State::Zero();
+    if (iteration > 0 && !(Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved)) {
+      summary.status = NmpcStatus::kModelFailure;
+      return Fallback(summary, x0);
+    }
+    // Feedback: the unconstrained solution is the QP's when no bound binds.
+    qp_.FeedbackUnconstrained(dx0);
+    QpStatus qp_status = QpStatus::kSolved;
+    if (!qp_.InputsWithinBounds()) {
+      summary.constraints_active = true;
+      qp_status = qp_.Solve(dx0);
+    }
+    summary.qp_status = qp_status;
+    summary.qp_iterations += qp_.iterations();
+    ++summary.sqp_iterations;
+    if (qp_status != QpStatus::kSolved) {
+      summary.status = NmpcStatus::kQpFailure;
+      return Fallback(summary, x0);
+    }
+    double norm = 0.0;
+    for (int k = 0; k < options_.horizon; ++k) {
+      norm = std::max({norm, qp_.u(k).cwiseAbs().maxCoeff(),
+                       qp_.x(k + 1).cwiseAbs().maxCoeff()});
+    }
+    summary.step_norm = norm;
+    x_[0] = x0;
+    ApplyStep();
+    if (!std::isfinite(norm)) {
+      summary.status = NmpcStatus::kModelFailure;
+      return Fallback(summary, x0);
+    }
+    if (options_.max_sqp_iterations > 1 && norm <= options_.sqp_tolerance) break;
+    if (iteration + 1 == options_.max_sqp_iterations && options_.max_sqp_iterations > 1) {
+      summary.status = NmpcStatus::kIterationLimit;
+    }
+  }
+  prepared_ = false;
+  summary.input = u_[0];
+  return summary;
+}
+
+}  // namespace proxima
