@@ -40,6 +40,11 @@ proxima_add_test(control_test
     control/structured_qp_test.cc
   DEPENDS proxima::control NLopt::nlopt)
 
+# Its own binary: it replaces the global operator new to count allocations.
+proxima_add_test(nmpc_test
+  SOURCES control/nonlinear_mpc_test.cc
+  DEPENDS proxima::control NLopt::nlopt)
+
 proxima_add_test(datasets_test
   SOURCES
     datasets/csv_log_test.cc
@@ -47,7 +52,9 @@ proxima_add_test(datasets_test
   DEPENDS proxima::datasets)
 
 proxima_add_test(closed_loop_test
-  SOURCES closed_loop/simulation_test.cc
+  SOURCES
+    closed_loop/nmpc_closed_loop_test.cc
+    closed_loop/simulation_test.cc
   DEPENDS proxima::closed_loop)
 
 if(PROXIMA_BUILD_APPS)

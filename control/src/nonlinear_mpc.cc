@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "proxima/control/position_pid.h"
@@ -53,6 +54,8 @@ NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, double linea
   u_.assign(n, Eigen::Vector4d::Zero());
   lower_.assign(n, Eigen::Vector4d::Zero());
   upper_.assign(n, Eigen::Vector4d::Zero());
+  x_trial_.assign(n + 1, State::Zero());
+  u_trial_.assign(n, Eigen::Vector4d::Zero());
 }
 
 void NonlinearMpc::SetReference(int k, const State& state, double yaw) {
@@ -133,10 +136,43 @@ void NonlinearMpc::Preparation() {
   prepared_ = Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved;
 }
 
-void NonlinearMpc::ApplyStep() {
+double NonlinearMpc::Merit(double alpha, double rho) {
+  const int n = options_.horizon;
+  x_trial_[0] = x_[0];
+  for (int k = 0; k < n; ++k) {
+    x_trial_[k + 1] = x_[k + 1] + alpha * qp_.x(k + 1);
+    u_trial_[k] = u_[k] + alpha * qp_.u(k);
+  }
+  double merit = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const State e = x_trial_[k] - reference_[k];
+    const Eigen::Vector4d de = u_trial_[k] - NominalInputAt(k);
+    merit += 0.5 * (e.dot(options_.state_weight.cwiseProduct(e)) +
+                    de.dot(input_weight_.cwiseProduct(de)));
+    State next;
+    if (!dynamics_.Step(x_trial_[k].data(), u_trial_[k].data(), parameters_.data(),
+                        options_.dt, next.data())) {
+      return std::numeric_limits<double>::infinity();
+    }
+    merit += rho * (next - x_trial_[k + 1]).lpNorm<1>();
+  }
+  const State e = x_trial_[n] - reference_[n];
+  return merit + 0.5 * e.dot(options_.terminal_weight.cwiseProduct(e));
+}
+
+void NonlinearMpc::ApplyStep(bool line_search) {
+  double alpha = 1.0;
+  if (line_search) {
+    double rho = 1.0;
+    for (int k = 1; k <= options_.horizon; ++k) {
+      rho = std::max(rho, 2.0 * qp_.costate(k).cwiseAbs().maxCoeff());
+    }
+    const double current = Merit(0.0, rho);
+    while (alpha > 1e-3 && !(Merit(alpha, rho) < current)) alpha *= 0.5;
+  }
   for (int k = 0; k < options_.horizon; ++k) {
-    x_[k + 1] += qp_.x(k + 1);
-    u_[k] += qp_.u(k);
+    x_[k + 1] += alpha * qp_.x(k + 1);
+    u_[k] += alpha * qp_.u(k);
   }
 }
 
@@ -197,7 +233,7 @@ NmpcSummary NonlinearMpc::Feedback(const State& x0) {
     }
     summary.step_norm = norm;
     x_[0] = x0;
-    ApplyStep();
+    ApplyStep(options_.max_sqp_iterations > 1);
     if (!std::isfinite(norm)) {
       summary.status = NmpcStatus::kModelFailure;
       return Fallback(summary, x0);

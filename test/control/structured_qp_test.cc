@@ -173,7 +173,9 @@ DenseQp Condense(Qp& qp, const Eigen::Matrix<double, 6, 1>& x0) {
 
 TEST(StructuredQp, ConstrainedSolutionMeetsKktAndMatchesADenseSolver) {
   std::mt19937 rng(11);
-  Qp qp(12);
+  QpOptions tight;
+  tight.tolerance = 1e-12;
+  Qp qp(12, tight);
   FillCosts(&qp, &rng);
   for (auto& s : qp.stages()) {
     s.lower = Eigen::Vector4d(-0.5, -0.05, -0.05, -0.2);

@@ -45,7 +45,9 @@ struct NmpcOptions {
   double min_thrust = 0.5;  ///< [m g]
   double max_thrust = 1.5;  ///< [m g]
   double max_tilt = 0.5;    ///< bound on |roll| and |pitch| [rad]
-  double max_yaw_error = 0.5;  ///< bound on |yaw - yaw reference| [rad]
+  /// Bound on |yaw - yaw reference| [rad]: tight, because Table II weighs
+  /// yaw by only 0.04 and the attitude loop turns yaw slowly.
+  double max_yaw_error = 0.05;
   NominalInput nominal_input = NominalInput::kEquilibrium;
   /// SQP iterations per control step: 1 is the real-time iteration; more
   /// iterate until the step is below sqp_tolerance.

@@ -41,7 +41,9 @@ struct NmpcSummary {
 /// solution, linearise the model along it, factorise the unconstrained
 /// Riccati recursion) and a feedback phase (one forward sweep from the new
 /// state; the interior point only when an input bound would be violated).
-/// The least-squares cost makes the Gauss-Newton Hessian exact. All memory
+/// The least-squares cost makes the Gauss-Newton Hessian exact; iterating to
+/// convergence uses a backtracking line search on an l1 merit function. All
+/// memory
 /// is allocated at construction: Preparation() and Feedback() allocate
 /// nothing.
 class NonlinearMpc {
@@ -83,7 +85,10 @@ class NonlinearMpc {
  private:
   void InitializeGuess(const State& x0);
   bool Linearize();  // builds the QP along (x_, u_); false on model failure
-  void ApplyStep();
+  // Takes the QP step: full in real-time mode; iterating, the largest of
+  // 1, 1/2, 1/4, ... that decreases the l1 merit cost + rho |defects|.
+  void ApplyStep(bool line_search);
+  double Merit(double alpha, double rho);
   NmpcSummary Fallback(NmpcSummary summary, const State& x0);
 
   NmpcOptions options_;
@@ -95,6 +100,8 @@ class NonlinearMpc {
   std::vector<State> x_, reference_;
   std::vector<double> reference_yaw_;
   std::vector<Eigen::Vector4d> u_, lower_, upper_;
+  std::vector<State> x_trial_;
+  std::vector<Eigen::Vector4d> u_trial_;
   bool initialized_ = false;
   bool prepared_ = false;
 };

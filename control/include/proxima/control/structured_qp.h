@@ -41,8 +41,10 @@ enum class QpStatus {
 std::string QpStatusName(QpStatus status);
 
 struct QpOptions {
-  int max_iterations = 50;
-  double tolerance = 1e-9;  ///< on the KKT residuals and the duality measure
+  int max_iterations = 100;
+  /// On the KKT residuals and the duality measure, relative to 1 + the
+  /// largest linear term (q, r, b) of the problem.
+  double tolerance = 1e-9;
   bool IsValid(std::string* error) const;
 };
 

@@ -238,8 +238,21 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
     x_[k + 1] = s.A * x_[k] + s.B * u_[k] + s.b;
   }
   for (auto& v : nu_) v.setZero();
+  // The tolerance is relative to the size of the problem's linear terms.
+  double scale = terminal_q_.template lpNorm<Eigen::Infinity>();
+  for (const QpStage<NX, NU>& s : stages_) {
+    scale = std::max({scale, s.q.template lpNorm<Eigen::Infinity>(),
+                      s.r.template lpNorm<Eigen::Infinity>(),
+                      s.b.template lpNorm<Eigen::Infinity>()});
+  }
+  const double tolerance = options_.tolerance * (1.0 + scale);
 
   const StateVector zero = StateVector::Zero();
+  // Mehrotra's corrector can stall (mu cycling at a degenerate bound, e.g.
+  // a yaw with almost no weight); once mu fails to fall by 10 %, the solve
+  // continues with plain centred steps (sigma = 0.1), which always reduce it.
+  double previous_mu = std::numeric_limits<double>::infinity();
+  bool stalled = false;
   for (iterations_ = 0; iterations_ < options_.max_iterations; ++iterations_) {
     ComputeResiduals();
     const double mu = DualityMeasure(0.0);
@@ -250,21 +263,25 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
                            res_x_[k + 1].template lpNorm<Eigen::Infinity>()});
     }
     if (!std::isfinite(residual) || !std::isfinite(mu)) return QpStatus::kNumericalFailure;
-    if (residual <= options_.tolerance && mu <= options_.tolerance) return QpStatus::kSolved;
+    if (residual <= tolerance && mu <= tolerance) return QpStatus::kSolved;
     if (!Factorize(true)) return QpStatus::kNumericalFailure;
+    stalled = stalled || mu > 0.9 * previous_mu;
+    previous_mu = mu;
 
     // Predictor (affine scaling), then Mehrotra's corrector on the same
-    // factorisation.
-    for (int pass = 0; pass < 2; ++pass) {
-      double sigma_mu = 0.0;
-      if (pass == 1) {
+    // factorisation; or one centred step with sigma = 0.1 when stalled.
+    for (int pass = stalled ? 1 : 0; pass < 2; ++pass) {
+      double sigma_mu = 0.1 * mu;
+      if (pass == 0) sigma_mu = 0.0;
+      if (pass == 1 && !stalled) {
         const double mu_affine = DualityMeasure(StepLength());
-        sigma_mu = std::pow(mu_affine / mu, 3) * mu;
+        sigma_mu = std::min(1.0, std::pow(mu_affine / mu, 3)) * mu;
       }
+      const bool corrector = pass == 1 && !stalled;
       for (int k = 0; k < horizon_; ++k) {
         for (int i = 0; i < NU; ++i) {
-          const double cross_lower = pass == 1 ? du_[k][i] * dll_[k][i] : 0.0;
-          const double cross_upper = pass == 1 ? -du_[k][i] * dlu_[k][i] : 0.0;
+          const double cross_lower = corrector ? du_[k][i] * dll_[k][i] : 0.0;
+          const double cross_upper = corrector ? -du_[k][i] * dlu_[k][i] : 0.0;
           res_comp_lower_[k][i] =
               slack_lower_[k][i] * lambda_lower_[k][i] + cross_lower - sigma_mu;
           res_comp_upper_[k][i] =

@@ -1,0 +1,85 @@
+// The NMPCs flying the simulated vehicle: the paper's Section VI outcome
+// for the nominal and the force-based NMPC, and set-point tracking.
+#include <gtest/gtest.h>
+
+#include "proxima/closed_loop/nmpc_outer_loop.h"
+#include "proxima/closed_loop/simulation.h"
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+SimulationOptions Flight(ControllerKind controller, double distance, std::uint64_t seed) {
+  SimulationOptions o;
+  o.controller = controller;
+  o.approach.target_distance = distance;
+  o.mocap.seed = seed;
+  return o;
+}
+
+class OneCentimetre : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(OneCentimetre, ForceNmpcHoldsWithoutContact) {
+  const SimulationResult r = Simulate(Flight(ControllerKind::kForceNmpc, 0.01, GetParam()));
+  EXPECT_EQ(r.summary.contact_time, 0.0);
+  EXPECT_LT(std::abs(r.summary.mean_distance_error), 0.003);
+  EXPECT_LT(r.summary.std_distance_error, 0.003);
+  EXPECT_EQ(r.summary.controller_fallbacks, 0);
+  // Closer to the ceiling, less power holds the vehicle up.
+  EXPECT_LT(r.summary.mean_hold_power, 0.95 * r.summary.mean_hover_power);
+}
+
+TEST_P(OneCentimetre, NominalNmpcIsSuckedUp) {
+  const SimulationSummary s = Simulate(Flight(ControllerKind::kNmpc, 0.01, GetParam())).summary;
+  EXPECT_GT(s.contact_time, 0.5 * (14.0 - s.hold_start));
+  EXPECT_LT(s.mean_distance_error, -0.005);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, OneCentimetre, ::testing::Values(1, 2, 3));
+
+TEST(NmpcClosedLoop, ForceNmpcHoldsAtEveryPaperDistanceAndInputsStayInBounds) {
+  for (double d : {0.16, 0.11, 0.06}) {
+    const SimulationResult r = Simulate(Flight(ControllerKind::kForceNmpc, d, 1));
+    EXPECT_EQ(r.summary.contact_time, 0.0) << d;
+    EXPECT_LT(std::abs(r.summary.mean_distance_error), 0.003) << d;
+    const double mg = 1.4 * kGravity;
+    for (double thrust : r.log.Column("thrust")) {
+      EXPECT_GE(thrust, 0.5 * mg - 1e-6);
+      EXPECT_LE(thrust, 1.5 * mg + 1e-6);
+    }
+  }
+}
+
+TEST(NmpcClosedLoop, TracksALateralSetPointStep) {
+  SimulationOptions o = Flight(ControllerKind::kNmpc, 0.3, 1);
+  o.plant.proximity.ceiling_model = CeilingModel::kNone;
+  o.duration = 6.0;
+  const double hover_z = o.plant.ceiling_height - o.plant.vehicle.top_offset - 0.5;
+  auto reference = [hover_z](double t) {
+    PositionReference r;
+    r.position = {t >= 1.0 ? 0.5 : 0.0, t >= 1.0 ? -0.3 : 0.0, hover_z};
+    return r;
+  };
+  o.approach.start_distance = 0.5;
+  o.approach.target_distance = 0.49;  // (unused by this reference)
+  NmpcOuterLoop nmpc(o.nmpc, o.estimator, 1.4, 0.0, reference, false, 0.0);
+  const SimulationResult r = Simulate(o, &nmpc);
+  const auto& t = r.log.Column("t");
+  const auto& x = r.log.Column("x_true");
+  const auto& y = r.log.Column("y_true");
+  const auto& z = r.log.Column("z_true");
+  double overshoot = 0.0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    overshoot = std::max(overshoot, x[k] - 0.5);
+    if (t[k] > 4.0) {
+      EXPECT_NEAR(x[k], 0.5, 0.02) << t[k];
+      EXPECT_NEAR(y[k], -0.3, 0.02) << t[k];
+      EXPECT_NEAR(z[k], hover_z, 0.02) << t[k];
+    }
+  }
+  EXPECT_LT(overshoot, 0.1);
+  EXPECT_EQ(nmpc.nmpc_failures(), 0);
+}
+
+}  // namespace
+}  // namespace proxima

@@ -1,0 +1,221 @@
+#include "proxima/control/nonlinear_mpc.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+#include <nlopt.hpp>
+
+#include "proxima/models/constants.h"
+
+// Counts heap allocations in this test binary (for the no-allocation test).
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace proxima {
+namespace {
+
+using State = NonlinearMpc::State;
+constexpr double kMass = 1.4;
+
+State StateOf(double x, double y, double z, double vx = 0, double vy = 0, double vz = 0) {
+  State s;
+  s << x, y, z, vx, vy, vz;
+  return s;
+}
+
+// The NMPC's NLP in single-shooting form, solved by NLopt's SLSQP: an
+// independent solve of the same problem.
+struct ShootingProblem {
+  NmpcOptions options;
+  State x0, reference;
+  Eigen::Vector3d force;
+  DiscreteDynamics<ForceParameterizedModel> dynamics;
+  Eigen::Matrix<double, 5, 1> p;
+  Eigen::Vector4d r_weight, nominal;
+
+  double Evaluate(const double* u, double* gradient) const {
+    const int n = options.horizon;
+    std::vector<State> x(n + 1);
+    std::vector<DiscreteDynamics<ForceParameterizedModel>::Jacobians> jac(n);
+    x[0] = x0;
+    double cost = 0.5 * (x[0] - reference).dot(options.state_weight.cwiseProduct(x[0] - reference));
+    for (int k = 0; k < n; ++k) {
+      dynamics.Linearize(x[k].data(), u + 4 * k, p.data(), options.dt, x[k + 1].data(), &jac[k]);
+      const Eigen::Map<const Eigen::Vector4d> uk(u + 4 * k);
+      cost += 0.5 * (uk - nominal).dot(r_weight.cwiseProduct(uk - nominal));
+      const auto& w = k + 1 < n + 1 && k + 1 < n ? options.state_weight : options.terminal_weight;
+      cost += 0.5 * (x[k + 1] - reference).dot(w.cwiseProduct(x[k + 1] - reference));
+    }
+    if (gradient) {
+      State lambda = options.terminal_weight.cwiseProduct(x[n] - reference);
+      for (int k = n - 1; k >= 0; --k) {
+        const Eigen::Map<const Eigen::Vector4d> uk(u + 4 * k);
+        Eigen::Map<Eigen::Vector4d>(gradient + 4 * k) =
+            r_weight.cwiseProduct(uk - nominal) + jac[k].input.transpose() * lambda;
+        lambda = jac[k].state.transpose() * lambda;
+        if (k > 0) lambda += options.state_weight.cwiseProduct(x[k] - reference);
+      }
+    }
+    return cost;
+  }
+};
+
+TEST(NonlinearMpc, ConvergedSqpEqualsAnIndependentNlpSolve) {
+  NmpcOptions o;
+  o.horizon = 12;
+  o.dt = 0.02;
+  o.max_sqp_iterations = 300;
+  // Table II's yaw weight (0.04) makes the Gauss-Newton steps in yaw huge and
+  // the line search slow; the oracle is about the solution, so weigh yaw 1.
+  o.input_weight[3] = 1.0;
+  o.sqp_tolerance = 1e-9;
+  o.qp.tolerance = 1e-12;
+  o.nominal_input = NominalInput::kHover;
+  NonlinearMpc mpc(o, kMass);
+  const State x0 = StateOf(0.4, -0.3, 0.0, 0.2, 0.0, -0.5);
+  const State reference = StateOf(0.0, 0.0, 1.5);
+  const Eigen::Vector3d force(0.3, -0.2, 0.8);
+  mpc.SetSetpoint(reference, 0.2);
+  mpc.SetForce(force);
+  const NmpcSummary s = mpc.Feedback(x0);
+  ASSERT_EQ(s.status, NmpcStatus::kSolved)
+      << NmpcStatusName(s.status) << " after " << s.sqp_iterations << " iterations, step "
+      << s.step_norm << ", qp " << QpStatusName(s.qp_status);
+  EXPECT_TRUE(s.constraints_active);
+
+  ShootingProblem nlp{o, x0, reference, force, DiscreteDynamics<ForceParameterizedModel>(), {}, {}, {}};
+  nlp.p << kMass, 0.0, force;
+  nlp.r_weight = o.InputWeightInInputOrder();
+  nlp.r_weight[0] /= std::pow(kMass * kGravity, 2);
+  nlp.nominal << kMass * kGravity, 0.0, 0.0, 0.2;
+  const int m = 4 * o.horizon;
+  nlopt::opt opt(nlopt::LD_SLSQP, m);
+  std::vector<double> lb(m), ub(m), u(m);
+  for (int k = 0; k < o.horizon; ++k) {
+    const Eigen::Vector4d lo = mpc.InputLower(k), hi = mpc.InputUpper(k);
+    for (int i = 0; i < 4; ++i) {
+      lb[4 * k + i] = lo[i];
+      ub[4 * k + i] = hi[i];
+      u[4 * k + i] = std::clamp(nlp.nominal[i], lo[i], hi[i]);
+    }
+  }
+  opt.set_lower_bounds(lb);
+  opt.set_upper_bounds(ub);
+  opt.set_min_objective(
+      [](unsigned, const double* x, double* grad, void* data) {
+        return static_cast<ShootingProblem*>(data)->Evaluate(x, grad);
+      },
+      &nlp);
+  opt.set_ftol_rel(1e-15);
+  opt.set_xtol_rel(1e-12);
+  opt.set_maxeval(3000);
+  double value = 0.0;
+  opt.optimize(u, value);
+  std::vector<double> ours(m);
+  for (int k = 0; k < o.horizon; ++k) {
+    for (int i = 0; i < 4; ++i) ours[4 * k + i] = mpc.PlannedInput(k)[i];
+  }
+  EXPECT_LE(nlp.Evaluate(ours.data(), nullptr), value + 1e-9 * std::abs(value));
+  for (int j = 0; j < m; ++j) EXPECT_NEAR(ours[j], u[j], 1e-5) << j;
+  // The planned states are the model's rollout of the planned inputs.
+  State x = x0;
+  const DiscreteDynamics<ForceParameterizedModel> dynamics;
+  for (int k = 0; k < o.horizon; ++k) {
+    State next;
+    ASSERT_TRUE(dynamics.Step(x.data(), mpc.PlannedInput(k).data(), nlp.p.data(), o.dt, next.data()));
+    x = next;
+    EXPECT_LE((x - mpc.PredictedState(k + 1)).norm(), 1e-8) << k;
+  }
+}
+
+TEST(NonlinearMpc, RespectsInputBoundsFarFromTheReference) {
+  NonlinearMpc mpc(NmpcOptions(), kMass);
+  mpc.SetSetpoint(StateOf(3.0, -2.0, 4.0), 0.0);
+  const NmpcSummary s = mpc.Feedback(StateOf(0, 0, 0));
+  ASSERT_EQ(s.status, NmpcStatus::kSolved);
+  EXPECT_TRUE(s.constraints_active);
+  for (int k = 0; k < mpc.horizon(); ++k) {
+    const Eigen::Vector4d u = mpc.PlannedInput(k);
+    EXPECT_LE(u[0], 1.5 * kMass * kGravity + 1e-9);
+    EXPECT_GE(u[0], 0.5 * kMass * kGravity - 1e-9);
+    EXPECT_LE(std::abs(u[1]), 0.5 + 1e-9);
+    EXPECT_LE(std::abs(u[2]), 0.5 + 1e-9);
+    EXPECT_LE(std::abs(u[3]), 0.5 + 1e-9);
+  }
+  EXPECT_NEAR(s.input[0], 1.5 * kMass * kGravity, 1e-6);  // climbing flat out
+}
+
+TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {
+  NonlinearMpc mpc(NmpcOptions(), kMass);
+  const Eigen::Vector3d force(0.5, 0.0, 1.2);
+  mpc.SetSetpoint(StateOf(0, 0, 1), 0.0);
+  mpc.SetForce(force);
+  NmpcSummary s;
+  for (int k = 0; k < 5; ++k) {
+    s = mpc.Feedback(StateOf(0, 0, 1));
+    mpc.Preparation();
+  }
+  const Eigen::Vector3d thrust(0, 0, kMass * kGravity);
+  EXPECT_NEAR(s.input[0], (thrust - force).norm(), 1e-6);
+  EXPECT_NEAR(s.input[2], -std::atan2(0.5, kMass * kGravity - 1.2), 1e-6);  // pitch back
+}
+
+TEST(NonlinearMpc, RealTimeStepsAllocateNothing) {
+  NonlinearMpc mpc(NmpcOptions(), kMass);
+  mpc.SetSetpoint(StateOf(0.5, 0.2, 1.2), 0.1);
+  State x = StateOf(0, 0, 1);
+  mpc.Feedback(x);  // first step: initialisation may allocate
+  mpc.Preparation();
+  const long before = g_allocations.load();
+  for (int k = 0; k < 50; ++k) {
+    x += 0.01 * StateOf(0.1, 0.0, 0.05);
+    mpc.SetForce(Eigen::Vector3d(0.0, 0.0, 0.01 * k));
+    const NmpcSummary s = mpc.Feedback(x);
+    ASSERT_NE(s.status, NmpcStatus::kQpFailure);
+    mpc.Preparation();
+  }
+  mpc.SetSetpoint(StateOf(5, 5, 5), 0.0);  // drive the input bounds active
+  mpc.Preparation();
+  EXPECT_TRUE(mpc.Feedback(x).constraints_active);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(NonlinearMpc, BadStatesAreReportedAndGetTheFallback) {
+  NonlinearMpc mpc(NmpcOptions(), kMass);
+  mpc.SetSetpoint(StateOf(0, 0, 1), 0.0);
+  mpc.Feedback(StateOf(0, 0, 1));
+  State bad = StateOf(0, 0, 1);
+  bad[2] = std::nan("");
+  const NmpcSummary s = mpc.Feedback(bad);
+  EXPECT_EQ(s.status, NmpcStatus::kModelFailure);
+  EXPECT_TRUE(s.fallback_used);
+  EXPECT_TRUE(s.input.allFinite());
+  EXPECT_NEAR(s.input[0], kMass * kGravity, 0.5);
+  // And it recovers on the next good state.
+  EXPECT_EQ(mpc.Feedback(StateOf(0, 0, 1)).status, NmpcStatus::kSolved);
+}
+
+TEST(NmpcOptions, RejectsBadOptionsAndMass) {
+  NmpcOptions o;
+  o.min_thrust = 2.0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("min_thrust"), std::string::npos);
+  EXPECT_THROW(NonlinearMpc(o, kMass), std::invalid_argument);
+  EXPECT_THROW(NonlinearMpc(NmpcOptions(), -1.0), std::invalid_argument);
+  EXPECT_EQ(PaperNmpcOptions().state_weight[2], 10.0);
+  EXPECT_EQ(PaperNmpcOptions().nominal_input, NominalInput::kHover);
+}
+
+}  // namespace
+}  // namespace proxima
