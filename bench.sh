@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds (installing what is missing) and runs the benchmarks: per-step
-# solve times of the estimators (median, p99, max over a simulated flight).
+# times of the NMPC real-time iteration and of the estimators (median and
+# spread over repetitions; p99 and max over a simulated flight).
 set -euo pipefail
 cd "$(dirname "$0")"
 ./build.sh
+./build/test/benchmarks/nmpc_benchmark "$@"
 ./build/test/benchmarks/estimator_benchmark "$@"

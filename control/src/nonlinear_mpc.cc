@@ -96,7 +96,7 @@ bool NonlinearMpc::Linearize() {
   for (int k = 0; k < options_.horizon; ++k) {
     QpStage<6, 4>& s = stages[k];
     State next;
-    if (!dynamics_.Linearize(x_[k].data(), u_[k].data(), parameters_.data(), options_.dt,
+    if (!dynamics_.LinearizeStateInput(x_[k].data(), u_[k].data(), parameters_.data(), options_.dt,
                              next.data(), &jac)) {
       return false;
     }

@@ -233,3 +233,30 @@ TEST(CliEstimate, SmoothModeWritesEveryStep) {
 
 }  // namespace
 }  // namespace proxima
+
+namespace proxima {
+namespace {
+
+TEST(CliSimulate, ForceNmpcHoldsOneCentimetreBelowTheCeilingAndReportsSolveTimes) {
+  const std::string log = TempPath("force_nmpc.csv");
+  const CommandResult run =
+      Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 -o " + log);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("ceiling contact  0.00 s in total; ended stuck: no"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("NMPC step        median"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("MHE step         median"), std::string::npos) << run.output;
+  const FlightLog flight = ReadCsvLog(log);
+  EXPECT_TRUE(flight.HasColumn("fz_est"));
+  EXPECT_EQ(flight.Metadata("controller"), "force-nmpc");
+}
+
+TEST(CliSimulate, NmpcOptionsAreChecked) {
+  EXPECT_EQ(Proxima("simulate --controller mpc").exit_code, 2);
+  EXPECT_EQ(Proxima("simulate --controller nmpc --r-order diagonal").exit_code, 2);
+  EXPECT_EQ(Proxima("simulate --controller nmpc --sqp-iterations 0").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace proxima

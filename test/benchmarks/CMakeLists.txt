@@ -3,3 +3,6 @@ find_package(benchmark REQUIRED)
 add_executable(estimator_benchmark estimator_benchmark.cc)
 target_link_libraries(estimator_benchmark PRIVATE proxima::estimation proxima::closed_loop
                       benchmark::benchmark)
+
+add_executable(nmpc_benchmark nmpc_benchmark.cc)
+target_link_libraries(nmpc_benchmark PRIVATE proxima::control benchmark::benchmark)

@@ -29,7 +29,7 @@ bool MarginalizeFirstNode(
   constexpr int rows = nx + ny + nx, cols = nx + nu + nx + 1;
   typename DiscreteDynamics<Model>::Jacobians d;
   double predicted[nx];
-  if (!dynamics.Linearize(x0, u0, parameters, dt, predicted, &d)) return false;
+  if (!dynamics.LinearizeStateInput(x0, u0, parameters, dt, predicted, &d)) return false;
   const Eigen::Map<const Eigen::Matrix<double, nx, 1>> x(x0);
   const Eigen::Map<const Eigen::Matrix<double, nu, 1>> u(u0);
 

@@ -94,7 +94,7 @@ class BasicEkfObserver {
   bool Predict(double dt) {
     typename DiscreteDynamics<Model>::Jacobians d;
     Eigen::Matrix<double, kNx, 1> next;
-    if (!dynamics_.Linearize(x_.data(), input_.data(), parameters_.data(), dt,
+    if (!dynamics_.LinearizeStateInput(x_.data(), input_.data(), parameters_.data(), dt,
                              next.data(), &d)) {
       return false;
     }

@@ -375,7 +375,7 @@ BasicMovingHorizonEstimator<Model>::NewestCovariance() const {
     typename DiscreteDynamics<Model>::Jacobians d;
     double predicted[kNx];
     Eigen::Matrix<double, kNx, nz> jz;  // d r / d z_k (unweighted: -[A B])
-    if (dynamics_.Linearize(node.x, node.u, parameters_.data(), node.data.dt_next,
+    if (dynamics_.LinearizeStateInput(node.x, node.u, parameters_.data(), node.data.dt_next,
                             predicted, &d)) {
       jz << -d.state, -d.input;
     } else {

@@ -106,7 +106,7 @@ class ProcessResidual
     typename DiscreteDynamics<Model>::Jacobians d;
     const bool ok =
         need_jacobians
-            ? dynamics_->Linearize(x, u, parameters_, node_->dt_next, predicted, &d)
+            ? dynamics_->LinearizeStateInput(x, u, parameters_, node_->dt_next, predicted, &d)
             : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted);
     if (!ok) return false;
     for (int i = 0; i < kNx; ++i) residuals[i] = w[i] * (x_next[i] - predicted[i]);

@@ -275,26 +275,32 @@ struct DiscreteJacobians {
 };
 
 /// Evaluates an integrator's discrete map and its Jacobians with respect to
-/// the state, the input and the parameters (forward-mode Jets through Step).
-template <class Integrator, class Model = typename std::decay_t<
-                                decltype(std::declval<Integrator>().model())>>
+/// the state, the input and (when kWithParameters) the parameters, by
+/// forward-mode Jets through Step. Without parameters the Jets are smaller
+/// and jacobians->parameter is left as it was: what the estimators and the
+/// controller need.
+template <bool kWithParameters = true, class Integrator,
+          class Model = typename std::decay_t<decltype(std::declval<Integrator>().model())>>
 bool Linearize(const Integrator& integrator, const double* x, const double* u,
                const double* p, double dt, double* x_next,
                DiscreteJacobians<Model::kNumStates, Model::kNumInputs,
                                  Model::kNumParameters>* jacobians) {
   constexpr int nx = Model::kNumStates, nu = Model::kNumInputs,
                 np = Model::kNumParameters;
-  using Jet = ceres::Jet<double, nx + nu + np>;
+  constexpr int nd = nx + nu + (kWithParameters ? np : 0);
+  using Jet = ceres::Jet<double, nd>;
   Jet xj[nx], uj[nu], pj[np], yj[nx];
   for (int i = 0; i < nx; ++i) xj[i] = Jet(x[i], i);
   for (int i = 0; i < nu; ++i) uj[i] = Jet(u[i], nx + i);
-  for (int i = 0; i < np; ++i) pj[i] = Jet(p[i], nx + nu + i);
+  for (int i = 0; i < np; ++i) pj[i] = kWithParameters ? Jet(p[i], (nx + nu + i) % nd) : Jet(p[i]);
   if (!integrator.Step(xj, uj, pj, dt, yj)) return false;
   for (int i = 0; i < nx; ++i) {
     x_next[i] = yj[i].a;
     jacobians->state.row(i) = yj[i].v.template head<nx>().transpose();
     jacobians->input.row(i) = yj[i].v.template segment<nu>(nx).transpose();
-    jacobians->parameter.row(i) = yj[i].v.template tail<np>().transpose();
+    if constexpr (kWithParameters) {
+      jacobians->parameter.row(i) = yj[i].v.template tail<np>().transpose();
+    }
   }
   return true;
 }
@@ -324,11 +330,20 @@ class DiscreteDynamics {
                                          : gl4_.Step(x, u, p, dt, x_next);
   }
 
+  /// x_next and its Jacobians with respect to x, u and p.
   bool Linearize(const double* x, const double* u, const double* p, double dt,
                  double* x_next, Jacobians* jacobians) const {
     return kind_ == IntegratorKind::kRk4
-               ? proxima::Linearize(rk4_, x, u, p, dt, x_next, jacobians)
-               : proxima::Linearize(gl4_, x, u, p, dt, x_next, jacobians);
+               ? proxima::Linearize<true>(rk4_, x, u, p, dt, x_next, jacobians)
+               : proxima::Linearize<true>(gl4_, x, u, p, dt, x_next, jacobians);
+  }
+
+  /// x_next and its Jacobians with respect to x and u only (cheaper).
+  bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
+                           double* x_next, Jacobians* jacobians) const {
+    return kind_ == IntegratorKind::kRk4
+               ? proxima::Linearize<false>(rk4_, x, u, p, dt, x_next, jacobians)
+               : proxima::Linearize<false>(gl4_, x, u, p, dt, x_next, jacobians);
   }
 
   IntegratorKind kind() const { return kind_; }

@@ -1,0 +1,137 @@
+// Cost of the NMPC's real-time iteration on the paper's problem (N = 40,
+// 10 ms, GL4 with 2 steps): the whole step (preparation + feedback), the
+// feedback phase alone, and its parts. Manual timing per step; Google
+// Benchmark's repetitions give the median and spread.
+#include <chrono>
+
+#include <benchmark/benchmark.h>
+
+#include "proxima/control/nonlinear_mpc.h"
+#include "proxima/control/structured_qp.h"
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+using State = NonlinearMpc::State;
+
+// A hover 1 cm below the ceiling with the force estimate changing a little
+// every step, and the state wandering as a real one does.
+struct Scenario {
+  NonlinearMpc mpc{NmpcOptions(), 1.4};
+  State x = State::Zero();
+  int k = 0;
+  Scenario() {
+    State reference = State::Zero();
+    reference[2] = 2.37;
+    x[2] = 2.37;
+    mpc.SetSetpoint(reference, 0.0);
+    mpc.SetForce(Eigen::Vector3d(0.0, 0.0, 1.2));
+    mpc.Feedback(x);
+    mpc.Preparation();
+  }
+  void Perturb() {
+    ++k;
+    x[0] = 1e-3 * std::sin(0.3 * k);
+    x[2] = 2.37 + 1e-3 * std::cos(0.2 * k);
+    x[5] = 5e-3 * std::sin(0.5 * k);
+    mpc.SetForce(Eigen::Vector3d(0.0, 0.0, 1.2 + 0.01 * std::sin(0.1 * k)));
+  }
+};
+
+double Since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void BM_NmpcRtiStep(benchmark::State& state) {
+  Scenario s;
+  for (auto _ : state) {
+    s.Perturb();
+    const auto start = std::chrono::steady_clock::now();
+    s.mpc.Preparation();
+    const NmpcSummary summary = s.mpc.Feedback(s.x);
+    state.SetIterationTime(Since(start));
+    benchmark::DoNotOptimize(summary.input.data());
+  }
+}
+BENCHMARK(BM_NmpcRtiStep)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+void BM_NmpcPreparation(benchmark::State& state) {
+  Scenario s;
+  for (auto _ : state) {
+    s.Perturb();
+    const auto start = std::chrono::steady_clock::now();
+    s.mpc.Preparation();
+    state.SetIterationTime(Since(start));
+    s.mpc.Feedback(s.x);
+  }
+}
+BENCHMARK(BM_NmpcPreparation)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+void BM_NmpcFeedback(benchmark::State& state) {
+  Scenario s;
+  for (auto _ : state) {
+    s.Perturb();
+    s.mpc.Preparation();
+    const auto start = std::chrono::steady_clock::now();
+    const NmpcSummary summary = s.mpc.Feedback(s.x);
+    state.SetIterationTime(Since(start));
+    benchmark::DoNotOptimize(summary.input.data());
+  }
+}
+BENCHMARK(BM_NmpcFeedback)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// The feedback when an input bound binds (the interior point runs).
+void BM_NmpcFeedbackConstrained(benchmark::State& state) {
+  Scenario s;
+  State far = State::Zero();
+  far[2] = 4.0;
+  s.mpc.SetSetpoint(far, 0.0);
+  for (auto _ : state) {
+    s.Perturb();
+    s.mpc.Preparation();
+    const auto start = std::chrono::steady_clock::now();
+    const NmpcSummary summary = s.mpc.Feedback(s.x);
+    state.SetIterationTime(Since(start));
+    if (!summary.constraints_active) state.SkipWithError("bounds were not active");
+  }
+}
+BENCHMARK(BM_NmpcFeedbackConstrained)->UseManualTime()->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)->ReportAggregatesOnly(true);
+
+// Parts of the preparation: one interval's GL4 sensitivities, and the
+// Riccati factorisation of the whole horizon.
+void BM_Gl4Sensitivities(benchmark::State& state) {
+  const DiscreteDynamics<ForceParameterizedModel> dynamics;
+  State x = State::Zero();
+  const Eigen::Vector4d u(14.0, 0.01, -0.02, 0.0);
+  Eigen::Matrix<double, 5, 1> p;
+  p << 1.4, 0.0, 0.0, 0.0, 1.2;
+  DiscreteDynamics<ForceParameterizedModel>::Jacobians jac;
+  State next;
+  for (auto _ : state) {
+    dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.01, next.data(), &jac);
+    benchmark::DoNotOptimize(jac.state.data());
+  }
+}
+BENCHMARK(BM_Gl4Sensitivities)->Unit(benchmark::kMicrosecond);
+
+void BM_RiccatiFactorization(benchmark::State& state) {
+  Scenario s;
+  StructuredQpSolver<6, 4> qp(40);
+  for (auto& stage : qp.stages()) {
+    stage.Q = Eigen::Matrix<double, 6, 1>::Constant(10.0).asDiagonal();
+    stage.B.setRandom();
+  }
+  qp.terminal_Q().setIdentity();
+  for (auto _ : state) benchmark::DoNotOptimize(qp.PrepareUnconstrained());
+}
+BENCHMARK(BM_RiccatiFactorization)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace proxima
+
+BENCHMARK_MAIN();
