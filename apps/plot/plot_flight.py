@@ -75,8 +75,9 @@ def main():
     ax = axes[1][0]
     if "fz_true" in c:
         ax.plot(t, c["fz_true"], label="true $F_z$", color="k")
-    if "fz" in c:
-        ax.plot(t, c["fz"], label="estimated $F_z$", color="tab:green")
+    estimate = c.get("fz_est") or c.get("fz")
+    if estimate and not all(math.isnan(v) for v in estimate):
+        ax.plot(t, estimate, label="estimated $F_z$ (MHE)", color="tab:green")
     ax.set_ylabel("external force [N]")
     ax.set_xlabel("time [s]")
     ax.legend(loc="upper left")
