@@ -44,6 +44,8 @@ proxima_add_test(control_test
 proxima_add_test(nmpc_test
   SOURCES control/nonlinear_mpc_test.cc
   DEPENDS proxima::control NLopt::nlopt)
+# GCC cannot see that the replaced new and delete match.
+target_compile_options(nmpc_test PRIVATE -Wno-mismatched-new-delete)
 
 proxima_add_test(datasets_test
   SOURCES

@@ -9,15 +9,6 @@
 #include "proxima/models/constants.h"
 
 namespace proxima {
-namespace {
-
-IntegratorOptions StepsPerInterval(int steps) {
-  IntegratorOptions o;
-  o.steps_per_interval = steps;
-  return o;
-}
-
-}  // namespace
 
 const char* NmpcStatusName(NmpcStatus status) {
   switch (status) {
@@ -36,7 +27,7 @@ const char* NmpcStatusName(NmpcStatus status) {
 NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, double linear_drag)
     : options_(options),
       mass_(mass),
-      dynamics_(options.integrator, StepsPerInterval(options.integrator_steps)),
+      dynamics_(options.integrator, IntegratorOptions::WithSteps(options.integrator_steps)),
       qp_(std::max(options.horizon, 1), options.qp) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);

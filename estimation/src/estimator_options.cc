@@ -119,9 +119,7 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
 }
 
 IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options) {
-  IntegratorOptions integrator;
-  integrator.steps_per_interval = options.integrator_steps;
-  return integrator;
+  return IntegratorOptions::WithSteps(options.integrator_steps);
 }
 
 void CheckEstimatorSetup(const EstimatorOptions& options,

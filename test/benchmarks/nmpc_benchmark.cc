@@ -43,43 +43,43 @@ double Since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Times `timed` after `untimed` once per benchmark iteration.
+template <class Untimed, class Timed>
+void TimePhase(benchmark::State& state, Untimed untimed, Timed timed) {
+  for (auto _ : state) {
+    untimed();
+    const auto start = std::chrono::steady_clock::now();
+    timed();
+    state.SetIterationTime(Since(start));
+  }
+}
+
 void BM_NmpcRtiStep(benchmark::State& state) {
   Scenario s;
-  for (auto _ : state) {
-    s.Perturb();
-    const auto start = std::chrono::steady_clock::now();
+  TimePhase(state, [&] { s.Perturb(); }, [&] {
     s.mpc.Preparation();
-    const NmpcSummary summary = s.mpc.Feedback(s.x);
-    state.SetIterationTime(Since(start));
-    benchmark::DoNotOptimize(summary.input.data());
-  }
+    benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data());
+  });
 }
 BENCHMARK(BM_NmpcRtiStep)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
 void BM_NmpcPreparation(benchmark::State& state) {
   Scenario s;
-  for (auto _ : state) {
-    s.Perturb();
-    const auto start = std::chrono::steady_clock::now();
-    s.mpc.Preparation();
-    state.SetIterationTime(Since(start));
+  TimePhase(state, [&] {
     s.mpc.Feedback(s.x);
-  }
+    s.Perturb();
+  }, [&] { s.mpc.Preparation(); });
 }
 BENCHMARK(BM_NmpcPreparation)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
 void BM_NmpcFeedback(benchmark::State& state) {
   Scenario s;
-  for (auto _ : state) {
+  TimePhase(state, [&] {
     s.Perturb();
     s.mpc.Preparation();
-    const auto start = std::chrono::steady_clock::now();
-    const NmpcSummary summary = s.mpc.Feedback(s.x);
-    state.SetIterationTime(Since(start));
-    benchmark::DoNotOptimize(summary.input.data());
-  }
+  }, [&] { benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data()); });
 }
 BENCHMARK(BM_NmpcFeedback)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ReportAggregatesOnly(true);
@@ -90,14 +90,12 @@ void BM_NmpcFeedbackConstrained(benchmark::State& state) {
   State far = State::Zero();
   far[2] = 4.0;
   s.mpc.SetSetpoint(far, 0.0);
-  for (auto _ : state) {
+  TimePhase(state, [&] {
     s.Perturb();
     s.mpc.Preparation();
-    const auto start = std::chrono::steady_clock::now();
-    const NmpcSummary summary = s.mpc.Feedback(s.x);
-    state.SetIterationTime(Since(start));
-    if (!summary.constraints_active) state.SkipWithError("bounds were not active");
-  }
+  }, [&] {
+    if (!s.mpc.Feedback(s.x).constraints_active) state.SkipWithError("bounds were not active");
+  });
 }
 BENCHMARK(BM_NmpcFeedbackConstrained)->UseManualTime()->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)->ReportAggregatesOnly(true);

@@ -32,6 +32,12 @@ struct IntegratorOptions {
   double newton_tolerance = 1e-12;
 
   bool IsValid(std::string* error) const;
+  /// Default options with `steps` integration steps per interval.
+  static IntegratorOptions WithSteps(int steps) {
+    IntegratorOptions o;
+    o.steps_per_interval = steps;
+    return o;
+  }
 };
 
 /// Copies a step's result out; false (and nothing copied) if it is not finite.
