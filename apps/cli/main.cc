@@ -19,6 +19,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "proxima 0.1.0");
   const std::vector<Command> commands = {AddSimulateCommand(&app),
                                          AddEstimateCommand(&app)};
+  auto fail = [](int code, const char* what) {
+    std::fprintf(stderr, "proxima: error: %s\n", what);
+    if (code == kExitUsage) std::fprintf(stderr, "Run with --help for usage.\n");
+    return code;
+  };
   try {
     app.parse(argc, argv);
     for (const Command& command : commands) {
@@ -31,21 +36,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "proxima: error: %s\n", e.what());
-    std::fprintf(stderr, "Run with --help for usage.\n");
-    return kExitUsage;
+    return fail(kExitUsage, e.what());
   } catch (const proxima::LogFormatError& e) {
-    std::fprintf(stderr, "proxima: error: %s\n", e.what());
-    return kExitBadInput;
+    return fail(kExitBadInput, e.what());
   } catch (const InputFileError& e) {
-    std::fprintf(stderr, "proxima: error: %s\n", e.what());
-    return kExitBadInput;
+    return fail(kExitBadInput, e.what());
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "proxima: error: %s\n", e.what());
-    return kExitUsage;
+    return fail(kExitUsage, e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "proxima: error: %s\n", e.what());
-    return kExitFailure;
+    return fail(kExitFailure, e.what());
   }
   return kExitOk;
 }
