@@ -126,12 +126,14 @@ class GaussLegendre4 {
     // For a model linear in the state, dG/dK depends on (u, p, h) only: one
     // factorisation serves every step of the interval.
     StageLu lu;
+    StageMatrix inverse;  // (dG/dK)^-1 for the sensitivities (Jets only)
     bool factorised = false;
     for (int s = 0; s < options_.steps_per_interval; ++s) {
       double x0[n];
       for (int i = 0; i < n; ++i) x0[i] = ScalarPart(xs[i]);
       StageVector k;
-      if (IsLinearInState<Model>::value && factorised) {
+      const bool reuse = IsLinearInState<Model>::value && factorised;
+      if (reuse) {
         if (!LinearStages(x0, u0, p0, h, lu, &k)) return false;
       } else if (!SolveStages(x0, u0, p0, h, &k, &lu)) {
         return false;
@@ -141,7 +143,10 @@ class GaussLegendre4 {
       if constexpr (std::is_same_v<T, double>) {
         for (int i = 0; i < 2 * n; ++i) kt[i] = k[i];
       } else {
-        if (!ImplicitFunctionStep(xs, u, p, h, k, lu, kt)) return false;
+        // An explicit inverse applied by small fixed-size products is
+        // cheaper here than triangular solves with many right-hand sides.
+        if (!reuse) inverse = lu.inverse();
+        if (!ImplicitFunctionStep(xs, u, p, h, k, inverse, kt)) return false;
       }
       for (int i = 0; i < n; ++i) xs[i] += h * 0.5 * (kt[i] + kt[n + i]);
     }
@@ -245,7 +250,7 @@ class GaussLegendre4 {
   // K_T = K* - (dG/dK)^-1 G(K*, x_T, u_T, p_T): exact first derivatives.
   template <typename T>
   bool ImplicitFunctionStep(const T* x, const T* u, const T* p, double h,
-                            const StageVector& k, const StageLu& lu, T* kt) const {
+                            const StageVector& k, const StageMatrix& inverse, T* kt) const {
     constexpr int nd = decltype(ScalarDerivatives(std::declval<T>()))::RowsAtCompileTime;
     StageVector value;
     Eigen::Matrix<double, 2 * n_, nd> derivative;
@@ -259,8 +264,8 @@ class GaussLegendre4 {
         derivative.row(i * n_ + r) = g.v.transpose();
       }
     }
-    const StageVector value_step = lu.solve(value);
-    const Eigen::Matrix<double, 2 * n_, nd> derivative_step = lu.solve(derivative);
+    const StageVector value_step = inverse.lazyProduct(value);
+    const Eigen::Matrix<double, 2 * n_, nd> derivative_step = inverse.lazyProduct(derivative);
     for (int r = 0; r < 2 * n_; ++r) {
       kt[r].a = k[r] - value_step[r];
       kt[r].v = -derivative_step.row(r).transpose();
