@@ -106,6 +106,10 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
   const std::vector<double>& t = log.Column("t");
   bool has_truth = true;
   for (const char* c : kTruthColumns) has_truth = has_truth && log.HasColumn(c);
+  std::vector<const std::vector<double>*> true_force;
+  if (has_truth) {
+    for (const char* c : kTruthColumns) true_force.push_back(&log.Column(c));
+  }
 
   const std::vector<size_t> rows = SelectRows(t, options.rate);
   auto measurement = [&](size_t r) {
@@ -114,7 +118,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
     return y;
   };
   auto truth = [&](size_t r, double* out) {
-    for (int i = 0; i < 3; ++i) out[i] = has_truth ? log.Column(kTruthColumns[i])[r] : 0.0;
+    for (int i = 0; i < 3; ++i) out[i] = has_truth ? (*true_force[i])[r] : 0.0;
   };
   const Eigen::VectorXd parameters = Eigen::Vector2d(options.mass, options.linear_drag);
 
