@@ -1,22 +1,15 @@
 #!/usr/bin/env bash
-# README command 1: installs what is missing, builds, and flies the paper's
-# ceiling experiment at 1 cm below the ceiling with the PID baseline, the
-# nominal NMPC and the Force-NMPC (plus PID at 16 cm), then estimates the
-# external force on the PID flight offline. Logs, estimates and figures go
-# to out/.
+# README command 1: installs what is missing, builds, and runs the paper's
+# Section VI experiment: PID, nominal NMPC and Force-NMPC held 16, 11, 6 and
+# 1 cm below a ceiling over 5 seeds, with tables, logs and figures in
+# out/ceiling-experiment/. Then estimates the external force offline on the
+# PID flight at 1 cm and draws it (out/estimate_pid_1cm.png).
 set -euo pipefail
 cd "$(dirname "$0")"
 ./build.sh
 mkdir -p out
-fly() {  # controller, distance [m], name
-  ./build/apps/cli/proxima simulate --controller "$1" --ceiling-distance "$2" \
-    --switch-time 1 --seed 1 -o "out/$3.csv"
-  /usr/bin/python3 apps/plot/plot_flight.py "out/$3.csv" -o "out/$3.png"
-}
-fly pid 0.16 ceiling_pid_16cm
-fly pid 0.01 ceiling_pid_1cm
-fly nmpc 0.01 ceiling_nmpc_1cm
-fly force-nmpc 0.01 ceiling_force_nmpc_1cm
-./build/apps/cli/proxima estimate out/ceiling_pid_1cm.csv -o out/estimate_pid_1cm.csv
+./build/apps/cli/proxima experiment ceiling -o out/ceiling-experiment "$@"
+log=out/ceiling-experiment/logs/baseline_pid_01cm_seed1.csv
+./build/apps/cli/proxima estimate "$log" -o out/estimate_pid_1cm.csv
 /usr/bin/python3 apps/plot/plot_estimate.py out/estimate_pid_1cm.csv \
-  --log out/ceiling_pid_1cm.csv -o out/estimate_pid_1cm.png
+  --log "$log" -o out/estimate_pid_1cm.png

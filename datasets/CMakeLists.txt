@@ -2,4 +2,5 @@ proxima_add_library(datasets
   SOURCES
     src/csv_log.cc
     src/flight_log.cc
-    src/flight_log_schema.cc)
+    src/flight_log_schema.cc
+    src/ulog_reader.cc)

@@ -55,6 +55,7 @@ proxima_add_test(datasets_test
 
 proxima_add_test(closed_loop_test
   SOURCES
+    closed_loop/ceiling_experiment_test.cc
     closed_loop/nmpc_closed_loop_test.cc
     closed_loop/simulation_test.cc
   DEPENDS proxima::closed_loop)

@@ -5,6 +5,10 @@ find_package(yaml-cpp REQUIRED)
 add_library(proxima_cli_commands STATIC
   estimate_command.cc
   estimator_config.cc
+  experiment_command.cc
+  experiment_report.cc
+  flight_options.cc
+  progress.cc
   simulate_command.cc
   vehicle_file.cc
   yaml_config.cc)
@@ -12,8 +16,14 @@ target_include_directories(proxima_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(proxima_cli_commands
   PUBLIC proxima::closed_loop proxima::offline CLI11::CLI11 yaml-cpp)
 target_compile_options(proxima_cli_commands PRIVATE ${PROXIMA_WARNINGS})
+# Where `experiment` finds its figure script: the sources, else the install.
+target_compile_definitions(proxima_cli_commands PRIVATE
+  PROXIMA_SOURCE_PLOT_DIR="${PROJECT_SOURCE_DIR}/apps/plot"
+  PROXIMA_INSTALLED_PLOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/proxima/plot")
 
 add_executable(proxima main.cc)
 target_link_libraries(proxima PRIVATE proxima_cli_commands)
 target_compile_options(proxima PRIVATE ${PROXIMA_WARNINGS})
 install(TARGETS proxima RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ../plot/plot_flight.py ../plot/plot_estimate.py ../plot/plot_experiment.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/proxima/plot)

@@ -1,7 +1,5 @@
 #include "estimate_command.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,6 +7,7 @@
 
 #include "estimator_config.h"
 #include "input_error.h"
+#include "progress.h"
 #include "proxima/datasets/csv_log.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/offline/log_estimation.h"
@@ -52,15 +51,6 @@ void ThrustFromThrottle(const VehicleParameters& vehicle, const std::string& pat
   log->SetColumn("thrust", std::move(thrust));
 }
 
-void ShowProgress(double fraction) {
-  const int width = 40;
-  const int filled = static_cast<int>(fraction * width + 0.5);
-  std::fprintf(stderr, "\r  [%s%s] %3.0f %%", std::string(filled, '#').c_str(),
-               std::string(width - filled, ' ').c_str(), 100.0 * fraction);
-  if (fraction >= 1.0) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
-
 void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
   CsvReadOptions read_options;
   read_options.throttle_may_replace_thrust = true;
@@ -97,7 +87,9 @@ void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
         "--mass", "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml, or a "
                   "'# mass_kg: KG' line in the log");
   }
-  if (!args.quiet && isatty(fileno(stderr))) o.progress = ShowProgress;
+  if (!args.quiet && StderrIsTerminal()) {
+    o.progress = [](double fraction) { ShowProgress(fraction); };
+  }
 
   const LogEstimationResult result = EstimateLog(log, o);
   WriteCsvLog(result.estimate, args.output);

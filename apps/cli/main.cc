@@ -9,6 +9,7 @@
 #include "input_error.h"
 #include "proxima/datasets/csv_log.h"
 #include "estimate_command.h"
+#include "experiment_command.h"
 #include "simulate_command.h"
 
 int main(int argc, char** argv) {
@@ -18,7 +19,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "proxima 0.1.0");
   const std::vector<Command> commands = {AddSimulateCommand(&app),
-                                         AddEstimateCommand(&app)};
+                                         AddEstimateCommand(&app),
+                                         AddExperimentCommand(&app)};
   auto fail = [](int code, const char* what) {
     std::fprintf(stderr, "proxima: error: %s\n", what);
     if (code == kExitUsage) std::fprintf(stderr, "Run with --help for usage.\n");

@@ -1,6 +1,8 @@
 proxima_add_library(closed_loop
   SOURCES
     src/ceiling_approach.cc
+    src/ceiling_experiment.cc
+    src/experiment_statistics.cc
     src/nmpc_outer_loop.cc
     src/simulation.cc
   DEPENDS proxima::control proxima::estimation proxima::datasets)

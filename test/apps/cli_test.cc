@@ -1,9 +1,11 @@
 // End-to-end tests of the proxima command line: exit codes, messages, files.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -256,6 +258,59 @@ TEST(CliSimulate, NmpcOptionsAreChecked) {
   EXPECT_EQ(Proxima("simulate --controller mpc").exit_code, 2);
   EXPECT_EQ(Proxima("simulate --controller nmpc --r-order diagonal").exit_code, 2);
   EXPECT_EQ(Proxima("simulate --controller nmpc --sqp-iterations 0").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace proxima
+
+namespace proxima {
+namespace {
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(CliExperiment, WritesTablesLogsAndFigures) {
+  const std::string dir = TempPath("experiment");
+  const CommandResult run = Proxima(
+      "experiment ceiling --distances 0.01 --controllers pid,force-nmpc --seeds 1 -o " + dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("3 flights"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("| baseline | force-nmpc | 1 cm | 0.58 |"), std::string::npos)
+      << run.output;
+  // Header plus the two flights and the free-air reference.
+  EXPECT_EQ(CountLines(ReadFile(dir + "/runs.csv")), 4);
+  EXPECT_EQ(CountLines(ReadFile(dir + "/aggregates.csv")), 3);
+  EXPECT_NE(ReadFile(dir + "/summary.md").find("## The paper's claims at 1 cm"),
+            std::string::npos);
+  const FlightLog log = ReadCsvLog(dir + "/logs/baseline_force-nmpc_01cm_seed1.csv");
+  EXPECT_EQ(log.Metadata("controller"), "force-nmpc");
+  EXPECT_TRUE(log.HasColumn("fz_est"));
+  EXPECT_EQ(ReadCsvLog(dir + "/logs/reference_pid_01cm_seed1.csv").Metadata("ceiling_model"),
+            "none");
+  for (const char* figure : {"ceiling_01cm", "error_per_distance", "power_per_distance"}) {
+    const std::string png = ReadFile(dir + "/figures/" + figure + ".png");
+    EXPECT_GT(png.size(), 10000u) << figure;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << figure;
+  }
+}
+
+TEST(CliExperiment, BadOptionsNameTheRule) {
+  CommandResult run = Proxima("experiment ceiling --distances 0.16,0.9 --no-figures");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("90cm"), std::string::npos) << run.output;
+  run = Proxima("experiment ceiling --sensitivity gravity");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("gravity"), std::string::npos) << run.output;
+  run = Proxima("experiment ceiling --controllers lqr");
+  EXPECT_EQ(run.exit_code, 2);
+  run = Proxima("experiment");
+  EXPECT_EQ(run.exit_code, 2);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "proxima/closed_loop/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -77,6 +78,10 @@ bool SimulationOptions::IsValid(std::string* error) const {
   }
   if (!plant.has_ceiling) {
     *error = "the ceiling approach needs a ceiling (plant.has_ceiling)";
+    return false;
+  }
+  if (!(stuck_distance >= 0.0) || !(lost_control_tilt > 0.0)) {
+    *error = "stuck_distance must be >= 0 and lost_control_tilt > 0";
     return false;
   }
   if (!force_step.allFinite() || !std::isfinite(force_step_time)) {
@@ -162,6 +167,10 @@ SimulationResult Simulate(const SimulationOptions& options,
   log.SetMetadata("ceiling_model",
                   CeilingModelName(options.plant.proximity.ceiling_model));
   log.SetMetadata("seed", std::to_string(options.mocap.seed));
+  log.SetMetadata("hold_start_s", std::to_string(approach.HoldStart()));
+  if (options.controller == ControllerKind::kForceNmpc) {
+    log.SetMetadata("force_switch_time_s", std::to_string(options.force_switch_time));
+  }
 
   const double dt = 1.0 / options.plant_rate;
   const long steps = std::lround(options.duration * options.plant_rate);
@@ -169,7 +178,7 @@ SimulationResult Simulate(const SimulationOptions& options,
       std::lround(options.plant_rate / options.controller_rate);
   const double controller_dt = controller_every * dt;
   const long last_second_start = steps - std::lround(options.plant_rate);
-  long last_second_contact = 0;
+  long last_second_pinned = 0;
 
   Eigen::Vector4d u(vehicle.mass * kGravity, 0.0, 0.0, approach.yaw);
   RunningStats distance_error, position_error, hold_power, hold_current,
@@ -214,9 +223,11 @@ SimulationResult Simulate(const SimulationOptions& options,
 
     const PlantOutputs& out = plant.outputs();
     const double t_end = t + dt;
-    if (out.ceiling_contact) {
-      summary.contact_time += dt;
-      if (k >= last_second_start) ++last_second_contact;
+    if (out.ceiling_contact) summary.contact_time += dt;
+    const double tilt_cosine = (plant.state().attitude * Eigen::Vector3d::UnitZ()).z();
+    summary.max_tilt = std::max(summary.max_tilt, std::acos(std::clamp(tilt_cosine, -1.0, 1.0)));
+    if (k >= last_second_start && out.ceiling_distance <= options.stuck_distance) {
+      ++last_second_pinned;
     }
     if (t_end <= approach.hover_time) hover_power.Add(out.electrical_power);
     if (t_end >= summary.hold_start) {
@@ -236,7 +247,8 @@ SimulationResult Simulate(const SimulationOptions& options,
   summary.mean_hold_current = hold_current.mean();
   summary.mean_hover_power = hover_power.mean();
   summary.ended_stuck =
-      last_second_contact >= 0.9 * std::min(steps, std::lround(options.plant_rate));
+      last_second_pinned >= 0.9 * std::min(steps, std::lround(options.plant_rate));
+  summary.lost_control = summary.max_tilt > options.lost_control_tilt;
   summary.mocap_frames = mocap.frames_captured();
   summary.mocap_dropped = mocap.frames_dropped();
   return result;

@@ -48,6 +48,13 @@ struct SimulationOptions {
   /// on, on top of plant.disturbance; for testing estimators [N, s].
   Eigen::Vector3d force_step = Eigen::Vector3d::Zero();
   double force_step_time = 0.0;
+  /// The flight ended stuck if the top stayed within this of the ceiling
+  /// for 90 % of the last second: a vehicle pressed against it bounces by
+  /// micrometres, so contact alone is too strict [m].
+  double stuck_distance = 1e-3;
+  /// Control is lost when the tilt (angle of the body z axis from the
+  /// vertical) exceeds this at any time [rad].
+  double lost_control_tilt = 1.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -60,8 +67,11 @@ struct SimulationSummary {
   double mean_position_error = 0.0;  ///< Euclidean, as the paper's Fig. 6 [m]
   double std_position_error = 0.0;   ///< [m]
   double contact_time = 0.0;         ///< total time touching the ceiling [s]
-  /// In contact during at least 90 % of the last second of the flight.
+  /// Within stuck_distance of the ceiling during at least 90 % of the last
+  /// second of the flight.
   bool ended_stuck = false;
+  double max_tilt = 0.0;     ///< over the flight [rad]
+  bool lost_control = false;  ///< max_tilt beyond lost_control_tilt
   double mean_hold_power = 0.0;    ///< electrical, while holding [W]
   double mean_hold_current = 0.0;  ///< [A]
   double mean_hover_power = 0.0;   ///< during the initial hover [W]

@@ -1,0 +1,177 @@
+#include "experiment_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "experiment_report.h"
+#include "flight_options.h"
+#include "progress.h"
+#include "proxima/closed_loop/ceiling_experiment.h"
+#include "proxima/datasets/csv_log.h"
+#include "yaml_config.h"
+
+namespace proxima::cli {
+namespace {
+
+struct ExperimentArguments {
+  FlightArguments flight;
+  std::vector<double> distances = CeilingExperimentOptions{}.distances;
+  std::vector<std::string> controllers = {"pid", "nmpc", "force-nmpc"};
+  int seeds = CeilingExperimentOptions{}.seeds;
+  int first_seed = CeilingExperimentOptions{}.first_seed;
+  std::vector<std::string> sensitivity;
+  int threads = 0;
+  std::string output = "ceiling-experiment";
+  std::string config;
+  bool no_figures = false;
+  bool quiet = false;
+  std::string python;
+};
+
+std::string ShellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// The figure script next to the sources (build tree) or where it is installed.
+std::string PlotScript() {
+  for (const char* dir : {PROXIMA_SOURCE_PLOT_DIR, PROXIMA_INSTALLED_PLOT_DIR}) {
+    const std::filesystem::path script = std::filesystem::path(dir) / "plot_experiment.py";
+    if (std::filesystem::exists(script)) return script.string();
+  }
+  throw std::runtime_error(std::string("plot_experiment.py not found in ") +
+                           PROXIMA_SOURCE_PLOT_DIR + " or " + PROXIMA_INSTALLED_PLOT_DIR +
+                           " (run with --no-figures to skip the figures)");
+}
+
+void DrawFigures(const ExperimentArguments& args) {
+  std::string python = args.python;
+  if (python.empty()) {
+    // Debian's interpreter has python3-matplotlib; a pyenv one may not.
+    python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  }
+  const std::string command =
+      ShellQuote(python) + " " + ShellQuote(PlotScript()) + " " + ShellQuote(args.output);
+  if (std::system(command.c_str()) != 0) {
+    throw std::runtime_error("drawing the figures failed (" + command +
+                             "); the tables and logs are written; install "
+                             "python3-matplotlib or run with --no-figures");
+  }
+}
+
+void RunExperiment(const ExperimentArguments& args) {
+  CeilingExperimentOptions o;
+  o.base = ResolveFlightOptions(args.flight);
+  o.distances = args.distances;
+  o.controllers.clear();
+  for (const std::string& name : args.controllers) {
+    o.controllers.push_back(ParseControllerKind(name));
+  }
+  o.seeds = args.seeds;
+  o.first_seed = args.first_seed;
+  o.threads = args.threads;
+  if (!args.sensitivity.empty()) {
+    for (ExperimentVariant& v : SensitivityVariants(args.sensitivity, o.base)) {
+      o.variants.push_back(std::move(v));
+    }
+  }
+  std::string error;
+  if (!o.IsValid(&error)) throw CLI::ValidationError("experiment ceiling", error);
+
+  const std::filesystem::path dir(args.output);
+  std::filesystem::create_directories(dir / "logs");
+  const int planned = static_cast<int>(PlanCeilingExperiment(o).size());
+  std::printf("proxima experiment ceiling: %d flights (%zu variants x %zu distances x "
+              "%zu controllers x %d seeds, plus references) -> %s\n",
+              planned, o.variants.size(), o.distances.size(), o.controllers.size(),
+              o.seeds, args.output.c_str());
+  std::fflush(stdout);
+  const bool progress = !args.quiet && StderrIsTerminal();
+  const auto start = std::chrono::steady_clock::now();
+  const CeilingExperimentResult result = RunCeilingExperiment(
+      o, [&](const ExperimentRun& run, const SimulationResult& flight, int done, int total) {
+        WriteCsvLog(flight.log, (dir / "logs" / (run.key.Stem() + ".csv")).string());
+        if (progress) {
+          ShowProgress(static_cast<double>(done) / total, run.key.Stem());
+        }
+      });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  WriteExperimentRunsCsv(result, (dir / "runs.csv").string());
+  WriteExperimentAggregatesCsv(result, o.base.plant.vehicle,
+                               (dir / "aggregates.csv").string());
+  const std::string summary = ExperimentSummaryMarkdown(o, result);
+  {
+    const std::string path = (dir / "summary.md").string();
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f || std::fputs(("# Ceiling experiment\n\n" + summary).c_str(), f) < 0 ||
+        std::fclose(f) != 0) {
+      throw std::runtime_error("cannot write " + path);
+    }
+  }
+  std::printf("\n%s\n", summary.c_str());
+  std::printf("  %d flights in %.1f s; tables runs.csv, aggregates.csv, summary.md and "
+              "logs/ in %s\n",
+              planned, seconds, args.output.c_str());
+  std::fflush(stdout);
+  if (!args.no_figures) DrawFigures(args);
+}
+
+}  // namespace
+
+Command AddExperimentCommand(CLI::App* app) {
+  CLI::App* experiment = app->add_subcommand("experiment", "Reproduce the paper's experiments");
+  experiment->require_subcommand(1);
+  CLI::App* sub = experiment->add_subcommand(
+      "ceiling",
+      "The paper's Section VI: PID, nominal NMPC and Force-NMPC held at 16, 11, 6 "
+      "and 1 cm below a ceiling, over seeds; tables, logs and figures");
+  auto args = std::make_shared<ExperimentArguments>();
+  args->flight.options.force_switch_time = 1.0;  // on the hover, before the climb
+  AddConfigOption(sub, &args->config);
+  sub->add_option("-o,--output", args->output, "Directory for tables, logs and figures")
+      ->capture_default_str();
+  sub->add_option("--distances", args->distances,
+                  "Distances to hold, vehicle top to ceiling [m]")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--controllers", args->controllers, "Controllers to fly")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"pid", "nmpc", "force-nmpc"}))
+      ->capture_default_str();
+  sub->add_option("--seeds", args->seeds, "Flights per setting (sensor-noise seeds)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--first-seed", args->first_seed, "Seed of the first flight")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--sensitivity", args->sensitivity,
+                  "Also run sensitivity studies: alpha (0.43 and 1.6), stress (model), "
+                  "r-order (the other reading of R), nominal-input (the other centre), all")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"alpha", "stress", "r-order", "nominal-input", "all"}));
+  sub->add_option("-j,--threads", args->threads,
+                  "Flights in parallel (0 = one per hardware thread)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  AddFlightOptions(sub, &args->flight);
+  sub->add_flag("--no-figures", args->no_figures, "Write tables and logs only");
+  sub->add_option("--python", args->python,
+                  "Python interpreter with matplotlib for the figures "
+                  "(default /usr/bin/python3)");
+  sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
+  return {sub, [sub, args] {
+            ApplyYamlConfig(sub, args->config);
+            RunExperiment(*args);
+          }};
+}
+
+}  // namespace proxima::cli

@@ -1,0 +1,26 @@
+#ifndef PROXIMA_APPS_CLI_EXPERIMENT_REPORT_H_
+#define PROXIMA_APPS_CLI_EXPERIMENT_REPORT_H_
+
+#include <string>
+
+#include "proxima/closed_loop/ceiling_experiment.h"
+
+namespace proxima::cli {
+
+/// Every run, one row each (references included), with its log's file name.
+void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
+                            const std::string& path);
+
+/// The statistics per (variant, controller, distance).
+void WriteExperimentAggregatesCsv(const CeilingExperimentResult& result,
+                                  const VehicleParameters& vehicle,
+                                  const std::string& path);
+
+/// The summary as Markdown: the aggregate table and the paper's claims
+/// against what the baseline measured. Printed and written as summary.md.
+std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
+                                      const CeilingExperimentResult& result);
+
+}  // namespace proxima::cli
+
+#endif  // PROXIMA_APPS_CLI_EXPERIMENT_REPORT_H_

@@ -1,0 +1,102 @@
+#include "flight_options.h"
+
+#include "vehicle_file.h"
+
+namespace proxima::cli {
+
+void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
+  SimulationOptions& o = args->options;
+  sub->add_option("--switch-time", o.force_switch_time,
+                  "Force-NMPC: when the force estimate starts being used [s]")
+      ->capture_default_str();
+  sub->add_option("--nominal-input", args->nominal_input,
+                  "NMPC input-cost centre: equilibrium (for the force estimate) or hover")
+      ->check(CLI::IsMember({"equilibrium", "hover"}))
+      ->capture_default_str();
+  sub->add_option("--r-order", args->r_order,
+                  "How Table II's R maps to the inputs: paper [thrust, roll, pitch, yaw] "
+                  "or symmetric [roll, pitch, thrust, yaw]")
+      ->check(CLI::IsMember({"symmetric", "paper"}))
+      ->capture_default_str();
+  sub->add_option("--sqp-iterations", o.nmpc.max_sqp_iterations,
+                  "NMPC SQP iterations per step (1 = real-time iteration)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--start-distance", o.approach.start_distance,
+                  "Distance while hovering at the start [m]")
+      ->capture_default_str();
+  sub->add_option("--hover-time", o.approach.hover_time,
+                  "Hover before the climb [s]")->capture_default_str();
+  sub->add_option("--climb-time", o.approach.climb_time,
+                  "Duration of the climb [s]")->capture_default_str();
+  sub->add_option("--settle-time", o.approach.settle_time,
+                  "Wait after the climb before the hold statistics [s]")
+      ->capture_default_str();
+  sub->add_option("-T,--duration", o.duration, "Flight duration [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--ceiling-model", args->ceiling_model,
+                  "Ceiling effect: momentum, stress (inverted "
+                  "Cheeseman-Bennett) or none")
+      ->check(CLI::IsMember({"momentum", "stress", "none"}))
+      ->capture_default_str();
+  sub->add_option("--alpha", o.plant.proximity.alpha,
+                  "Momentum-model coefficient alpha [-]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--ceiling-height", o.plant.ceiling_height,
+                  "World height of the ceiling [m]")->capture_default_str();
+  sub->add_flag("--no-ground-effect", args->no_ground_effect,
+                "Switch the ground effect off");
+  sub->add_option("--vehicle", args->vehicle_file,
+                  "Vehicle parameters (YAML, as `proxima calibrate` writes)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--mocap-rate", o.mocap.rate, "Motion-capture rate [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--mocap-noise", o.mocap.position_noise,
+                  "Motion-capture position noise std [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--mocap-latency", o.mocap.latency,
+                  "Motion-capture latency [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--mocap-drop", o.mocap.drop_probability,
+                  "Probability that a frame is dropped [0, 1)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  sub->add_option("--mocap-outliers", o.mocap.outlier_probability,
+                  "Probability that a frame is a glitch of --mocap-outlier-size [0, 1)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  sub->add_option("--mocap-outlier-size", o.mocap.outlier_size,
+                  "Position jump of a glitch [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--plant-rate", o.plant_rate, "Plant and attitude loop rate [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--controller-rate", o.controller_rate,
+                  "Outer loop and log rate [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+SimulationOptions ResolveFlightOptions(const FlightArguments& args) {
+  SimulationOptions o = args.options;
+  if (!args.vehicle_file.empty()) {
+    o.plant.vehicle = ReadVehicleFile(args.vehicle_file, o.plant.vehicle);
+  }
+  if (args.mass > 0.0) o.plant.vehicle.mass = args.mass;
+  o.nmpc.dt = 1.0 / o.controller_rate;  // one interval per control step
+  o.nmpc.nominal_input = ParseNominalInput(args.nominal_input);
+  o.nmpc.input_weight_order = ParseInputWeightOrder(args.r_order);
+  o.plant.proximity.ceiling_model = ParseCeilingModel(args.ceiling_model);
+  o.plant.proximity.ground_effect = !args.no_ground_effect;
+  return o;
+}
+
+}  // namespace proxima::cli

@@ -1,0 +1,37 @@
+#ifndef PROXIMA_APPS_CLI_FLIGHT_OPTIONS_H_
+#define PROXIMA_APPS_CLI_FLIGHT_OPTIONS_H_
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "proxima/closed_loop/simulation.h"
+
+namespace proxima::cli {
+
+/// The options of a simulated ceiling flight that `simulate` and
+/// `experiment ceiling` share: vehicle, ceiling model, flight profile,
+/// sensors, rates and the NMPC's settings.
+struct FlightArguments {
+  SimulationOptions options;
+  std::string ceiling_model = "momentum";
+  std::string vehicle_file;
+  double mass = 0.0;
+  bool no_ground_effect = false;
+  std::string nominal_input = "equilibrium";
+  std::string r_order = "paper";
+};
+
+/// Registers the shared options on a subcommand, bound to *args (which must
+/// outlive the parse).
+void AddFlightOptions(CLI::App* app, FlightArguments* args);
+
+/// The simulation options once the command line and config are parsed:
+/// vehicle file and mass applied, names resolved, the NMPC's dt set to the
+/// control period. The caller validates the result. Throws InputFileError
+/// for a bad vehicle file and std::invalid_argument for a bad name.
+SimulationOptions ResolveFlightOptions(const FlightArguments& args);
+
+}  // namespace proxima::cli
+
+#endif  // PROXIMA_APPS_CLI_FLIGHT_OPTIONS_H_
