@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages proxima needs, if any are missing (Debian 12,
-# as root or with sudo). Nothing else is downloaded.
+# as root or with sudo). Nothing else is downloaded. Clang and its runtime
+# libraries are for the sanitizer build and the fuzz targets of ./test.sh.
 set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config
@@ -8,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev
   python3 python3-matplotlib
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,13 @@
 #!/usr/bin/env bash
-# README command 2: installs what is missing, builds, runs the whole suite.
+# README command 2: installs what is missing, builds, runs the whole suite;
+# then builds it again with Clang under AddressSanitizer and UBSan, with the
+# log readers' fuzz targets, and runs it there too (short fuzz runs).
 set -euo pipefail
 cd "$(dirname "$0")"
 ./build.sh
-cd build
-ctest -j "$(nproc)" --output-on-failure --timeout 600
+(cd build && ctest -j "$(nproc)" --output-on-failure --timeout 600)
+cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++ -DPROXIMA_SANITIZE=ON -DPROXIMA_FUZZ=ON \
+  -DPROXIMA_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-sanitize -j "$(nproc)"
+(cd build-sanitize && ctest -j "$(nproc)" --output-on-failure --timeout 900)

@@ -3,4 +3,5 @@ proxima_add_library(datasets
     src/csv_log.cc
     src/flight_log.cc
     src/flight_log_schema.cc
+    src/ulog_flight_log.cc
     src/ulog_reader.cc)

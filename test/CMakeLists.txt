@@ -45,13 +45,22 @@ proxima_add_test(nmpc_test
   SOURCES control/nonlinear_mpc_test.cc
   DEPENDS proxima::control NLopt::nlopt)
 # GCC cannot see that the replaced new and delete match.
-target_compile_options(nmpc_test PRIVATE -Wno-mismatched-new-delete)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(nmpc_test PRIVATE -Wno-mismatched-new-delete)
+endif()
 
 proxima_add_test(datasets_test
   SOURCES
     datasets/csv_log_test.cc
     datasets/flight_log_test.cc
+    datasets/ulog_test.cc
   DEPENDS proxima::datasets)
+target_compile_definitions(datasets_test PRIVATE
+  PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+proxima_add_test(calibration_test
+  SOURCES calibration/calibration_test.cc
+  DEPENDS proxima::calibration proxima::closed_loop)
 
 proxima_add_test(closed_loop_test
   SOURCES
@@ -65,9 +74,17 @@ if(PROXIMA_BUILD_APPS)
     SOURCES apps/cli_test.cc
     DEPENDS proxima::datasets)
   target_compile_definitions(cli_test PRIVATE
-    PROXIMA_CLI="$<TARGET_FILE:proxima>")
+    PROXIMA_CLI="$<TARGET_FILE:proxima>"
+    PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(cli_test proxima)
 endif()
 
-add_subdirectory(packaging)
-add_subdirectory(benchmarks)
+if(NOT PROXIMA_SANITIZE)  # the consumer is not built with the sanitizers
+  add_subdirectory(packaging)
+endif()
+if(PROXIMA_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(PROXIMA_FUZZ)
+  add_subdirectory(fuzz)
+endif()

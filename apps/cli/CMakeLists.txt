@@ -3,18 +3,21 @@ find_package(yaml-cpp REQUIRED)
 
 # The command's pieces as a library, so the tests can link them too.
 add_library(proxima_cli_commands STATIC
+  calibrate_command.cc
   estimate_command.cc
   estimator_config.cc
   experiment_command.cc
   experiment_report.cc
   flight_options.cc
+  log_commands.cc
+  log_input.cc
   progress.cc
   simulate_command.cc
   vehicle_file.cc
   yaml_config.cc)
 target_include_directories(proxima_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(proxima_cli_commands
-  PUBLIC proxima::closed_loop proxima::offline CLI11::CLI11 yaml-cpp)
+  PUBLIC proxima::closed_loop proxima::offline proxima::calibration CLI11::CLI11 yaml-cpp)
 target_compile_options(proxima_cli_commands PRIVATE ${PROXIMA_WARNINGS})
 # Where `experiment` finds its figure script: the sources, else the install.
 target_compile_definitions(proxima_cli_commands PRIVATE

@@ -11,58 +11,28 @@
 #include "proxima/datasets/csv_log.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/offline/log_estimation.h"
-#include "vehicle_file.h"
+#include "log_input.h"
 #include "yaml_config.h"
 
 namespace proxima::cli {
 namespace {
 
 struct EstimateArguments {
-  std::string log_path;
+  LogInputArguments input;
   std::string output;
   std::string estimator = "mhe";
   std::string preset = "default";
   std::string mode = "filter";
-  std::string vehicle_file;
   std::string config;
-  double mass = 0.0;
   double rate = 100.0;
   int iterations = 0;
   bool quiet = false;
 };
 
-// Fills `thrust` from `throttle` with the vehicle's thrust model.
-void ThrustFromThrottle(const VehicleParameters& vehicle, const std::string& path,
-                        FlightLog* log) {
-  if (log->HasColumn("thrust")) return;
-  if (!vehicle.thrust_model.IsSet()) {
-    throw InputFileError(path, 0, 0,
-                         "log has 'throttle' but no 'thrust' column: give a thrust model "
-                         "(throttle_max_thrust, throttle_curve) with --vehicle, e.g. the "
-                         "output of proxima calibrate");
-  }
-  const auto& throttle = log->Column("throttle");
-  const bool has_voltage = log->HasColumn("voltage");
-  std::vector<double> thrust(throttle.size());
-  for (size_t r = 0; r < throttle.size(); ++r) {
-    const double v = has_voltage ? log->Column("voltage")[r] : 0.0;
-    thrust[r] = vehicle.thrust_model.Thrust(throttle[r], std::isfinite(v) ? v : 0.0);
-  }
-  log->SetColumn("thrust", std::move(thrust));
-}
-
 void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
-  CsvReadOptions read_options;
-  read_options.throttle_may_replace_thrust = true;
-  FlightLog log = ReadCsvLog(args.log_path, read_options);
-
-  VehicleParameters vehicle;
-  bool vehicle_given = false;
-  if (!args.vehicle_file.empty()) {
-    vehicle = ReadVehicleFile(args.vehicle_file);
-    vehicle_given = true;
-  }
-  ThrustFromThrottle(vehicle, args.log_path, &log);
+  LoadedLog loaded = LoadLog(args.input, /*need_thrust=*/true);
+  for (const std::string& note : loaded.notes) std::fprintf(stderr, "  %s\n", note.c_str());
+  const FlightLog& log = loaded.log;
 
   LogEstimationOptions o;
   o.estimator = ParseEstimatorKind(args.estimator);
@@ -71,22 +41,13 @@ void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
   if (args.iterations > 0) o.estimator_options.max_iterations = args.iterations;
   o.estimator_options.compute_covariance = true;
   o.rate = args.rate;
-  o.linear_drag = vehicle.linear_drag;
-  std::string mass_source;
-  if (args.mass > 0.0) {
-    o.mass = args.mass;
-    mass_source = "--mass";
-  } else if (vehicle_given) {
-    o.mass = vehicle.mass;
-    mass_source = args.vehicle_file;
-  } else if (const auto m = log.MetadataNumber(kMassMetadataKey)) {
-    o.mass = *m;
-    mass_source = "the log's # mass_kg line";
-  } else {
+  o.linear_drag = loaded.vehicle.linear_drag;
+  if (!loaded.mass) {
     throw CLI::ValidationError(
         "--mass", "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml, or a "
                   "'# mass_kg: KG' line in the log");
   }
+  o.mass = *loaded.mass;
   if (!args.quiet && StderrIsTerminal()) {
     o.progress = [](double fraction) { ShowProgress(fraction); };
   }
@@ -97,7 +58,7 @@ void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
   const LogEstimationSummary& s = result.summary;
   std::printf("proxima estimate: %s (%s, preset %s) on %s, mass %.3f kg from %s\n",
               args.estimator.c_str(), args.mode.c_str(), args.preset.c_str(),
-              args.log_path.c_str(), o.mass, mass_source.c_str());
+              args.input.path.c_str(), o.mass, loaded.mass_source.c_str());
   std::printf("  steps            %d at %s; %d resets, %d solver failures, %d on a bound\n",
               s.steps, args.rate > 0 ? (std::to_string(static_cast<int>(args.rate)) + " Hz").c_str()
                                      : "every sample",
@@ -116,10 +77,10 @@ void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
 
 Command AddEstimateCommand(CLI::App* app) {
   CLI::App* sub = app->add_subcommand(
-      "estimate", "Estimate the external force over a flight log (v1 CSV)");
+      "estimate", "Estimate the external force over a flight log (v1 CSV or PX4 ULog)");
   auto args = std::make_shared<EstimateArguments>();
   AddConfigOption(sub, &args->config);
-  sub->add_option("log", args->log_path, "Flight log (v1 CSV)")
+  sub->add_option("log", args->input.path, "Flight log (v1 CSV or PX4 ULog)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("-o,--output", args->output, "Estimate to write (CSV)")->required();
@@ -137,10 +98,7 @@ Command AddEstimateCommand(CLI::App* app) {
                   "uses the whole log)")
       ->check(CLI::IsMember({"filter", "smooth"}))
       ->capture_default_str();
-  sub->add_option("--mass", args->mass, "Vehicle mass [kg]")->check(CLI::PositiveNumber);
-  sub->add_option("--vehicle", args->vehicle_file,
-                  "Vehicle YAML (mass, drag, thrust model)")
-      ->check(CLI::ExistingFile);
+  AddVehicleOptions(sub, &args->input);
   sub->add_option("--rate", args->rate,
                   "Estimator rate: decimate the log to this rate, 0 = every sample [Hz]")
       ->check(CLI::NonNegativeNumber)

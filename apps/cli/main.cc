@@ -8,8 +8,11 @@
 
 #include "input_error.h"
 #include "proxima/datasets/csv_log.h"
+#include "calibrate_command.h"
 #include "estimate_command.h"
 #include "experiment_command.h"
+#include "log_commands.h"
+#include "proxima/datasets/ulog.h"
 #include "simulate_command.h"
 
 int main(int argc, char** argv) {
@@ -20,7 +23,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "proxima 0.1.0");
   const std::vector<Command> commands = {AddSimulateCommand(&app),
                                          AddEstimateCommand(&app),
-                                         AddExperimentCommand(&app)};
+                                         AddExperimentCommand(&app),
+                                         AddInfoCommand(&app),
+                                         AddConvertCommand(&app),
+                                         AddCalibrateCommand(&app)};
   auto fail = [](int code, const char* what) {
     std::fprintf(stderr, "proxima: error: %s\n", what);
     if (code == kExitUsage) std::fprintf(stderr, "Run with --help for usage.\n");
@@ -40,6 +46,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return fail(kExitUsage, e.what());
   } catch (const proxima::LogFormatError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const proxima::ULogFormatError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const InputFileError& e) {
     return fail(kExitBadInput, e.what());

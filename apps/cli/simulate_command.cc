@@ -24,6 +24,7 @@ struct SimulateArguments {
   std::string config;
   std::vector<double> force_step;
   double force_step_time = 0.0;
+  bool log_throttle = false;
 };
 
 void PrintSummary(const SimulateArguments& args, const SimulationOptions& o,
@@ -66,6 +67,7 @@ void RunSimulate(const SimulateArguments& args) {
   o.controller = ParseControllerKind(args.controller);
   o.approach.target_distance = args.target_distance;
   o.mocap.seed = args.seed;
+  o.log_throttle = args.log_throttle;
   if (!args.force_step.empty()) {
     o.force_step = Eigen::Vector3d(args.force_step[0], args.force_step[1], args.force_step[2]);
     o.force_step_time = args.force_step_time;
@@ -101,6 +103,8 @@ Command AddSimulateCommand(CLI::App* app) {
   sub->add_option("--force-step-time", args->force_step_time,
                   "When the force step starts [s]")
       ->capture_default_str();
+  sub->add_flag("--log-throttle", args->log_throttle,
+                "Log throttle through the vehicle's thrust model instead of thrust, as PX4");
   sub->add_option("-o,--output", args->output, "Write the flight log (v1 CSV)");
   return {sub, [sub, args] {
             ApplyYamlConfig(sub, args->config);

@@ -1,8 +1,12 @@
 #include "vehicle_file.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
+#include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -23,6 +27,22 @@ double ReadNumber(const std::string& path, const YAML::Node& node,
   return value;
 }
 
+// The vehicle file's scalar keys, in the order they are written.
+std::vector<std::pair<std::string, double*>> VehicleScalars(VehicleParameters* v) {
+  return {{"mass", &v->mass},
+          {"arm_length", &v->arm_length},
+          {"rotor_radius", &v->rotor_radius},
+          {"thrust_coefficient", &v->thrust_coefficient},
+          {"torque_to_thrust", &v->torque_to_thrust},
+          {"max_rotor_thrust", &v->max_rotor_thrust},
+          {"motor_time_constant", &v->motor_time_constant},
+          {"top_offset", &v->top_offset},
+          {"linear_drag", &v->linear_drag},
+          {"throttle_max_thrust", &v->thrust_model.max_thrust},
+          {"throttle_curve", &v->thrust_model.curve},
+          {"throttle_reference_voltage", &v->thrust_model.reference_voltage}};
+}
+
 }  // namespace
 
 VehicleParameters ReadVehicleFile(const std::string& path,
@@ -39,19 +59,8 @@ VehicleParameters ReadVehicleFile(const std::string& path,
     throw InputFileError(path, 1, 1, "a vehicle file must be a map of key: value");
   }
   VehicleParameters v = defaults;
-  const std::map<std::string, double*> scalars = {
-      {"mass", &v.mass},
-      {"arm_length", &v.arm_length},
-      {"rotor_radius", &v.rotor_radius},
-      {"thrust_coefficient", &v.thrust_coefficient},
-      {"torque_to_thrust", &v.torque_to_thrust},
-      {"max_rotor_thrust", &v.max_rotor_thrust},
-      {"motor_time_constant", &v.motor_time_constant},
-      {"top_offset", &v.top_offset},
-      {"linear_drag", &v.linear_drag},
-      {"throttle_max_thrust", &v.thrust_model.max_thrust},
-      {"throttle_curve", &v.thrust_model.curve},
-      {"throttle_reference_voltage", &v.thrust_model.reference_voltage}};
+  const std::vector<std::pair<std::string, double*>> list = VehicleScalars(&v);
+  const std::map<std::string, double*> scalars(list.begin(), list.end());
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     const YAML::Mark mark = entry.first.Mark();
@@ -73,6 +82,22 @@ VehicleParameters ReadVehicleFile(const std::string& path,
   std::string error;
   if (!v.IsValid(&error)) throw InputFileError(path, 0, 0, error);
   return v;
+}
+
+
+void WriteVehicleFile(const std::string& path, const VehicleParameters& vehicle,
+                      const std::vector<std::string>& comments) {
+  std::ofstream out(path);
+  for (const std::string& line : comments) out << "# " << line << "\n";
+  VehicleParameters v = vehicle;
+  char number[32];
+  for (const auto& [key, value] : VehicleScalars(&v)) {
+    std::snprintf(number, sizeof(number), "%.9g", *value);
+    out << key << ": " << number << "\n";
+  }
+  out << "inertia: [" << v.inertia[0] << ", " << v.inertia[1] << ", " << v.inertia[2] << "]\n";
+  out.close();
+  if (!out) throw std::runtime_error("cannot write the vehicle file " + path);
 }
 
 }  // namespace proxima::cli

@@ -2,6 +2,7 @@
 #define PROXIMA_APPS_CLI_VEHICLE_FILE_H_
 
 #include <string>
+#include <vector>
 
 #include "proxima/models/vehicle_parameters.h"
 
@@ -16,6 +17,11 @@ namespace proxima::cli {
 /// value that breaks VehicleParameters::IsValid.
 VehicleParameters ReadVehicleFile(const std::string& path,
                                   VehicleParameters defaults = {});
+
+/// Writes every key ReadVehicleFile() reads, after `comments` as # lines.
+/// Throws std::runtime_error naming the path if it cannot be written.
+void WriteVehicleFile(const std::string& path, const VehicleParameters& vehicle,
+                      const std::vector<std::string>& comments = {});
 
 }  // namespace proxima::cli
 

@@ -56,8 +56,7 @@ double CeilingThrustFactor(double distance, double rotor_radius,
     case CeilingModel::kNone:
       return 1.0;
     case CeilingModel::kMomentumTheory: {
-      const double c = std::max(s, options.min_ceiling_ratio);
-      return 0.5 + 0.5 * std::sqrt(1.0 + options.alpha / (8.0 * c * c));
+      return MomentumCeilingFactor(std::max(s, options.min_ceiling_ratio), options.alpha);
     }
     case CeilingModel::kInvertedCheesemanBennett: {
       const double c = std::max(s, options.min_stress_ratio);

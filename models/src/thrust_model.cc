@@ -21,4 +21,16 @@ bool ThrustModel::IsValid(std::string* error) const {
   return true;
 }
 
+double ThrustModel::Throttle(double thrust, double voltage) const {
+  double normalised = thrust / max_thrust;
+  if (reference_voltage > 0.0 && voltage > 0.0) {
+    const double ratio = voltage / reference_voltage;
+    normalised /= ratio * ratio;
+  }
+  // Root of f u^2 + (1 - f) u - normalised = 0 that is >= 0 for thrust >= 0.
+  if (curve < 1e-12) return normalised;
+  const double b = 1.0 - curve;
+  return (-b + std::sqrt(b * b + 4.0 * curve * normalised)) / (2.0 * curve);
+}
+
 }  // namespace proxima

@@ -315,3 +315,134 @@ TEST(CliExperiment, BadOptionsNameTheRule) {
 
 }  // namespace
 }  // namespace proxima
+
+namespace proxima {
+namespace {
+
+std::string RealULog(const std::string& name) {
+  return std::string(PROXIMA_TEST_DATA_DIR) + "/px4_ulog/" + name;
+}
+
+TEST(CliULog, InfoListsTopicsRatesAndParameters) {
+  const CommandResult run = Proxima("info " + RealULog("sample_log_small.ulg"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("PX4 on CUBEPILOT_CUBEORANGE, PX4 v1.11.2"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("battery_status (1)"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("MPC_THR_HOVER=0.45"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("12 sync markers"), std::string::npos) << run.output;
+}
+
+TEST(CliULog, ConvertWritesAV1LogThatEstimateReads) {
+  const std::string csv = TempPath("events.csv");
+  CommandResult run = Proxima("convert " + RealULog("sample_px4_events.ulg") + " -o " + csv);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("throttle from vehicle_thrust_setpoint"), std::string::npos)
+      << run.output;
+  CsvReadOptions relaxed;
+  relaxed.throttle_may_replace_thrust = true;
+  const FlightLog log = ReadCsvLog(csv, relaxed);
+  EXPECT_GT(log.num_rows(), 300u);
+  EXPECT_FALSE(log.HasColumn("thrust"));
+  EXPECT_TRUE(log.HasColumn("voltage"));
+  // Without a mass there are no newtons, and estimate says what to give.
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("--mass"), std::string::npos) << run.output;
+  // With one, the hover throttle gives the thrust, on the .ulg directly.
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q -o " +
+                TempPath("e.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("thrust from the hover throttle 0.487 (hover_thrust_estimate"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("(" + std::to_string(log.num_rows()) + " rows)"), std::string::npos)
+      << run.output;
+}
+
+TEST(CliULog, BrokenFilesExitWithThreeNamingTheByte) {
+  const std::string bad = TempPath("bad.ulg");
+  WriteFile(bad, std::string("ULog\x01\x12\x35\x01", 8) + std::string(8, '\0') +
+                     std::string("\x28\x00\x42", 3) + std::string(40, '\0') +
+                     std::string("\x08\x00\x46garbage!", 11));
+  CommandResult run = Proxima("info " + bad);
+  EXPECT_EQ(run.exit_code, 0) << run.output;  // readable: the problem is reported
+  EXPECT_NE(run.output.find("problem"), std::string::npos) << run.output;
+  run = Proxima("convert " + bad + " -o " + TempPath("x.csv"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("no vehicle_local_position"), std::string::npos) << run.output;
+  WriteFile(bad, std::string("ULog\x01\x12\x35\x01", 8) + std::string(8, '\0') +
+                     std::string("\x28\x00\x42", 3) + std::string(8, '\0') +
+                     std::string("\x00\x04", 2) + std::string(30, '\0'));
+  run = Proxima("info " + bad);
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("byte 16: unknown incompatible flag"), std::string::npos)
+      << run.output;
+}
+
+}  // namespace
+}  // namespace proxima
+
+namespace proxima {
+namespace {
+
+// Throttle-only flights of a vehicle whose throttle map is known.
+std::vector<std::string> ThrottleFlights() {
+  const std::string vehicle = TempPath("true_vehicle.yaml");
+  WriteFile(vehicle, "mass: 1.4\nthrottle_max_thrust: 32\nthrottle_curve: 0.38\n");
+  std::vector<std::string> logs;
+  for (int i = 1; i <= 3; ++i) {
+    logs.push_back(TempPath("throttle" + std::to_string(i) + ".csv"));
+    const CommandResult run = Proxima(
+        "simulate --vehicle " + vehicle + " --log-throttle --ceiling-model none "
+        "--no-ground-effect --ceiling-height 4 --start-distance " + std::to_string(1.0 + 0.5 * i) +
+        " -d 0.5 --hover-time 1 --climb-time " + std::to_string(1.0 + 0.5 * i) +
+        " -T 6 --seed " + std::to_string(i) + " -o " + logs.back());
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+  }
+  return logs;
+}
+
+TEST(CliCalibrate, FitsTheThrottleMapThenEstimateUsesIt) {
+  const std::vector<std::string> logs = ThrottleFlights();
+  const std::string fitted = TempPath("fitted.yaml");
+  CommandResult run =
+      Proxima("calibrate " + logs[0] + " " + logs[1] + " " + logs[2] + " -o " + fitted);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("mass 1.400000 kg from the log's # mass_kg line"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("correlation"), std::string::npos) << run.output;
+  const std::string yaml = ReadFile(fitted);
+  const std::size_t at = yaml.find("throttle_max_thrust: ");
+  ASSERT_NE(at, std::string::npos) << yaml;
+  EXPECT_NEAR(std::stod(yaml.substr(at + 21)), 32.0, 0.32) << yaml;
+  // The calibrated vehicle turns the throttle log into newtons.
+  run = Proxima("estimate " + logs[0] + " --vehicle " + fitted + " -q -o " + TempPath("e.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("thrust from the thrust model of the vehicle file"), std::string::npos);
+  EXPECT_NE(run.output.find("RMS error        fx "), std::string::npos) << run.output;
+}
+
+TEST(CliCalibrate, UnidentifiableMassIsReportedNotGuessed) {
+  const std::vector<std::string> logs = ThrottleFlights();
+  const std::string out = TempPath("never.yaml");
+  CommandResult run = Proxima("calibrate " + logs[0] + " --fit mass,max_thrust -o " + out);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("cannot separate mass and max_thrust"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("T_max / m = 22."), std::string::npos) << run.output;
+  EXPECT_FALSE(std::ifstream(out).good());
+  // The command line's rules: one payload per log, known names, possible bounds.
+  run = Proxima("calibrate " + logs[0] + " " + logs[1] + " --payload 0.2 -o " + out);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("one payload per log"), std::string::npos) << run.output;
+  run = Proxima("calibrate " + logs[0] + " --fix gravity=9 -o " + out);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("unknown calibration parameter 'gravity'"), std::string::npos);
+  run = Proxima("calibrate " + logs[0] + " --bounds max_thrust=40,20 -o " + out);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("impossible bounds"), std::string::npos) << run.output;
+}
+
+}  // namespace
+}  // namespace proxima

@@ -6,3 +6,7 @@ target_link_libraries(estimator_benchmark PRIVATE proxima::estimation proxima::c
 
 add_executable(nmpc_benchmark nmpc_benchmark.cc)
 target_link_libraries(nmpc_benchmark PRIVATE proxima::control benchmark::benchmark)
+
+add_executable(calibration_benchmark calibration_benchmark.cc)
+target_link_libraries(calibration_benchmark PRIVATE proxima::calibration proxima::closed_loop
+                      benchmark::benchmark)

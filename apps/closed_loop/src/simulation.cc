@@ -80,6 +80,10 @@ bool SimulationOptions::IsValid(std::string* error) const {
     *error = "the ceiling approach needs a ceiling (plant.has_ceiling)";
     return false;
   }
+  if (log_throttle && !plant.vehicle.thrust_model.IsValid(error)) {
+    *error = "log_throttle needs the vehicle's thrust model: " + *error;
+    return false;
+  }
   if (!(stuck_distance >= 0.0) || !(lost_control_tilt > 0.0)) {
     *error = "stuck_distance must be >= 0 and lost_control_tilt > 0";
     return false;
@@ -159,7 +163,9 @@ SimulationResult Simulate(const SimulationOptions& options,
 
   SimulationResult result;
   FlightLog& log = result.log;
-  for (const std::string& name : LogColumns()) log.AddColumn(name);
+  for (const std::string& name : LogColumns()) {
+    log.AddColumn(name == "thrust" && options.log_throttle ? "throttle" : name);
+  }
   log.SetMetadata(kMassMetadataKey, std::to_string(vehicle.mass));
   log.SetMetadata("controller", ControllerKindName(options.controller));
   log.SetMetadata("ceiling_height_m", std::to_string(ceiling));
@@ -204,7 +210,10 @@ SimulationResult Simulate(const SimulationOptions& options,
                        frame->position.z(), frame->velocity.x(),
                        frame->velocity.y(), frame->velocity.z(),
                        frame->euler.x(), frame->euler.y(), frame->euler.z(),
-                       u[0], out.battery.voltage, out.battery.current,
+                       options.log_throttle
+                           ? vehicle.thrust_model.Throttle(u[0], out.battery.voltage)
+                           : u[0],
+                       out.battery.voltage, out.battery.current,
                        out.external_force.x(), out.external_force.y(),
                        out.external_force.z(), out.ceiling_distance,
                        reference.position.x(), reference.position.y(),

@@ -1,6 +1,7 @@
 #ifndef PROXIMA_MODELS_PROXIMITY_EFFECT_H_
 #define PROXIMA_MODELS_PROXIMITY_EFFECT_H_
 
+#include <cmath>
 #include <string>
 
 namespace proxima {
@@ -35,6 +36,14 @@ struct ProximityEffectOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+/// The momentum-theory factor k_c(s) = 1/2 + 1/2 sqrt(1 + alpha / (8 s^2))
+/// at s = d / R (already clamped); templated so calibration can fit alpha.
+template <typename T>
+T MomentumCeilingFactor(double s, const T& alpha) {
+  using std::sqrt;
+  return T(0.5) + T(0.5) * sqrt(T(1.0) + alpha / (8.0 * s * s));
+}
 
 /// Thrust factor k_c >= 1 of a rotor whose plane is `distance` [m] below the
 /// ceiling; 1 for CeilingModel::kNone.

@@ -27,6 +27,9 @@ struct ThrustModel {
     }
     return thrust;
   }
+  /// The throttle that gives `thrust` [N] (the inverse of Thrust()), not
+  /// clamped to [0, 1]; voltage <= 0 means unknown.
+  double Throttle(double thrust, double voltage) const;
 };
 
 }  // namespace proxima

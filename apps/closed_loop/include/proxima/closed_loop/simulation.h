@@ -48,6 +48,9 @@ struct SimulationOptions {
   /// on, on top of plant.disturbance; for testing estimators [N, s].
   Eigen::Vector3d force_step = Eigen::Vector3d::Zero();
   double force_step_time = 0.0;
+  /// Log `throttle` (through the inverse of plant.vehicle.thrust_model,
+  /// with the battery voltage) instead of `thrust`, as a PX4 log holds it.
+  bool log_throttle = false;
   /// The flight ended stuck if the top stayed within this of the ceiling
   /// for 90 % of the last second: a vehicle pressed against it bounces by
   /// micrometres, so contact alone is too strict [m].

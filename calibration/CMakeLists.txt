@@ -1,0 +1,6 @@
+find_package(NLopt REQUIRED)
+proxima_add_library(calibration
+  SOURCES
+    src/calibrate.cc
+    src/calibration_data.cc
+  DEPENDS proxima::models proxima::datasets NLopt::nlopt)

@@ -1,0 +1,83 @@
+#include <cmath>
+#include <stdexcept>
+
+#include "calibration_objective.h"
+
+namespace proxima::calibration_internal {
+
+Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& options,
+                       bool needs_voltage, bool needs_ceiling) {
+  const FlightLog& f = *log.log;
+  auto need = [&](const char* column, const char* why) -> const std::vector<double>& {
+    if (!f.HasColumn(column)) {
+      throw std::invalid_argument(log.name + ": no '" + column + "' column, which " + why);
+    }
+    return f.Column(column);
+  };
+  const char* kStates[] = {"x", "y", "z", "vx", "vy", "vz"};
+  const char* kAngles[] = {"roll", "pitch", "yaw"};
+  const std::vector<double>& t = need("t", "every fit needs");
+  const std::vector<double>& throttle =
+      need("throttle", "the throttle-to-thrust map is fitted from");
+  const std::vector<double>* voltage =
+      needs_voltage ? &need("voltage", "the voltage compensation needs") : nullptr;
+  const std::vector<double>* ceiling =
+      needs_ceiling ? &need("ceiling_distance", "fitting the ceiling alpha needs") : nullptr;
+  // The state's own time: the log's capture times, else t minus the latency.
+  const std::vector<double>* captured =
+      f.HasColumn("t_capture") ? &f.Column("t_capture") : nullptr;
+  std::vector<const std::vector<double>*> states, angles;
+  for (const char* c : kStates) states.push_back(&need(c, "every fit needs"));
+  for (const char* c : kAngles) angles.push_back(&need(c, "every fit needs"));
+
+  Samples s;
+  s.payload = log.payload;
+  std::size_t segment_start = 0;
+  auto close_segment = [&] {
+    if (s.t.size() >= segment_start + 2) s.segments.emplace_back(segment_start, s.t.size() - 1);
+    segment_start = s.t.size();
+  };
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    bool usable = std::isfinite(throttle[r]) && throttle[r] >= 0.0 && throttle[r] <= 1.0;
+    for (const auto* c : states) usable = usable && std::isfinite((*c)[r]);
+    for (const auto* c : angles) usable = usable && std::isfinite((*c)[r]);
+    if (voltage) usable = usable && std::isfinite((*voltage)[r]) && (*voltage)[r] > 0.0;
+    if (ceiling) usable = usable && std::isfinite((*ceiling)[r]);
+    // Measurement times must increase too (a dropped frame repeats one).
+    if (!s.t.empty() && s.t.size() > segment_start && captured &&
+        !((*captured)[r] > s.measured_t.back())) {
+      usable = false;
+    }
+    if (!usable) {  // a hole: the integration cannot cross it
+      close_segment();
+      continue;
+    }
+    if (!s.t.empty() && s.t.size() > segment_start &&
+        (t[r] - s.t.back() > options.max_gap ||
+         t[r] - s.t[segment_start] > options.segment_duration + 1e-9)) {
+      close_segment();
+      // Consecutive segments share their boundary sample.
+      if (t[r] - s.t.back() <= options.max_gap) segment_start = s.t.size() - 1;
+    }
+    s.t.push_back(t[r]);
+    const double measured = captured && std::isfinite((*captured)[r])
+                                ? (*captured)[r]
+                                : t[r] - options.measurement_latency;
+    s.measured_t.push_back(measured);
+    std::array<double, 6> pv;
+    for (int i = 0; i < 6; ++i) pv[i] = (*states[i])[r];
+    s.pv.push_back(pv);
+    s.attitude.push_back({(*angles[0])[r], (*angles[1])[r], (*angles[2])[r]});
+    s.throttle.push_back(throttle[r]);
+    s.voltage.push_back(voltage ? (*voltage)[r] : std::nan(""));
+    s.rotor_distance.push_back(ceiling ? (*ceiling)[r] + options.top_offset : std::nan(""));
+  }
+  close_segment();
+  if (s.segments.empty()) {
+    throw std::invalid_argument(log.name + ": no two consecutive usable samples "
+                                "(finite state, attitude and throttle in [0, 1])");
+  }
+  return s;
+}
+
+}  // namespace proxima::calibration_internal

@@ -1,0 +1,142 @@
+// The calibration's residuals, templated on the scalar so that one Jet pass
+// gives the cost, its gradient and the Gauss-Newton information.
+#ifndef PROXIMA_CALIBRATION_SRC_CALIBRATION_OBJECTIVE_H_
+#define PROXIMA_CALIBRATION_SRC_CALIBRATION_OBJECTIVE_H_
+
+#include <cmath>
+#include <vector>
+
+#include "proxima/calibration/calibration.h"
+#include "proxima/models/integrators.h"
+#include "proxima/models/proximity_effect.h"
+#include "proxima/models/state_layout.h"
+#include "proxima/models/translational_model.h"
+
+namespace proxima::calibration_internal {
+
+// One log's samples, in the model's layout.
+struct Samples {
+  std::vector<double> t;           // when each row's command was issued
+  std::vector<double> measured_t;  // when its state was measured (t_capture)
+  std::vector<std::array<double, 6>> pv;        // p, v
+  std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw
+  std::vector<double> throttle, voltage, rotor_distance;  // NaN where unknown
+  double payload = 0.0;
+  // [first, last] sample index of each segment.
+  std::vector<std::pair<std::size_t, std::size_t>> segments;
+};
+
+// Throws std::invalid_argument naming the log and what it lacks.
+Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& options,
+                       bool needs_voltage, bool needs_ceiling);
+
+// Calls sink(residual, kind, segment) for every weighted residual of every
+// log, for the parameters theta (CalibrationParameter order); kind 0 is a
+// position, 1 a velocity residual; segments are numbered over all logs. Returns false if the model
+// failed (non-finite state).
+template <typename T, typename Sink>
+bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions& options,
+                     bool use_voltage, bool use_ceiling, const T* theta, Sink&& sink) {
+  const ExplicitRk4<TranslationalModel> integrator(TranslationalModel(),
+                                                   IntegratorOptions::WithSteps(1));
+  const T& mass = theta[static_cast<int>(CalibrationParameter::kMass)];
+  const T& max_thrust = theta[static_cast<int>(CalibrationParameter::kMaxThrust)];
+  const T& curve = theta[static_cast<int>(CalibrationParameter::kThrustCurve)];
+  const T& drag = theta[static_cast<int>(CalibrationParameter::kLinearDrag)];
+  const T& alpha = theta[static_cast<int>(CalibrationParameter::kCeilingAlpha)];
+  const bool output_error = options.objective == CalibrationObjective::kOutputError;
+
+  int segment = 0;
+  for (const Samples& s : logs) {
+    const T p[parameter::kSize] = {mass + s.payload, drag};
+    // The commanded thrust at sample k.
+    auto command_at = [&](std::size_t k) {
+      const T throttle(s.throttle[k]);
+      T thrust = max_thrust * ((1.0 - curve) * throttle + curve * throttle * throttle);
+      if (use_voltage) {
+        const double ratio = s.voltage[k] / options.reference_voltage;
+        thrust *= ratio * ratio;
+      }
+      if (use_ceiling) {
+        const double ratio = std::max(s.rotor_distance[k] / options.rotor_radius, 0.2);
+        thrust *= MomentumCeilingFactor(ratio, alpha);
+      }
+      return thrust;
+    };
+    for (const auto& [first, last] : s.segments) {
+      T x[state::kSize], next[state::kSize], u[input::kSize];
+      for (int i = 0; i < 6; ++i) x[i] = T(s.pv[first][i]);
+      for (int i = 6; i < state::kSize; ++i) x[i] = T(0.0);
+      // The command in force when the first state was measured (it may
+      // have been measured before its row's command was issued).
+      std::size_t j = first;
+      while (j > 0 && s.t[j] > s.measured_t[first]) --j;
+      // The rotors' state (sqrt of thrust) at the first measurement: run the
+      // motor model over the commands of the 5 time constants before it.
+      using std::sqrt;
+      std::size_t w = j;
+      while (w > 0 && s.t[j] - s.t[w - 1] < 5.0 * options.motor_time_constant) --w;
+      T motor = sqrt(command_at(w));
+      for (; w < j; ++w) {
+        const double decay = std::exp(-(s.t[w + 1] - s.t[w]) / options.motor_time_constant);
+        const T target = sqrt(command_at(w));
+        motor = target + (motor - target) * decay;
+      }
+      if (j < s.t.size() && s.t[j] < s.measured_t[first] && options.motor_time_constant > 0.0) {
+        const double decay = std::exp(-(s.measured_t[first] - s.t[j]) / options.motor_time_constant);
+        const T target = sqrt(command_at(j));
+        motor = target + (motor - target) * decay;
+      }
+      for (std::size_t k = first; k < last; ++k) {
+        if (!output_error) {
+          for (int i = 0; i < 6; ++i) x[i] = T(s.pv[k][i]);
+        }
+        for (int i = 0; i < 3; ++i) u[input::kRoll + i] = T(s.attitude[k][i]);
+        // From one measurement to the next, in pieces split where a new
+        // command was issued.
+        double from = s.measured_t[k];
+        const double to = s.measured_t[k + 1];
+        while (from < to - 1e-12) {
+          while (j + 1 < s.t.size() && s.t[j + 1] <= from + 1e-12) ++j;
+          const double until = j + 1 < s.t.size() ? std::min(to, s.t[j + 1]) : to;
+          const double dt = until - from;
+          // Rotor speeds answer a held command at first order and thrust
+          // goes with speed squared (as the plant's motors): with w the
+          // square root of thrust, the exact mean of w^2 over the piece
+          // drives the step and the end value of w carries on.
+          const T command = command_at(j);
+          if (options.motor_time_constant > 0.0) {
+            using std::sqrt;
+            const double tau = options.motor_time_constant;
+            const double decay = std::exp(-dt / tau);
+            const double w1 = tau / dt * (1.0 - decay);
+            const double w2 = tau / (2.0 * dt) * (1.0 - decay * decay);
+            const T target = sqrt(command);
+            const T offset = motor - target;
+            u[input::kThrust] = target * target + 2.0 * w1 * target * offset + w2 * offset * offset;
+            motor = target + offset * decay;
+          } else {
+            u[input::kThrust] = command;
+          }
+          if (!integrator.Step(x, u, p, dt, next)) return false;
+          for (int i = 0; i < state::kSize; ++i) x[i] = next[i];
+          from = until;
+        }
+        if (output_error) {
+          for (int i = 0; i < 3; ++i) {
+            sink((x[i] - s.pv[k + 1][i]) / options.position_sigma, 0, segment);
+          }
+        }
+        for (int i = 3; i < 6; ++i) {
+          sink((x[i] - s.pv[k + 1][i]) / options.velocity_sigma, 1, segment);
+        }
+      }
+      ++segment;
+    }
+  }
+  return true;
+}
+
+}  // namespace proxima::calibration_internal
+
+#endif  // PROXIMA_CALIBRATION_SRC_CALIBRATION_OBJECTIVE_H_

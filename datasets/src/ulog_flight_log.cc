@@ -1,0 +1,290 @@
+#include "proxima/datasets/ulog_flight_log.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "proxima/datasets/csv_log.h"
+
+namespace proxima {
+namespace {
+
+constexpr double kMicroseconds = 1e-6;
+
+// The sample index at or before time t (the latest not after it), or -1.
+long LatestAtOrBefore(const std::vector<std::uint64_t>& times, std::uint64_t t) {
+  const auto it = std::upper_bound(times.begin(), times.end(), t);
+  return static_cast<long>(it - times.begin()) - 1;
+}
+
+// A topic's samples must be time-ordered to search them.
+bool IsSorted(const ULogTopic& topic) {
+  return std::is_sorted(topic.timestamps.begin(), topic.timestamps.end());
+}
+
+const ULogTopic* UsableTopic(const ULogFile& ulog, const std::string& name) {
+  const ULogTopic* topic = ulog.FindTopic(name);
+  return topic && topic->samples > 0 && topic->decoded() && IsSorted(*topic) ? topic : nullptr;
+}
+
+[[noreturn]] void Missing(const std::string& source, const std::string& what) {
+  throw LogFormatError(source, 0, 0, what);
+}
+
+const std::vector<double>& RequireField(const ULogTopic& topic, const std::string& field,
+                                        const std::string& source) {
+  if (!topic.HasField(field)) {
+    Missing(source, "topic '" + topic.name + "' has no field '" + field + "'");
+  }
+  return topic.Field(field);
+}
+
+// Collective throttle: a topic, and the value of its sample i.
+struct ThrottleSource {
+  const ULogTopic* topic = nullptr;
+  std::string description;
+  std::vector<double> values;  // per sample
+};
+
+ThrottleSource FindThrottle(const ULogFile& ulog, const std::string& source) {
+  ThrottleSource s;
+  if (const ULogTopic* t = UsableTopic(ulog, "vehicle_thrust_setpoint");
+      t && t->HasField("xyz[2]")) {
+    s.topic = t;
+    s.description = "vehicle_thrust_setpoint (-xyz[2])";
+    for (double z : t->Field("xyz[2]")) s.values.push_back(-z);  // FRD: up is -z
+    return s;
+  }
+  if (const ULogTopic* t = UsableTopic(ulog, "actuator_controls_0");
+      t && t->HasField("control[3]")) {
+    s.topic = t;
+    s.description = "actuator_controls_0 (control[3])";
+    s.values = t->Field("control[3]");
+    return s;
+  }
+  if (const ULogTopic* t = UsableTopic(ulog, "actuator_motors")) {
+    // Unused motors are NaN; the collective is the mean of the others.
+    s.topic = t;
+    s.description = "actuator_motors (mean of the motors in use)";
+    s.values.assign(t->samples, 0.0);
+    std::vector<int> used(t->samples, 0);
+    for (int m = 0; t->HasField("control[" + std::to_string(m) + "]"); ++m) {
+      const std::vector<double>& c = t->Field("control[" + std::to_string(m) + "]");
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        if (std::isfinite(c[i])) {
+          s.values[i] += c[i];
+          ++used[i];
+        }
+      }
+    }
+    for (std::size_t i = 0; i < s.values.size(); ++i) {
+      s.values[i] = used[i] > 0 ? s.values[i] / used[i] : std::nan("");
+    }
+    return s;
+  }
+  Missing(source, "no collective thrust: the log has none of vehicle_thrust_setpoint, "
+                  "actuator_controls_0 or actuator_motors");
+}
+
+// The attitude quaternion (w, x, y, z; FRD body to NED) at time t, blended
+// between the samples around it; false if held longer than max_hold.
+bool AttitudeAt(const ULogTopic& topic, const std::vector<double>* const q[4], std::uint64_t t,
+                double max_hold, double out[4]) {
+  const long i = LatestAtOrBefore(topic.timestamps, t);
+  if (i < 0) return false;
+  const std::size_t a = static_cast<std::size_t>(i);
+  const std::size_t b = std::min(a + 1, topic.samples - 1);
+  const double ta = topic.timestamps[a] * kMicroseconds;
+  const double tb = topic.timestamps[b] * kMicroseconds;
+  const double now = t * kMicroseconds;
+  if (b == a && now - ta > max_hold) return false;
+  if (b != a && tb - ta > 2.0 * max_hold && now - ta > max_hold) return false;
+  const double s = b != a && tb > ta ? std::clamp((now - ta) / (tb - ta), 0.0, 1.0) : 0.0;
+  double dot = 0.0;
+  for (int k = 0; k < 4; ++k) dot += (*q[k])[a] * (*q[k])[b];
+  const double sign = dot < 0.0 ? -1.0 : 1.0;  // q and -q are the same rotation
+  double norm = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    out[k] = (1.0 - s) * (*q[k])[a] + s * sign * (*q[k])[b];
+    norm += out[k] * out[k];
+  }
+  norm = std::sqrt(norm);
+  if (!(norm > 0.0)) return false;
+  for (int k = 0; k < 4; ++k) out[k] /= norm;
+  return true;
+}
+
+// ZYX Euler angles of a quaternion (w, x, y, z).
+void EulerZyx(const double q[4], double* roll, double* pitch, double* yaw) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  *roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+  *pitch = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
+  *yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.9g", value);
+  return text;
+}
+
+void CopyMetadata(const ULogFile& ulog, const std::string& source,
+                  const ThrottleSource& throttle, FlightLog* log) {
+  log->SetMetadata("source", source);
+  log->SetMetadata("world_frame", "x north, y west, z up (PX4 NED turned about x)");
+  log->SetMetadata("throttle_source", throttle.description);
+  for (const char* key : {"sys_name", "ver_hw", "ver_sw", "ver_sw_release"}) {
+    const auto it = ulog.info.find(key);
+    if (it == ulog.info.end()) continue;
+    log->SetMetadata(std::string("px4_") + key,
+                     it->second.is_number ? Number(it->second.number) : it->second.text);
+  }
+  for (const char* name : {"THR_MDL_FAC", "MPC_THR_HOVER", "MPC_THR_MIN", "MPC_THR_MAX",
+                           "BAT_N_CELLS", "BAT_V_CHARGED", "MPC_USE_HTE"}) {
+    if (const auto value = ulog.Parameter(name)) {
+      log->SetMetadata(std::string("px4_") + name, Number(*value));
+    }
+  }
+  // The hover throttle: PX4's online estimate if it ran, else the parameter.
+  double hover = 0.0;
+  int count = 0;
+  if (const ULogTopic* t = UsableTopic(ulog, "hover_thrust_estimate");
+      t && t->HasField("hover_thrust")) {
+    const std::vector<double>& h = t->Field("hover_thrust");
+    const std::vector<double>* valid = t->HasField("valid") ? &t->Field("valid") : nullptr;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      if (std::isfinite(h[i]) && h[i] > 0.0 && (!valid || (*valid)[i] != 0.0)) {
+        hover += h[i];
+        ++count;
+      }
+    }
+  }
+  if (count > 0) {
+    log->SetMetadata(kHoverThrottleMetadataKey, Number(hover / count));
+    log->SetMetadata("hover_throttle_source", "hover_thrust_estimate (mean of valid)");
+  } else if (const auto p = ulog.Parameter("MPC_THR_HOVER"); p && *p > 0.0) {
+    log->SetMetadata(kHoverThrottleMetadataKey, Number(*p));
+    log->SetMetadata("hover_throttle_source", "MPC_THR_HOVER");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> ULogTopicsForFlightLog() {
+  return {"vehicle_local_position", "vehicle_attitude", "vehicle_thrust_setpoint",
+          "actuator_controls_0",    "actuator_motors",  "battery_status",
+          "hover_thrust_estimate"};
+}
+
+FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
+                          const ULogConversionOptions& options,
+                          ULogConversionSummary* summary_out) {
+  const ULogTopic* position = UsableTopic(ulog, "vehicle_local_position");
+  if (!position) Missing(source, "no vehicle_local_position data (or not decoded, or unordered)");
+  const ULogTopic* attitude = UsableTopic(ulog, "vehicle_attitude");
+  if (!attitude) Missing(source, "no vehicle_attitude data");
+  const ThrottleSource throttle = FindThrottle(ulog, source);
+  const ULogTopic* battery = UsableTopic(ulog, "battery_status");
+
+  const char* kPositionFields[] = {"x", "y", "z", "vx", "vy", "vz"};
+  std::vector<const std::vector<double>*> p;
+  for (const char* f : kPositionFields) p.push_back(&RequireField(*position, f, source));
+  const char* kValidity[] = {"xy_valid", "z_valid", "v_xy_valid", "v_z_valid"};
+  std::vector<const std::vector<double>*> validity;
+  for (const char* f : kValidity) {
+    validity.push_back(position->HasField(f) ? &position->Field(f) : nullptr);
+  }
+  const std::vector<double>* q[4];
+  for (int k = 0; k < 4; ++k) {
+    q[k] = &RequireField(*attitude, "q[" + std::to_string(k) + "]", source);
+  }
+  const std::vector<double>* voltage = nullptr;
+  const std::vector<double>* current = nullptr;
+  ULogConversionSummary summary;
+  summary.thrust_source = throttle.description;
+  if (battery) {
+    const std::string v = battery->HasField("voltage_v") ? "voltage_v" : "voltage_filtered_v";
+    const std::string a = battery->HasField("current_a") ? "current_a" : "current_filtered_a";
+    if (battery->HasField(v)) voltage = &battery->Field(v);
+    if (battery->HasField(a)) current = &battery->Field(a);
+    summary.battery_source = "battery_status (" + v + ", " + a + ")";
+  }
+
+  FlightLog log;
+  for (const char* name : {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
+                           "throttle"}) {
+    log.AddColumn(name);
+  }
+  if (battery) {
+    log.AddColumn("voltage");
+    log.AddColumn("current");
+  }
+  for (const char* f : kValidity) log.AddColumn(f);
+  CopyMetadata(ulog, source, throttle, &log);
+
+  double last_t = -1.0;
+  std::vector<double> row;
+  for (std::size_t i = 0; i < position->samples; ++i) {
+    const std::uint64_t stamp = position->timestamps[i];
+    const double t = stamp * kMicroseconds;
+    if (!(t > last_t)) {
+      ++summary.dropped_time;
+      continue;
+    }
+    double qt[4];
+    const long k = LatestAtOrBefore(throttle.topic->timestamps, stamp);
+    if (!AttitudeAt(*attitude, q, stamp, options.max_hold, qt) || k < 0 ||
+        t - throttle.topic->timestamps[static_cast<std::size_t>(k)] * kMicroseconds >
+            options.max_hold ||
+        !std::isfinite(throttle.values[static_cast<std::size_t>(k)])) {
+      ++summary.dropped_stale;
+      continue;
+    }
+    bool finite = true;
+    for (const auto* column : p) finite = finite && std::isfinite((*column)[i]);
+    if (!finite) {
+      ++summary.dropped_non_finite;
+      continue;
+    }
+    double roll, pitch, yaw;
+    EulerZyx(qt, &roll, &pitch, &yaw);
+    row = {t,          (*p[0])[i], -(*p[1])[i], -(*p[2])[i], (*p[3])[i], -(*p[4])[i],
+           -(*p[5])[i], roll,      -pitch,      -yaw,
+           throttle.values[static_cast<std::size_t>(k)]};
+    if (battery) {
+      const long b = LatestAtOrBefore(battery->timestamps, stamp);
+      const bool fresh = b >= 0 && t - battery->timestamps[static_cast<std::size_t>(b)] *
+                                           kMicroseconds <= 10.0 * options.max_hold;
+      // PX4 writes -1 for an unknown current and 0 for an unknown voltage.
+      const double v = fresh && voltage ? (*voltage)[static_cast<std::size_t>(b)] : 0.0;
+      const double a = fresh && current ? (*current)[static_cast<std::size_t>(b)] : -1.0;
+      row.push_back(v > 0.0 ? v : std::nan(""));
+      row.push_back(a >= 0.0 ? a : std::nan(""));
+    }
+    bool valid = true;
+    for (const auto* flag : validity) {
+      const double value = flag ? (*flag)[i] : 1.0;
+      valid = valid && value != 0.0;
+      row.push_back(value);
+    }
+    if (!valid) ++summary.rows_position_invalid;
+    log.AppendRow(row);
+    last_t = t;
+  }
+  summary.rows = log.num_rows();
+  if (summary.rows == 0) {
+    Missing(source, "no usable rows: every vehicle_local_position sample lacks a fresh "
+                    "attitude or throttle (within " + Number(options.max_hold) + " s)");
+  }
+  if (summary_out) *summary_out = summary;
+  return log;
+}
+
+FlightLog ReadULogFlightLog(const std::string& path, const ULogConversionOptions& options,
+                            ULogConversionSummary* summary) {
+  ULogReadOptions read;
+  read.decode_topics = ULogTopicsForFlightLog();
+  return ULogToFlightLog(ReadULog(path, read), path, options, summary);
+}
+
+}  // namespace proxima

@@ -1,0 +1,196 @@
+// Calibration recovers known parameters from simulated flights whose logs
+// hold only the throttle (the simulator's sensor noise and motor lag
+// included), detects what the data cannot separate, and rejects bad input.
+#include "proxima/calibration/calibration.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "proxima/closed_loop/simulation.h"
+
+namespace proxima {
+namespace {
+
+constexpr double kMaxThrust = 32.0;  // the "true" throttle map [N]
+constexpr double kCurve = 0.38;
+
+// A climb of `rise` metres in `climb_time` seconds away from any ceiling,
+// logged as a PX4 log would be: throttle (through the true map) instead of
+// thrust, with the capture time of each motion-capture frame.
+FlightLog ThrottleLog(double mass, double rise, double climb_time, std::uint64_t seed) {
+  SimulationOptions o;
+  o.plant.vehicle.mass = mass;
+  o.plant.vehicle.thrust_model.max_thrust = kMaxThrust;
+  o.plant.vehicle.thrust_model.curve = kCurve;
+  o.log_throttle = true;
+  o.plant.proximity.ceiling_model = CeilingModel::kNone;
+  o.plant.proximity.ground_effect = false;
+  o.plant.ceiling_height = 4.0;
+  o.approach.start_distance = 0.5 + rise;
+  o.approach.target_distance = 0.5;
+  o.approach.hover_time = 1.0;
+  o.approach.climb_time = climb_time;
+  o.duration = 1.0 + climb_time + 2.0;
+  o.mocap.seed = seed;
+  FlightLog log = Simulate(o).log;
+  EXPECT_FALSE(log.HasColumn("thrust"));
+  return log;
+}
+
+CalibrationOptions MassKnown(double mass) {
+  CalibrationOptions o;
+  o[CalibrationParameter::kMass].value = mass;
+  o[CalibrationParameter::kMaxThrust].value = 25.0;  // a poor first guess
+  o[CalibrationParameter::kThrustCurve].value = 0.2;
+  return o;
+}
+
+TEST(Calibration, RecoversTheThrottleMapWithTheMassKnown) {
+  const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 1), slow = ThrottleLog(1.4, 1.0, 3.0, 2),
+                  fast = ThrottleLog(1.4, 2.0, 1.2, 3);
+  const CalibrationResult r =
+      Calibrate({{&up, "up"}, {&slow, "slow"}, {&fast, "fast"}}, MassKnown(1.4));
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_EQ(r.status, CalibrationStatus::kConverged) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
+  EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.01 * kCurve);
+  // The reported uncertainty covers the error (the sandwich covariance).
+  EXPECT_LT(std::abs(r.value(CalibrationParameter::kThrustCurve) - kCurve),
+            3.0 * r.sigma(CalibrationParameter::kThrustCurve));
+  EXPECT_LT(std::abs(r.value(CalibrationParameter::kMaxThrust) - kMaxThrust),
+            3.0 * r.sigma(CalibrationParameter::kMaxThrust));
+  EXPECT_EQ(r.fitted.size(), 2u);
+  EXPECT_GT(r.sigma(CalibrationParameter::kMaxThrust), 0.0);
+  EXPECT_NEAR(r.correlation(0, 0), 1.0, 1e-12);
+  EXPECT_LT(std::abs(r.correlation(0, 1)), 1.0);
+  EXPECT_LT(r.rms_position_error, 0.01);
+  EXPECT_TRUE(r.at_bounds.empty());
+}
+
+TEST(Calibration, MassFromTwoLogsWithAKnownPayloadChange) {
+  const FlightLog bare = ThrottleLog(1.4, 1.5, 1.5, 3), loaded = ThrottleLog(1.8, 1.5, 1.5, 4);
+  CalibrationOptions o = MassKnown(1.0);  // the mass guess is far off
+  o[CalibrationParameter::kMass].fit = true;
+  const CalibrationResult r = Calibrate({{&bare, "bare", 0.0}, {&loaded, "loaded", 0.4}}, o);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kMass), 1.4, 0.02 * 1.4);
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.02 * kMaxThrust);
+}
+
+TEST(Calibration, MassAndMaxThrustFromOneLogAreNotIdentifiable) {
+  const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 5);
+  CalibrationOptions o = MassKnown(1.2);
+  o[CalibrationParameter::kMass].fit = true;
+  const CalibrationResult r = Calibrate({{&up, "up"}}, o);
+  EXPECT_EQ(r.status, CalibrationStatus::kNotIdentifiable);
+  EXPECT_FALSE(r.IsUsable());
+  EXPECT_NE(r.message.find("mass and max_thrust"), std::string::npos) << r.message;
+  // What the data do say: T_max / m.
+  EXPECT_NEAR(r.max_thrust_per_mass, kMaxThrust / 1.4, 0.01 * kMaxThrust / 1.4);
+  EXPECT_GT(r.max_thrust_per_mass_sigma, 0.0);
+  // A prior on the mass makes the split well-posed.
+  o[CalibrationParameter::kMass].value = 1.4;
+  o[CalibrationParameter::kMass].prior_sigma = 0.01;
+  const CalibrationResult with_prior = Calibrate({{&up, "up"}}, o);
+  ASSERT_TRUE(with_prior.IsUsable()) << with_prior.message;
+  EXPECT_NEAR(with_prior.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.02 * kMaxThrust);
+}
+
+TEST(Calibration, EquationErrorAndDerivativeFreeAgree) {
+  const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 6);
+  CalibrationOptions o = MassKnown(1.4);
+  o.algorithm = CalibrationAlgorithm::kBobyqa;
+  const CalibrationResult bobyqa = Calibrate({{&up, "up"}}, o);
+  ASSERT_TRUE(bobyqa.IsUsable()) << bobyqa.message;
+  EXPECT_NEAR(bobyqa.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
+  o.algorithm = CalibrationAlgorithm::kSlsqp;
+  o.objective = CalibrationObjective::kEquationError;
+  const CalibrationResult equation = Calibrate({{&up, "up"}}, o);
+  ASSERT_TRUE(equation.IsUsable()) << equation.message;
+  EXPECT_NEAR(equation.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.03 * kMaxThrust);
+}
+
+TEST(Calibration, StatusesAndBadInput) {
+  const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 7);
+  CalibrationOptions o = MassKnown(1.4);
+  o.max_evaluations = 2;
+  EXPECT_EQ(Calibrate({{&up, "up"}}, o).status, CalibrationStatus::kIterationLimit);
+  o = MassKnown(1.4);
+  o[CalibrationParameter::kMaxThrust].lower = 40.0;
+  o[CalibrationParameter::kMaxThrust].upper = 20.0;
+  try {
+    Calibrate({{&up, "up"}}, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_thrust: impossible bounds"), std::string::npos)
+        << e.what();
+  }
+  o = MassKnown(1.4);
+  o[CalibrationParameter::kMaxThrust].upper = 28.0;  // below the truth: ends on it
+  const CalibrationResult bounded = Calibrate({{&up, "up"}}, o);
+  EXPECT_EQ(bounded.at_bounds, (std::vector<std::string>{"max_thrust"}));
+  FlightLog no_throttle;
+  no_throttle.AddColumn("t");
+  no_throttle.AppendRow({0.0});
+  EXPECT_THROW(Calibrate({{&no_throttle, "empty.csv"}}, MassKnown(1.4)), std::invalid_argument);
+  FlightLog no_voltage;  // the kinematics and throttle only
+  const char* kKept[] = {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "throttle"};
+  for (const char* name : kKept) no_voltage.AddColumn(name);
+  for (std::size_t r = 0; r < up.num_rows(); ++r) {
+    std::vector<double> row;
+    for (const char* name : kKept) row.push_back(up.Column(name)[r]);
+    no_voltage.AppendRow(row);
+  }
+  o = MassKnown(1.4);
+  o.reference_voltage = 16.0;  // needs a voltage column
+  try {
+    Calibrate({{&no_voltage, "up.csv"}}, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("up.csv: no 'voltage' column"), std::string::npos);
+  }
+}
+
+TEST(Calibration, HoverThrottleShortcut) {
+  const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 8);
+  const std::optional<double> hover = HoverThrottle(up);
+  ASSERT_TRUE(hover.has_value());
+  EXPECT_NEAR(MaxThrustFromHover(*hover, 1.4, kCurve), kMaxThrust, 0.02 * kMaxThrust);
+}
+
+}  // namespace
+}  // namespace proxima
+
+namespace proxima {
+namespace {
+
+TEST(Calibration, VoltageCompensationIsFittedThrough) {
+  // The vehicle's throttle map compensates the battery sag: (V / 15 V)^2.
+  SimulationOptions o;
+  o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 15.0};
+  o.log_throttle = true;
+  o.plant.proximity.ceiling_model = CeilingModel::kNone;
+  o.plant.proximity.ground_effect = false;
+  o.plant.ceiling_height = 4.0;
+  o.approach.start_distance = 2.0;
+  o.approach.target_distance = 0.5;
+  o.approach.climb_time = 1.5;
+  o.duration = 6.0;
+  std::vector<FlightLog> flights;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    o.mocap.seed = seed;
+    o.approach.climb_time = 1.0 + 0.5 * seed;
+    flights.push_back(Simulate(o).log);
+  }
+  CalibrationOptions c = MassKnown(1.4);
+  c.reference_voltage = 15.0;
+  const CalibrationResult r =
+      Calibrate({{&flights[0], "a"}, {&flights[1], "b"}, {&flights[2], "c"}}, c);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
+  EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.02 * kCurve);
+}
+
+}  // namespace
+}  // namespace proxima
