@@ -33,6 +33,12 @@ struct CalibrateArguments {
   CalibrationOptions options;
 };
 
+std::string Format(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), format, value);
+  return text;
+}
+
 // "name=a" or "name=a,b" -> name and the numbers.
 std::pair<CalibrationParameter, std::vector<double>> ParseAssignment(
     const std::string& option, const std::string& text, std::size_t count) {
@@ -73,8 +79,8 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
     if (s.fit) {
       std::printf("  %-14s %12.5g %12.3g  fitted in [%g, %g]%s\n",
                   CalibrationParameterName(p).c_str(), r.value(p), r.sigma(p), s.lower, s.upper,
-                  s.prior_sigma > 0 ? (", prior " + std::to_string(s.value) + " +- " +
-                                       std::to_string(s.prior_sigma)).c_str()
+                  s.prior_sigma > 0 ? (", prior " + Format("%g", s.value) + " +- " +
+                                       Format("%g", s.prior_sigma)).c_str()
                                     : "");
     } else {
       std::printf("  %-14s %12.5g %12s  held\n", CalibrationParameterName(p).c_str(), r.value(p),
@@ -165,7 +171,7 @@ void RunCalibrate(CalibrateArguments& args) {
 
   std::printf("proxima calibrate: %zu log%s, mass %s\n", args.logs.size(),
               args.logs.size() == 1 ? "" : "s",
-              fit_mass ? "fitted" : (std::to_string(mass) + " kg from " + first.mass_source).c_str());
+              fit_mass ? "fitted" : (Format("%.3f", mass) + " kg from " + first.mass_source).c_str());
   // A first guess of T_max from the hover throttle, unless one was given.
   if (const std::optional<double> hover = HoverThrottle(first.log); hover && mass > 0.0) {
     const double guess = MaxThrustFromHover(*hover, mass, o[CalibrationParameter::kThrustCurve].value);

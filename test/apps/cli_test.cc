@@ -409,7 +409,7 @@ TEST(CliCalibrate, FitsTheThrottleMapThenEstimateUsesIt) {
   CommandResult run =
       Proxima("calibrate " + logs[0] + " " + logs[1] + " " + logs[2] + " -o " + fitted);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("mass 1.400000 kg from the log's # mass_kg line"), std::string::npos)
+  EXPECT_NE(run.output.find("mass 1.400 kg from the log's # mass_kg line"), std::string::npos)
       << run.output;
   EXPECT_NE(run.output.find("correlation"), std::string::npos) << run.output;
   const std::string yaml = ReadFile(fitted);
