@@ -74,8 +74,8 @@ TEST(Calibration, MassFromTwoLogsWithAKnownPayloadChange) {
   o[CalibrationParameter::kMass].fit = true;
   const CalibrationResult r = Calibrate({{&bare, "bare", 0.0}, {&loaded, "loaded", 0.4}}, o);
   ASSERT_TRUE(r.IsUsable()) << r.message;
-  EXPECT_NEAR(r.value(CalibrationParameter::kMass), 1.4, 0.02 * 1.4);
-  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.02 * kMaxThrust);
+  EXPECT_NEAR(r.value(CalibrationParameter::kMass), 1.4, 0.01 * 1.4);
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
 }
 
 TEST(Calibration, MassAndMaxThrustFromOneLogAreNotIdentifiable) {
@@ -190,6 +190,99 @@ TEST(Calibration, VoltageCompensationIsFittedThrough) {
   ASSERT_TRUE(r.IsUsable()) << r.message;
   EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
   EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.02 * kCurve);
+}
+
+}  // namespace
+}  // namespace proxima
+
+namespace proxima {
+namespace {
+
+TEST(Calibration, CeilingAlphaFromFlightsAtKnownDistances) {
+  // PID flights holding 11 and 16 cm below a ceiling of alpha 1.6, logged
+  // with the distance; the throttle map and mass are known.
+  std::vector<FlightLog> flights;
+  for (double distance : {0.11, 0.16}) {
+    SimulationOptions o;
+    o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
+    o.log_throttle = true;
+    o.plant.proximity.alpha = 1.6;
+    o.approach.target_distance = distance;
+    o.mocap.seed = 9;
+    flights.push_back(Simulate(o).log);
+  }
+  CalibrationOptions c = MassKnown(1.4);
+  c[CalibrationParameter::kMaxThrust] = {false, kMaxThrust, 0.0, 0.0, 0.0};
+  c[CalibrationParameter::kThrustCurve] = {false, kCurve, 0.0, 0.0, 0.0};
+  c[CalibrationParameter::kCeilingAlpha] = {true, 0.5, 0.0, 5.0, 0.0};
+  const CalibrationResult r = Calibrate({{&flights[0], "11cm"}, {&flights[1], "16cm"}}, c);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  // The simulator's effect is per rotor (tilt matters), the fit's collective.
+  EXPECT_NEAR(r.value(CalibrationParameter::kCeilingAlpha), 1.6, 0.1);
+  EXPECT_GT(r.sigma(CalibrationParameter::kCeilingAlpha), 0.0);
+  // Without the ceiling_distance column the fit says what it lacks.
+  FlightLog blind;
+  for (const char* name : {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
+                           "throttle"}) {
+    blind.AddColumn(name);
+  }
+  blind.AppendRow(std::vector<double>(11, 0.0));
+  try {
+    Calibrate({{&blind, "blind.csv"}}, c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("blind.csv: no 'ceiling_distance' column"),
+              std::string::npos);
+  }
+}
+
+TEST(Calibration, GlobalStartFindsTheMapFromAnywhereInTheBounds) {
+  const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 1), slow = ThrottleLog(1.4, 1.0, 3.0, 2),
+                  fast = ThrottleLog(1.4, 2.0, 1.2, 3);
+  CalibrationOptions o = MassKnown(1.4);
+  o[CalibrationParameter::kMaxThrust] = {true, 90.0, 10.0, 100.0, 0.0};  // far off
+  o[CalibrationParameter::kThrustCurve] = {true, 0.95, 0.0, 1.0, 0.0};
+  o.global_start = true;
+  o.max_evaluations = 600;
+  const CalibrationResult r =
+      Calibrate({{&up, "up"}, {&slow, "slow"}, {&fast, "fast"}}, o);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
+  EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.01 * kCurve);
+}
+
+}  // namespace
+}  // namespace proxima
+
+namespace proxima {
+namespace {
+
+TEST(Calibration, LinearDragWithTheThrottleMap) {
+  std::vector<FlightLog> flights;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    SimulationOptions o;
+    o.plant.vehicle.linear_drag = 0.3;
+    o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
+    o.log_throttle = true;
+    o.plant.proximity.ceiling_model = CeilingModel::kNone;
+    o.plant.proximity.ground_effect = false;
+    o.plant.ceiling_height = 4.0;
+    o.approach.start_distance = 1.0 + 0.5 * seed;
+    o.approach.target_distance = 0.5;
+    o.approach.hover_time = 1.0;
+    o.approach.climb_time = 1.0 + 0.5 * seed;
+    o.duration = 6.0;
+    o.mocap.seed = seed;
+    flights.push_back(Simulate(o).log);
+  }
+  CalibrationOptions c = MassKnown(1.4);
+  c[CalibrationParameter::kLinearDrag] = {true, 0.0, 0.0, 5.0, 0.0};
+  const CalibrationResult r =
+      Calibrate({{&flights[0], "a"}, {&flights[1], "b"}, {&flights[2], "c"}}, c);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kLinearDrag), 0.3, 0.03);
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
+  EXPECT_EQ(r.fitted.size(), 3u);
 }
 
 }  // namespace
