@@ -99,7 +99,8 @@ def flight_panels(out, runs, distance, figures):
     axes[1][0].set_title("(c) force estimate against truth")
     axes[1][1].set_ylabel("battery current [A]")
     axes[1][1].set_title("(d) battery state")
-    for ax in axes.flat:
+    axes[0][0].legend(loc="lower left", fontsize=7)  # the inset takes the upper right
+    for ax in list(axes.flat)[1:]:
         ax.legend(loc="best", fontsize=7)
     for ax in axes[1]:
         ax.set_xlabel("time [s]")
