@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "calibration_objective.h"
+#include "proxima/datasets/csv_log.h"
 
 namespace proxima::calibration_internal {
 
@@ -10,7 +11,8 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   const FlightLog& f = *log.log;
   auto need = [&](const char* column, const char* why) -> const std::vector<double>& {
     if (!f.HasColumn(column)) {
-      throw std::invalid_argument(log.name + ": no '" + column + "' column, which " + why);
+      throw LogFormatError(log.name, 0, 0,
+                           std::string("no '") + column + "' column, which " + why);
     }
     return f.Column(column);
   };
@@ -74,8 +76,9 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   }
   close_segment();
   if (s.segments.empty()) {
-    throw std::invalid_argument(log.name + ": no two consecutive usable samples "
-                                "(finite state, attitude and throttle in [0, 1])");
+    throw LogFormatError(log.name, 0, 0,
+                         "no two consecutive usable samples (finite state, attitude and "
+                         "throttle in [0, 1])");
   }
   return s;
 }

@@ -26,7 +26,7 @@ struct Samples {
   std::vector<std::pair<std::size_t, std::size_t>> segments;
 };
 
-// Throws std::invalid_argument naming the log and what it lacks.
+// Throws LogFormatError naming the log and what it lacks.
 Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& options,
                        bool needs_voltage, bool needs_ceiling);
 

@@ -439,6 +439,12 @@ TEST(CliCalibrate, UnidentifiableMassIsReportedNotGuessed) {
   run = Proxima("calibrate " + logs[0] + " --fix gravity=9 -o " + out);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("unknown calibration parameter 'gravity'"), std::string::npos);
+  const std::string thrust_only = TempPath("thrust_only.csv");
+  ASSERT_EQ(Proxima("simulate -T 9 -o " + thrust_only).exit_code, 0);
+  run = Proxima("calibrate " + thrust_only + " -o " + out);
+  EXPECT_EQ(run.exit_code, 3) << run.output;
+  EXPECT_NE(run.output.find(thrust_only + ":0:0: no 'throttle' column"), std::string::npos)
+      << run.output;
   run = Proxima("calibrate " + logs[0] + " --bounds max_thrust=40,20 -o " + out);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("impossible bounds"), std::string::npos) << run.output;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "proxima/closed_loop/simulation.h"
+#include "proxima/datasets/csv_log.h"
 
 namespace proxima {
 namespace {
@@ -133,7 +134,7 @@ TEST(Calibration, StatusesAndBadInput) {
   FlightLog no_throttle;
   no_throttle.AddColumn("t");
   no_throttle.AppendRow({0.0});
-  EXPECT_THROW(Calibrate({{&no_throttle, "empty.csv"}}, MassKnown(1.4)), std::invalid_argument);
+  EXPECT_THROW(Calibrate({{&no_throttle, "empty.csv"}}, MassKnown(1.4)), LogFormatError);
   FlightLog no_voltage;  // the kinematics and throttle only
   const char* kKept[] = {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "throttle"};
   for (const char* name : kKept) no_voltage.AddColumn(name);
@@ -147,8 +148,9 @@ TEST(Calibration, StatusesAndBadInput) {
   try {
     Calibrate({{&no_voltage, "up.csv"}}, o);
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("up.csv: no 'voltage' column"), std::string::npos);
+  } catch (const LogFormatError& e) {
+    EXPECT_EQ(e.file(), "up.csv");
+    EXPECT_NE(e.rule().find("no 'voltage' column"), std::string::npos) << e.what();
   }
 }
 
@@ -230,9 +232,9 @@ TEST(Calibration, CeilingAlphaFromFlightsAtKnownDistances) {
   try {
     Calibrate({{&blind, "blind.csv"}}, c);
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("blind.csv: no 'ceiling_distance' column"),
-              std::string::npos);
+  } catch (const LogFormatError& e) {
+    EXPECT_EQ(e.file(), "blind.csv");
+    EXPECT_NE(e.rule().find("no 'ceiling_distance' column"), std::string::npos) << e.what();
   }
 }
 

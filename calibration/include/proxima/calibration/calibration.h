@@ -137,8 +137,8 @@ struct CalibrationResult {
 
 /// Fits the options' parameters to the logs jointly. Throws
 /// std::invalid_argument for invalid options (impossible bounds, no
-/// parameter to fit) and LogFormatError-style std::invalid_argument naming a
-/// log that lacks what the fit needs (throttle, voltage, ceiling_distance).
+/// parameter to fit) and LogFormatError naming a log that lacks what the fit
+/// needs (throttle, voltage, ceiling_distance, two usable samples).
 CalibrationResult Calibrate(const std::vector<CalibrationLog>& logs,
                             const CalibrationOptions& options);
 
