@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 
 #include "proxima/datasets/csv_log.h"
 
@@ -17,14 +18,26 @@ long LatestAtOrBefore(const std::vector<std::uint64_t>& times, std::uint64_t t) 
   return static_cast<long>(it - times.begin()) - 1;
 }
 
-// A topic's samples must be time-ordered to search them.
-bool IsSorted(const ULogTopic& topic) {
-  return std::is_sorted(topic.timestamps.begin(), topic.timestamps.end());
-}
-
-const ULogTopic* UsableTopic(const ULogFile& ulog, const std::string& name) {
+// The topic with its samples in time order (a copy in *storage if the log
+// has them out of order, e.g. after a time reset), or nullptr if it has none.
+const ULogTopic* UsableTopic(const ULogFile& ulog, const std::string& name,
+                             std::deque<ULogTopic>* storage) {
   const ULogTopic* topic = ulog.FindTopic(name);
-  return topic && topic->samples > 0 && topic->decoded() && IsSorted(*topic) ? topic : nullptr;
+  if (!topic || topic->samples == 0 || !topic->decoded()) return nullptr;
+  if (std::is_sorted(topic->timestamps.begin(), topic->timestamps.end())) return topic;
+  std::vector<std::size_t> order(topic->samples);
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [topic](std::size_t a, std::size_t b) {
+    return topic->timestamps[a] < topic->timestamps[b];
+  });
+  ULogTopic& sorted = storage->emplace_back(*topic);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    sorted.timestamps[i] = topic->timestamps[order[i]];
+    for (std::size_t f = 0; f < topic->values.size(); ++f) {
+      sorted.values[f][i] = topic->values[f][order[i]];
+    }
+  }
+  return &sorted;
 }
 
 [[noreturn]] void Missing(const std::string& source, const std::string& what) {
@@ -46,23 +59,24 @@ struct ThrottleSource {
   std::vector<double> values;  // per sample
 };
 
-ThrottleSource FindThrottle(const ULogFile& ulog, const std::string& source) {
+ThrottleSource FindThrottle(const ULogFile& ulog, const std::string& source,
+                            std::deque<ULogTopic>* storage) {
   ThrottleSource s;
-  if (const ULogTopic* t = UsableTopic(ulog, "vehicle_thrust_setpoint");
+  if (const ULogTopic* t = UsableTopic(ulog, "vehicle_thrust_setpoint", storage);
       t && t->HasField("xyz[2]")) {
     s.topic = t;
     s.description = "vehicle_thrust_setpoint (-xyz[2])";
     for (double z : t->Field("xyz[2]")) s.values.push_back(-z);  // FRD: up is -z
     return s;
   }
-  if (const ULogTopic* t = UsableTopic(ulog, "actuator_controls_0");
+  if (const ULogTopic* t = UsableTopic(ulog, "actuator_controls_0", storage);
       t && t->HasField("control[3]")) {
     s.topic = t;
     s.description = "actuator_controls_0 (control[3])";
     s.values = t->Field("control[3]");
     return s;
   }
-  if (const ULogTopic* t = UsableTopic(ulog, "actuator_motors")) {
+  if (const ULogTopic* t = UsableTopic(ulog, "actuator_motors", storage)) {
     // Unused motors are NaN; the collective is the mean of the others.
     s.topic = t;
     s.description = "actuator_motors (mean of the motors in use)";
@@ -129,7 +143,8 @@ std::string Number(double value) {
 }
 
 void CopyMetadata(const ULogFile& ulog, const std::string& source,
-                  const ThrottleSource& throttle, FlightLog* log) {
+                  const ThrottleSource& throttle, std::deque<ULogTopic>* storage,
+                  FlightLog* log) {
   log->SetMetadata("source", source);
   log->SetMetadata("world_frame", "x north, y west, z up (PX4 NED turned about x)");
   log->SetMetadata("throttle_source", throttle.description);
@@ -148,7 +163,7 @@ void CopyMetadata(const ULogFile& ulog, const std::string& source,
   // The hover throttle: PX4's online estimate if it ran, else the parameter.
   double hover = 0.0;
   int count = 0;
-  if (const ULogTopic* t = UsableTopic(ulog, "hover_thrust_estimate");
+  if (const ULogTopic* t = UsableTopic(ulog, "hover_thrust_estimate", storage);
       t && t->HasField("hover_thrust")) {
     const std::vector<double>& h = t->Field("hover_thrust");
     const std::vector<double>* valid = t->HasField("valid") ? &t->Field("valid") : nullptr;
@@ -179,12 +194,13 @@ std::vector<std::string> ULogTopicsForFlightLog() {
 FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
                           const ULogConversionOptions& options,
                           ULogConversionSummary* summary_out) {
-  const ULogTopic* position = UsableTopic(ulog, "vehicle_local_position");
-  if (!position) Missing(source, "no vehicle_local_position data (or not decoded, or unordered)");
-  const ULogTopic* attitude = UsableTopic(ulog, "vehicle_attitude");
+  std::deque<ULogTopic> sorted;  // time-ordered copies of unordered topics
+  const ULogTopic* position = UsableTopic(ulog, "vehicle_local_position", &sorted);
+  if (!position) Missing(source, "no vehicle_local_position data (or not decoded)");
+  const ULogTopic* attitude = UsableTopic(ulog, "vehicle_attitude", &sorted);
   if (!attitude) Missing(source, "no vehicle_attitude data");
-  const ThrottleSource throttle = FindThrottle(ulog, source);
-  const ULogTopic* battery = UsableTopic(ulog, "battery_status");
+  const ThrottleSource throttle = FindThrottle(ulog, source, &sorted);
+  const ULogTopic* battery = UsableTopic(ulog, "battery_status", &sorted);
 
   const char* kPositionFields[] = {"x", "y", "z", "vx", "vy", "vz"};
   std::vector<const std::vector<double>*> p;
@@ -220,7 +236,7 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     log.AddColumn("current");
   }
   for (const char* f : kValidity) log.AddColumn(f);
-  CopyMetadata(ulog, source, throttle, &log);
+  CopyMetadata(ulog, source, throttle, &sorted, &log);
 
   double last_t = -1.0;
   std::vector<double> row;

@@ -199,7 +199,9 @@ TEST(ULogReader, EveryTruncationIsReportedAndKeepsWhatCameBefore) {
       const std::size_t samples = t ? t->samples : 0;
       EXPECT_GE(samples, previous) << n;
       previous = samples;
-      if (n > 16) EXPECT_TRUE(f.truncated || f.problems.empty()) << n;
+      if (n > 16) {
+        EXPECT_TRUE(f.truncated || f.problems.empty()) << n;
+      }
     } catch (const ULogFormatError& e) {
       EXPECT_LT(n, 16u) << e.what();
     }
@@ -329,9 +331,12 @@ TEST(ULogFlightLog, ConvertsNedFrdToZUpForwardLeftUp) {
                sp = std::sin(pitch / 2), cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
   const float q[4] = {float(cr * cp * cy + sr * sp * sy), float(sr * cp * cy - cr * sp * sy),
                       float(cr * sp * cy + sr * cp * sy), float(cr * cp * sy - sr * sp * cy)};
+  // The attitude of the first row is logged after the second's (out of order).
+  const std::uint64_t late = 1000000 - 1000;
   for (int i = 0; i < 3; ++i) {
     const std::uint64_t t = 1000000 + 10000 * i;
-    b.Data(2, Bytes(t - 1000) + Bytes(q[0]) + Bytes(q[1]) + Bytes(q[2]) + Bytes(q[3]));
+    if (i != 0) b.Data(2, Bytes(t - 1000) + Bytes(q[0]) + Bytes(q[1]) + Bytes(q[2]) + Bytes(q[3]));
+    if (i == 1) b.Data(2, Bytes(late) + Bytes(q[0]) + Bytes(q[1]) + Bytes(q[2]) + Bytes(q[3]));
     b.Data(3, Bytes(t - 2000) + Bytes(0.0f) + Bytes(0.0f) + Bytes(-0.45f));
     b.Data(1, Bytes(t) + Bytes(1.0f) + Bytes(2.0f) + Bytes(-3.0f) + Bytes(0.5f) +
                   Bytes(-0.25f) + Bytes(0.125f) + std::string("\1\1\1\1", 4));
