@@ -31,7 +31,8 @@ class IntegratorTest : public ::testing::Test {};
 using IntegratorTypes =
     ::testing::Types<ExplicitRk4<TranslationalModel>,
                      GaussLegendre4<TranslationalModel>>;
-TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes);
+// The name generator is explicit: clang -Wpedantic rejects an empty variadic.
+TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(IntegratorTest, JacobiansMatchFiniteDifferences) {
   const TypeParam integrator;
