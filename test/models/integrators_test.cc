@@ -62,6 +62,25 @@ TYPED_TEST(IntegratorTest, JacobiansMatchFiniteDifferences) {
             testing::CentralDifferenceTolerance(h, 20.0));
 }
 
+// Without parameters, GL4 on a model linear in the state composes per-step
+// transition matrices instead of pushing Jets through the step: the same
+// Jacobians as the Jet path (which Linearize<true> takes) to roundoff.
+TYPED_TEST(IntegratorTest, StateInputJacobiansEqualTheJetPath) {
+  const TypeParam integrator(TranslationalModel(), IntegratorOptions::WithSteps(3));
+  Eigen::Matrix<double, 9, 1> x;
+  x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
+  Eigen::Vector4d u(14.0, 0.3, -0.2, 0.7);
+  Eigen::Vector2d p(1.3, 0.4);
+  double with_p[9], without_p[9];
+  DiscreteJacobians<9, 4, 2> full, state_input;
+  ASSERT_TRUE(Linearize<true>(integrator, x.data(), u.data(), p.data(), 0.02, with_p, &full));
+  ASSERT_TRUE(Linearize<false>(integrator, x.data(), u.data(), p.data(), 0.02, without_p,
+                               &state_input));
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(with_p[i], without_p[i], 1e-14);
+  EXPECT_LE((full.state - state_input.state).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((full.input - state_input.input).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TYPED_TEST(IntegratorTest, ExactForConstantAccelerationWithoutDrag) {
   const TypeParam integrator;
   Eigen::Matrix<double, 9, 1> x = Eigen::Matrix<double, 9, 1>::Zero();

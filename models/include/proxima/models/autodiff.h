@@ -14,18 +14,20 @@ double ScalarPart(const ceres::Jet<T, N>& jet) {
   return ScalarPart(jet.a);
 }
 
-/// Evaluates xdot = f(x, u, p) and its Jacobian with respect to x by forward
-/// mode automatic differentiation. Returns false if the model does.
-template <class Model>
-bool EvaluateWithStateJacobian(
-    const Model& model, const double* x, const double* u, const double* p,
-    double* xdot,
-    Eigen::Matrix<double, Model::kNumStates, Model::kNumStates>* jacobian) {
-  constexpr int nx = Model::kNumStates;
-  using Jet = ceres::Jet<double, nx>;
-  Jet xj[nx], uj[Model::kNumInputs], pj[Model::kNumParameters], fj[nx];
-  for (int i = 0; i < nx; ++i) xj[i] = Jet(x[i], i);
-  for (int i = 0; i < Model::kNumInputs; ++i) uj[i] = Jet(u[i]);
+/// Evaluates xdot = f(x, u, p) and its Jacobian with respect to x
+/// (kArgument 0) or u (kArgument 1) by forward-mode automatic
+/// differentiation. Returns false if the model does.
+template <int kArgument, class Model, int kCols = kArgument == 0 ? Model::kNumStates
+                                                                 : Model::kNumInputs>
+bool EvaluateWithJacobian(const Model& model, const double* x, const double* u,
+                          const double* p, double* xdot,
+                          Eigen::Matrix<double, Model::kNumStates, kCols>* jacobian) {
+  static_assert(kArgument == 0 || kArgument == 1, "x (0) or u (1)");
+  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs;
+  using Jet = ceres::Jet<double, kCols>;
+  Jet xj[nx], uj[nu], pj[Model::kNumParameters], fj[nx];
+  for (int i = 0; i < nx; ++i) xj[i] = kArgument == 0 ? Jet(x[i], i) : Jet(x[i]);
+  for (int i = 0; i < nu; ++i) uj[i] = kArgument == 1 ? Jet(u[i], i) : Jet(u[i]);
   for (int i = 0; i < Model::kNumParameters; ++i) pj[i] = Jet(p[i]);
   if (!model(xj, uj, pj, fj)) return false;
   for (int i = 0; i < nx; ++i) {
@@ -33,6 +35,15 @@ bool EvaluateWithStateJacobian(
     jacobian->row(i) = fj[i].v.transpose();
   }
   return true;
+}
+
+/// The Jacobian of f with respect to x.
+template <class Model>
+bool EvaluateWithStateJacobian(
+    const Model& model, const double* x, const double* u, const double* p,
+    double* xdot,
+    Eigen::Matrix<double, Model::kNumStates, Model::kNumStates>* jacobian) {
+  return EvaluateWithJacobian<0>(model, x, u, p, xdot, jacobian);
 }
 
 }  // namespace proxima

@@ -134,7 +134,7 @@ class GaussLegendre4 {
       StageVector k;
       const bool reuse = IsLinearInState<Model>::value && factorised;
       if (reuse) {
-        if (!LinearStages(x0, u0, p0, h, lu, &k)) return false;
+        if (!LinearStages(x0, u0, p0, lu, &k)) return false;
       } else if (!SolveStages(x0, u0, p0, h, &k, &lu)) {
         return false;
       }
@@ -149,6 +149,54 @@ class GaussLegendre4 {
         if (!ImplicitFunctionStep(xs, u, p, h, k, inverse, kt)) return false;
       }
       for (int i = 0; i < n; ++i) xs[i] += h * 0.5 * (kt[i] + kt[n + i]);
+    }
+    return CopyIfFinite<n>(xs, x_next);
+  }
+
+  /// For a model linear in the state: x_next = F(x, u, p) and its
+  /// Jacobians with respect to x and u, without Jets over the state. Each
+  /// step's transition is x+ = x + (h/2) [I I] K with dK/dx = M^-1 [J; J]
+  /// and dK/du = M^-1 [f_u(X_1); f_u(X_2)], M = dG/dK, and since M and J
+  /// do not depend on x, one factorisation and one transition matrix serve
+  /// every step of the interval. What Linearize() uses for such models.
+  bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
+                           double* x_next,
+                           Eigen::Matrix<double, kNumStates, kNumStates>* state_jacobian,
+                           Eigen::Matrix<double, kNumStates, Model::kNumInputs>* input_jacobian) const {
+    static_assert(IsLinearInState<Model>::value, "for models linear in the state");
+    constexpr int n = kNumStates, nu = Model::kNumInputs;
+    using StateMatrix = Eigen::Matrix<double, n, n>;
+    const double h = dt / options_.steps_per_interval;
+    double xs[n];
+    std::copy(x, x + n, xs);
+    StageLu lu;
+    StageVector k;
+    if (!SolveStages(xs, u, p, h, &k, &lu)) return false;
+    const StageMatrix inverse = lu.inverse();
+    // [I I] M^-1, and the model's (constant) state Jacobian.
+    const Eigen::Matrix<double, n, 2 * n> sum =
+        inverse.template topRows<n>() + inverse.template bottomRows<n>();
+    StateMatrix jac;
+    double f[n];
+    if (!EvaluateWithStateJacobian(model_, xs, u, p, f, &jac)) return false;
+    const StateMatrix phi =
+        StateMatrix::Identity() +
+        0.5 * h * (sum.template leftCols<n>() + sum.template rightCols<n>()) * jac;
+    state_jacobian->setIdentity();
+    input_jacobian->setZero();
+    for (int s = 0; s < options_.steps_per_interval; ++s) {
+      if (s > 0 && !LinearStages(xs, u, p, lu, &k)) return false;
+      Eigen::Matrix<double, n, nu> gamma = Eigen::Matrix<double, n, nu>::Zero();
+      for (int i = 0; i < 2; ++i) {
+        double stage[n];
+        StageState(xs, k, h, i, stage);
+        Eigen::Matrix<double, n, nu> fu;
+        if (!EvaluateWithJacobian<1>(model_, stage, u, p, f, &fu)) return false;
+        gamma.noalias() += sum.template middleCols<n>(i * n) * fu;
+      }
+      *state_jacobian = phi * *state_jacobian;
+      *input_jacobian = phi * *input_jacobian + 0.5 * h * gamma;
+      for (int r = 0; r < n; ++r) xs[r] += h * 0.5 * (k[r] + k[n + r]);
     }
     return CopyIfFinite<n>(xs, x_next);
   }
@@ -209,20 +257,15 @@ class GaussLegendre4 {
   }
 
   // The exact stages of a model linear in the state, from a factorisation of
-  // dG/dK: one Newton step from K = f(x).
-  bool LinearStages(const double* x, const double* u, const double* p, double h,
-                    const StageLu& lu, StageVector* k) const {
+  // dG/dK: with f(X) = f(x) + J (X - x), G(K) = M K - [f(x); f(x)], so
+  // K = M^-1 [f(x); f(x)] from one model evaluation.
+  bool LinearStages(const double* x, const double* u, const double* p, const StageLu& lu,
+                    StageVector* k) const {
     double f0[n_];
     if (!model_(x, u, p, f0)) return false;
-    for (int r = 0; r < n_; ++r) (*k)[r] = (*k)[n_ + r] = f0[r];
-    StageVector residual;
-    for (int i = 0; i < 2; ++i) {
-      double stage[n_], f[n_];
-      StageState(x, *k, h, i, stage);
-      if (!model_(stage, u, p, f)) return false;
-      for (int r = 0; r < n_; ++r) residual[i * n_ + r] = (*k)[i * n_ + r] - f[r];
-    }
-    *k -= lu.solve(residual);
+    StageVector rhs;
+    for (int r = 0; r < n_; ++r) rhs[r] = rhs[n_ + r] = f0[r];
+    *k = lu.solve(rhs);
     return k->allFinite();
   }
 
@@ -298,6 +341,12 @@ bool Linearize(const Integrator& integrator, const double* x, const double* u,
                                  Model::kNumParameters>* jacobians) {
   constexpr int nx = Model::kNumStates, nu = Model::kNumInputs,
                 np = Model::kNumParameters;
+  if constexpr (!kWithParameters && IsLinearInState<Model>::value &&
+                std::is_same_v<Integrator, GaussLegendre4<Model>>) {
+    // No Jets over the state for GL4 on such models (several times cheaper).
+    return integrator.LinearizeStateInput(x, u, p, dt, x_next, &jacobians->state,
+                                          &jacobians->input);
+  }
   constexpr int nd = nx + nu + (kWithParameters ? np : 0);
   using Jet = ceres::Jet<double, nd>;
   Jet xj[nx], uj[nu], pj[np], yj[nx];
