@@ -100,8 +100,9 @@ class ExplicitRk4 {
 /// the converged stages, which by the implicit function theorem gives exactly
 /// dK/d(x, u, p) = -(dG/dK)^-1 dG/d(x, u, p) (as ACADO's integrators do),
 /// with the factorisation of dG/dK that Newton already has. For models that
-/// declare kLinearInState, one Newton iteration is exact and is not checked
-/// by a second residual evaluation. Jets of Jets are not supported.
+/// declare kLinearInState the stage equations are linear: they are solved
+/// directly from one Jacobian evaluation, and the factorisation serves every
+/// step of the interval. Jets of Jets are not supported.
 template <class Model>
 class GaussLegendre4 {
  public:
@@ -135,6 +136,9 @@ class GaussLegendre4 {
       const bool reuse = IsLinearInState<Model>::value && factorised;
       if (reuse) {
         if (!LinearStages(x0, u0, p0, lu, &k)) return false;
+      } else if constexpr (IsLinearInState<Model>::value) {
+        Eigen::Matrix<double, n, n> jac;
+        if (!FactorizeLinearStages(x0, u0, p0, h, &k, &lu, &jac)) return false;
       } else if (!SolveStages(x0, u0, p0, h, &k, &lu)) {
         return false;
       }
@@ -171,14 +175,13 @@ class GaussLegendre4 {
     std::copy(x, x + n, xs);
     StageLu lu;
     StageVector k;
-    if (!SolveStages(xs, u, p, h, &k, &lu)) return false;
+    StateMatrix jac;  // constant in the state
+    if (!FactorizeLinearStages(xs, u, p, h, &k, &lu, &jac)) return false;
     const StageMatrix inverse = lu.inverse();
-    // [I I] M^-1, and the model's (constant) state Jacobian.
+    // [I I] M^-1.
     const Eigen::Matrix<double, n, 2 * n> sum =
         inverse.template topRows<n>() + inverse.template bottomRows<n>();
-    StateMatrix jac;
     double f[n];
-    if (!EvaluateWithStateJacobian(model_, xs, u, p, f, &jac)) return false;
     const StateMatrix phi =
         StateMatrix::Identity() +
         0.5 * h * (sum.template leftCols<n>() + sum.template rightCols<n>()) * jac;
@@ -229,8 +232,9 @@ class GaussLegendre4 {
     }
   }
 
-  // Newton on G(K) = K - f(x + h A K) = 0. On success *lu factorises dG/dK
-  // at the converged stages (needed for the sensitivities).
+  // Newton on G(K) = K - f(x + h A K) = 0 (models not linear in the state).
+  // On success *lu factorises dG/dK at the converged stages (needed for the
+  // sensitivities).
   bool SolveStages(const double* x, const double* u, const double* p,
                    double h, StageVector* k, StageLu* lu) const {
     double f0[n_];
@@ -251,9 +255,29 @@ class GaussLegendre4 {
       const StageVector delta = -lu->solve(residual);
       if (!delta.allFinite()) return false;
       *k += delta;
-      // Linear stage equations: the step is exact and dG/dK does not change.
-      if (IsLinearInState<Model>::value) return true;
     }
+  }
+
+  // For a model linear in the state: its Jacobian J (constant in x), the
+  // factorisation of dG/dK = I - h (A kron J), and the exact stages, from one
+  // model evaluation with Jets.
+  bool FactorizeLinearStages(const double* x, const double* u, const double* p, double h,
+                             StageVector* k, StageLu* lu,
+                             Eigen::Matrix<double, n_, n_>* jac) const {
+    double f0[n_];
+    if (!EvaluateWithStateJacobian(model_, x, u, p, f0, jac)) return false;
+    StageMatrix newton_matrix;
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        newton_matrix.template block<n_, n_>(i * n_, j * n_) = -h * A(i, j) * *jac;
+      }
+    }
+    newton_matrix.diagonal().array() += 1.0;
+    lu->compute(newton_matrix);
+    StageVector rhs;
+    for (int r = 0; r < n_; ++r) rhs[r] = rhs[n_ + r] = f0[r];
+    *k = lu->solve(rhs);
+    return k->allFinite();
   }
 
   // The exact stages of a model linear in the state, from a factorisation of
