@@ -11,6 +11,7 @@
 #include "log_input.h"
 #include "proxima/calibration/calibration.h"
 #include "proxima/datasets/flight_log_schema.h"
+#include "text_format.h"
 #include "vehicle_file.h"
 #include "yaml_config.h"
 
@@ -32,12 +33,6 @@ struct CalibrateArguments {
   bool hover_shortcut = false;
   CalibrationOptions options;
 };
-
-std::string Format(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof(text), format, value);
-  return text;
-}
 
 // "name=a" or "name=a,b" -> name and the numbers.
 std::pair<CalibrationParameter, std::vector<double>> ParseAssignment(
@@ -172,23 +167,25 @@ void RunCalibrate(CalibrateArguments& args) {
   std::printf("proxima calibrate: %zu log%s, mass %s\n", args.logs.size(),
               args.logs.size() == 1 ? "" : "s",
               fit_mass ? "fitted" : (Format("%.3f", mass) + " kg from " + first.mass_source).c_str());
-  // A first guess of T_max from the hover throttle, unless one was given.
-  if (const std::optional<double> hover = HoverThrottle(first.log); hover && mass > 0.0) {
-    const double guess = MaxThrustFromHover(*hover, mass, o[CalibrationParameter::kThrustCurve].value);
-    std::printf("  hover throttle %.4f -> T_max %.2f N (the shortcut, curve %.3f)\n", *hover, guess,
-                o[CalibrationParameter::kThrustCurve].value);
-    if (!vehicle.thrust_model.IsSet()) o[CalibrationParameter::kMaxThrust].value = guess;
+  // The hover-throttle shortcut: T_max from the hover throttle, the first
+  // guess of the fit unless the vehicle file gave one.
+  const std::optional<double> hover = HoverThrottle(first.log);
+  const double curve = o[CalibrationParameter::kThrustCurve].value;
+  std::optional<double> shortcut;
+  if (hover && mass > 0.0) {
+    shortcut = MaxThrustFromHover(*hover, mass, curve);
+    std::printf("  hover throttle %.4f -> T_max %.2f N (the shortcut, curve %.3f)\n", *hover,
+                *shortcut, curve);
+    if (!vehicle.thrust_model.IsSet()) o[CalibrationParameter::kMaxThrust].value = *shortcut;
   }
   CalibrationResult result;
   if (args.hover_shortcut) {
-    const std::optional<double> hover = HoverThrottle(first.log);
-    if (!hover) {
+    if (!shortcut) {
       throw InputFileError(args.logs.front(), 0, 0, "no hover in the log for --hover-shortcut");
     }
     result.status = CalibrationStatus::kConverged;
     for (int i = 0; i < kNumCalibrationParameters; ++i) result.values[i] = o.parameters[i].value;
-    result.values[static_cast<int>(CalibrationParameter::kMaxThrust)] =
-        MaxThrustFromHover(*hover, mass, o[CalibrationParameter::kThrustCurve].value);
+    result.values[static_cast<int>(CalibrationParameter::kMaxThrust)] = *shortcut;
     std::printf("  --hover-shortcut: T_max from the hover throttle alone, nothing fitted\n");
   } else {
     std::vector<CalibrationLog> logs;

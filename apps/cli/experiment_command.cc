@@ -96,7 +96,7 @@ void RunExperiment(const ExperimentArguments& args) {
   const auto start = std::chrono::steady_clock::now();
   const CeilingExperimentResult result = RunCeilingExperiment(
       o, [&](const ExperimentRun& run, const SimulationResult& flight, int done, int total) {
-        WriteCsvLog(flight.log, (dir / "logs" / (run.key.Stem() + ".csv")).string());
+        WriteCsvLog(flight.log, (dir / ExperimentLogName(run.key)).string());
         if (progress) {
           ShowProgress(static_cast<double>(done) / total, run.key.Stem());
         }
@@ -108,14 +108,7 @@ void RunExperiment(const ExperimentArguments& args) {
   WriteExperimentAggregatesCsv(result, o.base.plant.vehicle,
                                (dir / "aggregates.csv").string());
   const std::string summary = ExperimentSummaryMarkdown(o, result);
-  {
-    const std::string path = (dir / "summary.md").string();
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f || std::fputs(("# Ceiling experiment\n\n" + summary).c_str(), f) < 0 ||
-        std::fclose(f) != 0) {
-      throw std::runtime_error("cannot write " + path);
-    }
-  }
+  WriteExperimentSummary(summary, (dir / "summary.md").string());
   std::printf("\n%s\n", summary.c_str());
   std::printf("  %d flights in %.1f s; tables runs.csv, aggregates.csv, summary.md and "
               "logs/ in %s\n",

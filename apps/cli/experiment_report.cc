@@ -1,20 +1,14 @@
 #include "experiment_report.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "text_format.h"
 namespace proxima::cli {
 namespace {
-
-std::string Format(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof(text), format, value);
-  return text;
-}
 
 std::string Number(double value) { return Format("%.6g", value); }
 
@@ -68,6 +62,16 @@ std::string StuckText(const ExperimentAggregate* a) {
 
 }  // namespace
 
+std::string ExperimentLogName(const ExperimentRunKey& key) {
+  return "logs/" + key.Stem() + ".csv";
+}
+
+void WriteExperimentSummary(const std::string& markdown, const std::string& path) {
+  std::ofstream out = OpenOutput(path);
+  out << "# Ceiling experiment\n\n" << markdown;
+  CloseOutput(out, path);
+}
+
 void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
                             const std::string& path) {
   std::ofstream out = OpenOutput(path);
@@ -89,7 +93,7 @@ void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
         << Number(r.reference_power) << ',' << Number(r.reference_current) << ','
         << Number(r.power_change) << ',' << Number(r.current_change) << ','
         << TimeColumns(s.nmpc_time) << ',' << TimeColumns(s.mhe_time) << ','
-        << s.controller_fallbacks << ",logs/" << r.key.Stem() << ".csv\n";
+        << s.controller_fallbacks << ',' << ExperimentLogName(r.key) << '\n';
   }
   CloseOutput(out, path);
 }

@@ -7,6 +7,9 @@
 
 namespace proxima::cli {
 
+/// Where a run's log goes, relative to the output folder: logs/STEM.csv.
+std::string ExperimentLogName(const ExperimentRunKey& key);
+
 /// Every run, one row each (references included), with its log's file name.
 void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
                             const std::string& path);
@@ -20,6 +23,9 @@ void WriteExperimentAggregatesCsv(const CeilingExperimentResult& result,
 /// against what the baseline measured. Printed and written as summary.md.
 std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
                                       const CeilingExperimentResult& result);
+
+/// Writes that summary under a "# Ceiling experiment" title.
+void WriteExperimentSummary(const std::string& markdown, const std::string& path);
 
 }  // namespace proxima::cli
 

@@ -99,11 +99,7 @@ void PrintCsvInfo(const InfoArguments& args) {
 }
 
 void RunInfo(const InfoArguments& args) {
-  std::FILE* f = std::fopen(args.path.c_str(), "rb");
-  char magic[8] = {};
-  const std::size_t n = f ? std::fread(magic, 1, sizeof(magic), f) : 0;
-  if (f) std::fclose(f);
-  if (LooksLikeULog(std::string_view(magic, n))) {
+  if (IsULogFile(args.path)) {
     ULogReadOptions read;
     read.decode_topics = std::vector<std::string>{};  // counts only
     PrintULogInfo(args, ReadULog(args.path, read));

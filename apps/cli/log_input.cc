@@ -1,7 +1,6 @@
 #include "log_input.h"
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 
 #include "input_error.h"
@@ -10,23 +9,11 @@
 #include "proxima/datasets/ulog.h"
 #include "proxima/datasets/ulog_flight_log.h"
 #include "proxima/models/constants.h"
+#include "text_format.h"
 #include "vehicle_file.h"
 
 namespace proxima::cli {
 namespace {
-
-bool IsULogFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[8] = {};
-  in.read(magic, sizeof(magic));
-  return LooksLikeULog(std::string_view(magic, static_cast<std::size_t>(in.gcount())));
-}
-
-std::string Format(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof(text), format, value);
-  return text;
-}
 
 FlightLog ReadULogWithNotes(const std::string& path, std::vector<std::string>* notes) {
   ULogReadOptions read;
@@ -74,10 +61,9 @@ std::optional<ThrustModel> ThrustModelFor(const LoadedLog& loaded, std::string* 
     *note = "thrust from the thrust model of the vehicle file";
     return loaded.vehicle.thrust_model;
   }
-  const std::optional<std::string> hover = loaded.log.Metadata(kHoverThrottleMetadataKey);
-  if (!loaded.mass || !hover) return std::nullopt;
-  const double u_hover = loaded.log.MetadataNumber(kHoverThrottleMetadataKey).value_or(0.0);
-  if (!(u_hover > 0.0 && u_hover < 1.0)) return std::nullopt;
+  const std::optional<double> hover = loaded.log.MetadataNumber(kHoverThrottleMetadataKey);
+  if (!loaded.mass || !hover || !(*hover > 0.0 && *hover < 1.0)) return std::nullopt;
+  const double u_hover = *hover;
   ThrustModel model;
   model.max_thrust = *loaded.mass * kGravity / u_hover;
   model.curve = 0.0;
@@ -89,6 +75,13 @@ std::optional<ThrustModel> ThrustModelFor(const LoadedLog& loaded, std::string* 
 }
 
 }  // namespace
+
+bool IsULogFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, sizeof(magic));
+  return LooksLikeULog(std::string_view(magic, static_cast<std::size_t>(in.gcount())));
+}
 
 void AddVehicleOptions(CLI::App* app, LogInputArguments* args) {
   app->add_option("--vehicle", args->vehicle_file,

@@ -19,6 +19,9 @@ struct LogInputArguments {
   double mass = 0.0;
 };
 
+/// True if the file starts with the ULog magic bytes.
+bool IsULogFile(const std::string& path);
+
 /// Adds `--vehicle FILE.yaml` and `--mass KG` to a command.
 void AddVehicleOptions(CLI::App* app, LogInputArguments* args);
 

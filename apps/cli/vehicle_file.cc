@@ -1,7 +1,6 @@
 #include "vehicle_file.h"
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -11,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "input_error.h"
+#include "text_format.h"
 
 namespace proxima::cli {
 namespace {
@@ -90,10 +90,8 @@ void WriteVehicleFile(const std::string& path, const VehicleParameters& vehicle,
   std::ofstream out(path);
   for (const std::string& line : comments) out << "# " << line << "\n";
   VehicleParameters v = vehicle;
-  char number[32];
   for (const auto& [key, value] : VehicleScalars(&v)) {
-    std::snprintf(number, sizeof(number), "%.9g", *value);
-    out << key << ": " << number << "\n";
+    out << key << ": " << Format("%.9g", *value) << "\n";
   }
   out << "inertia: [" << v.inertia[0] << ", " << v.inertia[1] << ", " << v.inertia[2] << "]\n";
   out.close();

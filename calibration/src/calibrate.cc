@@ -28,6 +28,11 @@ const char* const kNames[kNumCalibrationParameters] = {
 
 int Index(CalibrationParameter p) { return static_cast<int>(p); }
 
+// The parameters as Jets, one derivative direction each.
+void ParameterJets(const std::array<double, kNumCalibrationParameters>& theta, Jet* jets) {
+  for (int i = 0; i < kNumCalibrationParameters; ++i) jets[i] = Jet(theta[i], i);
+}
+
 // The objective over the free parameters, scaled to O(1) for NLopt.
 class Objective {
  public:
@@ -76,7 +81,7 @@ class Objective {
       return ok ? cost + PriorCost(theta, nullptr) : kHuge;
     }
     Jet jets[kNumCalibrationParameters];
-    for (int i = 0; i < kNumCalibrationParameters; ++i) jets[i] = Jet(theta[i], i);
+    ParameterJets(theta, jets);
     double cost = 0.0;
     Eigen::Matrix<double, kNumCalibrationParameters, 1> g =
         Eigen::Matrix<double, kNumCalibrationParameters, 1>::Zero();
@@ -100,7 +105,7 @@ class Objective {
     using Matrix = Eigen::Matrix<double, kNumCalibrationParameters, kNumCalibrationParameters>;
     using Vector = Eigen::Matrix<double, kNumCalibrationParameters, 1>;
     Jet jets[kNumCalibrationParameters];
-    for (int i = 0; i < kNumCalibrationParameters; ++i) jets[i] = Jet(theta[i], i);
+    ParameterJets(theta, jets);
     Matrix h = Matrix::Zero(), spread = Matrix::Zero();
     Vector score = Vector::Zero();
     int current = 0;

@@ -126,11 +126,6 @@ TEST(Cli, UnwritableOutputFails) {
   EXPECT_NE(run.output.find("/nonexistent/dir/flight.csv"), std::string::npos);
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 // A short simulated log to estimate on (written once per test).
 std::string SimulatedLog(const std::string& extra = "") {
@@ -233,11 +228,6 @@ TEST(CliEstimate, SmoothModeWritesEveryStep) {
   EXPECT_EQ(rows - 1, ReadCsvLog(log).num_rows());
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 TEST(CliSimulate, ForceNmpcHoldsOneCentimetreBelowTheCeilingAndReportsSolveTimes) {
   const std::string log = TempPath("force_nmpc.csv");
@@ -260,11 +250,6 @@ TEST(CliSimulate, NmpcOptionsAreChecked) {
   EXPECT_EQ(Proxima("simulate --controller nmpc --sqp-iterations 0").exit_code, 2);
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -313,11 +298,6 @@ TEST(CliExperiment, BadOptionsNameTheRule) {
   EXPECT_EQ(run.exit_code, 2);
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 std::string RealULog(const std::string& name) {
   return std::string(PROXIMA_TEST_DATA_DIR) + "/px4_ulog/" + name;
@@ -380,11 +360,6 @@ TEST(CliULog, BrokenFilesExitWithThreeNamingTheByte) {
       << run.output;
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 // Throttle-only flights of a vehicle whose throttle map is known.
 std::vector<std::string> ThrottleFlights() {

@@ -19,11 +19,10 @@ constexpr double kCurve = 0.38;
 // A climb of `rise` metres in `climb_time` seconds away from any ceiling,
 // logged as a PX4 log would be: throttle (through the true map) instead of
 // thrust, with the capture time of each motion-capture frame.
-FlightLog ThrottleLog(double mass, double rise, double climb_time, std::uint64_t seed) {
+SimulationOptions Climb(double mass, double rise, double climb_time, std::uint64_t seed) {
   SimulationOptions o;
   o.plant.vehicle.mass = mass;
-  o.plant.vehicle.thrust_model.max_thrust = kMaxThrust;
-  o.plant.vehicle.thrust_model.curve = kCurve;
+  o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
   o.log_throttle = true;
   o.plant.proximity.ceiling_model = CeilingModel::kNone;
   o.plant.proximity.ground_effect = false;
@@ -34,8 +33,29 @@ FlightLog ThrottleLog(double mass, double rise, double climb_time, std::uint64_t
   o.approach.climb_time = climb_time;
   o.duration = 1.0 + climb_time + 2.0;
   o.mocap.seed = seed;
-  FlightLog log = Simulate(o).log;
+  return o;
+}
+
+FlightLog ThrottleLog(const SimulationOptions& options) {
+  FlightLog log = Simulate(options).log;
   EXPECT_FALSE(log.HasColumn("thrust"));
+  return log;
+}
+
+FlightLog ThrottleLog(double mass, double rise, double climb_time, std::uint64_t seed) {
+  return ThrottleLog(Climb(mass, rise, climb_time, seed));
+}
+
+// The kinematics and the throttle of a log, nothing else.
+FlightLog KinematicsAndThrottle(const FlightLog& from) {
+  const char* kKept[] = {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "throttle"};
+  FlightLog log;
+  for (const char* name : kKept) log.AddColumn(name);
+  for (std::size_t r = 0; r < from.num_rows(); ++r) {
+    std::vector<double> row;
+    for (const char* name : kKept) row.push_back(from.Column(name)[r]);
+    log.AppendRow(row);
+  }
   return log;
 }
 
@@ -135,14 +155,7 @@ TEST(Calibration, StatusesAndBadInput) {
   no_throttle.AddColumn("t");
   no_throttle.AppendRow({0.0});
   EXPECT_THROW(Calibrate({{&no_throttle, "empty.csv"}}, MassKnown(1.4)), LogFormatError);
-  FlightLog no_voltage;  // the kinematics and throttle only
-  const char* kKept[] = {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "throttle"};
-  for (const char* name : kKept) no_voltage.AddColumn(name);
-  for (std::size_t r = 0; r < up.num_rows(); ++r) {
-    std::vector<double> row;
-    for (const char* name : kKept) row.push_back(up.Column(name)[r]);
-    no_voltage.AppendRow(row);
-  }
+  const FlightLog no_voltage = KinematicsAndThrottle(up);
   o = MassKnown(1.4);
   o.reference_voltage = 16.0;  // needs a voltage column
   try {
@@ -161,29 +174,16 @@ TEST(Calibration, HoverThrottleShortcut) {
   EXPECT_NEAR(MaxThrustFromHover(*hover, 1.4, kCurve), kMaxThrust, 0.02 * kMaxThrust);
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 TEST(Calibration, VoltageCompensationIsFittedThrough) {
   // The vehicle's throttle map compensates the battery sag: (V / 15 V)^2.
-  SimulationOptions o;
-  o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 15.0};
-  o.log_throttle = true;
-  o.plant.proximity.ceiling_model = CeilingModel::kNone;
-  o.plant.proximity.ground_effect = false;
-  o.plant.ceiling_height = 4.0;
-  o.approach.start_distance = 2.0;
-  o.approach.target_distance = 0.5;
-  o.approach.climb_time = 1.5;
-  o.duration = 6.0;
   std::vector<FlightLog> flights;
   for (std::uint64_t seed : {1, 2, 3}) {
-    o.mocap.seed = seed;
-    o.approach.climb_time = 1.0 + 0.5 * seed;
-    flights.push_back(Simulate(o).log);
+    SimulationOptions o = Climb(1.4, 1.5, 1.0 + 0.5 * seed, seed);
+    o.plant.vehicle.thrust_model.reference_voltage = 15.0;
+    o.approach.hover_time = 2.0;
+    o.duration = 6.0;
+    flights.push_back(ThrottleLog(o));
   }
   CalibrationOptions c = MassKnown(1.4);
   c.reference_voltage = 15.0;
@@ -194,24 +194,19 @@ TEST(Calibration, VoltageCompensationIsFittedThrough) {
   EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.02 * kCurve);
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 TEST(Calibration, CeilingAlphaFromFlightsAtKnownDistances) {
   // PID flights holding 11 and 16 cm below a ceiling of alpha 1.6, logged
   // with the distance; the throttle map and mass are known.
   std::vector<FlightLog> flights;
   for (double distance : {0.11, 0.16}) {
-    SimulationOptions o;
+    SimulationOptions o;  // the paper's approach, under the ceiling
     o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
     o.log_throttle = true;
     o.plant.proximity.alpha = 1.6;
     o.approach.target_distance = distance;
     o.mocap.seed = 9;
-    flights.push_back(Simulate(o).log);
+    flights.push_back(ThrottleLog(o));
   }
   CalibrationOptions c = MassKnown(1.4);
   c[CalibrationParameter::kMaxThrust] = {false, kMaxThrust, 0.0, 0.0, 0.0};
@@ -223,12 +218,7 @@ TEST(Calibration, CeilingAlphaFromFlightsAtKnownDistances) {
   EXPECT_NEAR(r.value(CalibrationParameter::kCeilingAlpha), 1.6, 0.1);
   EXPECT_GT(r.sigma(CalibrationParameter::kCeilingAlpha), 0.0);
   // Without the ceiling_distance column the fit says what it lacks.
-  FlightLog blind;
-  for (const char* name : {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
-                           "throttle"}) {
-    blind.AddColumn(name);
-  }
-  blind.AppendRow(std::vector<double>(11, 0.0));
+  const FlightLog blind = KinematicsAndThrottle(flights[0]);
   try {
     Calibrate({{&blind, "blind.csv"}}, c);
     FAIL();
@@ -253,29 +243,14 @@ TEST(Calibration, GlobalStartFindsTheMapFromAnywhereInTheBounds) {
   EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.01 * kCurve);
 }
 
-}  // namespace
-}  // namespace proxima
-
-namespace proxima {
-namespace {
 
 TEST(Calibration, LinearDragWithTheThrottleMap) {
   std::vector<FlightLog> flights;
   for (std::uint64_t seed : {1, 2, 3}) {
-    SimulationOptions o;
+    SimulationOptions o = Climb(1.4, 0.5 + 0.5 * seed, 1.0 + 0.5 * seed, seed);
     o.plant.vehicle.linear_drag = 0.3;
-    o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
-    o.log_throttle = true;
-    o.plant.proximity.ceiling_model = CeilingModel::kNone;
-    o.plant.proximity.ground_effect = false;
-    o.plant.ceiling_height = 4.0;
-    o.approach.start_distance = 1.0 + 0.5 * seed;
-    o.approach.target_distance = 0.5;
-    o.approach.hover_time = 1.0;
-    o.approach.climb_time = 1.0 + 0.5 * seed;
     o.duration = 6.0;
-    o.mocap.seed = seed;
-    flights.push_back(Simulate(o).log);
+    flights.push_back(ThrottleLog(o));
   }
   CalibrationOptions c = MassKnown(1.4);
   c[CalibrationParameter::kLinearDrag] = {true, 0.0, 0.0, 5.0, 0.0};

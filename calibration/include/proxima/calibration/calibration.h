@@ -55,7 +55,9 @@ enum class CalibrationAlgorithm {
 };
 
 struct CalibrationOptions {
-  /// Defaults: T_max and f fitted, mass, drag and alpha held.
+  /// Defaults: T_max and f fitted, mass, drag and alpha held. The ceiling
+  /// effect is modelled only while alpha is fitted: fit logs away from a
+  /// ceiling otherwise.
   std::array<ParameterSpec, kNumCalibrationParameters> parameters = DefaultParameters();
   CalibrationObjective objective = CalibrationObjective::kOutputError;
   double segment_duration = 1.0;   ///< output-error segment length [s]
