@@ -30,6 +30,7 @@ proxima_add_test(estimation_test
     estimation/estimator_options_test.cc
     estimation/estimator_simulation_test.cc
     estimation/residuals_test.cc
+    estimation/window_normal_equations_test.cc
   DEPENDS proxima::estimation proxima::offline proxima::closed_loop)
 
 proxima_add_test(control_test

@@ -72,6 +72,13 @@ RobustLoss ParseRobustLoss(const std::string& name) {
                               "' (expected none, huber or cauchy)");
 }
 
+WindowSolver ParseWindowSolver(const std::string& name) {
+  if (name == "gauss-newton") return WindowSolver::kGaussNewton;
+  if (name == "ceres") return WindowSolver::kCeres;
+  throw std::invalid_argument("unknown window solver '" + name +
+                              "' (expected gauss-newton or ceres)");
+}
+
 bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
   if (window < 2) {
     *error = "estimator window must be >= 2 nodes, got " + std::to_string(window);

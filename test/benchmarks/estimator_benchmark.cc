@@ -60,30 +60,38 @@ void RunUpdates(benchmark::State& state, const EstimatorOptions& options) {
   state.counters["max_ms"] = 1e3 * times.back();
 }
 
-EstimatorOptions Options(int iterations, bool covariance, IntegratorKind integrator) {
+EstimatorOptions Options(int iterations, bool covariance, IntegratorKind integrator,
+                         WindowSolver solver = WindowSolver::kGaussNewton) {
   EstimatorOptions o = DefaultEstimatorOptions();
   o.max_iterations = iterations;
   o.compute_covariance = covariance;
   o.integrator = integrator;
+  o.solver = solver;
   return o;
 }
 
+// solver 0: Gauss-Newton on the block-tridiagonal normal equations (the
+// default); 1: ceres::Solve on the same problem.
 void BM_MheRealTime(benchmark::State& state) {
   RunUpdates<MovingHorizonEstimator>(
       state, Options(static_cast<int>(state.range(0)), state.range(1) != 0,
-                     IntegratorKind::kGaussLegendre4));
+                     IntegratorKind::kGaussLegendre4,
+                     state.range(2) == 0 ? WindowSolver::kGaussNewton : WindowSolver::kCeres));
 }
 BENCHMARK(BM_MheRealTime)
-    ->ArgNames({"iterations", "covariance"})
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({2, 1})
-    ->Args({10, 0})
+    ->ArgNames({"iterations", "covariance", "ceres"})
+    ->Args({1, 0, 0})
+    ->Args({1, 1, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 1, 0})
+    ->Args({10, 0, 0})
+    ->Args({1, 0, 1})
+    ->Args({2, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
 void BM_MheRk4(benchmark::State& state) {
-  RunUpdates<MovingHorizonEstimator>(state, Options(2, false, IntegratorKind::kRk4));
+  RunUpdates<MovingHorizonEstimator>(state, Options(1, false, IntegratorKind::kRk4));
 }
 BENCHMARK(BM_MheRk4)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -1,6 +1,8 @@
 // Oracle: for a linear model with no active bounds, the MHE with the exact
 // (EKF) arrival cost, solved to convergence, equals the Kalman filter.
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -49,9 +51,12 @@ std::vector<std::pair<double, Eigen::Vector3d>> Samples(int n, unsigned seed) {
   return samples;
 }
 
-TEST(MheOracle, EqualsTheKalmanFilterOnALinearModel) {
+class MheOracle : public ::testing::TestWithParam<WindowSolver> {};
+
+TEST_P(MheOracle, EqualsTheKalmanFilterOnALinearModel) {
   for (int window : {2, 5, 12}) {
-    const EstimatorOptions o = LinearOptions(window);
+    EstimatorOptions o = LinearOptions(window);
+    o.solver = GetParam();
     const Eigen::VectorXd mass = Eigen::VectorXd::Constant(1, 1.2);
     Mhe mhe(o, mass);
     Ekf ekf(o, mass);
@@ -67,6 +72,78 @@ TEST(MheOracle, EqualsTheKalmanFilterOnALinearModel) {
                 1e-7 * b.covariance.cwiseAbs().maxCoeff())
           << "window " << window << " t " << t;
     }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, MheOracle,
+                         ::testing::Values(WindowSolver::kGaussNewton, WindowSolver::kCeres));
+
+// First-order optimality of the window's problem at its current values,
+// from Ceres' own evaluation of the cost gradient: per parameter, the cosine
+// between the residual and the Jacobian column (zero at a free minimiser)
+// must vanish, or push against the bound the parameter sits on.
+double WorstKktViolation(ceres::Problem& problem) {
+  ceres::Problem::EvaluateOptions options;
+  problem.GetParameterBlocks(&options.parameter_blocks);
+  double cost = 0.0;
+  std::vector<double> residuals, gradient;
+  ceres::CRSMatrix jacobian;
+  EXPECT_TRUE(problem.Evaluate(options, &cost, &residuals, &gradient, &jacobian));
+  std::vector<double> column_norm(gradient.size(), 0.0);
+  for (size_t i = 0; i < jacobian.values.size(); ++i) {
+    column_norm[jacobian.cols[i]] += jacobian.values[i] * jacobian.values[i];
+  }
+  double worst = 0.0;
+  int index = 0;
+  for (double* block : options.parameter_blocks) {
+    for (int i = 0; i < problem.ParameterBlockSize(block); ++i, ++index) {
+      const double scale = std::sqrt(column_norm[index] * 2.0 * cost);
+      double g = gradient[index] / scale;
+      if (block[i] >= problem.GetParameterUpperBound(block, i) - 1e-12) g = std::max(g, 0.0);
+      if (block[i] <= problem.GetParameterLowerBound(block, i) + 1e-12) g = std::min(g, 0.0);
+      worst = std::max(worst, std::abs(g));
+    }
+  }
+  return worst;
+}
+
+// With a bound that the estimate runs into, with and without a robust loss,
+// the Gauss-Newton solver (iterated) meets the bound-constrained problem's
+// optimality conditions, and its cost is never above what ceres::Solve
+// reaches (whose projected Levenberg-Marquardt stops short on the bound).
+TEST(MheSolvers, GaussNewtonMeetsTheOptimalityConditionsOnAnActiveBound) {
+  for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber}) {
+    EstimatorOptions o = LinearOptions(8);
+    o.compute_covariance = false;
+    o.max_iterations = 100;
+    o.state_upper[2] = 0.3;  // the force steps to 0.8
+    o.loss = loss;
+    o.loss_scale = 1.0;
+    const Eigen::VectorXd mass = Eigen::VectorXd::Constant(1, 1.2);
+    EstimatorOptions with_ceres = o;
+    with_ceres.solver = WindowSolver::kCeres;
+    Mhe gauss_newton(o, mass), ceres(with_ceres, mass);
+    int on_bound = 0;
+    double worst_ceres = 0.0;
+    for (const auto& [t, y] : Samples(60, 11)) {
+      const EstimatorSummary a = gauss_newton.Update(t, y);
+      const EstimatorSummary b = ceres.Update(t, y);
+      ASSERT_TRUE(a.status == EstimatorStatus::kConverged || a.status == EstimatorStatus::kReset)
+          << a.message;
+      EXPECT_LE(a.state[2], 0.3);
+      on_bound += a.on_bound;
+      // The termination test (predicted decrease <= 1e-12 of the cost)
+      // leaves cosines of about 1e-7; a point that is not optimal has 1e-3
+      // or more, as Ceres' shows.
+      EXPECT_LE(WorstKktViolation(gauss_newton.problem()), 1e-6) << "t " << t;
+      worst_ceres = std::max(worst_ceres, WorstKktViolation(ceres.problem()));
+      // Ceres solves the same window only while the two agree on its past.
+      if (b.window_size < 3) {
+        EXPECT_LE(a.final_cost, b.final_cost * (1.0 + 1e-9)) << "t " << t;
+      }
+    }
+    EXPECT_GT(on_bound, 20) << static_cast<int>(loss);
+    EXPECT_GT(worst_ceres, 1e-3);
   }
 }
 

@@ -21,9 +21,24 @@ enum class ArrivalCostUpdate {
 /// Robust loss on the measurement residuals.
 enum class RobustLoss { kNone, kHuber, kCauchy };
 
+/// How the moving-horizon estimator solves its window; both work on the
+/// same ceres::Problem (residual blocks, robust losses, bounds).
+enum class WindowSolver {
+  /// Gauss-Newton on the problem's residual blocks (Problem::
+  /// EvaluateResidualBlock), the window's block-tridiagonal normal equations
+  /// solved node by node, the step projected onto the bounds as Ceres does,
+  /// and halved while the cost rises. No per-solve set-up: the real-time path.
+  kGaussNewton,
+  /// ceres::Solve (Levenberg-Marquardt, sparse Cholesky); its per-solve
+  /// preprocessing and symbolic factorisation cost some 4 times more per
+  /// update (the estimator benchmark measures both).
+  kCeres,
+};
+
 /// Throw std::invalid_argument naming the accepted values.
 ArrivalCostUpdate ParseArrivalCostUpdate(const std::string& name);
 RobustLoss ParseRobustLoss(const std::string& name);
+WindowSolver ParseWindowSolver(const std::string& name);
 
 /// Weights and tuning shared by the moving-horizon estimator and the EKF.
 ///
@@ -48,14 +63,18 @@ struct EstimatorOptions {
   Eigen::VectorXd state_upper;
 
   ArrivalCostUpdate arrival_update = ArrivalCostUpdate::kEkf;
-  /// Solver iterations per update: 1-2 is the real-time mode, more
-  /// converges (the update stops early when converged).
-  int max_iterations = 2;
+  WindowSolver solver = WindowSolver::kGaussNewton;
+  /// Gauss-Newton iterations per update. 1 is the real-time iteration (one
+  /// step from the shifted warm start, as ACADO's RTI estimators take; on
+  /// simulated flights as accurate as converging, see the README); more
+  /// converge (the update stops early when converged).
+  int max_iterations = 1;
   RobustLoss loss = RobustLoss::kNone;
   /// Where the robust loss departs from the square, in units of the weighted
   /// residual (standard deviations when the weights are inverse variances).
   double loss_scale = 3.0;
-  /// Compute the covariance of the newest state on every update.
+  /// Compute the covariance of the newest state on every update (the
+  /// Gauss-Newton covariance of the last step's normal equations).
   bool compute_covariance = false;
   /// A longer time between samples than this restarts the estimator [s].
   double max_gap = 0.25;

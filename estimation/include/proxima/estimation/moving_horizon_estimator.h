@@ -16,6 +16,7 @@
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/estimator_summary.h"
 #include "proxima/estimation/residuals.h"
+#include "proxima/estimation/window_normal_equations.h"
 #include "proxima/models/translational_model.h"
 
 namespace proxima {
@@ -28,6 +29,10 @@ namespace proxima {
 /// node, the process noise x_{k+1} - F(x_k, u_k; dt_k) of every interval,
 /// and the arrival cost on the first node. State bounds are Ceres parameter
 /// bounds on every node.
+///
+/// The window is solved by Gauss-Newton on those residual blocks with its
+/// block-tridiagonal normal equations (WindowSolver::kGaussNewton, the
+/// default), or by ceres::Solve (kCeres); see WindowSolver.
 ///
 /// One persistent ceres::Problem is kept: it grows while the window fills,
 /// then sliding only shifts the nodes' values and data (warm start from the
@@ -81,6 +86,10 @@ class BasicMovingHorizonEstimator {
   }
   /// Time of node k [s].
   double NodeTime(int k) const { return nodes_[k].data.time; }
+  /// The window's problem, for inspection (Problem::Evaluate, bounds): its
+  /// parameter blocks are the nodes' x and u, oldest first. Adding or
+  /// removing blocks, or changing values, is not supported.
+  ceres::Problem& problem() { return *problem_; }
 
  private:
   struct Node {
@@ -88,7 +97,11 @@ class BasicMovingHorizonEstimator {
     double u[kNu];
     NodeData<kNy> data;
     ProcessResidual<Model>* process = nullptr;  // owned by the problem
+    ceres::ResidualBlockId measurement_block = nullptr;
+    ceres::ResidualBlockId process_block = nullptr;  // to the next node
   };
+  using NormalEquations = WindowNormalEquations<kNx, kNu>;
+  static constexpr int kNz = NormalEquations::kNz;
 
   // Adds the sample; true if it restarted the estimator (with *reason).
   bool AddSample(double time, const Measurement& y, std::string* reason);
@@ -97,8 +110,19 @@ class BasicMovingHorizonEstimator {
   void Slide(double time, const Measurement& y, const double* x_guess);
   void UpdateArrivalCost();
   EstimatorSummary SolveWindow(EstimatorStatus default_status);
-  void FillSummary(EstimatorSummary* summary) const;
-  StateMatrix NewestCovariance() const;
+  void SolveWithCeres(EstimatorSummary* summary);
+  void SolveWithGaussNewton(EstimatorSummary* summary);
+  // The window's cost at the current values and, with `linearize`, its
+  // normal equations. False if a residual block fails to evaluate.
+  bool EvaluateWindow(bool linearize, double* cost);
+  // Fixes the states that sit on a bound the gradient pushes them against;
+  // returns how many.
+  int FixActiveBounds();
+  // Nodes' values = saved values + alpha * step, projected onto the bounds.
+  void ApplyStep(double alpha);
+  void SaveValues();
+  void RestoreValues();
+  void FillSummary(EstimatorSummary* summary);
   void InitialGuess(const Measurement& y, double* x) const;
 
   EstimatorOptions options_;
@@ -110,7 +134,13 @@ class BasicMovingHorizonEstimator {
   ArrivalCost<kNx> arrival_;
   std::vector<Node> nodes_;  // reserved to the window: never reallocates
   std::unique_ptr<ceres::Problem> problem_;
+  ceres::ResidualBlockId arrival_block_ = nullptr;
   ceres::Solver::Options solver_options_;
+  NormalEquations normal_equations_;
+  // normal_equations_ hold the factorisation of the last Gauss-Newton step
+  // with no state held on a bound: its newest block is the covariance.
+  bool step_covariance_ = false;
+  std::vector<double> saved_values_;  // kNz per node
 };
 
 /// The paper's estimator: the translational model x = [p, v, F].
@@ -130,7 +160,8 @@ BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(
     const EstimatorOptions& options, const Eigen::VectorXd& parameters, Model model)
     : options_(options),
       parameters_(parameters),
-      dynamics_(options.integrator, EstimatorIntegratorOptions(options), model) {
+      dynamics_(options.integrator, EstimatorIntegratorOptions(options), model),
+      normal_equations_(std::max(options.window, 1)) {
   CheckEstimatorSetup(options_, parameters_, kNx, kNy, Model::kNumParameters);
   measurement_sqrt_weight_ = options_.measurement_weight.cwiseSqrt();
   process_sqrt_weight_ = options_.process_weight.cwiseSqrt();
@@ -138,6 +169,7 @@ BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(
       options_.arrival_weight.cwiseSqrt().asDiagonal();
   internal::ConfigureEstimatorSolver(options_.max_iterations, &solver_options_);
   nodes_.reserve(options_.window);
+  saved_values_.resize(static_cast<size_t>(options_.window) * kNz);
   Rebuild();
 }
 
@@ -185,19 +217,20 @@ void BasicMovingHorizonEstimator<Model>::AddNode(double time, const Measurement&
   ceres::LossFunction* loss = nullptr;
   if (options_.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(options_.loss_scale);
   if (options_.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(options_.loss_scale);
-  problem_->AddResidualBlock(
+  node.measurement_block = problem_->AddResidualBlock(
       new MeasurementResidual<Model>(&node.data, measurement_sqrt_weight_), loss,
       node.x, node.u);
   if (nodes_.size() == 1) {
-    problem_->AddResidualBlock(new ArrivalResidual<kNx>(&arrival_), nullptr, node.x);
+    arrival_block_ =
+        problem_->AddResidualBlock(new ArrivalResidual<kNx>(&arrival_), nullptr, node.x);
     return;
   }
   Node& previous = nodes_[nodes_.size() - 2];
   previous.data.dt_next = time - previous.data.time;
   previous.process = new ProcessResidual<Model>(
       &previous.data, &dynamics_, parameters_.data(), process_sqrt_weight_, options_.dt);
-  problem_->AddResidualBlock(previous.process, nullptr, previous.x, previous.u,
-                             node.x);
+  previous.process_block = problem_->AddResidualBlock(previous.process, nullptr,
+                                                      previous.x, previous.u, node.x);
 }
 
 template <class Model>
@@ -313,22 +346,19 @@ EstimatorSummary BasicMovingHorizonEstimator<Model>::SolveWindow(
   Node& newest = nodes_.back();
   double guess[kNx];
   std::copy(newest.x, newest.x + kNx, guess);
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver_options_, problem_.get(), &ceres_summary);
   EstimatorSummary summary;
-  summary.status = default_status;
-  if (!ceres_summary.IsSolutionUsable()) {
-    summary.status = EstimatorStatus::kSolverFailure;
-    std::copy(guess, guess + kNx, newest.x);
-  } else if (default_status != EstimatorStatus::kReset) {
-    summary.status = ceres_summary.termination_type == ceres::CONVERGENCE
-                         ? EstimatorStatus::kConverged
-                         : EstimatorStatus::kIterationLimit;
+  step_covariance_ = false;
+  if (options_.solver == WindowSolver::kCeres) {
+    SolveWithCeres(&summary);
+  } else {
+    SolveWithGaussNewton(&summary);
   }
-  summary.message = ceres_summary.message;
-  summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
-  summary.initial_cost = ceres_summary.initial_cost;
-  summary.final_cost = ceres_summary.final_cost;
+  if (summary.status == EstimatorStatus::kSolverFailure) {
+    std::copy(guess, guess + kNx, newest.x);
+    step_covariance_ = false;
+  } else if (default_status == EstimatorStatus::kReset) {
+    summary.status = EstimatorStatus::kReset;
+  }
   FillSummary(&summary);
   summary.solve_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -336,7 +366,185 @@ EstimatorSummary BasicMovingHorizonEstimator<Model>::SolveWindow(
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) const {
+void BasicMovingHorizonEstimator<Model>::SolveWithCeres(EstimatorSummary* summary) {
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver_options_, problem_.get(), &ceres_summary);
+  if (!ceres_summary.IsSolutionUsable()) {
+    summary->status = EstimatorStatus::kSolverFailure;
+  } else {
+    summary->status = ceres_summary.termination_type == ceres::CONVERGENCE
+                          ? EstimatorStatus::kConverged
+                          : EstimatorStatus::kIterationLimit;
+  }
+  summary->message = ceres_summary.message;
+  summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  summary->initial_cost = ceres_summary.initial_cost;
+  summary->final_cost = ceres_summary.final_cost;
+}
+
+// Projected Gauss-Newton iterations (Bertsekas): each holds the states on an
+// active bound, solves the normal equations at the current values for the
+// rest, projects the step onto the bounds and halves it until the cost does
+// not rise. Converged when the step would lower the cost by less than
+// a relative 1e-12. The linearisation at the accepted point is what the next
+// iteration (and the covariance) use; the last iteration only evaluates the
+// cost unless the covariance is wanted.
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* summary) {
+  constexpr double kRelativeTolerance = 1e-12;
+  constexpr int kMaxHalvings = 8;
+  summary->status = EstimatorStatus::kIterationLimit;
+  summary->message = "Gauss-Newton: iteration limit";
+  double cost = 0.0;
+  if (!EvaluateWindow(true, &cost)) {
+    summary->status = EstimatorStatus::kSolverFailure;
+    summary->message = "Gauss-Newton: a residual failed to evaluate at the warm start";
+    return;
+  }
+  summary->initial_cost = cost;
+  int iteration = 0;
+  for (; iteration < options_.max_iterations; ++iteration) {
+    const bool held = FixActiveBounds() > 0;
+    step_covariance_ = false;
+    if (!normal_equations_.Solve()) {
+      summary->status = EstimatorStatus::kSolverFailure;
+      summary->message = "Gauss-Newton: normal equations not positive definite";
+      break;
+    }
+    step_covariance_ = !held;
+    if (normal_equations_.PredictedDecrease() <= kRelativeTolerance * cost) {
+      summary->status = EstimatorStatus::kConverged;
+      summary->message = "Gauss-Newton: converged";
+      break;
+    }
+    SaveValues();
+    const bool linearize = iteration + 1 < options_.max_iterations;
+    double alpha = 1.0, new_cost = 0.0;
+    int halvings = 0;
+    for (;; ++halvings, alpha *= 0.5) {
+      ApplyStep(alpha);
+      if (EvaluateWindow(linearize, &new_cost) && new_cost <= cost) break;
+      if (halvings == kMaxHalvings) break;
+    }
+    if (halvings == kMaxHalvings && !(new_cost <= cost)) {
+      RestoreValues();
+      summary->status = EstimatorStatus::kSolverFailure;
+      summary->message = "Gauss-Newton: no decrease along the step";
+      break;
+    }
+    const double decrease = cost - new_cost;
+    cost = new_cost;
+    if (decrease <= kRelativeTolerance * cost) {
+      ++iteration;
+      summary->status = EstimatorStatus::kConverged;
+      summary->message = "Gauss-Newton: converged";
+      break;
+    }
+  }
+  summary->iterations = iteration;
+  summary->final_cost = cost;
+}
+
+template <class Model>
+bool BasicMovingHorizonEstimator<Model>::EvaluateWindow(bool linearize, double* cost) {
+  const int n = window_size();
+  if (linearize) normal_equations_.Reset(n);
+  *cost = 0.0;
+  double block_cost = 0.0;
+  JacobianBlock<kNy, kNx> measurement_x;
+  JacobianBlock<kNy, kNu> measurement_u;
+  Eigen::Matrix<double, kNy, 1> measurement_r;
+  JacobianBlock<kNx, kNx> process_x, process_next, arrival_x;
+  JacobianBlock<kNx, kNu> process_u;
+  Eigen::Matrix<double, kNx, 1> process_r, arrival_r;
+  double* measurement_jacobians[] = {measurement_x.data(), measurement_u.data()};
+  double* process_jacobians[] = {process_x.data(), process_u.data(), process_next.data()};
+  double* arrival_jacobians[] = {arrival_x.data()};
+  auto evaluate = [&](ceres::ResidualBlockId block, double* r, double** jacobians) {
+    const bool ok = problem_->EvaluateResidualBlock(block, true, &block_cost, r,
+                                                    linearize ? jacobians : nullptr);
+    *cost += block_cost;
+    return ok && std::isfinite(block_cost);
+  };
+  if (!evaluate(arrival_block_, arrival_r.data(), arrival_jacobians)) return false;
+  if (linearize) {
+    Eigen::Matrix<double, kNx, kNz> jz;
+    jz << arrival_x, Eigen::Matrix<double, kNx, kNu>::Zero();
+    normal_equations_.AddNode(0, jz, arrival_r);
+  }
+  for (int k = 0; k < n; ++k) {
+    const Node& node = nodes_[k];
+    if (!evaluate(node.measurement_block, measurement_r.data(), measurement_jacobians)) {
+      return false;
+    }
+    if (linearize) {
+      Eigen::Matrix<double, kNy, kNz> jz;
+      jz << measurement_x, measurement_u;
+      normal_equations_.AddNode(k, jz, measurement_r);
+    }
+    if (k + 1 == n) break;
+    if (!evaluate(node.process_block, process_r.data(), process_jacobians)) return false;
+    if (linearize) {
+      Eigen::Matrix<double, kNx, kNz> jz;
+      jz << process_x, process_u;
+      normal_equations_.AddInterval(k, jz, Eigen::Matrix<double, kNx, kNx>(process_next),
+                                    process_r);
+    }
+  }
+  return true;
+}
+
+template <class Model>
+int BasicMovingHorizonEstimator<Model>::FixActiveBounds() {
+  int held = 0;
+  for (int k = 0; k < window_size(); ++k) {
+    const typename NormalEquations::NodeVector& gradient = normal_equations_.gradient(k);
+    for (int i = 0; i < kNx; ++i) {
+      const double x = nodes_[k].x[i];
+      const double tolerance = 1e-12 * (1.0 + std::abs(x));
+      if ((x <= options_.state_lower[i] + tolerance && gradient[i] > 0.0) ||
+          (x >= options_.state_upper[i] - tolerance && gradient[i] < 0.0)) {
+        normal_equations_.Fix(k, i);
+        ++held;
+      }
+    }
+  }
+  return held;
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::SaveValues() {
+  for (int k = 0; k < window_size(); ++k) {
+    double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
+    std::copy(nodes_[k].x, nodes_[k].x + kNx, saved);
+    std::copy(nodes_[k].u, nodes_[k].u + kNu, saved + kNx);
+  }
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::RestoreValues() {
+  for (int k = 0; k < window_size(); ++k) {
+    const double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
+    std::copy(saved, saved + kNx, nodes_[k].x);
+    std::copy(saved + kNx, saved + kNz, nodes_[k].u);
+  }
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::ApplyStep(double alpha) {
+  for (int k = 0; k < window_size(); ++k) {
+    const double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
+    const typename NormalEquations::NodeVector& step = normal_equations_.step(k);
+    for (int i = 0; i < kNx; ++i) {
+      nodes_[k].x[i] = std::min(std::max(saved[i] + alpha * step[i], options_.state_lower[i]),
+                                options_.state_upper[i]);
+    }
+    for (int i = 0; i < kNu; ++i) nodes_[k].u[i] = saved[kNx + i] + alpha * step[kNx + i];
+  }
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) {
   const Node& newest = nodes_.back();
   summary->time = newest.data.time;
   summary->state = Eigen::Map<const Eigen::VectorXd>(newest.x, kNx);
@@ -349,50 +557,19 @@ void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) 
     if (newest.x[i] >= options_.state_upper[i] - tolerance) summary->active_bounds[i] = 1;
   }
   summary->on_bound = summary->active_bounds.cwiseAbs().sum() > 0;
-  if (options_.compute_covariance) summary->covariance = NewestCovariance();
-}
-
-// The Gauss-Newton Hessian of the window is block tridiagonal in the nodes'
-// z_k = [x_k, u_k]; eliminating the nodes from the oldest forward leaves the
-// newest node's information matrix, whose inverse is its marginal covariance.
-template <class Model>
-typename BasicMovingHorizonEstimator<Model>::StateMatrix
-BasicMovingHorizonEstimator<Model>::NewestCovariance() const {
-  constexpr int nz = kNx + kNu;
-  using Block = Eigen::Matrix<double, nz, nz>;
-  Block measurement_information = Block::Zero();
-  for (int i = 0; i < kNm; ++i) {
-    measurement_information(i, i) = options_.measurement_weight[i];
+  if (!options_.compute_covariance) return;
+  // The Gauss-Newton (Laplace) covariance: the newest node's block of the
+  // inverse normal matrix of the last step (linearised where that step
+  // started), or re-linearised at the estimate after Ceres or a step that
+  // held states on a bound.
+  double cost = 0.0;
+  if (step_covariance_ || (EvaluateWindow(true, &cost) && normal_equations_.Solve())) {
+    summary->covariance =
+        normal_equations_.NewestCovariance().template topLeftCorner<kNx, kNx>();
+  } else {
+    summary->covariance = Eigen::MatrixXd::Constant(kNx, kNx, std::nan(""));
   }
-  for (int i = 0; i < kNu; ++i) {
-    measurement_information(kNx + i, kNx + i) = options_.measurement_weight[kNm + i];
-  }
-  Block schur = measurement_information;
-  schur.template topLeftCorner<kNx, kNx>() +=
-      arrival_.sqrt_information.transpose() * arrival_.sqrt_information;
-  for (int k = 0; k + 1 < window_size(); ++k) {
-    const Node& node = nodes_[k];
-    typename DiscreteDynamics<Model>::Jacobians d;
-    double predicted[kNx];
-    Eigen::Matrix<double, kNx, nz> jz;  // d r / d z_k (unweighted: -[A B])
-    if (dynamics_.LinearizeStateInput(node.x, node.u, parameters_.data(), node.data.dt_next,
-                            predicted, &d)) {
-      jz << -d.state, -d.input;
-    } else {
-      jz.setZero();
-    }
-    const Eigen::Matrix<double, kNx, 1> w = node.process->ScaledSqrtWeight().array().square();
-    // Residual r = x_{k+1} - F(z_k), information diag(w).
-    schur += jz.transpose() * w.asDiagonal() * jz;
-    const Eigen::Matrix<double, nz, kNx> coupling = jz.transpose() * w.asDiagonal();
-    Block next = measurement_information;
-    next.template topLeftCorner<kNx, kNx>() += Eigen::Matrix<double, kNx, kNx>(w.asDiagonal());
-    next.template topLeftCorner<kNx, kNx>() -=
-        coupling.transpose() * schur.ldlt().solve(coupling);
-    schur = next;
-  }
-  const Block covariance = schur.ldlt().solve(Block::Identity());
-  return covariance.template topLeftCorner<kNx, kNx>();
+  step_covariance_ = false;
 }
 
 }  // namespace proxima

@@ -124,34 +124,35 @@ class GaussLegendre4 {
     for (int i = 0; i < Model::kNumParameters; ++i) p0[i] = ScalarPart(p[i]);
     T xs[n];
     for (int i = 0; i < n; ++i) xs[i] = x[i];
-    // For a model linear in the state, dG/dK depends on (u, p, h) only: one
-    // factorisation serves every step of the interval.
-    StageLu lu;
-    StageMatrix inverse;  // (dG/dK)^-1 for the sensitivities (Jets only)
+    // For a model linear in the state, dG/dK depends on (u, p, h) only: its
+    // inverse, computed once, serves every step of the interval.
+    StageLu lu;            // dG/dK of a nonlinear model at the converged stages
+    StageMatrix inverse;   // (dG/dK)^-1: linear models, or Jets of nonlinear ones
     bool factorised = false;
     for (int s = 0; s < options_.steps_per_interval; ++s) {
       double x0[n];
       for (int i = 0; i < n; ++i) x0[i] = ScalarPart(xs[i]);
       StageVector k;
-      const bool reuse = IsLinearInState<Model>::value && factorised;
-      if (reuse) {
-        if (!LinearStages(x0, u0, p0, lu, &k)) return false;
-      } else if constexpr (IsLinearInState<Model>::value) {
-        Eigen::Matrix<double, n, n> jac;
-        if (!FactorizeLinearStages(x0, u0, p0, h, &k, &lu, &jac)) return false;
+      if constexpr (IsLinearInState<Model>::value) {
+        if (factorised) {
+          if (!LinearStages(x0, u0, p0, inverse, &k)) return false;
+        } else {
+          Eigen::Matrix<double, n, n> jac;
+          if (!FactorizeLinearStages(x0, u0, p0, h, &k, &inverse, &jac)) return false;
+        }
       } else if (!SolveStages(x0, u0, p0, h, &k, &lu)) {
         return false;
       }
-      factorised = true;
       T kt[2 * n];
       if constexpr (std::is_same_v<T, double>) {
         for (int i = 0; i < 2 * n; ++i) kt[i] = k[i];
       } else {
         // An explicit inverse applied by small fixed-size products is
         // cheaper here than triangular solves with many right-hand sides.
-        if (!reuse) inverse = lu.inverse();
+        if (!IsLinearInState<Model>::value) inverse = lu.inverse();
         if (!ImplicitFunctionStep(xs, u, p, h, k, inverse, kt)) return false;
       }
+      factorised = true;
       for (int i = 0; i < n; ++i) xs[i] += h * 0.5 * (kt[i] + kt[n + i]);
     }
     return CopyIfFinite<n>(xs, x_next);
@@ -173,32 +174,34 @@ class GaussLegendre4 {
     const double h = dt / options_.steps_per_interval;
     double xs[n];
     std::copy(x, x + n, xs);
-    StageLu lu;
+    StageMatrix inverse;
     StageVector k;
     StateMatrix jac;  // constant in the state
-    if (!FactorizeLinearStages(xs, u, p, h, &k, &lu, &jac)) return false;
-    const StageMatrix inverse = lu.inverse();
+    if (!FactorizeLinearStages(xs, u, p, h, &k, &inverse, &jac)) return false;
     // [I I] M^-1.
     const Eigen::Matrix<double, n, 2 * n> sum =
         inverse.template topRows<n>() + inverse.template bottomRows<n>();
     double f[n];
     const StateMatrix phi =
         StateMatrix::Identity() +
-        0.5 * h * (sum.template leftCols<n>() + sum.template rightCols<n>()) * jac;
-    state_jacobian->setIdentity();
-    input_jacobian->setZero();
+        0.5 * h * (sum.template leftCols<n>() + sum.template rightCols<n>()).lazyProduct(jac);
     for (int s = 0; s < options_.steps_per_interval; ++s) {
-      if (s > 0 && !LinearStages(xs, u, p, lu, &k)) return false;
+      if (s > 0 && !LinearStages(xs, u, p, inverse, &k)) return false;
       Eigen::Matrix<double, n, nu> gamma = Eigen::Matrix<double, n, nu>::Zero();
       for (int i = 0; i < 2; ++i) {
         double stage[n];
         StageState(xs, k, h, i, stage);
         Eigen::Matrix<double, n, nu> fu;
         if (!EvaluateWithJacobian<1>(model_, stage, u, p, f, &fu)) return false;
-        gamma.noalias() += sum.template middleCols<n>(i * n) * fu;
+        gamma.noalias() += sum.template middleCols<n>(i * n).lazyProduct(fu);
       }
-      *state_jacobian = phi * *state_jacobian;
-      *input_jacobian = phi * *input_jacobian + 0.5 * h * gamma;
+      if (s == 0) {
+        *state_jacobian = phi;
+        *input_jacobian = 0.5 * h * gamma;
+      } else {
+        *state_jacobian = phi.lazyProduct(*state_jacobian).eval();
+        *input_jacobian = (phi.lazyProduct(*input_jacobian) + 0.5 * h * gamma).eval();
+      }
       for (int r = 0; r < n; ++r) xs[r] += h * 0.5 * (k[r] + k[n + r]);
     }
     return CopyIfFinite<n>(xs, x_next);
@@ -259,37 +262,44 @@ class GaussLegendre4 {
   }
 
   // For a model linear in the state: its Jacobian J (constant in x), the
-  // factorisation of dG/dK = I - h (A kron J), and the exact stages, from one
-  // model evaluation with Jets.
+  // inverse of dG/dK = M = I - h (A kron J), and the exact stages, from one
+  // model evaluation with Jets. M's blocks are polynomials in J, so they
+  // commute and M^-1 = [I - h a22 J, h a12 J; h a21 J, I - h a11 J] D^-1 with
+  // D = I - h tr(A) J + h^2 det(A) J^2: one n x n inverse instead of a
+  // 2n x 2n factorisation (D is invertible exactly when M is).
   bool FactorizeLinearStages(const double* x, const double* u, const double* p, double h,
-                             StageVector* k, StageLu* lu,
+                             StageVector* k, StageMatrix* inverse,
                              Eigen::Matrix<double, n_, n_>* jac) const {
+    using Block = Eigen::Matrix<double, n_, n_>;
     double f0[n_];
     if (!EvaluateWithStateJacobian(model_, x, u, p, f0, jac)) return false;
-    StageMatrix newton_matrix;
-    for (int i = 0; i < 2; ++i) {
-      for (int j = 0; j < 2; ++j) {
-        newton_matrix.template block<n_, n_>(i * n_, j * n_) = -h * A(i, j) * *jac;
-      }
-    }
-    newton_matrix.diagonal().array() += 1.0;
-    lu->compute(newton_matrix);
-    StageVector rhs;
-    for (int r = 0; r < n_; ++r) rhs[r] = rhs[n_ + r] = f0[r];
-    *k = lu->solve(rhs);
-    return k->allFinite();
+    const Block hj = h * *jac;
+    const double trace = A(0, 0) + A(1, 1);
+    const double det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+    const Block d = Block::Identity() - trace * hj + det * hj.lazyProduct(hj);
+    const Eigen::PartialPivLU<Block> d_lu(d);
+    const Block d_inverse = d_lu.inverse();
+    const Block hj_d_inverse = hj.lazyProduct(d_inverse);
+    inverse->template block<n_, n_>(0, 0) = d_inverse - A(1, 1) * hj_d_inverse;
+    inverse->template block<n_, n_>(0, n_) = A(0, 1) * hj_d_inverse;
+    inverse->template block<n_, n_>(n_, 0) = A(1, 0) * hj_d_inverse;
+    inverse->template block<n_, n_>(n_, n_) = d_inverse - A(0, 0) * hj_d_inverse;
+    return LinearStagesFromDerivative(f0, *inverse, k);
   }
 
-  // The exact stages of a model linear in the state, from a factorisation of
+  // The exact stages of a model linear in the state, from the inverse of
   // dG/dK: with f(X) = f(x) + J (X - x), G(K) = M K - [f(x); f(x)], so
   // K = M^-1 [f(x); f(x)] from one model evaluation.
-  bool LinearStages(const double* x, const double* u, const double* p, const StageLu& lu,
-                    StageVector* k) const {
+  bool LinearStages(const double* x, const double* u, const double* p,
+                    const StageMatrix& inverse, StageVector* k) const {
     double f0[n_];
     if (!model_(x, u, p, f0)) return false;
-    StageVector rhs;
-    for (int r = 0; r < n_; ++r) rhs[r] = rhs[n_ + r] = f0[r];
-    *k = lu.solve(rhs);
+    return LinearStagesFromDerivative(f0, inverse, k);
+  }
+  static bool LinearStagesFromDerivative(const double* f0, const StageMatrix& inverse,
+                                         StageVector* k) {
+    const Eigen::Map<const Eigen::Matrix<double, n_, 1>> f(f0);
+    *k = (inverse.template leftCols<n_>() + inverse.template rightCols<n_>()).lazyProduct(f);
     return k->allFinite();
   }
 

@@ -1,0 +1,152 @@
+#ifndef PROXIMA_ESTIMATION_WINDOW_NORMAL_EQUATIONS_H_
+#define PROXIMA_ESTIMATION_WINDOW_NORMAL_EQUATIONS_H_
+
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace proxima {
+
+/// The Gauss-Newton normal equations J'J dz = -J'r of an estimation window
+/// over the node variables z_k = [x_k, u_k]. They are block tridiagonal: a
+/// residual touches one node (a measurement, the arrival cost) or one
+/// interval (node k and the state of node k + 1: the process model).
+/// Accumulated residual by residual, then solved by forward elimination from
+/// the oldest node to the newest (the Kalman filter's order) and back
+/// substitution: O(N (nx + nu)^3), no allocation after construction. The
+/// last Schur complement is the newest node's information matrix, whose
+/// inverse is its marginal (Laplace) covariance. Products are coefficient
+/// based (lazyProduct): at these sizes Eigen's blocked GEMM costs more than
+/// the arithmetic.
+template <int NX, int NU>
+class WindowNormalEquations {
+ public:
+  static constexpr int kNz = NX + NU;
+  using NodeVector = Eigen::Matrix<double, kNz, 1>;
+  using NodeMatrix = Eigen::Matrix<double, kNz, kNz>;
+
+  explicit WindowNormalEquations(int max_nodes)
+      : hessian_(max_nodes), coupling_(max_nodes), gradient_(max_nodes),
+        inverse_(max_nodes), gain_(max_nodes), forward_(max_nodes), step_(max_nodes) {}
+
+  /// Clears the equations and sizes them for n <= max_nodes nodes.
+  void Reset(int n) {
+    n_ = n;
+    for (int k = 0; k < n; ++k) {
+      hessian_[k].setZero();
+      coupling_[k].setZero();
+      gradient_[k].setZero();
+    }
+  }
+
+  /// Adds a residual r(z_k) with Jacobian jz = dr/dz_k.
+  template <int R>
+  void AddNode(int k, const Eigen::Matrix<double, R, kNz>& jz,
+               const Eigen::Matrix<double, R, 1>& r) {
+    hessian_[k] += jz.transpose().lazyProduct(jz);
+    gradient_[k] += jz.transpose().lazyProduct(r);
+  }
+
+  /// Adds a residual r(z_k, x_{k+1}) with Jacobians dr/dz_k and dr/dx_{k+1}.
+  template <int R>
+  void AddInterval(int k, const Eigen::Matrix<double, R, kNz>& jz,
+                   const Eigen::Matrix<double, R, NX>& jx_next,
+                   const Eigen::Matrix<double, R, 1>& r) {
+    AddNode(k, jz, r);
+    hessian_[k + 1].template topLeftCorner<NX, NX>() +=
+        jx_next.transpose().lazyProduct(jx_next);
+    gradient_[k + 1].template head<NX>() += jx_next.transpose().lazyProduct(r);
+    coupling_[k] += jz.transpose().lazyProduct(jx_next);
+  }
+
+  /// The gradient J'r of node k's variables, before Solve().
+  const NodeVector& gradient(int k) const { return gradient_[k]; }
+
+  /// Holds variable i of node k where it is (its step is zero): removes its
+  /// row and column, as projected Newton methods do for a variable on an
+  /// active bound. Before Solve().
+  void Fix(int k, int i) {
+    hessian_[k].row(i).setZero();
+    hessian_[k].col(i).setZero();
+    hessian_[k](i, i) = 1.0;
+    gradient_[k][i] = 0.0;
+    coupling_[k].row(i).setZero();
+    if (i < NX && k > 0) coupling_[k - 1].col(i).setZero();
+  }
+
+  /// Factorises the equations (overwriting the diagonal blocks with the
+  /// Schur complements) and solves for the step. False if a Schur
+  /// complement is not positive definite or the step is not finite.
+  bool Solve() {
+    NodeVector v = -gradient_[0];
+    for (int k = 0; k < n_; ++k) {
+      if (!InvertPositiveDefinite(hessian_[k], &inverse_[k])) return false;
+      forward_[k] = inverse_[k].lazyProduct(v);
+      if (k + 1 == n_) break;
+      gain_[k] = inverse_[k].lazyProduct(coupling_[k]);
+      hessian_[k + 1].template topLeftCorner<NX, NX>() -=
+          coupling_[k].transpose().lazyProduct(gain_[k]);
+      v = -gradient_[k + 1];
+      v.template head<NX>() -= coupling_[k].transpose().lazyProduct(forward_[k]);
+    }
+    step_[n_ - 1] = forward_[n_ - 1];
+    for (int k = n_ - 2; k >= 0; --k) {
+      step_[k] = forward_[k] - gain_[k].lazyProduct(step_[k + 1].template head<NX>());
+    }
+    for (int k = 0; k < n_; ++k) {
+      if (!step_[k].allFinite()) return false;
+    }
+    return true;
+  }
+
+  /// The step of node k, after Solve().
+  const NodeVector& step(int k) const { return step_[k]; }
+
+  /// The decrease of the cost 1/2 ||r + J dz||^2 that the step predicts,
+  /// -1/2 g'dz (since J'J dz = -g), after Solve().
+  double PredictedDecrease() const {
+    double sum = 0.0;
+    for (int k = 0; k < n_; ++k) sum += gradient_[k].dot(step_[k]);
+    return -0.5 * sum;
+  }
+
+  /// Marginal covariance of the newest node's z, after Solve().
+  const NodeMatrix& NewestCovariance() const { return inverse_[n_ - 1]; }
+
+ private:
+  // The inverse of a symmetric positive definite block from its Cholesky
+  // factor L, as L^-T L^-1 by fixed-size loops: at 13 x 13 an explicit
+  // inverse applied by products beats repeated triangular solves. False if
+  // the block is not positive definite.
+  static bool InvertPositiveDefinite(const NodeMatrix& a, NodeMatrix* inverse) {
+    const Eigen::LLT<NodeMatrix> llt(a);
+    if (llt.info() != Eigen::Success) return false;
+    const NodeMatrix& l = llt.matrixLLT();  // lower triangle holds L
+    NodeMatrix l_inverse = NodeMatrix::Zero();
+    for (int j = 0; j < kNz; ++j) {
+      l_inverse(j, j) = 1.0 / l(j, j);
+      for (int i = j + 1; i < kNz; ++i) {
+        double sum = 0.0;
+        for (int m = j; m < i; ++m) sum += l(i, m) * l_inverse(m, j);
+        l_inverse(i, j) = -sum / l(i, i);
+      }
+    }
+    *inverse = l_inverse.transpose().lazyProduct(l_inverse);
+    return inverse->allFinite();
+  }
+
+  using Coupling = Eigen::Matrix<double, kNz, NX>;
+  int n_ = 0;
+  std::vector<NodeMatrix> hessian_;  // diagonal blocks, then Schur complements
+  std::vector<Coupling> coupling_;   // the x_{k+1} columns of block (k, k+1)
+  std::vector<NodeVector> gradient_;
+  std::vector<NodeMatrix> inverse_;  // S_k^-1
+  std::vector<Coupling> gain_;       // S_k^-1 C_k
+  std::vector<NodeVector> forward_;  // S_k^-1 v_k
+  std::vector<NodeVector> step_;
+};
+
+}  // namespace proxima
+
+#endif  // PROXIMA_ESTIMATION_WINDOW_NORMAL_EQUATIONS_H_
