@@ -22,6 +22,10 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "NMPC SQP iterations per step (1 = real-time iteration)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sub->add_option("--nmpc-clearance", args->nmpc_clearance,
+                  "NMPC soft bound: keep the vehicle's top at least this far below the "
+                  "ceiling (none by default) [m]")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--start-distance", o.approach.start_distance,
                   "Distance while hovering at the start [m]")
       ->capture_default_str();
@@ -96,6 +100,10 @@ SimulationOptions ResolveFlightOptions(const FlightArguments& args) {
   o.nmpc.input_weight_order = ParseInputWeightOrder(args.r_order);
   o.plant.proximity.ceiling_model = ParseCeilingModel(args.ceiling_model);
   o.plant.proximity.ground_effect = !args.no_ground_effect;
+  if (args.nmpc_clearance >= 0.0) {
+    o.nmpc.state_upper[2] =
+        o.plant.ceiling_height - o.plant.vehicle.top_offset - args.nmpc_clearance;
+  }
   return o;
 }
 

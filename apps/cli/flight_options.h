@@ -20,6 +20,7 @@ struct FlightArguments {
   bool no_ground_effect = false;
   std::string nominal_input = "equilibrium";
   std::string r_order = "paper";
+  double nmpc_clearance = -1.0;  // < 0: no soft height bound
 };
 
 /// Registers the shared options on a subcommand, bound to *args (which must
@@ -28,7 +29,7 @@ void AddFlightOptions(CLI::App* app, FlightArguments* args);
 
 /// The simulation options once the command line and config are parsed:
 /// vehicle file and mass applied, names resolved, the NMPC's dt set to the
-/// control period. The caller validates the result. Throws InputFileError
+/// control period and its soft height bound to the clearance asked for. The caller validates the result. Throws InputFileError
 /// for a bad vehicle file and std::invalid_argument for a bad name.
 SimulationOptions ResolveFlightOptions(const FlightArguments& args);
 

@@ -1,6 +1,7 @@
 #include "proxima/control/nmpc_options.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace proxima {
@@ -25,6 +26,8 @@ NmpcOptions::NmpcOptions() {
   // ceiling at 1 cm and a 0.5 m lateral step overshoots by 23 cm (README).
   state_weight << 30, 30, 30, 5, 5, 10;
   terminal_weight << 60, 60, 60, 10, 10, 20;
+  state_lower.setConstant(-std::numeric_limits<double>::infinity());
+  state_upper.setConstant(std::numeric_limits<double>::infinity());
 }
 
 Eigen::Vector4d NmpcOptions::InputWeightInInputOrder() const {
@@ -54,6 +57,19 @@ bool NmpcOptions::IsValid(std::string* error) const {
   }
   if (!(max_tilt > 0.0 && max_tilt < M_PI / 2) || !(max_yaw_error > 0.0)) {
     *error = "NMPC needs 0 < max_tilt < pi/2 and max_yaw_error > 0";
+    return false;
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (std::isnan(state_lower[i]) || std::isnan(state_upper[i]) ||
+        !(state_lower[i] < state_upper[i])) {
+      *error = "NMPC state bound " + std::to_string(i) + " needs lower < upper, got [" +
+               std::to_string(state_lower[i]) + ", " + std::to_string(state_upper[i]) + "]";
+      return false;
+    }
+  }
+  if (!(state_bound_l1 >= 0.0) || !(state_bound_l2 >= 0.0) || !std::isfinite(state_bound_l1) ||
+      !std::isfinite(state_bound_l2) || state_bound_l1 + state_bound_l2 == 0.0) {
+    *error = "NMPC state-bound penalties must be finite, >= 0 and not both 0 (the bounds are soft)";
     return false;
   }
   if (max_sqp_iterations < 1 || !(sqp_tolerance > 0.0)) {

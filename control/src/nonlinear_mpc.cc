@@ -105,6 +105,11 @@ bool NonlinearMpc::Linearize() {
         yaw + options_.max_yaw_error;
     s.lower = lower_[k] - u_[k];
     s.upper = upper_[k] - u_[k];
+    Box<6>& box = qp_.state_box(k + 1);
+    box.lower = options_.state_lower - x_[k + 1];
+    box.upper = options_.state_upper - x_[k + 1];
+    box.soft_l1.setConstant(options_.state_bound_l1);
+    box.soft_l2.setConstant(options_.state_bound_l2);
   }
   const int n = options_.horizon;
   qp_.terminal_Q() = options_.terminal_weight.asDiagonal();
@@ -145,10 +150,16 @@ double NonlinearMpc::Merit(double alpha, double rho) {
                         options_.dt, next.data())) {
       return std::numeric_limits<double>::infinity();
     }
-    merit += rho * (next - x_trial_[k + 1]).lpNorm<1>();
+    merit += rho * (next - x_trial_[k + 1]).lpNorm<1>() + StateBoundPenalty(x_trial_[k + 1]);
   }
   const State e = x_trial_[n] - reference_[n];
   return merit + 0.5 * e.dot(options_.terminal_weight.cwiseProduct(e));
+}
+
+double NonlinearMpc::StateBoundPenalty(const State& x) const {
+  const State violation = (options_.state_lower - x).cwiseMax(x - options_.state_upper).cwiseMax(0.0);
+  return options_.state_bound_l1 * violation.sum() +
+         0.5 * options_.state_bound_l2 * violation.squaredNorm();
 }
 
 void NonlinearMpc::ApplyStep(bool line_search) {
@@ -206,7 +217,7 @@ NmpcSummary NonlinearMpc::Feedback(const State& x0) {
     // Feedback: the unconstrained solution is the QP's when no bound binds.
     qp_.FeedbackUnconstrained(dx0);
     QpStatus qp_status = QpStatus::kSolved;
-    if (!qp_.InputsWithinBounds()) {
+    if (!qp_.WithinBounds()) {
       summary.constraints_active = true;
       qp_status = qp_.Solve(dx0);
     }

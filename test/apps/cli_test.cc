@@ -244,10 +244,25 @@ TEST(CliSimulate, ForceNmpcHoldsOneCentimetreBelowTheCeilingAndReportsSolveTimes
   EXPECT_EQ(flight.Metadata("controller"), "force-nmpc");
 }
 
+TEST(CliSimulate, NmpcClearanceHoldsTheVehicleAtTheSoftBound) {
+  const std::string log = TempPath("clearance.csv");
+  const CommandResult run = Proxima(
+      "simulate --controller force-nmpc -d 0.01 --nmpc-clearance 0.05 -o " + log);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // Commanded to 1 cm, held about 5 cm below: an error of about +4 cm.
+  const FlightLog flight = ReadCsvLog(log);
+  const auto& t = flight.Column("t");
+  const auto& distance = flight.Column("ceiling_distance");
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (t[k] > 9.0) EXPECT_NEAR(distance[k], 0.05, 0.008) << t[k];
+  }
+}
+
 TEST(CliSimulate, NmpcOptionsAreChecked) {
   EXPECT_EQ(Proxima("simulate --controller mpc").exit_code, 2);
   EXPECT_EQ(Proxima("simulate --controller nmpc --r-order diagonal").exit_code, 2);
   EXPECT_EQ(Proxima("simulate --controller nmpc --sqp-iterations 0").exit_code, 2);
+  EXPECT_EQ(Proxima("simulate --controller nmpc --nmpc-clearance -0.1").exit_code, 2);
 }
 
 

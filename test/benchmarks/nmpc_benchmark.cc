@@ -18,10 +18,10 @@ using State = NonlinearMpc::State;
 // A hover 1 cm below the ceiling with the force estimate changing a little
 // every step, and the state wandering as a real one does.
 struct Scenario {
-  NonlinearMpc mpc{NmpcOptions(), 1.4};
+  NonlinearMpc mpc;
   State x = State::Zero();
   int k = 0;
-  Scenario() {
+  explicit Scenario(const NmpcOptions& options = NmpcOptions()) : mpc(options, 1.4) {
     State reference = State::Zero();
     reference[2] = 2.37;
     x[2] = 2.37;
@@ -98,6 +98,22 @@ void BM_NmpcFeedbackConstrained(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_NmpcFeedbackConstrained)->UseManualTime()->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The feedback at the hover when a soft upper bound on the height binds
+// (the set-point lies 1 cm above it; the interior point runs).
+void BM_NmpcFeedbackSoftStateBound(benchmark::State& state) {
+  NmpcOptions options;
+  options.state_upper[2] = 2.36;
+  Scenario s(options);
+  TimePhase(state, [&] {
+    s.Perturb();
+    s.mpc.Preparation();
+  }, [&] {
+    if (!s.mpc.Feedback(s.x).constraints_active) state.SkipWithError("bounds were not active");
+  });
+}
+BENCHMARK(BM_NmpcFeedbackSoftStateBound)->UseManualTime()->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)->ReportAggregatesOnly(true);
 
 // Parts of the preparation: one interval's GL4 sensitivities, and the

@@ -50,6 +50,20 @@ TEST(NmpcClosedLoop, ForceNmpcHoldsAtEveryPaperDistanceAndInputsStayInBounds) {
   }
 }
 
+// Commanded to 1 cm, with a soft bound that keeps the top 5 cm below the
+// ceiling: Force-NMPC holds at the bound instead, without contact.
+TEST(NmpcClosedLoop, SoftHeightBoundKeepsTheClearance) {
+  SimulationOptions o = Flight(ControllerKind::kForceNmpc, 0.01, 1);
+  const double clearance = 0.05;
+  o.nmpc.state_upper[2] = o.plant.ceiling_height - o.plant.vehicle.top_offset - clearance;
+  const SimulationResult r = Simulate(o);
+  EXPECT_EQ(r.summary.contact_time, 0.0);
+  EXPECT_EQ(r.summary.controller_fallbacks, 0);
+  // The distance error is against the commanded 1 cm.
+  EXPECT_NEAR(r.summary.mean_distance_error, clearance - 0.01, 0.004);
+  EXPECT_LT(r.summary.std_distance_error, 0.003);
+}
+
 TEST(NmpcClosedLoop, TracksALateralSetPointStep) {
   SimulationOptions o = Flight(ControllerKind::kNmpc, 0.3, 1);
   o.plant.proximity.ceiling_model = CeilingModel::kNone;

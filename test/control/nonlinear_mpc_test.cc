@@ -155,6 +155,39 @@ TEST(NonlinearMpc, RespectsInputBoundsFarFromTheReference) {
   EXPECT_NEAR(s.input[0], 1.5 * kMass * kGravity, 1e-6);  // climbing flat out
 }
 
+// A set-point above a soft height bound: on its own model the vehicle climbs
+// to the bound and holds there, not at the set-point; the horizontal
+// set-point is still reached. Without the bound it reaches the set-point.
+TEST(NonlinearMpc, SoftStateBoundHoldsTheVehicleBelowIt) {
+  for (bool bounded : {true, false}) {
+    NmpcOptions options;
+    if (bounded) options.state_upper[2] = 1.5;
+    NonlinearMpc mpc(options, kMass);
+    mpc.SetSetpoint(StateOf(0.3, 0, 2.0), 0.0);
+    DiscreteDynamics<ForceParameterizedModel> plant;
+    Eigen::Matrix<double, 5, 1> p;
+    p << kMass, 0.0, 0.0, 0.0, 0.0;
+    State x = StateOf(0, 0, 1);
+    double highest = 0.0;
+    for (int k = 0; k < 1000; ++k) {
+      const NmpcSummary s = mpc.Feedback(x);
+      ASSERT_EQ(s.status, NmpcStatus::kSolved) << k;
+      State next;
+      ASSERT_TRUE(plant.Step(x.data(), s.input.data(), p.data(), options.dt, next.data()));
+      x = next;
+      highest = std::max(highest, x[2]);
+      mpc.Preparation();
+    }
+    EXPECT_NEAR(x[0], 0.3, 1e-3);
+    if (bounded) {
+      EXPECT_NEAR(x[2], 1.5, 2e-3);  // the l2 term lets it sit a little above
+      EXPECT_LE(highest, 1.5 + 0.01);
+    } else {
+      EXPECT_NEAR(x[2], 2.0, 1e-3);
+    }
+  }
+}
+
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {
   NonlinearMpc mpc(NmpcOptions(), kMass);
   const Eigen::Vector3d force(0.5, 0.0, 1.2);

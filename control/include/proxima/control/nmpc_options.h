@@ -49,6 +49,16 @@ struct NmpcOptions {
   /// yaw by only 0.04 and the attitude loop turns yaw slowly.
   double max_yaw_error = 0.05;
   NominalInput nominal_input = NominalInput::kEquilibrium;
+  /// Soft bounds on the predicted states [p, v] (world frame, z up) of
+  /// nodes 1..N, e.g. z <= ceiling - clearance or a speed limit; +-infinity
+  /// (the default) for none. A violation s costs state_bound_l1 s +
+  /// 1/2 state_bound_l2 s^2 per component [per m or m/s, and squared]: soft,
+  /// so a disturbance past a bound never makes the QP infeasible, and exact
+  /// (no violation where one can be avoided) while state_bound_l1 exceeds
+  /// the bound's multiplier.
+  Eigen::Matrix<double, 6, 1> state_lower, state_upper;
+  double state_bound_l1 = 1e3;
+  double state_bound_l2 = 1e4;
   /// SQP iterations per control step: 1 is the real-time iteration; more
   /// iterate until the step is below sqp_tolerance.
   int max_sqp_iterations = 1;

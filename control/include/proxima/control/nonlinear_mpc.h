@@ -40,7 +40,8 @@ struct NmpcSummary {
 /// real-time iterations split into a preparation phase (shift the previous
 /// solution, linearise the model along it, factorise the unconstrained
 /// Riccati recursion) and a feedback phase (one forward sweep from the new
-/// state; the interior point only when an input bound would be violated).
+/// state; the interior point only when a bound would be violated). Input
+/// bounds are hard, optional state bounds soft (NmpcOptions).
 /// The least-squares cost makes the Gauss-Newton Hessian exact; iterating to
 /// convergence uses a backtracking line search on an l1 merit function. All
 /// memory
@@ -89,6 +90,8 @@ class NonlinearMpc {
   // 1, 1/2, 1/4, ... that decreases the l1 merit cost + rho |defects|.
   void ApplyStep(bool line_search);
   double Merit(double alpha, double rho);
+  // The soft state bounds' penalty at x.
+  double StateBoundPenalty(const State& x) const;
   NmpcSummary Fallback(NmpcSummary summary, const State& x0);
 
   NmpcOptions options_;

@@ -10,12 +10,15 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "proxima/control/box_barrier.h"
+
 namespace proxima {
 
 /// Stage k of the optimal-control QP
 ///   min  sum_k 1/2 x_k'Q x_k + q'x_k + 1/2 u_k'R u_k + r'u_k
 ///        + 1/2 x_N'Q_N x_N + q_N'x_N
-///   s.t. x_{k+1} = A x_k + B u_k + b,  x_0 given,  lower <= u_k <= upper.
+///   s.t. x_{k+1} = A x_k + B u_k + b,  x_0 given,  lower <= u_k <= upper,
+///        and boxes on the states x_1..x_N (hard or soft; see Box).
 /// Bounds may be infinite.
 template <int NX, int NU>
 struct QpStage {
@@ -35,7 +38,7 @@ struct QpStage {
 enum class QpStatus {
   kSolved,          ///< KKT conditions met to the tolerance
   kIterationLimit,  ///< the interior point ran out of iterations
-  kInfeasible,      ///< a lower bound exceeds its upper bound
+  kInfeasible,      ///< a lower bound exceeds its upper bound (or is NaN)
   kNumericalFailure,  ///< a factorisation failed or a value is not finite
 };
 std::string QpStatusName(QpStatus status);
@@ -51,7 +54,9 @@ struct QpOptions {
 /// Solves the QP above by a primal-dual interior point (Mehrotra
 /// predictor-corrector) whose Newton systems are solved by a Riccati
 /// recursion over the stages: O(N (NX + NU)^3) per iteration, no dense KKT
-/// matrix. All storage is allocated at construction; Solve() allocates
+/// matrix. Each box's slacks, multipliers and soft violations are
+/// eliminated stage-wise (BoxBarrier), leaving diagonals on the stage
+/// Hessians. All storage is allocated at construction; Solve() allocates
 /// nothing.
 template <int NX, int NU>
 class StructuredQpSolver {
@@ -70,6 +75,9 @@ class StructuredQpSolver {
   StateVector& terminal_q() { return terminal_q_; }
   const StateMatrix& terminal_Q() const { return terminal_Q_; }
   const StateVector& terminal_q() const { return terminal_q_; }
+  /// The box on x_k, k = 1..N (x_0 is given); none by default.
+  Box<NX>& state_box(int k) { return state_boxes_.at(k); }
+  const Box<NX>& state_box(int k) const { return state_boxes_.at(k); }
 
   /// Solves from x_0 = x0. On kSolved, x(k), u(k), and the multipliers are
   /// the optimum.
@@ -83,16 +91,23 @@ class StructuredQpSolver {
   /// then the forward sweep from x0, O(N (NX + NU)^2).
   QpStatus PrepareUnconstrained();
   void FeedbackUnconstrained(const StateVector& x0);
-  /// True if every input of the current solution is within its bounds.
-  bool InputsWithinBounds() const;
+  /// True if every input and state of the current solution is within its
+  /// bounds (soft ones included): the unconstrained solution is then the QP's.
+  bool WithinBounds() const;
 
   const StateVector& x(int k) const { return x_[k]; }
   const InputVector& u(int k) const { return u_[k]; }
   /// Multiplier of the dynamics x_k = A x_{k-1} + ... (k >= 1).
   const StateVector& costate(int k) const { return nu_[k]; }
   /// Multipliers of the lower and upper input bounds of stage k.
-  const InputVector& lower_multiplier(int k) const { return lambda_lower_[k]; }
-  const InputVector& upper_multiplier(int k) const { return lambda_upper_[k]; }
+  const InputVector& lower_multiplier(int k) const { return input_barriers_[k].multiplier(0); }
+  const InputVector& upper_multiplier(int k) const { return input_barriers_[k].multiplier(1); }
+  /// Multipliers of the lower and upper bounds of x_k (k = 1..N), and the
+  /// violations of its soft bounds (zero for hard ones).
+  const StateVector& state_lower_multiplier(int k) const { return state_barriers_[k].multiplier(0); }
+  const StateVector& state_upper_multiplier(int k) const { return state_barriers_[k].multiplier(1); }
+  const StateVector& state_lower_violation(int k) const { return state_barriers_[k].violation(0); }
+  const StateVector& state_upper_violation(int k) const { return state_barriers_[k].violation(1); }
   /// Feedback gain K_k and feed-forward k_k of the last Riccati recursion
   /// (u_k = K_k x_k + k_k for the unconstrained problem).
   const Eigen::Matrix<double, NU, NX>& gain(int k) const { return gain_[k]; }
@@ -101,8 +116,8 @@ class StructuredQpSolver {
   int horizon() const { return horizon_; }
 
  private:
-  // Factorises the Riccati recursion, with the barrier's diagonal added to
-  // the input Hessians or not.
+  // Factorises the Riccati recursion, with the barriers' diagonals added to
+  // the stage Hessians or not.
   bool Factorize(bool with_barrier);
   // Solves the LQ problem with linear terms (lin_x, lin_u), dynamics offsets
   // and initial state on the current factorisation.
@@ -117,26 +132,34 @@ class StructuredQpSolver {
   void ForwardSweep(const std::vector<StateVector>& offset, const StateVector& x_init,
                     std::vector<StateVector>* xs, std::vector<InputVector>* us,
                     std::vector<StateVector>* costates);
-  void ComputeResiduals();
-  // The multiplier steps for an input step and complementarity residuals.
-  void DualSteps();
+  // Reads the bounds into the barriers; false if one is infeasible.
+  bool SetupBarriers();
+  // The starting point: inputs strictly inside their bounds, states on the
+  // dynamics, unit multipliers.
+  void Initialize(const StateVector& x0);
+  // KKT residuals; returns the largest of the barriers' own residuals.
+  double ComputeResiduals();
   double StepLength() const;
   double DualityMeasure(double alpha) const;
+  // One Newton direction for the centring target sigma_mu (with Mehrotra's
+  // corrector from the previous direction if `corrector`).
+  void NewtonDirection(double sigma_mu, bool corrector);
 
   int horizon_;
   QpOptions options_;
   std::vector<QpStage<NX, NU>> stages_;
   StateMatrix terminal_Q_ = StateMatrix::Zero();
   StateVector terminal_q_ = StateVector::Zero();
+  std::vector<Box<NX>> state_boxes_;  // index k = 1..N
 
   // Iterates.
   std::vector<StateVector> x_, nu_;
-  std::vector<InputVector> u_, slack_lower_, slack_upper_, lambda_lower_, lambda_upper_;
-  std::vector<InputVector> has_lower_, has_upper_;  // 1 where the bound is finite
-  // Residuals and Newton steps.
-  std::vector<StateVector> res_x_, res_dyn_, dx_, dnu_;
-  std::vector<InputVector> res_u_, res_u_mod_, du_, dll_, dlu_;
-  std::vector<InputVector> res_comp_lower_, res_comp_upper_;
+  std::vector<InputVector> u_;
+  std::vector<BoxBarrier<NU>> input_barriers_;
+  std::vector<BoxBarrier<NX>> state_barriers_;  // index k = 1..N
+  // Residuals, the barriers' condensed terms and Newton steps.
+  std::vector<StateVector> res_x_, res_x_mod_, res_dyn_, dx_, dnu_, state_diagonal_;
+  std::vector<InputVector> res_u_, res_u_mod_, du_, input_diagonal_;
   // Riccati recursion.
   std::vector<StateMatrix> P_;
   std::vector<StateVector> p_;
