@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -195,6 +197,27 @@ TEST(CliEstimate, BadLogsNameLineAndColumn) {
       << run.output;
 }
 
+// One column of a CSV file with '#' comment lines (an estimate's output).
+std::vector<double> CsvColumn(const std::string& path, const std::string& name) {
+  std::ifstream file(path);
+  std::string line;
+  while (std::getline(file, line) && line[0] == '#') {
+  }
+  std::vector<std::string> header;
+  std::stringstream names(line);
+  for (std::string cell; std::getline(names, cell, ',');) header.push_back(cell);
+  const size_t index = std::find(header.begin(), header.end(), name) - header.begin();
+  std::vector<double> values;
+  while (std::getline(file, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (size_t i = 0; i <= index && std::getline(row, cell, ','); ++i) {
+    }
+    values.push_back(std::stod(cell));
+  }
+  return values;
+}
+
 TEST(CliEstimate, EstimatorTuningFromTheConfigSection) {
   const std::string log = SimulatedLog();
   const std::string config = TempPath("estimate.yaml");
@@ -210,6 +233,20 @@ TEST(CliEstimate, EstimatorTuningFromTheConfigSection) {
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.output.find(config + ":3:3: unknown estimator key 'windw'"), std::string::npos)
       << run.output;
+  // Both window solvers on the same log give the same estimate.
+  const std::string gauss_newton = TempPath("gn.csv"), ceres = TempPath("ceres.csv");
+  WriteFile(config, "estimator:\n  solver: gauss-newton\n  max_iterations: 10\n");
+  ASSERT_EQ(Proxima("estimate " + log + " -o " + gauss_newton + " --config " + config).exit_code, 0);
+  WriteFile(config, "estimator:\n  solver: ceres\n  max_iterations: 10\n");
+  ASSERT_EQ(Proxima("estimate " + log + " -o " + ceres + " --config " + config).exit_code, 0);
+  const std::vector<double> a = CsvColumn(gauss_newton, "fz"), b = CsvColumn(ceres, "fz");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 100u);
+  for (size_t r = 0; r < a.size(); ++r) EXPECT_NEAR(a[r], b[r], 1e-4) << r;
+  WriteFile(config, "estimator:\n  solver: lm\n");
+  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("expected gauss-newton or ceres"), std::string::npos) << run.output;
   WriteFile(config, "estimator:\n  process_weight: [1, 2]\n");
   run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
   EXPECT_EQ(run.exit_code, 3);
@@ -254,7 +291,9 @@ TEST(CliSimulate, NmpcClearanceHoldsTheVehicleAtTheSoftBound) {
   const auto& t = flight.Column("t");
   const auto& distance = flight.Column("ceiling_distance");
   for (size_t k = 0; k < t.size(); ++k) {
-    if (t[k] > 9.0) EXPECT_NEAR(distance[k], 0.05, 0.008) << t[k];
+    if (t[k] > 9.0) {
+      EXPECT_NEAR(distance[k], 0.05, 0.008) << t[k];
+    }
   }
 }
 

@@ -10,6 +10,8 @@
 #include "proxima/closed_loop/simulation.h"
 #include "proxima/estimation/ekf_observer.h"
 #include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/models/integrators.h"
+#include "proxima/models/translational_model.h"
 
 namespace proxima {
 namespace {
@@ -99,6 +101,37 @@ void BM_Ekf(benchmark::State& state) {
   RunUpdates<EkfForceObserver>(state, Options(1, true, IntegratorKind::kGaussLegendre4));
 }
 BENCHMARK(BM_Ekf)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The Jacobians of one interval's discrete map (GL4, 2 steps) for the
+// estimator's model: Jets over the state and input pushed through the
+// integrator (automatic, with the implicit function theorem for the stages)
+// against the per-step transition matrices with Jets over the inputs only
+// (what the residuals use).
+void BM_IntervalJacobians(benchmark::State& state) {
+  const GaussLegendre4<TranslationalModel> integrator;
+  const auto p = MakeModelParameters(1.4);
+  double x[9] = {0.1, -0.2, 1.0, 0.3, 0.0, -0.1, 0.2, 0.0, 1.1};
+  const double u[4] = {13.5, 0.02, -0.03, 0.1};
+  double next[9];
+  DiscreteJacobians<9, 4, 2> jacobians;
+  const bool jets = state.range(0) != 0;
+  for (auto _ : state) {
+    if (jets) {
+      using Jet = ceres::Jet<double, 13>;
+      Jet xj[9], uj[4], pj[2], yj[9];
+      for (int i = 0; i < 9; ++i) xj[i] = Jet(x[i], i);
+      for (int i = 0; i < 4; ++i) uj[i] = Jet(u[i], 9 + i);
+      for (int i = 0; i < 2; ++i) pj[i] = Jet(p[i]);
+      integrator.Step(xj, uj, pj, 0.01, yj);
+      benchmark::DoNotOptimize(yj[0].v.data());
+    } else {
+      integrator.LinearizeStateInput(x, u, p.data(), 0.01, next, &jacobians.state,
+                                     &jacobians.input);
+      benchmark::DoNotOptimize(jacobians.state.data());
+    }
+  }
+}
+BENCHMARK(BM_IntervalJacobians)->ArgNames({"jets"})->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace proxima

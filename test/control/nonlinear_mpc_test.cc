@@ -204,7 +204,9 @@ TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {
 }
 
 TEST(NonlinearMpc, RealTimeStepsAllocateNothing) {
-  NonlinearMpc mpc(NmpcOptions(), kMass);
+  NmpcOptions options;
+  options.state_upper[2] = 1.3;  // a soft height bound, binding at the end
+  NonlinearMpc mpc(options, kMass);
   mpc.SetSetpoint(StateOf(0.5, 0.2, 1.2), 0.1);
   State x = StateOf(0, 0, 1);
   mpc.Feedback(x);  // first step: initialisation may allocate
@@ -248,6 +250,16 @@ TEST(NmpcOptions, RejectsBadOptionsAndMass) {
   EXPECT_THROW(NonlinearMpc(NmpcOptions(), -1.0), std::invalid_argument);
   EXPECT_EQ(PaperNmpcOptions().state_weight[2], 10.0);
   EXPECT_EQ(PaperNmpcOptions().nominal_input, NominalInput::kHover);
+  NmpcOptions bounds;
+  bounds.state_lower[2] = 2.0;
+  bounds.state_upper[2] = 1.0;
+  EXPECT_FALSE(bounds.IsValid(&error));
+  EXPECT_NE(error.find("state bound 2"), std::string::npos) << error;
+  NmpcOptions hard;
+  hard.state_bound_l1 = 0.0;
+  hard.state_bound_l2 = 0.0;
+  EXPECT_FALSE(hard.IsValid(&error));
+  EXPECT_NE(error.find("soft"), std::string::npos) << error;
 }
 
 }  // namespace

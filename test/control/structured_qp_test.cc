@@ -180,11 +180,12 @@ Eigen::VectorXd SolveWithSlsqp(const DenseQp& dense) {
   opt.set_min_objective(
       [](unsigned n, const double* x, double* grad, void* d) {
         const auto* qp = static_cast<const DenseQp*>(d);
-        const int m = static_cast<int>(qp->g.size());
-        const Eigen::Map<const Eigen::VectorXd> v(x, m), s(x + m, n - m);
+        const int inputs = static_cast<int>(qp->g.size());
+        const Eigen::Map<const Eigen::VectorXd> v(x, inputs), s(x + inputs, n - inputs);
         if (grad) {
-          Eigen::Map<Eigen::VectorXd>(grad, m) = qp->h * v + qp->g;
-          Eigen::Map<Eigen::VectorXd>(grad + m, n - m) = qp->l1 + qp->l2.cwiseProduct(s);
+          Eigen::Map<Eigen::VectorXd>(grad, inputs) = qp->h * v + qp->g;
+          Eigen::Map<Eigen::VectorXd>(grad + inputs, n - inputs) =
+              qp->l1 + qp->l2.cwiseProduct(s);
         }
         return qp->Cost(v) + qp->l1.dot(s) + 0.5 * s.dot(qp->l2.cwiseProduct(s));
       },
@@ -194,14 +195,14 @@ Eigen::VectorXd SolveWithSlsqp(const DenseQp& dense) {
     opt.add_inequality_mconstraint(
         [](unsigned count, double* result, unsigned n, const double* x, double* grad, void* d) {
           const auto* qp = static_cast<const DenseQp*>(d);
-          const int m = static_cast<int>(qp->g.size());
-          const Eigen::Map<const Eigen::VectorXd> v(x, m);
+          const int inputs = static_cast<int>(qp->g.size());
+          const Eigen::Map<const Eigen::VectorXd> v(x, inputs);
           for (unsigned j = 0; j < count; ++j) {
-            result[j] = -(qp->rows.row(j).dot(v) + qp->offsets[j]) - x[m + j];
+            result[j] = -(qp->rows.row(j).dot(v) + qp->offsets[j]) - x[inputs + j];
             if (grad) {
               for (unsigned i = 0; i < n; ++i) grad[j * n + i] = 0.0;
-              for (int i = 0; i < m; ++i) grad[j * n + i] = -qp->rows(j, i);
-              grad[j * n + m + j] = -1.0;
+              for (int i = 0; i < inputs; ++i) grad[j * n + i] = -qp->rows(j, i);
+              grad[j * n + inputs + j] = -1.0;
             }
           }
         },
@@ -241,7 +242,11 @@ DenseQp Condense(Qp& qp, const Eigen::Matrix<double, 6, 1>& x0) {
       g.segment(4 * k, 4) += qp.stages()[k].r;
     }
   }
-  DenseQp dense{h, g, Eigen::VectorXd(m), Eigen::VectorXd(m)};
+  DenseQp dense;
+  dense.h = h;
+  dense.g = g;
+  dense.lower.resize(m);
+  dense.upper.resize(m);
   for (int k = 0; k < n; ++k) {
     dense.lower.segment(4 * k, 4) = qp.stages()[k].lower;
     dense.upper.segment(4 * k, 4) = qp.stages()[k].upper;
@@ -352,7 +357,9 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
   ExpectKkt(qp, x0, 1e-7);
   int height_active = 0, soft_violated = 0;
   for (int k = 1; k <= n; ++k) {
-    if (k >= 4) EXPECT_LE(qp.x(k)[2], ceiling + 1e-9);
+    if (k >= 4) {
+      EXPECT_LE(qp.x(k)[2], ceiling + 1e-9);
+    }
     height_active += qp.state_upper_multiplier(k)[2] > 1e-6;
     soft_violated += qp.state_lower_violation(k)[4] > 1e-6;
   }
