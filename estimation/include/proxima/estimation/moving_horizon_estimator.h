@@ -420,13 +420,12 @@ void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* 
     SaveValues();
     const bool linearize = iteration + 1 < options_.max_iterations;
     double alpha = 1.0, new_cost = 0.0;
-    int halvings = 0;
-    for (;; ++halvings, alpha *= 0.5) {
+    bool accepted = false;
+    for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, alpha *= 0.5) {
       ApplyStep(alpha);
-      if (EvaluateWindow(linearize, &new_cost) && new_cost <= cost) break;
-      if (halvings == kMaxHalvings) break;
+      accepted = EvaluateWindow(linearize, &new_cost) && new_cost <= cost;
     }
-    if (halvings == kMaxHalvings && !(new_cost <= cost)) {
+    if (!accepted) {
       RestoreValues();
       summary->status = EstimatorStatus::kSolverFailure;
       summary->message = "Gauss-Newton: no decrease along the step";
