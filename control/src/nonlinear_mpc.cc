@@ -47,6 +47,10 @@ NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, double linea
   upper_.assign(n, Eigen::Vector4d::Zero());
   x_trial_.assign(n + 1, State::Zero());
   u_trial_.assign(n, Eigen::Vector4d::Zero());
+  for (int k = 1; k <= n; ++k) {  // the bounds move with the linearisation
+    qp_.state_box(k).soft_l1.setConstant(options_.state_bound_l1);
+    qp_.state_box(k).soft_l2.setConstant(options_.state_bound_l2);
+  }
 }
 
 void NonlinearMpc::SetReference(int k, const State& state, double yaw) {
@@ -108,8 +112,6 @@ bool NonlinearMpc::Linearize() {
     Box<6>& box = qp_.state_box(k + 1);
     box.lower = options_.state_lower - x_[k + 1];
     box.upper = options_.state_upper - x_[k + 1];
-    box.soft_l1.setConstant(options_.state_bound_l1);
-    box.soft_l2.setConstant(options_.state_bound_l2);
   }
   const int n = options_.horizon;
   qp_.terminal_Q() = options_.terminal_weight.asDiagonal();

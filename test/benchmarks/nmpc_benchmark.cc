@@ -84,34 +84,35 @@ void BM_NmpcFeedback(benchmark::State& state) {
 BENCHMARK(BM_NmpcFeedback)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
-// The feedback when an input bound binds (the interior point runs).
+// Times the feedback of a scenario where a bound binds (the interior point
+// runs).
+void TimeBoundFeedback(benchmark::State& state, Scenario* s) {
+  TimePhase(state, [&] {
+    s->Perturb();
+    s->mpc.Preparation();
+  }, [&] {
+    if (!s->mpc.Feedback(s->x).constraints_active) state.SkipWithError("bounds were not active");
+  });
+}
+
+// The feedback when an input bound binds.
 void BM_NmpcFeedbackConstrained(benchmark::State& state) {
   Scenario s;
   State far = State::Zero();
   far[2] = 4.0;
   s.mpc.SetSetpoint(far, 0.0);
-  TimePhase(state, [&] {
-    s.Perturb();
-    s.mpc.Preparation();
-  }, [&] {
-    if (!s.mpc.Feedback(s.x).constraints_active) state.SkipWithError("bounds were not active");
-  });
+  TimeBoundFeedback(state, &s);
 }
 BENCHMARK(BM_NmpcFeedbackConstrained)->UseManualTime()->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)->ReportAggregatesOnly(true);
 
 // The feedback at the hover when a soft upper bound on the height binds
-// (the set-point lies 1 cm above it; the interior point runs).
+// (the set-point lies 1 cm above it).
 void BM_NmpcFeedbackSoftStateBound(benchmark::State& state) {
   NmpcOptions options;
   options.state_upper[2] = 2.36;
   Scenario s(options);
-  TimePhase(state, [&] {
-    s.Perturb();
-    s.mpc.Preparation();
-  }, [&] {
-    if (!s.mpc.Feedback(s.x).constraints_active) state.SkipWithError("bounds were not active");
-  });
+  TimeBoundFeedback(state, &s);
 }
 BENCHMARK(BM_NmpcFeedbackSoftStateBound)->UseManualTime()->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)->ReportAggregatesOnly(true);

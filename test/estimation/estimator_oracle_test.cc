@@ -123,9 +123,10 @@ TEST(MheSolvers, GaussNewtonMeetsTheOptimalityConditionsOnAnActiveBound) {
     EstimatorOptions with_ceres = o;
     with_ceres.solver = WindowSolver::kCeres;
     Mhe gauss_newton(o, mass), ceres(with_ceres, mass);
-    int on_bound = 0;
+    int on_bound = 0, samples = 0;
     double worst_ceres = 0.0;
     for (const auto& [t, y] : Samples(60, 11)) {
+      ++samples;
       const EstimatorSummary a = gauss_newton.Update(t, y);
       const EstimatorSummary b = ceres.Update(t, y);
       ASSERT_TRUE(a.status == EstimatorStatus::kConverged || a.status == EstimatorStatus::kReset)
@@ -137,8 +138,9 @@ TEST(MheSolvers, GaussNewtonMeetsTheOptimalityConditionsOnAnActiveBound) {
       // or more, as Ceres' shows.
       EXPECT_LE(WorstKktViolation(gauss_newton.problem()), 1e-6) << "t " << t;
       worst_ceres = std::max(worst_ceres, WorstKktViolation(ceres.problem()));
-      // Ceres solves the same window only while the two agree on its past.
-      if (b.window_size < 3) {
+      // Both solve the same problem until the first node leaves the window
+      // (then each arrival cost carries its own estimate).
+      if (samples <= o.window) {
         EXPECT_LE(a.final_cost, b.final_cost * (1.0 + 1e-9)) << "t " << t;
       }
     }

@@ -126,9 +126,9 @@ class BoxBarrier {
     for (const Side& s : sides_) {
       for (int i = 0; i < N; ++i) {
         if (s.active[i] == 0) continue;
-        const double d = s.lambda[i] / s.t[i];
+        const double d = SlackRatio(s, i);
         if (s.soft[i] > 0) {
-          const double own = s.l2[i] + s.kappa[i] / s.s[i];
+          const double own = ViolationCurvature(s, i);
           (*diagonal)[i] += d * own / (d + own);
         } else {
           (*diagonal)[i] += d;
@@ -147,12 +147,12 @@ class BoxBarrier {
       for (int i = 0; i < N; ++i) {
         if (s.active[i] == 0) continue;
         s.r_comp[i] = s.t[i] * s.lambda[i] - sigma_mu + (corrector ? s.dt[i] * s.dlambda[i] : 0.0);
-        const double d = s.lambda[i] / s.t[i];
+        const double d = SlackRatio(s, i);
         double term = s.r_comp[i] / s.t[i] + d * s.r_primal[i];
         if (s.soft[i] > 0) {
           s.r_comp_soft[i] =
               s.s[i] * s.kappa[i] - sigma_mu + (corrector ? s.ds[i] * s.dkappa[i] : 0.0);
-          const double own = s.l2[i] + s.kappa[i] / s.s[i];
+          const double own = ViolationCurvature(s, i);
           s.soft_rhs[i] = -s.r_soft[i] - s.r_comp[i] / s.t[i] - d * s.r_primal[i] -
                           s.r_comp_soft[i] / s.s[i];
           term += d * s.soft_rhs[i] / (d + own);
@@ -172,11 +172,11 @@ class BoxBarrier {
           s.dt[i] = s.dlambda[i] = s.ds[i] = s.dkappa[i] = 0.0;
           continue;
         }
-        const double d = s.lambda[i] / s.t[i];
+        const double d = SlackRatio(s, i);
         const double sdv = Sign(side) * dv[i];
         s.ds[i] = 0.0;
         if (s.soft[i] > 0) {
-          const double own = s.l2[i] + s.kappa[i] / s.s[i];
+          const double own = ViolationCurvature(s, i);
           s.ds[i] = (s.soft_rhs[i] - d * sdv) / (d + own);
           s.dkappa[i] = -(s.r_comp_soft[i] + s.kappa[i] * s.ds[i]) / s.s[i];
         }
@@ -243,6 +243,13 @@ class BoxBarrier {
     Vector r_primal = Vector::Zero(), r_soft = Vector::Zero(), r_comp = Vector::Zero(),
            r_comp_soft = Vector::Zero(), soft_rhs = Vector::Zero();
   };
+  // lambda / t: the barrier's curvature on the constraint.
+  static double SlackRatio(const Side& s, int i) { return s.lambda[i] / s.t[i]; }
+  // l2 + kappa / s: a soft violation's own curvature (penalty and barrier).
+  static double ViolationCurvature(const Side& s, int i) {
+    return s.l2[i] + s.kappa[i] / s.s[i];
+  }
+
   Side sides_[2];
   int count_ = 0;
 };

@@ -387,34 +387,35 @@ void BasicMovingHorizonEstimator<Model>::SolveWithCeres(EstimatorSummary* summar
 // rest, projects the step onto the bounds and halves it until the cost does
 // not rise. Converged when the step would lower the cost by less than
 // a relative 1e-12. The linearisation at the accepted point is what the next
-// iteration (and the covariance) use; the last iteration only evaluates the
-// cost unless the covariance is wanted.
+// iteration uses; the last iteration only evaluates the cost (the covariance
+// comes from its factorisation).
 template <class Model>
 void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* summary) {
   constexpr double kRelativeTolerance = 1e-12;
   constexpr int kMaxHalvings = 8;
-  summary->status = EstimatorStatus::kIterationLimit;
-  summary->message = "Gauss-Newton: iteration limit";
+  auto report = [summary](EstimatorStatus status, const char* message) {
+    summary->status = status;
+    summary->message = message;
+  };
+  report(EstimatorStatus::kIterationLimit, "Gauss-Newton: iteration limit");
   double cost = 0.0;
   if (!EvaluateWindow(true, &cost)) {
-    summary->status = EstimatorStatus::kSolverFailure;
-    summary->message = "Gauss-Newton: a residual failed to evaluate at the warm start";
+    report(EstimatorStatus::kSolverFailure,
+           "Gauss-Newton: a residual failed to evaluate at the warm start");
     return;
   }
   summary->initial_cost = cost;
   int iteration = 0;
   for (; iteration < options_.max_iterations; ++iteration) {
     const bool held = FixActiveBounds() > 0;
-    step_covariance_ = false;
     if (!normal_equations_.Solve()) {
-      summary->status = EstimatorStatus::kSolverFailure;
-      summary->message = "Gauss-Newton: normal equations not positive definite";
+      report(EstimatorStatus::kSolverFailure,
+             "Gauss-Newton: normal equations not positive definite");
       break;
     }
     step_covariance_ = !held;
     if (normal_equations_.PredictedDecrease() <= kRelativeTolerance * cost) {
-      summary->status = EstimatorStatus::kConverged;
-      summary->message = "Gauss-Newton: converged";
+      report(EstimatorStatus::kConverged, "Gauss-Newton: converged");
       break;
     }
     SaveValues();
@@ -427,16 +428,14 @@ void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* 
     }
     if (!accepted) {
       RestoreValues();
-      summary->status = EstimatorStatus::kSolverFailure;
-      summary->message = "Gauss-Newton: no decrease along the step";
+      report(EstimatorStatus::kSolverFailure, "Gauss-Newton: no decrease along the step");
       break;
     }
     const double decrease = cost - new_cost;
     cost = new_cost;
     if (decrease <= kRelativeTolerance * cost) {
       ++iteration;
-      summary->status = EstimatorStatus::kConverged;
-      summary->message = "Gauss-Newton: converged";
+      report(EstimatorStatus::kConverged, "Gauss-Newton: converged");
       break;
     }
   }

@@ -138,7 +138,7 @@ class GaussLegendre4 {
           if (!LinearStages(x0, u0, p0, inverse, &k)) return false;
         } else {
           Eigen::Matrix<double, n, n> jac;
-          if (!FactorizeLinearStages(x0, u0, p0, h, &k, &inverse, &jac)) return false;
+          if (!InvertLinearStages(x0, u0, p0, h, &k, &inverse, &jac)) return false;
         }
       } else if (!SolveStages(x0, u0, p0, h, &k, &lu)) {
         return false;
@@ -177,7 +177,7 @@ class GaussLegendre4 {
     StageMatrix inverse;
     StageVector k;
     StateMatrix jac;  // constant in the state
-    if (!FactorizeLinearStages(xs, u, p, h, &k, &inverse, &jac)) return false;
+    if (!InvertLinearStages(xs, u, p, h, &k, &inverse, &jac)) return false;
     // [I I] M^-1.
     const Eigen::Matrix<double, n, 2 * n> sum =
         inverse.template topRows<n>() + inverse.template bottomRows<n>();
@@ -267,7 +267,7 @@ class GaussLegendre4 {
   // commute and M^-1 = [I - h a22 J, h a12 J; h a21 J, I - h a11 J] D^-1 with
   // D = I - h tr(A) J + h^2 det(A) J^2: one n x n inverse instead of a
   // 2n x 2n factorisation (D is invertible exactly when M is).
-  bool FactorizeLinearStages(const double* x, const double* u, const double* p, double h,
+  bool InvertLinearStages(const double* x, const double* u, const double* p, double h,
                              StageVector* k, StageMatrix* inverse,
                              Eigen::Matrix<double, n_, n_>* jac) const {
     using Block = Eigen::Matrix<double, n_, n_>;
