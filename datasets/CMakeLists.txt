@@ -3,5 +3,7 @@ proxima_add_library(datasets
     src/csv_log.cc
     src/flight_log.cc
     src/flight_log_schema.cc
+    src/hover_throttle.cc
     src/ulog_flight_log.cc
-    src/ulog_reader.cc)
+    src/ulog_reader.cc
+  DEPENDS proxima::models)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "estimator_config.h"
@@ -11,6 +13,8 @@
 #include "proxima/datasets/csv_log.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/offline/log_estimation.h"
+#include "proxima/offline/log_tuning.h"
+#include "text_format.h"
 #include "log_input.h"
 #include "yaml_config.h"
 
@@ -26,28 +30,96 @@ struct EstimateArguments {
   std::string config;
   double rate = 100.0;
   int iterations = 0;
+  std::string tune = "auto";
+  bool tune_only = false;
   bool quiet = false;
 };
 
-void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
+void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
+                 const std::string& preset_name) {
+  const NoiseTuningResult& r = tuned.tuning;
+  std::printf("  tuning           %s: maximum likelihood of %d innovations (%d segments), "
+              "%d evaluations, %.2f s\n",
+              NoiseTuningStatusName(r.status).c_str(), r.samples_used, r.segments,
+              r.evaluations, r.solve_time);
+  for (const std::string& m : r.messages) std::printf("    %s\n", m.c_str());
+  if (!r.usable()) {
+    std::printf("    the estimate uses the preset %s unchanged\n", preset_name.c_str());
+    return;
+  }
+  std::printf("  log-likelihood   %.1f (preset %s: %.1f)\n", r.log_likelihood,
+              preset_name.c_str(), r.initial_log_likelihood);
+  const NoiseLevels before = NoiseLevelsOf(preset);
+  std::printf("  level                      tuned   1-sigma     preset\n");
+  for (int i = 0; i < NoiseLevels::kCount; ++i) {
+    const std::string spread = r.on_bound[i] < 0   ? "floor"
+                               : r.on_bound[i] > 0 ? "ceiling"
+                               : std::isfinite(r.log_sigma[i])
+                                   ? "x" + Format("%.2f", std::exp(r.log_sigma[i]))
+                                   : "-";
+    std::printf("  %-20s %9.3g %-4s %7s  %9.3g\n", NoiseLevels::Name(i), r.levels[i],
+                NoiseLevels::Unit(i), spread.c_str(), before[i]);
+  }
+  std::printf("  innovations      NIS");
+  for (const InnovationCheck& c : r.innovations) std::printf(" %.2f", c.nis);
+  std::printf(", lag-1 autocorrelation");
+  for (const InnovationCheck& c : r.innovations) std::printf(" %+.2f", c.autocorrelation);
+  std::printf(" (p, v: x y z); %.2f %% beyond the 99.9 %% quantile\n",
+              100.0 * r.outlier_fraction);
+  std::printf("  robust loss      Huber at %.2f sigma of a measurement block\n",
+              tuned.options.loss_scale);
+  for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
+}
+
+void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section) {
   LoadedLog loaded = LoadLog(args.input, /*need_thrust=*/true);
   for (const std::string& note : loaded.notes) std::fprintf(stderr, "  %s\n", note.c_str());
   const FlightLog& log = loaded.log;
-
-  LogEstimationOptions o;
-  o.estimator = ParseEstimatorKind(args.estimator);
-  o.mode = ParseEstimationMode(args.mode);
-  o.estimator_options = tuned;
-  if (args.iterations > 0) o.estimator_options.max_iterations = args.iterations;
-  o.estimator_options.compute_covariance = true;
-  o.rate = args.rate;
-  o.linear_drag = loaded.vehicle.linear_drag;
   if (!loaded.mass) {
     throw CLI::ValidationError(
         "--mass", "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml, or a "
                   "'# mass_kg: KG' line in the log");
   }
+
+  // The preset for this vehicle, then the config's `estimator:` section.
+  EstimatorOptions preset = EstimatorPreset(args.preset, *loaded.mass);
+  if (config_section) ApplyEstimatorConfig(config_section, args.config, &preset);
+
+  LogEstimationOptions o;
+  o.estimator = ParseEstimatorKind(args.estimator);
+  o.mode = ParseEstimationMode(args.mode);
+  o.rate = args.rate;
+  o.linear_drag = loaded.vehicle.linear_drag;
   o.mass = *loaded.mass;
+  std::optional<LogTuningResult> tuned;
+  o.estimator_options = preset;
+  if (args.tune == "auto") {
+    LogTuningOptions t;
+    t.base = preset;
+    t.mass = o.mass;
+    t.linear_drag = o.linear_drag;
+    t.rate = o.rate;
+    tuned = TuneEstimator(log, t);
+    o.estimator_options = tuned->options;
+  }
+  const std::string source = tuned ? "tuned from preset " + args.preset : "preset " + args.preset;
+  std::printf("proxima estimate: %s (%s, %s) on %s, mass %.3f kg from %s\n",
+              args.estimator.c_str(), args.mode.c_str(), source.c_str(),
+              args.input.path.c_str(), o.mass, loaded.mass_source.c_str());
+  if (tuned) PrintTuning(*tuned, preset, args.preset);
+  if (args.tune_only) {
+    if (!tuned->tuning.usable()) throw std::runtime_error("the tuning failed: nothing written");
+    WriteEstimatorConfig(args.output, tuned->options, {{"tune", "none"}},
+                         {"proxima estimate --tune-only: the noise model fitted to " +
+                              args.input.path + " (" +
+                              NoiseTuningStatusName(tuned->tuning.status) + ")",
+                          "reuse with: proxima estimate LOG --config " + args.output});
+    std::printf("  output           %s (the estimator: section; --config reads it)\n",
+                args.output.c_str());
+    return;
+  }
+  if (args.iterations > 0) o.estimator_options.max_iterations = args.iterations;
+  o.estimator_options.compute_covariance = true;
   if (!args.quiet && StderrIsTerminal()) {
     o.progress = [](double fraction) { ShowProgress(fraction); };
   }
@@ -56,9 +128,6 @@ void RunEstimate(const EstimateArguments& args, const EstimatorOptions& tuned) {
   WriteCsvLog(result.estimate, args.output);
 
   const LogEstimationSummary& s = result.summary;
-  std::printf("proxima estimate: %s (%s, preset %s) on %s, mass %.3f kg from %s\n",
-              args.estimator.c_str(), args.mode.c_str(), args.preset.c_str(),
-              args.input.path.c_str(), o.mass, loaded.mass_source.c_str());
   std::printf("  steps            %d at %s; %d resets, %d solver failures, %d on a bound\n",
               s.steps, args.rate > 0 ? (std::to_string(static_cast<int>(args.rate)) + " Hz").c_str()
                                      : "every sample",
@@ -83,7 +152,9 @@ Command AddEstimateCommand(CLI::App* app) {
   sub->add_option("log", args->input.path, "Flight log (v1 CSV or PX4 ULog)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("-o,--output", args->output, "Estimate to write (CSV)")->required();
+  sub->add_option("-o,--output", args->output,
+                  "Estimate to write (CSV), or with --tune-only the tuned config (YAML)")
+      ->required();
   sub->add_option("--estimator", args->estimator, "mhe or ekf")
       ->check(CLI::IsMember({"mhe", "ekf"}))
       ->capture_default_str();
@@ -106,17 +177,32 @@ Command AddEstimateCommand(CLI::App* app) {
   sub->add_option("--iterations", args->iterations,
                   "Solver iterations per step (overrides the preset)")
       ->check(CLI::PositiveNumber);
+  CLI::Option* tune =
+      sub->add_option("--tune", args->tune,
+                      "auto: fit the noise model to the log (maximum likelihood), starting "
+                      "from the preset; none: the preset as it is (default auto, none when "
+                      "the config sets weights)")
+          ->check(CLI::IsMember({"auto", "none"}))
+          ->capture_default_str();
+  sub->add_flag("--tune-only", args->tune_only,
+                "Only tune, and write the tuned estimator config to -o (YAML)");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
-  return {sub, [sub, args] {
+  return {sub, [sub, args, tune] {
             // The config's `estimator:` section applies on top of the preset.
             YAML::Node section;
             ApplyYamlConfig(sub, args->config,
                             {{"estimator", [&](const YAML::Node& node, const std::string&) {
                                 section = node;
                               }}});
-            EstimatorOptions tuned = EstimatorPreset(args->preset);
-            if (section) ApplyEstimatorConfig(section, args->config, &tuned);
-            RunEstimate(*args, tuned);
+            // Weights given by hand are kept unless tuning is asked for.
+            if (section && tune->count() == 0 &&
+                (section["measurement_weight"] || section["process_weight"])) {
+              args->tune = "none";
+            }
+            if (args->tune_only && args->tune != "auto") {
+              throw CLI::ValidationError("--tune-only", "needs --tune auto");
+            }
+            RunEstimate(*args, section);
           }};
 }
 

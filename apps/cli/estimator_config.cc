@@ -1,6 +1,9 @@
 #include "estimator_config.h"
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
 #include <functional>
 #include <map>
 
@@ -93,6 +96,59 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
   }
   std::string error;
   if (!o->IsValid(nx, ny, &error)) read.Fail(root, error);
+}
+
+void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputFileError(path, 0, 0, "cannot open the estimator config");
+  } catch (const YAML::Exception& e) {
+    throw InputFileError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+  const YAML::Node section = root.IsMap() ? root["estimator"] : YAML::Node();
+  if (!section || !section.IsMap()) {
+    throw InputFileError(path, root.Mark().line + 1, root.Mark().column + 1,
+                         "needs an 'estimator:' map (as proxima estimate --tune-only writes)");
+  }
+  ApplyEstimatorConfig(section, path, options);
+}
+
+void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& o,
+                          const std::vector<std::pair<std::string, std::string>>& flat,
+                          const std::vector<std::string>& comments) {
+  std::ofstream out(path);
+  auto number = [](double v) {
+    if (std::isinf(v)) return std::string(v > 0 ? ".inf" : "-.inf");
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.9g", v);
+    return std::string(text);
+  };
+  auto vector = [&](const Eigen::VectorXd& v) {
+    std::string text = "[";
+    for (int i = 0; i < v.size(); ++i) text += (i ? ", " : "") + number(v[i]);
+    return text + "]";
+  };
+  for (const std::string& c : comments) out << "# " << c << "\n";
+  for (const auto& [key, value] : flat) out << key << ": " << value << "\n";
+  out << "estimator:\n"
+      << "  window: " << o.window << "\n"
+      << "  dt: " << number(o.dt) << "\n"
+      << "  integrator: " << IntegratorKindName(o.integrator) << "\n"
+      << "  integrator_steps: " << o.integrator_steps << "\n"
+      << "  measurement_weight: " << vector(o.measurement_weight) << "\n"
+      << "  process_weight: " << vector(o.process_weight) << "\n"
+      << "  arrival_weight: " << vector(o.arrival_weight) << "\n"
+      << "  state_lower: " << vector(o.state_lower) << "\n"
+      << "  state_upper: " << vector(o.state_upper) << "\n"
+      << "  arrival_update: " << ArrivalCostUpdateName(o.arrival_update) << "\n"
+      << "  solver: " << WindowSolverName(o.solver) << "\n"
+      << "  max_iterations: " << o.max_iterations << "\n"
+      << "  loss: " << RobustLossName(o.loss) << "\n"
+      << "  loss_scale: " << number(o.loss_scale) << "\n"
+      << "  max_gap: " << number(o.max_gap) << "\n";
+  if (!out) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace proxima::cli

@@ -2,6 +2,8 @@
 #define PROXIMA_APPS_CLI_ESTIMATOR_CONFIG_H_
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -18,6 +20,20 @@ namespace proxima::cli {
 /// and bad values throw InputFileError naming file, line and column.
 void ApplyEstimatorConfig(const YAML::Node& map, const std::string& path,
                           EstimatorOptions* options);
+
+/// Applies the `estimator:` section of a config file (as `proxima estimate
+/// --tune-only` writes it; its other keys are estimate's options and are
+/// not read). Throws InputFileError naming the file, line and column when
+/// the file has no such section or a key is bad.
+void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options);
+
+/// Writes a config file that `--config` reads back: `comments` as # lines,
+/// the flat `options` (e.g. tune: none), then every key of ApplyEstimatorConfig
+/// in an `estimator:` section. Throws std::runtime_error naming the path if
+/// it cannot be written.
+void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& options,
+                          const std::vector<std::pair<std::string, std::string>>& flat,
+                          const std::vector<std::string>& comments);
 
 }  // namespace proxima::cli
 

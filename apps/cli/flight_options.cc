@@ -1,5 +1,6 @@
 #include "flight_options.h"
 
+#include "estimator_config.h"
 #include "vehicle_file.h"
 
 namespace proxima::cli {
@@ -26,6 +27,10 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "NMPC soft bound: keep the vehicle's top at least this far below the "
                   "ceiling (none by default) [m]")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--estimator-config", args->estimator_config,
+                  "Force-NMPC: the MHE's options from this file's estimator: section, "
+                  "e.g. from proxima estimate --tune-only (else the fast preset)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--start-distance", o.approach.start_distance,
                   "Distance while hovering at the start [m]")
       ->capture_default_str();
@@ -95,6 +100,8 @@ SimulationOptions ResolveFlightOptions(const FlightArguments& args) {
     o.plant.vehicle = ReadVehicleFile(args.vehicle_file, o.plant.vehicle);
   }
   if (args.mass > 0.0) o.plant.vehicle.mass = args.mass;
+  o.estimator = FastEstimatorOptions(o.plant.vehicle.mass);
+  if (!args.estimator_config.empty()) ReadEstimatorConfigFile(args.estimator_config, &o.estimator);
   o.nmpc.dt = 1.0 / o.controller_rate;  // one interval per control step
   o.nmpc.nominal_input = ParseNominalInput(args.nominal_input);
   o.nmpc.input_weight_order = ParseInputWeightOrder(args.r_order);

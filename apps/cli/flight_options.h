@@ -21,6 +21,7 @@ struct FlightArguments {
   std::string nominal_input = "equilibrium";
   std::string r_order = "paper";
   double nmpc_clearance = -1.0;  // < 0: no soft height bound
+  std::string estimator_config;  // the Force-NMPC's MHE, e.g. a tuned config
 };
 
 /// Registers the shared options on a subcommand, bound to *args (which must
@@ -29,8 +30,11 @@ void AddFlightOptions(CLI::App* app, FlightArguments* args);
 
 /// The simulation options once the command line and config are parsed:
 /// vehicle file and mass applied, names resolved, the NMPC's dt set to the
-/// control period and its soft height bound to the clearance asked for. The caller validates the result. Throws InputFileError
-/// for a bad vehicle file and std::invalid_argument for a bad name.
+/// control period and its soft height bound to the clearance asked for,
+/// the Force-NMPC's MHE the fast preset for the vehicle's mass with the
+/// --estimator-config file's `estimator:` section on top. The caller
+/// validates the result. Throws InputFileError for a bad vehicle or
+/// estimator config file and std::invalid_argument for a bad name.
 SimulationOptions ResolveFlightOptions(const FlightArguments& args);
 
 }  // namespace proxima::cli

@@ -1,3 +1,6 @@
 proxima_add_library(offline
-  SOURCES src/log_estimation.cc
+  SOURCES
+    src/log_estimation.cc
+    src/log_samples.cc
+    src/log_tuning.cc
   DEPENDS proxima::estimation proxima::datasets)

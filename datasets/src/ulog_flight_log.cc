@@ -6,6 +6,7 @@
 #include <deque>
 
 #include "proxima/datasets/csv_log.h"
+#include "proxima/datasets/hover_throttle.h"
 
 namespace proxima {
 namespace {
@@ -143,8 +144,7 @@ std::string Number(double value) {
 }
 
 void CopyMetadata(const ULogFile& ulog, const std::string& source,
-                  const ThrottleSource& throttle, std::deque<ULogTopic>* storage,
-                  FlightLog* log) {
+                  const ThrottleSource& throttle, FlightLog* log) {
   log->SetMetadata("source", source);
   log->SetMetadata("world_frame", "x north, y west, z up (PX4 NED turned about x)");
   log->SetMetadata("throttle_source", throttle.description);
@@ -160,7 +160,11 @@ void CopyMetadata(const ULogFile& ulog, const std::string& source,
       log->SetMetadata(std::string("px4_") + name, Number(*value));
     }
   }
-  // The hover throttle: PX4's online estimate if it ran, else the parameter.
+}
+
+// The hover throttle: PX4's online estimate if it ran, else the log's own
+// flight, else the parameter (0.5 by default, often far from the truth).
+void SetHoverThrottle(const ULogFile& ulog, std::deque<ULogTopic>* storage, FlightLog* log) {
   double hover = 0.0;
   int count = 0;
   if (const ULogTopic* t = UsableTopic(ulog, "hover_thrust_estimate", storage);
@@ -177,9 +181,17 @@ void CopyMetadata(const ULogFile& ulog, const std::string& source,
   if (count > 0) {
     log->SetMetadata(kHoverThrottleMetadataKey, Number(hover / count));
     log->SetMetadata("hover_throttle_source", "hover_thrust_estimate (mean of valid)");
+  } else if (const auto flown = EstimateHoverThrottle(*log)) {
+    log->SetMetadata(kHoverThrottleMetadataKey, Number(flown->throttle));
+    const auto p = ulog.Parameter("MPC_THR_HOVER");
+    log->SetMetadata("hover_throttle_source",
+                     "estimated from " + Number(std::round(flown->airborne_time)) +
+                         " s of flight; no hover_thrust_estimate" +
+                         (p ? ", MPC_THR_HOVER " + Number(*p) + " not used" : ""));
   } else if (const auto p = ulog.Parameter("MPC_THR_HOVER"); p && *p > 0.0) {
     log->SetMetadata(kHoverThrottleMetadataKey, Number(*p));
-    log->SetMetadata("hover_throttle_source", "MPC_THR_HOVER");
+    log->SetMetadata("hover_throttle_source",
+                     "MPC_THR_HOVER (too little flight in the log to estimate it)");
   }
 }
 
@@ -236,7 +248,7 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     log.AddColumn("current");
   }
   for (const char* f : kValidity) log.AddColumn(f);
-  CopyMetadata(ulog, source, throttle, &sorted, &log);
+  CopyMetadata(ulog, source, throttle, &log);
 
   double last_t = -1.0;
   std::vector<double> row;
@@ -288,6 +300,7 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     last_t = t;
   }
   summary.rows = log.num_rows();
+  SetHoverThrottle(ulog, &sorted, &log);
   if (summary.rows == 0) {
     Missing(source, "no usable rows: every vehicle_local_position sample lacks a fresh "
                     "attitude or throttle (within " + Number(options.max_hold) + " s)");

@@ -4,13 +4,16 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
+#include "proxima/models/constants.h"
 #include "proxima/models/state_layout.h"
 
 namespace proxima {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kReferenceWeight = kReferenceMass * kGravity;
 
 bool CheckVector(const char* name, const Eigen::VectorXd& v, int size,
                  bool allow_zero, std::string* error) {
@@ -55,29 +58,58 @@ Eigen::VectorXd Weights(std::initializer_list<double> sigmas) {
   return w;
 }
 
+template <class Enum>
+using NameTable = std::initializer_list<std::pair<const char*, Enum>>;
+const NameTable<ArrivalCostUpdate> kArrivalNames = {{"ekf", ArrivalCostUpdate::kEkf},
+                                                    {"frozen", ArrivalCostUpdate::kFrozen}};
+const NameTable<RobustLoss> kLossNames = {
+    {"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}};
+const NameTable<WindowSolver> kSolverNames = {{"gauss-newton", WindowSolver::kGaussNewton},
+                                              {"ceres", WindowSolver::kCeres}};
+
+// Parses `name` from a table; throws std::invalid_argument listing the names.
+template <class Enum>
+Enum ParseName(const std::string& name, NameTable<Enum> table, const char* what) {
+  std::string expected;
+  size_t i = 0;
+  for (const auto& [text, value] : table) {
+    if (name == text) return value;
+    expected += (i == 0 ? "" : i + 1 == table.size() ? " or " : ", ") + std::string(text);
+    ++i;
+  }
+  throw std::invalid_argument("unknown " + std::string(what) + " '" + name +
+                              "' (expected " + expected + ")");
+}
+
+template <class Enum>
+std::string NameOf(Enum value, NameTable<Enum> table) {
+  for (const auto& [text, v] : table) {
+    if (v == value) return text;
+  }
+  return "unknown";
+}
+
 }  // namespace
 
 ArrivalCostUpdate ParseArrivalCostUpdate(const std::string& name) {
-  if (name == "ekf") return ArrivalCostUpdate::kEkf;
-  if (name == "frozen") return ArrivalCostUpdate::kFrozen;
-  throw std::invalid_argument("unknown arrival cost update '" + name +
-                              "' (expected ekf or frozen)");
+  return ParseName(name, kArrivalNames, "arrival cost update");
 }
 
 RobustLoss ParseRobustLoss(const std::string& name) {
-  if (name == "none") return RobustLoss::kNone;
-  if (name == "huber") return RobustLoss::kHuber;
-  if (name == "cauchy") return RobustLoss::kCauchy;
-  throw std::invalid_argument("unknown robust loss '" + name +
-                              "' (expected none, huber or cauchy)");
+  return ParseName(name, kLossNames, "robust loss");
 }
 
 WindowSolver ParseWindowSolver(const std::string& name) {
-  if (name == "gauss-newton") return WindowSolver::kGaussNewton;
-  if (name == "ceres") return WindowSolver::kCeres;
-  throw std::invalid_argument("unknown window solver '" + name +
-                              "' (expected gauss-newton or ceres)");
+  return ParseName(name, kSolverNames, "window solver");
 }
+
+std::string ArrivalCostUpdateName(ArrivalCostUpdate update) {
+  return NameOf(update, kArrivalNames);
+}
+
+std::string RobustLossName(RobustLoss loss) { return NameOf(loss, kLossNames); }
+
+std::string WindowSolverName(WindowSolver solver) { return NameOf(solver, kSolverNames); }
 
 bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
   if (window < 2) {
@@ -159,33 +191,46 @@ EstimatorOptions PaperInverseEstimatorOptions() {
   return o;
 }
 
-EstimatorOptions DefaultEstimatorOptions() {
+EstimatorOptions DefaultEstimatorOptions(double mass) {
+  if (!(mass > 0.0) || !std::isfinite(mass)) {
+    throw std::invalid_argument("the default estimator needs a mass > 0 kg, got " +
+                                std::to_string(mass));
+  }
+  // Force and thrust levels are fractions of the weight, so that they read
+  // 0.02 N (thrust), 0.1 N (force per 10 ms) and 2 N (initial force) on the
+  // 1.4 kg reference vehicle.
+  const double weight = mass * kGravity;
+  const double thrust = 0.02 / kReferenceWeight * weight;
+  const double force = 0.1 / kReferenceWeight * weight;
+  const double initial_force = 2.0 / kReferenceWeight * weight;
   EstimatorOptions o;
-  // Measurement noise: position 2 mm, velocity 2 cm/s, thrust 0.02 N,
-  // attitude 0.01 rad.
+  // Measurement noise: position 2 mm, velocity 2 cm/s, thrust, attitude 0.01 rad.
   o.measurement_weight =
-      Weights({2e-3, 2e-3, 2e-3, 0.02, 0.02, 0.02, 0.02, 0.01, 0.01, 0.01});
-  // Process noise per 10 ms: position 0.1 mm, velocity 5 mm/s, force 0.1 N.
-  o.process_weight =
-      Weights({1e-4, 1e-4, 1e-4, 5e-3, 5e-3, 5e-3, 0.1, 0.1, 0.1});
-  // Initial uncertainty: 1 cm, 0.1 m/s, 2 N.
-  o.arrival_weight = Weights({0.01, 0.01, 0.01, 0.1, 0.1, 0.1, 2.0, 2.0, 2.0});
-  SetPaperBounds(&o);
+      Weights({2e-3, 2e-3, 2e-3, 0.02, 0.02, 0.02, thrust, 0.01, 0.01, 0.01});
+  // Process noise per 10 ms: position 0.1 mm, velocity 5 mm/s, force.
+  o.process_weight = Weights({1e-4, 1e-4, 1e-4, 5e-3, 5e-3, 5e-3, force, force, force});
+  // Initial uncertainty: 1 cm, 0.1 m/s, the initial force.
+  o.arrival_weight = Weights({0.01, 0.01, 0.01, 0.1, 0.1, 0.1, initial_force,
+                              initial_force, initial_force});
+  o.state_lower = Eigen::VectorXd::Constant(state::kSize, -kInf);
+  o.state_upper = Eigen::VectorXd::Constant(state::kSize, kInf);
+  o.state_lower.tail<3>().setConstant(-kForceBoundInWeights * weight);
+  o.state_upper.tail<3>().setConstant(kForceBoundInWeights * weight);
   o.loss = RobustLoss::kHuber;
   return o;
 }
 
-EstimatorOptions FastEstimatorOptions() {
-  EstimatorOptions o = DefaultEstimatorOptions();
-  o.process_weight.tail<3>().setConstant(1.0 / (0.3 * 0.3));
+EstimatorOptions FastEstimatorOptions(double mass) {
+  EstimatorOptions o = DefaultEstimatorOptions(mass);
+  o.process_weight.tail<3>() *= 1.0 / 9.0;  // three times the force noise
   return o;
 }
 
-EstimatorOptions EstimatorPreset(const std::string& name) {
-  if (name == "fast") return FastEstimatorOptions();
+EstimatorOptions EstimatorPreset(const std::string& name, double mass) {
+  if (name == "fast") return FastEstimatorOptions(mass);
   if (name == "paper") return PaperEstimatorOptions();
   if (name == "paper-inverse") return PaperInverseEstimatorOptions();
-  if (name == "default") return DefaultEstimatorOptions();
+  if (name == "default") return DefaultEstimatorOptions(mass);
   throw std::invalid_argument("unknown estimator preset '" + name +
                               "' (expected default, fast, paper or paper-inverse)");
 }

@@ -5,10 +5,16 @@
 namespace proxima {
 
 IntegratorKind ParseIntegratorKind(const std::string& name) {
-  if (name == "gl4") return IntegratorKind::kGaussLegendre4;
-  if (name == "rk4") return IntegratorKind::kRk4;
+  if (name == IntegratorKindName(IntegratorKind::kGaussLegendre4)) {
+    return IntegratorKind::kGaussLegendre4;
+  }
+  if (name == IntegratorKindName(IntegratorKind::kRk4)) return IntegratorKind::kRk4;
   throw std::invalid_argument("unknown integrator '" + name +
                               "' (expected gl4 or rk4)");
+}
+
+std::string IntegratorKindName(IntegratorKind kind) {
+  return kind == IntegratorKind::kRk4 ? "rk4" : "gl4";
 }
 
 bool IntegratorOptions::IsValid(std::string* error) const {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/estimation/noise_levels.h"
+#include "proxima/models/constants.h"
 
 namespace proxima {
 namespace {
@@ -32,7 +34,7 @@ TEST(EstimatorOptions, BadOptionsNameTheRuleBroken) {
   EXPECT_FALSE(o.IsValid(9, 10, &error));
   EXPECT_NE(error.find("process_weight has 3 entries"), std::string::npos) << error;
   o = DefaultEstimatorOptions();
-  o.state_lower[8] = 5.0;
+  o.state_lower[8] = 100.0;  // above the upper bound of 2 m g
   EXPECT_FALSE(o.IsValid(9, 10, &error));
   EXPECT_NE(error.find("lower < upper"), std::string::npos) << error;
   o = DefaultEstimatorOptions();
@@ -40,6 +42,29 @@ TEST(EstimatorOptions, BadOptionsNameTheRuleBroken) {
   EXPECT_THROW(MovingHorizonEstimator(o, Eigen::Vector2d(1.4, 0.0)), std::invalid_argument);
   EXPECT_THROW(MovingHorizonEstimator(DefaultEstimatorOptions(), Eigen::Vector3d(1, 2, 3)),
                std::invalid_argument);
+}
+
+TEST(EstimatorOptions, DefaultPresetsScaleWithTheVehicle) {
+  for (double mass : {0.5, 1.4, 3.0}) {
+    for (const char* name : {"default", "fast"}) {
+      const EstimatorOptions o = EstimatorPreset(name, mass);
+      const double weight = mass * kGravity;
+      for (int i = state::kFx; i <= state::kFz; ++i) {
+        EXPECT_DOUBLE_EQ(o.state_lower[i], -kForceBoundInWeights * weight) << name;
+        EXPECT_DOUBLE_EQ(o.state_upper[i], kForceBoundInWeights * weight) << name;
+      }
+      // Force and thrust noise in proportion to the weight; the rest fixed.
+      const NoiseLevels levels = NoiseLevelsOf(o), reference = NoiseLevelsOf(EstimatorPreset(name));
+      EXPECT_NEAR(levels[NoiseLevels::kForceProcessZ] / reference[NoiseLevels::kForceProcessZ],
+                  mass / kReferenceMass, 1e-12);
+      EXPECT_NEAR(levels[NoiseLevels::kThrust] / reference[NoiseLevels::kThrust],
+                  mass / kReferenceMass, 1e-12);
+      EXPECT_DOUBLE_EQ(levels[NoiseLevels::kPositionXy], reference[NoiseLevels::kPositionXy]);
+    }
+  }
+  // The paper's newton bound stays in the paper presets.
+  EXPECT_EQ(EstimatorPreset("paper", 3.0).state_upper[state::kFz], 2.0);
+  EXPECT_THROW(DefaultEstimatorOptions(0.0), std::invalid_argument);
 }
 
 TEST(MovingHorizonEstimator, RejectsNonFiniteSamplesAndResetsOnTimeGoingBack) {

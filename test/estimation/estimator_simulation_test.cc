@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "proxima/closed_loop/simulation.h"
+#include "proxima/models/state_layout.h"
 #include "proxima/offline/log_estimation.h"
 
 namespace proxima {
@@ -21,16 +22,20 @@ SimulationOptions StepFlight(const Eigen::Vector3d& step) {
   return o;
 }
 
-LogEstimationResult Estimate(const FlightLog& log, EstimatorKind kind,
-                             EstimationMode mode = EstimationMode::kFilter,
-                             double rate = 100.0) {
+LogEstimationOptions EstimateOptions(EstimatorKind kind, EstimationMode mode, double rate) {
   LogEstimationOptions o;
   o.estimator = kind;
   o.mode = mode;
   o.mass = 1.4;
   o.rate = rate;
   o.estimator_options.compute_covariance = mode == EstimationMode::kFilter;
-  return EstimateLog(log, o);
+  return o;
+}
+
+LogEstimationResult Estimate(const FlightLog& log, EstimatorKind kind,
+                             EstimationMode mode = EstimationMode::kFilter,
+                             double rate = 100.0) {
+  return EstimateLog(log, EstimateOptions(kind, mode, rate));
 }
 
 struct StepResponse {
@@ -135,10 +140,19 @@ TEST(EstimatorSimulation, RobustLossRejectsMotionCaptureGlitches) {
 }
 
 TEST(EstimatorSimulation, BoundsHoldAndAreReported) {
-  // -8 N down is beyond the paper's bound of -6 N on Fz.
+  // -8 N down is beyond the paper's bound of -6 N on Fz, and well inside
+  // the default's -2 m g.
   const FlightLog log = Simulate(StepFlight({0.0, 0.0, -8.0})).log;
   for (EstimatorKind kind : {EstimatorKind::kMhe, EstimatorKind::kEkf}) {
-    const LogEstimationResult r = Estimate(log, kind);
+    const LogEstimationResult free = Estimate(log, kind);
+    EXPECT_EQ(free.summary.on_bound, 0) << static_cast<int>(kind);
+    const StepResponse step = Response(free.estimate, "fz", -8.0);
+    EXPECT_LT(std::abs(step.bias), 0.05) << static_cast<int>(kind);
+    EXPECT_LT(step.rise_time, 0.3) << static_cast<int>(kind);
+    LogEstimationOptions paper_bounds = EstimateOptions(kind, EstimationMode::kFilter, 100.0);
+    paper_bounds.estimator_options.state_lower[state::kFz] = -6.0;
+    paper_bounds.estimator_options.state_upper[state::kFz] = 2.0;
+    const LogEstimationResult r = EstimateLog(log, paper_bounds);
     const auto& fz = r.estimate.Column("fz");
     const auto& t = r.estimate.Column("t");
     const auto& on_bound = r.estimate.Column("on_bound");

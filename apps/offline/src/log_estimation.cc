@@ -7,28 +7,13 @@
 
 #include "proxima/estimation/ekf_observer.h"
 #include "proxima/estimation/moving_horizon_estimator.h"
+#include "log_samples.h"
 #include "proxima/models/statistics.h"
 
 namespace proxima {
 namespace {
 
-using Measurement = MovingHorizonEstimator::Measurement;
-
-const char* const kMeasurementColumns[] = {"x",  "y",      "z",     "vx",   "vy",
-                                           "vz", "thrust", "roll", "pitch", "yaw"};
 const char* const kTruthColumns[] = {"fx_true", "fy_true", "fz_true"};
-
-// Rows of the log the estimator sees: the first at or after each grid tick.
-std::vector<size_t> SelectRows(const std::vector<double>& t, double rate) {
-  std::vector<size_t> rows;
-  double next = -std::numeric_limits<double>::infinity();
-  for (size_t r = 0; r < t.size(); ++r) {
-    if (rate > 0.0 && t[r] < next - 1e-9) continue;
-    rows.push_back(r);
-    if (rate > 0.0) next = std::max(next + 1.0 / rate, t[r] + 0.5 / rate);
-  }
-  return rows;
-}
 
 int StatusCode(EstimatorStatus status) { return static_cast<int>(status); }
 
@@ -95,14 +80,13 @@ bool LogEstimationOptions::IsValid(std::string* error) const {
     *error = "smoothing window must be >= 8 nodes";
     return false;
   }
-  return estimator_options.IsValid(state::kSize, Measurement::RowsAtCompileTime, error);
+  return estimator_options.IsValid(state::kSize, MovingHorizonEstimator::kNy, error);
 }
 
 LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  std::vector<const std::vector<double>*> measured;
-  for (const char* c : kMeasurementColumns) measured.push_back(&log.Column(c));
+  const internal::LogSamples samples(log, options.rate);
   const std::vector<double>& t = log.Column("t");
   bool has_truth = true;
   for (const char* c : kTruthColumns) has_truth = has_truth && log.HasColumn(c);
@@ -111,12 +95,8 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
     for (const char* c : kTruthColumns) true_force.push_back(&log.Column(c));
   }
 
-  const std::vector<size_t> rows = SelectRows(t, options.rate);
-  auto measurement = [&](size_t r) {
-    Measurement y;
-    for (int i = 0; i < y.size(); ++i) y[i] = (*measured[i])[r];
-    return y;
-  };
+  const std::vector<size_t>& rows = samples.rows();
+  auto measurement = [&](size_t r) { return samples.At(r); };
   auto truth = [&](size_t r, double* out) {
     for (int i = 0; i < 3; ++i) out[i] = has_truth ? (*true_force[i])[r] : 0.0;
   };

@@ -39,6 +39,10 @@ enum class WindowSolver {
 ArrivalCostUpdate ParseArrivalCostUpdate(const std::string& name);
 RobustLoss ParseRobustLoss(const std::string& name);
 WindowSolver ParseWindowSolver(const std::string& name);
+/// The names the parsers read.
+std::string ArrivalCostUpdateName(ArrivalCostUpdate update);
+std::string RobustLossName(RobustLoss loss);
+std::string WindowSolverName(WindowSolver solver);
 
 /// Weights and tuning shared by the moving-horizon estimator and the EKF.
 ///
@@ -99,19 +103,31 @@ EstimatorOptions PaperEstimatorOptions();
 /// deviations 5 cm, 5 cm/s, 1 mN, 0.05 rad); W and P_L as in the paper.
 EstimatorOptions PaperInverseEstimatorOptions();
 
-/// proxima's default for the translational model: weights from noise levels
-/// that hold across vehicles and rates (see the README for how they were
-/// chosen), the paper's window and bounds.
-EstimatorOptions DefaultEstimatorOptions();
+/// The vehicle the presets' newton levels were chosen for (design.md) [kg].
+inline constexpr double kReferenceMass = 1.4;
+/// The default presets bound every force component by this many times the
+/// vehicle's weight m g: far beyond any disturbance it can fly in, so only
+/// a diverging estimate meets them (the paper's -6 <= Fz <= 2 N is kept in
+/// the paper presets) [-].
+inline constexpr double kForceBoundInWeights = 2.0;
 
-/// The default with three times the force process noise (0.3 N per 10 ms):
-/// a 1 N step is tracked in 0.08 s instead of 0.2 s, at 2.5 times the noise.
-/// What the Force-NMPC uses: under a ceiling, the estimate's lag acts as
-/// negative damping (the force grows by ~31 N/m of approach at 1 cm).
-EstimatorOptions FastEstimatorOptions();
+/// proxima's default for the translational model of a vehicle of `mass`:
+/// weights from noise levels that hold across vehicles and rates (see the
+/// README for how they were chosen; thrust and force levels scale with the
+/// weight), force bounds of +-kForceBoundInWeights m g. `proxima estimate`
+/// tunes these levels to the log (TuneEstimator) unless told not to.
+EstimatorOptions DefaultEstimatorOptions(double mass = kReferenceMass);
 
-/// "default", "fast", "paper" or "paper-inverse"; throws std::invalid_argument.
-EstimatorOptions EstimatorPreset(const std::string& name);
+/// The default with three times the force process noise (0.3 N per 10 ms at
+/// 1.4 kg): a 1 N step is tracked in 0.08 s instead of 0.2 s, at 2.5 times
+/// the noise. What the Force-NMPC uses: under a ceiling, the estimate's lag
+/// acts as negative damping (the force grows by ~31 N/m of approach at 1 cm).
+EstimatorOptions FastEstimatorOptions(double mass = kReferenceMass);
+
+/// "default", "fast", "paper" or "paper-inverse" for a vehicle of `mass`
+/// (the paper presets are in newtons and ignore it); throws
+/// std::invalid_argument.
+EstimatorOptions EstimatorPreset(const std::string& name, double mass = kReferenceMass);
 
 }  // namespace proxima
 

@@ -404,6 +404,8 @@ enum class IntegratorKind { kGaussLegendre4, kRk4 };
 
 /// Parses "gl4" or "rk4"; throws std::invalid_argument naming both.
 IntegratorKind ParseIntegratorKind(const std::string& name);
+/// The name ParseIntegratorKind reads.
+std::string IntegratorKindName(IntegratorKind kind);
 
 /// The discrete map x_next = F(x, u, p; dt) of a model with an integrator
 /// chosen at run time, and its Jacobians. What the estimators and the

@@ -1,0 +1,29 @@
+#ifndef PROXIMA_DATASETS_HOVER_THROTTLE_H_
+#define PROXIMA_DATASETS_HOVER_THROTTLE_H_
+
+#include <optional>
+
+#include "proxima/datasets/flight_log.h"
+
+namespace proxima {
+
+/// The hover throttle a log implies, from its own flight.
+struct HoverThrottleEstimate {
+  double throttle = 0.0;        ///< u_hover [-]
+  double airborne_time = 0.0;   ///< the flight it was estimated from [s]
+};
+
+/// Estimates the hover throttle u_hover of a log with `throttle`, `vz`,
+/// `roll` and `pitch` (PX4's linearised thrust, F = m g u / u_hover) from
+/// the vertical momentum of its airborne stretches: over each stretch,
+/// g sum(u_k cos(roll) cos(pitch) dt_k) / u_hover - g sum(dt_k) = the change
+/// of vz, so no mass is needed and manoeuvres average out. Airborne: a
+/// throttle above half the median of the non-idle throttle (> 0.02), in
+/// stretches of at least 1 s without gaps over 0.25 s. nullopt when under
+/// `min_airborne_time` of flight remains or the result is not in (0, 1).
+std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
+                                                           double min_airborne_time = 3.0);
+
+}  // namespace proxima
+
+#endif  // PROXIMA_DATASETS_HOVER_THROTTLE_H_

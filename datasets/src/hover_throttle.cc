@@ -1,0 +1,67 @@
+#include "proxima/datasets/hover_throttle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+constexpr double kIdleThrottle = 0.02;
+constexpr double kMinStretch = 1.0;  // [s]
+constexpr double kMaxGap = 0.25;     // [s]
+
+}  // namespace
+
+std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
+                                                           double min_airborne_time) {
+  for (const char* c : {"t", "throttle", "vz", "roll", "pitch"}) {
+    if (!log.HasColumn(c)) return std::nullopt;
+  }
+  const auto& t = log.Column("t");
+  const auto& u = log.Column("throttle");
+  const auto& vz = log.Column("vz");
+  const auto& roll = log.Column("roll");
+  const auto& pitch = log.Column("pitch");
+  std::vector<double> flying;
+  for (double v : u) {
+    if (std::isfinite(v) && v > kIdleThrottle) flying.push_back(v);
+  }
+  if (flying.empty()) return std::nullopt;
+  std::nth_element(flying.begin(), flying.begin() + flying.size() / 2, flying.end());
+  const double threshold = 0.5 * flying[flying.size() / 2];
+
+  // Sums over the airborne stretches: sum u c dt, sum dt, and the vz change.
+  double thrust_integral = 0.0, time = 0.0, velocity_change = 0.0;
+  const std::size_t n = t.size();
+  std::size_t begin = 0;
+  while (begin < n) {
+    std::size_t end = begin;
+    auto usable = [&](std::size_t k) {
+      return std::isfinite(u[k]) && u[k] > threshold && std::isfinite(vz[k]) &&
+             std::isfinite(roll[k]) && std::isfinite(pitch[k]);
+    };
+    if (!usable(begin)) {
+      ++begin;
+      continue;
+    }
+    while (end + 1 < n && usable(end + 1) && t[end + 1] - t[end] <= kMaxGap) ++end;
+    if (t[end] - t[begin] >= kMinStretch) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const double dt = t[k + 1] - t[k];
+        thrust_integral += u[k] * std::cos(roll[k]) * std::cos(pitch[k]) * dt;
+        time += dt;
+      }
+      velocity_change += vz[end] - vz[begin];
+    }
+    begin = end + 1;
+  }
+  if (time < min_airborne_time) return std::nullopt;
+  const double hover = kGravity * thrust_integral / (velocity_change + kGravity * time);
+  if (!(hover > 0.0 && hover < 1.0)) return std::nullopt;
+  return HoverThrottleEstimate{hover, time};
+}
+
+}  // namespace proxima

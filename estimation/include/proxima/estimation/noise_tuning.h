@@ -1,0 +1,128 @@
+#ifndef PROXIMA_ESTIMATION_NOISE_TUNING_H_
+#define PROXIMA_ESTIMATION_NOISE_TUNING_H_
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "proxima/estimation/noise_levels.h"
+
+namespace proxima {
+
+/// One sample for tuning: y = [p (3), v (3), thrust, roll, pitch, yaw], the
+/// measurement vector of the translational estimators.
+using TuningMeasurement = Eigen::Matrix<double, 10, 1>;
+
+/// How TuneNoiseLevels fits the noise model.
+struct NoiseTuningOptions {
+  double mass = 0.0;         ///< vehicle mass [kg], required
+  double linear_drag = 0.0;  ///< [N s/m]
+  double dt = 0.01;          ///< nominal interval of the process levels [s]
+  /// Samples further apart than this start a new segment (as the estimator
+  /// resets there) [s].
+  double max_gap = 0.25;
+  /// The likelihood uses at most this many samples, in chunks of
+  /// chunk_duration spread evenly over the log (all of a shorter log); the
+  /// innovation check always uses every sample.
+  int max_samples = 20000;
+  double chunk_duration = 20.0;  ///< [s]
+  /// Innovations of the first burn_in seconds of a segment are not counted
+  /// (the filter starts from a diffuse force) [s].
+  double burn_in = 0.5;
+  /// Fewer counted samples than this: the fit fails (status kFailed).
+  int min_samples = 300;
+  /// Likelihood evaluations the optimiser may take; the search box of the
+  /// levels is DefaultNoiseTuningBounds.
+  int max_evaluations = 3000;
+  /// A level is reported poorly identified when its 1-sigma uncertainty is
+  /// more than this factor [-].
+  double identifiability_factor = 1.5;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// The box every level is searched in: floors keep the estimator's weights
+/// well conditioned when a noise is tiny; ceilings are far beyond physics.
+/// Force and thrust levels scale with the vehicle's weight m g.
+struct NoiseTuningBounds {
+  NoiseLevels lower;
+  NoiseLevels upper;
+};
+NoiseTuningBounds DefaultNoiseTuningBounds(double mass);
+
+/// Outcome of a tuning.
+enum class NoiseTuningStatus {
+  kOk,                 ///< every level identified, innovations consistent
+  kPoorlyIdentified,   ///< some level uncertain or on its floor / ceiling (message)
+  kInconsistent,       ///< the innovations do not fit the model (message)
+  kFailed,             ///< no fit (too few samples, optimiser failure): levels not usable
+};
+
+/// "ok", "poorly_identified", "inconsistent" or "failed".
+std::string NoiseTuningStatusName(NoiseTuningStatus status);
+
+/// The innovation check of a tuned noise model on one measured channel
+/// (position x, y, z, velocity x, y, z).
+struct InnovationCheck {
+  /// Mean normalised innovation squared: 1 when the model's innovation
+  /// variance matches the data's [-].
+  double nis = 0.0;
+  /// Lag-1 autocorrelation of the normalised innovations: 0 when white [-].
+  double autocorrelation = 0.0;
+};
+
+struct NoiseTuningResult {
+  NoiseTuningStatus status = NoiseTuningStatus::kFailed;
+  /// One line per finding (what is poorly identified or inconsistent, why
+  /// the fit failed); empty when the status is kOk.
+  std::vector<std::string> messages;
+  /// Information that does not lower the status (a level on its floor).
+  std::vector<std::string> notes;
+  NoiseLevels levels;  ///< the maximum-likelihood levels
+  /// Standard deviation of ln(level) from the inverse Hessian of the
+  /// negative log-likelihood (a 1-sigma factor exp(.)); NaN on a bound.
+  std::array<double, NoiseLevels::kCount> log_sigma{};
+  /// Per level: -1 on its floor, +1 on its ceiling, 0 inside.
+  std::array<int, NoiseLevels::kCount> on_bound{};
+  /// Correlation of the ln(levels) (NaN rows and columns for those on a bound).
+  Eigen::MatrixXd correlation;
+  double log_likelihood = 0.0;          ///< at the levels, of the counted samples
+  double initial_log_likelihood = 0.0;  ///< at the starting levels
+  int samples = 0;         ///< samples given
+  int samples_used = 0;    ///< innovations counted in the likelihood
+  int segments = 0;        ///< gap-free segments of the log
+  int evaluations = 0;     ///< likelihood evaluations
+  /// Innovation check over every sample (position x, y, z, velocity x, y, z).
+  std::array<InnovationCheck, 6> innovations{};
+  /// Share of samples whose normalised innovation squared (6 channels) is
+  /// beyond the 99.9 % chi-square quantile: outliers the robust loss takes.
+  double outlier_fraction = 0.0;
+  double solve_time = 0.0;  ///< [s]
+
+  bool usable() const { return status != NoiseTuningStatus::kFailed; }
+};
+
+/// Fits the noise levels of the translational model to a log by maximum
+/// likelihood of a Kalman filter's innovations, over log-levels within the
+/// bounds (NLopt BOBYQA). The filter is the EKF of the estimators with its
+/// thrust and attitude noise projected onto the velocity per axis (the
+/// small cross-axis terms of a tilted vehicle neglected), so one likelihood
+/// costs a few tenths of a microsecond per sample. `start` is the first
+/// guess (e.g. a preset's levels). Times must increase; the caller picks
+/// the samples (the estimator's rate).
+NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
+                                  const std::vector<TuningMeasurement>& measurements,
+                                  const NoiseLevels& start,
+                                  const NoiseTuningOptions& options);
+
+/// The tuned estimator options: `base` (window, bounds, solver...) with
+/// the result's levels, and the robust loss (Huber) at the 99.9 % quantile
+/// of the chi-square of a measurement block under those levels.
+EstimatorOptions TunedEstimatorOptions(const EstimatorOptions& base,
+                                       const NoiseTuningResult& result);
+
+}  // namespace proxima
+
+#endif  // PROXIMA_ESTIMATION_NOISE_TUNING_H_
