@@ -29,6 +29,8 @@ proxima_add_test(estimation_test
     estimation/estimator_oracle_test.cc
     estimation/estimator_options_test.cc
     estimation/estimator_simulation_test.cc
+    estimation/noise_tuning_family_test.cc
+    estimation/noise_tuning_test.cc
     estimation/residuals_test.cc
     estimation/window_normal_equations_test.cc
   DEPENDS proxima::estimation proxima::offline proxima::closed_loop)

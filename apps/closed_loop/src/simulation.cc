@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -78,6 +79,14 @@ bool SimulationOptions::IsValid(std::string* error) const {
   }
   if (!plant.has_ceiling) {
     *error = "the ceiling approach needs a ceiling (plant.has_ceiling)";
+    return false;
+  }
+  if (log_throttle && log_rotor_thrust) {
+    *error = "log_throttle and log_rotor_thrust exclude each other";
+    return false;
+  }
+  if (!(rotor_thrust_noise >= 0.0) || !std::isfinite(rotor_thrust_noise)) {
+    *error = "rotor_thrust_noise must be >= 0 N";
     return false;
   }
   if (log_throttle && !plant.vehicle.thrust_model.IsValid(error)) {
@@ -187,6 +196,16 @@ SimulationResult Simulate(const SimulationOptions& options,
   long last_second_pinned = 0;
 
   Eigen::Vector4d u(vehicle.mass * kGravity, 0.0, 0.0, approach.yaw);
+  // The thrust a row logs: commanded, through the throttle map, or measured.
+  std::mt19937_64 thrust_rng(options.mocap.seed ^ 0x7468727573747ULL);
+  std::normal_distribution<double> thrust_noise(0.0, options.rotor_thrust_noise);
+  auto logged_thrust = [&](double voltage) {
+    if (options.log_throttle) return vehicle.thrust_model.Throttle(u[0], voltage);
+    if (!options.log_rotor_thrust) return u[0];
+    const double rotors =
+        vehicle.thrust_coefficient * plant.state().rotor_speeds.squaredNorm();
+    return rotors + (options.rotor_thrust_noise > 0.0 ? thrust_noise(thrust_rng) : 0.0);
+  };
   RunningStats distance_error, position_error, hold_power, hold_current,
       hover_power;
   SimulationSummary& summary = result.summary;
@@ -210,9 +229,7 @@ SimulationResult Simulate(const SimulationOptions& options,
                        frame->position.z(), frame->velocity.x(),
                        frame->velocity.y(), frame->velocity.z(),
                        frame->euler.x(), frame->euler.y(), frame->euler.z(),
-                       options.log_throttle
-                           ? vehicle.thrust_model.Throttle(u[0], out.battery.voltage)
-                           : u[0],
+                       logged_thrust(out.battery.voltage),
                        out.battery.voltage, out.battery.current,
                        out.external_force.x(), out.external_force.y(),
                        out.external_force.z(), out.ceiling_distance,

@@ -51,6 +51,11 @@ struct SimulationOptions {
   /// Log `throttle` (through the inverse of plant.vehicle.thrust_model,
   /// with the battery voltage) instead of `thrust`, as a PX4 log holds it.
   bool log_throttle = false;
+  /// Log the rotors' free-air thrust k_f sum(w^2) (as from measured motor
+  /// speeds) plus white noise of rotor_thrust_noise, instead of the
+  /// commanded thrust [-, N].
+  bool log_rotor_thrust = false;
+  double rotor_thrust_noise = 0.0;
   /// The flight ended stuck if the top stayed within this of the ceiling
   /// for 90 % of the last second: a vehicle pressed against it bounces by
   /// micrometres, so contact alone is too strict [m].

@@ -1,0 +1,234 @@
+// The noise tuner on data drawn from its own model (an oracle: maximum
+// likelihood must find the levels within its claimed uncertainty), its
+// statuses, and the MHE it tunes.
+#include "proxima/estimation/noise_tuning.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+using L = NoiseLevels;
+constexpr double kMass = 1.2;
+
+struct Data {
+  std::vector<double> t;
+  std::vector<TuningMeasurement> y;
+};
+
+NoiseLevels TrueLevels() {
+  NoiseLevels l;
+  l[L::kPositionXy] = 1e-3;
+  l[L::kPositionZ] = 3e-3;
+  l[L::kVelocityXy] = 1e-2;
+  l[L::kVelocityZ] = 2e-2;
+  l[L::kThrust] = 0.15;
+  l[L::kAttitude] = 0.01;
+  l[L::kPositionProcess] = 1e-4;
+  l[L::kVelocityProcessXy] = 1e-3;
+  l[L::kVelocityProcessZ] = 2e-3;
+  l[L::kForceProcessXy] = 0.05;
+  l[L::kForceProcessZ] = 0.02;
+  return l;
+}
+
+// x = [p, v, F] per axis driven by the true inputs, with the estimators'
+// process noise per interval; measured inputs and states carry white noise.
+Data Draw(const NoiseLevels& l, double duration, double dt, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Data d;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
+                  f(0.3, -0.2, 0.5);
+  const int steps = static_cast<int>(duration / dt);
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    // Varied thrust and attitude, so that their noise is told apart from
+    // the velocity's.
+    const double thrust = kMass * kGravity * (1.0 + 0.25 * std::sin(0.7 * t));
+    const double roll = 0.3 * std::sin(0.9 * t), pitch = 0.3 * std::sin(0.5 * t + 1.0),
+                 yaw = 0.5 * std::sin(0.2 * t);
+    TuningMeasurement y;
+    y << p + Eigen::Vector3d(l[L::kPositionXy] * n(rng), l[L::kPositionXy] * n(rng),
+                             l[L::kPositionZ] * n(rng)),
+        v + Eigen::Vector3d(l[L::kVelocityXy] * n(rng), l[L::kVelocityXy] * n(rng),
+                            l[L::kVelocityZ] * n(rng)),
+        thrust + l[L::kThrust] * n(rng), roll + l[L::kAttitude] * n(rng),
+        pitch + l[L::kAttitude] * n(rng), yaw + l[L::kAttitude] * n(rng);
+    d.t.push_back(t);
+    d.y.push_back(y);
+    const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch),
+                 sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
+    const Eigen::Vector3d body_z(cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr);
+    const Eigen::Vector3d a = (thrust * body_z + f) / kMass - Eigen::Vector3d(0, 0, kGravity);
+    p += v * dt + 0.5 * a * dt * dt;
+    v += a * dt;
+    for (int i = 0; i < 3; ++i) {
+      p[i] += l[L::kPositionProcess] * n(rng);
+      v[i] += (i == 2 ? l[L::kVelocityProcessZ] : l[L::kVelocityProcessXy]) * n(rng);
+      f[i] += (i == 2 ? l[L::kForceProcessZ] : l[L::kForceProcessXy]) * n(rng);
+    }
+  }
+  return d;
+}
+
+NoiseTuningOptions Options() {
+  NoiseTuningOptions o;
+  o.mass = kMass;
+  return o;
+}
+
+TEST(NoiseTuning, FindsTheLevelsOfItsOwnModelWithinItsUncertainty) {
+  const NoiseLevels truth = TrueLevels();
+  const Data d = Draw(truth, 120.0, 0.01, 7);
+  const NoiseTuningResult r =
+      TuneNoiseLevels(d.t, d.y, NoiseLevelsOf(DefaultEstimatorOptions(kMass)), Options());
+  ASSERT_TRUE(r.usable());
+  int identified = 0;
+  for (int i = 0; i < L::kCount; ++i) {
+    EXPECT_EQ(r.on_bound[i], 0) << L::Name(i);
+    if (!(r.log_sigma[i] < std::log(1.5))) continue;
+    ++identified;
+    const double error = std::log(r.levels[i] / truth[i]);
+    EXPECT_LT(std::abs(error), 4.0 * r.log_sigma[i]) << L::Name(i) << " " << r.levels[i];
+    EXPECT_LT(std::abs(error), std::log(1.5)) << L::Name(i);
+  }
+  EXPECT_GE(identified, 9);
+  // Used all 12 000 samples (below max_samples) but the first 0.5 s.
+  EXPECT_EQ(r.samples_used, 12000 - 50);
+  EXPECT_EQ(r.segments, 1);
+  // Innovations of the right model are white with unit variance.
+  for (const InnovationCheck& c : r.innovations) {
+    EXPECT_NEAR(c.nis, 1.0, 0.1);
+    EXPECT_LT(std::abs(c.autocorrelation), 0.1);
+  }
+  // Thrust and attitude noise reach the velocity as the velocity's own
+  // process noise does, told apart only by the slow change of the tilt and
+  // the thrust: they may stay poorly identified; nothing else may.
+  EXPECT_NE(r.status, NoiseTuningStatus::kInconsistent);
+  EXPECT_NE(r.status, NoiseTuningStatus::kFailed);
+  for (const std::string& m : r.messages) {
+    EXPECT_TRUE(m.find("thrust") == 0 || m.find("attitude") == 0 ||
+                m.find("velocity_process") == 0)
+        << m;
+  }
+
+  // The maximum: started at the truth, it ends where it ended from the preset.
+  const NoiseTuningResult from_truth = TuneNoiseLevels(d.t, d.y, truth, Options());
+  EXPECT_LE(from_truth.initial_log_likelihood, from_truth.log_likelihood + 1e-6);
+  EXPECT_NEAR(from_truth.log_likelihood, r.log_likelihood, 0.5);
+}
+
+TEST(NoiseTuning, LongLogsAreSampledInChunksSpreadOverTheLog) {
+  const Data d = Draw(TrueLevels(), 300.0, 0.01, 3);
+  NoiseTuningOptions o = Options();
+  o.max_samples = 8000;
+  o.chunk_duration = 20.0;
+  const NoiseTuningResult r = TuneNoiseLevels(d.t, d.y, TrueLevels(), o);
+  ASSERT_TRUE(r.usable());
+  // Four chunks of 2000 samples, each from a diffuse start.
+  EXPECT_EQ(r.samples_used, 4 * (2000 - 50));
+  EXPECT_NEAR(r.levels[L::kVelocityXy] / TrueLevels()[L::kVelocityXy], 1.0, 0.1);
+}
+
+TEST(NoiseTuning, TooFewSamplesFailWithAReason) {
+  const Data d = Draw(TrueLevels(), 2.0, 0.01, 1);
+  const NoiseTuningResult r = TuneNoiseLevels(d.t, d.y, TrueLevels(), Options());
+  EXPECT_EQ(r.status, NoiseTuningStatus::kFailed);
+  ASSERT_FALSE(r.messages.empty());
+  EXPECT_NE(r.messages[0].find("only 150 samples"), std::string::npos) << r.messages[0];
+  EXPECT_THROW(TunedEstimatorOptions(DefaultEstimatorOptions(), r), std::invalid_argument);
+}
+
+TEST(NoiseTuning, GapsSplitTheLogIntoSegments) {
+  Data d = Draw(TrueLevels(), 30.0, 0.01, 2);
+  for (size_t k = 1000; k < d.t.size(); ++k) d.t[k] += 1.0;  // a 1 s gap
+  const NoiseTuningResult r = TuneNoiseLevels(d.t, d.y, TrueLevels(), Options());
+  EXPECT_EQ(r.segments, 2);
+  EXPECT_EQ(r.samples_used, 3000 - 2 * 50);
+}
+
+TEST(NoiseTuning, ALevelBelowItsFloorIsANoteAndTheFloorIsKept) {
+  NoiseLevels truth = TrueLevels();
+  truth[L::kVelocityXy] = 1e-6;  // far below the floor of 2e-4 m/s, and
+  truth[L::kVelocityProcessXy] = 5e-5;  // nothing else blurs the velocity
+  truth[L::kAttitude] = 1e-4;
+  truth[L::kThrust] = 0.01;
+  const Data d = Draw(truth, 60.0, 0.01, 5);
+  const NoiseTuningResult r = TuneNoiseLevels(d.t, d.y, TrueLevels(), Options());
+  ASSERT_TRUE(r.usable());
+  EXPECT_EQ(r.on_bound[L::kVelocityXy], -1);
+  EXPECT_NEAR(r.levels[L::kVelocityXy] / DefaultNoiseTuningBounds(kMass).lower[L::kVelocityXy],
+              1.0, 1e-9);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("velocity_xy on its floor"), std::string::npos) << r.notes[0];
+}
+
+TEST(NoiseTuning, ColouredNoiseIsReportedInconsistent) {
+  Data d = Draw(TrueLevels(), 60.0, 0.01, 4);
+  // A slowly wandering position error (a first-order filter of white
+  // noise, as an onboard estimator's output): not the white noise assumed.
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  double wander = 0.0;
+  for (auto& y : d.y) {
+    wander = 0.98 * wander + 0.002 * n(rng);
+    y[0] += wander;
+  }
+  const NoiseTuningResult r = TuneNoiseLevels(d.t, d.y, TrueLevels(), Options());
+  EXPECT_EQ(r.status, NoiseTuningStatus::kInconsistent);
+  // x and y share their levels: the wander shows on one or the other.
+  bool named = false;
+  for (const std::string& m : r.messages) {
+    named = named || m.find("position x") == 0 || m.find("position y") == 0;
+  }
+  EXPECT_TRUE(named);
+}
+
+TEST(NoiseTuning, BadInputIsRefused) {
+  const Data d = Draw(TrueLevels(), 5.0, 0.01, 1);
+  NoiseTuningOptions o = Options();
+  o.mass = 0.0;
+  EXPECT_THROW(TuneNoiseLevels(d.t, d.y, TrueLevels(), o), std::invalid_argument);
+  Data bad = d;
+  bad.y[10][3] = std::nan("");
+  EXPECT_THROW(TuneNoiseLevels(bad.t, bad.y, TrueLevels(), Options()), std::invalid_argument);
+  bad = d;
+  bad.t.pop_back();
+  EXPECT_THROW(TuneNoiseLevels(bad.t, bad.y, TrueLevels(), Options()), std::invalid_argument);
+}
+
+TEST(NoiseLevels, RoundTripThroughTheWeights) {
+  const EstimatorOptions o = WithNoiseLevels(DefaultEstimatorOptions(), TrueLevels());
+  const NoiseLevels back = NoiseLevelsOf(o);
+  for (int i = 0; i < L::kCount; ++i) EXPECT_NEAR(back[i] / TrueLevels()[i], 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(o.measurement_weight[2], 1.0 / (3e-3 * 3e-3));  // z position
+  EXPECT_DOUBLE_EQ(o.process_weight[8], 1.0 / (0.02 * 0.02));      // z force
+}
+
+// Levels on every floor at once still give a well-posed MHE: it runs a
+// flight without a solver failure and tracks the force.
+TEST(NoiseTuning, TheMheStaysWellPosedWithEveryLevelOnItsFloor) {
+  const Data d = Draw(TrueLevels(), 10.0, 0.01, 6);
+  NoiseTuningResult floors;
+  floors.status = NoiseTuningStatus::kOk;
+  floors.levels = DefaultNoiseTuningBounds(kMass).lower;
+  const EstimatorOptions o = TunedEstimatorOptions(DefaultEstimatorOptions(kMass), floors);
+  MovingHorizonEstimator mhe(o, Eigen::Vector2d(kMass, 0.0));
+  int failures = 0;
+  for (size_t k = 0; k < d.t.size(); ++k) {
+    const EstimatorSummary s = mhe.Update(d.t[k], d.y[k]);
+    failures += s.status == EstimatorStatus::kSolverFailure;
+    ASSERT_TRUE(s.state.allFinite());
+  }
+  EXPECT_EQ(failures, 0);
+}
+
+}  // namespace
+}  // namespace proxima
