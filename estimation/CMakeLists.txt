@@ -5,7 +5,9 @@ proxima_add_library(estimation
     src/ekf_observer.cc
     src/estimator_options.cc
     src/estimator_summary.cc
+    src/force_estimator.cc
     src/moving_horizon_estimator.cc
+    src/moving_horizon_estimator_force_models.cc
     src/noise_levels.cc
     src/noise_tuning.cc
   DEPENDS proxima::models Ceres::ceres)

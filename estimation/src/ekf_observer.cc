@@ -3,5 +3,7 @@
 namespace proxima {
 
 template class BasicEkfObserver<TranslationalModel>;
+template class BasicEkfObserver<ForceRateModel>;
+template class BasicEkfObserver<GaussMarkovForceModel>;
 
 }  // namespace proxima

@@ -64,6 +64,9 @@ const NameTable<ArrivalCostUpdate> kArrivalNames = {{"ekf", ArrivalCostUpdate::k
                                                     {"frozen", ArrivalCostUpdate::kFrozen}};
 const NameTable<RobustLoss> kLossNames = {
     {"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}};
+const NameTable<ForceModel> kForceModelNames = {{"random-walk", ForceModel::kRandomWalk},
+                                                {"force-rate", ForceModel::kForceRate},
+                                                {"gauss-markov", ForceModel::kGaussMarkov}};
 const NameTable<WindowSolver> kSolverNames = {{"gauss-newton", WindowSolver::kGaussNewton},
                                               {"ceres", WindowSolver::kCeres}};
 
@@ -90,6 +93,12 @@ std::string NameOf(Enum value, NameTable<Enum> table) {
 }
 
 }  // namespace
+
+ForceModel ParseForceModel(const std::string& name) {
+  return ParseName(name, kForceModelNames, "force model");
+}
+
+std::string ForceModelName(ForceModel model) { return NameOf(model, kForceModelNames); }
 
 ArrivalCostUpdate ParseArrivalCostUpdate(const std::string& name) {
   return ParseName(name, kArrivalNames, "arrival cost update");
@@ -154,7 +163,43 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
     *error = "max_gap must be > 0 s, got " + std::to_string(max_gap);
     return false;
   }
+  if (!(force_time_constant > 0.0) || !std::isfinite(force_time_constant)) {
+    *error = "force_time_constant must be > 0 s, got " + std::to_string(force_time_constant);
+    return false;
+  }
   return true;
+}
+
+int EstimatorStateCount(const EstimatorOptions& options) {
+  return options.force_model == ForceModel::kForceRate ? state::kSize + 3 : state::kSize;
+}
+
+EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model) {
+  EstimatorOptions o = options;
+  o.force_model = model;
+  const int nx = EstimatorStateCount(o);
+  auto resize = [nx](Eigen::VectorXd* v, double fill) {
+    const Eigen::Index old = std::min<Eigen::Index>(v->size(), state::kSize);
+    Eigen::VectorXd resized = Eigen::VectorXd::Constant(nx, fill);
+    resized.head(old) = v->head(old);
+    *v = resized;
+  };
+  if (model == ForceModel::kForceRate) {
+    // The rate's noise per nominal interval: the force's noise per second;
+    // its initial uncertainty: the force's per second.
+    const Eigen::Vector3d force_process = options.process_weight.segment<3>(state::kForce);
+    const Eigen::Vector3d force_arrival = options.arrival_weight.segment<3>(state::kForce);
+    resize(&o.process_weight, 0.0);
+    resize(&o.arrival_weight, 0.0);
+    o.process_weight.tail<3>() = force_process * (o.dt * o.dt);
+    o.arrival_weight.tail<3>() = force_arrival;
+  } else {
+    resize(&o.process_weight, 0.0);
+    resize(&o.arrival_weight, 0.0);
+  }
+  resize(&o.state_lower, -kInf);
+  resize(&o.state_upper, kInf);
+  return o;
 }
 
 IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options) {

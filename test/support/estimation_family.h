@@ -7,6 +7,7 @@
 #define PROXIMA_TEST_SUPPORT_ESTIMATION_FAMILY_H_
 
 #include <cmath>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -39,6 +40,9 @@ struct FamilyFlight {
   double ceiling_distance = -1.0;  // >= 0: held this far below a ceiling [m]
   double duration = 12.0;          // [s]
 };
+
+// gtest prints a flight by its name.
+inline void PrintTo(const FamilyFlight& f, std::ostream* os) { *os << f.name; }
 
 inline std::vector<FamilyFlight> EstimationFamily() {
   std::vector<FamilyFlight> family(8);

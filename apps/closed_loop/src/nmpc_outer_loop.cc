@@ -15,7 +15,7 @@ NmpcOuterLoop::NmpcOuterLoop(const NmpcOptions& nmpc, const EstimatorOptions& es
                              double mass, double linear_drag, ReferenceFunction reference,
                              bool use_force, double switch_time)
     : nmpc_(nmpc, mass, linear_drag),
-      mhe_(estimator, Eigen::Vector2d(mass, linear_drag)),
+      mhe_(MakeForceEstimator(EstimatorKind::kMhe, estimator, mass, linear_drag)),
       reference_(std::move(reference)),
       use_force_(use_force),
       switch_time_(switch_time),
@@ -45,14 +45,14 @@ Eigen::Vector4d NmpcOuterLoop::Update(double time, const MotionCaptureSample& me
   start = std::chrono::steady_clock::now();
   // As in a log: the commanded thrust, and the attitude as measured (the
   // attitude loop lags the NMPC's angle set-points).
-  MovingHorizonEstimator::Measurement y;
+  ForceEstimator::Measurement y;
   y << measurement.position, measurement.velocity, control.input[0], measurement.euler;
-  const EstimatorSummary estimate = mhe_.Update(time, y);
+  const EstimatorSummary estimate = mhe_->Update(time, y);
   mhe_times_.push_back(Seconds(start));
   if (estimate.status == EstimatorStatus::kSolverFailure) {
     ++estimator_failures_;
   } else {
-    force_ = estimate.state.tail<3>();
+    force_ = estimate.state.segment<3>(state::kForce);
   }
 
   start = std::chrono::steady_clock::now();

@@ -69,7 +69,7 @@ bool SimulationOptions::IsValid(std::string* error) const {
   if (!plant.IsValid(error) || !mocap.IsValid(error) ||
       !attitude.IsValid(error) || !pid.IsValid(error) ||
       !approach.IsValid(error) || !nmpc.IsValid(error) ||
-      !estimator.IsValid(9, 10, error)) {
+      !estimator.IsValid(EstimatorStateCount(estimator), 10, error)) {
     return false;
   }
   if (controller != ControllerKind::kPid &&

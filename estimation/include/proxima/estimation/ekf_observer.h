@@ -148,6 +148,8 @@ class BasicEkfObserver {
 /// The force observer of the translational model x = [p, v, F].
 using EkfForceObserver = BasicEkfObserver<TranslationalModel>;
 extern template class BasicEkfObserver<TranslationalModel>;
+extern template class BasicEkfObserver<ForceRateModel>;
+extern template class BasicEkfObserver<GaussMarkovForceModel>;
 
 }  // namespace proxima
 

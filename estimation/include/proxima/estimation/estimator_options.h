@@ -35,11 +35,20 @@ enum class WindowSolver {
   kCeres,
 };
 
+/// How the external force evolves in the estimators' model.
+enum class ForceModel {
+  kRandomWalk,   ///< F' = 0 plus noise (TranslationalModel, the paper's)
+  kForceRate,    ///< F' = dF, dF a random walk (ForceRateModel; 12 states)
+  kGaussMarkov,  ///< F' = -F / tau plus noise (GaussMarkovForceModel)
+};
+
 /// Throw std::invalid_argument naming the accepted values.
+ForceModel ParseForceModel(const std::string& name);
 ArrivalCostUpdate ParseArrivalCostUpdate(const std::string& name);
 RobustLoss ParseRobustLoss(const std::string& name);
 WindowSolver ParseWindowSolver(const std::string& name);
-/// The names the parsers read.
+/// The names the parsers read: "random-walk", "force-rate", "gauss-markov"; ...
+std::string ForceModelName(ForceModel model);
 std::string ArrivalCostUpdateName(ArrivalCostUpdate update);
 std::string RobustLossName(RobustLoss loss);
 std::string WindowSolverName(WindowSolver solver);
@@ -50,7 +59,12 @@ std::string WindowSolverName(WindowSolver solver);
 /// (diagonal). A weight is the inverse variance of the noise it models, so
 /// the EKF uses their inverses as covariances. The measurement vector is
 /// y = [measured states (p, v), inputs (thrust, roll, pitch, yaw)].
+/// State vectors (process and arrival weights, bounds) follow the force
+/// model's state: [p, v, F] (9), or [p, v, F, dF] (12) for kForceRate.
 struct EstimatorOptions {
+  /// The force's dynamics; which model the estimator factories build.
+  ForceModel force_model = ForceModel::kRandomWalk;
+  double force_time_constant = 1.0;  ///< tau of kGaussMarkov [s]
   int window = 40;    ///< MHE nodes N [-]
   double dt = 0.01;   ///< nominal interval, for which process_weight is given [s]
   IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
@@ -86,6 +100,14 @@ struct EstimatorOptions {
   /// Checks sizes against the model (nx states, ny measurements) and values.
   bool IsValid(int nx, int ny, std::string* error) const;
 };
+
+/// States of the translational model with the options' force model: 9 or 12.
+int EstimatorStateCount(const EstimatorOptions& options);
+
+/// The options with another force model: state vectors resized (the force
+/// rate's process weight from the force's: a rate of its noise per second,
+/// its arrival weight of the force's per second, unbounded).
+EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model);
 
 /// The integrator options of an estimator (its steps per interval).
 IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options);

@@ -146,6 +146,8 @@ class BasicMovingHorizonEstimator {
 /// The paper's estimator: the translational model x = [p, v, F].
 using MovingHorizonEstimator = BasicMovingHorizonEstimator<TranslationalModel>;
 extern template class BasicMovingHorizonEstimator<TranslationalModel>;
+extern template class BasicMovingHorizonEstimator<ForceRateModel>;
+extern template class BasicMovingHorizonEstimator<GaussMarkovForceModel>;
 
 // ---------------------------------------------------------------------------
 // Implementation.

@@ -9,13 +9,35 @@
 
 namespace proxima {
 
-/// The augmented translational dynamics of the paper (Section III):
-///
-///   p' = v
-///   m v' = R(roll, pitch, yaw) [0, 0, thrust]^T - m g e_z - d v + F
-///   F' = 0
-///
-/// with R the ZYX (yaw, pitch, roll) body-to-world rotation and world z up.
+/// The translational part every force model shares (the paper's Section
+/// III): p' = v and m v' = R(roll, pitch, yaw) [0, 0, thrust]^T - m g e_z
+/// - d v + F, with R the ZYX (yaw, pitch, roll) body-to-world rotation and
+/// world z up. Fills xdot[0..5]; false if the mass is not positive.
+template <typename T>
+bool TranslationalDerivative(const T* x, const T* u, const T* p, T* xdot) {
+  using std::cos;
+  using std::sin;
+  const T& mass = p[parameter::kMass];
+  if (!(mass > T(0.0))) return false;
+  const T cr = cos(u[input::kRoll]), sr = sin(u[input::kRoll]);
+  const T cp = cos(u[input::kPitch]), sp = sin(u[input::kPitch]);
+  const T cy = cos(u[input::kYaw]), sy = sin(u[input::kYaw]);
+  // Third column of R = Rz(yaw) Ry(pitch) Rx(roll): the body z axis.
+  const T body_z[3] = {cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr};
+  const T& drag = p[parameter::kLinearDrag];
+  for (int i = 0; i < 3; ++i) {
+    xdot[state::kPosition + i] = x[state::kVelocity + i];
+    xdot[state::kVelocity + i] =
+        (u[input::kThrust] * body_z[i] + x[state::kForce + i] -
+         drag * x[state::kVelocity + i]) /
+        mass;
+  }
+  xdot[state::kVz] -= T(kGravity);
+  return true;
+}
+
+/// The augmented translational dynamics of the paper: x = [p, v, F] with the
+/// force a random walk, F' = 0 (its change is the process noise).
 /// Templated on the scalar so that ceres::Jet gives exact Jacobians; the one
 /// functor the estimator, the controller and calibration share.
 struct TranslationalModel {
@@ -30,27 +52,51 @@ struct TranslationalModel {
   /// Evaluates xdot = f(x, u, p). Returns false if the mass is not positive.
   template <typename T>
   bool operator()(const T* x, const T* u, const T* p, T* xdot) const {
-    using std::cos;
-    using std::sin;
-    const T& mass = p[parameter::kMass];
-    if (!(mass > T(0.0))) return false;
-    const T cr = cos(u[input::kRoll]), sr = sin(u[input::kRoll]);
-    const T cp = cos(u[input::kPitch]), sp = sin(u[input::kPitch]);
-    const T cy = cos(u[input::kYaw]), sy = sin(u[input::kYaw]);
-    // Third column of R = Rz(yaw) Ry(pitch) Rx(roll): the body z axis.
-    const T body_z[3] = {cy * sp * cr + sy * sr, sy * sp * cr - cy * sr,
-                         cp * cr};
-    const T& drag = p[parameter::kLinearDrag];
+    for (int i = 0; i < 3; ++i) xdot[state::kForce + i] = T(0.0);
+    return TranslationalDerivative(x, u, p, xdot);
+  }
+};
+
+/// A smoothly varying force: x = [p, v, F, dF] with F' = dF and dF' = 0, the
+/// force rate a random walk (the force an integrated random walk), for
+/// gusts and oscillations that a random-walk force lags.
+struct ForceRateModel {
+  static constexpr int kNumStates = state::kSize + 3;
+  static constexpr int kNumInputs = input::kSize;
+  static constexpr int kNumParameters = parameter::kSize;
+  static constexpr int kNumMeasuredStates = 6;
+  static constexpr bool kLinearInState = true;
+  static constexpr int kForceRate = state::kSize;  ///< first index of dF [N/s]
+
+  template <typename T>
+  bool operator()(const T* x, const T* u, const T* p, T* xdot) const {
     for (int i = 0; i < 3; ++i) {
-      xdot[state::kPosition + i] = x[state::kVelocity + i];
-      xdot[state::kVelocity + i] =
-          (u[input::kThrust] * body_z[i] + x[state::kForce + i] -
-           drag * x[state::kVelocity + i]) /
-          mass;
-      xdot[state::kForce + i] = T(0.0);
+      xdot[state::kForce + i] = x[kForceRate + i];
+      xdot[kForceRate + i] = T(0.0);
     }
-    xdot[state::kVz] -= T(kGravity);
-    return true;
+    return TranslationalDerivative(x, u, p, xdot);
+  }
+};
+
+/// A force that returns to zero: x = [p, v, F] with F' = -F / tau, a
+/// first-order Gauss-Markov process (with the process noise), for
+/// disturbances that come and go around no mean.
+struct GaussMarkovForceModel {
+  static constexpr int kNumStates = state::kSize;
+  static constexpr int kNumInputs = input::kSize;
+  static constexpr int kNumParameters = parameter::kSize;
+  static constexpr int kNumMeasuredStates = 6;
+  static constexpr bool kLinearInState = true;
+
+  double time_constant = 1.0;  ///< tau [s], > 0
+
+  template <typename T>
+  bool operator()(const T* x, const T* u, const T* p, T* xdot) const {
+    if (!(time_constant > 0.0)) return false;
+    for (int i = 0; i < 3; ++i) {
+      xdot[state::kForce + i] = -x[state::kForce + i] / T(time_constant);
+    }
+    return TranslationalDerivative(x, u, p, xdot);
   }
 };
 

@@ -7,7 +7,7 @@
 
 #include "proxima/closed_loop/outer_loop.h"
 #include "proxima/control/nonlinear_mpc.h"
-#include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/estimation/force_estimator.h"
 
 namespace proxima {
 
@@ -45,7 +45,7 @@ class NmpcOuterLoop : public OuterLoopController {
   void PrepareFor(double time);
 
   NonlinearMpc nmpc_;
-  MovingHorizonEstimator mhe_;
+  std::unique_ptr<ForceEstimator> mhe_;  // the MHE with the options' force model
   ReferenceFunction reference_;
   bool use_force_;
   double switch_time_;

@@ -6,11 +6,11 @@
 
 #include "proxima/datasets/flight_log.h"
 #include "proxima/estimation/estimator_options.h"
+#include "proxima/estimation/force_estimator.h"
 #include "proxima/models/statistics.h"
 
 namespace proxima {
 
-enum class EstimatorKind { kMhe, kEkf };
 enum class EstimationMode {
   /// Causal: the estimate a controller would have had at each sample.
   kFilter,
@@ -20,13 +20,14 @@ enum class EstimationMode {
   kSmooth,
 };
 
-/// "mhe"/"ekf" and "filter"/"smooth"; throw std::invalid_argument.
-EstimatorKind ParseEstimatorKind(const std::string& name);
+/// "filter" or "smooth"; throws std::invalid_argument.
 EstimationMode ParseEstimationMode(const std::string& name);
 
 struct LogEstimationOptions {
   EstimatorKind estimator = EstimatorKind::kMhe;
   EstimationMode mode = EstimationMode::kFilter;
+  /// The estimator's options, e.g. DefaultEstimatorOptions(mass) or a
+  /// tuning's (TuneEstimator); its force_model picks the model.
   EstimatorOptions estimator_options = DefaultEstimatorOptions();
   double mass = 0.0;         ///< vehicle mass [kg], required
   double linear_drag = 0.0;  ///< [N s/m]

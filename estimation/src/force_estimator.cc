@@ -1,0 +1,53 @@
+#include "proxima/estimation/force_estimator.h"
+
+#include <stdexcept>
+
+#include "proxima/estimation/ekf_observer.h"
+#include "proxima/estimation/moving_horizon_estimator.h"
+
+namespace proxima {
+namespace {
+
+template <class Estimator>
+class Adapter : public ForceEstimator {
+ public:
+  template <class Model>
+  Adapter(const EstimatorOptions& options, const Eigen::VectorXd& parameters, Model model)
+      : estimator_(options, parameters, model) {}
+  EstimatorSummary Update(double time, const Measurement& y) override {
+    return estimator_.Update(time, y);
+  }
+  void Reset() override { estimator_.Reset(); }
+
+ private:
+  Estimator estimator_;
+};
+
+}  // namespace
+
+EstimatorKind ParseEstimatorKind(const std::string& name) {
+  if (name == EstimatorKindName(EstimatorKind::kMhe)) return EstimatorKind::kMhe;
+  if (name == EstimatorKindName(EstimatorKind::kEkf)) return EstimatorKind::kEkf;
+  throw std::invalid_argument("unknown estimator '" + name + "' (expected mhe or ekf)");
+}
+
+std::string EstimatorKindName(EstimatorKind kind) {
+  return kind == EstimatorKind::kEkf ? "ekf" : "mhe";
+}
+
+std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
+                                                   const EstimatorOptions& options,
+                                                   double mass, double linear_drag) {
+  const Eigen::VectorXd parameters = Eigen::Map<const Eigen::VectorXd>(
+      MakeModelParameters(mass, linear_drag).data(), parameter::kSize);
+  return VisitForceModel(options, [&](auto model) -> std::unique_ptr<ForceEstimator> {
+    using Model = decltype(model);
+    if (kind == EstimatorKind::kEkf) {
+      return std::make_unique<Adapter<BasicEkfObserver<Model>>>(options, parameters, model);
+    }
+    return std::make_unique<Adapter<BasicMovingHorizonEstimator<Model>>>(options, parameters,
+                                                                         model);
+  });
+}
+
+}  // namespace proxima
