@@ -1,7 +1,6 @@
 find_package(NLopt REQUIRED)
 proxima_add_library(estimation
   SOURCES
-    src/axis_kalman_likelihood.cc
     src/ekf_observer.cc
     src/estimator_options.cc
     src/estimator_summary.cc
@@ -10,5 +9,6 @@ proxima_add_library(estimation
     src/moving_horizon_estimator_force_models.cc
     src/noise_levels.cc
     src/noise_tuning.cc
+    src/tuning_samples.cc
   DEPENDS proxima::models Ceres::ceres)
 target_link_libraries(proxima_estimation PRIVATE NLopt::nlopt)

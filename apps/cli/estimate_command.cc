@@ -31,6 +31,7 @@ struct EstimateArguments {
   double rate = 100.0;
   int iterations = 0;
   std::string tune = "auto";
+  std::string force_model = "auto";
   bool tune_only = false;
   bool quiet = false;
 };
@@ -49,9 +50,24 @@ void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
   }
   std::printf("  log-likelihood   %.1f (preset %s: %.1f)\n", r.log_likelihood,
               preset_name.c_str(), r.initial_log_likelihood);
+  std::printf("  force model      %s", ForceModelName(r.force_model).c_str());
+  if (r.force_model == ForceModel::kGaussMarkov) {
+    std::printf(" (tau %.3g s, x%.2f)", r.force_time_constant,
+                std::exp(r.time_constant_log_sigma));
+  }
+  std::printf(" by BIC:");
+  for (const ForceModelFit& f : r.fits) {
+    std::printf(" %s %s", ForceModelName(f.model).c_str(),
+                f.fitted ? Format("%.1f", f.bic).c_str() : "failed");
+  }
+  std::printf("\n");
   const NoiseLevels before = NoiseLevelsOf(preset);
   std::printf("  level                      tuned   1-sigma     preset\n");
+  const bool rate = r.force_model == ForceModel::kForceRate;
   for (int i = 0; i < NoiseLevels::kCount; ++i) {
+    if (!rate && (i == NoiseLevels::kForceRateProcessXy || i == NoiseLevels::kForceRateProcessZ)) {
+      continue;
+    }
     const std::string spread = r.on_bound[i] < 0   ? "floor"
                                : r.on_bound[i] > 0 ? "ceiling"
                                : std::isfinite(r.log_sigma[i])
@@ -92,10 +108,13 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   o.linear_drag = loaded.vehicle.linear_drag;
   o.mass = *loaded.mass;
   std::optional<LogTuningResult> tuned;
+  const bool any_model = args.force_model == "auto";
+  if (!any_model) preset = WithForceModel(preset, ParseForceModel(args.force_model));
   o.estimator_options = preset;
   if (args.tune == "auto") {
     LogTuningOptions t;
     t.base = preset;
+    if (!any_model) t.tuning.force_models = {preset.force_model};
     t.mass = o.mass;
     t.linear_drag = o.linear_drag;
     t.rate = o.rate;
@@ -184,6 +203,12 @@ Command AddEstimateCommand(CLI::App* app) {
                       "the config sets weights)")
           ->check(CLI::IsMember({"auto", "none"}))
           ->capture_default_str();
+  sub->add_option("--force-model", args->force_model,
+                  "The force's dynamics: random-walk, force-rate (integrated random walk), "
+                  "gauss-markov (first order), or auto: chosen by the tuning (BIC), else "
+                  "the preset's")
+      ->check(CLI::IsMember({"auto", "random-walk", "force-rate", "gauss-markov"}))
+      ->capture_default_str();
   sub->add_flag("--tune-only", args->tune_only,
                 "Only tune, and write the tuned estimator config to -o (YAML)");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");

@@ -68,9 +68,17 @@ class Reader {
 void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
                           EstimatorOptions* o) {
   const Reader read(path);
-  constexpr int nx = state::kSize, ny = 10;
+  // The force model first: it sets the size of the state vectors.
+  if (const YAML::Node model = root["force_model"]) {
+    *o = WithForceModel(*o, read.Choice(model, "force_model", ParseForceModel));
+  }
+  const int nx = EstimatorStateCount(*o);
+  constexpr int ny = 10;
   using Setter = std::function<void(const YAML::Node&, const std::string&)>;
   const std::map<std::string, Setter> setters = {
+      {"force_model", [](auto&, auto&) {}},  // read above
+      {"force_time_constant",
+       [&](auto& n, auto& k) { o->force_time_constant = read.Number(n, k); }},
       {"window", [&](auto& n, auto& k) { o->window = read.Integer(n, k); }},
       {"dt", [&](auto& n, auto& k) { o->dt = read.Number(n, k); }},
       {"integrator", [&](auto& n, auto& k) { o->integrator = read.Choice(n, k, ParseIntegratorKind); }},
@@ -133,6 +141,8 @@ void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& o,
   for (const std::string& c : comments) out << "# " << c << "\n";
   for (const auto& [key, value] : flat) out << key << ": " << value << "\n";
   out << "estimator:\n"
+      << "  force_model: " << ForceModelName(o.force_model) << "\n"
+      << "  force_time_constant: " << number(o.force_time_constant) << "\n"
       << "  window: " << o.window << "\n"
       << "  dt: " << number(o.dt) << "\n"
       << "  integrator: " << IntegratorKindName(o.integrator) << "\n"

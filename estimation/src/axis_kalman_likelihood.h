@@ -2,58 +2,209 @@
 #define PROXIMA_ESTIMATION_SRC_AXIS_KALMAN_LIKELIHOOD_H_
 
 #include <array>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "proxima/estimation/noise_levels.h"
 #include "proxima/estimation/noise_tuning.h"
+#include "proxima/models/constants.h"
+#include "proxima/models/integrators.h"
+#include "proxima/models/translational_model.h"
+#include "tuning_samples.h"
 
 namespace proxima::internal {
 
-/// A log prepared for the tuner's likelihood: what does not depend on the
-/// noise levels is computed once. The translational model splits into three
-/// axes [p_i, v_i, F_i] driven by the known acceleration a_i of the measured
-/// thrust and attitude; the thrust and attitude noise enter each axis's
-/// velocity through the input Jacobian (the EKF's G Sigma_u G^T, cross-axis
-/// terms dropped).
+/// The tuner's likelihood: a Kalman filter per axis on [p_i, v_i, F_i]
+/// (and dF_i for the force-rate model, NA = 4) with the estimators' own
+/// discretisation of the model (its integrator, at every interval length
+/// of the log), the process noise of the estimators per interval
+/// (variance x h / dt) plus the thrust and attitude noise through the
+/// acceleration, and [p_i, v_i] measured.
+template <int NA>
 class AxisKalmanLikelihood {
  public:
-  /// One contiguous run of samples the filter goes through from a diffuse
-  /// start; innovations count from `first_counted` on.
-  struct Run {
-    int begin = 0, end = 0, first_counted = 0;
-  };
+  using Run = TuningSamples::Run;
 
-  AxisKalmanLikelihood(const std::vector<double>& times,
-                       const std::vector<TuningMeasurement>& measurements,
-                       const NoiseTuningOptions& options);
+  AxisKalmanLikelihood(const TuningSamples& samples, const NoiseTuningOptions& options)
+      : samples_(samples), options_(options) {
+    const auto& s = samples.samples();
+    interval_.assign(s.size(), -1);
+    std::unordered_map<long, int> index;
+    for (size_t k = 1; k < s.size(); ++k) {
+      // Lengths to the microsecond share one discretisation.
+      const long key = std::lround((s[k].time - s[k - 1].time) * 1e6);
+      const auto [it, added] = index.emplace(key, static_cast<int>(lengths_.size()));
+      if (added) lengths_.push_back(key * 1e-6);
+      interval_[k] = it->second;
+    }
+    transitions_.resize(lengths_.size());
+  }
 
-  /// Gap-free segments, and the runs the likelihood uses: the segments cut
-  /// to chunks spread over the log when it has more than max_samples.
-  const std::vector<Run>& segments() const { return segments_; }
-  const std::vector<Run>& likelihood_runs() const { return likelihood_runs_; }
-  int CountedSamples(const std::vector<Run>& runs) const;
+  /// Discretises `model` over every interval length of the log: per axis,
+  /// the state transition and the response to a unit acceleration (the
+  /// thrust's column over m). False if the model fails.
+  template <class Model>
+  bool SetModel(const Model& model) {
+    static_assert(Model::kNumStates == 3 * NA, "one axis of the model per NA states");
+    const DiscreteDynamics<Model> dynamics(
+        options_.integrator, IntegratorOptions::WithSteps(options_.integrator_steps), model);
+    const auto p = MakeModelParameters(options_.mass, options_.linear_drag);
+    double x[Model::kNumStates] = {}, next[Model::kNumStates];
+    const double u[4] = {options_.mass * kGravity, 0.0, 0.0, 0.0};
+    typename DiscreteDynamics<Model>::Jacobians d;
+    for (size_t j = 0; j < lengths_.size(); ++j) {
+      if (!dynamics.LinearizeStateInput(x, u, p.data(), lengths_[j], next, &d)) return false;
+      // Axis z (index 2 of each block of three); the axes are alike.
+      for (int a = 0; a < NA; ++a) {
+        for (int b = 0; b < NA; ++b) transitions_[j].phi(a, b) = d.state(3 * a + 2, 3 * b + 2);
+        transitions_[j].response[a] = options_.mass * d.input(3 * a + 2, 0);
+      }
+    }
+    return true;
+  }
 
   /// Log-likelihood of the innovations of `runs` under the levels. With
   /// `check`, also fills the innovation statistics of those runs.
   double LogLikelihood(const NoiseLevels& levels, const std::vector<Run>& runs,
-                       NoiseTuningResult* check = nullptr) const;
+                       NoiseTuningResult* check = nullptr) const {
+    using L = NoiseLevels;
+    using Vector = Eigen::Matrix<double, NA, 1>;
+    using Matrix = Eigen::Matrix<double, NA, NA>;
+    const auto& samples = samples_.samples();
+    auto square = [](double v) { return v * v; };
+    const double thrust_variance = square(levels[L::kThrust]);
+    const double attitude_variance = square(levels[L::kAttitude]);
+    // A diffuse start for the force (and its rate, per second).
+    const double force_variance = square(options_.mass * kGravity);
+    struct Axis {
+      double position, velocity;
+      Vector process;  // per nominal interval
+    };
+    Axis axes[2];
+    for (int z = 0; z < 2; ++z) {
+      axes[z].position = square(levels[z ? L::kPositionZ : L::kPositionXy]);
+      axes[z].velocity = square(levels[z ? L::kVelocityZ : L::kVelocityXy]);
+      axes[z].process[0] = square(levels[L::kPositionProcess]);
+      axes[z].process[1] = square(levels[z ? L::kVelocityProcessZ : L::kVelocityProcessXy]);
+      axes[z].process[2] = square(levels[z ? L::kForceProcessZ : L::kForceProcessXy]);
+      if constexpr (NA == 4) {
+        axes[z].process[3] =
+            square(levels[z ? L::kForceRateProcessZ : L::kForceRateProcessXy]);
+      }
+    }
+
+    std::array<ChannelSums, 6> channels;
+    long outliers = 0, checked = 0;
+    double log_likelihood = 0.0;
+    for (const Run& run : runs) {
+      Vector x[3];
+      Matrix p[3];
+      for (int i = 0; i < 3; ++i) {
+        const Axis& axis = axes[i == 2];
+        x[i].setZero();
+        x[i][0] = samples[run.begin].position[i];
+        x[i][1] = samples[run.begin].velocity[i];
+        p[i].setZero();
+        p[i].diagonal().setConstant(force_variance);
+        p[i](0, 0) = axis.position;
+        p[i](1, 1) = axis.velocity;
+      }
+      for (auto& c : channels) c.has_previous = false;
+      for (int k = run.begin; k < run.end; ++k) {
+        const TuningSamples::Sample& s = samples[k];
+        const bool counted = k >= run.first_counted;
+        double sample_nis = 0.0;
+        for (int i = 0; i < 3; ++i) {
+          const Axis& axis = axes[i == 2];
+          if (k > run.begin) {
+            const TuningSamples::Sample& previous = samples[k - 1];
+            const Transition& t = transitions_[interval_[k]];
+            const double ratio = (s.time - previous.time) / options_.dt;
+            const double input_variance = previous.thrust_gain[i] * thrust_variance +
+                                          previous.attitude_gain[i] * attitude_variance;
+            x[i] = t.phi * x[i] + t.response * previous.acceleration[i];
+            p[i] = t.phi * p[i] * t.phi.transpose() +
+                   input_variance * t.response * t.response.transpose();
+            p[i].diagonal() += ratio * axis.process;
+          }
+          // Joint update with [p_i, v_i].
+          const double e0 = s.position[i] - x[i][0], e1 = s.velocity[i] - x[i][1];
+          const double s00 = p[i](0, 0) + axis.position, s01 = p[i](0, 1),
+                       s11 = p[i](1, 1) + axis.velocity;
+          const double det = s00 * s11 - s01 * s01;
+          if (!(det > 0.0)) return -std::numeric_limits<double>::infinity();
+          const double i00 = s11 / det, i01 = -s01 / det, i11 = s00 / det;
+          if (counted) {
+            const double quadratic = e0 * (i00 * e0 + i01 * e1) + e1 * (i01 * e0 + i11 * e1);
+            log_likelihood -= 0.5 * (std::log(det) + quadratic + 2.0 * kLog2Pi);
+            if (check) {
+              // Sequentially whitened: position, then velocity given position.
+              const double n0 = e0 / std::sqrt(s00);
+              const double n1 = (e1 - s01 / s00 * e0) / std::sqrt(s11 - s01 * s01 / s00);
+              channels[i].Add(n0);
+              channels[3 + i].Add(n1);
+              sample_nis += n0 * n0 + n1 * n1;
+            }
+          }
+          // K = P H^T S^-1; x += K e; P -= K H P.
+          Eigen::Matrix<double, NA, 2> gain;
+          gain.col(0) = p[i].col(0) * i00 + p[i].col(1) * i01;
+          gain.col(1) = p[i].col(0) * i01 + p[i].col(1) * i11;
+          x[i] += gain * Eigen::Vector2d(e0, e1);
+          const Eigen::Matrix<double, 2, NA> hp = p[i].template topRows<2>();
+          p[i] -= gain * hp;
+          p[i] = 0.5 * (p[i] + p[i].transpose()).eval();
+        }
+        if (check && counted) {
+          ++checked;
+          outliers += sample_nis > kChiSquare6Quantile999;
+        }
+      }
+    }
+    if (check) {
+      for (int c = 0; c < 6; ++c) {
+        const ChannelSums& sums = channels[c];
+        check->innovations[c].nis = sums.count ? sums.squares / sums.count : 0.0;
+        check->innovations[c].autocorrelation =
+            sums.squares > 0.0 ? sums.lagged / sums.squares : 0.0;
+      }
+      check->outlier_fraction = checked ? static_cast<double>(outliers) / checked : 0.0;
+    }
+    return log_likelihood;
+  }
 
  private:
-  struct Sample {
-    double time;
-    std::array<double, 3> position, velocity;
-    std::array<double, 3> acceleration;  // known part: thrust, gravity [m/s^2]
-    // Variance of a_i per unit thrust and attitude variance.
-    std::array<double, 3> thrust_gain, attitude_gain;
-  };
-  std::vector<Run> Runs(const std::vector<Run>& segments, int max_samples) const;
+  static constexpr double kLog2Pi = 1.8378770664093453;
+  // 99.9 % quantile of the chi-square with 6 degrees of freedom.
+  static constexpr double kChiSquare6Quantile999 = 22.458;
 
+  struct Transition {
+    Eigen::Matrix<double, NA, NA> phi = Eigen::Matrix<double, NA, NA>::Identity();
+    Eigen::Matrix<double, NA, 1> response = Eigen::Matrix<double, NA, 1>::Zero();
+  };
+  // Running sums of the normalised innovations of one channel.
+  struct ChannelSums {
+    double squares = 0.0, lagged = 0.0, previous = 0.0;
+    long count = 0;
+    bool has_previous = false;
+    void Add(double n) {
+      squares += n * n;
+      if (has_previous) lagged += n * previous;
+      previous = n;
+      has_previous = true;
+      ++count;
+    }
+  };
+
+  const TuningSamples& samples_;
   NoiseTuningOptions options_;
-  std::vector<Sample> samples_;
-  std::vector<Run> segments_;
-  std::vector<Run> likelihood_runs_;
+  std::vector<int> interval_;     // per sample: its interval's discretisation
+  std::vector<double> lengths_;   // the distinct interval lengths [s]
+  std::vector<Transition> transitions_;
 };
 
 }  // namespace proxima::internal

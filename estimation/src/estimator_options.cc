@@ -14,6 +14,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kReferenceWeight = kReferenceMass * kGravity;
+// WithForceModel: a force rate's noise is the force's noise per this time [s].
+constexpr double kForceRateTime = 0.1;
 
 bool CheckVector(const char* name, const Eigen::VectorXd& v, int size,
                  bool allow_zero, std::string* error) {
@@ -185,13 +187,13 @@ EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel mode
     *v = resized;
   };
   if (model == ForceModel::kForceRate) {
-    // The rate's noise per nominal interval: the force's noise per second;
-    // its initial uncertainty: the force's per second.
+    // The rate's noise per nominal interval: the force's noise per
+    // kForceRateTime; its initial uncertainty: the force's per second.
     const Eigen::Vector3d force_process = options.process_weight.segment<3>(state::kForce);
     const Eigen::Vector3d force_arrival = options.arrival_weight.segment<3>(state::kForce);
     resize(&o.process_weight, 0.0);
     resize(&o.arrival_weight, 0.0);
-    o.process_weight.tail<3>() = force_process * (o.dt * o.dt);
+    o.process_weight.tail<3>() = force_process * (kForceRateTime * kForceRateTime);
     o.arrival_weight.tail<3>() = force_arrival;
   } else {
     resize(&o.process_weight, 0.0);

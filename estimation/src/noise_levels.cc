@@ -16,10 +16,11 @@ constexpr int kMeasurementLevel[10] = {L::kPositionXy, L::kPositionXy, L::kPosit
                                        L::kVelocityXy, L::kVelocityXy, L::kVelocityZ,
                                        L::kThrust,     L::kAttitude,   L::kAttitude,
                                        L::kAttitude};
-constexpr int kProcessLevel[state::kSize] = {
-    L::kPositionProcess,   L::kPositionProcess,   L::kPositionProcess,
-    L::kVelocityProcessXy, L::kVelocityProcessXy, L::kVelocityProcessZ,
-    L::kForceProcessXy,    L::kForceProcessXy,    L::kForceProcessZ};
+constexpr int kProcessLevel[state::kSize + 3] = {
+    L::kPositionProcess,     L::kPositionProcess,     L::kPositionProcess,
+    L::kVelocityProcessXy,   L::kVelocityProcessXy,   L::kVelocityProcessZ,
+    L::kForceProcessXy,      L::kForceProcessXy,      L::kForceProcessZ,
+    L::kForceRateProcessXy,  L::kForceRateProcessXy,  L::kForceRateProcessZ};
 
 }  // namespace
 
@@ -27,7 +28,8 @@ const char* NoiseLevels::Name(int level) {
   static const char* const kNames[kCount] = {
       "position_xy",         "position_z",         "velocity_xy",     "velocity_z",
       "thrust",              "attitude",           "position_process", "velocity_process_xy",
-      "velocity_process_z",  "force_process_xy",   "force_process_z"};
+      "velocity_process_z",  "force_process_xy",   "force_process_z",
+      "force_rate_process_xy", "force_rate_process_z"};
   return kNames[level];
 }
 
@@ -44,23 +46,26 @@ const char* NoiseLevels::Unit(int level) {
       return "m/s";
     case kAttitude:
       return "rad";
+    case kForceRateProcessXy:
+    case kForceRateProcessZ:
+      return "N/s";
     default:
       return "N";
   }
 }
 
 NoiseLevels NoiseLevelsOf(const EstimatorOptions& options) {
-  if (options.measurement_weight.size() != 10 ||
-      options.process_weight.size() < state::kSize) {
-    throw std::invalid_argument(
-        "noise levels need the translational model's weights (10 measurement, 9 process)");
+  const int nx = EstimatorStateCount(options);
+  if (options.measurement_weight.size() != 10 || options.process_weight.size() != nx) {
+    throw std::invalid_argument("noise levels need the translational model's weights (10 "
+                                "measurement, " + std::to_string(nx) + " process)");
   }
   NoiseLevels levels;
   // The first entry of each level sets it (x for the horizontal ones).
   for (int i = 9; i >= 0; --i) {
     levels[kMeasurementLevel[i]] = 1.0 / std::sqrt(options.measurement_weight[i]);
   }
-  for (int i = state::kSize - 1; i >= 0; --i) {
+  for (int i = nx - 1; i >= 0; --i) {
     levels[kProcessLevel[i]] = 1.0 / std::sqrt(options.process_weight[i]);
   }
   return levels;
@@ -73,9 +78,9 @@ EstimatorOptions WithNoiseLevels(const EstimatorOptions& options,
   for (int i = 0; i < 10; ++i) {
     tuned.measurement_weight[i] = 1.0 / (levels[kMeasurementLevel[i]] * levels[kMeasurementLevel[i]]);
   }
-  tuned.process_weight.conservativeResize(std::max<Eigen::Index>(
-      state::kSize, options.process_weight.size()));
-  for (int i = 0; i < state::kSize; ++i) {
+  const int nx = EstimatorStateCount(options);
+  tuned.process_weight.resize(nx);
+  for (int i = 0; i < nx; ++i) {
     tuned.process_weight[i] = 1.0 / (levels[kProcessLevel[i]] * levels[kProcessLevel[i]]);
   }
   return tuned;

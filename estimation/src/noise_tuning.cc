@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <future>
+#include <memory>
 #include <limits>
 #include <stdexcept>
 
@@ -11,70 +14,282 @@
 #include <nlopt.hpp>
 
 #include "axis_kalman_likelihood.h"
+#include "tuning_samples.h"
 #include "proxima/models/constants.h"
 
 namespace proxima {
 namespace {
 
 using L = NoiseLevels;
+using Run = internal::TuningSamples::Run;
 constexpr int kN = NoiseLevels::kCount;
 // 99.9 % quantile of the chi-square with 10 degrees of freedom (a whole
 // measurement block [p, v, thrust, roll, pitch, yaw]).
 constexpr double kChiSquare10Quantile999 = 29.588;
-// A level closer than this to a bound (in ln) is on it.
+// A parameter closer than this to a bound (in ln) is on it.
 constexpr double kOnBound = 1e-3;
-// Finite-difference step of the Hessian, in ln(level): large enough that the
+// Finite-difference step of the Hessian, in ln: large enough that the
 // differences of weakly identified levels stand above rounding.
 constexpr double kHessianStep = 0.1;
+// Curvature of the negative log-likelihood in ln below which a direction
+// is flat: a 1-sigma factor beyond exp(1 / sqrt(0.01)) = e^10.
+constexpr double kFlatCurvature = 0.01;
 // Innovation check: the mean NIS of a channel outside [1/kNisFactor,
 // kNisFactor], or a lag-1 autocorrelation beyond kMaxAutocorrelation, is
 // inconsistent with the model.
 constexpr double kNisFactor = 2.0;
 constexpr double kMaxAutocorrelation = 0.5;
-// Curvature of the negative log-likelihood in ln(level) below which a
-// direction is flat: a 1-sigma factor beyond exp(1 / sqrt(0.01)) = e^10.
-constexpr double kFlatCurvature = 0.01;
+constexpr double kStartTimeConstant = 1.0;  // [s]
 
-std::string Printed(const char* format, double a, double b = 0.0) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof(buffer), format, a, b);
+std::string Printed(const char* format, double a) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, a);
   return buffer;
 }
 
 const char* const kChannelNames[6] = {"position x", "position y", "position z",
                                       "velocity x", "velocity y", "velocity z"};
 
-struct Optimum {
-  nlopt::result result = nlopt::FAILURE;
+// A parameter vector: ln of the fitted levels, then ln(tau) for Gauss-Markov.
+struct Parameterisation {
+  std::vector<int> levels;
+  bool time_constant = false;
+
+  NoiseLevels LevelsOf(const std::vector<double>& v, NoiseLevels base) const {
+    for (size_t j = 0; j < levels.size(); ++j) base[levels[j]] = std::exp(v[j]);
+    return base;
+  }
+  double TimeConstantOf(const std::vector<double>& v) const {
+    return time_constant ? std::exp(v.back()) : kStartTimeConstant;
+  }
+};
+
+// One force model's likelihood over its parameter vector.
+struct Candidate : Parameterisation {
+  ForceModel model = ForceModel::kRandomWalk;
+  std::vector<double> x, lower, upper;
+  // Negative log-likelihood over the likelihood's runs, or with `check`
+  // over every sample, filling the innovation check.
+  std::function<double(const std::vector<double>&, NoiseTuningResult* check)> cost;
+  double log_likelihood = -std::numeric_limits<double>::infinity();
+  int evaluations = 0;
   std::string failure;
 };
 
-Optimum Maximise(const std::function<double(const std::vector<double>&)>& negative_log_likelihood,
-                 const std::vector<double>& lower, const std::vector<double>& upper,
-                 int max_evaluations, std::vector<double>* x) {
-  nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(x->size()));
-  opt.set_lower_bounds(lower);
-  opt.set_upper_bounds(upper);
-  using Function = std::function<double(const std::vector<double>&)>;
-  opt.set_min_objective(
-      [](const std::vector<double>& v, std::vector<double>&, void* data) {
-        return (*static_cast<const Function*>(data))(v);
-      },
-      const_cast<Function*>(&negative_log_likelihood));
-  opt.set_xtol_abs(1e-3);  // 0.1 % of a level
-  opt.set_ftol_abs(1e-3);  // of the log-likelihood: far below its statistical spread
-  opt.set_initial_step(0.5);
-  opt.set_maxeval(max_evaluations);
-  Optimum optimum;
-  double value = 0.0;
-  try {
-    optimum.result = opt.optimize(*x, value);
-  } catch (const nlopt::roundoff_limited&) {
-    optimum.result = nlopt::ROUNDOFF_LIMITED;  // at the noise floor: keep x
-  } catch (const std::exception& e) {
-    optimum.failure = std::string("NLopt: ") + e.what();
+// The likelihood of a model with NA states per axis; `make(tau)` builds it.
+template <int NA, class MakeModel>
+Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples,
+                        const NoiseTuningOptions& options, const NoiseLevels& start,
+                        MakeModel make) {
+  Candidate c;
+  c.model = model;
+  for (int i = 0; i < kN; ++i) {
+    const bool rate = i == L::kForceRateProcessXy || i == L::kForceRateProcessZ;
+    if (!rate || NA == 4) c.levels.push_back(i);
   }
-  return optimum;
+  c.time_constant = model == ForceModel::kGaussMarkov;
+  const NoiseTuningBounds bounds = DefaultNoiseTuningBounds(options.mass);
+  for (int i : c.levels) {
+    c.lower.push_back(std::log(bounds.lower[i]));
+    c.upper.push_back(std::log(bounds.upper[i]));
+    c.x.push_back(std::clamp(std::log(start[i]), c.lower.back(), c.upper.back()));
+  }
+  if (c.time_constant) {
+    c.lower.push_back(std::log(bounds.min_time_constant));
+    c.upper.push_back(std::log(bounds.max_time_constant));
+    c.x.push_back(std::log(kStartTimeConstant));
+  }
+  auto likelihood = std::make_shared<internal::AxisKalmanLikelihood<NA>>(samples, options);
+  // The discretisation is redone only when tau changes.
+  auto discretised = std::make_shared<double>(std::nan(""));
+  const Parameterisation parameters = c;
+  c.cost = [likelihood, discretised, parameters, make, start, &samples](
+               const std::vector<double>& v, NoiseTuningResult* check) {
+    const double tau = parameters.TimeConstantOf(v);
+    if (tau != *discretised) {
+      if (!likelihood->SetModel(make(tau))) return std::numeric_limits<double>::max();
+      *discretised = tau;
+    }
+    const double ll = likelihood->LogLikelihood(
+        parameters.LevelsOf(v, start),
+        check ? samples.segments() : samples.likelihood_runs(), check);
+    return std::isfinite(ll) ? -ll : std::numeric_limits<double>::max();
+  };
+  return c;
+}
+
+// Maximises a candidate's likelihood from its start (NLopt BOBYQA), then
+// once more from there with a small trust region: BOBYQA's first run can
+// stop early in the flat valleys of weakly identified levels.
+void Maximise(int max_evaluations, Candidate* c) {
+  for (const double initial_step : {0.5, 0.05}) {
+    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(c->x.size()));
+    opt.set_lower_bounds(c->lower);
+    opt.set_upper_bounds(c->upper);
+    opt.set_min_objective(
+        [](const std::vector<double>& v, std::vector<double>&, void* data) {
+          Candidate* candidate = static_cast<Candidate*>(data);
+          ++candidate->evaluations;
+          return candidate->cost(v, nullptr);
+        },
+        c);
+    opt.set_xtol_abs(1e-3);  // 0.1 % of a level
+    opt.set_ftol_abs(1e-3);  // of the log-likelihood: far below its statistical spread
+    opt.set_initial_step(initial_step);
+    opt.set_maxeval(std::max(1, max_evaluations - c->evaluations));
+    double value = 0.0;
+    try {
+      const nlopt::result result = opt.optimize(c->x, value);
+      if (result < 0) c->failure = "NLopt failed (result " + std::to_string(result) + ")";
+    } catch (const nlopt::roundoff_limited&) {
+      // At the noise floor of the likelihood: keep the last point.
+    } catch (const std::exception& e) {
+      c->failure = std::string("NLopt: ") + e.what();
+    }
+    if (!c->failure.empty()) break;
+  }
+  const double best = c->cost(c->x, nullptr);
+  ++c->evaluations;
+  if (best == std::numeric_limits<double>::max()) {
+    if (c->failure.empty()) c->failure = "the likelihood could not be evaluated";
+  } else {
+    c->log_likelihood = -best;
+  }
+}
+
+// The inverse Hessian of the negative log-likelihood over the parameters
+// inside their bounds (central differences in ln), as log-sigmas and
+// correlations of the result's levels; flat directions give infinity.
+void Uncertainty(Candidate& c, NoiseTuningResult* result) {
+  const int n = static_cast<int>(c.x.size());
+  std::vector<int> free;
+  std::vector<int> on_bound(n, 0);
+  for (int j = 0; j < n; ++j) {
+    if (c.x[j] <= c.lower[j] + kOnBound) on_bound[j] = -1;
+    else if (c.x[j] >= c.upper[j] - kOnBound) on_bound[j] = 1;
+    else free.push_back(j);
+  }
+  const int nf = static_cast<int>(free.size());
+  const double best = -c.log_likelihood, h = kHessianStep;
+  auto shifted = [&](int a, double da, int b, double db) {
+    std::vector<double> v = c.x;
+    if (a >= 0) v[free[a]] += da;
+    if (b >= 0) v[free[b]] += db;
+    ++c.evaluations;
+    return c.cost(v, nullptr);
+  };
+  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(nf, nf);
+  std::vector<double> plus(nf), minus(nf);
+  for (int a = 0; a < nf; ++a) {
+    plus[a] = shifted(a, h, -1, 0.0);
+    minus[a] = shifted(a, -h, -1, 0.0);
+    hessian(a, a) = (plus[a] - 2.0 * best + minus[a]) / (h * h);
+  }
+  for (int a = 0; a < nf; ++a) {
+    for (int b = a + 1; b < nf; ++b) {
+      const double pp = shifted(a, h, b, h), mm = shifted(a, -h, b, -h);
+      hessian(a, b) = hessian(b, a) =
+          (pp + mm - plus[a] - minus[a] - plus[b] - minus[b] + 2.0 * best) / (2.0 * h * h);
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(hessian);
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(nf, nf);
+  std::vector<bool> flat(nf, false);
+  for (int e = 0; e < nf; ++e) {
+    const double curvature = eigen.eigenvalues()[e];
+    const Eigen::VectorXd direction = eigen.eigenvectors().col(e);
+    if (curvature > kFlatCurvature) {
+      covariance += direction * direction.transpose() / curvature;
+      continue;
+    }
+    for (int a = 0; a < nf; ++a) flat[a] = flat[a] || std::abs(direction[a]) > 0.1;
+  }
+  // Parameter j of the candidate is level c.levels[j], or tau (index kN here).
+  auto level_of = [&c](int j) { return j < static_cast<int>(c.levels.size()) ? c.levels[j] : kN; };
+  result->correlation = Eigen::MatrixXd::Constant(kN, kN, std::nan(""));
+  result->log_sigma.fill(std::nan(""));
+  result->on_bound.fill(0);
+  for (int j = 0; j < n; ++j) {
+    if (level_of(j) < kN) result->on_bound[level_of(j)] = on_bound[j];
+  }
+  for (int a = 0; a < nf; ++a) {
+    const int i = level_of(free[a]);
+    const double sigma = flat[a] ? std::numeric_limits<double>::infinity()
+                                 : std::sqrt(std::max(0.0, covariance(a, a)));
+    if (i == kN) {
+      result->time_constant_log_sigma = sigma;
+      continue;
+    }
+    result->log_sigma[i] = sigma;
+    for (int b = 0; b < nf; ++b) {
+      const int k = level_of(free[b]);
+      if (flat[a] || flat[b] || k == kN) continue;
+      result->correlation(i, k) = covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
+    }
+  }
+}
+
+// The findings of a fit as messages and notes; returns the worst status.
+NoiseTuningStatus Findings(const Candidate& c, const NoiseTuningOptions& options,
+                           NoiseTuningResult* r) {
+  NoiseTuningStatus status = NoiseTuningStatus::kOk;
+  auto raise = [&status](NoiseTuningStatus s) { status = std::max(status, s); };
+  const NoiseTuningBounds bounds = DefaultNoiseTuningBounds(options.mass);
+  const double max_log_sigma = std::log(options.identifiability_factor);
+  for (int i : c.levels) {
+    if (r->on_bound[i] != 0 || !(r->log_sigma[i] > max_log_sigma)) continue;
+    int partner = -1;
+    for (int k : c.levels) {
+      if (k == i || !std::isfinite(r->correlation(i, k))) continue;
+      if (partner < 0 || std::abs(r->correlation(i, k)) > std::abs(r->correlation(i, partner))) {
+        partner = k;
+      }
+    }
+    std::string message =
+        std::string(L::Name(i)) +
+        (std::isinf(r->log_sigma[i]) ? " not identifiable (the likelihood is flat along it)"
+                                     : " poorly identified (a factor " +
+                                           Printed("%.2g", std::exp(r->log_sigma[i])) +
+                                           " at 1 sigma)");
+    if (partner >= 0) {
+      message += "; correlated " + Printed("%+.2f", r->correlation(i, partner)) + " with " +
+                 L::Name(partner);
+    }
+    r->messages.push_back(message);
+    raise(NoiseTuningStatus::kPoorlyIdentified);
+  }
+  for (int i : c.levels) {
+    if (r->on_bound[i] == 0) continue;
+    const bool floor = r->on_bound[i] < 0;
+    const std::string message =
+        std::string(L::Name(i)) + " on its " + (floor ? "floor " : "ceiling ") +
+        Printed("%.3g ", floor ? bounds.lower[i] : bounds.upper[i]) + L::Unit(i) +
+        (floor ? ": the data say it is smaller; the floor keeps the estimator well posed"
+               : ": the data ask for more noise than is physical (units, outliers?)");
+    if (floor) {
+      r->notes.push_back(message);
+    } else {
+      r->messages.push_back(message);
+      raise(NoiseTuningStatus::kPoorlyIdentified);
+    }
+  }
+  for (int ch = 0; ch < 6; ++ch) {
+    const InnovationCheck& check = r->innovations[ch];
+    if (check.nis > kNisFactor || check.nis < 1.0 / kNisFactor) {
+      r->messages.push_back(std::string(kChannelNames[ch]) +
+                            " innovations have a normalised variance of " +
+                            Printed("%.2f", check.nis) + " (1 expected)");
+      raise(NoiseTuningStatus::kInconsistent);
+    }
+    if (std::abs(check.autocorrelation) > kMaxAutocorrelation) {
+      r->messages.push_back(std::string(kChannelNames[ch]) +
+                            " innovations are correlated (lag-1 " +
+                            Printed("%+.2f", check.autocorrelation) +
+                            "): the noise is not white, the levels are approximate");
+      raise(NoiseTuningStatus::kInconsistent);
+    }
+  }
+  return status;
 }
 
 }  // namespace
@@ -118,6 +333,8 @@ NoiseTuningBounds DefaultNoiseTuningBounds(double mass) {
   set(L::kVelocityProcessZ, 5e-5, 1.0);
   set(L::kForceProcessXy, 1e-4 * weight, weight);
   set(L::kForceProcessZ, 1e-4 * weight, weight);
+  set(L::kForceRateProcessXy, 1e-5 * weight, 10.0 * weight);
+  set(L::kForceRateProcessZ, 1e-5 * weight, 10.0 * weight);
   return b;
 }
 
@@ -154,14 +371,13 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   result.samples = static_cast<int>(times.size());
   result.levels = start;
   result.log_sigma.fill(std::nan(""));
-  const internal::AxisKalmanLikelihood likelihood(times, measurements, options);
-  const auto& runs = likelihood.likelihood_runs();
-  result.segments = static_cast<int>(likelihood.segments().size());
-  result.samples_used = likelihood.CountedSamples(runs);
-  auto finish = [&](NoiseTuningResult& r) {
-    r.solve_time =
+  const internal::TuningSamples samples(times, measurements, options);
+  result.segments = static_cast<int>(samples.segments().size());
+  result.samples_used = internal::TuningSamples::CountedSamples(samples.likelihood_runs());
+  auto finish = [&]() {
+    result.solve_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-    return r;
+    return result;
   };
   if (result.samples_used < options.min_samples) {
     result.messages.push_back("only " + std::to_string(result.samples_used) +
@@ -169,157 +385,72 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
                               Printed("%.1f", options.burn_in) +
                               " s of each segment); needs " +
                               std::to_string(options.min_samples));
-    return finish(result);
+    return finish();
   }
 
-  const NoiseTuningBounds bounds = DefaultNoiseTuningBounds(options.mass);
-  std::vector<double> lower(kN), upper(kN), x(kN);
-  for (int i = 0; i < kN; ++i) {
-    lower[i] = std::log(bounds.lower[i]);
-    upper[i] = std::log(bounds.upper[i]);
-    x[i] = std::clamp(std::log(start[i]), lower[i], upper[i]);
+  // One candidate per force model, the force rate's levels started from
+  // the force's (its noise per 0.1 s).
+  NoiseLevels first = start;
+  if (!(first[L::kForceRateProcessXy] > 0.0)) {
+    first[L::kForceRateProcessXy] = start[L::kForceProcessXy] / 0.1;
+    first[L::kForceRateProcessZ] = start[L::kForceProcessZ] / 0.1;
   }
-  auto levels_of = [](const std::vector<double>& v) {
-    NoiseLevels l;
-    for (int i = 0; i < kN; ++i) l[i] = std::exp(v[i]);
-    return l;
-  };
-  const std::function<double(const std::vector<double>&)> cost =
-      [&](const std::vector<double>& v) {
-        ++result.evaluations;
-        const double ll = likelihood.LogLikelihood(levels_of(v), runs);
-        return std::isfinite(ll) ? -ll : std::numeric_limits<double>::max();
-      };
-  result.initial_log_likelihood = -cost(x);
-  const Optimum optimum = Maximise(cost, lower, upper, options.max_evaluations, &x);
-  const double best = cost(x);
-  if (!optimum.failure.empty() ||
-      (optimum.result < 0 && optimum.result != nlopt::ROUNDOFF_LIMITED) ||
-      best == std::numeric_limits<double>::max()) {
-    result.messages.push_back(optimum.failure.empty() ? "the likelihood could not be maximised"
-                                                      : optimum.failure);
-    return finish(result);
-  }
-  result.levels = levels_of(x);
-  result.log_likelihood = -best;
-
-  // Uncertainty: the inverse Hessian of the negative log-likelihood over the
-  // levels inside their bounds (central differences in ln).
-  std::vector<int> free;
-  for (int i = 0; i < kN; ++i) {
-    if (x[i] <= lower[i] + kOnBound) result.on_bound[i] = -1;
-    else if (x[i] >= upper[i] - kOnBound) result.on_bound[i] = 1;
-    else free.push_back(i);
-  }
-  const int nf = static_cast<int>(free.size());
-  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(nf, nf);
-  auto shifted = [&](int a, double da, int b, double db) {
-    std::vector<double> v = x;
-    if (a >= 0) v[free[a]] += da;
-    if (b >= 0) v[free[b]] += db;
-    return cost(v);
-  };
-  const double h = kHessianStep;
-  std::vector<double> plus(nf), minus(nf);
-  for (int a = 0; a < nf; ++a) {
-    plus[a] = shifted(a, h, -1, 0.0);
-    minus[a] = shifted(a, -h, -1, 0.0);
-    hessian(a, a) = (plus[a] - 2.0 * best + minus[a]) / (h * h);
-  }
-  for (int a = 0; a < nf; ++a) {
-    for (int b = a + 1; b < nf; ++b) {
-      const double pp = shifted(a, h, b, h), mm = shifted(a, -h, b, -h);
-      hessian(a, b) = hessian(b, a) =
-          (pp + mm - plus[a] - minus[a] - plus[b] - minus[b] + 2.0 * best) / (2.0 * h * h);
-    }
-  }
-  // Covariance = H^-1 on the directions the data fix; a level with weight in
-  // a flat direction (curvature below kFlatCurvature) is not identifiable.
-  result.correlation = Eigen::MatrixXd::Constant(kN, kN, std::nan(""));
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(hessian);
-  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(nf, nf);
-  std::vector<bool> flat(nf, false);
-  for (int e = 0; e < nf; ++e) {
-    const double curvature = eigen.eigenvalues()[e];
-    const Eigen::VectorXd direction = eigen.eigenvectors().col(e);
-    if (curvature > kFlatCurvature) {
-      covariance += direction * direction.transpose() / curvature;
-      continue;
-    }
-    for (int a = 0; a < nf; ++a) flat[a] = flat[a] || std::abs(direction[a]) > 0.1;
-  }
-  for (int a = 0; a < nf; ++a) {
-    result.log_sigma[free[a]] = flat[a] ? std::numeric_limits<double>::infinity()
-                                        : std::sqrt(std::max(0.0, covariance(a, a)));
-    for (int b = 0; b < nf; ++b) {
-      if (flat[a] || flat[b]) continue;
-      result.correlation(free[a], free[b]) =
-          covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
-    }
-  }
-
-  // Findings, worst status last.
-  NoiseTuningStatus status = NoiseTuningStatus::kOk;
-  auto raise = [&status](NoiseTuningStatus s) { status = std::max(status, s); };
-  const double max_log_sigma = std::log(options.identifiability_factor);
-  for (int a = 0; a < nf; ++a) {
-    const int i = free[a];
-    if (!(result.log_sigma[i] > max_log_sigma)) continue;
-    int partner = -1;
-    for (int b = 0; b < nf; ++b) {
-      if (b != a && (partner < 0 || std::abs(result.correlation(i, free[b])) >
-                                        std::abs(result.correlation(i, partner)))) {
-        partner = free[b];
-      }
-    }
-    std::string message =
-        std::string(L::Name(i)) +
-        (std::isinf(result.log_sigma[i])
-             ? " not identifiable (the likelihood is flat along it)"
-             : " poorly identified (a factor " +
-                   Printed("%.2g", std::exp(result.log_sigma[i])) + " at 1 sigma)");
-    if (partner >= 0 && std::isfinite(result.correlation(i, partner))) {
-      message += "; correlated " + Printed("%+.2f", result.correlation(i, partner)) +
-                 " with " + L::Name(partner);
-    }
-    result.messages.push_back(message);
-    raise(NoiseTuningStatus::kPoorlyIdentified);
-  }
-  for (int i = 0; i < kN; ++i) {
-    if (result.on_bound[i] == 0) continue;
-    const bool floor = result.on_bound[i] < 0;
-    const std::string message =
-        std::string(L::Name(i)) + " on its " + (floor ? "floor " : "ceiling ") +
-        Printed("%.3g ", floor ? bounds.lower[i] : bounds.upper[i]) + L::Unit(i) +
-        (floor ? ": the data say it is smaller; the floor keeps the estimator well posed"
-               : ": the data ask for more noise than is physical (units, outliers?)");
-    if (floor) {
-      result.notes.push_back(message);
+  std::vector<Candidate> candidates;
+  for (const ForceModel model : options.force_models) {
+    if (model == ForceModel::kForceRate) {
+      candidates.push_back(MakeCandidate<4>(model, samples, options, first,
+                                            [](double) { return ForceRateModel(); }));
+    } else if (model == ForceModel::kGaussMarkov) {
+      candidates.push_back(MakeCandidate<3>(model, samples, options, first, [](double tau) {
+        return GaussMarkovForceModel{tau};
+      }));
     } else {
-      result.messages.push_back(message);
-      raise(NoiseTuningStatus::kPoorlyIdentified);
+      candidates.push_back(MakeCandidate<3>(model, samples, options, first,
+                                            [](double) { return TranslationalModel(); }));
     }
   }
-  // The innovation check over every sample.
-  likelihood.LogLikelihood(result.levels, likelihood.segments(), &result);
-  for (int c = 0; c < 6; ++c) {
-    const InnovationCheck& check = result.innovations[c];
-    if (check.nis > kNisFactor || check.nis < 1.0 / kNisFactor) {
-      result.messages.push_back(std::string(kChannelNames[c]) +
-                                " innovations have a normalised variance of " +
-                                Printed("%.2f", check.nis) + " (1 expected)");
-      raise(NoiseTuningStatus::kInconsistent);
+  result.initial_log_likelihood = -candidates.front().cost(candidates.front().x, nullptr);
+  if (options.parallel && candidates.size() > 1) {
+    std::vector<std::future<void>> fits;
+    for (Candidate& c : candidates) {
+      fits.push_back(std::async(std::launch::async,
+                                [&c, &options] { Maximise(options.max_evaluations, &c); }));
     }
-    if (std::abs(check.autocorrelation) > kMaxAutocorrelation) {
-      result.messages.push_back(std::string(kChannelNames[c]) +
-                                " innovations are correlated (lag-1 " +
-                                Printed("%+.2f", check.autocorrelation) +
-                                "): the noise is not white, the levels are approximate");
-      raise(NoiseTuningStatus::kInconsistent);
+    for (auto& f : fits) f.get();
+  } else {
+    for (Candidate& c : candidates) Maximise(options.max_evaluations, &c);
+  }
+
+  // The lowest BIC wins.
+  const double log_n = std::log(static_cast<double>(result.samples_used));
+  Candidate* chosen = nullptr;
+  for (Candidate& c : candidates) {
+    ForceModelFit fit;
+    fit.model = c.model;
+    fit.fitted = c.failure.empty();
+    fit.log_likelihood = c.log_likelihood;
+    fit.parameters = static_cast<int>(c.x.size());
+    fit.bic = -2.0 * c.log_likelihood + fit.parameters * log_n;
+    result.fits.push_back(fit);
+    result.evaluations += c.evaluations;
+    if (fit.fitted && (!chosen || fit.bic < result.fits[chosen - candidates.data()].bic)) {
+      chosen = &c;
     }
   }
-  result.status = status;
-  return finish(result);
+  if (!chosen) {
+    result.messages.push_back(candidates.front().failure);
+    return finish();
+  }
+  result.force_model = chosen->model;
+  result.force_time_constant = chosen->TimeConstantOf(chosen->x);
+  result.levels = chosen->LevelsOf(chosen->x, first);
+  result.log_likelihood = chosen->log_likelihood;
+  const int evaluations_before = chosen->evaluations;
+  Uncertainty(*chosen, &result);
+  result.evaluations += chosen->evaluations - evaluations_before;
+  chosen->cost(chosen->x, &result);  // the innovation check over every sample
+  result.status = Findings(*chosen, options, &result);
+  return finish();
 }
 
 EstimatorOptions TunedEstimatorOptions(const EstimatorOptions& base,
@@ -327,7 +458,9 @@ EstimatorOptions TunedEstimatorOptions(const EstimatorOptions& base,
   if (!result.usable()) {
     throw std::invalid_argument("the noise tuning failed: its levels are not usable");
   }
-  EstimatorOptions tuned = WithNoiseLevels(base, result.levels);
+  EstimatorOptions with_model = WithForceModel(base, result.force_model);
+  with_model.force_time_constant = result.force_time_constant;
+  EstimatorOptions tuned = WithNoiseLevels(with_model, result.levels);
   tuned.loss = RobustLoss::kHuber;
   tuned.loss_scale = std::sqrt(kChiSquare10Quantile999);
   return tuned;

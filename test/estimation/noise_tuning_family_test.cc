@@ -66,7 +66,7 @@ TEST_P(TunerFamily, RecoversTheNoiseLevelsItCallsIdentified) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Flights, TunerFamily, ::testing::ValuesIn(EstimationFamily()),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& flight) { return flight.param.name; });
 
 // Medians over the family, as a user meets them: the auto-tuned MHE within
 // 10 % of the MHE given the true levels, below every preset, and at most

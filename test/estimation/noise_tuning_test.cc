@@ -10,6 +10,8 @@
 
 #include "proxima/estimation/moving_horizon_estimator.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/integrators.h"
+#include "proxima/models/translational_model.h"
 
 namespace proxima {
 namespace {
@@ -38,44 +40,65 @@ NoiseLevels TrueLevels() {
   return l;
 }
 
-// x = [p, v, F] per axis driven by the true inputs, with the estimators'
-// process noise per interval; measured inputs and states carry white noise.
-Data Draw(const NoiseLevels& l, double duration, double dt, unsigned seed) {
+// How the drawn force evolves (besides its random walk of the levels).
+struct ForceDynamics {
+  ForceModel model = ForceModel::kRandomWalk;
+  double time_constant = 1.0;  // Gauss-Markov [s]
+};
+
+// The state [p, v, F] (and dF) stepped by the force model's own discrete
+// map from the true inputs, with the estimators' process noise per interval
+// (levels by state: the force rate's from the last three); measured inputs
+// and states carry white noise.
+template <class Model>
+Data DrawWith(const Model& model, const NoiseLevels& l, double duration, double dt,
+              unsigned seed) {
+  constexpr int nx = Model::kNumStates;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
+  const DiscreteDynamics<Model> dynamics(IntegratorKind::kGaussLegendre4,
+                                         IntegratorOptions::WithSteps(2), model);
+  const auto parameters = MakeModelParameters(kMass);
+  EstimatorOptions levels = WithNoiseLevels(
+      WithForceModel(DefaultEstimatorOptions(kMass),
+                     nx == 12 ? ForceModel::kForceRate : ForceModel::kRandomWalk),
+      l);
+  const Eigen::VectorXd process_sigma = levels.process_weight.cwiseInverse().cwiseSqrt();
+  Eigen::Matrix<double, nx, 1> x = Eigen::Matrix<double, nx, 1>::Zero(), next;
+  x.template segment<3>(state::kForce) << 0.3, -0.2, 0.5;
   Data d;
-  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
-                  f(0.3, -0.2, 0.5);
   const int steps = static_cast<int>(duration / dt);
   for (int k = 0; k < steps; ++k) {
     const double t = k * dt;
     // Varied thrust and attitude, so that their noise is told apart from
     // the velocity's.
-    const double thrust = kMass * kGravity * (1.0 + 0.25 * std::sin(0.7 * t));
-    const double roll = 0.3 * std::sin(0.9 * t), pitch = 0.3 * std::sin(0.5 * t + 1.0),
-                 yaw = 0.5 * std::sin(0.2 * t);
+    const double u[4] = {kMass * kGravity * (1.0 + 0.25 * std::sin(0.7 * t)),
+                         0.3 * std::sin(0.9 * t), 0.3 * std::sin(0.5 * t + 1.0),
+                         0.5 * std::sin(0.2 * t)};
     TuningMeasurement y;
-    y << p + Eigen::Vector3d(l[L::kPositionXy] * n(rng), l[L::kPositionXy] * n(rng),
-                             l[L::kPositionZ] * n(rng)),
-        v + Eigen::Vector3d(l[L::kVelocityXy] * n(rng), l[L::kVelocityXy] * n(rng),
-                            l[L::kVelocityZ] * n(rng)),
-        thrust + l[L::kThrust] * n(rng), roll + l[L::kAttitude] * n(rng),
-        pitch + l[L::kAttitude] * n(rng), yaw + l[L::kAttitude] * n(rng);
+    for (int i = 0; i < 3; ++i) {
+      y[i] = x[i] + l[i == 2 ? L::kPositionZ : L::kPositionXy] * n(rng);
+      y[3 + i] = x[3 + i] + l[i == 2 ? L::kVelocityZ : L::kVelocityXy] * n(rng);
+    }
+    y[6] = u[0] + l[L::kThrust] * n(rng);
+    for (int i = 1; i < 4; ++i) y[6 + i] = u[i] + l[L::kAttitude] * n(rng);
     d.t.push_back(t);
     d.y.push_back(y);
-    const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch),
-                 sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
-    const Eigen::Vector3d body_z(cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr);
-    const Eigen::Vector3d a = (thrust * body_z + f) / kMass - Eigen::Vector3d(0, 0, kGravity);
-    p += v * dt + 0.5 * a * dt * dt;
-    v += a * dt;
-    for (int i = 0; i < 3; ++i) {
-      p[i] += l[L::kPositionProcess] * n(rng);
-      v[i] += (i == 2 ? l[L::kVelocityProcessZ] : l[L::kVelocityProcessXy]) * n(rng);
-      f[i] += (i == 2 ? l[L::kForceProcessZ] : l[L::kForceProcessXy]) * n(rng);
-    }
+    EXPECT_TRUE(dynamics.Step(x.data(), u, parameters.data(), dt, next.data()));
+    for (int i = 0; i < nx; ++i) x[i] = next[i] + process_sigma[i] * n(rng);
   }
   return d;
+}
+
+Data Draw(const NoiseLevels& l, double duration, double dt, unsigned seed,
+          ForceDynamics force = {}) {
+  if (force.model == ForceModel::kForceRate) {
+    return DrawWith(ForceRateModel(), l, duration, dt, seed);
+  }
+  if (force.model == ForceModel::kGaussMarkov) {
+    return DrawWith(GaussMarkovForceModel{force.time_constant}, l, duration, dt, seed);
+  }
+  return DrawWith(TranslationalModel(), l, duration, dt, seed);
 }
 
 NoiseTuningOptions Options() {
@@ -119,10 +142,55 @@ TEST(NoiseTuning, FindsTheLevelsOfItsOwnModelWithinItsUncertainty) {
         << m;
   }
 
-  // The maximum: started at the truth, it ends where it ended from the preset.
-  const NoiseTuningResult from_truth = TuneNoiseLevels(d.t, d.y, truth, Options());
+  // The data's own force model wins the comparison by BIC.
+  EXPECT_EQ(r.force_model, ForceModel::kRandomWalk);
+  ASSERT_EQ(r.fits.size(), 3u);
+  for (const ForceModelFit& fit : r.fits) EXPECT_TRUE(fit.fitted);
+
+  // The maximum: started at the truth, it ends where it ended from the
+  // preset, within a likelihood unit (a chi-square with 11 degrees of
+  // freedom spreads by tens).
+  NoiseTuningOptions random_walk = Options();
+  random_walk.force_models = {ForceModel::kRandomWalk};
+  const NoiseTuningResult from_truth = TuneNoiseLevels(d.t, d.y, truth, random_walk);
   EXPECT_LE(from_truth.initial_log_likelihood, from_truth.log_likelihood + 1e-6);
-  EXPECT_NEAR(from_truth.log_likelihood, r.log_likelihood, 0.5);
+  EXPECT_NEAR(from_truth.log_likelihood, r.fits[0].log_likelihood, 1.0);
+}
+
+TEST(NoiseTuning, ChoosesTheForceRateForASmoothForce) {
+  NoiseLevels truth = TrueLevels();
+  truth[L::kForceProcessXy] = truth[L::kForceProcessZ] = 2e-3;  // little jump,
+  truth[L::kForceRateProcessXy] = 0.3;                         // much drift
+  truth[L::kForceRateProcessZ] = 0.2;
+  const Data d = Draw(truth, 120.0, 0.01, 11, {ForceModel::kForceRate});
+  const NoiseTuningResult r =
+      TuneNoiseLevels(d.t, d.y, NoiseLevelsOf(DefaultEstimatorOptions(kMass)), Options());
+  ASSERT_TRUE(r.usable());
+  EXPECT_EQ(r.force_model, ForceModel::kForceRate);
+  for (int i : {L::kForceRateProcessXy, L::kForceRateProcessZ}) {
+    EXPECT_NEAR(std::log(r.levels[i] / truth[i]), 0.0, std::log(1.5)) << L::Name(i);
+  }
+  // The tuned options carry the model's 12 states.
+  const EstimatorOptions o = TunedEstimatorOptions(DefaultEstimatorOptions(kMass), r);
+  EXPECT_EQ(o.force_model, ForceModel::kForceRate);
+  EXPECT_EQ(o.process_weight.size(), 12);
+}
+
+TEST(NoiseTuning, ChoosesGaussMarkovAndFindsItsTimeConstant) {
+  NoiseLevels truth = TrueLevels();
+  truth[L::kForceProcessXy] = 0.08;
+  truth[L::kForceProcessZ] = 0.06;
+  const double tau = 0.4;
+  const Data d = Draw(truth, 120.0, 0.01, 12, {ForceModel::kGaussMarkov, tau});
+  const NoiseTuningResult r =
+      TuneNoiseLevels(d.t, d.y, NoiseLevelsOf(DefaultEstimatorOptions(kMass)), Options());
+  ASSERT_TRUE(r.usable());
+  EXPECT_EQ(r.force_model, ForceModel::kGaussMarkov);
+  const double error = std::log(r.force_time_constant / tau);
+  EXPECT_LT(std::abs(error), 4.0 * r.time_constant_log_sigma) << r.force_time_constant;
+  EXPECT_LT(std::abs(error), std::log(1.5)) << r.force_time_constant;
+  EXPECT_DOUBLE_EQ(TunedEstimatorOptions(DefaultEstimatorOptions(kMass), r).force_time_constant,
+                   r.force_time_constant);
 }
 
 TEST(NoiseTuning, LongLogsAreSampledInChunksSpreadOverTheLog) {
@@ -207,7 +275,20 @@ TEST(NoiseTuning, BadInputIsRefused) {
 TEST(NoiseLevels, RoundTripThroughTheWeights) {
   const EstimatorOptions o = WithNoiseLevels(DefaultEstimatorOptions(), TrueLevels());
   const NoiseLevels back = NoiseLevelsOf(o);
-  for (int i = 0; i < L::kCount; ++i) EXPECT_NEAR(back[i] / TrueLevels()[i], 1.0, 1e-12);
+  for (int i = 0; i < L::kForceRateProcessXy; ++i) {
+    EXPECT_NEAR(back[i] / TrueLevels()[i], 1.0, 1e-12) << L::Name(i);
+  }
+  EXPECT_EQ(back[L::kForceRateProcessXy], 0.0);  // the random walk has no force rate
+  // With a force rate, its levels are the process weights' last three.
+  NoiseLevels rate = TrueLevels();
+  rate[L::kForceRateProcessXy] = 2.0;
+  rate[L::kForceRateProcessZ] = 3.0;
+  const EstimatorOptions r =
+      WithNoiseLevels(WithForceModel(DefaultEstimatorOptions(), ForceModel::kForceRate), rate);
+  ASSERT_EQ(r.process_weight.size(), 12);
+  EXPECT_DOUBLE_EQ(r.process_weight[9], 0.25);
+  EXPECT_DOUBLE_EQ(r.process_weight[11], 1.0 / 9.0);
+  EXPECT_DOUBLE_EQ(NoiseLevelsOf(r)[L::kForceRateProcessZ], 3.0);
   EXPECT_DOUBLE_EQ(o.measurement_weight[2], 1.0 / (3e-3 * 3e-3));  // z position
   EXPECT_DOUBLE_EQ(o.process_weight[8], 1.0 / (0.02 * 0.02));      // z force
 }

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -44,22 +45,36 @@ struct FamilyFlight {
 // gtest prints a flight by its name.
 inline void PrintTo(const FamilyFlight& f, std::ostream* os) { *os << f.name; }
 
+inline FamilyFlight Flight(std::string name, double mass, double rate, double position_noise,
+                           double velocity_noise, double thrust_noise) {
+  FamilyFlight f;
+  f.name = std::move(name);
+  f.mass = mass;
+  f.rate = rate;
+  f.position_noise = position_noise;
+  f.velocity_noise = velocity_noise;
+  f.thrust_noise = thrust_noise;
+  return f;
+}
+
 inline std::vector<FamilyFlight> EstimationFamily() {
   std::vector<FamilyFlight> family(8);
-  family[0] = {"f450_step", 1.4, 100, 2e-4, 5e-3, -1, {1.0, 0.0, -1.0}};
-  family[1] = {"light_sines", 0.5, 200, 1e-4, 2e-3, 0.05};
+  family[0] = Flight("f450_step", 1.4, 100, 2e-4, 5e-3, -1);
+  family[0].step = {1.0, 0.0, -1.0};
+  family[1] = Flight("light_sines", 0.5, 200, 1e-4, 2e-3, 0.05);
   family[1].sinusoids = {{{0.3, 0.0, 0.0}, 0.5}, {{0.0, 0.15, 0.0}, 1.0}, {{0.0, 0.0, 0.2}, 2.0}};
-  family[2] = {"heavy_turbulence", 3.0, 50, 2e-3, 2e-2, -1};
+  family[2] = Flight("heavy_turbulence", 3.0, 50, 2e-3, 2e-2, -1);
   family[2].turbulence = {2.0, 2.0, 1.0};
-  family[3] = {"fast_noisy", 1.0, 400, 5e-3, 5e-2, 0.2};
+  family[3] = Flight("fast_noisy", 1.0, 400, 5e-3, 5e-2, 0.2);
   family[3].sinusoids = {{{0.5, 0.0, 0.0}, 3.0}, {{0.0, 1.0, 0.0}, 0.1}};
-  family[4] = {"ceiling_6cm", 1.4, 100, 1e-3, 1e-2, -1};
+  family[4] = Flight("ceiling_6cm", 1.4, 100, 1e-3, 1e-2, -1);
   family[4].ceiling_distance = 0.06;
-  family[5] = {"mid_turbulence", 2.3, 250, 5e-4, 5e-3, -1};
+  family[5] = Flight("mid_turbulence", 2.3, 250, 5e-4, 5e-3, -1);
   family[5].turbulence = {1.0, 1.0, 1.0};
-  family[6] = {"small_steps", 0.8, 100, 3e-4, 3e-3, 0.04, {0.5, -0.3, 0.4}};
+  family[6] = Flight("small_steps", 0.8, 100, 3e-4, 3e-3, 0.04);
+  family[6].step = {0.5, -0.3, 0.4};
   family[6].sinusoids = {{{0.2, 0.2, 0.0}, 1.0}};
-  family[7] = {"slow_sines", 1.4, 50, 3e-3, 1e-2, -1};
+  family[7] = Flight("slow_sines", 1.4, 50, 3e-3, 1e-2, -1);
   family[7].sinusoids = {{{1.0, 0.0, 0.0}, 1.0}, {{0.0, 0.0, 1.5}, 0.1}};
   return family;
 }

@@ -14,9 +14,12 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   tuning.linear_drag = options.linear_drag;
   tuning.dt = options.base.dt;
   tuning.max_gap = options.base.max_gap;
+  tuning.integrator = options.base.integrator;
+  tuning.integrator_steps = options.base.integrator_steps;
   std::string error;
   if (!(options.rate >= 0.0)) throw std::invalid_argument("tuning rate must be >= 0 Hz");
-  if (!options.base.IsValid(9, 10, &error) || !tuning.IsValid(&error)) {
+  if (!options.base.IsValid(EstimatorStateCount(options.base), 10, &error) ||
+      !tuning.IsValid(&error)) {
     throw std::invalid_argument(error);
   }
   const internal::LogSamples samples(log, options.rate);

@@ -104,9 +104,9 @@ struct EstimatorOptions {
 /// States of the translational model with the options' force model: 9 or 12.
 int EstimatorStateCount(const EstimatorOptions& options);
 
-/// The options with another force model: state vectors resized (the force
-/// rate's process weight from the force's: a rate of its noise per second,
-/// its arrival weight of the force's per second, unbounded).
+/// The options with another force model: state vectors resized (a force
+/// rate's noise per interval is the force's noise per 0.1 s, its initial
+/// uncertainty the force's per second, and it is unbounded).
 EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model);
 
 /// The integrator options of an estimator (its steps per interval).

@@ -26,6 +26,8 @@ struct NoiseLevels {
     kVelocityProcessZ,   ///< velocity process noise, z [m/s]
     kForceProcessXy,     ///< force random walk, x and y [N]
     kForceProcessZ,      ///< force random walk, z [N]
+    kForceRateProcessXy,  ///< force-rate random walk (ForceRateModel), x and y [N/s]
+    kForceRateProcessZ,   ///< force-rate random walk, z [N/s]
     kCount,
   };
   std::array<double, kCount> sigma{};
@@ -33,18 +35,20 @@ struct NoiseLevels {
   double& operator[](int level) { return sigma[level]; }
   double operator[](int level) const { return sigma[level]; }
 
-  /// "position_xy", ..., "force_process_z".
+  /// "position_xy", ..., "force_rate_process_z".
   static const char* Name(int level);
-  /// "m", "m/s", "N" or "rad".
+  /// "m", "m/s", "N", "N/s" or "rad".
   static const char* Unit(int level);
 };
 
 /// The levels that the options' measurement and process weights of the
-/// translational model encode (horizontal levels from the x entries).
+/// translational model encode (horizontal levels from the x entries; the
+/// force-rate levels 0 unless the force model has them).
 NoiseLevels NoiseLevelsOf(const EstimatorOptions& options);
 
 /// The options with their measurement and process weights set from the
-/// levels (weight = 1 / sigma^2); everything else is kept.
+/// levels (weight = 1 / sigma^2; the force-rate levels where the force
+/// model has a force rate); everything else is kept.
 EstimatorOptions WithNoiseLevels(const EstimatorOptions& options,
                                  const NoiseLevels& levels);
 

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "proxima/estimation/noise_levels.h"
+#include "proxima/models/integrators.h"
 
 namespace proxima {
 
@@ -20,19 +21,28 @@ struct NoiseTuningOptions {
   double mass = 0.0;         ///< vehicle mass [kg], required
   double linear_drag = 0.0;  ///< [N s/m]
   double dt = 0.01;          ///< nominal interval of the process levels [s]
+  /// The estimators' discretisation, which the likelihood's filter shares.
+  IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
+  int integrator_steps = 2;
+  /// The force models fitted; the one with the lowest Bayesian information
+  /// criterion is chosen (one model: that one).
+  std::vector<ForceModel> force_models = {ForceModel::kRandomWalk, ForceModel::kForceRate,
+                                          ForceModel::kGaussMarkov};
   /// Samples further apart than this start a new segment (as the estimator
   /// resets there) [s].
   double max_gap = 0.25;
   /// The likelihood uses at most this many samples, in chunks of
   /// chunk_duration spread evenly over the log (all of a shorter log); the
   /// innovation check always uses every sample.
-  int max_samples = 20000;
-  double chunk_duration = 20.0;  ///< [s]
+  int max_samples = 15000;
+  double chunk_duration = 15.0;  ///< [s]
   /// Innovations of the first burn_in seconds of a segment are not counted
   /// (the filter starts from a diffuse force) [s].
   double burn_in = 0.5;
   /// Fewer counted samples than this: the fit fails (status kFailed).
   int min_samples = 300;
+  /// Fit the force models in parallel threads, one per model.
+  bool parallel = true;
   /// Likelihood evaluations the optimiser may take; the search box of the
   /// levels is DefaultNoiseTuningBounds.
   int max_evaluations = 3000;
@@ -49,6 +59,8 @@ struct NoiseTuningOptions {
 struct NoiseTuningBounds {
   NoiseLevels lower;
   NoiseLevels upper;
+  double min_time_constant = 0.02;   ///< Gauss-Markov tau [s]
+  double max_time_constant = 100.0;  ///< [s]
 };
 NoiseTuningBounds DefaultNoiseTuningBounds(double mass);
 
@@ -73,6 +85,16 @@ struct InnovationCheck {
   double autocorrelation = 0.0;
 };
 
+/// One force model's maximum of the likelihood.
+struct ForceModelFit {
+  ForceModel model = ForceModel::kRandomWalk;
+  bool fitted = false;         ///< false if its optimisation failed
+  double log_likelihood = 0.0;
+  int parameters = 0;          ///< levels (and tau) fitted
+  /// Bayesian information criterion -2 ln L + k ln(samples used): lower is better.
+  double bic = 0.0;
+};
+
 struct NoiseTuningResult {
   NoiseTuningStatus status = NoiseTuningStatus::kFailed;
   /// One line per finding (what is poorly identified or inconsistent, why
@@ -80,20 +102,28 @@ struct NoiseTuningResult {
   std::vector<std::string> messages;
   /// Information that does not lower the status (a level on its floor).
   std::vector<std::string> notes;
-  NoiseLevels levels;  ///< the maximum-likelihood levels
+  /// The chosen force model (lowest BIC) and, for Gauss-Markov, its tau [s].
+  ForceModel force_model = ForceModel::kRandomWalk;
+  double force_time_constant = 1.0;
+  /// Every model tried, in the order of NoiseTuningOptions::force_models.
+  std::vector<ForceModelFit> fits;
+  NoiseLevels levels;  ///< the maximum-likelihood levels of the chosen model
   /// Standard deviation of ln(level) from the inverse Hessian of the
-  /// negative log-likelihood (a 1-sigma factor exp(.)); NaN on a bound.
+  /// negative log-likelihood (a 1-sigma factor exp(.)); NaN on a bound or
+  /// not fitted (the force-rate levels of a model without a force rate).
   std::array<double, NoiseLevels::kCount> log_sigma{};
+  double time_constant_log_sigma = 0.0;  ///< of ln(tau), Gauss-Markov only
   /// Per level: -1 on its floor, +1 on its ceiling, 0 inside.
   std::array<int, NoiseLevels::kCount> on_bound{};
-  /// Correlation of the ln(levels) (NaN rows and columns for those on a bound).
+  /// Correlation of the ln(levels) (NaN rows and columns for those on a
+  /// bound or not fitted).
   Eigen::MatrixXd correlation;
   double log_likelihood = 0.0;          ///< at the levels, of the counted samples
   double initial_log_likelihood = 0.0;  ///< at the starting levels
   int samples = 0;         ///< samples given
   int samples_used = 0;    ///< innovations counted in the likelihood
   int segments = 0;        ///< gap-free segments of the log
-  int evaluations = 0;     ///< likelihood evaluations
+  int evaluations = 0;     ///< likelihood evaluations, every model
   /// Innovation check over every sample (position x, y, z, velocity x, y, z).
   std::array<InnovationCheck, 6> innovations{};
   /// Share of samples whose normalised innovation squared (6 channels) is
@@ -104,22 +134,24 @@ struct NoiseTuningResult {
   bool usable() const { return status != NoiseTuningStatus::kFailed; }
 };
 
-/// Fits the noise levels of the translational model to a log by maximum
-/// likelihood of a Kalman filter's innovations, over log-levels within the
-/// bounds (NLopt BOBYQA). The filter is the EKF of the estimators with its
-/// thrust and attitude noise projected onto the velocity per axis (the
-/// small cross-axis terms of a tilted vehicle neglected), so one likelihood
-/// costs a few tenths of a microsecond per sample. `start` is the first
-/// guess (e.g. a preset's levels). Times must increase; the caller picks
-/// the samples (the estimator's rate).
+/// Fits the noise levels of the translational model, and its force model,
+/// to a log by maximum likelihood of a Kalman filter's innovations, over
+/// log-levels within the bounds (NLopt BOBYQA), one fit per force model,
+/// the lowest BIC chosen. The filter is the EKF of the estimators with the
+/// same discretisation, its thrust and attitude noise projected onto the
+/// velocity per axis (the small cross-axis terms of a tilted vehicle
+/// neglected), so one likelihood costs a few tenths of a microsecond per
+/// sample. `start` is the first guess (e.g. a preset's levels). Times must
+/// increase; the caller picks the samples (the estimator's rate).
 NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
                                   const std::vector<TuningMeasurement>& measurements,
                                   const NoiseLevels& start,
                                   const NoiseTuningOptions& options);
 
 /// The tuned estimator options: `base` (window, bounds, solver...) with
-/// the result's levels, and the robust loss (Huber) at the 99.9 % quantile
-/// of the chi-square of a measurement block under those levels.
+/// the result's force model and levels, and the robust loss (Huber) at the
+/// 99.9 % quantile of the chi-square of a measurement block under those
+/// levels.
 EstimatorOptions TunedEstimatorOptions(const EstimatorOptions& base,
                                        const NoiseTuningResult& result);
 

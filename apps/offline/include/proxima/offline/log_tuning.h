@@ -17,8 +17,9 @@ struct LogTuningOptions {
   /// The estimator's rate: the samples tuned on are those the estimator
   /// will see (LogEstimationOptions::rate) [Hz].
   double rate = 100.0;
-  /// Likelihood settings; its mass, drag, dt and max_gap are taken from
-  /// the fields above and from `base`.
+  /// Likelihood settings (force_models: the models to choose from); its
+  /// mass, drag, dt, max_gap and integrator are taken from the fields above
+  /// and from `base`.
   NoiseTuningOptions tuning;
 };
 

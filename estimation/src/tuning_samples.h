@@ -1,0 +1,54 @@
+#ifndef PROXIMA_ESTIMATION_SRC_TUNING_SAMPLES_H_
+#define PROXIMA_ESTIMATION_SRC_TUNING_SAMPLES_H_
+
+#include <array>
+#include <vector>
+
+#include "proxima/estimation/noise_tuning.h"
+
+namespace proxima::internal {
+
+/// What the tuner's likelihood needs of a log, computed once: per sample the
+/// measured position and velocity, the known acceleration of the measured
+/// thrust and attitude, and how the thrust and attitude noise reach each
+/// axis's acceleration (the EKF's G Sigma_u G^T per axis, the cross-axis
+/// terms dropped); the gap-free segments and the runs the likelihood uses.
+class TuningSamples {
+ public:
+  struct Sample {
+    double time;
+    std::array<double, 3> position, velocity;
+    std::array<double, 3> acceleration;  // thrust and gravity [m/s^2]
+    // Variance of the acceleration per unit thrust and attitude variance.
+    std::array<double, 3> thrust_gain, attitude_gain;
+  };
+  /// A run the filter goes through from a diffuse start; its innovations
+  /// count from `first_counted` on.
+  struct Run {
+    int begin = 0, end = 0, first_counted = 0;
+  };
+
+  TuningSamples(const std::vector<double>& times,
+                const std::vector<TuningMeasurement>& measurements,
+                const NoiseTuningOptions& options);
+
+  const std::vector<Sample>& samples() const { return samples_; }
+  /// Gap-free segments (for the innovation check, every sample).
+  const std::vector<Run>& segments() const { return segments_; }
+  /// The segments cut to chunks spread over the log when it has more than
+  /// max_samples samples.
+  const std::vector<Run>& likelihood_runs() const { return likelihood_runs_; }
+  static int CountedSamples(const std::vector<Run>& runs);
+
+ private:
+  void SetFirstCounted(Run* run) const;
+
+  NoiseTuningOptions options_;
+  std::vector<Sample> samples_;
+  std::vector<Run> segments_;
+  std::vector<Run> likelihood_runs_;
+};
+
+}  // namespace proxima::internal
+
+#endif  // PROXIMA_ESTIMATION_SRC_TUNING_SAMPLES_H_
