@@ -56,6 +56,7 @@ proxima_add_test(datasets_test
   SOURCES
     datasets/csv_log_test.cc
     datasets/flight_log_test.cc
+    datasets/hover_throttle_test.cc
     datasets/ulog_test.cc
   DEPENDS proxima::datasets)
 target_compile_definitions(datasets_test PRIVATE

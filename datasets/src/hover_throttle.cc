@@ -30,8 +30,11 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
     if (std::isfinite(v) && v > kIdleThrottle) flying.push_back(v);
   }
   if (flying.empty()) return std::nullopt;
-  std::nth_element(flying.begin(), flying.begin() + flying.size() / 2, flying.end());
-  const double threshold = 0.5 * flying[flying.size() / 2];
+  // Half the highest throttle (its 99th percentile: climbs, ~1.3 u_hover)
+  // leaves out idling on the ground however long it is.
+  const std::size_t high = flying.size() * 99 / 100;
+  std::nth_element(flying.begin(), flying.begin() + high, flying.end());
+  const double threshold = 0.5 * flying[high];
 
   // Sums over the airborne stretches: sum u c dt, sum dt, and the vz change.
   double thrust_integral = 0.0, time = 0.0, velocity_change = 0.0;

@@ -254,6 +254,70 @@ TEST(CliEstimate, EstimatorTuningFromTheConfigSection) {
       << run.output;
 }
 
+TEST(CliEstimate, TunesTheNoiseModelAndWritesItForReuse) {
+  const std::string log = SimulatedLog();
+  const std::string tuned_out = TempPath("tuned.csv"), reused_out = TempPath("reused.csv");
+  CommandResult run = Proxima("estimate " + log + " -o " + tuned_out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* line : {"tuned from preset default", "tuning           ", "force model      ",
+                           "position_xy", "innovations      NIS", "robust loss      Huber"}) {
+    EXPECT_NE(run.output.find(line), std::string::npos) << line << "\n" << run.output;
+  }
+  // --tune-only writes the estimator: section; --config reads it back and
+  // does not tune again: the same estimate.
+  const std::string config = TempPath("tuning.yaml");
+  run = Proxima("estimate " + log + " --tune-only -o " + config);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream file(config);
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("tune: none\nestimator:\n  force_model: "), std::string::npos) << text;
+  run = Proxima("estimate " + log + " --config " + config + " -o " + reused_out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.output.find("tuning           "), std::string::npos) << run.output;
+  const std::vector<double> a = CsvColumn(tuned_out, "fz"), b = CsvColumn(reused_out, "fz");
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t r = 0; r < a.size(); ++r) EXPECT_NEAR(a[r], b[r], 1e-6) << r;
+  // --tune none is the preset as it is; a forced force model is kept.
+  run = Proxima("estimate " + log + " --tune none -o " + TempPath("none.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("(filter, preset default)"), std::string::npos) << run.output;
+  run = Proxima("estimate " + log + " --force-model force-rate --tune-only -o " + config);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("force model      force-rate by BIC: force-rate"), std::string::npos)
+      << run.output;
+  run = Proxima("estimate " + log + " --force-model vortex -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--force-model"), std::string::npos) << run.output;
+  run = Proxima("estimate " + log + " --tune none --tune-only -o " + config);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--tune-only: needs --tune auto"), std::string::npos) << run.output;
+}
+
+// A force-rate model tuned on a Force-NMPC flight, flown by the Force-NMPC
+// at 1 cm: it holds without touching.
+TEST(CliSimulate, ForceNmpcFliesATunedEstimatorConfig) {
+  const std::string first = TempPath("first.csv"), config = TempPath("tuned.yaml");
+  ASSERT_EQ(Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 -o " + first)
+                .exit_code,
+            0);
+  CommandResult run =
+      Proxima("estimate " + first + " --force-model force-rate --tune-only -o " + config);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  run = Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 --seed 2 "
+                "--estimator-config " + config + " -o " + TempPath("second.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("ceiling contact  0.00 s in total; ended stuck: no"),
+            std::string::npos)
+      << run.output;
+  const std::string bad = TempPath("bad.yaml");
+  WriteFile(bad, "preset: fast\n");
+  run = Proxima("simulate --controller force-nmpc --estimator-config " + bad + " -o " +
+                TempPath("third.csv"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find(bad + ":1:1: needs an 'estimator:' map"), std::string::npos)
+      << run.output;
+}
+
 TEST(CliEstimate, SmoothModeWritesEveryStep) {
   const std::string log = SimulatedLog();
   const std::string out = TempPath("smooth.csv");

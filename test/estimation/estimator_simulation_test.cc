@@ -1,5 +1,7 @@
 // The estimators against the simulator's true external force.
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -81,6 +83,50 @@ TEST(EstimatorSimulation, MheTracksAForceStepQuicklyAndWithoutBias) {
   EXPECT_EQ(result.summary.solver_failures, 0);
   EXPECT_EQ(result.summary.resets, 1);
 }
+
+// Every force model, in both estimators, tracks the step without bias (a
+// Gauss-Markov force with a long time constant: a short one pulls a lasting
+// force towards zero, checked below); the MHE and the EKF agree (the model
+// is nearly linear at these tilts).
+class EveryForceModel : public ::testing::TestWithParam<ForceModel> {};
+
+TEST_P(EveryForceModel, TracksAForceStepInTheMheAndTheEkf) {
+  const FlightLog log = Simulate(StepFlight({1.0, 0.0, -1.0})).log;
+  double rms[2][3];
+  for (EstimatorKind kind : {EstimatorKind::kMhe, EstimatorKind::kEkf}) {
+    LogEstimationOptions o = EstimateOptions(kind, EstimationMode::kFilter, 100.0);
+    o.estimator_options = WithForceModel(o.estimator_options, GetParam());
+    o.estimator_options.force_time_constant = 30.0;
+    const LogEstimationResult result = EstimateLog(log, o);
+    for (const auto& [axis, step] : {std::pair{"fx", 1.0}, std::pair{"fz", -1.0}}) {
+      const StepResponse r = Response(result.estimate, axis, step);
+      EXPECT_LT(r.rise_time, 0.3) << axis << " " << EstimatorKindName(kind);
+      EXPECT_LT(std::abs(r.bias), 0.05) << axis << " " << EstimatorKindName(kind);
+    }
+    EXPECT_EQ(result.summary.solver_failures, 0);
+    for (int a = 0; a < 3; ++a) rms[kind == EstimatorKind::kEkf][a] = result.summary.rms_error[a];
+  }
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(rms[0][a], rms[1][a], 0.1 * rms[1][a]) << a;
+}
+
+TEST(EstimatorSimulation, AShortGaussMarkovTimeConstantPullsALastingForceToZero) {
+  const FlightLog log = Simulate(StepFlight({1.0, 0.0, 0.0})).log;
+  LogEstimationOptions o = EstimateOptions(EstimatorKind::kMhe, EstimationMode::kFilter, 100.0);
+  o.estimator_options = WithForceModel(o.estimator_options, ForceModel::kGaussMarkov);
+  o.estimator_options.force_time_constant = 1.0;
+  const StepResponse r = Response(EstimateLog(log, o).estimate, "fx", 1.0);
+  EXPECT_LT(r.bias, -0.05);
+  EXPECT_GT(r.bias, -0.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, EveryForceModel,
+                         ::testing::Values(ForceModel::kRandomWalk, ForceModel::kForceRate,
+                                           ForceModel::kGaussMarkov),
+                         [](const auto& model) {
+                           std::string name = ForceModelName(model.param);
+                           name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+                           return name;
+                         });
 
 TEST(EstimatorSimulation, TracksAtOtherLogRates) {
   for (double log_rate : {50.0, 250.0}) {

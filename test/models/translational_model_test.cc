@@ -79,5 +79,63 @@ TEST(TranslationalModel, StateJacobianMatchesFiniteDifferences) {
             testing::CentralDifferenceTolerance(h, 10.0));
 }
 
+// Every force model: Jacobians against finite differences, and the same
+// translational part.
+template <class Model>
+class ForceModels : public ::testing::Test {};
+using ForceModelTypes = ::testing::Types<TranslationalModel, ForceRateModel, GaussMarkovForceModel>;
+TYPED_TEST_SUITE(ForceModels, ForceModelTypes);
+
+TYPED_TEST(ForceModels, StateJacobianMatchesFiniteDifferences) {
+  constexpr int nx = TypeParam::kNumStates;
+  const TypeParam model{};
+  const auto p = MakeModelParameters(1.3, 0.2);
+  const double u[4] = {14.0, 0.1, -0.2, 0.7};
+  Eigen::Matrix<double, nx, 1> x;
+  for (int i = 0; i < nx; ++i) x[i] = 0.3 * std::sin(1.7 * i + 0.4);
+  double xdot[nx];
+  Eigen::Matrix<double, nx, nx> jacobian;
+  ASSERT_TRUE(EvaluateWithStateJacobian(model, x.data(), u, p.data(), xdot, &jacobian));
+  const double h = 1e-5;
+  const Eigen::MatrixXd numeric = testing::CentralDifference(
+      [&](const Eigen::VectorXd& xv) {
+        Eigen::VectorXd out(nx);
+        model(xv.data(), u, p.data(), out.data());
+        return out;
+      },
+      x, h);
+  EXPECT_LE((numeric - jacobian).cwiseAbs().maxCoeff(),
+            testing::CentralDifferenceTolerance(h, 10.0));
+  // [p, v] evolve as in the paper's model.
+  double paper[9];
+  ASSERT_TRUE(TranslationalModel()(x.data(), u, p.data(), paper));
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(xdot[i], paper[i]);
+}
+
+TEST(ForceRateModel, TheForceIntegratesItsRate) {
+  const ForceRateModel model;
+  const auto p = MakeModelParameters(1.0);
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+  x.tail<3>() << 0.5, -1.0, 2.0;
+  const double u[4] = {kGravity, 0.0, 0.0, 0.0};
+  double xdot[12];
+  ASSERT_TRUE(model(x.data(), u, p.data(), xdot));
+  EXPECT_DOUBLE_EQ(xdot[state::kFx], 0.5);
+  EXPECT_DOUBLE_EQ(xdot[state::kFz], 2.0);
+  EXPECT_DOUBLE_EQ(xdot[ForceRateModel::kForceRate], 0.0);
+}
+
+TEST(GaussMarkovForceModel, TheForceDecaysWithItsTimeConstant) {
+  const GaussMarkovForceModel model{0.5};
+  const auto p = MakeModelParameters(1.0);
+  Vector9 x = Vector9::Zero();
+  x[state::kFy] = 2.0;
+  const double u[4] = {kGravity, 0.0, 0.0, 0.0};
+  double xdot[9];
+  ASSERT_TRUE(model(x.data(), u, p.data(), xdot));
+  EXPECT_DOUBLE_EQ(xdot[state::kFy], -4.0);
+  EXPECT_FALSE(GaussMarkovForceModel{0.0}(x.data(), u, p.data(), xdot));
+}
+
 }  // namespace
 }  // namespace proxima

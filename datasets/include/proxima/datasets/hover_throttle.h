@@ -18,7 +18,7 @@ struct HoverThrottleEstimate {
 /// the vertical momentum of its airborne stretches: over each stretch,
 /// g sum(u_k cos(roll) cos(pitch) dt_k) / u_hover - g sum(dt_k) = the change
 /// of vz, so no mass is needed and manoeuvres average out. Airborne: a
-/// throttle above half the median of the non-idle throttle (> 0.02), in
+/// throttle above half its 99th percentile (of those > 0.02), in
 /// stretches of at least 1 s without gaps over 0.25 s. nullopt when under
 /// `min_airborne_time` of flight remains or the result is not in (0, 1).
 std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,

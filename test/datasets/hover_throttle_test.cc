@@ -1,0 +1,55 @@
+#include "proxima/datasets/hover_throttle.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+// A PX4-like log: idle on the ground, a flight of vertical and tilted
+// manoeuvres with F = m g u / u_hover, idle again.
+FlightLog Flight(double hover, double flight_time, unsigned seed) {
+  FlightLog log;
+  for (const char* c : {"t", "throttle", "vz", "roll", "pitch"}) log.AddColumn(c);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const double dt = 0.02;
+  double vz = 0.0;
+  for (double t = 0.0; t < flight_time + 20.0; t += dt) {
+    const bool flying = t > 10.0 && t < 10.0 + flight_time;
+    const double roll = flying ? 0.3 * std::sin(0.8 * t) : 0.0;
+    const double pitch = flying ? 0.2 * std::cos(0.5 * t) : 0.0;
+    // The commanded vertical acceleration makes the climbs and descents.
+    const double az = flying ? 2.0 * std::sin(1.3 * t) : 0.0;
+    const double u = flying ? hover * (1.0 + az / kGravity) /
+                                  (std::cos(roll) * std::cos(pitch)) +
+                                  0.003 * noise(rng)
+                            : 0.05;
+    log.AppendRow({t, u, vz + 0.02 * noise(rng), roll, pitch});
+    if (flying) vz += az * dt;
+  }
+  return log;
+}
+
+TEST(HoverThrottle, RecoveredFromTheFlightNotTheGround) {
+  for (double hover : {0.25, 0.36, 0.6}) {
+    const auto estimate = EstimateHoverThrottle(Flight(hover, 60.0, 1));
+    ASSERT_TRUE(estimate.has_value()) << hover;
+    EXPECT_NEAR(estimate->throttle, hover, 0.01 * hover) << hover;
+    EXPECT_NEAR(estimate->airborne_time, 60.0, 1.0);
+  }
+}
+
+TEST(HoverThrottle, TooLittleFlightOrNoThrottleGivesNothing) {
+  EXPECT_FALSE(EstimateHoverThrottle(Flight(0.4, 2.0, 2)).has_value());
+  FlightLog no_throttle;
+  no_throttle.AddColumn("t");
+  EXPECT_FALSE(EstimateHoverThrottle(no_throttle).has_value());
+}
+
+}  // namespace
+}  // namespace proxima
