@@ -10,3 +10,7 @@ target_link_libraries(nmpc_benchmark PRIVATE proxima::control benchmark::benchma
 add_executable(calibration_benchmark calibration_benchmark.cc)
 target_link_libraries(calibration_benchmark PRIVATE proxima::calibration proxima::closed_loop
                       benchmark::benchmark)
+
+add_executable(tuning_benchmark tuning_benchmark.cc)
+target_link_libraries(tuning_benchmark PRIVATE proxima::offline proxima::closed_loop
+                      benchmark::benchmark)

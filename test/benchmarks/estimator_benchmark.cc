@@ -92,6 +92,28 @@ BENCHMARK(BM_MheRealTime)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
+// The real-time MHE with each force model: 0 random walk (9 states, the
+// paper's), 1 force rate (12 states), 2 Gauss-Markov.
+void BM_MheForceModel(benchmark::State& state) {
+  const ForceModel model = static_cast<ForceModel>(state.range(0));
+  const EstimatorOptions o =
+      WithForceModel(Options(1, true, IntegratorKind::kGaussLegendre4), model);
+  if (model == ForceModel::kForceRate) {
+    RunUpdates<BasicMovingHorizonEstimator<ForceRateModel>>(state, o);
+  } else if (model == ForceModel::kGaussMarkov) {
+    RunUpdates<BasicMovingHorizonEstimator<GaussMarkovForceModel>>(state, o);
+  } else {
+    RunUpdates<MovingHorizonEstimator>(state, o);
+  }
+}
+BENCHMARK(BM_MheForceModel)
+    ->ArgNames({"model"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
 void BM_MheRk4(benchmark::State& state) {
   RunUpdates<MovingHorizonEstimator>(state, Options(1, false, IntegratorKind::kRk4));
 }
