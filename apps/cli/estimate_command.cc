@@ -62,7 +62,7 @@ void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
   }
   std::printf("\n");
   const NoiseLevels before = NoiseLevelsOf(preset);
-  std::printf("  level                      tuned   1-sigma     preset\n");
+  std::printf("  level                       tuned   1-sigma     preset\n");
   const bool rate = r.force_model == ForceModel::kForceRate;
   for (int i = 0; i < NoiseLevels::kCount; ++i) {
     if (!rate && (i == NoiseLevels::kForceRateProcessXy || i == NoiseLevels::kForceRateProcessZ)) {
@@ -73,8 +73,9 @@ void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
                                : std::isfinite(r.log_sigma[i])
                                    ? "x" + Format("%.2f", std::exp(r.log_sigma[i]))
                                    : "-";
-    std::printf("  %-20s %9.3g %-4s %7s  %9.3g\n", NoiseLevels::Name(i), r.levels[i],
-                NoiseLevels::Unit(i), spread.c_str(), before[i]);
+    const std::string preset_level = before[i] > 0.0 ? Format("%9.3g", before[i]) : "        -";
+    std::printf("  %-21s %9.3g %-4s %7s  %s\n", NoiseLevels::Name(i), r.levels[i],
+                NoiseLevels::Unit(i), spread.c_str(), preset_level.c_str());
   }
   std::printf("  innovations      NIS");
   for (const InnovationCheck& c : r.innovations) std::printf(" %.2f", c.nis);

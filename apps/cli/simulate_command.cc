@@ -24,6 +24,7 @@ struct SimulateArguments {
   std::string config;
   std::vector<double> force_step;
   double force_step_time = 0.0;
+  std::vector<double> force_sine;
   bool log_throttle = false;
 };
 
@@ -72,6 +73,11 @@ void RunSimulate(const SimulateArguments& args) {
     o.force_step = Eigen::Vector3d(args.force_step[0], args.force_step[1], args.force_step[2]);
     o.force_step_time = args.force_step_time;
   }
+  if (!args.force_sine.empty()) {
+    o.force_sine_amplitude =
+        Eigen::Vector3d(args.force_sine[0], args.force_sine[1], args.force_sine[2]);
+    o.force_sine_frequency = args.force_sine[3];
+  }
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("simulate", error);
   const SimulationResult result = Simulate(o);
@@ -103,6 +109,10 @@ Command AddSimulateCommand(CLI::App* app) {
   sub->add_option("--force-step-time", args->force_step_time,
                   "When the force step starts [s]")
       ->capture_default_str();
+  sub->add_option("--force-sine", args->force_sine,
+                  "A sinusoidal external force FX FY FZ HZ: amplitudes (world frame) [N] "
+                  "and frequency [Hz], as a gust to test estimators")
+      ->expected(4);
   sub->add_flag("--log-throttle", args->log_throttle,
                 "Log throttle through the vehicle's thrust model instead of thrust, as PX4");
   sub->add_option("-o,--output", args->output, "Write the flight log (v1 CSV)");

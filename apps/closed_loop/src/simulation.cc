@@ -101,6 +101,11 @@ bool SimulationOptions::IsValid(std::string* error) const {
     *error = "force_step and force_step_time must be finite";
     return false;
   }
+  if (!force_sine_amplitude.allFinite() || !(force_sine_frequency >= 0.0) ||
+      !std::isfinite(force_sine_frequency)) {
+    *error = "force_sine_amplitude must be finite and force_sine_frequency >= 0 Hz";
+    return false;
+  }
   if (!(duration > 0.0) || !(plant_rate > 0.0) || !(controller_rate > 0.0)) {
     *error = "duration, plant_rate and controller_rate must be > 0";
     return false;
@@ -154,14 +159,15 @@ SimulationResult Simulate(const SimulationOptions& options,
   const PositionReference start =
       approach.ReferenceAt(0.0, ceiling, vehicle.top_offset);
   PlantOptions plant_options = options.plant;
-  if (!options.force_step.isZero()) {
+  if (!options.force_step.isZero() || !options.force_sine_amplitude.isZero()) {
     const auto base = options.plant.disturbance;
-    const Eigen::Vector3d step = options.force_step;
+    const Eigen::Vector3d step = options.force_step, sine = options.force_sine_amplitude;
     const double step_time = options.force_step_time;
-    plant_options.disturbance = [base, step, step_time](double t) {
+    const double omega = 2.0 * M_PI * options.force_sine_frequency;
+    plant_options.disturbance = [base, step, step_time, sine, omega](double t) {
       Eigen::Vector3d f = base ? base(t) : Eigen::Vector3d::Zero();
       if (t >= step_time) f += step;
-      return f;
+      return f + sine * std::sin(omega * t);
     };
   }
   MultirotorPlant plant(plant_options,

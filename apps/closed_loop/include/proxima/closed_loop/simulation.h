@@ -48,6 +48,10 @@ struct SimulationOptions {
   /// on, on top of plant.disturbance; for testing estimators [N, s].
   Eigen::Vector3d force_step = Eigen::Vector3d::Zero();
   double force_step_time = 0.0;
+  /// A sinusoidal external force (world frame) of these amplitudes at
+  /// force_sine_frequency, on top of the rest, from t = 0 [N, Hz].
+  Eigen::Vector3d force_sine_amplitude = Eigen::Vector3d::Zero();
+  double force_sine_frequency = 0.0;
   /// Log `throttle` (through the inverse of plant.vehicle.thrust_model,
   /// with the battery voltage) instead of `thrust`, as a PX4 log holds it.
   bool log_throttle = false;
