@@ -164,7 +164,7 @@ SimulationResult Simulate(const SimulationOptions& options,
     const Eigen::Vector3d step = options.force_step, sine = options.force_sine_amplitude;
     const double step_time = options.force_step_time;
     const double omega = 2.0 * M_PI * options.force_sine_frequency;
-    plant_options.disturbance = [base, step, step_time, sine, omega](double t) {
+    plant_options.disturbance = [base, step, step_time, sine, omega](double t) -> Eigen::Vector3d {
       Eigen::Vector3d f = base ? base(t) : Eigen::Vector3d::Zero();
       if (t >= step_time) f += step;
       return f + sine * std::sin(omega * t);
