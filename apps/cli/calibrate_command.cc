@@ -31,6 +31,7 @@ struct CalibrateArguments {
   std::string algorithm = "slsqp";
   bool global = false;
   bool hover_shortcut = false;
+  bool force_write = false;
   CalibrationOptions options;
 };
 
@@ -203,7 +204,15 @@ void RunCalibrate(CalibrateArguments& args) {
                 result.max_thrust_per_mass, result.max_thrust_per_mass_sigma);
     throw std::runtime_error("no vehicle file written: " + result.message);
   }
-  if (!result.IsUsable()) throw std::runtime_error("calibration failed: " + result.message);
+  if (result.status == CalibrationStatus::kPoorFit) {
+    std::printf("  poor fit: %s\n", result.message.c_str());
+    if (!args.force_write) {
+      throw std::runtime_error("no vehicle file written: " + result.message +
+                               " (--force-write writes it anyway)");
+    }
+  } else if (!result.IsUsable()) {
+    throw std::runtime_error("calibration failed: " + result.message);
+  }
   vehicle.mass = result.value(CalibrationParameter::kMass);
   vehicle.linear_drag = result.value(CalibrationParameter::kLinearDrag);
   vehicle.thrust_model.max_thrust = result.value(CalibrationParameter::kMaxThrust);
@@ -260,6 +269,9 @@ Command AddCalibrateCommand(CLI::App* app) {
       ->check(CLI::IsMember({"slsqp", "lbfgs", "bobyqa"}))
       ->capture_default_str();
   sub->add_flag("--global", args->global, "A global search (DIRECT-L) before the local fit");
+  sub->add_flag("--force-write", args->force_write,
+                "Write the vehicle file even when the fit is poor (reduced chi-square "
+                "far above 1)");
   sub->add_flag("--hover-shortcut", args->hover_shortcut,
                 "Only T_max from the hover throttle (the curve held), no fit");
   sub->add_option("--segment", o.segment_duration, "Output-error segment length [s]")

@@ -22,6 +22,9 @@ using calibration_internal::Samples;
 using Jet = ceres::Jet<double, kNumCalibrationParameters>;
 
 constexpr double kIdentifiabilityRatio = 1e-9;  // of the smallest to the largest eigenvalue
+// A fitted parameter whose 1-sigma uncertainty exceeds this share of its
+// value is not determined by the logs.
+constexpr double kMaxRelativeSigma = 0.5;
 
 const char* const kNames[kNumCalibrationParameters] = {
     "mass", "max_thrust", "thrust_curve", "linear_drag", "ceiling_alpha"};
@@ -309,6 +312,44 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
       }
     }
   }
+  // Separable but not determined: the uncertainty is as large as the value
+  // (judged at a converged fit only).
+  for (int j = 0; j < n && result.status == CalibrationStatus::kConverged; ++j) {
+    const double v = result.values[free[j]], sigma = result.sigmas[free[j]];
+    if (!(sigma > kMaxRelativeSigma * std::max(std::abs(v), 1e-3))) continue;
+    result.status = CalibrationStatus::kNotIdentifiable;
+    char text[160];
+    std::snprintf(text, sizeof(text), "%s is not determined by the logs (%.3g +- %.3g)",
+                  kNames[free[j]], v, sigma);
+    result.message = text;
+    if (free[j] == Index(CalibrationParameter::kCeilingAlpha)) {
+      double closest = std::numeric_limits<double>::infinity();
+      for (const auto& log : samples) closest = std::min(closest, log.min_rotor_distance);
+      std::snprintf(text, sizeof(text),
+                    ": the rotors came no closer than %.3f m to the ceiling (d/R = %.2f), where "
+                    "it changes the thrust by %.2f %% at alpha 1; fly closer",
+                    closest, closest / options.rotor_radius,
+                    100.0 * (MomentumCeilingFactor(std::max(closest / options.rotor_radius, 0.2),
+                                                   1.0) -
+                             1.0));
+      result.message += text;
+    }
+  }
+  // A converged fit that does not explain the logs: that comes first.
+  if ((result.status == CalibrationStatus::kConverged ||
+       result.status == CalibrationStatus::kNotIdentifiable) &&
+      status == CalibrationStatus::kConverged &&
+      result.reduced_chi_square > options.max_reduced_chi_square) {
+    char text[240];
+    std::snprintf(text, sizeof(text),
+                  "reduced chi-square %.3g (above %.3g): the model does not explain the logs; "
+                  "an unmodelled force (wind, contact) or a wrong held value biases the fit",
+                  result.reduced_chi_square, options.max_reduced_chi_square);
+    result.message = text + (result.status == CalibrationStatus::kNotIdentifiable
+                                 ? "; and " + result.message
+                                 : std::string());
+    result.status = CalibrationStatus::kPoorFit;
+  }
   for (int j = 0; j < n; ++j) {
     const ParameterSpec& s = options.parameters[free[j]];
     const double v = result.values[free[j]], span = s.upper - s.lower;
@@ -345,6 +386,7 @@ std::string CalibrationStatusName(CalibrationStatus status) {
     case CalibrationStatus::kIterationLimit: return "iteration limit";
     case CalibrationStatus::kTimeLimit: return "time limit";
     case CalibrationStatus::kNotIdentifiable: return "not identifiable";
+    case CalibrationStatus::kPoorFit: return "poor fit";
     case CalibrationStatus::kFailure: return "failure";
   }
   return "unknown";
@@ -397,6 +439,10 @@ bool CalibrationOptions::IsValid(std::string* error) const {
              "reference_voltage, motor_time_constant and measurement_latency >= 0";
     return false;
   }
+  if (!(contact_distance >= 0.0) || !(max_reduced_chi_square > 0.0)) {
+    *error = "contact_distance must be >= 0 m and max_reduced_chi_square > 0";
+    return false;
+  }
   if (max_evaluations < 1 || !(max_time > 0.0) || !(relative_tolerance > 0.0)) {
     *error = "max_evaluations, max_time and relative_tolerance must be > 0";
     return false;
@@ -411,10 +457,13 @@ CalibrationResult Calibrate(const std::vector<CalibrationLog>& logs,
   if (logs.empty()) throw std::invalid_argument("no logs to calibrate from");
   const bool use_voltage = options.reference_voltage > 0.0;
   const bool use_ceiling = options[CalibrationParameter::kCeilingAlpha].fit;
+  const bool uses_thrust_map = options[CalibrationParameter::kMaxThrust].fit ||
+                               options[CalibrationParameter::kThrustCurve].fit || use_voltage;
   std::vector<Samples> samples;
   for (const CalibrationLog& log : logs) {
     if (!log.log) throw std::invalid_argument(log.name + ": no log");
-    samples.push_back(calibration_internal::PrepareSamples(log, options, use_voltage, use_ceiling));
+    samples.push_back(calibration_internal::PrepareSamples(
+        log, options, use_voltage, use_ceiling, uses_thrust_map));
   }
   CalibrationResult result = Fit(samples, options, use_voltage, use_ceiling);
   if (result.status == CalibrationStatus::kNotIdentifiable &&

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "calibration_objective.h"
@@ -7,7 +9,7 @@
 namespace proxima::calibration_internal {
 
 Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& options,
-                       bool needs_voltage, bool needs_ceiling) {
+                       bool needs_voltage, bool needs_ceiling, bool needs_thrust_map) {
   const FlightLog& f = *log.log;
   auto need = [&](const char* column, const char* why) -> const std::vector<double>& {
     if (!f.HasColumn(column)) {
@@ -19,8 +21,14 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   const char* kStates[] = {"x", "y", "z", "vx", "vy", "vz"};
   const char* kAngles[] = {"roll", "pitch", "yaw"};
   const std::vector<double>& t = need("t", "every fit needs");
+  // Newtons serve fits that do not involve the throttle map.
+  const bool newtons = !needs_thrust_map && !f.HasColumn("throttle") && f.HasColumn("thrust");
   const std::vector<double>& throttle =
-      need("throttle", "the throttle-to-thrust map is fitted from");
+      newtons ? f.Column("thrust")
+              : need("throttle",
+                     needs_thrust_map
+                         ? "the throttle-to-thrust map is fitted from"
+                         : "(or 'thrust' in newtons) the command that drives the model");
   const std::vector<double>* voltage =
       needs_voltage ? &need("voltage", "the voltage compensation needs") : nullptr;
   const std::vector<double>* ceiling =
@@ -34,17 +42,25 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
 
   Samples s;
   s.payload = log.payload;
+  s.thrust_in_newtons = newtons;
   std::size_t segment_start = 0;
   auto close_segment = [&] {
     if (s.t.size() >= segment_start + 2) s.segments.emplace_back(segment_start, s.t.size() - 1);
     segment_start = s.t.size();
   };
   for (std::size_t r = 0; r < t.size(); ++r) {
-    bool usable = std::isfinite(throttle[r]) && throttle[r] >= 0.0 && throttle[r] <= 1.0;
+    bool usable =
+        std::isfinite(throttle[r]) && throttle[r] >= 0.0 && (newtons || throttle[r] <= 1.0);
     for (const auto* c : states) usable = usable && std::isfinite((*c)[r]);
     for (const auto* c : angles) usable = usable && std::isfinite((*c)[r]);
     if (voltage) usable = usable && std::isfinite((*voltage)[r]) && (*voltage)[r] > 0.0;
-    if (ceiling) usable = usable && std::isfinite((*ceiling)[r]);
+    if (ceiling) {
+      // In contact, or next to a row in contact (the impact may fall between).
+      for (std::size_t n = r == 0 ? 0 : r - 1; n <= std::min(r + 1, t.size() - 1); ++n) {
+        usable = usable && !((*ceiling)[n] <= options.contact_distance);
+      }
+      usable = usable && std::isfinite((*ceiling)[r]);
+    }
     // Measurement times must increase too (a dropped frame repeats one).
     if (!s.t.empty() && s.t.size() > segment_start && captured &&
         !((*captured)[r] > s.measured_t.back())) {
@@ -75,6 +91,10 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
     s.rotor_distance.push_back(ceiling ? (*ceiling)[r] + options.top_offset : std::nan(""));
   }
   close_segment();
+  s.min_rotor_distance = std::numeric_limits<double>::infinity();
+  for (double d : s.rotor_distance) {
+    if (std::isfinite(d)) s.min_rotor_distance = std::min(s.min_rotor_distance, d);
+  }
   if (s.segments.empty()) {
     throw LogFormatError(log.name, 0, 0,
                          "no two consecutive usable samples (finite state, attitude and "

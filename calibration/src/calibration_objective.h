@@ -20,15 +20,20 @@ struct Samples {
   std::vector<double> measured_t;  // when its state was measured (t_capture)
   std::vector<std::array<double, 6>> pv;        // p, v
   std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw
+  // The command: throttle in [0, 1] through the thrust map, or (where the
+  // fit does not involve the map and the log has no throttle) thrust [N].
   std::vector<double> throttle, voltage, rotor_distance;  // NaN where unknown
+  bool thrust_in_newtons = false;
   double payload = 0.0;
+  double min_rotor_distance = 0.0;  // rotor plane to ceiling, closest used [m]
   // [first, last] sample index of each segment.
   std::vector<std::pair<std::size_t, std::size_t>> segments;
 };
 
-// Throws LogFormatError naming the log and what it lacks.
+// Throws LogFormatError naming the log and what it lacks. Without
+// `needs_thrust_map`, a log with `thrust` but no `throttle` is read in newtons.
 Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& options,
-                       bool needs_voltage, bool needs_ceiling);
+                       bool needs_voltage, bool needs_ceiling, bool needs_thrust_map);
 
 // Calls sink(residual, kind, segment) for every weighted residual of every
 // log, for the parameters theta (CalibrationParameter order); kind 0 is a
@@ -52,8 +57,10 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
     // The commanded thrust at sample k.
     auto command_at = [&](std::size_t k) {
       const T throttle(s.throttle[k]);
-      T thrust = max_thrust * ((1.0 - curve) * throttle + curve * throttle * throttle);
-      if (use_voltage) {
+      T thrust = s.thrust_in_newtons
+                     ? throttle
+                     : max_thrust * ((1.0 - curve) * throttle + curve * throttle * throttle);
+      if (use_voltage && !s.thrust_in_newtons) {
         const double ratio = s.voltage[k] / options.reference_voltage;
         thrust *= ratio * ratio;
       }

@@ -480,7 +480,7 @@ TEST(CliULog, BrokenFilesExitWithThreeNamingTheByte) {
 
 
 // Throttle-only flights of a vehicle whose throttle map is known.
-std::vector<std::string> ThrottleFlights() {
+std::vector<std::string> ThrottleFlights(const std::string& extra = "") {
   const std::string vehicle = TempPath("true_vehicle.yaml");
   WriteFile(vehicle, "mass: 1.4\nthrottle_max_thrust: 32\nthrottle_curve: 0.38\n");
   std::vector<std::string> logs;
@@ -490,10 +490,36 @@ std::vector<std::string> ThrottleFlights() {
         "simulate --vehicle " + vehicle + " --log-throttle --ceiling-model none "
         "--no-ground-effect --ceiling-height 4 --start-distance " + std::to_string(1.0 + 0.5 * i) +
         " -d 0.5 --hover-time 1 --climb-time " + std::to_string(1.0 + 0.5 * i) +
-        " -T 6 --seed " + std::to_string(i) + " -o " + logs.back());
+        " -T 6 --seed " + std::to_string(i) + " " + extra + " -o " + logs.back());
     EXPECT_EQ(run.exit_code, 0) << run.output;
   }
   return logs;
+}
+
+// Gusty air: the fit does not explain the logs, says so, and writes the
+// vehicle file only when told to.
+TEST(CliCalibrate, APoorFitWritesNoVehicleFileUnlessForced) {
+  const std::vector<std::string> logs =
+      ThrottleFlights("--force-sine 0.8 0 0.8 0.3 --force-step 0 0 -1 --force-step-time 3");
+  const std::string fitted = TempPath("windy.yaml");
+  const std::string all = logs[0] + " " + logs[1] + " " + logs[2];
+  CommandResult run = Proxima("calibrate " + all + " -o " + fitted);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("poor fit: reduced chi-square"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("--force-write"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::ifstream(fitted).good());
+  run = Proxima("calibrate " + all + " --force-write -o " + fitted);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(std::ifstream(fitted).good());
+}
+
+TEST(CliSimulate, AFailedValidationLeavesNoOutput) {
+  const std::string log = TempPath("never.csv");
+  const CommandResult run = Proxima("simulate --log-throttle -o " + log);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("log_throttle needs the vehicle's thrust model"), std::string::npos)
+      << run.output;
+  EXPECT_FALSE(std::ifstream(log).good());
 }
 
 TEST(CliCalibrate, FitsTheThrottleMapThenEstimateUsesIt) {

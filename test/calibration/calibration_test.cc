@@ -228,6 +228,92 @@ TEST(Calibration, CeilingAlphaFromFlightsAtKnownDistances) {
   }
 }
 
+CalibrationOptions CeilingOnly() {
+  CalibrationOptions c = MassKnown(1.4);
+  c[CalibrationParameter::kMaxThrust] = {false, kMaxThrust, 0.0, 0.0, 0.0};
+  c[CalibrationParameter::kThrustCurve] = {false, kCurve, 0.0, 0.0, 0.0};
+  c[CalibrationParameter::kCeilingAlpha] = {true, 0.8, 0.0, 5.0, 0.0};
+  return c;
+}
+
+// The Force-NMPC holding 1, 3 and 6 cm below ceilings of alpha 0.43, 1 and
+// 1.6 (it holds without sticking, touching at most briefly): alpha within
+// 10 % and within 3 sigma. Samples in contact, where the ceiling holds the
+// vehicle with a force no model knows, are left out.
+class CeilingAlpha : public ::testing::TestWithParam<double> {};
+
+TEST_P(CeilingAlpha, RecoveredFromAForceNmpcHold) {
+  for (double alpha : {0.43, 1.0, 1.6}) {
+    SimulationOptions o;
+    o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
+    o.log_throttle = true;
+    o.plant.proximity.alpha = alpha;
+    o.approach.target_distance = GetParam();
+    o.controller = ControllerKind::kForceNmpc;
+    o.force_switch_time = 1.0;
+    const FlightLog flight = ThrottleLog(o);
+    const CalibrationResult r = Calibrate({{&flight, "hold"}}, CeilingOnly());
+    ASSERT_TRUE(r.IsUsable()) << r.message;
+    const double fitted = r.value(CalibrationParameter::kCeilingAlpha);
+    EXPECT_NEAR(fitted, alpha, 0.1 * alpha) << alpha;
+    EXPECT_LT(std::abs(fitted - alpha), 3.0 * r.sigma(CalibrationParameter::kCeilingAlpha))
+        << alpha << ": " << fitted << " +- " << r.sigma(CalibrationParameter::kCeilingAlpha);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Distances, CeilingAlpha, ::testing::Values(0.01, 0.03, 0.06));
+
+TEST(Calibration, CeilingAlphaFromAThrustLogAndNotFromFarAway) {
+  // A log in newtons (no throttle) serves a fit that does not involve the
+  // throttle map.
+  SimulationOptions o;
+  o.plant.proximity.alpha = 1.0;
+  o.approach.target_distance = 0.03;
+  o.controller = ControllerKind::kForceNmpc;
+  o.force_switch_time = 1.0;
+  const FlightLog newtons = Simulate(o).log;
+  ASSERT_FALSE(newtons.HasColumn("throttle"));
+  const CalibrationResult r = Calibrate({{&newtons, "newtons"}}, CeilingOnly());
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kCeilingAlpha), 1.0, 0.1);
+  // A fit of the map still needs the throttle, and says so.
+  try {
+    Calibrate({{&newtons, "newtons.csv"}}, MassKnown(1.4));
+    FAIL();
+  } catch (const LogFormatError& e) {
+    EXPECT_NE(e.rule().find("no 'throttle' column"), std::string::npos) << e.what();
+  }
+  // A flight that never comes near the ceiling cannot give alpha, and says why.
+  o.approach.start_distance = 1.2;
+  o.approach.target_distance = 1.0;
+  const FlightLog far = Simulate(o).log;
+  const CalibrationResult blind = Calibrate({{&far, "far"}}, CeilingOnly());
+  EXPECT_EQ(blind.status, CalibrationStatus::kNotIdentifiable);
+  EXPECT_NE(blind.message.find("ceiling_alpha is not determined"), std::string::npos)
+      << blind.message;
+  EXPECT_NE(blind.message.find("came no closer than 1.0"), std::string::npos) << blind.message;
+}
+
+// An unmodelled force (a gust and a step, as outdoors) leaves the throttle
+// map biased; the fit says it does not explain the logs.
+TEST(Calibration, WindIsAPoorFitNotASilentBias) {
+  std::vector<FlightLog> flights;
+  for (std::uint64_t seed : {1, 2}) {
+    SimulationOptions o = Climb(1.4, 1.0 + 0.5 * seed, 1.5 + 0.5 * seed, seed);
+    o.duration = 10.0;
+    o.force_sine_amplitude = {0.8, 0.0, 0.8};
+    o.force_sine_frequency = 0.3;
+    o.force_step = {0.0, 0.0, -1.0};
+    o.force_step_time = 4.0;
+    flights.push_back(ThrottleLog(o));
+  }
+  const CalibrationResult r = Calibrate({{&flights[0], "a"}, {&flights[1], "b"}}, MassKnown(1.4));
+  EXPECT_EQ(r.status, CalibrationStatus::kPoorFit) << r.reduced_chi_square;
+  EXPECT_FALSE(r.IsUsable());
+  EXPECT_NE(r.message.find("reduced chi-square"), std::string::npos) << r.message;
+  EXPECT_GT(std::abs(r.value(CalibrationParameter::kMaxThrust) - kMaxThrust), 0.01 * kMaxThrust);
+}
+
 TEST(Calibration, GlobalStartFindsTheMapFromAnywhereInTheBounds) {
   const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 1), slow = ThrottleLog(1.4, 1.0, 3.0, 2),
                   fast = ThrottleLog(1.4, 2.0, 1.2, 3);

@@ -74,6 +74,12 @@ struct CalibrationOptions {
   double motor_time_constant = 0.02;
   double rotor_radius = 0.12;  ///< for the ceiling model [m]
   double top_offset = 0.06;    ///< vehicle top above the rotor plane [m]
+  /// Ceiling fits: samples whose top is closer to the ceiling than this are
+  /// in contact, where an unmodelled contact force holds the vehicle; they
+  /// cut the segments [m].
+  double contact_distance = 0.002;
+  /// A reduced chi-square above this is a poor fit (kPoorFit) [-].
+  double max_reduced_chi_square = 10.0;
   CalibrationAlgorithm algorithm = CalibrationAlgorithm::kSlsqp;
   /// A global search (NLopt GN_DIRECT_L within the bounds) before the local fit.
   bool global_start = false;
@@ -103,7 +109,12 @@ enum class CalibrationStatus {
   kConverged,         ///< NLopt met a tolerance
   kIterationLimit,    ///< max_evaluations reached (the values are usable)
   kTimeLimit,         ///< max_time reached (usable)
-  kNotIdentifiable,   ///< the data cannot separate the fitted parameters
+  kNotIdentifiable,   ///< the data cannot separate or determine the fitted parameters
+  /// The fit converged but the model does not explain the logs (reduced
+  /// chi-square above CalibrationOptions::max_reduced_chi_square): an
+  /// unmodelled force (wind, contact) or a wrong fixed value; the values
+  /// may be biased.
+  kPoorFit,
   kFailure,           ///< NLopt failed (message says how); values unusable
 };
 std::string CalibrationStatusName(CalibrationStatus status);
