@@ -502,6 +502,7 @@ TEST(CliCalibrate, APoorFitWritesNoVehicleFileUnlessForced) {
   const std::vector<std::string> logs =
       ThrottleFlights("--force-sine 0.8 0 0.8 0.3 --force-step 0 0 -1 --force-step-time 3");
   const std::string fitted = TempPath("windy.yaml");
+  std::remove(fitted.c_str());  // from an earlier run
   const std::string all = logs[0] + " " + logs[1] + " " + logs[2];
   CommandResult run = Proxima("calibrate " + all + " -o " + fitted);
   EXPECT_EQ(run.exit_code, 1) << run.output;
@@ -515,6 +516,7 @@ TEST(CliCalibrate, APoorFitWritesNoVehicleFileUnlessForced) {
 
 TEST(CliSimulate, AFailedValidationLeavesNoOutput) {
   const std::string log = TempPath("never.csv");
+  std::remove(log.c_str());
   const CommandResult run = Proxima("simulate --log-throttle -o " + log);
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("log_throttle needs the vehicle's thrust model"), std::string::npos)
