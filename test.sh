@@ -10,4 +10,8 @@ cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++ -DPROXIMA_SANITIZE=ON -DPROXIMA_FUZZ=ON \
   -DPROXIMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j "$(nproc)"
-(cd build-sanitize && ctest -j "$(nproc)" --output-on-failure --timeout 900)
+# The statistical studies (the tuner's oracle and family, the ceiling fit at
+# every distance) run in the normal build only: 50 times slower under the
+# sanitizers, and their code paths are covered there by the smaller cases.
+(cd build-sanitize && ctest -j "$(nproc)" --output-on-failure --timeout 900 \
+  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold/[12]')

@@ -1,6 +1,9 @@
 // The noise tuner on data drawn from its own model (an oracle: maximum
 // likelihood must find the levels within its claimed uncertainty), its
-// statuses, and the MHE it tunes.
+// statuses, and the MHE it tunes. The NoiseTuningOracle cases fit minutes
+// of data; ./test.sh runs them in the normal build only (50 times slower
+// under the sanitizers; the other cases and the CLI's tuning cover the same
+// code there).
 #include "proxima/estimation/noise_tuning.h"
 
 #include <cmath>
@@ -107,7 +110,7 @@ NoiseTuningOptions Options() {
   return o;
 }
 
-TEST(NoiseTuning, FindsTheLevelsOfItsOwnModelWithinItsUncertainty) {
+TEST(NoiseTuningOracle, FindsTheLevelsOfItsOwnModelWithinItsUncertainty) {
   const NoiseLevels truth = TrueLevels();
   const Data d = Draw(truth, 120.0, 0.01, 7);
   const NoiseTuningResult r =
@@ -157,7 +160,7 @@ TEST(NoiseTuning, FindsTheLevelsOfItsOwnModelWithinItsUncertainty) {
   EXPECT_NEAR(from_truth.log_likelihood, r.fits[0].log_likelihood, 1.0);
 }
 
-TEST(NoiseTuning, ChoosesTheForceRateForASmoothForce) {
+TEST(NoiseTuningOracle, ChoosesTheForceRateForASmoothForce) {
   NoiseLevels truth = TrueLevels();
   truth[L::kForceProcessXy] = truth[L::kForceProcessZ] = 2e-3;  // little jump,
   truth[L::kForceRateProcessXy] = 0.3;                         // much drift
@@ -176,7 +179,7 @@ TEST(NoiseTuning, ChoosesTheForceRateForASmoothForce) {
   EXPECT_EQ(o.process_weight.size(), 12);
 }
 
-TEST(NoiseTuning, ChoosesGaussMarkovAndFindsItsTimeConstant) {
+TEST(NoiseTuningOracle, ChoosesGaussMarkovAndFindsItsTimeConstant) {
   NoiseLevels truth = TrueLevels();
   truth[L::kForceProcessXy] = 0.08;
   truth[L::kForceProcessZ] = 0.06;
@@ -193,7 +196,7 @@ TEST(NoiseTuning, ChoosesGaussMarkovAndFindsItsTimeConstant) {
                    r.force_time_constant);
 }
 
-TEST(NoiseTuning, LongLogsAreSampledInChunksSpreadOverTheLog) {
+TEST(NoiseTuningOracle, LongLogsAreSampledInChunksSpreadOverTheLog) {
   const Data d = Draw(TrueLevels(), 300.0, 0.01, 3);
   NoiseTuningOptions o = Options();
   o.max_samples = 8000;
@@ -222,7 +225,7 @@ TEST(NoiseTuning, GapsSplitTheLogIntoSegments) {
   EXPECT_EQ(r.samples_used, 3000 - 2 * 50);
 }
 
-TEST(NoiseTuning, ALevelBelowItsFloorIsANoteAndTheFloorIsKept) {
+TEST(NoiseTuningOracle, ALevelBelowItsFloorIsANoteAndTheFloorIsKept) {
   NoiseLevels truth = TrueLevels();
   truth[L::kVelocityXy] = 1e-6;  // far below the floor of 2e-4 m/s, and
   truth[L::kVelocityProcessXy] = 5e-5;  // nothing else blurs the velocity
@@ -238,7 +241,7 @@ TEST(NoiseTuning, ALevelBelowItsFloorIsANoteAndTheFloorIsKept) {
   EXPECT_NE(r.notes[0].find("velocity_xy on its floor"), std::string::npos) << r.notes[0];
 }
 
-TEST(NoiseTuning, ColouredNoiseIsReportedInconsistent) {
+TEST(NoiseTuningOracle, ColouredNoiseIsReportedInconsistent) {
   Data d = Draw(TrueLevels(), 60.0, 0.01, 4);
   // A slowly wandering position error (a first-order filter of white
   // noise, as an onboard estimator's output): not the white noise assumed.
