@@ -14,4 +14,4 @@ cmake --build build-sanitize -j "$(nproc)"
 # every distance) run in the normal build only: 50 times slower under the
 # sanitizers, and their code paths are covered there by the smaller cases.
 (cd build-sanitize && ctest -j "$(nproc)" --output-on-failure --timeout 900 \
-  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold/[12]')
+  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold/0.0[36]')
