@@ -143,8 +143,8 @@ TEST(CliEstimate, WritesTheForceWithUncertaintyAndASummary) {
   const std::string log = SimulatedLog();
   const std::string out = TempPath("estimate.csv");
   for (const char* estimator : {"mhe", "ekf"}) {
-    const CommandResult run =
-        Proxima(std::string("estimate ") + log + " -o " + out + " --estimator " + estimator);
+    const CommandResult run = Proxima(std::string("estimate ") + log + " -o " + out +
+                                      " --tune none --estimator " + estimator);
     ASSERT_EQ(run.exit_code, 0) << run.output;
     EXPECT_NE(run.output.find("mass 1.400 kg from the log's # mass_kg line"), std::string::npos)
         << run.output;
@@ -219,36 +219,37 @@ std::vector<double> CsvColumn(const std::string& path, const std::string& name) 
 }
 
 TEST(CliEstimate, EstimatorTuningFromTheConfigSection) {
+  // The config's section by itself: no fit of the noise model on top.
   const std::string log = SimulatedLog();
   const std::string config = TempPath("estimate.yaml");
   WriteFile(config, "estimator: mhe\nestimator:\n  window: 20\n");
-  CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  CommandResult run = Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
   EXPECT_NE(run.exit_code, 0) << "duplicate key";
   WriteFile(config, "preset: paper\nestimator:\n  window: 20\n  loss: cauchy\n");
-  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  run = Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("preset paper"), std::string::npos) << run.output;
   WriteFile(config, "estimator:\n  window: 20\n  windw: 3\n");
-  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  run = Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.output.find(config + ":3:3: unknown estimator key 'windw'"), std::string::npos)
       << run.output;
   // Both window solvers on the same log give the same estimate.
   const std::string gauss_newton = TempPath("gn.csv"), ceres = TempPath("ceres.csv");
   WriteFile(config, "estimator:\n  solver: gauss-newton\n  max_iterations: 10\n");
-  ASSERT_EQ(Proxima("estimate " + log + " -o " + gauss_newton + " --config " + config).exit_code, 0);
+  ASSERT_EQ(Proxima("estimate " + log + " --tune none -o " + gauss_newton + " --config " + config).exit_code, 0);
   WriteFile(config, "estimator:\n  solver: ceres\n  max_iterations: 10\n");
-  ASSERT_EQ(Proxima("estimate " + log + " -o " + ceres + " --config " + config).exit_code, 0);
+  ASSERT_EQ(Proxima("estimate " + log + " --tune none -o " + ceres + " --config " + config).exit_code, 0);
   const std::vector<double> a = CsvColumn(gauss_newton, "fz"), b = CsvColumn(ceres, "fz");
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 100u);
   for (size_t r = 0; r < a.size(); ++r) EXPECT_NEAR(a[r], b[r], 1e-4) << r;
   WriteFile(config, "estimator:\n  solver: lm\n");
-  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  run = Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.output.find("expected gauss-newton or ceres"), std::string::npos) << run.output;
   WriteFile(config, "estimator:\n  process_weight: [1, 2]\n");
-  run = Proxima("estimate " + log + " -o " + TempPath("e.csv") + " --config " + config);
+  run = Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.output.find("'process_weight' must be a list of 9 numbers"), std::string::npos)
       << run.output;
