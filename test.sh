@@ -6,12 +6,16 @@ set -euo pipefail
 cd "$(dirname "$0")"
 ./build.sh
 (cd build && ctest -j "$(nproc)" --output-on-failure --timeout 600)
+# Line tables only (-g1): the sanitizers' reports keep file and line, and
+# the template-heavy build is a quarter faster than with full debug info.
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ -DPROXIMA_SANITIZE=ON -DPROXIMA_FUZZ=ON \
   -DPROXIMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j "$(nproc)"
 # The statistical studies (the tuner's oracle and family, the ceiling fit at
 # every distance) run in the normal build only: 50 times slower under the
-# sanitizers, and their code paths are covered there by the smaller cases.
+# sanitizers, and their code paths are covered there by the smaller cases
+# (NoiseTuning.*, the CLI's tuning, Calibration.CeilingAlphaFromAThrustLog...).
 (cd build-sanitize && ctest -j "$(nproc)" --output-on-failure --timeout 900 \
-  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold/0.0[36]')
+  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold')
