@@ -8,14 +8,13 @@
 
 #include "proxima/models/constants.h"
 #include "proxima/models/state_layout.h"
+#include "proxima/models/translational_model.h"
 
 namespace proxima {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kReferenceWeight = kReferenceMass * kGravity;
-// WithForceModel: a force rate's noise is the force's noise per this time [s].
-constexpr double kForceRateTime = 0.1;
 
 bool CheckVector(const char* name, const Eigen::VectorXd& v, int size,
                  bool allow_zero, std::string* error) {
@@ -173,10 +172,12 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
 }
 
 int EstimatorStateCount(const EstimatorOptions& options) {
-  return options.force_model == ForceModel::kForceRate ? state::kSize + 3 : state::kSize;
+  return options.force_model == ForceModel::kForceRate ? ForceRateModel::kNumStates
+                                                       : TranslationalModel::kNumStates;
 }
 
 EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model) {
+  if (options.force_model == model) return options;  // keep its own rate weights
   EstimatorOptions o = options;
   o.force_model = model;
   const int nx = EstimatorStateCount(o);
@@ -186,18 +187,13 @@ EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel mode
     resized.head(old) = v->head(old);
     *v = resized;
   };
+  resize(&o.process_weight, 0.0);
+  resize(&o.arrival_weight, 0.0);
   if (model == ForceModel::kForceRate) {
-    // The rate's noise per nominal interval: the force's noise per
-    // kForceRateTime; its initial uncertainty: the force's per second.
-    const Eigen::Vector3d force_process = options.process_weight.segment<3>(state::kForce);
-    const Eigen::Vector3d force_arrival = options.arrival_weight.segment<3>(state::kForce);
-    resize(&o.process_weight, 0.0);
-    resize(&o.arrival_weight, 0.0);
-    o.process_weight.tail<3>() = force_process * (kForceRateTime * kForceRateTime);
-    o.arrival_weight.tail<3>() = force_arrival;
-  } else {
-    resize(&o.process_weight, 0.0);
-    resize(&o.arrival_weight, 0.0);
+    // Weights are inverse variances: a rate's sigma of force sigma / time.
+    o.process_weight.tail<3>() = options.process_weight.segment<3>(state::kForce) *
+                                 (kForceRateNoiseTime * kForceRateNoiseTime);
+    o.arrival_weight.tail<3>() = options.arrival_weight.segment<3>(state::kForce);
   }
   resize(&o.state_lower, -kInf);
   resize(&o.state_upper, kInf);

@@ -21,7 +21,6 @@ namespace proxima {
 namespace {
 
 using L = NoiseLevels;
-using Run = internal::TuningSamples::Run;
 constexpr int kN = NoiseLevels::kCount;
 // 99.9 % quantile of the chi-square with 10 degrees of freedom (a whole
 // measurement block [p, v, thrust, roll, pitch, yaw]).
@@ -312,6 +311,7 @@ bool NoiseTuningOptions::IsValid(std::string* error) const {
     return fail("tuning needs min_samples >= 10 and max_evaluations >= 50");
   }
   if (!(identifiability_factor > 1.0)) return fail("identifiability_factor must be > 1");
+  if (force_models.empty()) return fail("tuning needs at least one force model");
   return true;
 }
 
@@ -389,11 +389,11 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   }
 
   // One candidate per force model, the force rate's levels started from
-  // the force's (its noise per 0.1 s).
+  // the force's (as WithForceModel) where the start has none.
   NoiseLevels first = start;
   if (!(first[L::kForceRateProcessXy] > 0.0)) {
-    first[L::kForceRateProcessXy] = start[L::kForceProcessXy] / 0.1;
-    first[L::kForceRateProcessZ] = start[L::kForceProcessZ] / 0.1;
+    first[L::kForceRateProcessXy] = start[L::kForceProcessXy] / kForceRateNoiseTime;
+    first[L::kForceRateProcessZ] = start[L::kForceProcessZ] / kForceRateNoiseTime;
   }
   std::vector<Candidate> candidates;
   for (const ForceModel model : options.force_models) {
@@ -424,6 +424,7 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   // The lowest BIC wins.
   const double log_n = std::log(static_cast<double>(result.samples_used));
   Candidate* chosen = nullptr;
+  double chosen_bic = std::numeric_limits<double>::infinity();
   for (Candidate& c : candidates) {
     ForceModelFit fit;
     fit.model = c.model;
@@ -433,8 +434,9 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     fit.bic = -2.0 * c.log_likelihood + fit.parameters * log_n;
     result.fits.push_back(fit);
     result.evaluations += c.evaluations;
-    if (fit.fitted && (!chosen || fit.bic < result.fits[chosen - candidates.data()].bic)) {
+    if (fit.fitted && fit.bic < chosen_bic) {
       chosen = &c;
+      chosen_bic = fit.bic;
     }
   }
   if (!chosen) {

@@ -4,6 +4,7 @@
 #include "proxima/calibration/calibration.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -255,6 +256,8 @@ TEST_P(CeilingAlpha, RecoveredFromAForceNmpcHold) {
     const CalibrationResult r = Calibrate({{&flight, "hold"}}, CeilingOnly());
     ASSERT_TRUE(r.IsUsable()) << r.message;
     const double fitted = r.value(CalibrationParameter::kCeilingAlpha);
+    std::printf("alpha %.2f at %.2f m: %.4f +- %.4f\n", alpha, GetParam(), fitted,
+                r.sigma(CalibrationParameter::kCeilingAlpha));
     EXPECT_NEAR(fitted, alpha, 0.1 * alpha) << alpha;
     EXPECT_LT(std::abs(fitted - alpha), 3.0 * r.sigma(CalibrationParameter::kCeilingAlpha))
         << alpha << ": " << fitted << " +- " << r.sigma(CalibrationParameter::kCeilingAlpha);

@@ -292,6 +292,9 @@ TEST(NoiseLevels, RoundTripThroughTheWeights) {
   EXPECT_DOUBLE_EQ(r.process_weight[9], 0.25);
   EXPECT_DOUBLE_EQ(r.process_weight[11], 1.0 / 9.0);
   EXPECT_DOUBLE_EQ(NoiseLevelsOf(r)[L::kForceRateProcessZ], 3.0);
+  // Asking again for the model it has keeps its own rate weights.
+  EXPECT_EQ(WithForceModel(r, ForceModel::kForceRate).process_weight, r.process_weight);
+  EXPECT_EQ(WithForceModel(r, ForceModel::kRandomWalk).process_weight.size(), 9);
   EXPECT_DOUBLE_EQ(o.measurement_weight[2], 1.0 / (3e-3 * 3e-3));  // z position
   EXPECT_DOUBLE_EQ(o.process_weight[8], 1.0 / (0.02 * 0.02));      // z force
 }

@@ -19,23 +19,20 @@ int StatusCode(EstimatorStatus status) { return static_cast<int>(status); }
 class OutputTable {
  public:
   OutputTable(bool has_truth) : has_truth_(has_truth) {
-    for (const char* c :
-         {"t", "fx", "fy", "fz", "sigma_fx", "sigma_fy", "sigma_fz", "status",
-          "on_bound", "x", "y", "z", "vx", "vy", "vz"}) {
+    for (const char* c : {"t", "fx", "fy", "fz", "sigma_fx", "sigma_fy", "sigma_fz", "status",
+                          "on_bound", "x", "y", "z", "vx", "vy", "vz"}) {
       log_.AddColumn(c);
     }
     if (has_truth) {
       for (const char* c : kTruthColumns) log_.AddColumn(c);
     }
   }
-  void Add(double t, const Eigen::VectorXd& x,
-           const Eigen::MatrixXd& covariance, EstimatorStatus status,
-           bool on_bound, const double* truth) {
+  void Add(double t, const Eigen::VectorXd& x, const Eigen::MatrixXd& covariance,
+           EstimatorStatus status, bool on_bound, const double* truth) {
     std::vector<double> row = {t, x[state::kFx], x[state::kFy], x[state::kFz]};
     for (int i = 0; i < 3; ++i) {
-      row.push_back(covariance.size()
-                        ? std::sqrt(std::max(0.0, covariance(6 + i, 6 + i)))
-                        : std::nan(""));
+      row.push_back(covariance.size() ? std::sqrt(std::max(0.0, covariance(6 + i, 6 + i)))
+                                      : std::nan(""));
     }
     row.push_back(StatusCode(status));
     row.push_back(on_bound ? 1.0 : 0.0);
@@ -55,15 +52,13 @@ class OutputTable {
 EstimationMode ParseEstimationMode(const std::string& name) {
   if (name == "filter") return EstimationMode::kFilter;
   if (name == "smooth") return EstimationMode::kSmooth;
-  throw std::invalid_argument("unknown mode '" + name +
-                              "' (expected filter or smooth)");
+  throw std::invalid_argument("unknown mode '" + name + "' (expected filter or smooth)");
 }
 
 bool LogEstimationOptions::IsValid(std::string* error) const {
   if (!(mass > 0.0) || !std::isfinite(mass)) {
-    *error =
-        "the vehicle mass is missing or not positive (give --mass, --vehicle "
-        "or a '# mass_kg:' line in the log)";
+    *error = "the vehicle mass is missing or not positive (give --mass, --vehicle "
+             "or a '# mass_kg:' line in the log)";
     return false;
   }
   if (!(rate >= 0.0)) {
@@ -78,13 +73,11 @@ bool LogEstimationOptions::IsValid(std::string* error) const {
     *error = "smoothing window must be >= 8 nodes";
     return false;
   }
-  return estimator_options.IsValid(
-      EstimatorStateCount(estimator_options),
-      ForceEstimator::Measurement::RowsAtCompileTime, error);
+  return estimator_options.IsValid(EstimatorStateCount(estimator_options),
+                                   ForceEstimator::Measurement::RowsAtCompileTime, error);
 }
 
-LogEstimationResult EstimateLog(const FlightLog& log,
-                                const LogEstimationOptions& options) {
+LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const internal::LogSamples samples(log, options.rate);
@@ -102,8 +95,7 @@ LogEstimationResult EstimateLog(const FlightLog& log,
     for (int i = 0; i < 3; ++i) out[i] = has_truth ? (*true_force[i])[r] : 0.0;
   };
   const Eigen::VectorXd parameters = Eigen::Map<const Eigen::VectorXd>(
-      MakeModelParameters(options.mass, options.linear_drag).data(),
-      parameter::kSize);
+      MakeModelParameters(options.mass, options.linear_drag).data(), parameter::kSize);
 
   LogEstimationResult result;
   LogEstimationSummary& s = result.summary;
@@ -125,8 +117,7 @@ LogEstimationResult EstimateLog(const FlightLog& log,
 
   if (options.mode == EstimationMode::kFilter) {
     const std::unique_ptr<ForceEstimator> estimator =
-        MakeForceEstimator(options.estimator, estimator_options, options.mass,
-                           options.linear_drag);
+        MakeForceEstimator(options.estimator, estimator_options, options.mass, options.linear_drag);
     for (size_t i = 0; i < rows.size(); ++i) {
       const size_t r = rows[i];
       const EstimatorSummary e = estimator->Update(t[r], measurement(r));
@@ -138,17 +129,14 @@ LogEstimationResult EstimateLog(const FlightLog& log,
     }
   } else {
     // Windows of W nodes solved every W/2 samples; each emits the samples
-    // in its middle half (the first window from its start, the last to the
-    // end).
+    // in its middle half (the first window from its start, the last to the end).
     const int window = options.smoothing_window;
     const int stride = window / 2;
     estimator_options.window = window;
-    estimator_options.max_iterations =
-        std::max(estimator_options.max_iterations, 20);
+    estimator_options.max_iterations = std::max(estimator_options.max_iterations, 20);
     estimator_options.compute_covariance = false;
     VisitForceModel(estimator_options, [&](auto model) {
-      BasicMovingHorizonEstimator<decltype(model)> mhe(estimator_options,
-                                                       parameters, model);
+      BasicMovingHorizonEstimator<decltype(model)> mhe(estimator_options, parameters, model);
       size_t emitted = 0;  // rows[emitted] is the next sample to write
       size_t since_solve = 0;
       for (size_t i = 0; i < rows.size(); ++i) {
@@ -157,11 +145,9 @@ LogEstimationResult EstimateLog(const FlightLog& log,
         ++since_solve;
         const bool last = i + 1 == rows.size();
         const bool segment_ends =
-            last || t[rows[i + 1]] - t[r] > estimator_options.max_gap ||
-            !(t[rows[i + 1]] > t[r]);
+            last || t[rows[i + 1]] - t[r] > estimator_options.max_gap || !(t[rows[i + 1]] > t[r]);
         const bool full = mhe.window_size() == window;
-        if ((full && since_solve >= static_cast<size_t>(stride)) ||
-            segment_ends) {
+        if ((full && since_solve >= static_cast<size_t>(stride)) || segment_ends) {
           const EstimatorSummary e = mhe.Solve();
           count(e);
           since_solve = 0;
@@ -174,11 +160,9 @@ LogEstimationResult EstimateLog(const FlightLog& log,
             double f[3];
             truth(rows[emitted], f);
             const Eigen::VectorXd x = mhe.NodeState(k);
-            const bool on_bound =
-                (x.array() <= estimator_options.state_lower.array()).any() ||
-                (x.array() >= estimator_options.state_upper.array()).any();
-            table.Add(t[rows[emitted]], x, Eigen::MatrixXd(), e.status,
-                      on_bound, f);
+            const bool on_bound = (x.array() <= estimator_options.state_lower.array()).any() ||
+                                  (x.array() >= estimator_options.state_upper.array()).any();
+            table.Add(t[rows[emitted]], x, Eigen::MatrixXd(), e.status, on_bound, f);
           }
         }
         report(i + 1);
@@ -197,8 +181,7 @@ LogEstimationResult EstimateLog(const FlightLog& log,
       const auto& e = out.Column(names[a]);
       const auto& f = out.Column(kTruthColumns[a]);
       double sum = 0.0;
-      for (size_t k = 0; k < e.size(); ++k)
-        sum += (e[k] - f[k]) * (e[k] - f[k]);
+      for (size_t k = 0; k < e.size(); ++k) sum += (e[k] - f[k]) * (e[k] - f[k]);
       s.rms_error[a] = e.empty() ? 0.0 : std::sqrt(sum / e.size());
     }
   }

@@ -104,9 +104,14 @@ struct EstimatorOptions {
 /// States of the translational model with the options' force model: 9 or 12.
 int EstimatorStateCount(const EstimatorOptions& options);
 
+/// Where a force rate's noise level is not given, it is the force's noise
+/// per this time (a rate that changes the force by one noise level in it) [s].
+inline constexpr double kForceRateNoiseTime = 0.1;
+
 /// The options with another force model: state vectors resized (a force
-/// rate's noise per interval is the force's noise per 0.1 s, its initial
-/// uncertainty the force's per second, and it is unbounded).
+/// rate's noise per interval is the force's per kForceRateNoiseTime, its
+/// initial uncertainty the force's per second, and it is unbounded); the
+/// options themselves when they already have that model.
 EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model);
 
 /// The integrator options of an estimator (its steps per interval).
