@@ -3,4 +3,5 @@ proxima_add_library(calibration
   SOURCES
     src/calibrate.cc
     src/calibration_data.cc
+    src/prediction_error.cc
   DEPENDS proxima::models proxima::datasets NLopt::nlopt)

@@ -95,6 +95,22 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
       std::printf("\n");
     }
   }
+  if (o.objective == CalibrationObjective::kPredictionError) {
+    // The nuisance force and what it costs each fitted parameter.
+    const NuisanceNoiseLevels& n = r.noise_levels;
+    for (int g = 0; g < 2; ++g) {
+      std::printf("  noise %-8s position %.3g m, velocity %.3g m/s; force: white %.3g N sqrt(s), "
+                  "random walk %.3g N/sqrt(s), rate walk %.3g N/s/sqrt(s)\n",
+                  g == 0 ? "x, y" : "z", n.position[g], n.velocity[g], n.force_white_noise[g],
+                  n.force_random_walk[g], n.force_rate_random_walk[g]);
+    }
+    std::printf("  nuisance force leaves");
+    for (CalibrationParameter p : r.fitted) {
+      std::printf(" %s %.2g", CalibrationParameterName(p).c_str(),
+                  r.information_retained[static_cast<int>(p)]);
+    }
+    std::printf(" of the information (%d noise rounds)\n", r.noise_rounds);
+  }
   std::printf("  fit            RMS position %.4f m, velocity %.4f m/s; reduced chi-square %.3g\n",
               r.rms_position_error, r.rms_velocity_error, r.reduced_chi_square);
   std::printf("  solver         %s (%s), %d evaluations, %d segments, %d residuals, %.2f s\n",
@@ -157,11 +173,8 @@ void RunCalibrate(CalibrateArguments& args) {
     o[p].lower = v[0];
     o[p].upper = v[1];
   }
-  o.objective = args.objective == "equation-error" ? CalibrationObjective::kEquationError
-                                                   : CalibrationObjective::kOutputError;
-  o.algorithm = args.algorithm == "bobyqa"  ? CalibrationAlgorithm::kBobyqa
-                : args.algorithm == "lbfgs" ? CalibrationAlgorithm::kLbfgs
-                                            : CalibrationAlgorithm::kSlsqp;
+  o.objective = ParseCalibrationObjective(args.objective);
+  o.algorithm = ParseCalibrationAlgorithm(args.algorithm);
   o.global_start = args.global;
   const double mass = o[CalibrationParameter::kMass].value;
 
@@ -261,12 +274,13 @@ Command AddCalibrateCommand(CLI::App* app) {
                   "Payload each log carried on top of the mass, one per log [kg]")
       ->delimiter(',');
   sub->add_option("--objective", args->objective,
-                  "output-error (integrated segments) or equation-error (one-step)")
-      ->check(CLI::IsMember({"output-error", "equation-error"}))
+                  "output-error (integrated segments), equation-error (one-step) or "
+                  "prediction-error (wind and other slow external forces fitted as a nuisance)")
+      ->check(CLI::IsMember(CalibrationObjectiveNames()))
       ->capture_default_str();
   sub->add_option("--algorithm", args->algorithm,
                   "NLopt local algorithm: slsqp or lbfgs (exact gradients), bobyqa (none)")
-      ->check(CLI::IsMember({"slsqp", "lbfgs", "bobyqa"}))
+      ->check(CLI::IsMember(CalibrationAlgorithmNames()))
       ->capture_default_str();
   sub->add_flag("--global", args->global, "A global search (DIRECT-L) before the local fit");
   sub->add_flag("--force-write", args->force_write,

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -12,11 +13,14 @@
 #include <nlopt.hpp>
 
 #include "calibration_objective.h"
+#include "prediction_error.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/name_table.h"
 
 namespace proxima {
 namespace {
 
+using calibration_internal::FilterGains;
 using calibration_internal::ForEachResidual;
 using calibration_internal::Samples;
 using Jet = ceres::Jet<double, kNumCalibrationParameters>;
@@ -25,11 +29,31 @@ constexpr double kIdentifiabilityRatio = 1e-9;  // of the smallest to the larges
 // A fitted parameter whose 1-sigma uncertainty exceeds this share of its
 // value is not determined by the logs.
 constexpr double kMaxRelativeSigma = 0.5;
+// Prediction error: noise-level and parameter fits alternate until the
+// levels raise the log-likelihood by less than this (half a unit: the
+// levels' own 1-sigma region), at most kMaxNoiseRounds times.
+constexpr double kNoiseLevelsSettled = 0.5;
+constexpr int kMaxNoiseRounds = 10;
 
-const char* const kNames[kNumCalibrationParameters] = {
-    "mass", "max_thrust", "thrust_curve", "linear_drag", "ceiling_alpha"};
+const NameTable<CalibrationParameter> kParameterNames = {
+    {"mass", CalibrationParameter::kMass},
+    {"max_thrust", CalibrationParameter::kMaxThrust},
+    {"thrust_curve", CalibrationParameter::kThrustCurve},
+    {"linear_drag", CalibrationParameter::kLinearDrag},
+    {"ceiling_alpha", CalibrationParameter::kCeilingAlpha}};
+const NameTable<CalibrationObjective> kObjectiveNames = {
+    {"output-error", CalibrationObjective::kOutputError},
+    {"equation-error", CalibrationObjective::kEquationError},
+    {"prediction-error", CalibrationObjective::kPredictionError}};
+const NameTable<CalibrationAlgorithm> kAlgorithmNames = {
+    {"slsqp", CalibrationAlgorithm::kSlsqp},
+    {"lbfgs", CalibrationAlgorithm::kLbfgs},
+    {"bobyqa", CalibrationAlgorithm::kBobyqa}};
 
 int Index(CalibrationParameter p) { return static_cast<int>(p); }
+std::string NameOfParameter(int index) {
+  return NameOf(static_cast<CalibrationParameter>(index), kParameterNames);
+}
 
 // The parameters as Jets, one derivative direction each.
 void ParameterJets(const std::array<double, kNumCalibrationParameters>& theta, Jet* jets) {
@@ -64,6 +88,12 @@ class Objective {
     return theta;
   }
   const std::vector<double>& scale() const { return scale_; }
+  // The prediction-error objective's filter (nullptr for the others); a
+  // new one rescales the cost.
+  void SetFilter(const FilterGains* filter) {
+    filter_ = filter;
+    normalizer_ = 0.0;
+  }
 
   // 1/2 sum r^2 (data and priors) relative to its value at the first
   // point (SLSQP stalls on costs of 1e6), the gradient in scaled variables.
@@ -79,7 +109,7 @@ class Objective {
     const std::array<double, kNumCalibrationParameters> theta = Theta(x);
     if (gradient.empty()) {
       double cost = 0.0;
-      const bool ok = ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, theta.data(),
+      const bool ok = ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, theta.data(), filter_,
                                       [&](double r, int, int) { cost += 0.5 * r * r; });
       return ok ? cost + PriorCost(theta, nullptr) : kHuge;
     }
@@ -88,7 +118,7 @@ class Objective {
     double cost = 0.0;
     Eigen::Matrix<double, kNumCalibrationParameters, 1> g =
         Eigen::Matrix<double, kNumCalibrationParameters, 1>::Zero();
-    const bool ok = ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, jets,
+    const bool ok = ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, jets, filter_,
                                     [&](const Jet& r, int, int) {
                                       cost += 0.5 * r.a * r.a;
                                       g += r.a * r.v;
@@ -112,7 +142,7 @@ class Objective {
     Matrix h = Matrix::Zero(), spread = Matrix::Zero();
     Vector score = Vector::Zero();
     int current = 0;
-    ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, jets,
+    ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, jets, filter_,
                     [&](const Jet& r, int kind, int segment) {
                       if (segment != current) {
                         spread += score * score.transpose();
@@ -160,6 +190,7 @@ class Objective {
   const CalibrationOptions& options_;
   std::vector<int> free_;
   bool use_voltage_, use_ceiling_;
+  const FilterGains* filter_ = nullptr;
   std::array<double, kNumCalibrationParameters> theta_{};
   std::vector<double> scale_;
   int evaluations_ = 0;
@@ -250,6 +281,15 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   }
   std::string message;
   CalibrationStatus status = CalibrationStatus::kConverged;
+  const bool prediction_error = options.objective == CalibrationObjective::kPredictionError;
+  const int mass_index = Index(CalibrationParameter::kMass);
+  NuisanceNoiseLevels levels;
+  FilterGains gains;
+  if (prediction_error) {
+    levels = calibration_internal::InitialNoiseLevels(options, result.values[mass_index]);
+    calibration_internal::ComputeFilterGains(samples, levels, result.values[mass_index], &gains);
+    objective.SetFilter(&gains);
+  }
   if (options.global_start) {
     status = Optimise(nlopt::GN_DIRECT_L, objective, options, lower, upper,
                       options.max_evaluations / 2, options.max_time / 2, x, &message);
@@ -261,6 +301,32 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   }
   status = Optimise(LocalAlgorithm(options.algorithm), objective, options, lower, upper,
                     options.max_evaluations, options.max_time, x, &message);
+  // Prediction error: the noise levels at the parameters, the parameters at
+  // the levels, in turns (each raises the likelihood).
+  for (bool settled = !prediction_error; !settled && status != CalibrationStatus::kFailure;) {
+    if (result.noise_rounds == kMaxNoiseRounds) {
+      status = CalibrationStatus::kIterationLimit;
+      message = "the noise levels did not settle in " + std::to_string(kMaxNoiseRounds) +
+                " rounds";
+      break;
+    }
+    ++result.noise_rounds;
+    const auto theta = objective.Theta(x);
+    const auto fitted = calibration_internal::FitNoiseLevels(
+        samples, options, use_voltage, use_ceiling, theta, levels, result.noise_rounds == 1,
+        &message);
+    if (!fitted) {
+      status = CalibrationStatus::kFailure;
+      break;
+    }
+    settled = fitted->improvement < kNoiseLevelsSettled;
+    levels = fitted->levels;
+    calibration_internal::ComputeFilterGains(samples, levels, theta[mass_index], &gains);
+    objective.SetFilter(&gains);
+    status = Optimise(LocalAlgorithm(options.algorithm), objective, options, lower, upper,
+                      options.max_evaluations, options.max_time, x, &message);
+  }
+  result.noise_levels = levels;
   result.status = status;
   result.message = message;
   result.values = objective.Theta(x);
@@ -276,6 +342,12 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   const double velocity_rms = counts[1] ? std::sqrt(sums[1] / counts[1]) : 0.0;
   result.rms_position_error = position_rms * options.position_sigma;
   result.rms_velocity_error = velocity_rms * options.velocity_sigma;
+  if (prediction_error) {
+    const std::array<double, 2> rms = calibration_internal::InnovationRms(
+        samples, options, use_voltage, use_ceiling, result.values, gains);
+    result.rms_position_error = rms[0];
+    result.rms_velocity_error = rms[1];
+  }
   const int dof = std::max(1, result.residuals - static_cast<int>(free.size()));
   result.reduced_chi_square = (sums[0] + sums[1]) / dof;
 
@@ -291,7 +363,7 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
     std::string involved;
     for (int j = 0; j < n; ++j) {
       if (std::abs(eigen.eigenvectors()(j, 0)) > 0.2) {
-        involved += (involved.empty() ? "" : " and ") + std::string(kNames[free[j]]);
+        involved += (involved.empty() ? "" : " and ") + NameOfParameter(free[j]);
       }
     }
     result.status = CalibrationStatus::kNotIdentifiable;
@@ -312,6 +384,27 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
       }
     }
   }
+  if (prediction_error && result.correlation.size() > 0) {
+    // The same filter with the force held at zero: how much the force's
+    // freedom costs each parameter.
+    NuisanceNoiseLevels no_force;
+    no_force.position = levels.position;
+    no_force.velocity = levels.velocity;
+    FilterGains held;
+    calibration_internal::ComputeFilterGains(samples, no_force, result.values[mass_index], &held,
+                                             0.0);
+    Eigen::MatrixXd held_information, unused;
+    double unused_sums[2] = {0.0, 0.0};
+    int unused_counts[2] = {0, 0};
+    objective.SetFilter(&held);
+    objective.Information(result.values, &held_information, &unused, unused_sums, unused_counts);
+    objective.SetFilter(&gains);
+    const Eigen::MatrixXd free_variance = information.inverse();
+    const Eigen::MatrixXd held_variance = held_information.inverse();
+    for (int j = 0; j < n; ++j) {
+      result.information_retained[free[j]] = held_variance(j, j) / free_variance(j, j);
+    }
+  }
   // Separable but not determined: the uncertainty is as large as the value
   // (judged at a converged fit only).
   for (int j = 0; j < n && result.status == CalibrationStatus::kConverged; ++j) {
@@ -320,7 +413,7 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
     result.status = CalibrationStatus::kNotIdentifiable;
     char text[160];
     std::snprintf(text, sizeof(text), "%s is not determined by the logs (%.3g +- %.3g)",
-                  kNames[free[j]], v, sigma);
+                  NameOfParameter(free[j]).c_str(), v, sigma);
     result.message = text;
     if (free[j] == Index(CalibrationParameter::kCeilingAlpha)) {
       double closest = std::numeric_limits<double>::infinity();
@@ -340,10 +433,11 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
        result.status == CalibrationStatus::kNotIdentifiable) &&
       status == CalibrationStatus::kConverged &&
       result.reduced_chi_square > options.max_reduced_chi_square) {
-    char text[240];
+    char text[400];
     std::snprintf(text, sizeof(text),
                   "reduced chi-square %.3g (above %.3g): the model does not explain the logs; "
-                  "an unmodelled force (wind, contact) or a wrong held value biases the fit",
+                  "an unmodelled force (wind, contact) or a wrong held value biases the fit "
+                  "(the prediction-error objective fits a slowly varying force as a nuisance)",
                   result.reduced_chi_square, options.max_reduced_chi_square);
     result.message = text + (result.status == CalibrationStatus::kNotIdentifiable
                                  ? "; and " + result.message
@@ -354,7 +448,7 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
     const ParameterSpec& s = options.parameters[free[j]];
     const double v = result.values[free[j]], span = s.upper - s.lower;
     if (v <= s.lower + 1e-6 * span || v >= s.upper - 1e-6 * span) {
-      result.at_bounds.push_back(kNames[free[j]]);
+      result.at_bounds.push_back(NameOfParameter(free[j]));
     }
   }
   const double mass = result.values[Index(CalibrationParameter::kMass)];
@@ -368,17 +462,28 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
 }  // namespace
 
 std::string CalibrationParameterName(CalibrationParameter parameter) {
-  return kNames[Index(parameter)];
+  return NameOf(parameter, kParameterNames);
 }
 
 CalibrationParameter ParseCalibrationParameter(const std::string& name) {
-  for (int i = 0; i < kNumCalibrationParameters; ++i) {
-    if (name == kNames[i]) return static_cast<CalibrationParameter>(i);
-  }
-  throw std::invalid_argument("unknown calibration parameter '" + name +
-                              "' (expected mass, max_thrust, thrust_curve, linear_drag or "
-                              "ceiling_alpha)");
+  return ParseName(name, kParameterNames, "calibration parameter");
 }
+
+std::string CalibrationObjectiveName(CalibrationObjective objective) {
+  return NameOf(objective, kObjectiveNames);
+}
+CalibrationObjective ParseCalibrationObjective(const std::string& name) {
+  return ParseName(name, kObjectiveNames, "calibration objective");
+}
+std::vector<std::string> CalibrationObjectiveNames() { return NamesOf(kObjectiveNames); }
+
+std::string CalibrationAlgorithmName(CalibrationAlgorithm algorithm) {
+  return NameOf(algorithm, kAlgorithmNames);
+}
+CalibrationAlgorithm ParseCalibrationAlgorithm(const std::string& name) {
+  return ParseName(name, kAlgorithmNames, "calibration algorithm");
+}
+std::vector<std::string> CalibrationAlgorithmNames() { return NamesOf(kAlgorithmNames); }
 
 std::string CalibrationStatusName(CalibrationStatus status) {
   switch (status) {
@@ -406,7 +511,7 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   bool any = false;
   for (int i = 0; i < kNumCalibrationParameters; ++i) {
     const ParameterSpec& s = parameters[i];
-    const std::string name = kNames[i];
+    const std::string name = NameOfParameter(i);
     if (!std::isfinite(s.value)) {
       *error = name + ": the value must be finite";
       return false;

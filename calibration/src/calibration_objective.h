@@ -3,6 +3,7 @@
 #ifndef PROXIMA_CALIBRATION_SRC_CALIBRATION_OBJECTIVE_H_
 #define PROXIMA_CALIBRATION_SRC_CALIBRATION_OBJECTIVE_H_
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -35,13 +36,32 @@ struct Samples {
 Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& options,
                        bool needs_voltage, bool needs_ceiling, bool needs_thrust_map);
 
+// The prediction-error objective's Kalman filter (per axis on [p_i, v_i,
+// F_i, dF_i], the force a random walk plus an integrated one): at every
+// sample after a run's first, the
+// gain that corrects the axis' state by its innovation and the innovation's
+// whitening, sequential (position, then velocity given position). The
+// gains follow from the noise levels and the sample times alone, not from
+// the fitted parameters, so they are computed once per set of levels.
+struct AxisUpdate {
+  double gain[4][2] = {};            // rows p, v, F, dF; columns the two innovations
+  double w00 = 0.0, w10 = 0.0, w11 = 0.0;  // n0 = w00 e0, n1 = w10 e0 + w11 e1
+  double log_det = 0.0;              // ln det of the innovation covariance
+};
+// Per log, per sample, per axis group (0: x and y, 1: z).
+using FilterGains = std::vector<std::vector<std::array<AxisUpdate, 2>>>;
+
 // Calls sink(residual, kind, segment) for every weighted residual of every
 // log, for the parameters theta (CalibrationParameter order); kind 0 is a
-// position, 1 a velocity residual; segments are numbered over all logs. Returns false if the model
-// failed (non-finite state).
+// position, 1 a velocity residual; segments are numbered over all logs.
+// With `filter` (the prediction-error objective) the state runs on across
+// segments that share a sample, corrected at every sample, and residuals
+// are the whitened innovations. Returns false if the model failed
+// (non-finite state).
 template <typename T, typename Sink>
 bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions& options,
-                     bool use_voltage, bool use_ceiling, const T* theta, Sink&& sink) {
+                     bool use_voltage, bool use_ceiling, const T* theta,
+                     const FilterGains* filter, Sink&& sink) {
   const ExplicitRk4<TranslationalModel> integrator(TranslationalModel(),
                                                    IntegratorOptions::WithSteps(1));
   const T& mass = theta[static_cast<int>(CalibrationParameter::kMass)];
@@ -52,7 +72,8 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
   const bool output_error = options.objective == CalibrationObjective::kOutputError;
 
   int segment = 0;
-  for (const Samples& s : logs) {
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    const Samples& s = logs[l];
     const T p[parameter::kSize] = {mass + s.payload, drag};
     // The commanded thrust at sample k.
     auto command_at = [&](std::size_t k) {
@@ -70,32 +91,41 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
       }
       return thrust;
     };
-    for (const auto& [first, last] : s.segments) {
-      T x[state::kSize], next[state::kSize], u[input::kSize];
-      for (int i = 0; i < 6; ++i) x[i] = T(s.pv[first][i]);
-      for (int i = 6; i < state::kSize; ++i) x[i] = T(0.0);
-      // The command in force when the first state was measured (it may
-      // have been measured before its row's command was issued).
-      std::size_t j = first;
-      while (j > 0 && s.t[j] > s.measured_t[first]) --j;
-      // The rotors' state (sqrt of thrust) at the first measurement: run the
-      // motor model over the commands of the 5 time constants before it.
-      using std::sqrt;
-      std::size_t w = j;
-      while (w > 0 && s.t[j] - s.t[w - 1] < 5.0 * options.motor_time_constant) --w;
-      T motor = sqrt(command_at(w));
-      for (; w < j; ++w) {
-        const double decay = std::exp(-(s.t[w + 1] - s.t[w]) / options.motor_time_constant);
-        const T target = sqrt(command_at(w));
-        motor = target + (motor - target) * decay;
-      }
-      if (j < s.t.size() && s.t[j] < s.measured_t[first] && options.motor_time_constant > 0.0) {
-        const double decay = std::exp(-(s.measured_t[first] - s.t[j]) / options.motor_time_constant);
-        const T target = sqrt(command_at(j));
-        motor = target + (motor - target) * decay;
+    T x[state::kSize]{}, next[state::kSize]{}, u[input::kSize]{};
+    T rate[3]{};  // the filter's force rates [N/s]
+    std::size_t j = 0;
+    T motor(0.0);
+    for (std::size_t n = 0; n < s.segments.size(); ++n, ++segment) {
+      const auto [first, last] = s.segments[n];
+      const bool continues = filter && n > 0 && s.segments[n - 1].second == first;
+      if (!continues) {
+        for (int i = 0; i < 6; ++i) x[i] = T(s.pv[first][i]);
+        for (int i = 6; i < state::kSize; ++i) x[i] = T(0.0);
+        for (T& r : rate) r = T(0.0);
+        // The command in force when the first state was measured (it may
+        // have been measured before its row's command was issued).
+        j = first;
+        while (j > 0 && s.t[j] > s.measured_t[first]) --j;
+        // The rotors' state (sqrt of thrust) at the first measurement: run
+        // the motor model over the commands of the 5 time constants before it.
+        using std::sqrt;
+        std::size_t w = j;
+        while (w > 0 && s.t[j] - s.t[w - 1] < 5.0 * options.motor_time_constant) --w;
+        motor = sqrt(command_at(w));
+        for (; w < j; ++w) {
+          const double decay = std::exp(-(s.t[w + 1] - s.t[w]) / options.motor_time_constant);
+          const T target = sqrt(command_at(w));
+          motor = target + (motor - target) * decay;
+        }
+        if (j < s.t.size() && s.t[j] < s.measured_t[first] && options.motor_time_constant > 0.0) {
+          const double decay =
+              std::exp(-(s.measured_t[first] - s.t[j]) / options.motor_time_constant);
+          const T target = sqrt(command_at(j));
+          motor = target + (motor - target) * decay;
+        }
       }
       for (std::size_t k = first; k < last; ++k) {
-        if (!output_error) {
+        if (!output_error && !filter) {
           for (int i = 0; i < 6; ++i) x[i] = T(s.pv[k][i]);
         }
         for (int i = 0; i < 3; ++i) u[input::kRoll + i] = T(s.attitude[k][i]);
@@ -127,7 +157,27 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
           }
           if (!integrator.Step(x, u, p, dt, next)) return false;
           for (int i = 0; i < state::kSize; ++i) x[i] = next[i];
+          // The force's ramp over the piece, by superposition (the model is
+          // linear in the force; drag on this small part is neglected).
+          for (int i = 0; filter && i < 3; ++i) {
+            x[state::kPosition + i] += rate[i] * (dt * dt * dt / 6.0) / p[parameter::kMass];
+            x[state::kVelocity + i] += rate[i] * (dt * dt / 2.0) / p[parameter::kMass];
+            x[state::kForce + i] += rate[i] * dt;
+          }
           from = until;
+        }
+        if (filter) {
+          for (int i = 0; i < 3; ++i) {
+            const AxisUpdate& a = (*filter)[l][k + 1][i == 2];
+            const T e0 = s.pv[k + 1][i] - x[state::kPosition + i];
+            const T e1 = s.pv[k + 1][3 + i] - x[state::kVelocity + i];
+            sink(a.w00 * e0, 0, segment);
+            sink(a.w10 * e0 + a.w11 * e1, 1, segment);
+            const int rows[3] = {state::kPosition + i, state::kVelocity + i, state::kForce + i};
+            for (int r = 0; r < 3; ++r) x[rows[r]] += a.gain[r][0] * e0 + a.gain[r][1] * e1;
+            rate[i] += a.gain[3][0] * e0 + a.gain[3][1] * e1;
+          }
+          continue;
         }
         if (output_error) {
           for (int i = 0; i < 3; ++i) {
@@ -138,7 +188,6 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
           sink((x[i] - s.pv[k + 1][i]) / options.velocity_sigma, 1, segment);
         }
       }
-      ++segment;
     }
   }
   return true;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "proxima/models/constants.h"
+#include "proxima/models/name_table.h"
 #include "proxima/models/state_layout.h"
 #include "proxima/models/translational_model.h"
 
@@ -59,8 +60,6 @@ Eigen::VectorXd Weights(std::initializer_list<double> sigmas) {
   return w;
 }
 
-template <class Enum>
-using NameTable = std::initializer_list<std::pair<const char*, Enum>>;
 const NameTable<ArrivalCostUpdate> kArrivalNames = {{"ekf", ArrivalCostUpdate::kEkf},
                                                     {"frozen", ArrivalCostUpdate::kFrozen}};
 const NameTable<RobustLoss> kLossNames = {
@@ -70,28 +69,6 @@ const NameTable<ForceModel> kForceModelNames = {{"random-walk", ForceModel::kRan
                                                 {"gauss-markov", ForceModel::kGaussMarkov}};
 const NameTable<WindowSolver> kSolverNames = {{"gauss-newton", WindowSolver::kGaussNewton},
                                               {"ceres", WindowSolver::kCeres}};
-
-// Parses `name` from a table; throws std::invalid_argument listing the names.
-template <class Enum>
-Enum ParseName(const std::string& name, NameTable<Enum> table, const char* what) {
-  std::string expected;
-  size_t i = 0;
-  for (const auto& [text, value] : table) {
-    if (name == text) return value;
-    expected += (i == 0 ? "" : i + 1 == table.size() ? " or " : ", ") + std::string(text);
-    ++i;
-  }
-  throw std::invalid_argument("unknown " + std::string(what) + " '" + name +
-                              "' (expected " + expected + ")");
-}
-
-template <class Enum>
-std::string NameOf(Enum value, NameTable<Enum> table) {
-  for (const auto& [text, v] : table) {
-    if (v == value) return text;
-  }
-  return "unknown";
-}
 
 }  // namespace
 

@@ -513,6 +513,15 @@ TEST(CliCalibrate, APoorFitWritesNoVehicleFileUnlessForced) {
   run = Proxima("calibrate " + all + " --force-write -o " + fitted);
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(std::ifstream(fitted).good());
+  // With the wind fitted as a nuisance the fit explains the logs, and
+  // says what the force costs the map.
+  std::remove(fitted.c_str());
+  run = Proxima("calibrate " + all + " --objective prediction-error -o " + fitted);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("noise z"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("nuisance force leaves max_thrust"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("solver         converged"), std::string::npos) << run.output;
+  EXPECT_TRUE(std::ifstream(fitted).good());
 }
 
 TEST(CliSimulate, AFailedValidationLeavesNoOutput) {

@@ -317,6 +317,71 @@ TEST(Calibration, WindIsAPoorFitNotASilentBias) {
   EXPECT_GT(std::abs(r.value(CalibrationParameter::kMaxThrust) - kMaxThrust), 0.01 * kMaxThrust);
 }
 
+// In the same gusty air, fast vertical steps (the climbs of a calibration
+// flight) with the force fitted as a nuisance (the prediction-error
+// filter's force): the map holds, its uncertainty covers the error, and
+// the measurement noise comes out as the simulator's.
+TEST(Calibration, WindAsANuisanceForceLeavesTheMapUnbiased) {
+  std::vector<FlightLog> flights;
+  for (std::uint64_t seed : {1, 2, 3, 4}) {
+    SimulationOptions o = Climb(1.4, 0.5 * seed, 0.6 + 0.2 * seed, seed);
+    o.duration = 10.0;
+    o.force_sine_amplitude = {0.8, 0.0, 0.8};
+    o.force_sine_frequency = 0.3;
+    o.force_step = {0.0, 0.0, -1.0};
+    o.force_step_time = 4.0;
+    flights.push_back(ThrottleLog(o));
+  }
+  CalibrationOptions c = MassKnown(1.4);
+  c.objective = CalibrationObjective::kPredictionError;
+  std::vector<CalibrationLog> logs;
+  for (const FlightLog& f : flights) logs.push_back({&f, "gusty"});
+  const CalibrationResult r = Calibrate(logs, c);
+  ASSERT_EQ(r.status, CalibrationStatus::kConverged) << r.message;
+  const double t_max = r.value(CalibrationParameter::kMaxThrust);
+  const double sigma = r.sigma(CalibrationParameter::kMaxThrust);
+  const double curve = r.value(CalibrationParameter::kThrustCurve);
+  std::printf("T_max %.3f +- %.3f N, f %.4f +- %.4f, retained %.2g, rounds %d, chi2 %.2f\n",
+              t_max, sigma, curve, r.sigma(CalibrationParameter::kThrustCurve),
+              r.information_retained[static_cast<int>(CalibrationParameter::kMaxThrust)],
+              r.noise_rounds, r.reduced_chi_square);
+  EXPECT_NEAR(t_max, kMaxThrust, 0.01 * kMaxThrust);
+  EXPECT_LT(std::abs(t_max - kMaxThrust), 3.0 * sigma);
+  EXPECT_NEAR(curve, kCurve, 0.1 * kCurve);
+  // The gusts do not leak into the measurement noise. (Vertical position
+  // reads about 20 % above the motion capture's in calm air too: the
+  // plant's rotor-level thrust ripple, which a collective thrust map does
+  // not model, looks like position noise at 100 Hz.)
+  const MotionCaptureOptions truth;
+  EXPECT_NEAR(r.noise_levels.position[0], truth.position_noise, 0.2 * truth.position_noise);
+  EXPECT_GT(r.noise_levels.position[1], truth.position_noise);
+  EXPECT_LT(r.noise_levels.position[1], 1.5 * truth.position_noise);
+  for (int g = 0; g < 2; ++g) {
+    EXPECT_NEAR(r.noise_levels.velocity[g], truth.velocity_noise, 0.2 * truth.velocity_noise);
+  }
+  // The force costs the map most of its information, and the result says so.
+  const double retained =
+      r.information_retained[static_cast<int>(CalibrationParameter::kMaxThrust)];
+  EXPECT_GT(retained, 0.0);
+  EXPECT_LT(retained, 1.0);
+}
+
+// In calm air the nuisance force finds nothing to explain: the map as with
+// the output error, a random walk near its floor.
+TEST(Calibration, PredictionErrorInCalmAir) {
+  const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 1), slow = ThrottleLog(1.4, 1.0, 3.0, 2);
+  CalibrationOptions c = MassKnown(1.4);
+  c.objective = CalibrationObjective::kPredictionError;
+  const CalibrationResult r = Calibrate({{&up, "up"}, {&slow, "slow"}}, c);
+  ASSERT_EQ(r.status, CalibrationStatus::kConverged) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.002 * kMaxThrust);
+  EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.05 * kCurve);
+  for (int g = 0; g < 2; ++g) {  // N/sqrt(s) and N/s/sqrt(s); about 0.3 and 1.7 in the gusts
+    EXPECT_LT(r.noise_levels.force_random_walk[g], 0.01);
+    EXPECT_LT(r.noise_levels.force_rate_random_walk[g], 0.01);
+  }
+}
+
 TEST(Calibration, GlobalStartFindsTheMapFromAnywhereInTheBounds) {
   const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 1), slow = ThrottleLog(1.4, 1.0, 3.0, 2),
                   fast = ThrottleLog(1.4, 2.0, 1.2, 3);

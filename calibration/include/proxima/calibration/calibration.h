@@ -45,7 +45,36 @@ enum class CalibrationObjective {
   kOutputError,
   /// Equation error: one-step velocity predictions (cheaper, noisier).
   kEquationError,
+  /// Prediction error with a nuisance force: an external force the model
+  /// does not explain (wind, a tether) is white noise plus a random walk
+  /// plus an integrated random walk per axis, tracked by a Kalman filter on [p, v, F, dF]
+  /// through each log; residuals are the
+  /// filter's whitened innovations and the measurement noise and the
+  /// force's random-walk level are fitted by maximum likelihood, in turns
+  /// with the parameters. The thrust map is then identified from how the
+  /// motion answers the throttle faster than the force can wander; the
+  /// result says how much of each parameter's information that leaves.
+  kPredictionError,
 };
+
+/// The noise levels of the prediction-error objective, for the horizontal
+/// axes (index 0) and the vertical one (index 1).
+struct NuisanceNoiseLevels {
+  std::array<double, 2> position{};           ///< measurement noise [m]
+  std::array<double, 2> velocity{};           ///< measurement noise [m/s]
+  /// White noise on the force (thrust ripple, turbulence) [N sqrt(s)].
+  std::array<double, 2> force_white_noise{};
+  std::array<double, 2> force_random_walk{};  ///< the force's random walk [N/sqrt(s)]
+  /// The random walk of the force's rate [N/s/sqrt(s)]: with it the force
+  /// also drifts smoothly, as a gust does.
+  std::array<double, 2> force_rate_random_walk{};
+};
+
+/// "output-error", "equation-error", "prediction-error"; the parser throws
+/// std::invalid_argument naming the choices, which the list gives.
+std::string CalibrationObjectiveName(CalibrationObjective objective);
+CalibrationObjective ParseCalibrationObjective(const std::string& name);
+std::vector<std::string> CalibrationObjectiveNames();
 
 /// Local NLopt algorithms offered.
 enum class CalibrationAlgorithm {
@@ -53,6 +82,10 @@ enum class CalibrationAlgorithm {
   kLbfgs,   ///< LD_LBFGS, gradients as above
   kBobyqa,  ///< LN_BOBYQA, derivative-free
 };
+/// "slsqp", "lbfgs", "bobyqa"; as the objective's names.
+std::string CalibrationAlgorithmName(CalibrationAlgorithm algorithm);
+CalibrationAlgorithm ParseCalibrationAlgorithm(const std::string& name);
+std::vector<std::string> CalibrationAlgorithmNames();
 
 struct CalibrationOptions {
   /// Defaults: T_max and f fitted, mass, drag and alpha held. The ceiling
@@ -62,8 +95,13 @@ struct CalibrationOptions {
   CalibrationObjective objective = CalibrationObjective::kOutputError;
   double segment_duration = 1.0;   ///< output-error segment length [s]
   double max_gap = 0.1;            ///< a longer gap between samples starts a segment [s]
-  double position_sigma = 0.005;   ///< residual weights: measurement noise [m]
+  /// Residual weights: measurement noise (the prediction-error objective's
+  /// first guess of it) [m].
+  double position_sigma = 0.005;
   double velocity_sigma = 0.05;    ///< [m/s]
+  /// The prediction-error objective's first guess of the force's random
+  /// walk [N/sqrt(s)]; 0 takes 5 % of the vehicle's weight.
+  double force_random_walk = 0.0;
   /// V_ref of the voltage compensation (V / V_ref)^2 [V]; 0 switches it off.
   double reference_voltage = 0.0;
   /// How long before its row's time `t` a state was measured, when the log
@@ -134,10 +172,20 @@ struct CalibrationResult {
   double max_thrust_per_mass = 0.0, max_thrust_per_mass_sigma = 0.0;
   std::vector<std::string> at_bounds;  ///< fitted parameters that ended on a bound
   int residuals = 0, segments = 0, evaluations = 0;
-  double rms_position_error = 0.0;  ///< [m] (output error)
+  /// RMS of the residuals (prediction error: of the filter's innovations)
+  /// [m] (output and prediction error).
+  double rms_position_error = 0.0;
   double rms_velocity_error = 0.0;  ///< [m/s]
   double reduced_chi_square = 0.0;
   double solve_time = 0.0;  ///< [s]
+  /// Prediction error only: the fitted noise levels; per parameter (0 for
+  /// held ones), the share of its information the nuisance force leaves
+  /// (its variance with the force held at zero over its variance with the
+  /// force free: 1 = the force costs nothing, near 0 = the force explains
+  /// what the parameter would); the rounds of noise and parameter fits.
+  NuisanceNoiseLevels noise_levels;
+  std::array<double, kNumCalibrationParameters> information_retained{};
+  int noise_rounds = 0;
 
   bool IsUsable() const {
     return status == CalibrationStatus::kConverged ||
