@@ -14,8 +14,9 @@ cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DPROXIMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j "$(nproc)"
 # The statistical studies (the tuner's oracle and family, the ceiling fit at
-# every distance) run in the normal build only: 50 times slower under the
-# sanitizers, and their code paths are covered there by the smaller cases
-# (NoiseTuning.*, the CLI's tuning, Calibration.CeilingAlphaFromAThrustLog...).
+# every distance, the map in gusty air) run in the normal build only: 50
+# times slower under the sanitizers, and their code paths are covered there
+# by the smaller cases (NoiseTuning.*, the CLI's tuning,
+# Calibration.CeilingAlphaFromAThrustLog..., Calibration.PredictionErrorInCalmAir).
 (cd build-sanitize && ctest -j "$(nproc)" --output-on-failure --timeout 900 \
-  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold')
+  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold|WindAsANuisance')

@@ -111,6 +111,15 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
     }
     std::printf(" of the information (%d noise rounds)\n", r.noise_rounds);
   }
+  const CeilingFormComparison& forms = r.ceiling_forms;
+  if (forms.preferred != CeilingModel::kNone) {
+    std::printf("  ceiling form   chi-square %.4g momentum, %.4g stress (inverted "
+                "Cheeseman-Bennett): %s preferred, evidence %.3g (%s above %g)\n",
+                forms.momentum_chi_square, forms.stress_chi_square,
+                CeilingModelName(forms.preferred).c_str(), forms.evidence,
+                forms.evidence > CeilingFormComparison::kDecisive ? "decisive" : "not decisive",
+                CeilingFormComparison::kDecisive);
+  }
   std::printf("  fit            RMS position %.4f m, velocity %.4f m/s; reduced chi-square %.3g\n",
               r.rms_position_error, r.rms_velocity_error, r.reduced_chi_square);
   std::printf("  solver         %s (%s), %d evaluations, %d segments, %d residuals, %.2f s\n",

@@ -29,6 +29,10 @@ constexpr double kIdentifiabilityRatio = 1e-9;  // of the smallest to the larges
 // A fitted parameter whose 1-sigma uncertainty exceeds this share of its
 // value is not determined by the logs.
 constexpr double kMaxRelativeSigma = 0.5;
+// The hover shortcut ignores samples closer to a ceiling than this, where
+// the ceiling adds up to 0.5 % of thrust (momentum form, alpha 1.6, rotors
+// of 12 cm) [m].
+constexpr double kHoverMinCeilingDistance = 0.4;
 // Prediction error: noise-level and parameter fits alternate until the
 // levels raise the log-likelihood by less than this (half a unit: the
 // levels' own 1-sigma region), at most kMaxNoiseRounds times.
@@ -64,9 +68,9 @@ void ParameterJets(const std::array<double, kNumCalibrationParameters>& theta, J
 class Objective {
  public:
   Objective(const std::vector<Samples>& logs, const CalibrationOptions& options,
-            std::vector<int> free, bool use_voltage, bool use_ceiling)
+            std::vector<int> free, bool use_voltage, CeilingModel ceiling)
       : logs_(logs), options_(options), free_(std::move(free)),
-        use_voltage_(use_voltage), use_ceiling_(use_ceiling) {
+        use_voltage_(use_voltage), ceiling_(ceiling) {
     for (int i = 0; i < kNumCalibrationParameters; ++i) theta_[i] = options.parameters[i].value;
     for (int i : free_) {
       const ParameterSpec& s = options.parameters[i];
@@ -109,7 +113,7 @@ class Objective {
     const std::array<double, kNumCalibrationParameters> theta = Theta(x);
     if (gradient.empty()) {
       double cost = 0.0;
-      const bool ok = ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, theta.data(), filter_,
+      const bool ok = ForEachResidual(logs_, options_, use_voltage_, ceiling_, theta.data(), filter_,
                                       [&](double r, int, int) { cost += 0.5 * r * r; });
       return ok ? cost + PriorCost(theta, nullptr) : kHuge;
     }
@@ -118,7 +122,7 @@ class Objective {
     double cost = 0.0;
     Eigen::Matrix<double, kNumCalibrationParameters, 1> g =
         Eigen::Matrix<double, kNumCalibrationParameters, 1>::Zero();
-    const bool ok = ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, jets, filter_,
+    const bool ok = ForEachResidual(logs_, options_, use_voltage_, ceiling_, jets, filter_,
                                     [&](const Jet& r, int, int) {
                                       cost += 0.5 * r.a * r.a;
                                       g += r.a * r.v;
@@ -142,7 +146,7 @@ class Objective {
     Matrix h = Matrix::Zero(), spread = Matrix::Zero();
     Vector score = Vector::Zero();
     int current = 0;
-    ForEachResidual(logs_, options_, use_voltage_, use_ceiling_, jets, filter_,
+    ForEachResidual(logs_, options_, use_voltage_, ceiling_, jets, filter_,
                     [&](const Jet& r, int kind, int segment) {
                       if (segment != current) {
                         spread += score * score.transpose();
@@ -189,7 +193,8 @@ class Objective {
   const std::vector<Samples>& logs_;
   const CalibrationOptions& options_;
   std::vector<int> free_;
-  bool use_voltage_, use_ceiling_;
+  bool use_voltage_;
+  CeilingModel ceiling_;
   const FilterGains* filter_ = nullptr;
   std::array<double, kNumCalibrationParameters> theta_{};
   std::vector<double> scale_;
@@ -264,13 +269,13 @@ CalibrationStatus Optimise(nlopt::algorithm algorithm, Objective& objective,
 // The fit itself, for a given set of options (used twice when the mass is
 // not identifiable: the second time with the mass held).
 CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOptions& options,
-                      bool use_voltage, bool use_ceiling) {
+                      bool use_voltage, CeilingModel ceiling) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<int> free;
   for (int i = 0; i < kNumCalibrationParameters; ++i) {
     if (options.parameters[i].fit) free.push_back(i);
   }
-  Objective objective(samples, options, free, use_voltage, use_ceiling);
+  Objective objective(samples, options, free, use_voltage, ceiling);
   CalibrationResult result;
   for (int i = 0; i < kNumCalibrationParameters; ++i) result.values[i] = options.parameters[i].value;
   std::vector<double> x = objective.Scaled(result.values), lower, upper;
@@ -313,7 +318,7 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
     ++result.noise_rounds;
     const auto theta = objective.Theta(x);
     const auto fitted = calibration_internal::FitNoiseLevels(
-        samples, options, use_voltage, use_ceiling, theta, levels, result.noise_rounds == 1,
+        samples, options, use_voltage, ceiling, theta, levels, result.noise_rounds == 1,
         &message);
     if (!fitted) {
       status = CalibrationStatus::kFailure;
@@ -344,7 +349,7 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   result.rms_velocity_error = velocity_rms * options.velocity_sigma;
   if (prediction_error) {
     const std::array<double, 2> rms = calibration_internal::InnovationRms(
-        samples, options, use_voltage, use_ceiling, result.values, gains);
+        samples, options, use_voltage, ceiling, result.values, gains);
     result.rms_position_error = rms[0];
     result.rms_velocity_error = rms[1];
   }
@@ -459,6 +464,53 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   return result;
 }
 
+// The weighted sum of squares at `values` (output and equation error).
+double ChiSquare(const std::vector<Samples>& samples, const CalibrationOptions& options,
+                 bool use_voltage, CeilingModel ceiling,
+                 const std::array<double, kNumCalibrationParameters>& values) {
+  double sum = 0.0;
+  const bool ok = ForEachResidual(samples, options, use_voltage, ceiling, values.data(), nullptr,
+                                  [&](double r, int, int) { sum += r * r; });
+  return ok ? sum : std::numeric_limits<double>::infinity();
+}
+
+// The ceiling fit again with the inverted Cheeseman-Bennett form (no alpha;
+// the other fitted parameters refitted), and which form the logs prefer.
+void CompareCeilingForms(const std::vector<Samples>& samples, const CalibrationOptions& options,
+                         bool use_voltage, CalibrationResult* result) {
+  constexpr CeilingModel kStress = CeilingModel::kInvertedCheesemanBennett;
+  CalibrationOptions stress = options;
+  stress[CalibrationParameter::kCeilingAlpha].fit = false;
+  std::array<double, kNumCalibrationParameters> values = result->values;
+  bool any_free = false;
+  for (const ParameterSpec& p : stress.parameters) any_free = any_free || p.fit;
+  if (any_free) {
+    const CalibrationResult refit = Fit(samples, stress, use_voltage, kStress);
+    if (!refit.IsUsable()) return;
+    values = refit.values;
+  }
+  CeilingFormComparison& c = result->ceiling_forms;
+  c.momentum_chi_square =
+      ChiSquare(samples, options, use_voltage, CeilingModel::kMomentumTheory, result->values);
+  c.stress_chi_square = ChiSquare(samples, options, use_voltage, kStress, values);
+  // Differences in units of the better fit's reduced chi-square (residuals
+  // along a segment are not independent), less Akaike's 2 for alpha.
+  const double dof = std::max(1, result->residuals - static_cast<int>(result->fitted.size()));
+  const double scale =
+      std::max(1.0, std::min(c.momentum_chi_square, c.stress_chi_square) / dof);
+  const double margin = (c.stress_chi_square - c.momentum_chi_square) / scale - 2.0;
+  c.preferred = margin >= 0.0 ? CeilingModel::kMomentumTheory : kStress;
+  c.evidence = std::abs(margin);
+  if (c.preferred == kStress && c.evidence > CeilingFormComparison::kDecisive) {
+    char text[240];
+    std::snprintf(text, sizeof(text),
+                  "; the logs prefer the inverted Cheeseman-Bennett ceiling form (evidence %.3g): "
+                  "alpha is only the momentum form's closest fit",
+                  c.evidence);
+    result->message += text;
+  }
+}
+
 }  // namespace
 
 std::string CalibrationParameterName(CalibrationParameter parameter) {
@@ -561,24 +613,30 @@ CalibrationResult Calibrate(const std::vector<CalibrationLog>& logs,
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   if (logs.empty()) throw std::invalid_argument("no logs to calibrate from");
   const bool use_voltage = options.reference_voltage > 0.0;
-  const bool use_ceiling = options[CalibrationParameter::kCeilingAlpha].fit;
+  const CeilingModel ceiling = options[CalibrationParameter::kCeilingAlpha].fit
+                                   ? CeilingModel::kMomentumTheory
+                                   : CeilingModel::kNone;
   const bool uses_thrust_map = options[CalibrationParameter::kMaxThrust].fit ||
                                options[CalibrationParameter::kThrustCurve].fit || use_voltage;
   std::vector<Samples> samples;
   for (const CalibrationLog& log : logs) {
     if (!log.log) throw std::invalid_argument(log.name + ": no log");
     samples.push_back(calibration_internal::PrepareSamples(
-        log, options, use_voltage, use_ceiling, uses_thrust_map));
+        log, options, use_voltage, ceiling != CeilingModel::kNone, uses_thrust_map));
   }
-  CalibrationResult result = Fit(samples, options, use_voltage, use_ceiling);
+  const bool prediction_error = options.objective == CalibrationObjective::kPredictionError;
+  CalibrationResult result = Fit(samples, options, use_voltage, ceiling);
   if (result.status == CalibrationStatus::kNotIdentifiable &&
       options[CalibrationParameter::kMass].fit) {
     // Only T_max / m is known: report it from a fit with the mass held.
     CalibrationOptions held = options;
     held[CalibrationParameter::kMass].fit = false;
-    const CalibrationResult ratio = Fit(samples, held, use_voltage, use_ceiling);
+    const CalibrationResult ratio = Fit(samples, held, use_voltage, ceiling);
     result.max_thrust_per_mass = ratio.max_thrust_per_mass;
     result.max_thrust_per_mass_sigma = ratio.max_thrust_per_mass_sigma;
+  }
+  if (ceiling != CeilingModel::kNone && !prediction_error && result.IsUsable()) {
+    CompareCeilingForms(samples, options, use_voltage, &result);
   }
   return result;
 }
@@ -590,9 +648,13 @@ std::optional<double> HoverThrottle(const FlightLog& log) {
   const std::vector<double>& roll = log.Column("roll");
   const std::vector<double>& pitch = log.Column("pitch");
   const std::vector<double>& u = log.Column("throttle");
+  const std::vector<double>* ceiling =
+      log.HasColumn("ceiling_distance") ? &log.Column("ceiling_distance") : nullptr;
   std::vector<double> hovering;
   for (std::size_t k = 1; k + 1 < t.size(); ++k) {
     const double az = (vz[k + 1] - vz[k - 1]) / (t[k + 1] - t[k - 1]);
+    // Close under a ceiling the same thrust takes less throttle.
+    if (ceiling && !((*ceiling)[k] >= kHoverMinCeilingDistance)) continue;
     if (std::abs(vz[k]) < 0.1 && std::abs(az) < 0.2 && std::abs(roll[k]) < 0.05 &&
         std::abs(pitch[k]) < 0.05 && std::isfinite(u[k]) && u[k] > 0.0) {
       hovering.push_back(u[k]);

@@ -60,7 +60,7 @@ using FilterGains = std::vector<std::vector<std::array<AxisUpdate, 2>>>;
 // (non-finite state).
 template <typename T, typename Sink>
 bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions& options,
-                     bool use_voltage, bool use_ceiling, const T* theta,
+                     bool use_voltage, CeilingModel ceiling, const T* theta,
                      const FilterGains* filter, Sink&& sink) {
   const ExplicitRk4<TranslationalModel> integrator(TranslationalModel(),
                                                    IntegratorOptions::WithSteps(1));
@@ -85,9 +85,10 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
         const double ratio = s.voltage[k] / options.reference_voltage;
         thrust *= ratio * ratio;
       }
-      if (use_ceiling) {
-        const double ratio = std::max(s.rotor_distance[k] / options.rotor_radius, 0.2);
-        thrust *= MomentumCeilingFactor(ratio, alpha);
+      if (ceiling != CeilingModel::kNone) {
+        // With the plant's clamps of d / R near the ceiling.
+        thrust *= CeilingFactor(ceiling, s.rotor_distance[k] / options.rotor_radius, alpha,
+                                ProximityEffectOptions());
       }
       return thrust;
     };

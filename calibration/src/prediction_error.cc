@@ -169,13 +169,13 @@ void ComputeFilterGains(const std::vector<Samples>& logs, const NuisanceNoiseLev
 }
 
 double NegativeLogLikelihood(const std::vector<Samples>& logs, const CalibrationOptions& options,
-                             bool use_voltage, bool use_ceiling, const Parameters& theta,
+                             bool use_voltage, CeilingModel ceiling, const Parameters& theta,
                              const NuisanceNoiseLevels& levels, FilterGains* workspace) {
   FilterGains local;
   FilterGains& gains = workspace ? *workspace : local;
   ComputeFilterGains(logs, levels, theta[static_cast<int>(CalibrationParameter::kMass)], &gains);
   double cost = 0.0;
-  const bool ok = ForEachResidual(logs, options, use_voltage, use_ceiling, theta.data(), &gains,
+  const bool ok = ForEachResidual(logs, options, use_voltage, ceiling, theta.data(), &gains,
                                   [&](double r, int, int) { cost += 0.5 * r * r; });
   if (!ok || !std::isfinite(cost)) return kInfinity;
   // The determinants' half, once per axis (x and y share theirs).
@@ -191,7 +191,7 @@ double NegativeLogLikelihood(const std::vector<Samples>& logs, const Calibration
 
 std::array<double, 2> InnovationRms(const std::vector<Samples>& logs,
                                     const CalibrationOptions& options, bool use_voltage,
-                                    bool use_ceiling, const Parameters& theta,
+                                    CeilingModel ceiling, const Parameters& theta,
                                     const FilterGains& gains) {
   // The residuals come per log, segment, sample and axis as (n0, n1): walk
   // the gains in the same order to undo the whitening.
@@ -205,7 +205,7 @@ std::array<double, 2> InnovationRms(const std::vector<Samples>& logs,
   }
   std::size_t next = 0;
   double e0 = 0.0, sums[2] = {0.0, 0.0};
-  ForEachResidual(logs, options, use_voltage, use_ceiling, theta.data(), &gains,
+  ForEachResidual(logs, options, use_voltage, ceiling, theta.data(), &gains,
                   [&](double r, int kind, int) {
                     const AxisUpdate& a = *order[next];
                     if (kind == 0) {
@@ -223,17 +223,18 @@ std::array<double, 2> InnovationRms(const std::vector<Samples>& logs,
 
 std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs,
                                                   const CalibrationOptions& options,
-                                                  bool use_voltage, bool use_ceiling,
+                                                  bool use_voltage, CeilingModel ceiling,
                                                   const Parameters& theta,
                                                   const NuisanceNoiseLevels& start,
                                                   bool explore, std::string* message) {
   struct Problem {
     const std::vector<Samples>& logs;
     const CalibrationOptions& options;
-    bool use_voltage, use_ceiling;
+    bool use_voltage;
+    CeilingModel ceiling;
     const Parameters& theta;
     FilterGains workspace;
-  } problem{logs, options, use_voltage, use_ceiling, theta, {}};
+  } problem{logs, options, use_voltage, ceiling, theta, {}};
   const double weight = theta[static_cast<int>(CalibrationParameter::kMass)] * kGravity;
   // Floors and ceilings far outside any motion capture, GPS or vehicle.
   const double force_floor = std::log(1e-5 * weight), force_ceiling = std::log(10.0 * weight);
@@ -243,7 +244,7 @@ std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs
   upper.resize(kNumLevels, force_ceiling);
   std::vector<double> from = LogLevels(start);
   for (int i = 0; i < kNumLevels; ++i) from[i] = std::clamp(from[i], lower[i], upper[i]);
-  const double before = NegativeLogLikelihood(logs, options, use_voltage, use_ceiling, theta,
+  const double before = NegativeLogLikelihood(logs, options, use_voltage, ceiling, theta,
                                               Levels(from), &problem.workspace);
   // A force that wanders and one that drifts smoothly explain a gust
   // about equally well: the likelihood has a mode for each, so `explore`
@@ -270,7 +271,7 @@ std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs
         [](const std::vector<double>& v, std::vector<double>&, void* data) {
           auto& p = *static_cast<Problem*>(data);
           const double cost = NegativeLogLikelihood(p.logs, p.options, p.use_voltage,
-                                                    p.use_ceiling, p.theta, Levels(v),
+                                                    p.ceiling, p.theta, Levels(v),
                                                     &p.workspace);
           return std::isfinite(cost) ? cost : 1e300;
         },

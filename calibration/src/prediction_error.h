@@ -31,14 +31,14 @@ void ComputeFilterGains(const std::vector<Samples>& logs, const NuisanceNoiseLev
 // levels, up to a constant; +inf if the model fails. `workspace` (may be
 // null) holds the gains between calls.
 double NegativeLogLikelihood(const std::vector<Samples>& logs, const CalibrationOptions& options,
-                             bool use_voltage, bool use_ceiling, const Parameters& theta,
+                             bool use_voltage, CeilingModel ceiling, const Parameters& theta,
                              const NuisanceNoiseLevels& levels, FilterGains* workspace);
 
 // The RMS of the filter's position and velocity innovations at theta [m,
 // m/s] (the residuals are whitened; these are in the data's units).
 std::array<double, 2> InnovationRms(const std::vector<Samples>& logs,
                                     const CalibrationOptions& options, bool use_voltage,
-                                    bool use_ceiling, const Parameters& theta,
+                                    CeilingModel ceiling, const Parameters& theta,
                                     const FilterGains& gains);
 
 // The maximum-likelihood levels at theta (BOBYQA over their logarithms,
@@ -50,7 +50,7 @@ struct FittedNoiseLevels {
 };
 std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs,
                                    const CalibrationOptions& options, bool use_voltage,
-                                   bool use_ceiling, const Parameters& theta,
+                                   CeilingModel ceiling, const Parameters& theta,
                                    const NuisanceNoiseLevels& start, bool explore,
                                    std::string* message);
 

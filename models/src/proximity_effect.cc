@@ -51,20 +51,7 @@ bool ProximityEffectOptions::IsValid(std::string* error) const {
 
 double CeilingThrustFactor(double distance, double rotor_radius,
                            const ProximityEffectOptions& options) {
-  const double s = distance / rotor_radius;
-  switch (options.ceiling_model) {
-    case CeilingModel::kNone:
-      return 1.0;
-    case CeilingModel::kMomentumTheory: {
-      return MomentumCeilingFactor(std::max(s, options.min_ceiling_ratio), options.alpha);
-    }
-    case CeilingModel::kInvertedCheesemanBennett: {
-      const double c = std::max(s, options.min_stress_ratio);
-      const double q = 1.0 / (4.0 * c);
-      return 1.0 / (1.0 - q * q);
-    }
-  }
-  return 1.0;
+  return CeilingFactor(options.ceiling_model, distance / rotor_radius, options.alpha, options);
 }
 
 double GroundThrustFactor(double height, double rotor_radius,

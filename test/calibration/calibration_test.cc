@@ -266,6 +266,40 @@ TEST_P(CeilingAlpha, RecoveredFromAForceNmpcHold) {
 
 INSTANTIATE_TEST_SUITE_P(Distances, CeilingAlpha, ::testing::Values(0.01, 0.03, 0.06));
 
+// The ceiling's form, where the logs can tell: a hold under a momentum
+// ceiling prefers the momentum form; one under the inverted
+// Cheeseman-Bennett (stress) ceiling prefers that, and says alpha is only
+// the momentum form's closest fit.
+TEST(Calibration, CeilingFormFromTheLogs) {
+  for (CeilingModel truth : {CeilingModel::kMomentumTheory,
+                             CeilingModel::kInvertedCheesemanBennett}) {
+    SimulationOptions o;
+    o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
+    o.log_throttle = true;
+    o.plant.proximity.ceiling_model = truth;
+    o.approach.target_distance = 0.03;
+    o.controller = ControllerKind::kForceNmpc;
+    o.force_switch_time = 1.0;
+    const FlightLog flight = ThrottleLog(o);
+    const CalibrationResult r = Calibrate({{&flight, "hold"}}, CeilingOnly());
+    ASSERT_TRUE(r.IsUsable()) << r.message;
+    const CeilingFormComparison& c = r.ceiling_forms;
+    std::printf("%s ceiling: alpha %.3f +- %.3f; chi-square momentum %.1f, stress %.1f; "
+                "prefers %s by %.1f\n",
+                CeilingModelName(truth).c_str(), r.value(CalibrationParameter::kCeilingAlpha),
+                r.sigma(CalibrationParameter::kCeilingAlpha), c.momentum_chi_square,
+                c.stress_chi_square, CeilingModelName(c.preferred).c_str(), c.evidence);
+    EXPECT_EQ(c.preferred, truth);
+    EXPECT_GT(c.evidence, CeilingFormComparison::kDecisive);
+    const bool says = r.message.find("prefer the inverted Cheeseman-Bennett") != std::string::npos;
+    EXPECT_EQ(says, truth == CeilingModel::kInvertedCheesemanBennett) << r.message;
+    // The hover shortcut reads the hover away from the ceiling, not the hold.
+    const std::optional<double> hover = HoverThrottle(flight);
+    ASSERT_TRUE(hover.has_value());
+    EXPECT_NEAR(MaxThrustFromHover(*hover, 1.4, kCurve), kMaxThrust, 0.01 * kMaxThrust);
+  }
+}
+
 TEST(Calibration, CeilingAlphaFromAThrustLogAndNotFromFarAway) {
   // A log in newtons (no throttle) serves a fit that does not involve the
   // throttle map.

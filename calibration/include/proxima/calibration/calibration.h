@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "proxima/datasets/flight_log.h"
+#include "proxima/models/proximity_effect.h"
 
 namespace proxima {
 
@@ -157,6 +158,20 @@ enum class CalibrationStatus {
 };
 std::string CalibrationStatusName(CalibrationStatus status);
 
+/// Ceiling fits (output and equation error): the momentum form (alpha
+/// fitted) against the inverted Cheeseman-Bennett form (no alpha; the other
+/// fitted parameters refitted).
+struct CeilingFormComparison {
+  /// Evidence above this decides between the forms.
+  static constexpr double kDecisive = 10.0;
+  CeilingModel preferred = CeilingModel::kNone;  ///< kNone: not compared
+  double momentum_chi_square = 0.0, stress_chi_square = 0.0;  ///< weighted sums of squares
+  /// The chi-square difference in units of the better fit's reduced
+  /// chi-square, less Akaike's penalty of 2 for alpha, in favour of
+  /// `preferred`.
+  double evidence = 0.0;
+};
+
 struct CalibrationResult {
   CalibrationStatus status = CalibrationStatus::kFailure;
   std::string message;  ///< NLopt's result and, when not identifiable, what to do
@@ -186,6 +201,7 @@ struct CalibrationResult {
   NuisanceNoiseLevels noise_levels;
   std::array<double, kNumCalibrationParameters> information_retained{};
   int noise_rounds = 0;
+  CeilingFormComparison ceiling_forms;
 
   bool IsUsable() const {
     return status == CalibrationStatus::kConverged ||
@@ -205,7 +221,8 @@ CalibrationResult Calibrate(const std::vector<CalibrationLog>& logs,
 
 /// The hover-throttle shortcut: the median throttle over the samples of a
 /// log where the vehicle hovers (vertical speed and acceleration small,
-/// nearly level), and T_max = m g / ((1 - f) u + f u^2) from it. nullopt if
+/// nearly level, and, where the log has `ceiling_distance`, at least 0.4 m
+/// below the ceiling), and T_max = m g / ((1 - f) u + f u^2) from it. nullopt if
 /// the log never hovers.
 std::optional<double> HoverThrottle(const FlightLog& log);
 double MaxThrustFromHover(double hover_throttle, double mass, double curve);

@@ -45,11 +45,30 @@ T MomentumCeilingFactor(double s, const T& alpha) {
   return T(0.5) + T(0.5) * sqrt(T(1.0) + alpha / (8.0 * s * s));
 }
 
+/// k_c(s) of `model` at s = d / R, clamped as `options` say, with the
+/// momentum model's alpha given apart (templated so calibration can fit it).
+template <typename T>
+T CeilingFactor(CeilingModel model, double s, const T& alpha,
+                const ProximityEffectOptions& options) {
+  switch (model) {
+    case CeilingModel::kNone:
+      return T(1.0);
+    case CeilingModel::kMomentumTheory:
+      return MomentumCeilingFactor(s > options.min_ceiling_ratio ? s : options.min_ceiling_ratio,
+                                   alpha);
+    case CeilingModel::kInvertedCheesemanBennett: {
+      const double c = s > options.min_stress_ratio ? s : options.min_stress_ratio;
+      const double q = 1.0 / (4.0 * c);
+      return T(1.0 / (1.0 - q * q));
+    }
+  }
+  return T(1.0);
+}
+
 /// Thrust factor k_c >= 1 of a rotor whose plane is `distance` [m] below the
 /// ceiling; 1 for CeilingModel::kNone.
 double CeilingThrustFactor(double distance, double rotor_radius,
                            const ProximityEffectOptions& options);
-
 /// Cheeseman-Bennett factor 1 / (1 - (R / (4 z))^2) of a rotor whose plane is
 /// `height` [m] above the ground; 1 when ground effect is off.
 double GroundThrustFactor(double height, double rotor_radius,
