@@ -25,7 +25,7 @@ NuisanceNoiseLevels InitialNoiseLevels(const CalibrationOptions& options, double
 // noise) holds it at zero.
 void ComputeFilterGains(const std::vector<Samples>& logs, const NuisanceNoiseLevels& levels,
                         double mass, FilterGains* gains,
-                        double initial_force_sigma_per_weight = 1.0);
+                        double initial_force_sigma_per_weight = 0.1);
 
 // The negative log-likelihood of the innovations at theta under the
 // levels, up to a constant; +inf if the model fails. `workspace` (may be
