@@ -331,18 +331,23 @@ TEST(Calibration, CeilingAlphaFromAThrustLogAndNotFromFarAway) {
   EXPECT_NE(blind.message.find("came no closer than 1.0"), std::string::npos) << blind.message;
 }
 
+// A 10 s flight in an outdoor-like force: a 0.8 N gust at 0.3 Hz on x and
+// z and a -1 N step on z at 4 s.
+SimulationOptions InAGust(SimulationOptions o) {
+  o.duration = 10.0;
+  o.force_sine_amplitude = {0.8, 0.0, 0.8};
+  o.force_sine_frequency = 0.3;
+  o.force_step = {0.0, 0.0, -1.0};
+  o.force_step_time = 4.0;
+  return o;
+}
+
 // An unmodelled force (a gust and a step, as outdoors) leaves the throttle
 // map biased; the fit says it does not explain the logs.
 TEST(Calibration, WindIsAPoorFitNotASilentBias) {
   std::vector<FlightLog> flights;
   for (std::uint64_t seed : {1, 2}) {
-    SimulationOptions o = Climb(1.4, 1.0 + 0.5 * seed, 1.5 + 0.5 * seed, seed);
-    o.duration = 10.0;
-    o.force_sine_amplitude = {0.8, 0.0, 0.8};
-    o.force_sine_frequency = 0.3;
-    o.force_step = {0.0, 0.0, -1.0};
-    o.force_step_time = 4.0;
-    flights.push_back(ThrottleLog(o));
+    flights.push_back(ThrottleLog(InAGust(Climb(1.4, 1.0 + 0.5 * seed, 1.5 + 0.5 * seed, seed))));
   }
   const CalibrationResult r = Calibrate({{&flights[0], "a"}, {&flights[1], "b"}}, MassKnown(1.4));
   EXPECT_EQ(r.status, CalibrationStatus::kPoorFit) << r.reduced_chi_square;
@@ -358,13 +363,7 @@ TEST(Calibration, WindIsAPoorFitNotASilentBias) {
 TEST(Calibration, WindAsANuisanceForceLeavesTheMapUnbiased) {
   std::vector<FlightLog> flights;
   for (std::uint64_t seed : {1, 2, 3, 4}) {
-    SimulationOptions o = Climb(1.4, 0.5 * seed, 0.6 + 0.2 * seed, seed);
-    o.duration = 10.0;
-    o.force_sine_amplitude = {0.8, 0.0, 0.8};
-    o.force_sine_frequency = 0.3;
-    o.force_step = {0.0, 0.0, -1.0};
-    o.force_step_time = 4.0;
-    flights.push_back(ThrottleLog(o));
+    flights.push_back(ThrottleLog(InAGust(Climb(1.4, 0.5 * seed, 0.6 + 0.2 * seed, seed))));
   }
   CalibrationOptions c = MassKnown(1.4);
   c.objective = CalibrationObjective::kPredictionError;
