@@ -167,6 +167,7 @@ void RunCalibrate(CalibrateArguments& args) {
   }
   o.rotor_radius = vehicle.rotor_radius;
   o.top_offset = vehicle.top_offset;
+  o.arm_length = vehicle.arm_length;
   for (const std::string& text : args.fixes) {
     const auto [p, v] = ParseAssignment("--fix", text, 1);
     o[p].fit = false;

@@ -596,8 +596,8 @@ bool CalibrationOptions::IsValid(std::string* error) const {
              "reference_voltage, motor_time_constant and measurement_latency >= 0";
     return false;
   }
-  if (!(contact_distance >= 0.0) || !(max_reduced_chi_square > 0.0)) {
-    *error = "contact_distance must be >= 0 m and max_reduced_chi_square > 0";
+  if (!(contact_distance >= 0.0) || !(max_reduced_chi_square > 0.0) || !(arm_length >= 0.0)) {
+    *error = "contact_distance and arm_length must be >= 0 m and max_reduced_chi_square > 0";
     return false;
   }
   if (max_evaluations < 1 || !(max_time > 0.0) || !(relative_tolerance > 0.0)) {

@@ -5,8 +5,27 @@
 
 #include "calibration_objective.h"
 #include "proxima/datasets/csv_log.h"
+#include "proxima/models/vehicle_parameters.h"
 
 namespace proxima::calibration_internal {
+namespace {
+
+// Each rotor plane's distance to the ceiling from the top's, at the ZYX
+// attitude (roll, pitch, yaw), as the plant places them.
+std::array<double, 4> RotorDistances(double top_distance, const std::array<double, 3>& attitude,
+                                     const RotorGeometry& rotors, double top_offset) {
+  const double sr = std::sin(attitude[0]), cr = std::cos(attitude[0]);
+  const double sp = std::sin(attitude[1]), cp = std::cos(attitude[1]);
+  // The world-z row of the body-to-world rotation.
+  const Eigen::Vector3d up(-sp, cp * sr, cp * cr);
+  std::array<double, 4> d;
+  for (int i = 0; i < 4; ++i) {
+    d[i] = top_distance + up.z() * top_offset - up.dot(rotors.positions[i]);
+  }
+  return d;
+}
+
+}  // namespace
 
 Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& options,
                        bool needs_voltage, bool needs_ceiling, bool needs_thrust_map) {
@@ -40,6 +59,7 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   for (const char* c : kStates) states.push_back(&need(c, "every fit needs"));
   for (const char* c : kAngles) angles.push_back(&need(c, "every fit needs"));
 
+  const RotorGeometry rotors = RotorGeometry::QuadX(options.arm_length);
   Samples s;
   s.payload = log.payload;
   s.thrust_in_newtons = newtons;
@@ -88,12 +108,16 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
     s.attitude.push_back({(*angles[0])[r], (*angles[1])[r], (*angles[2])[r]});
     s.throttle.push_back(throttle[r]);
     s.voltage.push_back(voltage ? (*voltage)[r] : std::nan(""));
-    s.rotor_distance.push_back(ceiling ? (*ceiling)[r] + options.top_offset : std::nan(""));
+    s.rotor_distances.push_back(
+        ceiling ? RotorDistances((*ceiling)[r], s.attitude.back(), rotors, options.top_offset)
+                : std::array<double, 4>{NAN, NAN, NAN, NAN});
   }
   close_segment();
   s.min_rotor_distance = std::numeric_limits<double>::infinity();
-  for (double d : s.rotor_distance) {
-    if (std::isfinite(d)) s.min_rotor_distance = std::min(s.min_rotor_distance, d);
+  for (const auto& rotor : s.rotor_distances) {
+    for (double d : rotor) {
+      if (std::isfinite(d)) s.min_rotor_distance = std::min(s.min_rotor_distance, d);
+    }
   }
   if (s.segments.empty()) {
     throw LogFormatError(log.name, 0, 0,

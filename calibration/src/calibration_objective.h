@@ -23,7 +23,10 @@ struct Samples {
   std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw
   // The command: throttle in [0, 1] through the thrust map, or (where the
   // fit does not involve the map and the log has no throttle) thrust [N].
-  std::vector<double> throttle, voltage, rotor_distance;  // NaN where unknown
+  std::vector<double> throttle, voltage;  // NaN where unknown
+  // Each rotor's plane to the ceiling (a quad-X at the sample's attitude),
+  // NaN where unknown [m].
+  std::vector<std::array<double, 4>> rotor_distances;
   bool thrust_in_newtons = false;
   double payload = 0.0;
   double min_rotor_distance = 0.0;  // rotor plane to ceiling, closest used [m]
@@ -86,9 +89,14 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
         thrust *= ratio * ratio;
       }
       if (ceiling != CeilingModel::kNone) {
-        // With the plant's clamps of d / R near the ceiling.
-        thrust *= CeilingFactor(ceiling, s.rotor_distance[k] / options.rotor_radius, alpha,
-                                ProximityEffectOptions());
+        // Each rotor at its own distance, with the plant's clamps of d / R;
+        // the rotors taken to share the thrust equally.
+        T factor(0.0);
+        for (double d : s.rotor_distances[k]) {
+          factor += CeilingFactor(ceiling, d / options.rotor_radius, alpha,
+                                  ProximityEffectOptions());
+        }
+        thrust *= 0.25 * factor;
       }
       return thrust;
     };

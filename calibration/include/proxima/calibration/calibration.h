@@ -113,6 +113,9 @@ struct CalibrationOptions {
   double motor_time_constant = 0.02;
   double rotor_radius = 0.12;  ///< for the ceiling model [m]
   double top_offset = 0.06;    ///< vehicle top above the rotor plane [m]
+  /// Centre to rotor of the quad-X: the ceiling model puts each rotor at
+  /// its own distance, as the tilt does [m].
+  double arm_length = 0.225;
   /// Ceiling fits: samples whose top is closer to the ceiling than this are
   /// in contact, where an unmodelled contact force holds the vehicle; they
   /// cut the segments [m].
