@@ -4,4 +4,5 @@ proxima_add_library(calibration
     src/calibrate.cc
     src/calibration_data.cc
     src/prediction_error.cc
+    src/vehicle_calibration.cc
   DEPENDS proxima::models proxima::datasets NLopt::nlopt)

@@ -4,6 +4,8 @@ proxima_add_library(datasets
     src/flight_log.cc
     src/flight_log_schema.cc
     src/hover_throttle.cc
+    src/input_error.cc
+    src/read_flight_log.cc
     src/ulog_flight_log.cc
     src/ulog_reader.cc
   DEPENDS proxima::models)

@@ -62,6 +62,12 @@ proxima_add_test(datasets_test
 target_compile_definitions(datasets_test PRIVATE
   PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+proxima_add_test(offline_test
+  SOURCES offline/log_preparation_test.cc
+  DEPENDS proxima::offline)
+target_compile_definitions(offline_test PRIVATE
+  PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
 proxima_add_test(calibration_test
   SOURCES calibration/calibration_test.cc
   DEPENDS proxima::calibration proxima::closed_loop)

@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "input_error.h"
+#include "proxima/datasets/input_error.h"
 #include "log_input.h"
 #include "proxima/calibration/calibration.h"
+#include "proxima/calibration/vehicle_calibration.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "text_format.h"
 #include "vehicle_file.h"
@@ -136,12 +137,12 @@ void RunCalibrate(CalibrateArguments& args) {
     throw CLI::ValidationError("--payload", "give one payload per log (" +
                                                 std::to_string(args.logs.size()) + ")");
   }
-  std::vector<LoadedLog> loaded;
+  std::vector<PreparedLog> loaded;
   for (const std::string& path : args.logs) {
     loaded.push_back(LoadLog({path, args.vehicle_file, args.mass}, /*need_thrust=*/false));
     for (const std::string& note : loaded.back().notes) std::fprintf(stderr, "  %s\n", note.c_str());
   }
-  const LoadedLog& first = loaded.front();
+  const PreparedLog& first = loaded.front();
   VehicleParameters vehicle = first.vehicle;
   for (int i = 0; i < kNumCalibrationParameters; ++i) o.parameters[i].fit = false;
   for (const std::string& name : args.fit) {
@@ -152,22 +153,13 @@ void RunCalibrate(CalibrateArguments& args) {
     }
   }
   const bool fit_mass = o[CalibrationParameter::kMass].fit;
-  if (first.mass) {
-    o[CalibrationParameter::kMass].value = *first.mass;
-  } else if (!fit_mass) {
+  if (!first.mass && !fit_mass) {
     throw CLI::ValidationError(
         "--mass", "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml or a "
                   "'# mass_kg:' line, or fit it (--fit mass) with a prior or a second log "
                   "with a known --payload");
   }
-  o[CalibrationParameter::kLinearDrag].value = vehicle.linear_drag;
-  if (vehicle.thrust_model.IsSet()) {
-    o[CalibrationParameter::kMaxThrust].value = vehicle.thrust_model.max_thrust;
-    o[CalibrationParameter::kThrustCurve].value = vehicle.thrust_model.curve;
-  }
-  o.rotor_radius = vehicle.rotor_radius;
-  o.top_offset = vehicle.top_offset;
-  o.arm_length = vehicle.arm_length;
+  StartFromVehicle(vehicle, first.mass, &o);
   for (const std::string& text : args.fixes) {
     const auto [p, v] = ParseAssignment("--fix", text, 1);
     o[p].fit = false;
@@ -190,27 +182,23 @@ void RunCalibrate(CalibrateArguments& args) {
 
   std::printf("proxima calibrate: %zu log%s, mass %s\n", args.logs.size(),
               args.logs.size() == 1 ? "" : "s",
-              fit_mass ? "fitted" : (Format("%.3f", mass) + " kg from " + first.mass_source).c_str());
+              fit_mass ? "fitted" : (Format("%.3f", mass) + " kg from " + first.mass_origin).c_str());
   // The hover-throttle shortcut: T_max from the hover throttle, the first
   // guess of the fit unless the vehicle file gave one.
-  const std::optional<double> hover = HoverThrottle(first.log);
-  const double curve = o[CalibrationParameter::kThrustCurve].value;
-  std::optional<double> shortcut;
-  if (hover && mass > 0.0) {
-    shortcut = MaxThrustFromHover(*hover, mass, curve);
-    std::printf("  hover throttle %.4f -> T_max %.2f N (the shortcut, curve %.3f)\n", *hover,
-                *shortcut, curve);
-    if (!vehicle.thrust_model.IsSet()) o[CalibrationParameter::kMaxThrust].value = *shortcut;
+  const std::optional<CalibrationResult> shortcut = HoverShortcut(first.log, o);
+  if (shortcut) {
+    const double t_max = shortcut->value(CalibrationParameter::kMaxThrust);
+    std::printf("  hover throttle %.4f -> T_max %.2f N (the shortcut, curve %.3f)\n",
+                *HoverThrottle(first.log), t_max, o[CalibrationParameter::kThrustCurve].value);
+    if (!vehicle.thrust_model.IsSet()) o[CalibrationParameter::kMaxThrust].value = t_max;
   }
   CalibrationResult result;
   if (args.hover_shortcut) {
     if (!shortcut) {
-      throw InputFileError(args.logs.front(), 0, 0, "no hover in the log for --hover-shortcut");
+      throw InputError(args.logs.front(), 0, 0, "no hover in the log for --hover-shortcut");
     }
-    result.status = CalibrationStatus::kConverged;
-    for (int i = 0; i < kNumCalibrationParameters; ++i) result.values[i] = o.parameters[i].value;
-    result.values[static_cast<int>(CalibrationParameter::kMaxThrust)] = *shortcut;
-    std::printf("  --hover-shortcut: T_max from the hover throttle alone, nothing fitted\n");
+    result = *shortcut;
+    std::printf("  --hover-shortcut: %s\n", result.message.c_str());
   } else {
     std::vector<CalibrationLog> logs;
     for (std::size_t i = 0; i < loaded.size(); ++i) {
@@ -236,22 +224,10 @@ void RunCalibrate(CalibrateArguments& args) {
   } else if (!result.IsUsable()) {
     throw std::runtime_error("calibration failed: " + result.message);
   }
-  vehicle.mass = result.value(CalibrationParameter::kMass);
-  vehicle.linear_drag = result.value(CalibrationParameter::kLinearDrag);
-  vehicle.thrust_model.max_thrust = result.value(CalibrationParameter::kMaxThrust);
-  vehicle.thrust_model.curve = result.value(CalibrationParameter::kThrustCurve);
-  vehicle.thrust_model.reference_voltage = o.reference_voltage;
   std::vector<std::string> comments = {"written by proxima calibrate from"};
   for (const std::string& path : args.logs) comments.push_back("  " + path);
-  for (int i = 0; i < kNumCalibrationParameters; ++i) {
-    const auto p = static_cast<CalibrationParameter>(i);
-    if (o[p].fit) {
-      char line[128];
-      std::snprintf(line, sizeof(line), "%s = %.6g +- %.3g (1 sigma)",
-                    CalibrationParameterName(p).c_str(), result.value(p), result.sigma(p));
-      comments.push_back(line);
-    }
-  }
+  for (const std::string& line : FittedParameterLines(result, o)) comments.push_back(line);
+  vehicle = CalibratedVehicle(vehicle, result, o);
   WriteVehicleFile(args.output, vehicle, comments);
   std::printf("  vehicle file   %s (proxima estimate --vehicle, proxima simulate --vehicle)\n",
               args.output.c_str());

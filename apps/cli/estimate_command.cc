@@ -8,7 +8,7 @@
 #include <string>
 
 #include "estimator_config.h"
-#include "input_error.h"
+#include "proxima/datasets/input_error.h"
 #include "progress.h"
 #include "proxima/datasets/csv_log.h"
 #include "proxima/datasets/flight_log_schema.h"
@@ -89,7 +89,7 @@ void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
 }
 
 void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section) {
-  LoadedLog loaded = LoadLog(args.input, /*need_thrust=*/true);
+  PreparedLog loaded = LoadLog(args.input, /*need_thrust=*/true);
   for (const std::string& note : loaded.notes) std::fprintf(stderr, "  %s\n", note.c_str());
   const FlightLog& log = loaded.log;
   if (!loaded.mass) {
@@ -125,7 +125,7 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   const std::string source = tuned ? "tuned from preset " + args.preset : "preset " + args.preset;
   std::printf("proxima estimate: %s (%s, %s) on %s, mass %.3f kg from %s\n",
               args.estimator.c_str(), args.mode.c_str(), source.c_str(),
-              args.input.path.c_str(), o.mass, loaded.mass_source.c_str());
+              args.input.path.c_str(), o.mass, loaded.mass_origin.c_str());
   if (tuned) PrintTuning(*tuned, preset, args.preset);
   if (args.tune_only) {
     if (!tuned->tuning.usable()) throw std::runtime_error("the tuning failed: nothing written");

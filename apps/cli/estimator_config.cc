@@ -9,7 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "input_error.h"
+#include "proxima/datasets/input_error.h"
 #include "proxima/models/state_layout.h"
 
 namespace proxima::cli {
@@ -21,7 +21,7 @@ class Reader {
 
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& rule) const {
     const YAML::Mark m = node.Mark();
-    throw InputFileError(path_, m.line + 1, m.column + 1, rule);
+    throw InputError(path_, m.line + 1, m.column + 1, rule);
   }
   double Number(const YAML::Node& node, const std::string& key) const {
     double v = 0.0;
@@ -111,13 +111,13 @@ void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options)
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw InputFileError(path, 0, 0, "cannot open the estimator config");
+    throw InputError(path, 0, 0, "cannot open the estimator config");
   } catch (const YAML::Exception& e) {
-    throw InputFileError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+    throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
   }
   const YAML::Node section = root.IsMap() ? root["estimator"] : YAML::Node();
   if (!section || !section.IsMap()) {
-    throw InputFileError(path, root.Mark().line + 1, root.Mark().column + 1,
+    throw InputError(path, root.Mark().line + 1, root.Mark().column + 1,
                          "needs an 'estimator:' map (as proxima estimate --tune-only writes)");
   }
   ApplyEstimatorConfig(section, path, options);

@@ -19,13 +19,13 @@ namespace proxima::cli {
 /// arrival_weight, state_lower, state_upper (9 or 12; .inf allowed),
 /// arrival_update (ekf|frozen), solver (gauss-newton|ceres), max_iterations,
 /// loss (none|huber|cauchy), loss_scale, max_gap. Unknown keys, wrong sizes
-/// and bad values throw InputFileError naming file, line and column.
+/// and bad values throw InputError naming file, line and column.
 void ApplyEstimatorConfig(const YAML::Node& map, const std::string& path,
                           EstimatorOptions* options);
 
 /// Applies the `estimator:` section of a config file (as `proxima estimate
 /// --tune-only` writes it; its other keys are estimate's options and are
-/// not read). Throws InputFileError naming the file, line and column when
+/// not read). Throws InputError naming the file, line and column when
 /// the file has no such section or a key is bad.
 void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options);
 

@@ -33,7 +33,7 @@ void AddFlightOptions(CLI::App* app, FlightArguments* args);
 /// control period and its soft height bound to the clearance asked for,
 /// the Force-NMPC's MHE the fast preset for the vehicle's mass with the
 /// --estimator-config file's `estimator:` section on top. The caller
-/// validates the result. Throws InputFileError for a bad vehicle or
+/// validates the result. Throws InputError for a bad vehicle or
 /// estimator config file and std::invalid_argument for a bad name.
 SimulationOptions ResolveFlightOptions(const FlightArguments& args);
 

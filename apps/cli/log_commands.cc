@@ -6,6 +6,7 @@
 
 #include "log_input.h"
 #include "proxima/datasets/csv_log.h"
+#include "proxima/datasets/read_flight_log.h"
 #include "proxima/datasets/ulog.h"
 
 namespace proxima::cli {
@@ -114,7 +115,7 @@ struct ConvertArguments {
 };
 
 void RunConvert(const ConvertArguments& args) {
-  LoadedLog loaded = LoadLog(args.input, /*need_thrust=*/false);
+  PreparedLog loaded = LoadLog(args.input, /*need_thrust=*/false);
   if (loaded.mass) loaded.log.SetMetadata("mass_kg", std::to_string(*loaded.mass));
   WriteCsvLog(loaded.log, args.output);
   std::printf("proxima convert: %s -> %s (%zu rows, %zu columns)\n", args.input.path.c_str(),

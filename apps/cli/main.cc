@@ -1,12 +1,13 @@
 // The proxima command line: parses, loads options, calls the libraries,
-// writes results. Exit codes are in input_error.h.
+// writes results. Exit codes are in exit_code.h.
 #include <cstdio>
 #include <exception>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "input_error.h"
+#include "exit_code.h"
+#include "proxima/datasets/input_error.h"
 #include "proxima/datasets/csv_log.h"
 #include "calibrate_command.h"
 #include "estimate_command.h"
@@ -45,11 +46,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return fail(kExitUsage, e.what());
-  } catch (const proxima::LogFormatError& e) {
-    return fail(kExitBadInput, e.what());
-  } catch (const proxima::ULogFormatError& e) {
-    return fail(kExitBadInput, e.what());
-  } catch (const InputFileError& e) {
+  } catch (const proxima::InputError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const std::invalid_argument& e) {
     return fail(kExitUsage, e.what());

@@ -9,7 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "input_error.h"
+#include "proxima/datasets/input_error.h"
 #include "text_format.h"
 
 namespace proxima::cli {
@@ -21,7 +21,7 @@ double ReadNumber(const std::string& path, const YAML::Node& node,
   double value = 0.0;
   if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) ||
       !std::isfinite(value)) {
-    throw InputFileError(path, mark.line + 1, mark.column + 1,
+    throw InputError(path, mark.line + 1, mark.column + 1,
                          "'" + key + "' must be a finite number");
   }
   return value;
@@ -48,15 +48,15 @@ std::vector<std::pair<std::string, double*>> VehicleScalars(VehicleParameters* v
 VehicleParameters ReadVehicleFile(const std::string& path,
                                   VehicleParameters defaults) {
   std::ifstream file(path);
-  if (!file) throw InputFileError(path, 0, 0, "cannot open vehicle file");
+  if (!file) throw InputError(path, 0, 0, "cannot open vehicle file");
   YAML::Node root;
   try {
     root = YAML::Load(file);
   } catch (const YAML::Exception& e) {
-    throw InputFileError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+    throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
   }
   if (!root.IsMap()) {
-    throw InputFileError(path, 1, 1, "a vehicle file must be a map of key: value");
+    throw InputError(path, 1, 1, "a vehicle file must be a map of key: value");
   }
   VehicleParameters v = defaults;
   const std::vector<std::pair<std::string, double*>> list = VehicleScalars(&v);
@@ -68,19 +68,19 @@ VehicleParameters ReadVehicleFile(const std::string& path,
       *it->second = ReadNumber(path, entry.second, key);
     } else if (key == "inertia") {
       if (!entry.second.IsSequence() || entry.second.size() != 3) {
-        throw InputFileError(path, mark.line + 1, mark.column + 1,
+        throw InputError(path, mark.line + 1, mark.column + 1,
                              "'inertia' must be a list [Jxx, Jyy, Jzz] in kg m^2");
       }
       for (int i = 0; i < 3; ++i) {
         v.inertia[i] = ReadNumber(path, entry.second[i], "inertia");
       }
     } else {
-      throw InputFileError(path, mark.line + 1, mark.column + 1,
+      throw InputError(path, mark.line + 1, mark.column + 1,
                            "unknown vehicle key '" + key + "'");
     }
   }
   std::string error;
-  if (!v.IsValid(&error)) throw InputFileError(path, 0, 0, error);
+  if (!v.IsValid(&error)) throw InputError(path, 0, 0, error);
   return v;
 }
 

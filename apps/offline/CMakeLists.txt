@@ -1,6 +1,7 @@
 proxima_add_library(offline
   SOURCES
     src/log_estimation.cc
+    src/log_preparation.cc
     src/log_samples.cc
     src/log_tuning.cc
   DEPENDS proxima::estimation proxima::datasets)

@@ -57,14 +57,6 @@ bool ParseMetadata(const std::string& line, std::string* key,
 
 }  // namespace
 
-LogFormatError::LogFormatError(const std::string& file, int line, int column,
-                               const std::string& rule)
-    : std::runtime_error(file + ":" + std::to_string(line) + ":" +
-                         std::to_string(column) + ": " + rule),
-      file_(file),
-      line_(line),
-      column_(column),
-      rule_(rule) {}
 
 FlightLog ParseCsvLog(std::istream& input, const std::string& source_name) {
   return ParseCsvLog(input, source_name, CsvReadOptions());

@@ -546,10 +546,6 @@ class Parser {
 
 }  // namespace
 
-ULogFormatError::ULogFormatError(const std::string& file, std::uint64_t offset,
-                                 const std::string& rule)
-    : std::runtime_error(file + ": byte " + std::to_string(offset) + ": " + rule),
-      offset_(offset) {}
 
 bool LooksLikeULog(std::string_view bytes) {
   return bytes.size() >= sizeof(kMagic) &&

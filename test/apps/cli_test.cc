@@ -550,7 +550,8 @@ TEST(CliCalibrate, FitsTheThrottleMapThenEstimateUsesIt) {
   // The calibrated vehicle turns the throttle log into newtons.
   run = Proxima("estimate " + logs[0] + " --vehicle " + fitted + " -q -o " + TempPath("e.csv"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("thrust from the thrust model of the vehicle file"), std::string::npos);
+  EXPECT_NE(run.output.find("thrust from the thrust model of " + fitted), std::string::npos)
+      << run.output;
   EXPECT_NE(run.output.find("RMS error        fx "), std::string::npos) << run.output;
 }
 

@@ -2,6 +2,7 @@
 // hold only the throttle (the simulator's sensor noise and motor lag
 // included), detects what the data cannot separate, and rejects bad input.
 #include "proxima/calibration/calibration.h"
+#include "proxima/calibration/vehicle_calibration.h"
 
 #include <cmath>
 #include <cstdio>
@@ -173,6 +174,53 @@ TEST(Calibration, HoverThrottleShortcut) {
   const std::optional<double> hover = HoverThrottle(up);
   ASSERT_TRUE(hover.has_value());
   EXPECT_NEAR(MaxThrustFromHover(*hover, 1.4, kCurve), kMaxThrust, 0.02 * kMaxThrust);
+  // As a result: T_max from the hover, the rest as the options hold it.
+  CalibrationOptions o = MassKnown(1.4);
+  o[CalibrationParameter::kThrustCurve].value = kCurve;
+  const std::optional<CalibrationResult> r = HoverShortcut(up, o);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->IsUsable());
+  EXPECT_EQ(r->value(CalibrationParameter::kMaxThrust), MaxThrustFromHover(*hover, 1.4, kCurve));
+  EXPECT_EQ(r->value(CalibrationParameter::kThrustCurve), kCurve);
+  // A log that never hovers has none.
+  FlightLog climbing = KinematicsAndThrottle(up);
+  std::vector<double> vz(climbing.num_rows(), 1.0);
+  climbing.SetColumn("vz", vz);
+  EXPECT_FALSE(HoverShortcut(climbing, o).has_value());
+}
+
+// From a vehicle to the fit's options and back, with the fitted values.
+TEST(Calibration, VehicleInAndOut) {
+  VehicleParameters v;
+  v.mass = 2.0;
+  v.linear_drag = 0.1;
+  v.thrust_model = {40.0, 0.3, 0.0};
+  v.rotor_radius = 0.1;
+  v.arm_length = 0.3;
+  v.top_offset = 0.05;
+  CalibrationOptions o;
+  StartFromVehicle(v, 2.1, &o);
+  EXPECT_EQ(o[CalibrationParameter::kMass].value, 2.1);
+  EXPECT_EQ(o[CalibrationParameter::kLinearDrag].value, 0.1);
+  EXPECT_EQ(o[CalibrationParameter::kMaxThrust].value, 40.0);
+  EXPECT_EQ(o[CalibrationParameter::kThrustCurve].value, 0.3);
+  EXPECT_EQ(o.rotor_radius, 0.1);
+  EXPECT_EQ(o.arm_length, 0.3);
+  EXPECT_EQ(o.top_offset, 0.05);
+  CalibrationResult r;
+  r.values = {2.1, 38.0, 0.35, 0.12, 1.0};
+  r.sigmas = {0.0, 0.2, 0.01, 0.0, 0.0};
+  o.reference_voltage = 15.0;
+  const VehicleParameters out = CalibratedVehicle(v, r, o);
+  EXPECT_EQ(out.mass, 2.1);
+  EXPECT_EQ(out.linear_drag, 0.12);
+  EXPECT_EQ(out.thrust_model.max_thrust, 38.0);
+  EXPECT_EQ(out.thrust_model.curve, 0.35);
+  EXPECT_EQ(out.thrust_model.reference_voltage, 15.0);
+  EXPECT_EQ(out.arm_length, 0.3);  // untouched
+  EXPECT_EQ(FittedParameterLines(r, o),
+            (std::vector<std::string>{"max_thrust = 38 +- 0.2 (1 sigma)",
+                                      "thrust_curve = 0.35 +- 0.01 (1 sigma)"}));
 }
 
 

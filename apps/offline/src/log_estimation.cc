@@ -57,8 +57,8 @@ EstimationMode ParseEstimationMode(const std::string& name) {
 
 bool LogEstimationOptions::IsValid(std::string* error) const {
   if (!(mass > 0.0) || !std::isfinite(mass)) {
-    *error = "the vehicle mass is missing or not positive (give --mass, --vehicle "
-             "or a '# mass_kg:' line in the log)";
+    *error = "the vehicle mass is missing or not positive (a PreparedLog's mass, from "
+             "the vehicle, an override or the log's # mass_kg line)";
     return false;
   }
   if (!(rate >= 0.0)) {

@@ -2,4 +2,5 @@ cmake_minimum_required(VERSION 3.18)
 project(proxima_consumer LANGUAGES CXX)
 find_package(proxima 0.1 REQUIRED)
 add_executable(proxima_consumer main.cc)
-target_link_libraries(proxima_consumer PRIVATE proxima::control proxima::datasets)
+target_link_libraries(proxima_consumer PRIVATE proxima::control proxima::offline
+                      proxima::calibration)

@@ -1,9 +1,17 @@
-// A downstream project: links the installed libraries and uses them.
+// A downstream project: links the installed libraries and uses them as the
+// README's C++ section does: a PID and an integrator, the MHE, the NMPC, a
+// log read and prepared, a calibration from it.
 #include <cstdio>
+#include <fstream>
 
+#include "proxima/calibration/calibration.h"
+#include "proxima/calibration/vehicle_calibration.h"
+#include "proxima/control/nonlinear_mpc.h"
 #include "proxima/control/position_pid.h"
+#include "proxima/estimation/moving_horizon_estimator.h"
 #include "proxima/models/integrators.h"
 #include "proxima/models/translational_model.h"
+#include "proxima/offline/log_preparation.h"
 
 int main() {
   proxima::PositionPid pid({}, 1.4);
@@ -15,5 +23,39 @@ int main() {
   double x[9] = {0}, x_next[9];
   if (!integrator.Step(x, u.data(), p.data(), 0.01, x_next)) return 1;
   std::printf("hover thrust %.1f N, vz after 10 ms %.2e m/s\n", u[0], x_next[5]);
+
+  // The MHE on a hover with 0.5 N pushing up: thrust 0.5 N short of the weight.
+  proxima::MovingHorizonEstimator mhe(proxima::DefaultEstimatorOptions(1.4),
+                                      Eigen::Vector2d(1.4, 0.0));
+  proxima::MovingHorizonEstimator::Measurement y;
+  y << 0, 0, 1, 0, 0, 0, 1.4 * 9.80665 - 0.5, 0, 0, 0;
+  proxima::EstimatorSummary s;
+  for (int k = 0; k < 50; ++k) s = mhe.Update(0.01 * k, y);
+  const double fz = s.state[8];
+
+  // The NMPC at its setpoint holds the hover thrust.
+  proxima::NonlinearMpc mpc(proxima::NmpcOptions(), 1.4);
+  proxima::NonlinearMpc::State hover;
+  hover << 0, 0, 1, 0, 0, 0;
+  mpc.SetSetpoint(hover, 0.0);
+  mpc.Preparation();
+  const proxima::NmpcSummary m = mpc.Feedback(hover);
+  std::printf("MHE force z %.2f N, NMPC thrust %.1f N\n", fz, m.input[0]);
+
+  // A throttle log read and prepared (mass from the log), then calibrated.
+  {
+    std::ofstream log("consumer_log.csv");
+    log << "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,throttle\n";
+    for (int k = 0; k < 200; ++k) log << 0.01 * k << ",0,0,1,0,0,0,0,0,0,0.5\n";
+  }
+  const proxima::PreparedLog prepared =
+      proxima::PrepareFlightLog("consumer_log.csv", {}, /*need_thrust=*/false);
+  proxima::CalibrationOptions options;
+  proxima::StartFromVehicle(prepared.vehicle, prepared.mass, &options);
+  options[proxima::CalibrationParameter::kThrustCurve].fit = false;
+  const proxima::CalibrationResult r =
+      proxima::Calibrate({{&prepared.log, "consumer_log.csv"}}, options);
+  std::printf("calibrated T_max %.2f N (%s)\n", r.value(proxima::CalibrationParameter::kMaxThrust),
+              proxima::CalibrationStatusName(r.status).c_str());
   return 0;
 }

@@ -2,30 +2,12 @@
 #define PROXIMA_DATASETS_CSV_LOG_H_
 
 #include <istream>
-#include <stdexcept>
 #include <string>
 
 #include "proxima/datasets/flight_log.h"
+#include "proxima/datasets/input_error.h"
 
 namespace proxima {
-
-/// A malformed log: the message reads "file:line:column: rule broken".
-/// Line and column are 1-based; 0 means "not at one place".
-class LogFormatError : public std::runtime_error {
- public:
-  LogFormatError(const std::string& file, int line, int column,
-                 const std::string& rule);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  int column() const { return column_; }
-  const std::string& rule() const { return rule_; }
-
- private:
-  std::string file_;
-  int line_;
-  int column_;
-  std::string rule_;
-};
 
 /// Reads a v1 CSV flight log. Rules (each broken one throws LogFormatError):
 /// a header row of unique, non-empty names including every required column;

@@ -9,20 +9,9 @@
 #include <string_view>
 #include <vector>
 
+#include "proxima/datasets/input_error.h"
+
 namespace proxima {
-
-/// A ULog file that cannot be read at all (bad magic, an unknown
-/// incompatible flag, malformed definitions). The message reads
-/// "file: byte OFFSET: rule broken".
-class ULogFormatError : public std::runtime_error {
- public:
-  ULogFormatError(const std::string& file, std::uint64_t offset,
-                  const std::string& rule);
-  std::uint64_t offset() const { return offset_; }
-
- private:
-  std::uint64_t offset_;
-};
 
 /// An info, multi-info or parameter value: numbers as `number`, strings
 /// (char[n]) as `text`; other types keep their raw bytes in `text`.
@@ -123,8 +112,9 @@ struct ULogReadOptions {
   std::optional<std::vector<std::string>> decode_topics;
 };
 
-/// Reads a ULog file. Throws ULogFormatError when the file cannot be read
-/// (see ULogFormatError); corruption further in is recovered from and
+/// Reads a ULog file. Throws ULogFormatError (input_error.h) when the file
+/// cannot be read at all (bad magic, an unknown incompatible flag,
+/// malformed definitions); corruption further in is recovered from and
 /// reported in ULogFile::problems.
 ULogFile ReadULog(const std::string& path, const ULogReadOptions& options = {});
 /// The same from bytes in memory; `source_name` is used in messages.
