@@ -71,6 +71,8 @@ target_compile_definitions(offline_test PRIVATE
 proxima_add_test(calibration_test
   SOURCES calibration/calibration_test.cc
   DEPENDS proxima::calibration proxima::closed_loop)
+# The objective's gradient test reads the library's private residuals.
+target_include_directories(calibration_test PRIVATE ${PROJECT_SOURCE_DIR}/calibration/src)
 
 proxima_add_test(closed_loop_test
   SOURCES

@@ -8,6 +8,10 @@
 #include <cstdio>
 
 #include <gtest/gtest.h>
+#include <ceres/jet.h>
+
+#include "calibration_objective.h"  // the residuals, for their gradient
+#include "prediction_error.h"
 
 #include "proxima/closed_loop/simulation.h"
 #include "proxima/datasets/csv_log.h"
@@ -495,6 +499,66 @@ TEST(Calibration, LinearDragWithTheThrottleMap) {
   EXPECT_NEAR(r.value(CalibrationParameter::kLinearDrag), 0.3, 0.03);
   EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
   EXPECT_EQ(r.fitted.size(), 3u);
+}
+
+// The objective's gradient, as NLopt gets it from the Jets, against central
+// differences of its residuals, for every objective, with the voltage, the
+// drag and the ceiling in the model.
+TEST(CalibrationObjective, JetGradientsMatchFiniteDifferences) {
+  using calibration_internal::FilterGains;
+  using calibration_internal::ForEachResidual;
+  using Jet = ceres::Jet<double, kNumCalibrationParameters>;
+  SimulationOptions o;
+  o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 15.0};
+  o.plant.vehicle.linear_drag = 0.2;
+  o.log_throttle = true;
+  o.approach.target_distance = 0.05;
+  o.duration = 5.0;
+  const FlightLog flight = ThrottleLog(o);
+  CalibrationOptions c = MassKnown(1.4);
+  c.reference_voltage = 15.0;
+  const std::vector<calibration_internal::Samples> samples = {
+      calibration_internal::PrepareSamples({&flight, "flight"}, c, true, true, true)};
+  const std::array<double, kNumCalibrationParameters> theta = {1.45, 31.0, 0.35, 0.15, 0.9};
+  for (CalibrationObjective objective :
+       {CalibrationObjective::kOutputError, CalibrationObjective::kEquationError,
+        CalibrationObjective::kPredictionError}) {
+    c.objective = objective;
+    FilterGains gains;
+    const FilterGains* filter = nullptr;
+    if (objective == CalibrationObjective::kPredictionError) {
+      calibration_internal::ComputeFilterGains(
+          samples, calibration_internal::InitialNoiseLevels(c, 1.4), 1.4, &gains);
+      filter = &gains;
+    }
+    auto residuals = [&](const std::array<double, kNumCalibrationParameters>& at) {
+      std::vector<double> r;
+      EXPECT_TRUE(ForEachResidual(samples, c, true, CeilingModel::kMomentumTheory, at.data(),
+                                  filter, [&](double v, int, int) { r.push_back(v); }));
+      return r;
+    };
+    Jet jets[kNumCalibrationParameters];
+    for (int i = 0; i < kNumCalibrationParameters; ++i) jets[i] = Jet(theta[i], i);
+    std::vector<Jet> analytic;
+    ASSERT_TRUE(ForEachResidual(samples, c, true, CeilingModel::kMomentumTheory, jets, filter,
+                                [&](const Jet& v, int, int) { analytic.push_back(v); }));
+    for (int j = 0; j < kNumCalibrationParameters; ++j) {
+      const double step = 1e-6 * std::max(1.0, std::abs(theta[j]));
+      auto plus = theta, minus = theta;
+      plus[j] += step;
+      minus[j] -= step;
+      const std::vector<double> up = residuals(plus), down = residuals(minus);
+      ASSERT_EQ(up.size(), analytic.size());
+      double error = 0.0, scale = 1.0;
+      for (std::size_t k = 0; k < analytic.size(); ++k) {
+        error = std::max(error, std::abs((up[k] - down[k]) / (2.0 * step) - analytic[k].v[j]));
+        scale = std::max(scale, std::abs(analytic[k].v[j]));
+      }
+      EXPECT_LT(error, 1e-5 * scale) << CalibrationObjectiveName(objective) << ", "
+                                     << CalibrationParameterName(
+                                            static_cast<CalibrationParameter>(j));
+    }
+  }
 }
 
 }  // namespace

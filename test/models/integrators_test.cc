@@ -34,29 +34,45 @@ using IntegratorTypes =
 // The name generator is explicit: clang -Wpedantic rejects an empty variadic.
 TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes, ::testing::internal::DefaultNameGenerator);
 
-TYPED_TEST(IntegratorTest, JacobiansMatchFiniteDifferences) {
+// Every integrator over every model functor: the discrete Jacobians
+// (state, input, parameters) against central differences of the step.
+template <class Integrator>
+struct ModelOf;
+template <template <class> class Integrator, class Model>
+struct ModelOf<Integrator<Model>> {
+  using type = Model;
+};
+template <class Discretisation>
+class DiscretisationTest : public ::testing::Test {};
+using Discretisations =
+    ::testing::Types<ExplicitRk4<TranslationalModel>, GaussLegendre4<TranslationalModel>,
+                     ExplicitRk4<ForceRateModel>, GaussLegendre4<ForceRateModel>,
+                     ExplicitRk4<GaussMarkovForceModel>, GaussLegendre4<GaussMarkovForceModel>>;
+TYPED_TEST_SUITE(DiscretisationTest, Discretisations, ::testing::internal::DefaultNameGenerator);
+
+TYPED_TEST(DiscretisationTest, JacobiansMatchFiniteDifferences) {
+  using Model = typename ModelOf<TypeParam>::type;
+  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, np = Model::kNumParameters;
   const TypeParam integrator;
-  Eigen::Matrix<double, 9, 1> x;
-  x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
-  Eigen::Vector4d u(14.0, 0.1, -0.2, 0.7);
-  Eigen::Vector2d p(1.3, 0.4);
+  Eigen::Matrix<double, nx + nu + np, 1> z;
+  for (int i = 0; i < nx; ++i) z[i] = 0.4 * std::sin(1.3 * i + 0.2);
+  z.template segment<nu>(nx) << 14.0, 0.1, -0.2, 0.7;
+  z.template tail<np>() << 1.3, 0.4;
   const double dt = 0.01;
-  double x_next[9];
-  DiscreteJacobians<9, 4, 2> jac;
-  ASSERT_TRUE(Linearize(integrator, x.data(), u.data(), p.data(), dt, x_next,
+  double x_next[nx];
+  DiscreteJacobians<nx, nu, np> jac;
+  ASSERT_TRUE(Linearize(integrator, z.data(), z.data() + nx, z.data() + nx + nu, dt, x_next,
                         &jac));
-  Eigen::VectorXd z(15);
-  z << x, u, p;
   const double h = 1e-5;
   const Eigen::MatrixXd numeric = testing::CentralDifference(
       [&](const Eigen::VectorXd& zv) {
-        Eigen::VectorXd out(9);
-        EXPECT_TRUE(integrator.Step(zv.data(), zv.data() + 9, zv.data() + 13,
-                                    dt, out.data()));
+        Eigen::VectorXd out(nx);
+        EXPECT_TRUE(integrator.Step(zv.data(), zv.data() + nx, zv.data() + nx + nu, dt,
+                                    out.data()));
         return out;
       },
       z, h);
-  Eigen::MatrixXd analytic(9, 15);
+  Eigen::MatrixXd analytic(nx, nx + nu + np);
   analytic << jac.state, jac.input, jac.parameter;
   EXPECT_LE((numeric - analytic).cwiseAbs().maxCoeff(),
             testing::CentralDifferenceTolerance(h, 20.0));

@@ -57,28 +57,6 @@ TEST(TranslationalModel, RejectsNonPositiveMass) {
   EXPECT_FALSE(model(x.data(), u, p.data(), xdot));
 }
 
-TEST(TranslationalModel, StateJacobianMatchesFiniteDifferences) {
-  const TranslationalModel model;
-  const auto p = MakeModelParameters(1.3, 0.2);
-  const double u[4] = {14.0, 0.1, -0.2, 0.7};
-  Vector9 x;
-  x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
-  double xdot[9];
-  Eigen::Matrix<double, 9, 9> jacobian;
-  ASSERT_TRUE(EvaluateWithStateJacobian(model, x.data(), u, p.data(), xdot,
-                                        &jacobian));
-  const double h = 1e-5;
-  const Eigen::MatrixXd numeric = testing::CentralDifference(
-      [&](const Eigen::VectorXd& xv) {
-        Eigen::VectorXd out(9);
-        model(xv.data(), u, p.data(), out.data());
-        return out;
-      },
-      x, h);
-  EXPECT_LE((numeric - jacobian).cwiseAbs().maxCoeff(),
-            testing::CentralDifferenceTolerance(h, 10.0));
-}
-
 // Every force model: Jacobians against finite differences, and the same
 // translational part.
 template <class Model>
