@@ -18,6 +18,7 @@ namespace {
 struct SimulateArguments {
   FlightArguments flight;
   std::string controller = "pid";
+  std::string estimator = "default";
   double target_distance = CeilingApproach{}.target_distance;
   std::uint64_t seed = MotionCaptureOptions{}.seed;
   std::string output;
@@ -54,8 +55,11 @@ void PrintSummary(const SimulateArguments& args, const SimulationOptions& o,
     std::printf("  NMPC step        median %.3f ms  p99 %.3f ms  max %.3f ms; %d fallbacks\n",
                 1e3 * s.nmpc_time.median, 1e3 * s.nmpc_time.p99, 1e3 * s.nmpc_time.max,
                 s.controller_fallbacks);
-    std::printf("  MHE step         median %.3f ms  p99 %.3f ms  max %.3f ms\n",
-                1e3 * s.mhe_time.median, 1e3 * s.mhe_time.p99, 1e3 * s.mhe_time.max);
+  }
+  if (s.mhe_time.count > 0) {
+    std::printf("  estimator step   median %.3f ms  p99 %.3f ms  max %.3f ms; %d failures\n",
+                1e3 * s.mhe_time.median, 1e3 * s.mhe_time.p99, 1e3 * s.mhe_time.max,
+                s.estimator_failures);
   }
   if (!args.output.empty()) {
     std::printf("  log              %s (%zu rows)\n", args.output.c_str(),
@@ -66,6 +70,7 @@ void PrintSummary(const SimulateArguments& args, const SimulationOptions& o,
 void RunSimulate(const SimulateArguments& args) {
   SimulationOptions o = ResolveFlightOptions(args.flight);
   o.controller = ParseControllerKind(args.controller);
+  o.force_estimator = ParseFlightEstimator(args.estimator);
   o.approach.target_distance = args.target_distance;
   o.mocap.seed = args.seed;
   o.log_throttle = args.log_throttle;
@@ -94,7 +99,12 @@ Command AddSimulateCommand(CLI::App* app) {
   auto args = std::make_shared<SimulateArguments>();
   AddConfigOption(sub, &args->config);
   sub->add_option("--controller", args->controller, "Outer-loop controller")
-      ->check(CLI::IsMember({"pid", "nmpc", "force-nmpc"}))
+      ->check(CLI::IsMember(ControllerKindNames()))
+      ->capture_default_str();
+  sub->add_option("--estimator", args->estimator,
+                  "Force estimator: default (none for pid, mhe for the NMPCs), none, mhe or ekf; "
+                  "force-nmpc and pid use its estimate (pid as feed-forward), nmpc only logs it")
+      ->check(CLI::IsMember(FlightEstimatorNames()))
       ->capture_default_str();
   sub->add_option("-d,--ceiling-distance", args->target_distance,
                   "Distance to hold, vehicle top to ceiling [m]")

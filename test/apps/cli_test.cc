@@ -340,7 +340,7 @@ TEST(CliSimulate, ForceNmpcHoldsOneCentimetreBelowTheCeilingAndReportsSolveTimes
             std::string::npos)
       << run.output;
   EXPECT_NE(run.output.find("NMPC step        median"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("MHE step         median"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("estimator step   median"), std::string::npos) << run.output;
   const FlightLog flight = ReadCsvLog(log);
   EXPECT_TRUE(flight.HasColumn("fz_est"));
   EXPECT_EQ(flight.Metadata("controller"), "force-nmpc");

@@ -1,5 +1,7 @@
 // The NMPCs flying the simulated vehicle: the paper's Section VI outcome
 // for the nominal and the force-based NMPC, and set-point tracking.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "proxima/closed_loop/nmpc_outer_loop.h"
@@ -76,8 +78,8 @@ TEST(NmpcClosedLoop, TracksALateralSetPointStep) {
   };
   o.approach.start_distance = 0.5;
   o.approach.target_distance = 0.49;  // (unused by this reference)
-  NmpcOuterLoop nmpc(o.nmpc, o.estimator, 1.4, 0.0, reference, false, 0.0);
-  const SimulationResult r = Simulate(o, &nmpc);
+  NmpcOuterLoop nmpc(o.nmpc, 1.4, 0.0, /*use_force=*/false, 0.0);
+  const SimulationResult r = Simulate(o, FlightStages{&nmpc, nullptr, reference});
   const auto& t = r.log.Column("t");
   const auto& x = r.log.Column("x_true");
   const auto& y = r.log.Column("y_true");
@@ -92,7 +94,50 @@ TEST(NmpcClosedLoop, TracksALateralSetPointStep) {
     }
   }
   EXPECT_LT(overshoot, 0.1);
-  EXPECT_EQ(nmpc.nmpc_failures(), 0);
+  EXPECT_EQ(nmpc.statistics().fallbacks, 0);
+  EXPECT_EQ(r.summary.mhe_time.count, 0);  // no estimator was given
+}
+
+// Any estimator with any controller. A force step during a PID hold: with
+// the MHE (or the EKF) fed forward the PID holds its place; without an
+// estimator its integrator lags. The estimate follows the truth.
+TEST(FlightStages, PidWithAnEstimatorRejectsAForceStep) {
+  SimulationOptions o = Flight(ControllerKind::kPid, 0.16, 1);
+  o.force_step = {0.8, 0.0, -1.5};
+  o.force_step_time = 9.0;
+  const SimulationResult alone = Simulate(o);
+  EXPECT_TRUE(std::isnan(alone.log.Column("fz_est").back()));  // no estimator by default
+  EXPECT_EQ(alone.summary.mhe_time.count, 0);
+  for (FlightEstimator e : {FlightEstimator::kMhe, FlightEstimator::kEkf}) {
+    o.force_estimator = e;
+    const SimulationResult r = Simulate(o);
+    EXPECT_LT(r.summary.mean_position_error, 0.25 * alone.summary.mean_position_error)
+        << FlightEstimatorName(e);
+    EXPECT_GT(r.summary.mhe_time.count, 0);
+    EXPECT_EQ(r.summary.estimator_failures, 0);
+    EXPECT_NEAR(r.log.Column("fz_est").back(), r.log.Column("fz_true").back(), 0.1);
+    EXPECT_NEAR(r.log.Column("fx_est").back(), 0.8, 0.1);
+  }
+}
+
+TEST(FlightStages, ForceNmpcWithTheEkfHoldsAtOneCentimetre) {
+  SimulationOptions o = Flight(ControllerKind::kForceNmpc, 0.01, 2);
+  o.force_estimator = FlightEstimator::kEkf;
+  const SimulationResult r = Simulate(o);
+  EXPECT_EQ(r.summary.contact_time, 0.0);
+  EXPECT_LT(std::abs(r.summary.mean_distance_error), 0.003);
+  // The nominal NMPC only logs the estimate: without an estimator it flies
+  // the same flight and logs none.
+  o.controller = ControllerKind::kNmpc;
+  o.approach.target_distance = 0.16;
+  o.force_estimator = FlightEstimator::kDefault;
+  const SimulationResult logged = Simulate(o);
+  o.force_estimator = FlightEstimator::kNone;
+  const SimulationResult nominal = Simulate(o);
+  EXPECT_FALSE(std::isnan(logged.log.Column("fx_est").back()));
+  EXPECT_TRUE(std::isnan(nominal.log.Column("fx_est").back()));
+  EXPECT_EQ(nominal.log.Column("z_true"), logged.log.Column("z_true"));
+  EXPECT_THROW(Simulate(o, FlightStages{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #include "proxima/closed_loop/simulation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -11,6 +13,7 @@
 #include "proxima/control/control_allocator.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/name_table.h"
 #include "proxima/models/rotation.h"
 
 namespace proxima {
@@ -43,27 +46,33 @@ const std::vector<std::string>& LogColumns() {
   return columns;
 }
 
+const NameTable<ControllerKind> kControllerNames = {{"pid", ControllerKind::kPid},
+                                                   {"nmpc", ControllerKind::kNmpc},
+                                                   {"force-nmpc", ControllerKind::kForceNmpc}};
+const NameTable<FlightEstimator> kEstimatorNames = {{"default", FlightEstimator::kDefault},
+                                                    {"none", FlightEstimator::kNone},
+                                                    {"mhe", FlightEstimator::kMhe},
+                                                    {"ekf", FlightEstimator::kEkf}};
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 ControllerKind ParseControllerKind(const std::string& name) {
-  if (name == "pid") return ControllerKind::kPid;
-  if (name == "nmpc") return ControllerKind::kNmpc;
-  if (name == "force-nmpc") return ControllerKind::kForceNmpc;
-  throw std::invalid_argument("unknown controller '" + name +
-                              "' (expected pid, nmpc or force-nmpc)");
+  return ParseName(name, kControllerNames, "controller");
 }
+std::string ControllerKindName(ControllerKind kind) { return NameOf(kind, kControllerNames); }
+std::vector<std::string> ControllerKindNames() { return NamesOf(kControllerNames); }
 
-std::string ControllerKindName(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kPid:
-      return "pid";
-    case ControllerKind::kNmpc:
-      return "nmpc";
-    case ControllerKind::kForceNmpc:
-      return "force-nmpc";
-  }
-  return "unknown";
+FlightEstimator ParseFlightEstimator(const std::string& name) {
+  return ParseName(name, kEstimatorNames, "force estimator");
 }
+std::string FlightEstimatorName(FlightEstimator estimator) {
+  return NameOf(estimator, kEstimatorNames);
+}
+std::vector<std::string> FlightEstimatorNames() { return NamesOf(kEstimatorNames); }
 
 bool SimulationOptions::IsValid(std::string* error) const {
   if (!plant.IsValid(error) || !mocap.IsValid(error) ||
@@ -131,33 +140,45 @@ SimulationResult Simulate(const SimulationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const VehicleParameters& vehicle = options.plant.vehicle;
+  std::unique_ptr<OuterLoopController> controller;
   if (options.controller == ControllerKind::kPid) {
-    PidOuterLoop pid(options.pid, vehicle.mass);
-    return Simulate(options, &pid);
+    controller = std::make_unique<PidOuterLoop>(options.pid, vehicle.mass,
+                                                options.force_switch_time);
+  } else {
+    controller = std::make_unique<NmpcOuterLoop>(
+        options.nmpc, vehicle.mass, vehicle.linear_drag,
+        options.controller == ControllerKind::kForceNmpc, options.force_switch_time);
   }
-  const CeilingApproach approach = options.approach;
-  const double ceiling = options.plant.ceiling_height, offset = vehicle.top_offset;
-  NmpcOuterLoop nmpc(
-      options.nmpc, options.estimator, vehicle.mass, vehicle.linear_drag,
-      [approach, ceiling, offset](double t) { return approach.ReferenceAt(t, ceiling, offset); },
-      options.controller == ControllerKind::kForceNmpc, options.force_switch_time);
-  SimulationResult result = Simulate(options, &nmpc);
-  result.summary.nmpc_time = ComputePercentiles(nmpc.nmpc_times());
-  result.summary.mhe_time = ComputePercentiles(nmpc.mhe_times());
-  result.summary.controller_fallbacks = nmpc.nmpc_failures();
-  return result;
+  FlightEstimator kind = options.force_estimator;
+  if (kind == FlightEstimator::kDefault) {
+    kind = options.controller == ControllerKind::kPid ? FlightEstimator::kNone
+                                                      : FlightEstimator::kMhe;
+  }
+  std::unique_ptr<ForceEstimator> estimator;
+  if (kind != FlightEstimator::kNone) {
+    estimator = MakeForceEstimator(kind == FlightEstimator::kEkf ? EstimatorKind::kEkf
+                                                                 : EstimatorKind::kMhe,
+                                   options.estimator, vehicle.mass, vehicle.linear_drag);
+  }
+  return Simulate(options, FlightStages{controller.get(), estimator.get(), {}});
 }
 
-SimulationResult Simulate(const SimulationOptions& options,
-                          OuterLoopController* controller) {
+SimulationResult Simulate(const SimulationOptions& options, const FlightStages& stages) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  if (!stages.controller) throw std::invalid_argument("a flight needs an outer-loop controller");
+  OuterLoopController& controller = *stages.controller;
   const VehicleParameters& vehicle = options.plant.vehicle;
   const double ceiling = options.plant.ceiling_height;
   const CeilingApproach& approach = options.approach;
+  const double top_offset = vehicle.top_offset;
+  const ReferenceTrajectory reference_at =
+      stages.reference ? stages.reference : ReferenceTrajectory([&approach, ceiling, top_offset](
+                                                double t) {
+        return approach.ReferenceAt(t, ceiling, top_offset);
+      });
 
-  const PositionReference start =
-      approach.ReferenceAt(0.0, ceiling, vehicle.top_offset);
+  const PositionReference start = reference_at(0.0);
   PlantOptions plant_options = options.plant;
   if (!options.force_step.isZero() || !options.force_sine_amplitude.isZero()) {
     const auto base = options.plant.disturbance;
@@ -217,17 +238,34 @@ SimulationResult Simulate(const SimulationOptions& options,
   SimulationSummary& summary = result.summary;
   summary.hold_start = approach.HoldStart();
 
+  std::optional<Eigen::Vector3d> force;  // the newest good estimate
+  std::vector<double> estimator_times;
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
-    const PositionReference reference =
-        approach.ReferenceAt(t, ceiling, vehicle.top_offset);
     mocap.Observe(t, plant.state());
     if (k % controller_every == 0) {
       const std::optional<MotionCaptureSample> frame = mocap.Latest(t);
       if (frame) {
-        u = controller->Update(t, *frame, reference, controller_dt);
-        const Eigen::Vector3d force = controller->ForceEstimate().value_or(
-            Eigen::Vector3d::Constant(std::nan("")));
+        // Sensor -> outer loop -> force estimator (the frame and the command
+        // just computed, as a log holds them) -> the outer loop's
+        // preparation of the next tick.
+        u = controller.Feedback(t, *frame, reference_at, controller_dt);
+        if (stages.estimator) {
+          ForceEstimator::Measurement y;
+          y << frame->position, frame->velocity, u[0], frame->euler;
+          const auto start = std::chrono::steady_clock::now();
+          const EstimatorSummary estimate = stages.estimator->Update(t, y);
+          estimator_times.push_back(Seconds(start));
+          if (estimate.status == EstimatorStatus::kSolverFailure) {
+            ++summary.estimator_failures;
+          } else {
+            force = estimate.state.segment<3>(state::kForce);
+          }
+        }
+        controller.Prepare(t + controller_dt, force, reference_at);
+        const PositionReference reference = reference_at(t);
+        const Eigen::Vector3d logged_force =
+            force.value_or(Eigen::Vector3d::Constant(std::nan("")));
         const PlantOutputs& out = plant.outputs();
         const PlantState& s = plant.state();
         log.AppendRow({t,
@@ -243,7 +281,7 @@ SimulationResult Simulate(const SimulationOptions& options,
                        reference.position.z(), s.position.x(), s.position.y(),
                        s.position.z(), out.electrical_power,
                        out.ceiling_contact ? 1.0 : 0.0, frame->capture_time,
-                       force.x(), force.y(), force.z()});
+                       logged_force.x(), logged_force.y(), logged_force.z()});
       }
     }
     const Eigen::Quaterniond desired = QuaternionFromEulerZyx(u[1], u[2], u[3]);
@@ -264,9 +302,7 @@ SimulationResult Simulate(const SimulationOptions& options,
     if (t_end <= approach.hover_time) hover_power.Add(out.electrical_power);
     if (t_end >= summary.hold_start) {
       distance_error.Add(out.ceiling_distance - approach.target_distance);
-      const PositionReference r =
-          approach.ReferenceAt(t_end, ceiling, vehicle.top_offset);
-      position_error.Add((plant.state().position - r.position).norm());
+      position_error.Add((plant.state().position - reference_at(t_end).position).norm());
       hold_power.Add(out.electrical_power);
       hold_current.Add(out.battery.current);
     }
@@ -283,6 +319,9 @@ SimulationResult Simulate(const SimulationOptions& options,
   summary.lost_control = summary.max_tilt > options.lost_control_tilt;
   summary.mocap_frames = mocap.frames_captured();
   summary.mocap_dropped = mocap.frames_dropped();
+  summary.nmpc_time = ComputePercentiles(controller.statistics().solve_times);
+  summary.mhe_time = ComputePercentiles(estimator_times);
+  summary.controller_fallbacks = controller.statistics().fallbacks;
   return result;
 }
 

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "proxima/closed_loop/ceiling_approach.h"
 #include "proxima/closed_loop/outer_loop.h"
@@ -10,6 +11,7 @@
 #include "proxima/control/nmpc_options.h"
 #include "proxima/control/position_pid.h"
 #include "proxima/estimation/estimator_options.h"
+#include "proxima/estimation/force_estimator.h"
 #include "proxima/models/statistics.h"
 #include "proxima/datasets/flight_log.h"
 #include "proxima/models/motion_capture.h"
@@ -27,6 +29,16 @@ enum class ControllerKind {
 /// Parses "pid", "nmpc" or "force-nmpc"; throws std::invalid_argument.
 ControllerKind ParseControllerKind(const std::string& name);
 std::string ControllerKindName(ControllerKind kind);
+std::vector<std::string> ControllerKindNames();
+
+/// Which force estimator runs on the motion-capture stream and the
+/// commands: the controller's default (none for the PID, the MHE for the
+/// NMPCs, as in the paper), none, the MHE or the EKF.
+enum class FlightEstimator { kDefault, kNone, kMhe, kEkf };
+/// "default", "none", "mhe", "ekf"; the parser throws std::invalid_argument.
+FlightEstimator ParseFlightEstimator(const std::string& name);
+std::string FlightEstimatorName(FlightEstimator estimator);
+std::vector<std::string> FlightEstimatorNames();
 
 /// A closed-loop flight under a ceiling (design.md, "Physics").
 struct SimulationOptions {
@@ -35,9 +47,12 @@ struct SimulationOptions {
   AttitudeControllerOptions attitude;
   PositionPidOptions pid;
   NmpcOptions nmpc;
-  EstimatorOptions estimator = FastEstimatorOptions();  ///< the Force-NMPC's MHE
-  /// Force-NMPC starts using the force estimate at this time [s] (the
-  /// paper's switch from the nominal NMPC); 0 uses it throughout.
+  /// The force estimator and its options. The Force-NMPC and a PID with an
+  /// estimator use its estimate; the nominal NMPC only logs it.
+  FlightEstimator force_estimator = FlightEstimator::kDefault;
+  EstimatorOptions estimator = FastEstimatorOptions();
+  /// The force estimate is used from this time on [s] (the paper's switch
+  /// from the nominal NMPC); 0 uses it throughout.
   double force_switch_time = 0.0;
   CeilingApproach approach;
   ControllerKind controller = ControllerKind::kPid;
@@ -90,9 +105,10 @@ struct SimulationSummary {
   int mocap_frames = 0;
   int mocap_dropped = 0;
   int saturated_steps = 0;  ///< plant steps whose allocation saturated
-  Percentiles nmpc_time;   ///< per control step, feedback + preparation [s]
-  Percentiles mhe_time;    ///< per control step [s]
+  Percentiles nmpc_time;   ///< the outer loop's per tick (NMPC feedback + preparation) [s]
+  Percentiles mhe_time;    ///< the force estimator's per tick (MHE or EKF) [s]
   int controller_fallbacks = 0;  ///< NMPC steps that applied the fallback input
+  int estimator_failures = 0;    ///< estimator updates that failed (the last estimate kept)
 };
 
 struct SimulationResult {
@@ -106,9 +122,19 @@ struct SimulationResult {
 /// Runs one flight. Throws std::invalid_argument for invalid options.
 SimulationResult Simulate(const SimulationOptions& options);
 
-/// Runs one flight with a caller-supplied outer loop (e.g. an NMPC).
-SimulationResult Simulate(const SimulationOptions& options,
-                          OuterLoopController* controller);
+/// The stages of a flight a caller supplies: sensor -> force estimator
+/// (may be null) -> outer loop -> attitude loop and mixer -> plant.
+struct FlightStages {
+  OuterLoopController* controller = nullptr;
+  ForceEstimator* estimator = nullptr;
+  /// The reference the outer loop tracks; empty for the options' approach.
+  ReferenceTrajectory reference;
+};
+
+/// Runs one flight with the caller's stages (the options' controller and
+/// estimator choices are not used). Throws std::invalid_argument for
+/// invalid options or no controller.
+SimulationResult Simulate(const SimulationOptions& options, const FlightStages& stages);
 
 }  // namespace proxima
 
