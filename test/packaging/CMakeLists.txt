@@ -16,4 +16,4 @@ set_tests_properties(packaging.consumer_configure PROPERTIES
 set_tests_properties(packaging.consumer_build PROPERTIES
   FIXTURES_REQUIRED consumer_configured FIXTURES_SETUP consumer_built)
 set_tests_properties(packaging.consumer_run PROPERTIES
-  FIXTURES_REQUIRED consumer_built PASS_REGULAR_EXPRESSION "hover thrust 13.7.*MHE force z 0.5.*NMPC thrust 13.7.*calibrated T_max 33.9. N .converged")
+  FIXTURES_REQUIRED consumer_built PASS_REGULAR_EXPRESSION "hover thrust 13.7.*MHE force z 0.5.*NMPC thrust 13.7.*calibrated T_max 33.9. N .converged.*PID . MHE flight: 299 rows, 299 estimator updates")

@@ -3,4 +3,4 @@ project(proxima_consumer LANGUAGES CXX)
 find_package(proxima 0.1 REQUIRED)
 add_executable(proxima_consumer main.cc)
 target_link_libraries(proxima_consumer PRIVATE proxima::control proxima::offline
-                      proxima::calibration)
+                      proxima::calibration proxima::closed_loop)

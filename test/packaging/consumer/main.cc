@@ -1,11 +1,12 @@
 // A downstream project: links the installed libraries and uses them as the
 // README's C++ section does: a PID and an integrator, the MHE, the NMPC, a
-// log read and prepared, a calibration from it.
+// log read and prepared, a calibration from it, a PID + MHE flight.
 #include <cstdio>
 #include <fstream>
 
 #include "proxima/calibration/calibration.h"
 #include "proxima/calibration/vehicle_calibration.h"
+#include "proxima/closed_loop/simulation.h"
 #include "proxima/control/nonlinear_mpc.h"
 #include "proxima/control/position_pid.h"
 #include "proxima/estimation/moving_horizon_estimator.h"
@@ -57,5 +58,14 @@ int main() {
       proxima::Calibrate({{&prepared.log, "consumer_log.csv"}}, options);
   std::printf("calibrated T_max %.2f N (%s)\n", r.value(proxima::CalibrationParameter::kMaxThrust),
               proxima::CalibrationStatusName(r.status).c_str());
+
+  // PID with the MHE fed forward, a short flight.
+  proxima::SimulationOptions o;
+  o.controller = proxima::ControllerKind::kPid;
+  o.force_estimator = proxima::FlightEstimator::kMhe;
+  o.duration = 3.0;
+  const proxima::SimulationResult flight = proxima::Simulate(o);
+  std::printf("PID + MHE flight: %zu rows, %d estimator updates\n", flight.log.num_rows(),
+              flight.summary.mhe_time.count);
   return 0;
 }
