@@ -21,6 +21,12 @@
 namespace proxima::cli {
 namespace {
 
+// "auto" (the tuning chooses) before a table's names.
+std::vector<std::string> WithAuto(std::vector<std::string> names) {
+  names.insert(names.begin(), "auto");
+  return names;
+}
+
 struct EstimateArguments {
   LogInputArguments input;
   std::string output;
@@ -176,18 +182,18 @@ Command AddEstimateCommand(CLI::App* app) {
                   "Estimate to write (CSV), or with --tune-only the tuned config (YAML)")
       ->required();
   sub->add_option("--estimator", args->estimator, "mhe or ekf")
-      ->check(CLI::IsMember({"mhe", "ekf"}))
+      ->check(CLI::IsMember(EstimatorKindNames()))
       ->capture_default_str();
   sub->add_option("--preset", args->preset,
                   "Estimator tuning: default, fast (3x force process noise, as the "
                   "Force-NMPC uses), paper (Table I as weights) or paper-inverse "
                   "(V read as a covariance)")
-      ->check(CLI::IsMember({"default", "fast", "paper", "paper-inverse"}))
+      ->check(CLI::IsMember(EstimatorPresetNames()))
       ->capture_default_str();
   sub->add_option("--mode", args->mode,
                   "filter (causal, as on the vehicle) or smooth (offline, "
                   "uses the whole log)")
-      ->check(CLI::IsMember({"filter", "smooth"}))
+      ->check(CLI::IsMember(EstimationModeNames()))
       ->capture_default_str();
   AddVehicleOptions(sub, &args->input);
   sub->add_option("--rate", args->rate,
@@ -208,7 +214,7 @@ Command AddEstimateCommand(CLI::App* app) {
                   "The force's dynamics: random-walk, force-rate (integrated random walk), "
                   "gauss-markov (first order), or auto: chosen by the tuning (BIC), else "
                   "the preset's")
-      ->check(CLI::IsMember({"auto", "random-walk", "force-rate", "gauss-markov"}))
+      ->check(CLI::IsMember(WithAuto(ForceModelNames())))
       ->capture_default_str();
   sub->add_flag("--tune-only", args->tune_only,
                 "Only tune, and write the tuned estimator config to -o (YAML)");

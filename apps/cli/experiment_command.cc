@@ -138,7 +138,7 @@ Command AddExperimentCommand(CLI::App* app) {
       ->capture_default_str();
   sub->add_option("--controllers", args->controllers, "Controllers to fly")
       ->delimiter(',')
-      ->check(CLI::IsMember({"pid", "nmpc", "force-nmpc"}))
+      ->check(CLI::IsMember(ControllerKindNames()))
       ->capture_default_str();
   sub->add_option("--seeds", args->seeds, "Flights per setting (sensor-noise seeds)")
       ->check(CLI::PositiveNumber)

@@ -47,7 +47,7 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
   sub->add_option("--ceiling-model", args->ceiling_model,
                   "Ceiling effect: momentum, stress (inverted "
                   "Cheeseman-Bennett) or none")
-      ->check(CLI::IsMember({"momentum", "stress", "none"}))
+      ->check(CLI::IsMember(CeilingModelNames()))
       ->capture_default_str();
   sub->add_option("--alpha", o.plant.proximity.alpha,
                   "Momentum-model coefficient alpha [-]")

@@ -16,6 +16,7 @@
 #include "prediction_error.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/name_table.h"
+#include "proxima/models/thrust_model.h"
 
 namespace proxima {
 namespace {
@@ -667,7 +668,7 @@ std::optional<double> HoverThrottle(const FlightLog& log) {
 
 double MaxThrustFromHover(double hover_throttle, double mass, double curve) {
   const double u = hover_throttle;
-  return mass * kGravity / ((1.0 - curve) * u + curve * u * u);
+  return mass * kGravity / NormalizedThrust(curve, u);
 }
 
 }  // namespace proxima

@@ -11,6 +11,7 @@
 #include "proxima/models/integrators.h"
 #include "proxima/models/proximity_effect.h"
 #include "proxima/models/state_layout.h"
+#include "proxima/models/thrust_model.h"
 #include "proxima/models/translational_model.h"
 
 namespace proxima::calibration_internal {
@@ -83,7 +84,7 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
       const T throttle(s.throttle[k]);
       T thrust = s.thrust_in_newtons
                      ? throttle
-                     : max_thrust * ((1.0 - curve) * throttle + curve * throttle * throttle);
+                     : max_thrust * NormalizedThrust(curve, throttle);
       if (use_voltage && !s.thrust_in_newtons) {
         const double ratio = s.voltage[k] / options.reference_voltage;
         thrust *= ratio * ratio;

@@ -67,6 +67,11 @@ const NameTable<RobustLoss> kLossNames = {
 const NameTable<ForceModel> kForceModelNames = {{"random-walk", ForceModel::kRandomWalk},
                                                 {"force-rate", ForceModel::kForceRate},
                                                 {"gauss-markov", ForceModel::kGaussMarkov}};
+enum class Preset { kDefault, kFast, kPaper, kPaperInverse };
+const NameTable<Preset> kPresetNames = {{"default", Preset::kDefault},
+                                        {"fast", Preset::kFast},
+                                        {"paper", Preset::kPaper},
+                                        {"paper-inverse", Preset::kPaperInverse}};
 const NameTable<WindowSolver> kSolverNames = {{"gauss-newton", WindowSolver::kGaussNewton},
                                               {"ceres", WindowSolver::kCeres}};
 
@@ -247,12 +252,17 @@ EstimatorOptions FastEstimatorOptions(double mass) {
 }
 
 EstimatorOptions EstimatorPreset(const std::string& name, double mass) {
-  if (name == "fast") return FastEstimatorOptions(mass);
-  if (name == "paper") return PaperEstimatorOptions();
-  if (name == "paper-inverse") return PaperInverseEstimatorOptions();
-  if (name == "default") return DefaultEstimatorOptions(mass);
-  throw std::invalid_argument("unknown estimator preset '" + name +
-                              "' (expected default, fast, paper or paper-inverse)");
+  switch (ParseName(name, kPresetNames, "estimator preset")) {
+    case Preset::kFast: return FastEstimatorOptions(mass);
+    case Preset::kPaper: return PaperEstimatorOptions();
+    case Preset::kPaperInverse: return PaperInverseEstimatorOptions();
+    case Preset::kDefault: break;
+  }
+  return DefaultEstimatorOptions(mass);
 }
+
+std::vector<std::string> EstimatorPresetNames() { return NamesOf(kPresetNames); }
+
+std::vector<std::string> ForceModelNames() { return NamesOf(kForceModelNames); }
 
 }  // namespace proxima

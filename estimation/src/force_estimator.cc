@@ -1,5 +1,7 @@
 #include "proxima/estimation/force_estimator.h"
 
+#include "proxima/models/name_table.h"
+
 #include <stdexcept>
 
 #include "proxima/estimation/ekf_observer.h"
@@ -25,15 +27,20 @@ class Adapter : public ForceEstimator {
 
 }  // namespace
 
+namespace {
+
+const NameTable<EstimatorKind> kEstimatorKindNames = {{"mhe", EstimatorKind::kMhe},
+                                                      {"ekf", EstimatorKind::kEkf}};
+
+}  // namespace
+
 EstimatorKind ParseEstimatorKind(const std::string& name) {
-  if (name == EstimatorKindName(EstimatorKind::kMhe)) return EstimatorKind::kMhe;
-  if (name == EstimatorKindName(EstimatorKind::kEkf)) return EstimatorKind::kEkf;
-  throw std::invalid_argument("unknown estimator '" + name + "' (expected mhe or ekf)");
+  return ParseName(name, kEstimatorKindNames, "estimator");
 }
 
-std::string EstimatorKindName(EstimatorKind kind) {
-  return kind == EstimatorKind::kEkf ? "ekf" : "mhe";
-}
+std::string EstimatorKindName(EstimatorKind kind) { return NameOf(kind, kEstimatorKindNames); }
+
+std::vector<std::string> EstimatorKindNames() { return NamesOf(kEstimatorKindNames); }
 
 std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
                                                    const EstimatorOptions& options,

@@ -4,27 +4,26 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "proxima/models/name_table.h"
+
 namespace proxima {
 
+namespace {
+
+const NameTable<CeilingModel> kCeilingModelNames = {
+    {"none", CeilingModel::kNone},
+    {"momentum", CeilingModel::kMomentumTheory},
+    {"stress", CeilingModel::kInvertedCheesemanBennett}};
+
+}  // namespace
+
 CeilingModel ParseCeilingModel(const std::string& name) {
-  if (name == "none") return CeilingModel::kNone;
-  if (name == "momentum") return CeilingModel::kMomentumTheory;
-  if (name == "stress") return CeilingModel::kInvertedCheesemanBennett;
-  throw std::invalid_argument("unknown ceiling model '" + name +
-                              "' (expected none, momentum or stress)");
+  return ParseName(name, kCeilingModelNames, "ceiling model");
 }
 
-std::string CeilingModelName(CeilingModel model) {
-  switch (model) {
-    case CeilingModel::kNone:
-      return "none";
-    case CeilingModel::kMomentumTheory:
-      return "momentum";
-    case CeilingModel::kInvertedCheesemanBennett:
-      return "stress";
-  }
-  return "unknown";
-}
+std::string CeilingModelName(CeilingModel model) { return NameOf(model, kCeilingModelNames); }
+
+std::vector<std::string> CeilingModelNames() { return NamesOf(kCeilingModelNames); }
 
 bool ProximityEffectOptions::IsValid(std::string* error) const {
   if (!(alpha >= 0.0) || !std::isfinite(alpha)) {

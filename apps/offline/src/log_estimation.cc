@@ -1,5 +1,7 @@
 #include "proxima/offline/log_estimation.h"
 
+#include "proxima/models/name_table.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -49,11 +51,18 @@ class OutputTable {
 
 }  // namespace
 
+namespace {
+
+const NameTable<EstimationMode> kModeNames = {{"filter", EstimationMode::kFilter},
+                                              {"smooth", EstimationMode::kSmooth}};
+
+}  // namespace
+
 EstimationMode ParseEstimationMode(const std::string& name) {
-  if (name == "filter") return EstimationMode::kFilter;
-  if (name == "smooth") return EstimationMode::kSmooth;
-  throw std::invalid_argument("unknown mode '" + name + "' (expected filter or smooth)");
+  return ParseName(name, kModeNames, "mode");
 }
+
+std::vector<std::string> EstimationModeNames() { return NamesOf(kModeNames); }
 
 bool LogEstimationOptions::IsValid(std::string* error) const {
   if (!(mass > 0.0) || !std::isfinite(mass)) {

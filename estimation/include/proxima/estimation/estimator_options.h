@@ -2,6 +2,7 @@
 #define PROXIMA_ESTIMATION_ESTIMATOR_OPTIONS_H_
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -49,6 +50,7 @@ RobustLoss ParseRobustLoss(const std::string& name);
 WindowSolver ParseWindowSolver(const std::string& name);
 /// The names the parsers read: "random-walk", "force-rate", "gauss-markov"; ...
 std::string ForceModelName(ForceModel model);
+std::vector<std::string> ForceModelNames();
 std::string ArrivalCostUpdateName(ArrivalCostUpdate update);
 std::string RobustLossName(RobustLoss loss);
 std::string WindowSolverName(WindowSolver solver);
@@ -155,6 +157,8 @@ EstimatorOptions FastEstimatorOptions(double mass = kReferenceMass);
 /// (the paper presets are in newtons and ignore it); throws
 /// std::invalid_argument.
 EstimatorOptions EstimatorPreset(const std::string& name, double mass = kReferenceMass);
+/// The presets' names, in EstimatorPreset's order of preference.
+std::vector<std::string> EstimatorPresetNames();
 
 }  // namespace proxima
 

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -18,6 +19,7 @@ enum class EstimatorKind { kMhe, kEkf };
 /// "mhe" or "ekf"; throws std::invalid_argument.
 EstimatorKind ParseEstimatorKind(const std::string& name);
 std::string EstimatorKindName(EstimatorKind kind);
+std::vector<std::string> EstimatorKindNames();
 
 /// The external-force estimators of the translational model behind one
 /// interface, whatever their force model: what a controller or a log

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace proxima {
 
@@ -19,8 +20,9 @@ enum class CeilingModel {
 
 /// Parses "none", "momentum" or "stress"; throws std::invalid_argument.
 CeilingModel ParseCeilingModel(const std::string& name);
-/// The name ParseCeilingModel() accepts for a model.
+/// The name ParseCeilingModel() accepts for a model, and all of them.
 std::string CeilingModelName(CeilingModel model);
+std::vector<std::string> CeilingModelNames();
 
 /// Ceiling and ground effect on each rotor's thrust (design.md, "Physics").
 struct ProximityEffectOptions {

@@ -9,6 +9,13 @@ namespace proxima {
 ///   F = T_max [(1 - f) u + f u^2] (V / V_ref)^2,
 /// with u the normalised collective throttle in [0, 1]. The voltage factor
 /// applies only when reference_voltage > 0 and a voltage is known.
+/// The throttle map's shape, thrust over T_max at the reference voltage:
+/// (1 - f) u + f u^2 for the curve f and throttle u (either may be a Jet).
+template <typename C, typename U>
+auto NormalizedThrust(const C& curve, const U& throttle) {
+  return (1.0 - curve) * throttle + curve * throttle * throttle;
+}
+
 struct ThrustModel {
   double max_thrust = 0.0;         ///< T_max, collective at full throttle [N]
   double curve = 0.38;             ///< f, PX4's THR_MDL_FAC [-]
@@ -20,7 +27,7 @@ struct ThrustModel {
   /// Collective thrust [N] for a throttle and (optionally) a battery voltage.
   template <typename T>
   T Thrust(const T& throttle, const T& voltage) const {
-    T thrust = T(max_thrust) * ((1.0 - curve) * throttle + curve * throttle * throttle);
+    T thrust = T(max_thrust) * NormalizedThrust(curve, throttle);
     if (reference_voltage > 0.0 && voltage > T(0.0)) {
       const T ratio = voltage / T(reference_voltage);
       thrust *= ratio * ratio;

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "proxima/datasets/flight_log.h"
 #include "proxima/estimation/estimator_options.h"
@@ -22,6 +23,7 @@ enum class EstimationMode {
 
 /// "filter" or "smooth"; throws std::invalid_argument.
 EstimationMode ParseEstimationMode(const std::string& name);
+std::vector<std::string> EstimationModeNames();
 
 struct LogEstimationOptions {
   EstimatorKind estimator = EstimatorKind::kMhe;
