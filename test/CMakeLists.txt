@@ -35,6 +35,11 @@ proxima_add_test(estimation_test
     estimation/window_normal_equations_test.cc
   DEPENDS proxima::estimation proxima::offline proxima::closed_loop)
 
+# Its own binary: it replaces malloc to count every allocation.
+proxima_add_test(estimator_allocation_test
+  SOURCES estimation/estimator_allocation_test.cc
+  DEPENDS proxima::estimation)
+
 proxima_add_test(control_test
   SOURCES
     control/attitude_controller_test.cc

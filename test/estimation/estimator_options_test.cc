@@ -75,7 +75,7 @@ TEST(MovingHorizonEstimator, RejectsNonFiniteSamplesAndResetsOnTimeGoingBack) {
   EXPECT_NE(mhe.Update(0.01, y).status, EstimatorStatus::kReset);
   const EstimatorSummary back = mhe.Update(0.005, y);
   EXPECT_EQ(back.status, EstimatorStatus::kReset);
-  EXPECT_NE(back.message.find("time did not increase"), std::string::npos);
+  EXPECT_NE(back.message.str().find("time did not increase"), std::string::npos);
   y[0] = std::nan("");
   EXPECT_THROW(mhe.Update(0.02, y), std::invalid_argument);
 }

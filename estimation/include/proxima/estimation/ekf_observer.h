@@ -29,6 +29,7 @@ template <class Model>
 class BasicEkfObserver {
  public:
   static constexpr int kNx = Model::kNumStates;
+  static_assert(kNx <= kMaxEstimatorStates, "a summary holds at most kMaxEstimatorStates");
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kNm = Model::kNumMeasuredStates;
   static constexpr int kNy = kNm + kNu;
@@ -121,8 +122,8 @@ class BasicEkfObserver {
     covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
   }
 
-  Eigen::VectorXi ClipToBounds() {
-    Eigen::VectorXi active = Eigen::VectorXi::Zero(kNx);
+  Eigen::Matrix<int, kNx, 1> ClipToBounds() {
+    Eigen::Matrix<int, kNx, 1> active = Eigen::Matrix<int, kNx, 1>::Zero();
     for (int i = 0; i < kNx; ++i) {
       if (x_[i] <= options_.state_lower[i]) {
         x_[i] = options_.state_lower[i];

@@ -1,6 +1,9 @@
 #ifndef PROXIMA_ESTIMATION_ESTIMATOR_SUMMARY_H_
 #define PROXIMA_ESTIMATION_ESTIMATOR_SUMMARY_H_
 
+#include <algorithm>
+#include <cstring>
+#include <ostream>
 #include <string>
 
 #include <Eigen/Core>
@@ -18,19 +21,56 @@ enum class EstimatorStatus {
 /// "converged", "iteration_limit", "reset" or "solver_failure".
 std::string EstimatorStatusName(EstimatorStatus status);
 
-/// What an update returns: the newest estimate and how it was obtained.
+/// The most states and inputs an estimator's model has (the force-rate
+/// model's 12 states): a summary holds its vectors in place.
+inline constexpr int kMaxEstimatorStates = 12;
+inline constexpr int kMaxEstimatorInputs = 4;
+using EstimatorStateVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEstimatorStates, 1>;
+using EstimatorInputVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEstimatorInputs, 1>;
+using EstimatorCovariance = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                          kMaxEstimatorStates, kMaxEstimatorStates>;
+using EstimatorBoundFlags = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxEstimatorStates, 1>;
+
+/// A short text held in place (longer text is cut at kCapacity - 1
+/// characters), so that a summary allocates nothing.
+class SummaryText {
+ public:
+  static constexpr std::size_t kCapacity = 160;
+  SummaryText() = default;
+  SummaryText(const char* text) { Assign(text, std::strlen(text)); }  // NOLINT: implicit
+  SummaryText(const std::string& text) { Assign(text.data(), text.size()); }  // NOLINT
+  const char* c_str() const { return text_; }
+  std::string str() const { return text_; }
+  bool empty() const { return text_[0] == '\0'; }
+
+ private:
+  void Assign(const char* text, std::size_t size) {
+    size = std::min(size, kCapacity - 1);
+    std::memcpy(text_, text, size);
+    text_[size] = '\0';
+  }
+  char text_[kCapacity] = {};
+};
+inline std::ostream& operator<<(std::ostream& out, const SummaryText& text) {
+  return out << text.c_str();
+}
+
+/// What an update returns: the newest estimate and how it was obtained. Its
+/// vectors and text are held in place: an update allocates nothing for it.
 struct EstimatorSummary {
   EstimatorStatus status = EstimatorStatus::kReset;
-  std::string message;  ///< solver report or the reason for a reset/failure
+  SummaryText message;  ///< solver report or the reason for a reset/failure
   double time = 0.0;    ///< time of the newest sample [s]
-  Eigen::VectorXd state;  ///< newest state estimate (nx)
-  Eigen::VectorXd input;  ///< newest input estimate (nu; the EKF's is the measured one)
+  EstimatorStateVector state;  ///< newest state estimate (nx)
+  EstimatorInputVector input;  ///< newest input estimate (nu; the EKF's is the measured one)
   /// Covariance of the newest state (nx x nx), empty unless requested. For
   /// the MHE it is the Gauss-Newton (Laplace) covariance of the window's
   /// least-squares problem, ignoring active bounds.
-  Eigen::MatrixXd covariance;
+  EstimatorCovariance covariance;
   /// Per state: -1 on its lower bound, +1 on its upper bound, 0 inside.
-  Eigen::VectorXi active_bounds;
+  EstimatorBoundFlags active_bounds;
   bool on_bound = false;  ///< any state of the newest node on a bound
   int iterations = 0;
   double initial_cost = 0.0;

@@ -47,6 +47,7 @@ template <class Model>
 class BasicMovingHorizonEstimator {
  public:
   static constexpr int kNx = Model::kNumStates;
+  static_assert(kNx <= kMaxEstimatorStates, "a summary holds at most kMaxEstimatorStates");
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kNm = Model::kNumMeasuredStates;
   static constexpr int kNy = kNm + kNu;
@@ -547,10 +548,10 @@ template <class Model>
 void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) {
   const Node& newest = nodes_.back();
   summary->time = newest.data.time;
-  summary->state = Eigen::Map<const Eigen::VectorXd>(newest.x, kNx);
-  summary->input = Eigen::Map<const Eigen::VectorXd>(newest.u, kNu);
+  summary->state = Eigen::Map<const Eigen::Matrix<double, kNx, 1>>(newest.x);
+  summary->input = Eigen::Map<const Eigen::Matrix<double, kNu, 1>>(newest.u);
   summary->window_size = window_size();
-  summary->active_bounds = Eigen::VectorXi::Zero(kNx);
+  summary->active_bounds.setZero(kNx);
   for (int i = 0; i < kNx; ++i) {
     const double tolerance = 1e-9 * (1.0 + std::abs(newest.x[i]));
     if (newest.x[i] <= options_.state_lower[i] + tolerance) summary->active_bounds[i] = -1;
@@ -567,7 +568,7 @@ void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) 
     summary->covariance =
         normal_equations_.NewestCovariance().template topLeftCorner<kNx, kNx>();
   } else {
-    summary->covariance = Eigen::MatrixXd::Constant(kNx, kNx, std::nan(""));
+    summary->covariance.setConstant(kNx, kNx, std::nan(""));
   }
   step_covariance_ = false;
 }
