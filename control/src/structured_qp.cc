@@ -1,6 +1,6 @@
 #include "proxima/control/structured_qp.h"
 
-#include "proxima/control/structured_qp_impl.h"
+#include "proxima/control/internal/structured_qp_impl.h"
 
 namespace proxima {
 

@@ -1,4 +1,4 @@
-#include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/estimation/internal/moving_horizon_estimator_impl.h"
 
 namespace proxima {
 

@@ -1,6 +1,6 @@
 // The MHE over the other force models, in their own unit so that the three
 // instantiations compile in parallel.
-#include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/estimation/internal/moving_horizon_estimator_impl.h"
 
 namespace proxima {
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlopt.hpp>
 
-#include "proxima/control/structured_qp_impl.h"
+#include "proxima/control/internal/structured_qp_impl.h"
 
 namespace proxima {
 namespace {

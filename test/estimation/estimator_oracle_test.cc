@@ -8,7 +8,7 @@
 
 #include "linear_test_model.h"
 #include "proxima/estimation/ekf_observer.h"
-#include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/estimation/internal/moving_horizon_estimator_impl.h"
 
 namespace proxima {
 namespace {

@@ -1,4 +1,4 @@
-#include "proxima/estimation/residuals.h"
+#include "proxima/estimation/internal/residuals.h"
 
 #include <gtest/gtest.h>
 

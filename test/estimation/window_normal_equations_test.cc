@@ -6,7 +6,7 @@
 
 #include <Eigen/LU>
 
-#include "proxima/estimation/window_normal_equations.h"
+#include "proxima/estimation/internal/window_normal_equations.h"
 
 namespace proxima {
 namespace {

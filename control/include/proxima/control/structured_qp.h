@@ -10,7 +10,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
-#include "proxima/control/box_barrier.h"
+#include "proxima/control/internal/box_barrier.h"
 
 namespace proxima {
 

@@ -1,5 +1,5 @@
-#ifndef PROXIMA_CONTROL_STRUCTURED_QP_IMPL_H_
-#define PROXIMA_CONTROL_STRUCTURED_QP_IMPL_H_
+#ifndef PROXIMA_CONTROL_INTERNAL_STRUCTURED_QP_IMPL_H_
+#define PROXIMA_CONTROL_INTERNAL_STRUCTURED_QP_IMPL_H_
 
 // Implementation of StructuredQpSolver; include it to instantiate the solver
 // for sizes other than the explicitly instantiated <6, 4>.
@@ -285,4 +285,4 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
 
 }  // namespace proxima
 
-#endif  // PROXIMA_CONTROL_STRUCTURED_QP_IMPL_H_
+#endif  // PROXIMA_CONTROL_INTERNAL_STRUCTURED_QP_IMPL_H_

@@ -1,5 +1,5 @@
-#ifndef PROXIMA_ESTIMATION_RESIDUALS_H_
-#define PROXIMA_ESTIMATION_RESIDUALS_H_
+#ifndef PROXIMA_ESTIMATION_INTERNAL_RESIDUALS_H_
+#define PROXIMA_ESTIMATION_INTERNAL_RESIDUALS_H_
 
 #include <cmath>
 
@@ -166,4 +166,4 @@ class ArrivalResidual : public ceres::SizedCostFunction<NX, NX> {
 
 }  // namespace proxima
 
-#endif  // PROXIMA_ESTIMATION_RESIDUALS_H_
+#endif  // PROXIMA_ESTIMATION_INTERNAL_RESIDUALS_H_

@@ -1,5 +1,5 @@
-#ifndef PROXIMA_CONTROL_BOX_BARRIER_H_
-#define PROXIMA_CONTROL_BOX_BARRIER_H_
+#ifndef PROXIMA_CONTROL_INTERNAL_BOX_BARRIER_H_
+#define PROXIMA_CONTROL_INTERNAL_BOX_BARRIER_H_
 
 #include <algorithm>
 #include <cmath>
@@ -256,4 +256,4 @@ class BoxBarrier {
 
 }  // namespace proxima
 
-#endif  // PROXIMA_CONTROL_BOX_BARRIER_H_
+#endif  // PROXIMA_CONTROL_INTERNAL_BOX_BARRIER_H_

@@ -1,9 +1,9 @@
-#ifndef PROXIMA_ESTIMATION_ARRIVAL_COST_UPDATE_H_
-#define PROXIMA_ESTIMATION_ARRIVAL_COST_UPDATE_H_
+#ifndef PROXIMA_ESTIMATION_INTERNAL_ARRIVAL_COST_UPDATE_H_
+#define PROXIMA_ESTIMATION_INTERNAL_ARRIVAL_COST_UPDATE_H_
 
 #include <Eigen/QR>
 
-#include "proxima/estimation/residuals.h"
+#include "proxima/estimation/internal/residuals.h"
 
 namespace proxima {
 
@@ -66,4 +66,4 @@ bool MarginalizeFirstNode(
 
 }  // namespace proxima
 
-#endif  // PROXIMA_ESTIMATION_ARRIVAL_COST_UPDATE_H_
+#endif  // PROXIMA_ESTIMATION_INTERNAL_ARRIVAL_COST_UPDATE_H_

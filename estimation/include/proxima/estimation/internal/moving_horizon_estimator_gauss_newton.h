@@ -1,0 +1,174 @@
+// The moving-horizon estimator's own window solver: projected Gauss-Newton
+// on the window's block-banded normal equations.
+#ifndef PROXIMA_ESTIMATION_INTERNAL_MOVING_HORIZON_ESTIMATOR_GAUSS_NEWTON_H_
+#define PROXIMA_ESTIMATION_INTERNAL_MOVING_HORIZON_ESTIMATOR_GAUSS_NEWTON_H_
+
+#include <algorithm>
+#include <cmath>
+
+#include "proxima/estimation/moving_horizon_estimator.h"
+
+namespace proxima {
+
+// Projected Gauss-Newton iterations (Bertsekas): each holds the states on an
+// active bound, solves the normal equations at the current values for the
+// rest, projects the step onto the bounds and halves it until the cost does
+// not rise. Converged when the step would lower the cost by less than
+// a relative 1e-12. The linearisation at the accepted point is what the next
+// iteration uses; the last iteration only evaluates the cost (the covariance
+// comes from its factorisation).
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* summary) {
+  constexpr double kRelativeTolerance = 1e-12;
+  constexpr int kMaxHalvings = 8;
+  auto report = [summary](EstimatorStatus status, const char* message) {
+    summary->status = status;
+    summary->message = message;
+  };
+  report(EstimatorStatus::kIterationLimit, "Gauss-Newton: iteration limit");
+  double cost = 0.0;
+  if (!EvaluateWindow(true, &cost)) {
+    report(EstimatorStatus::kSolverFailure,
+           "Gauss-Newton: a residual failed to evaluate at the warm start");
+    return;
+  }
+  summary->initial_cost = cost;
+  int iteration = 0;
+  for (; iteration < options_.max_iterations; ++iteration) {
+    const bool held = FixActiveBounds() > 0;
+    if (!normal_equations_.Solve()) {
+      report(EstimatorStatus::kSolverFailure,
+             "Gauss-Newton: normal equations not positive definite");
+      break;
+    }
+    step_covariance_ = !held;
+    if (normal_equations_.PredictedDecrease() <= kRelativeTolerance * cost) {
+      report(EstimatorStatus::kConverged, "Gauss-Newton: converged");
+      break;
+    }
+    SaveValues();
+    const bool linearize = iteration + 1 < options_.max_iterations;
+    double alpha = 1.0, new_cost = 0.0;
+    bool accepted = false;
+    for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, alpha *= 0.5) {
+      ApplyStep(alpha);
+      accepted = EvaluateWindow(linearize, &new_cost) && new_cost <= cost;
+    }
+    if (!accepted) {
+      RestoreValues();
+      report(EstimatorStatus::kSolverFailure, "Gauss-Newton: no decrease along the step");
+      break;
+    }
+    const double decrease = cost - new_cost;
+    cost = new_cost;
+    if (decrease <= kRelativeTolerance * cost) {
+      ++iteration;
+      report(EstimatorStatus::kConverged, "Gauss-Newton: converged");
+      break;
+    }
+  }
+  summary->iterations = iteration;
+  summary->final_cost = cost;
+}
+
+template <class Model>
+bool BasicMovingHorizonEstimator<Model>::EvaluateWindow(bool linearize, double* cost) {
+  const int n = window_size();
+  if (linearize) normal_equations_.Reset(n);
+  *cost = 0.0;
+  double block_cost = 0.0;
+  JacobianBlock<kNy, kNx> measurement_x;
+  JacobianBlock<kNy, kNu> measurement_u;
+  Eigen::Matrix<double, kNy, 1> measurement_r;
+  JacobianBlock<kNx, kNx> process_x, process_next, arrival_x;
+  JacobianBlock<kNx, kNu> process_u;
+  Eigen::Matrix<double, kNx, 1> process_r, arrival_r;
+  double* measurement_jacobians[] = {measurement_x.data(), measurement_u.data()};
+  double* process_jacobians[] = {process_x.data(), process_u.data(), process_next.data()};
+  double* arrival_jacobians[] = {arrival_x.data()};
+  auto evaluate = [&](ceres::ResidualBlockId block, double* r, double** jacobians) {
+    const bool ok = problem_->EvaluateResidualBlock(block, true, &block_cost, r,
+                                                    linearize ? jacobians : nullptr);
+    *cost += block_cost;
+    return ok && std::isfinite(block_cost);
+  };
+  if (!evaluate(arrival_block_, arrival_r.data(), arrival_jacobians)) return false;
+  if (linearize) {
+    Eigen::Matrix<double, kNx, kNz> jz;
+    jz << arrival_x, Eigen::Matrix<double, kNx, kNu>::Zero();
+    normal_equations_.AddNode(0, jz, arrival_r);
+  }
+  for (int k = 0; k < n; ++k) {
+    const Node& node = nodes_[k];
+    if (!evaluate(node.measurement_block, measurement_r.data(), measurement_jacobians)) {
+      return false;
+    }
+    if (linearize) {
+      Eigen::Matrix<double, kNy, kNz> jz;
+      jz << measurement_x, measurement_u;
+      normal_equations_.AddNode(k, jz, measurement_r);
+    }
+    if (k + 1 == n) break;
+    if (!evaluate(node.process_block, process_r.data(), process_jacobians)) return false;
+    if (linearize) {
+      Eigen::Matrix<double, kNx, kNz> jz;
+      jz << process_x, process_u;
+      normal_equations_.AddInterval(k, jz, Eigen::Matrix<double, kNx, kNx>(process_next),
+                                    process_r);
+    }
+  }
+  return true;
+}
+
+template <class Model>
+int BasicMovingHorizonEstimator<Model>::FixActiveBounds() {
+  int held = 0;
+  for (int k = 0; k < window_size(); ++k) {
+    const typename NormalEquations::NodeVector& gradient = normal_equations_.gradient(k);
+    for (int i = 0; i < kNx; ++i) {
+      const double x = nodes_[k].x[i];
+      const double tolerance = 1e-12 * (1.0 + std::abs(x));
+      if ((x <= options_.state_lower[i] + tolerance && gradient[i] > 0.0) ||
+          (x >= options_.state_upper[i] - tolerance && gradient[i] < 0.0)) {
+        normal_equations_.Fix(k, i);
+        ++held;
+      }
+    }
+  }
+  return held;
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::SaveValues() {
+  for (int k = 0; k < window_size(); ++k) {
+    double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
+    std::copy(nodes_[k].x, nodes_[k].x + kNx, saved);
+    std::copy(nodes_[k].u, nodes_[k].u + kNu, saved + kNx);
+  }
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::RestoreValues() {
+  for (int k = 0; k < window_size(); ++k) {
+    const double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
+    std::copy(saved, saved + kNx, nodes_[k].x);
+    std::copy(saved + kNx, saved + kNz, nodes_[k].u);
+  }
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::ApplyStep(double alpha) {
+  for (int k = 0; k < window_size(); ++k) {
+    const double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
+    const typename NormalEquations::NodeVector& step = normal_equations_.step(k);
+    for (int i = 0; i < kNx; ++i) {
+      nodes_[k].x[i] = std::min(std::max(saved[i] + alpha * step[i], options_.state_lower[i]),
+                                options_.state_upper[i]);
+    }
+    for (int i = 0; i < kNu; ++i) nodes_[k].u[i] = saved[kNx + i] + alpha * step[kNx + i];
+  }
+}
+
+}  // namespace proxima
+
+#endif  // PROXIMA_ESTIMATION_INTERNAL_MOVING_HORIZON_ESTIMATOR_GAUSS_NEWTON_H_

@@ -1,0 +1,282 @@
+// The moving-horizon estimator's implementation: the window, the arrival
+// cost, the Ceres solve and the summary (the Gauss-Newton solve is in
+// moving_horizon_estimator_gauss_newton.h). Include it to instantiate the
+// estimator for a model of your own; the library instantiates its three.
+#ifndef PROXIMA_ESTIMATION_INTERNAL_MOVING_HORIZON_ESTIMATOR_IMPL_H_
+#define PROXIMA_ESTIMATION_INTERNAL_MOVING_HORIZON_ESTIMATOR_IMPL_H_
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "proxima/estimation/internal/moving_horizon_estimator_gauss_newton.h"
+#include "proxima/estimation/moving_horizon_estimator.h"
+
+namespace proxima {
+
+namespace internal {
+/// Sets the options' linear solver: sparse Cholesky where available.
+void ConfigureEstimatorSolver(int max_iterations, ceres::Solver::Options* options);
+}  // namespace internal
+
+template <class Model>
+BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(
+    const EstimatorOptions& options, const Eigen::VectorXd& parameters, Model model)
+    : options_(options),
+      parameters_(parameters),
+      dynamics_(options.integrator, EstimatorIntegratorOptions(options), model),
+      normal_equations_(std::max(options.window, 1)) {
+  CheckEstimatorSetup(options_, parameters_, kNx, kNy, Model::kNumParameters);
+  measurement_sqrt_weight_ = options_.measurement_weight.cwiseSqrt();
+  process_sqrt_weight_ = options_.process_weight.cwiseSqrt();
+  initial_arrival_.sqrt_information =
+      options_.arrival_weight.cwiseSqrt().asDiagonal();
+  internal::ConfigureEstimatorSolver(options_.max_iterations, &solver_options_);
+  nodes_.reserve(options_.window);
+  saved_values_.resize(static_cast<size_t>(options_.window) * kNz);
+  Rebuild();
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::Reset() {
+  nodes_.clear();
+  Rebuild();
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::Rebuild() {
+  ceres::Problem::Options problem_options;
+  problem_options.enable_fast_removal = false;
+  problem_ = std::make_unique<ceres::Problem>(problem_options);
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::InitialGuess(const Measurement& y,
+                                                      double* x) const {
+  for (int i = 0; i < kNx; ++i) {
+    const double guess = i < kNm ? y[i] : 0.0;
+    x[i] = std::min(std::max(guess, options_.state_lower[i]), options_.state_upper[i]);
+  }
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::AddNode(double time, const Measurement& y,
+                                                 const double* x_guess) {
+  nodes_.emplace_back();
+  Node& node = nodes_.back();
+  std::copy(x_guess, x_guess + kNx, node.x);
+  for (int i = 0; i < kNu; ++i) node.u[i] = y[kNm + i];
+  node.data.measurement = y;
+  node.data.time = time;
+  problem_->AddParameterBlock(node.x, kNx);
+  problem_->AddParameterBlock(node.u, kNu);
+  for (int i = 0; i < kNx; ++i) {
+    if (std::isfinite(options_.state_lower[i])) {
+      problem_->SetParameterLowerBound(node.x, i, options_.state_lower[i]);
+    }
+    if (std::isfinite(options_.state_upper[i])) {
+      problem_->SetParameterUpperBound(node.x, i, options_.state_upper[i]);
+    }
+  }
+  ceres::LossFunction* loss = nullptr;
+  if (options_.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(options_.loss_scale);
+  if (options_.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(options_.loss_scale);
+  node.measurement_block = problem_->AddResidualBlock(
+      new MeasurementResidual<Model>(&node.data, measurement_sqrt_weight_), loss,
+      node.x, node.u);
+  if (nodes_.size() == 1) {
+    arrival_block_ =
+        problem_->AddResidualBlock(new ArrivalResidual<kNx>(&arrival_), nullptr, node.x);
+    return;
+  }
+  Node& previous = nodes_[nodes_.size() - 2];
+  previous.data.dt_next = time - previous.data.time;
+  previous.process = new ProcessResidual<Model>(
+      &previous.data, &dynamics_, parameters_.data(), process_sqrt_weight_, options_.dt);
+  previous.process_block = problem_->AddResidualBlock(previous.process, nullptr,
+                                                      previous.x, previous.u, node.x);
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::UpdateArrivalCost() {
+  const Node& first = nodes_[0];
+  if (options_.arrival_update == ArrivalCostUpdate::kFrozen) {
+    arrival_.sqrt_information = initial_arrival_.sqrt_information;
+    arrival_.center = Eigen::Map<const Eigen::Matrix<double, kNx, 1>>(nodes_[1].x);
+    return;
+  }
+  ArrivalCost<kNx> next;
+  if (MarginalizeFirstNode(dynamics_, parameters_.data(), arrival_, first.x, first.u,
+                           first.data.measurement, measurement_sqrt_weight_,
+                           first.process->ScaledSqrtWeight(), first.data.dt_next,
+                           &next)) {
+    arrival_ = next;
+  } else {
+    // The model failed at the estimate: keep the information, move the centre.
+    arrival_.center = Eigen::Map<const Eigen::Matrix<double, kNx, 1>>(nodes_[1].x);
+  }
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::Slide(double time, const Measurement& y,
+                                               const double* x_guess) {
+  UpdateArrivalCost();
+  const int n = window_size();
+  for (int k = 0; k + 1 < n; ++k) {
+    std::copy(nodes_[k + 1].x, nodes_[k + 1].x + kNx, nodes_[k].x);
+    std::copy(nodes_[k + 1].u, nodes_[k + 1].u + kNu, nodes_[k].u);
+    nodes_[k].data = nodes_[k + 1].data;
+  }
+  Node& newest = nodes_[n - 1];
+  nodes_[n - 2].data.dt_next = time - nodes_[n - 2].data.time;
+  std::copy(x_guess, x_guess + kNx, newest.x);
+  for (int i = 0; i < kNu; ++i) newest.u[i] = y[kNm + i];
+  newest.data.measurement = y;
+  newest.data.time = time;
+}
+
+template <class Model>
+bool BasicMovingHorizonEstimator<Model>::AddSample(double time, const Measurement& y,
+                                                   std::string* reason) {
+  if (!y.allFinite() || !std::isfinite(time)) {
+    throw std::invalid_argument("estimator sample at t = " + std::to_string(time) +
+                                " is not finite");
+  }
+  reason->clear();
+  if (nodes_.empty()) {
+    *reason = "first sample";
+  } else {
+    const double dt = time - nodes_.back().data.time;
+    if (!(dt > 0.0)) {
+      *reason = "time did not increase (dt = " + std::to_string(dt) + " s)";
+    } else if (dt > options_.max_gap) {
+      *reason = "gap of " + std::to_string(dt) + " s > max_gap";
+    }
+  }
+  if (!reason->empty()) {
+    Reset();
+    arrival_ = initial_arrival_;
+    double x0[kNx];
+    InitialGuess(y, x0);
+    arrival_.center = Eigen::Map<const StateVector>(x0);
+    AddNode(time, y, x0);
+    return true;
+  }
+  const Node& last = nodes_.back();
+  double guess[kNx];
+  if (!dynamics_.Step(last.x, last.u, parameters_.data(), time - last.data.time,
+                      guess)) {
+    std::copy(last.x, last.x + kNx, guess);
+  }
+  for (int i = 0; i < kNx; ++i) {
+    guess[i] = std::min(std::max(guess[i], options_.state_lower[i]),
+                        options_.state_upper[i]);
+  }
+  if (window_size() < options_.window) {
+    AddNode(time, y, guess);
+  } else {
+    Slide(time, y, guess);
+  }
+  return false;
+}
+
+template <class Model>
+EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time,
+                                                            const Measurement& y) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string reset_reason;
+  const bool reset = AddSample(time, y, &reset_reason);
+  EstimatorSummary summary =
+      SolveWindow(reset ? EstimatorStatus::kReset : EstimatorStatus::kConverged);
+  if (reset) summary.message = "reset: " + reset_reason;
+  summary.solve_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+template <class Model>
+bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y) {
+  std::string reset_reason;
+  if (!AddSample(time, y, &reset_reason)) return true;
+  SolveWindow(EstimatorStatus::kReset);
+  return false;
+}
+
+template <class Model>
+EstimatorSummary BasicMovingHorizonEstimator<Model>::SolveWindow(
+    EstimatorStatus default_status) {
+  const auto start = std::chrono::steady_clock::now();
+  // Keep the warm start: a failed solve falls back to it, and says so.
+  Node& newest = nodes_.back();
+  double guess[kNx];
+  std::copy(newest.x, newest.x + kNx, guess);
+  EstimatorSummary summary;
+  step_covariance_ = false;
+  if (options_.solver == WindowSolver::kCeres) {
+    SolveWithCeres(&summary);
+  } else {
+    SolveWithGaussNewton(&summary);
+  }
+  if (summary.status == EstimatorStatus::kSolverFailure) {
+    std::copy(guess, guess + kNx, newest.x);
+    step_covariance_ = false;
+  } else if (default_status == EstimatorStatus::kReset) {
+    summary.status = EstimatorStatus::kReset;
+  }
+  FillSummary(&summary);
+  summary.solve_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::SolveWithCeres(EstimatorSummary* summary) {
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver_options_, problem_.get(), &ceres_summary);
+  if (!ceres_summary.IsSolutionUsable()) {
+    summary->status = EstimatorStatus::kSolverFailure;
+  } else {
+    summary->status = ceres_summary.termination_type == ceres::CONVERGENCE
+                          ? EstimatorStatus::kConverged
+                          : EstimatorStatus::kIterationLimit;
+  }
+  summary->message = ceres_summary.message;
+  summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  summary->initial_cost = ceres_summary.initial_cost;
+  summary->final_cost = ceres_summary.final_cost;
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) {
+  const Node& newest = nodes_.back();
+  summary->time = newest.data.time;
+  summary->state = Eigen::Map<const Eigen::Matrix<double, kNx, 1>>(newest.x);
+  summary->input = Eigen::Map<const Eigen::Matrix<double, kNu, 1>>(newest.u);
+  summary->window_size = window_size();
+  summary->active_bounds.setZero(kNx);
+  for (int i = 0; i < kNx; ++i) {
+    const double tolerance = 1e-9 * (1.0 + std::abs(newest.x[i]));
+    if (newest.x[i] <= options_.state_lower[i] + tolerance) summary->active_bounds[i] = -1;
+    if (newest.x[i] >= options_.state_upper[i] - tolerance) summary->active_bounds[i] = 1;
+  }
+  summary->on_bound = summary->active_bounds.cwiseAbs().sum() > 0;
+  if (!options_.compute_covariance) return;
+  // The Gauss-Newton (Laplace) covariance: the newest node's block of the
+  // inverse normal matrix of the last step (linearised where that step
+  // started), or re-linearised at the estimate after Ceres or a step that
+  // held states on a bound.
+  double cost = 0.0;
+  if (step_covariance_ || (EvaluateWindow(true, &cost) && normal_equations_.Solve())) {
+    summary->covariance =
+        normal_equations_.NewestCovariance().template topLeftCorner<kNx, kNx>();
+  } else {
+    summary->covariance.setConstant(kNx, kNx, std::nan(""));
+  }
+  step_covariance_ = false;
+}
+
+}  // namespace proxima
+
+#endif  // PROXIMA_ESTIMATION_INTERNAL_MOVING_HORIZON_ESTIMATOR_IMPL_H_
