@@ -6,4 +6,5 @@ proxima_add_library(control
     src/nonlinear_mpc.cc
     src/position_pid.cc
     src/structured_qp.cc
+    src/thrust_direction.cc
   DEPENDS proxima::models)

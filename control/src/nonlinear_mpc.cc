@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "proxima/control/position_pid.h"
+#include "proxima/control/thrust_direction.h"
 #include "proxima/models/constants.h"
 
 namespace proxima {

@@ -54,18 +54,6 @@ void PositionPid::Reset() {
   has_previous_ = false;
 }
 
-Eigen::Vector2d TiltForThrustDirection(const Eigen::Vector3d& thrust_direction,
-                                       double yaw) {
-  // Rz(yaw) Ry(pitch) Rx(roll) e_z = b3  <=>  Ry(pitch) Rx(roll) e_z = c with
-  // c = Rz(-yaw) b3 = [sin(pitch) cos(roll), -sin(roll), cos(pitch) cos(roll)].
-  const Eigen::Vector3d c =
-      Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) *
-      thrust_direction.normalized();
-  const double roll = std::atan2(-c.y(), std::hypot(c.x(), c.z()));
-  const double pitch = std::atan2(c.x(), c.z());
-  return {roll, pitch};
-}
-
 Eigen::Vector4d PositionPid::Update(const Eigen::Vector3d& position,
                                     const Eigen::Vector3d& velocity,
                                     const PositionReference& reference,

@@ -6,7 +6,8 @@ add_test(NAME packaging.install
   COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${prefix})
 add_test(NAME packaging.consumer_configure
   COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B ${consumer_build}
-          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+          -DPROXIMA_ULOG=${PROJECT_SOURCE_DIR}/test/data/px4_ulog/sample_px4_events.ulg)
 add_test(NAME packaging.consumer_build
   COMMAND ${CMAKE_COMMAND} --build ${consumer_build})
 add_test(NAME packaging.consumer_run COMMAND ${consumer_build}/proxima_consumer)
@@ -16,4 +17,4 @@ set_tests_properties(packaging.consumer_configure PROPERTIES
 set_tests_properties(packaging.consumer_build PROPERTIES
   FIXTURES_REQUIRED consumer_configured FIXTURES_SETUP consumer_built)
 set_tests_properties(packaging.consumer_run PROPERTIES
-  FIXTURES_REQUIRED consumer_built PASS_REGULAR_EXPRESSION "hover thrust 13.7.*MHE force z 0.5.*NMPC thrust 13.7.*calibrated T_max 33.9. N .converged.*PID . MHE flight: 299 rows, 299 estimator updates")
+  FIXTURES_REQUIRED consumer_built PASS_REGULAR_EXPRESSION "hover thrust 13.7.*MHE force z 0.5.*NMPC thrust 13.7.*calibrated T_max 33.9. N .converged.*ULog estimate: [1-9][0-9]* steps, 0 solver failures.*PID . MHE flight: 299 rows, 299 estimator updates")

@@ -12,6 +12,7 @@
 #include "proxima/estimation/moving_horizon_estimator.h"
 #include "proxima/models/integrators.h"
 #include "proxima/models/translational_model.h"
+#include "proxima/offline/log_estimation.h"
 #include "proxima/offline/log_preparation.h"
 
 int main() {
@@ -58,6 +59,20 @@ int main() {
       proxima::Calibrate({{&prepared.log, "consumer_log.csv"}}, options);
   std::printf("calibrated T_max %.2f N (%s)\n", r.value(proxima::CalibrationParameter::kMaxThrust),
               proxima::CalibrationStatusName(r.status).c_str());
+
+  // The force on a real PX4 log, prepared with a mass (newtons from its
+  // hover throttle), as the README estimates it.
+  proxima::VehicleSource px4;
+  px4.mass = 1.5;
+  px4.mass_origin = "the consumer";
+  const proxima::FlightLog ulog =
+      proxima::PrepareFlightLog(PROXIMA_ULOG, px4, /*need_thrust=*/true).log;
+  proxima::LogEstimationOptions e;
+  e.estimator_options = proxima::DefaultEstimatorOptions(1.5);
+  e.mass = 1.5;
+  const proxima::LogEstimationResult estimate = proxima::EstimateLog(ulog, e);
+  std::printf("ULog estimate: %d steps, %d solver failures\n", estimate.summary.steps,
+              estimate.summary.solver_failures);
 
   // PID with the MHE fed forward, a short flight.
   proxima::SimulationOptions o;

@@ -5,6 +5,9 @@
 
 #include <Eigen/Core>
 
+#include "proxima/control/position_reference.h"
+#include "proxima/control/thrust_direction.h"
+
 namespace proxima {
 
 /// Gains and limits of the cascaded position controller. Defaults are PX4's
@@ -28,14 +31,6 @@ struct PositionPidOptions {
   double max_thrust = 40.0;
 
   bool IsValid(std::string* error) const;
-};
-
-/// Set-point for the position controller.
-struct PositionReference {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();      ///< [m]
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      ///< feed-forward [m/s]
-  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  ///< feed-forward [m/s^2]
-  double yaw = 0.0;                                        ///< [rad]
 };
 
 /// The PID baseline of the paper: P on position -> velocity set-point, PID on
@@ -63,11 +58,6 @@ class PositionPid {
   Eigen::Vector3d previous_velocity_ = Eigen::Vector3d::Zero();
   bool has_previous_ = false;
 };
-
-/// Roll and pitch [rad] of the attitude whose body z axis is `thrust_direction`
-/// (world, need not be unit) at heading `yaw`.
-Eigen::Vector2d TiltForThrustDirection(const Eigen::Vector3d& thrust_direction,
-                                       double yaw);
 
 }  // namespace proxima
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "proxima/control/position_pid.h"
+#include "proxima/control/position_reference.h"
 
 namespace proxima {
 
