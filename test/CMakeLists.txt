@@ -28,7 +28,6 @@ proxima_add_test(estimation_test
   SOURCES
     estimation/estimator_oracle_test.cc
     estimation/estimator_options_test.cc
-    estimation/estimator_simulation_test.cc
     estimation/noise_tuning_family_test.cc
     estimation/noise_tuning_test.cc
     estimation/residuals_test.cc
@@ -68,8 +67,10 @@ target_compile_definitions(datasets_test PRIVATE
   PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 proxima_add_test(offline_test
-  SOURCES offline/log_preparation_test.cc
-  DEPENDS proxima::offline)
+  SOURCES
+    offline/log_estimation_test.cc
+    offline/log_preparation_test.cc
+  DEPENDS proxima::offline proxima::closed_loop)
 target_compile_definitions(offline_test PRIVATE
   PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

@@ -261,6 +261,11 @@ EstimatorOptions EstimatorPreset(const std::string& name, double mass) {
   return DefaultEstimatorOptions(mass);
 }
 
+Eigen::VectorXd EstimatorParameters(double mass, double linear_drag) {
+  const auto p = MakeModelParameters(mass, linear_drag);
+  return Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size()));
+}
+
 std::vector<std::string> EstimatorPresetNames() { return NamesOf(kPresetNames); }
 
 std::vector<std::string> ForceModelNames() { return NamesOf(kForceModelNames); }

@@ -45,8 +45,7 @@ std::vector<std::string> EstimatorKindNames() { return NamesOf(kEstimatorKindNam
 std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
                                                    const EstimatorOptions& options,
                                                    double mass, double linear_drag) {
-  const Eigen::VectorXd parameters = Eigen::Map<const Eigen::VectorXd>(
-      MakeModelParameters(mass, linear_drag).data(), parameter::kSize);
+  const Eigen::VectorXd parameters = EstimatorParameters(mass, linear_drag);
   return VisitForceModel(options, [&](auto model) -> std::unique_ptr<ForceEstimator> {
     using Model = decltype(model);
     if (kind == EstimatorKind::kEkf) {

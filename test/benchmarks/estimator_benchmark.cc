@@ -42,7 +42,7 @@ std::vector<std::pair<double, MovingHorizonEstimator::Measurement>> Samples() {
 template <class Estimator>
 void RunUpdates(benchmark::State& state, const EstimatorOptions& options) {
   const auto samples = Samples();
-  const Eigen::VectorXd p = Eigen::Vector2d(1.4, 0.0);
+  const Eigen::VectorXd p = EstimatorParameters(1.4);
   std::vector<double> times;
   for (auto _ : state) {
     Estimator estimator(options, p);

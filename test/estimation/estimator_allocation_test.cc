@@ -82,12 +82,12 @@ TEST(EstimatorAllocation, RealTimeUpdatesAllocateNothing) {
   for (bool covariance : {false, true}) {
     EstimatorOptions o = DefaultEstimatorOptions(1.4);
     o.compute_covariance = covariance;
-    MovingHorizonEstimator mhe(o, Eigen::Vector2d(1.4, 0.0));
+    MovingHorizonEstimator mhe(o, EstimatorParameters(1.4));
     EXPECT_EQ(AllocationsPerHundredUpdates(mhe), 0) << "MHE, covariance " << covariance;
     BasicMovingHorizonEstimator<ForceRateModel> rate(WithForceModel(o, ForceModel::kForceRate),
-                                                     Eigen::Vector2d(1.4, 0.0));
+                                                     EstimatorParameters(1.4));
     EXPECT_EQ(AllocationsPerHundredUpdates(rate), 0) << "force-rate MHE";
-    EkfForceObserver ekf(o, Eigen::Vector2d(1.4, 0.0));
+    EkfForceObserver ekf(o, EstimatorParameters(1.4));
     EXPECT_EQ(AllocationsPerHundredUpdates(ekf), 0) << "EKF, covariance " << covariance;
   }
 }

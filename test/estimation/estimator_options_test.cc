@@ -39,7 +39,7 @@ TEST(EstimatorOptions, BadOptionsNameTheRuleBroken) {
   EXPECT_NE(error.find("lower < upper"), std::string::npos) << error;
   o = DefaultEstimatorOptions();
   o.window = 1;
-  EXPECT_THROW(MovingHorizonEstimator(o, Eigen::Vector2d(1.4, 0.0)), std::invalid_argument);
+  EXPECT_THROW(MovingHorizonEstimator(o, EstimatorParameters(1.4)), std::invalid_argument);
   EXPECT_THROW(MovingHorizonEstimator(DefaultEstimatorOptions(), Eigen::Vector3d(1, 2, 3)),
                std::invalid_argument);
 }
@@ -68,7 +68,7 @@ TEST(EstimatorOptions, DefaultPresetsScaleWithTheVehicle) {
 }
 
 TEST(MovingHorizonEstimator, RejectsNonFiniteSamplesAndResetsOnTimeGoingBack) {
-  MovingHorizonEstimator mhe(DefaultEstimatorOptions(), Eigen::Vector2d(1.4, 0.0));
+  MovingHorizonEstimator mhe(DefaultEstimatorOptions(), EstimatorParameters(1.4));
   MovingHorizonEstimator::Measurement y = MovingHorizonEstimator::Measurement::Zero();
   y[6] = 13.7;
   EXPECT_EQ(mhe.Update(0.0, y).status, EstimatorStatus::kReset);

@@ -307,7 +307,7 @@ TEST(NoiseTuning, TheMheStaysWellPosedWithEveryLevelOnItsFloor) {
   floors.status = NoiseTuningStatus::kOk;
   floors.levels = DefaultNoiseTuningBounds(kMass).lower;
   const EstimatorOptions o = TunedEstimatorOptions(DefaultEstimatorOptions(kMass), floors);
-  MovingHorizonEstimator mhe(o, Eigen::Vector2d(kMass, 0.0));
+  MovingHorizonEstimator mhe(o, EstimatorParameters(kMass));
   int failures = 0;
   for (size_t k = 0; k < d.t.size(); ++k) {
     const EstimatorSummary s = mhe.Update(d.t[k], d.y[k]);

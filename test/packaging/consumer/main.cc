@@ -28,7 +28,7 @@ int main() {
 
   // The MHE on a hover with 0.5 N pushing up: thrust 0.5 N short of the weight.
   proxima::MovingHorizonEstimator mhe(proxima::DefaultEstimatorOptions(1.4),
-                                      Eigen::Vector2d(1.4, 0.0));
+                                      proxima::EstimatorParameters(1.4));
   proxima::MovingHorizonEstimator::Measurement y;
   y << 0, 0, 1, 0, 0, 0, 1.4 * 9.80665 - 0.5, 0, 0, 0;
   proxima::EstimatorSummary s;

@@ -157,6 +157,10 @@ EstimatorOptions FastEstimatorOptions(double mass = kReferenceMass);
 /// (the paper presets are in newtons and ignore it); throws
 /// std::invalid_argument.
 EstimatorOptions EstimatorPreset(const std::string& name, double mass = kReferenceMass);
+/// The translational models' parameters (MakeModelParameters: mass, linear
+/// drag) as the estimators' constructors take them.
+Eigen::VectorXd EstimatorParameters(double mass, double linear_drag = 0.0);
+
 /// The presets' names, in EstimatorPreset's order of preference.
 std::vector<std::string> EstimatorPresetNames();
 
