@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "discretisation_check.h"
 #include "finite_difference.h"
 #include "proxima/models/translational_model.h"
 
@@ -34,14 +35,8 @@ using IntegratorTypes =
 // The name generator is explicit: clang -Wpedantic rejects an empty variadic.
 TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes, ::testing::internal::DefaultNameGenerator);
 
-// Every integrator over every model functor: the discrete Jacobians
-// (state, input, parameters) against central differences of the step.
-template <class Integrator>
-struct ModelOf;
-template <template <class> class Integrator, class Model>
-struct ModelOf<Integrator<Model>> {
-  using type = Model;
-};
+// Every integrator over every force model (the controller's model has its
+// own test in control_test).
 template <class Discretisation>
 class DiscretisationTest : public ::testing::Test {};
 using Discretisations =
@@ -51,31 +46,7 @@ using Discretisations =
 TYPED_TEST_SUITE(DiscretisationTest, Discretisations, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(DiscretisationTest, JacobiansMatchFiniteDifferences) {
-  using Model = typename ModelOf<TypeParam>::type;
-  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, np = Model::kNumParameters;
-  const TypeParam integrator;
-  Eigen::Matrix<double, nx + nu + np, 1> z;
-  for (int i = 0; i < nx; ++i) z[i] = 0.4 * std::sin(1.3 * i + 0.2);
-  z.template segment<nu>(nx) << 14.0, 0.1, -0.2, 0.7;
-  z.template tail<np>() << 1.3, 0.4;
-  const double dt = 0.01;
-  double x_next[nx];
-  DiscreteJacobians<nx, nu, np> jac;
-  ASSERT_TRUE(Linearize(integrator, z.data(), z.data() + nx, z.data() + nx + nu, dt, x_next,
-                        &jac));
-  const double h = 1e-5;
-  const Eigen::MatrixXd numeric = testing::CentralDifference(
-      [&](const Eigen::VectorXd& zv) {
-        Eigen::VectorXd out(nx);
-        EXPECT_TRUE(integrator.Step(zv.data(), zv.data() + nx, zv.data() + nx + nu, dt,
-                                    out.data()));
-        return out;
-      },
-      z, h);
-  Eigen::MatrixXd analytic(nx, nx + nu + np);
-  analytic << jac.state, jac.input, jac.parameter;
-  EXPECT_LE((numeric - analytic).cwiseAbs().maxCoeff(),
-            testing::CentralDifferenceTolerance(h, 20.0));
+  testing::ExpectDiscreteJacobiansMatchFiniteDifferences(TypeParam());
 }
 
 // Without parameters, GL4 on a model linear in the state composes per-step
