@@ -15,6 +15,7 @@
 #include "text_format.h"
 #include "vehicle_file.h"
 #include "yaml_config.h"
+#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -248,7 +249,7 @@ Command AddCalibrateCommand(CLI::App* app) {
   sub->add_option("--vehicle", args->vehicle_file,
                   "Starting vehicle YAML (mass, geometry, a first thrust model)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--mass", args->mass, "Known vehicle mass [kg]")->check(CLI::PositiveNumber);
+  sub->add_option("--mass", args->mass, "Known vehicle mass [kg]")->check(kPositive);
   sub->add_option("--fit", args->fit,
                   "Parameters to fit: mass, max_thrust, thrust_curve, linear_drag, ceiling_alpha")
       ->delimiter(',')
@@ -275,31 +276,31 @@ Command AddCalibrateCommand(CLI::App* app) {
   sub->add_flag("--hover-shortcut", args->hover_shortcut,
                 "Only T_max from the hover throttle (the curve held), no fit");
   sub->add_option("--segment", o.segment_duration, "Output-error segment length [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--reference-voltage", o.reference_voltage,
                   "Voltage compensation (V / V_ref)^2 with this V_ref; 0 = off [V]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--motor-time-constant", o.motor_time_constant,
                   "First-order motor response to the logged command [s]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--latency", o.measurement_latency,
                   "State measured this long before its row's time, without t_capture [s]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--position-sigma", o.position_sigma, "Position noise [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--velocity-sigma", o.velocity_sigma, "Velocity noise [m/s]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--max-evaluations", o.max_evaluations, "NLopt evaluation limit")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--max-time", o.max_time, "NLopt time limit [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   return {sub, [sub, args] {
             ApplyYamlConfig(sub, args->config);

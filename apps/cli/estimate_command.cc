@@ -17,6 +17,7 @@
 #include "text_format.h"
 #include "log_input.h"
 #include "yaml_config.h"
+#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -198,11 +199,11 @@ Command AddEstimateCommand(CLI::App* app) {
   AddVehicleOptions(sub, &args->input);
   sub->add_option("--rate", args->rate,
                   "Estimator rate: decimate the log to this rate, 0 = every sample [Hz]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--iterations", args->iterations,
                   "Solver iterations per step (overrides the preset)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   CLI::Option* tune =
       sub->add_option("--tune", args->tune,
                       "auto: fit the noise model to the log (maximum likelihood), starting "

@@ -14,6 +14,7 @@
 #include "proxima/closed_loop/ceiling_experiment.h"
 #include "proxima/datasets/csv_log.h"
 #include "yaml_config.h"
+#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -134,17 +135,17 @@ Command AddExperimentCommand(CLI::App* app) {
   sub->add_option("--distances", args->distances,
                   "Distances to hold, vehicle top to ceiling [m]")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--controllers", args->controllers, "Controllers to fly")
       ->delimiter(',')
       ->check(CLI::IsMember(ControllerKindNames()))
       ->capture_default_str();
   sub->add_option("--seeds", args->seeds, "Flights per setting (sensor-noise seeds)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--first-seed", args->first_seed, "Seed of the first flight")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--sensitivity", args->sensitivity,
                   "Also run sensitivity studies: alpha (0.43 and 1.6), stress (model), "
@@ -153,7 +154,7 @@ Command AddExperimentCommand(CLI::App* app) {
       ->check(CLI::IsMember({"alpha", "stress", "r-order", "nominal-input", "all"}));
   sub->add_option("-j,--threads", args->threads,
                   "Flights in parallel (0 = one per hardware thread)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   AddFlightOptions(sub, &args->flight);
   sub->add_flag("--no-figures", args->no_figures, "Write tables and logs only");

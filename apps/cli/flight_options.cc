@@ -2,6 +2,7 @@
 
 #include "estimator_config.h"
 #include "vehicle_file.h"
+#include "number_checks.h"
 
 namespace proxima::cli {
 
@@ -21,12 +22,12 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
       ->capture_default_str();
   sub->add_option("--sqp-iterations", o.nmpc.max_sqp_iterations,
                   "NMPC SQP iterations per step (1 = real-time iteration)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--nmpc-clearance", args->nmpc_clearance,
                   "NMPC soft bound: keep the vehicle's top at least this far below the "
                   "ceiling (none by default) [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--estimator-config", args->estimator_config,
                   "Force-NMPC: the MHE's options from this file's estimator: section, "
                   "e.g. from proxima estimate --tune-only (else the fast preset)")
@@ -42,7 +43,7 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "Wait after the climb before the hold statistics [s]")
       ->capture_default_str();
   sub->add_option("-T,--duration", o.duration, "Flight duration [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--ceiling-model", args->ceiling_model,
                   "Ceiling effect: momentum, stress (inverted "
@@ -51,7 +52,7 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
       ->capture_default_str();
   sub->add_option("--alpha", o.plant.proximity.alpha,
                   "Momentum-model coefficient alpha [-]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--ceiling-height", o.plant.ceiling_height,
                   "World height of the ceiling [m]")->capture_default_str();
@@ -61,17 +62,17 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "Vehicle parameters (YAML, as `proxima calibrate` writes)")
       ->check(CLI::ExistingFile);
   sub->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--mocap-rate", o.mocap.rate, "Motion-capture rate [Hz]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--mocap-noise", o.mocap.position_noise,
                   "Motion-capture position noise std [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--mocap-latency", o.mocap.latency,
                   "Motion-capture latency [s]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--mocap-drop", o.mocap.drop_probability,
                   "Probability that a frame is dropped [0, 1)")
@@ -83,14 +84,14 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
       ->capture_default_str();
   sub->add_option("--mocap-outlier-size", o.mocap.outlier_size,
                   "Position jump of a glitch [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--plant-rate", o.plant_rate, "Plant and attitude loop rate [Hz]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--controller-rate", o.controller_rate,
                   "Outer loop and log rate [Hz]")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
 }
 

@@ -1,6 +1,7 @@
 #include "log_input.h"
 
 #include "vehicle_file.h"
+#include "number_checks.h"
 
 namespace proxima::cli {
 
@@ -9,7 +10,7 @@ void AddVehicleOptions(CLI::App* app, LogInputArguments* args) {
                   "Vehicle YAML (mass, drag, thrust model), e.g. from proxima calibrate")
       ->check(CLI::ExistingFile);
   app->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
 }
 
 PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {

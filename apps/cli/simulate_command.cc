@@ -11,6 +11,7 @@
 #include "proxima/datasets/csv_log.h"
 #include "flight_options.h"
 #include "yaml_config.h"
+#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -108,7 +109,7 @@ Command AddSimulateCommand(CLI::App* app) {
       ->capture_default_str();
   sub->add_option("-d,--ceiling-distance", args->target_distance,
                   "Distance to hold, vehicle top to ceiling [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "Seed of the sensor noise")
       ->capture_default_str();

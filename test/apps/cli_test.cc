@@ -524,6 +524,21 @@ TEST(CliCalibrate, APoorFitWritesNoVehicleFileUnlessForced) {
   EXPECT_TRUE(std::ifstream(fitted).good());
 }
 
+// A number out of its range is told in words, not as CLI11's 1.8e308 limit.
+TEST(Cli, NumberOptionsSayTheirRule) {
+  CommandResult run = Proxima("simulate -d -1");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("--ceiling-distance: must be >= 0, got -1"), std::string::npos)
+      << run.output;
+  EXPECT_EQ(run.output.find("1797693"), std::string::npos) << run.output;
+  run = Proxima("simulate --mass 0");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("must be > 0, got 0"), std::string::npos) << run.output;
+  run = Proxima("simulate --mass heavy");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("'heavy' is not a number"), std::string::npos) << run.output;
+}
+
 TEST(CliSimulate, AFailedValidationLeavesNoOutput) {
   const std::string log = TempPath("never.csv");
   std::remove(log.c_str());
