@@ -6,6 +6,7 @@ proxima_add_library(estimation
     src/estimator_summary.cc
     src/force_estimator.cc
     src/moving_horizon_estimator.cc
+    src/moving_horizon_estimator_accelerometer.cc
     src/moving_horizon_estimator_force_models.cc
     src/noise_levels.cc
     src/noise_tuning.cc

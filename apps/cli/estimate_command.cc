@@ -39,6 +39,7 @@ struct EstimateArguments {
   int iterations = 0;
   std::string tune = "auto";
   std::string force_model = "auto";
+  std::string accelerometer = "auto";
   bool tune_only = false;
   bool quiet = false;
 };
@@ -68,7 +69,7 @@ void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
                 f.fitted ? Format("%.1f", f.bic).c_str() : "failed");
   }
   std::printf("\n");
-  const NoiseLevels before = NoiseLevelsOf(preset);
+  const NoiseLevels before = NoiseLevelsOf(WithoutAccelerometer(preset));
   std::printf("  level                       tuned   1-sigma     preset\n");
   const bool rate = r.force_model == ForceModel::kForceRate;
   for (int i = 0; i < NoiseLevels::kCount; ++i) {
@@ -118,6 +119,23 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   std::optional<LogTuningResult> tuned;
   const bool any_model = args.force_model == "auto";
   if (!any_model) preset = WithForceModel(preset, ParseForceModel(args.force_model));
+  const bool use_accelerometer =
+      args.accelerometer == "on" ||
+      (args.accelerometer == "auto" && LogHasSpecificForce(log) &&
+       preset.force_model == ForceModel::kRandomWalk &&
+       (any_model || args.force_model == ForceModelName(ForceModel::kRandomWalk)));
+  if (args.accelerometer == "on" && !LogHasSpecificForce(log)) {
+    throw CLI::ValidationError("--accelerometer",
+                               "on, but " + args.input.path + " has no ax, ay, az columns");
+  }
+  if (use_accelerometer && !preset.accelerometer) {
+    if (preset.force_model != ForceModel::kRandomWalk) {
+      throw CLI::ValidationError("--accelerometer",
+                                 "the accelerometer model has a random-walk force, not " +
+                                     ForceModelName(preset.force_model));
+    }
+    preset = WithAccelerometer(preset);
+  }
   o.estimator_options = preset;
   if (args.tune == "auto") {
     LogTuningOptions t;
@@ -134,6 +152,19 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
               args.estimator.c_str(), args.mode.c_str(), source.c_str(),
               args.input.path.c_str(), o.mass, loaded.mass_origin.c_str());
   if (tuned) PrintTuning(*tuned, preset, args.preset);
+  if (o.estimator_options.accelerometer) {
+    const double measured = tuned ? tuned->specific_force_noise : 0.0;
+    std::printf("  accelerometer    ax, ay, az with a bias state: white noise %.3g m/s^2 (%s), "
+                "bias walk %.3g m/s^2/sqrt(s)\n",
+                AccelerometerNoiseOf(o.estimator_options).specific_force,
+                measured >= kMinSpecificForceNoise ? "from the log"
+                : measured > 0.0 ? Format("the floor; the log's differences read %.3g", measured).c_str()
+                                 : "preset",
+                AccelerometerNoiseOf(o.estimator_options).bias_walk);
+  } else if (LogHasSpecificForce(log)) {
+    std::printf("  accelerometer    in the log, not used (--accelerometer %s, force model %s)\n",
+                args.accelerometer.c_str(), ForceModelName(preset.force_model).c_str());
+  }
   if (args.tune_only) {
     if (!tuned->tuning.usable()) throw std::runtime_error("the tuning failed: nothing written");
     WriteEstimatorConfig(args.output, tuned->options, {{"tune", "none"}},
@@ -155,10 +186,20 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   WriteCsvLog(result.estimate, args.output);
 
   const LogEstimationSummary& s = result.summary;
-  std::printf("  steps            %d at %s; %d resets, %d solver failures, %d on a bound\n",
-              s.steps, args.rate > 0 ? (std::to_string(static_cast<int>(args.rate)) + " Hz").c_str()
-                                     : "every sample",
+  std::printf("  steps            %d at %.1f Hz (%s); %d resets, %d solver failures, "
+              "%d on a bound\n",
+              s.steps, s.rates.samples,
+              args.rate > 0 ? ("grid " + Format("%g", args.rate) + " Hz").c_str() : "every sample",
               s.resets, s.solver_failures, s.on_bound);
+  std::printf("  channels         position %.1f Hz, velocity %.1f Hz", s.rates.position,
+              s.rates.velocity);
+  if (s.accelerometer) std::printf(", accelerometer %.1f Hz", s.rates.specific_force);
+  std::printf(", inputs %.1f Hz\n", s.rates.samples);
+  if (s.thrust_unreliable > 0) {
+    std::printf("  thrust           %d samples with a saturated throttle (>= %.2f): their thrust "
+                "is left to the model, not made a force (column thrust_reliable)\n",
+                s.thrust_unreliable, kSaturatedThrottle);
+  }
   std::printf("  solve time       median %.3f ms  p99 %.3f ms  max %.3f ms\n",
               1e3 * s.solve_time.median, 1e3 * s.solve_time.p99, 1e3 * s.solve_time.max);
   if (s.has_truth) {
@@ -216,6 +257,11 @@ Command AddEstimateCommand(CLI::App* app) {
                   "gauss-markov (first order), or auto: chosen by the tuning (BIC), else "
                   "the preset's")
       ->check(CLI::IsMember(WithAuto(ForceModelNames())))
+      ->capture_default_str();
+  sub->add_option("--accelerometer", args->accelerometer,
+                  "Use the log's ax, ay, az (body specific force) with a bias state: auto "
+                  "(when the log has them and the force model is random-walk), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   sub->add_flag("--tune-only", args->tune_only,
                 "Only tune, and write the tuned estimator config to -o (YAML)");

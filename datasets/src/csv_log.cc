@@ -58,6 +58,31 @@ bool ParseMetadata(const std::string& line, std::string* key,
 }  // namespace
 
 
+namespace {
+
+// A channel's cells are all present or all empty on a row (v1.1).
+void CheckChannelsWhole(const std::vector<std::string>& header,
+                        const std::vector<const MeasurementChannel*>& channel_of,
+                        const std::vector<double>& row, const std::string& source_name,
+                        int line_number) {
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    const MeasurementChannel* channel = channel_of[c];
+    if (!channel || !std::isnan(row[c])) continue;
+    for (std::size_t other = 0; other < row.size(); ++other) {
+      if (channel_of[other] == channel && !std::isnan(row[other])) {
+        throw LogFormatError(source_name, line_number, static_cast<int>(c) + 1,
+                             "missing value in column '" + header[c] + "' while '" +
+                                 header[other] + "' has one: the " + channel->name +
+                                 " cells " + channel->columns[0] + ", " +
+                                 channel->columns[1] + ", " + channel->columns[2] +
+                                 " are all present or all empty");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 FlightLog ParseCsvLog(std::istream& input, const std::string& source_name) {
   return ParseCsvLog(input, source_name, CsvReadOptions());
 }
@@ -67,6 +92,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
   FlightLog log;
   std::vector<std::string> header;
   std::vector<bool> required;
+  std::vector<const MeasurementChannel*> channel_of;  // per column
   int time_index = -1;
   double previous_time = 0.0;
   int previous_time_line = 0;
@@ -116,6 +142,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
       }
       header = cells;
       for (std::size_t c = 0; c < header.size(); ++c) {
+        channel_of.push_back(ChannelOfColumn(header[c]));
         log.AddColumn(header[c]);
         bool is_required = false;
         for (const std::string& name : required_names) {
@@ -138,7 +165,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
       const int column = static_cast<int>(c) + 1;
       const std::string where = " in column '" + header[c] + "'";
       if (IsMissing(cells[c])) {
-        if (required[c]) {
+        if (required[c] && !channel_of[c]) {
           throw LogFormatError(source_name, line_number, column,
                                "missing value" + where +
                                    " (required columns must be finite)");
@@ -159,6 +186,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
                              "non-finite value '" + cells[c] + "'" + where);
       }
     }
+    CheckChannelsWhole(header, channel_of, row, source_name, line_number);
     const double t = row[time_index];
     if (previous_time_line > 0 && !(t > previous_time)) {
       std::ostringstream rule;

@@ -28,8 +28,33 @@ const std::vector<ColumnSpec>& OptionalLogColumns() {
       {"fy_true", "N", ""},
       {"fz_true", "N", ""},
       {"ceiling_distance", "m", "vehicle top to ceiling (simulation only)"},
+      {"ax", "m/s^2", "accelerometer: body specific force, forward-left-up, +g on z at rest"},
+      {"ay", "m/s^2", ""},
+      {"az", "m/s^2", ""},
+      {"wx", "rad/s", "gyro: body rates, forward-left-up"},
+      {"wy", "rad/s", ""},
+      {"wz", "rad/s", ""},
   };
   return columns;
+}
+
+const std::vector<MeasurementChannel>& MeasurementChannels() {
+  static const std::vector<MeasurementChannel> channels = {
+      {"position", {"x", "y", "z"}},
+      {"velocity", {"vx", "vy", "vz"}},
+      {"specific force", {"ax", "ay", "az"}},
+      {"body rates", {"wx", "wy", "wz"}},
+  };
+  return channels;
+}
+
+const MeasurementChannel* ChannelOfColumn(const std::string& column) {
+  for (const MeasurementChannel& channel : MeasurementChannels()) {
+    for (const char* c : channel.columns) {
+      if (column == c) return &channel;
+    }
+  }
+  return nullptr;
 }
 
 }  // namespace proxima

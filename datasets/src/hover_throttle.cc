@@ -42,22 +42,27 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
   std::size_t begin = 0;
   while (begin < n) {
     std::size_t end = begin;
+    // vz may be empty on a multi-rate log's accelerometer rows.
     auto usable = [&](std::size_t k) {
-      return std::isfinite(u[k]) && u[k] > threshold && std::isfinite(vz[k]) &&
-             std::isfinite(roll[k]) && std::isfinite(pitch[k]);
+      return std::isfinite(u[k]) && u[k] > threshold && std::isfinite(roll[k]) &&
+             std::isfinite(pitch[k]);
     };
     if (!usable(begin)) {
       ++begin;
       continue;
     }
     while (end + 1 < n && usable(end + 1) && t[end + 1] - t[end] <= kMaxGap) ++end;
-    if (t[end] - t[begin] >= kMinStretch) {
-      for (std::size_t k = begin; k < end; ++k) {
+    // The stretch between its first and last velocity samples.
+    std::size_t first = begin, last = end;
+    while (first < end && !std::isfinite(vz[first])) ++first;
+    while (last > first && !std::isfinite(vz[last])) --last;
+    if (t[last] - t[first] >= kMinStretch && std::isfinite(vz[first])) {
+      for (std::size_t k = first; k < last; ++k) {
         const double dt = t[k + 1] - t[k];
         thrust_integral += u[k] * std::cos(roll[k]) * std::cos(pitch[k]) * dt;
         time += dt;
       }
-      velocity_change += vz[end] - vz[begin];
+      velocity_change += vz[last] - vz[first];
     }
     begin = end + 1;
   }

@@ -20,9 +20,14 @@ FlightLogRead ReadULogWithNotes(const std::string& path, const ULogConversionOpt
   }
   ULogConversionSummary summary;
   result.log = ULogToFlightLog(ulog, path, options, &summary);
+  const std::string rows =
+      summary.accelerometer_source.empty()
+          ? std::to_string(summary.rows) + " rows at vehicle_local_position"
+          : std::to_string(summary.rows) + " rows at the accelerometer, " +
+                summary.accelerometer_source + ", " + std::to_string(summary.position_rows) +
+                " with a vehicle_local_position sample";
   result.notes.push_back(
-      "ULog: " + std::to_string(summary.rows) + " rows at vehicle_local_position, throttle from " +
-      summary.thrust_source +
+      "ULog: " + rows + ", throttle from " + summary.thrust_source +
       (summary.battery_source.empty() ? ", no battery data"
                                       : ", battery from " + summary.battery_source));
   if (summary.dropped_stale + summary.dropped_time + summary.dropped_non_finite > 0) {

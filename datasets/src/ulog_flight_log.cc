@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <optional>
 
 #include "proxima/datasets/csv_log.h"
 #include "proxima/datasets/hover_throttle.h"
@@ -162,6 +163,65 @@ void CopyMetadata(const ULogFile& ulog, const std::string& source,
   }
 }
 
+// The accelerometer: sample times and FRD specific force (and the gyro where
+// the same topic has it).
+struct ImuSource {
+  const ULogTopic* topic = nullptr;
+  std::string description;
+  std::vector<std::uint64_t> stamps;  // of the accelerometer samples
+  const std::vector<double>* acceleration[3] = {nullptr, nullptr, nullptr};
+  const std::vector<double>* gyro[3] = {nullptr, nullptr, nullptr};
+};
+
+// vehicle_acceleration (PX4's bias-corrected, filtered specific force) or
+// sensor_combined (the raw accelerometer), whichever is logged faster: the
+// default profile writes the first at 20 Hz, the second at 200-250 Hz.
+std::optional<ImuSource> FindImu(const ULogFile& ulog, std::deque<ULogTopic>* storage) {
+  std::optional<ImuSource> best;
+  auto consider = [&](const char* name, const char* field, const char* gyro,
+                      const char* relative) {
+    const ULogTopic* t = UsableTopic(ulog, name, storage);
+    if (!t || t->samples < 2) return;
+    for (int i = 0; i < 3; ++i) {
+      if (!t->HasField(std::string(field) + "[" + std::to_string(i) + "]")) return;
+    }
+    const double span = (t->timestamps.back() - t->timestamps.front()) * kMicroseconds;
+    if (!(span > 0.0)) return;
+    const double rate = (t->samples - 1) / span;
+    if (best && (best->topic->samples - 1) /
+                        ((best->topic->timestamps.back() - best->topic->timestamps.front()) *
+                         kMicroseconds) >= rate) {
+      return;
+    }
+    ImuSource imu;
+    imu.topic = t;
+    imu.description = std::string(name) + " (" + field + ", FRD turned to FLU)";
+    for (int i = 0; i < 3; ++i) {
+      imu.acceleration[i] = &t->Field(std::string(field) + "[" + std::to_string(i) + "]");
+      const std::string g = gyro ? std::string(gyro) + "[" + std::to_string(i) + "]" : "";
+      if (gyro && t->HasField(g)) imu.gyro[i] = &t->Field(g);
+    }
+    imu.stamps = t->timestamps;
+    if (relative && t->HasField(relative)) {
+      // The accelerometer's own time relative to the sample's (the gyro's).
+      const std::vector<double>& offset = t->Field(relative);
+      bool monotonic = true;
+      for (std::size_t i = 0; i < imu.stamps.size(); ++i) {
+        const double shifted = imu.stamps[i] + offset[i];
+        if (std::isfinite(shifted) && shifted > 0.0 && std::abs(offset[i]) < 1e5) {
+          imu.stamps[i] = static_cast<std::uint64_t>(shifted);
+        }
+        monotonic = monotonic && (i == 0 || imu.stamps[i] > imu.stamps[i - 1]);
+      }
+      if (!monotonic) imu.stamps = t->timestamps;
+    }
+    best = imu;
+  };
+  consider("vehicle_acceleration", "xyz", nullptr, nullptr);
+  consider("sensor_combined", "accelerometer_m_s2", "gyro_rad", "accelerometer_timestamp_relative");
+  return best;
+}
+
 // The hover throttle: PX4's online estimate if it ran, else the log's own
 // flight, else the parameter (0.5 by default, often far from the truth).
 void SetHoverThrottle(const ULogFile& ulog, std::deque<ULogTopic>* storage, FlightLog* log) {
@@ -200,7 +260,8 @@ void SetHoverThrottle(const ULogFile& ulog, std::deque<ULogTopic>* storage, Flig
 std::vector<std::string> ULogTopicsForFlightLog() {
   return {"vehicle_local_position", "vehicle_attitude", "vehicle_thrust_setpoint",
           "actuator_controls_0",    "actuator_motors",  "battery_status",
-          "hover_thrust_estimate"};
+          "hover_thrust_estimate",  "sensor_combined",  "vehicle_acceleration",
+          "vehicle_land_detected"};
 }
 
 FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
@@ -238,6 +299,12 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     summary.battery_source = "battery_status (" + v + ", " + a + ")";
   }
 
+  const std::optional<ImuSource> imu =
+      options.accelerometer ? FindImu(ulog, &sorted) : std::nullopt;
+  const ULogTopic* land = UsableTopic(ulog, "vehicle_land_detected", &sorted);
+  const std::vector<double>* landed = land && land->HasField("landed") ? &land->Field("landed")
+                                                                        : nullptr;
+
   FlightLog log;
   for (const char* name : {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
                            "throttle"}) {
@@ -248,12 +315,44 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     log.AddColumn("current");
   }
   for (const char* f : kValidity) log.AddColumn(f);
+  if (imu) {
+    for (const char* name : {"ax", "ay", "az"}) log.AddColumn(name);
+    if (imu->gyro[0]) {
+      for (const char* name : {"wx", "wy", "wz"}) log.AddColumn(name);
+    }
+    summary.accelerometer_source = imu->description;
+  }
+  if (landed) log.AddColumn("airborne");
   CopyMetadata(ulog, source, throttle, &log);
+  if (imu) log.SetMetadata("accelerometer_source", imu->description);
+
+  // Rows: one per accelerometer sample within the position's span (each
+  // position sample on the row nearest it), else one per position sample.
+  std::vector<std::uint64_t> stamps;
+  std::vector<long> position_of;  // per row: the position sample, or -1
+  if (imu) {
+    const std::uint64_t first = position->timestamps.front(), last = position->timestamps.back();
+    for (std::uint64_t stamp : imu->stamps) {
+      if (stamp >= first && stamp <= last) stamps.push_back(stamp);
+    }
+    position_of.assign(stamps.size(), -1);
+    for (std::size_t i = 0; i < position->samples && !stamps.empty(); ++i) {
+      const std::uint64_t tp = position->timestamps[i];
+      const auto it = std::lower_bound(stamps.begin(), stamps.end(), tp);
+      std::size_t r = static_cast<std::size_t>(it - stamps.begin());
+      if (r == stamps.size() || (r > 0 && tp - stamps[r - 1] < stamps[r] - tp)) --r;
+      position_of[r] = static_cast<long>(i);  // a later sample on the same row wins
+    }
+  } else {
+    stamps = position->timestamps;
+    for (std::size_t i = 0; i < stamps.size(); ++i) position_of.push_back(static_cast<long>(i));
+  }
+  std::size_t imu_index = 0;
 
   double last_t = -1.0;
   std::vector<double> row;
-  for (std::size_t i = 0; i < position->samples; ++i) {
-    const std::uint64_t stamp = position->timestamps[i];
+  for (std::size_t r = 0; r < stamps.size(); ++r) {
+    const std::uint64_t stamp = stamps[r];
     const double t = stamp * kMicroseconds;
     if (!(t > last_t)) {
       ++summary.dropped_time;
@@ -268,16 +367,29 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
       ++summary.dropped_stale;
       continue;
     }
-    bool finite = true;
-    for (const auto* column : p) finite = finite && std::isfinite((*column)[i]);
-    if (!finite) {
-      ++summary.dropped_non_finite;
-      continue;
+    // The position sample of this row, moved to the row's time by its velocity.
+    const long i = position_of[r];
+    bool has_position = i >= 0;
+    for (const auto* column : p) {
+      has_position = has_position && std::isfinite((*column)[static_cast<std::size_t>(i)]);
+    }
+    if (i >= 0 && !has_position) ++summary.dropped_non_finite;
+    if (!imu && !has_position) continue;
+    const double nan = std::nan("");
+    double pv[6] = {nan, nan, nan, nan, nan, nan};
+    if (has_position) {
+      const std::size_t j = static_cast<std::size_t>(i);
+      const double shift = t - position->timestamps[j] * kMicroseconds;
+      for (int a = 0; a < 3; ++a) {
+        const double sign = a == 0 ? 1.0 : -1.0;  // NED -> x north, y west, z up
+        pv[a] = sign * ((*p[a])[j] + (*p[3 + a])[j] * shift);
+        pv[3 + a] = sign * (*p[3 + a])[j];
+      }
+      ++summary.position_rows;
     }
     double roll, pitch, yaw;
     EulerZyx(qt, &roll, &pitch, &yaw);
-    row = {t,          (*p[0])[i], -(*p[1])[i], -(*p[2])[i], (*p[3])[i], -(*p[4])[i],
-           -(*p[5])[i], roll,      -pitch,      -yaw,
+    row = {t,     pv[0], pv[1], pv[2], pv[3], pv[4], pv[5], roll, -pitch, -yaw,
            throttle.values[static_cast<std::size_t>(k)]};
     if (battery) {
       const long b = LatestAtOrBefore(battery->timestamps, stamp);
@@ -291,17 +403,37 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     }
     bool valid = true;
     for (const auto* flag : validity) {
-      const double value = flag ? (*flag)[i] : 1.0;
+      const double value = !has_position ? nan : flag ? (*flag)[static_cast<std::size_t>(i)] : 1.0;
       valid = valid && value != 0.0;
       row.push_back(value);
     }
-    if (!valid) ++summary.rows_position_invalid;
+    if (has_position && !valid) ++summary.rows_position_invalid;
+    if (imu) {
+      while (imu->stamps[imu_index] < stamp) ++imu_index;  // the row's own sample
+      bool finite = true;
+      for (int a = 0; a < 3; ++a) finite = finite && std::isfinite((*imu->acceleration[a])[imu_index]);
+      for (int a = 0; a < 3; ++a) {
+        const double sign = a == 0 ? 1.0 : -1.0;  // FRD -> forward-left-up
+        row.push_back(finite ? sign * (*imu->acceleration[a])[imu_index] : nan);
+      }
+      summary.accelerometer_rows += finite;
+      if (imu->gyro[0]) {
+        for (int a = 0; a < 3; ++a) {
+          const double sign = a == 0 ? 1.0 : -1.0;
+          row.push_back(sign * (*imu->gyro[a])[imu_index]);
+        }
+      }
+    }
+    if (landed) {
+      const long l = LatestAtOrBefore(land->timestamps, stamp);
+      row.push_back(l < 0 ? nan : (*landed)[static_cast<std::size_t>(l)] == 0.0 ? 1.0 : 0.0);
+    }
     log.AppendRow(row);
     last_t = t;
   }
   summary.rows = log.num_rows();
   SetHoverThrottle(ulog, &sorted, &log);
-  if (summary.rows == 0) {
+  if (summary.rows == 0 || summary.position_rows == 0) {
     Missing(source, "no usable rows: every vehicle_local_position sample lacks a fresh "
                     "attitude or throttle (within " + Number(options.max_hold) + " s)");
   }

@@ -5,5 +5,6 @@ namespace proxima {
 template class BasicEkfObserver<TranslationalModel>;
 template class BasicEkfObserver<ForceRateModel>;
 template class BasicEkfObserver<GaussMarkovForceModel>;
+template class BasicEkfObserver<AccelerometerModel>;
 
 }  // namespace proxima

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "proxima/models/accelerometer_model.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/name_table.h"
 #include "proxima/models/state_layout.h"
@@ -146,6 +147,11 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
     *error = "max_gap must be > 0 s, got " + std::to_string(max_gap);
     return false;
   }
+  if (accelerometer && force_model != ForceModel::kRandomWalk) {
+    *error = "the accelerometer model has a random-walk force; force model " +
+             ForceModelName(force_model) + " is not available with it";
+    return false;
+  }
   if (!(force_time_constant > 0.0) || !std::isfinite(force_time_constant)) {
     *error = "force_time_constant must be > 0 s, got " + std::to_string(force_time_constant);
     return false;
@@ -154,12 +160,86 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
 }
 
 int EstimatorStateCount(const EstimatorOptions& options) {
+  if (options.accelerometer) return AccelerometerModel::kNumStates;
   return options.force_model == ForceModel::kForceRate ? ForceRateModel::kNumStates
                                                        : TranslationalModel::kNumStates;
 }
 
+int EstimatorMeasurementCount(const EstimatorOptions& options) {
+  return options.accelerometer ? AccelerometerModel::kNumOutputs + input::kSize
+                               : TranslationalModel::kNumMeasuredStates + input::kSize;
+}
+
+EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
+                                   const AccelerometerNoise& noise) {
+  if (options.force_model != ForceModel::kRandomWalk) {
+    throw std::invalid_argument("the accelerometer model has a random-walk force; force model " +
+                                ForceModelName(options.force_model) + " is not available with it");
+  }
+  for (double level : {noise.specific_force, noise.bias_walk, noise.initial_bias,
+                       noise.bias_bound}) {
+    if (!(level > 0.0) || !std::isfinite(level)) {
+      throw std::invalid_argument("accelerometer noise levels and bound must be > 0");
+    }
+  }
+  constexpr int nx = AccelerometerModel::kNumStates, no = AccelerometerModel::kNumOutputs;
+  constexpr int m = TranslationalModel::kNumMeasuredStates;
+  EstimatorOptions o = options;
+  o.accelerometer = true;
+  const Eigen::VectorXd inputs = options.measurement_weight.tail(input::kSize);
+  o.measurement_weight.resize(no + input::kSize);
+  o.measurement_weight << options.measurement_weight.head(m),
+      Eigen::VectorXd::Constant(3, 1.0 / (noise.specific_force * noise.specific_force)), inputs;
+  auto extend = [](const Eigen::VectorXd& v, double fill) {
+    Eigen::VectorXd out = Eigen::VectorXd::Constant(nx, fill);
+    out.head(state::kSize) = v.head(state::kSize);
+    return out;
+  };
+  const double walk = noise.bias_walk * std::sqrt(options.dt);  // per nominal interval
+  o.process_weight = extend(options.process_weight, 1.0 / (walk * walk));
+  o.arrival_weight =
+      extend(options.arrival_weight, 1.0 / (noise.initial_bias * noise.initial_bias));
+  o.state_lower = extend(options.state_lower, -noise.bias_bound);
+  o.state_upper = extend(options.state_upper, noise.bias_bound);
+  return o;
+}
+
+AccelerometerNoise AccelerometerNoiseOf(const EstimatorOptions& options) {
+  constexpr int a = AccelerometerModel::kSpecificForce, b = AccelerometerModel::kBias;
+  if (!options.accelerometer || options.measurement_weight.size() <= a ||
+      options.process_weight.size() <= b || options.arrival_weight.size() <= b ||
+      options.state_upper.size() <= b) {
+    throw std::invalid_argument("the options have no accelerometer channel");
+  }
+  AccelerometerNoise noise;
+  noise.specific_force = 1.0 / std::sqrt(options.measurement_weight[a]);
+  noise.bias_walk = 1.0 / std::sqrt(options.process_weight[b] * options.dt);
+  noise.initial_bias = 1.0 / std::sqrt(options.arrival_weight[b]);
+  noise.bias_bound = options.state_upper[b];
+  return noise;
+}
+
+EstimatorOptions WithoutAccelerometer(const EstimatorOptions& options) {
+  if (!options.accelerometer) return options;
+  constexpr int m = TranslationalModel::kNumMeasuredStates;
+  EstimatorOptions o = options;
+  o.accelerometer = false;
+  o.measurement_weight.resize(m + input::kSize);
+  o.measurement_weight << options.measurement_weight.head(m),
+      options.measurement_weight.tail(input::kSize);
+  o.process_weight = options.process_weight.head(state::kSize);
+  o.arrival_weight = options.arrival_weight.head(state::kSize);
+  o.state_lower = options.state_lower.head(state::kSize);
+  o.state_upper = options.state_upper.head(state::kSize);
+  return o;
+}
+
 EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model) {
   if (options.force_model == model) return options;  // keep its own rate weights
+  if (options.accelerometer) {
+    throw std::invalid_argument("the accelerometer model has a random-walk force; force model " +
+                                ForceModelName(model) + " is not available with it");
+  }
   EstimatorOptions o = options;
   o.force_model = model;
   const int nx = EstimatorStateCount(o);

@@ -16,13 +16,16 @@ class Adapter : public ForceEstimator {
   template <class Model>
   Adapter(const EstimatorOptions& options, const Eigen::VectorXd& parameters, Model model)
       : estimator_(options, parameters, model) {}
-  EstimatorSummary Update(double time, const Measurement& y) override {
-    return estimator_.Update(time, y);
+  EstimatorSummary Update(double time, const FlightSample& sample) override {
+    ToEstimatorMeasurement<Estimator>(sample, &y_, &mask_);
+    return estimator_.Update(time, y_, mask_);
   }
   void Reset() override { estimator_.Reset(); }
 
  private:
   Estimator estimator_;
+  typename Estimator::Measurement y_;
+  typename Estimator::MeasurementMask mask_;
 };
 
 }  // namespace
@@ -33,6 +36,15 @@ const NameTable<EstimatorKind> kEstimatorKindNames = {{"mhe", EstimatorKind::kMh
                                                       {"ekf", EstimatorKind::kEkf}};
 
 }  // namespace
+
+EstimatorSummary ForceEstimator::Update(double time, const Measurement& y) {
+  FlightSample sample;
+  sample.position = y.segment<3>(state::kPosition);
+  sample.velocity = y.segment<3>(state::kVelocity);
+  sample.thrust = y[6 + input::kThrust];
+  sample.attitude = y.segment<3>(6 + input::kRoll);
+  return Update(time, sample);
+}
 
 EstimatorKind ParseEstimatorKind(const std::string& name) {
   return ParseName(name, kEstimatorKindNames, "estimator");

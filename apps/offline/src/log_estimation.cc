@@ -9,6 +9,7 @@
 
 #include "log_samples.h"
 #include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/models/rotation.h"
 #include "proxima/models/statistics.h"
 
 namespace proxima {
@@ -18,34 +19,60 @@ const char* const kTruthColumns[] = {"fx_true", "fy_true", "fz_true"};
 
 int StatusCode(EstimatorStatus status) { return static_cast<int>(status); }
 
+// The estimate's columns, a row per emitted sample.
 class OutputTable {
  public:
-  OutputTable(bool has_truth) : has_truth_(has_truth) {
+  OutputTable(const FlightLog& input, bool has_truth, bool accelerometer)
+      : has_truth_(has_truth), accelerometer_(accelerometer) {
     for (const char* c : {"t", "fx", "fy", "fz", "sigma_fx", "sigma_fy", "sigma_fz", "status",
-                          "on_bound", "x", "y", "z", "vx", "vy", "vz"}) {
+                          "on_bound", "x", "y", "z", "vx", "vy", "vz", "thrust",
+                          "thrust_reliable", "fbx", "fby", "fbz"}) {
       log_.AddColumn(c);
+    }
+    if (accelerometer) {
+      for (const char* c : {"bx", "by", "bz"}) log_.AddColumn(c);
+    }
+    if (input.HasColumn("airborne")) {
+      airborne_ = &input.Column("airborne");
+      log_.AddColumn("airborne");
     }
     if (has_truth) {
       for (const char* c : kTruthColumns) log_.AddColumn(c);
     }
+    for (const auto& [key, value] : input.metadata()) log_.SetMetadata(key, value);
   }
-  void Add(double t, const Eigen::VectorXd& x, const Eigen::MatrixXd& covariance,
-           EstimatorStatus status, bool on_bound, const double* truth) {
-    std::vector<double> row = {t, x[state::kFx], x[state::kFy], x[state::kFz]};
+  // x: the state; u: the inputs used (estimated); row: the log's row.
+  void Add(double t, const Eigen::VectorXd& x, const Eigen::Vector4d& u,
+           const Eigen::MatrixXd& covariance, EstimatorStatus status, bool on_bound,
+           const FlightSample& sample, std::size_t row, const double* truth) {
+    std::vector<double> out = {t, x[state::kFx], x[state::kFy], x[state::kFz]};
     for (int i = 0; i < 3; ++i) {
-      row.push_back(covariance.size() ? std::sqrt(std::max(0.0, covariance(6 + i, 6 + i)))
+      out.push_back(covariance.size() ? std::sqrt(std::max(0.0, covariance(6 + i, 6 + i)))
                                       : std::nan(""));
     }
-    row.push_back(StatusCode(status));
-    row.push_back(on_bound ? 1.0 : 0.0);
-    for (int i = 0; i < 6; ++i) row.push_back(x[i]);
-    if (has_truth_) row.insert(row.end(), truth, truth + 3);
-    log_.AppendRow(row);
+    out.push_back(StatusCode(status));
+    out.push_back(on_bound ? 1.0 : 0.0);
+    for (int i = 0; i < 6; ++i) out.push_back(x[i]);
+    out.push_back(u[input::kThrust]);
+    out.push_back(sample.thrust_reliable ? 1.0 : 0.0);
+    const Eigen::Vector3d body =
+        QuaternionFromEulerZyx(u[input::kRoll], u[input::kPitch], u[input::kYaw])
+            .conjugate() *
+        Eigen::Vector3d(x.segment<3>(state::kForce));
+    out.insert(out.end(), body.data(), body.data() + 3);
+    if (accelerometer_) {
+      for (int i = 0; i < 3; ++i) out.push_back(x[AccelerometerModel::kBias + i]);
+    }
+    if (airborne_) out.push_back((*airborne_)[row]);
+    if (has_truth_) out.insert(out.end(), truth, truth + 3);
+    log_.AppendRow(out);
   }
   FlightLog& log() { return log_; }
 
  private:
   bool has_truth_;
+  bool accelerometer_;
+  const std::vector<double>* airborne_ = nullptr;
   FlightLog log_;
 };
 
@@ -83,12 +110,20 @@ bool LogEstimationOptions::IsValid(std::string* error) const {
     return false;
   }
   return estimator_options.IsValid(EstimatorStateCount(estimator_options),
-                                   ForceEstimator::Measurement::RowsAtCompileTime, error);
+                                   EstimatorMeasurementCount(estimator_options), error);
+}
+
+bool LogHasSpecificForce(const FlightLog& log) {
+  return log.HasColumn("ax") && log.HasColumn("ay") && log.HasColumn("az");
 }
 
 LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  if (options.estimator_options.accelerometer && !LogHasSpecificForce(log)) {
+    throw std::invalid_argument(
+        "the accelerometer model needs the log's ax, ay, az columns (body specific force)");
+  }
   const internal::LogSamples samples(log, options.rate);
   const std::vector<double>& t = log.Column("t");
   bool has_truth = true;
@@ -99,16 +134,14 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
   }
 
   const std::vector<size_t>& rows = samples.rows();
-  auto measurement = [&](size_t r) { return samples.At(r); };
   auto truth = [&](size_t r, double* out) {
     for (int i = 0; i < 3; ++i) out[i] = has_truth ? (*true_force[i])[r] : 0.0;
   };
-  const Eigen::VectorXd parameters = Eigen::Map<const Eigen::VectorXd>(
-      MakeModelParameters(options.mass, options.linear_drag).data(), parameter::kSize);
+  const Eigen::VectorXd parameters = EstimatorParameters(options.mass, options.linear_drag);
 
   LogEstimationResult result;
   LogEstimationSummary& s = result.summary;
-  OutputTable table(has_truth);
+  OutputTable table(log, has_truth, options.estimator_options.accelerometer);
   std::vector<double> solve_times;
   EstimatorOptions estimator_options = options.estimator_options;
   auto report = [&](size_t done) {
@@ -129,11 +162,13 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
         MakeForceEstimator(options.estimator, estimator_options, options.mass, options.linear_drag);
     for (size_t i = 0; i < rows.size(); ++i) {
       const size_t r = rows[i];
-      const EstimatorSummary e = estimator->Update(t[r], measurement(r));
+      const FlightSample sample = samples.At(r);
+      const EstimatorSummary e = estimator->Update(t[r], sample);
       count(e);
       double f[3];
       truth(r, f);
-      table.Add(t[r], e.state, e.covariance, e.status, e.on_bound, f);
+      table.Add(t[r], e.state, e.input.head<4>(), e.covariance, e.status, e.on_bound, sample, r,
+                f);
       report(i + 1);
     }
   } else {
@@ -145,12 +180,16 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
     estimator_options.max_iterations = std::max(estimator_options.max_iterations, 20);
     estimator_options.compute_covariance = false;
     VisitForceModel(estimator_options, [&](auto model) {
-      BasicMovingHorizonEstimator<decltype(model)> mhe(estimator_options, parameters, model);
+      using Estimator = BasicMovingHorizonEstimator<decltype(model)>;
+      Estimator mhe(estimator_options, parameters, model);
+      typename Estimator::Measurement y;
+      typename Estimator::MeasurementMask mask;
       size_t emitted = 0;  // rows[emitted] is the next sample to write
       size_t since_solve = 0;
       for (size_t i = 0; i < rows.size(); ++i) {
         const size_t r = rows[i];
-        mhe.Push(t[r], measurement(r));
+        ToEstimatorMeasurement<Estimator>(samples.At(r), &y, &mask);
+        mhe.Push(t[r], y, mask);
         ++since_solve;
         const bool last = i + 1 == rows.size();
         const bool segment_ends =
@@ -171,7 +210,8 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
             const Eigen::VectorXd x = mhe.NodeState(k);
             const bool on_bound = (x.array() <= estimator_options.state_lower.array()).any() ||
                                   (x.array() >= estimator_options.state_upper.array()).any();
-            table.Add(t[rows[emitted]], x, Eigen::MatrixXd(), e.status, on_bound, f);
+            table.Add(t[rows[emitted]], x, mhe.NodeInput(k), Eigen::MatrixXd(), e.status,
+                      on_bound, samples.At(rows[emitted]), rows[emitted], f);
           }
         }
         report(i + 1);
@@ -181,6 +221,10 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
 
   result.estimate = std::move(table.log());
   s.steps = static_cast<int>(rows.size());
+  s.rates = samples.rates();
+  s.multi_rate = samples.multi_rate();
+  s.accelerometer = options.estimator_options.accelerometer;
+  for (size_t r : rows) s.thrust_unreliable += !samples.At(r).thrust_reliable;
   s.solve_time = ComputePercentiles(std::move(solve_times));
   s.has_truth = has_truth;
   if (has_truth) {

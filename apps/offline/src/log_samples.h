@@ -4,29 +4,42 @@
 #include <cstddef>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "proxima/datasets/flight_log.h"
+#include "proxima/estimation/force_estimator.h"
+#include "proxima/offline/log_estimation.h"
 
 namespace proxima::internal {
 
-/// The rows of a v1 log an estimator running at `rate` sees, with their
-/// measurement vectors y = [x, y, z, vx, vy, vz, thrust, roll, pitch, yaw].
+/// The rows of a v1.1 log an estimator running at `rate` sees, as samples:
+/// position, velocity and the specific force (ax, ay, az) where their cells
+/// are present, the inputs on every row, the thrust unreliable where the
+/// throttle is saturated (>= kSaturatedThrottle).
 class LogSamples {
  public:
-  using Measurement = Eigen::Matrix<double, 10, 1>;
-
   /// Rows: the first at or after each tick of a grid at `rate` (every row
-  /// for 0). Throws LogFormatError if a measurement column is missing.
+  /// for 0), and every row with a fresh position or velocity (multi-rate
+  /// logs keep all of those). Throws LogFormatError if an input column is
+  /// missing or empty on a row.
   LogSamples(const FlightLog& log, double rate);
 
   const std::vector<std::size_t>& rows() const { return rows_; }
-  double Time(std::size_t row) const { return (*time_)[row]; }
-  Measurement At(std::size_t row) const;
+  FlightSample At(std::size_t row) const;
+  /// Some rows lack position or velocity (a multi-rate log).
+  bool multi_rate() const { return multi_rate_; }
+  /// How often each channel is fresh in the kept rows.
+  ChannelRates rates() const;
+  bool has_specific_force() const { return specific_force_[0] != nullptr; }
 
  private:
+  bool Fresh(const std::vector<double>* const* channel, std::size_t row) const;
+
   const std::vector<double>* time_;
-  std::vector<const std::vector<double>*> columns_;
+  const std::vector<double>* position_[3];
+  const std::vector<double>* velocity_[3];
+  const std::vector<double>* specific_force_[3] = {nullptr, nullptr, nullptr};
+  const std::vector<double>* inputs_[4];  // thrust, roll, pitch, yaw
+  const std::vector<double>* throttle_ = nullptr;
+  bool multi_rate_ = false;
   std::vector<std::size_t> rows_;
 };
 

@@ -1,10 +1,13 @@
 #include "proxima/offline/log_tuning.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
 #include "log_samples.h"
 #include "proxima/estimation/noise_levels.h"
+#include "proxima/models/statistics.h"
 
 namespace proxima {
 
@@ -18,24 +21,66 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   tuning.integrator_steps = options.base.integrator_steps;
   std::string error;
   if (!(options.rate >= 0.0)) throw std::invalid_argument("tuning rate must be >= 0 Hz");
-  if (!options.base.IsValid(EstimatorStateCount(options.base), 10, &error) ||
+  if (!options.base.IsValid(EstimatorStateCount(options.base),
+                            EstimatorMeasurementCount(options.base), &error) ||
       !tuning.IsValid(&error)) {
     throw std::invalid_argument(error);
   }
+  const EstimatorOptions plain = WithoutAccelerometer(options.base);
+  if (options.base.accelerometer) tuning.force_models = {ForceModel::kRandomWalk};
   const internal::LogSamples samples(log, options.rate);
+  const std::vector<double>& t = log.Column("t");
   std::vector<double> times;
   std::vector<TuningMeasurement> measurements;
   times.reserve(samples.rows().size());
   measurements.reserve(samples.rows().size());
   for (const std::size_t r : samples.rows()) {
-    times.push_back(samples.Time(r));
-    measurements.push_back(samples.At(r));
+    const FlightSample s = samples.At(r);
+    if (!s.has_position || !s.has_velocity) continue;
+    TuningMeasurement y;
+    y << s.position, s.velocity, s.thrust, s.attitude;
+    times.push_back(t[r]);
+    measurements.push_back(y);
   }
   LogTuningResult result;
-  result.tuning = TuneNoiseLevels(times, measurements, NoiseLevelsOf(options.base), tuning);
-  result.options = result.tuning.usable() ? TunedEstimatorOptions(options.base, result.tuning)
-                                          : options.base;
+  result.tuning = TuneNoiseLevels(times, measurements, NoiseLevelsOf(plain), tuning);
+  result.options = result.tuning.usable() ? TunedEstimatorOptions(plain, result.tuning) : plain;
+  if (options.base.accelerometer) {
+    AccelerometerNoise noise = AccelerometerNoiseOf(options.base);
+    result.specific_force_noise = SpecificForceNoise(log);
+    if (result.specific_force_noise > 0.0) {
+      noise.specific_force = std::max(result.specific_force_noise, kMinSpecificForceNoise);
+    }
+    result.options = WithAccelerometer(result.options, noise);
+  }
   return result;
+}
+
+double SpecificForceNoise(const FlightLog& log) {
+  std::vector<double> second_differences;
+  const std::vector<double>& t = log.Column("t");
+  for (const char* axis : {"ax", "ay", "az"}) {
+    if (!log.HasColumn(axis)) return 0.0;
+    const std::vector<double>& a = log.Column(axis);
+    // Consecutive fresh samples, evenly spaced within 10 %.
+    std::size_t previous = a.size(), before = a.size();
+    for (std::size_t r = 0; r < a.size(); ++r) {
+      // A value repeated from the row before is a held sample, not a new one.
+      if (!std::isfinite(a[r]) || (previous < a.size() && a[r] == a[previous])) continue;
+      if (before < a.size()) {
+        const double h1 = t[previous] - t[before], h2 = t[r] - t[previous];
+        if (std::abs(h2 - h1) <= 0.1 * h1) {
+          second_differences.push_back(a[r] - 2.0 * a[previous] + a[before]);
+        }
+      }
+      before = previous;
+      previous = r;
+    }
+  }
+  if (second_differences.size() < 50) return 0.0;
+  const double median = ComputePercentiles(second_differences).median;
+  for (double& d : second_differences) d = std::abs(d - median);
+  return 1.4826 * ComputePercentiles(std::move(second_differences)).median / std::sqrt(6.0);
 }
 
 }  // namespace proxima

@@ -9,10 +9,13 @@
 
 namespace proxima {
 
-/// Reads a v1 CSV flight log. Rules (each broken one throws LogFormatError):
+/// Reads a v1 (or v1.1) CSV flight log. Rules (each broken one throws LogFormatError):
 /// a header row of unique, non-empty names including every required column;
 /// every row has as many cells as the header; every cell is a number; required
-/// columns are finite; optional columns are finite or empty/"nan" (missing);
+/// columns are finite, but for the measurement channels (position, velocity:
+/// MeasurementChannels), which may be empty on a row where they were not
+/// fresh, all three cells of a channel or none (schema v1.1); optional
+/// columns are finite or empty/"nan" (missing);
 /// time strictly increases; at least one data row. Lines starting with '#'
 /// are comments, `# key: value` lines metadata. Blank lines are skipped,
 /// CRLF line ends and a UTF-8 byte-order mark are accepted.

@@ -17,24 +17,40 @@ namespace proxima {
 /// and a body frame forward-left-up: (x, y, z) -> (x, -y, -z), and the ZYX
 /// angles (roll, pitch, yaw) -> (roll, -pitch, -yaw).
 ///
-/// Time base: one row per vehicle_local_position sample (instance 0), t in
-/// seconds since boot. At each row the attitude is interpolated between its
-/// neighbouring samples (normalised quaternion blend); the throttle and the
-/// battery are the latest sample at or before the row (held, as the vehicle
-/// applied them). A row is dropped when the attitude or throttle would be
-/// held longer than max_hold, or its time does not increase.
+/// Time base (schema v1.1, multi-rate): with an accelerometer topic, one row
+/// per accelerometer sample within the span of vehicle_local_position
+/// (instance 0), its body specific force in ax, ay, az (FRD turned to
+/// forward-left-up: +g on z at rest) and, from sensor_combined, the gyro in
+/// wx, wy, wz. Each position sample sits on the row nearest it (within
+/// half an accelerometer period; the position moved to the row's time by
+/// its velocity); the other rows leave x..vz empty. The accelerometer is
+/// vehicle_acceleration or sensor_combined, whichever is logged faster
+/// (the default profile: 20 Hz and 200-250 Hz). Without one (or with
+/// `accelerometer` false), one row per position sample, as schema v1.
+/// t is in seconds since boot. At each row the attitude is interpolated
+/// between its neighbouring samples (normalised quaternion blend); the
+/// throttle, the battery and vehicle_land_detected (column airborne, 1 in
+/// the air) are the latest sample at or before the row (held, as the
+/// vehicle applied them). A row is dropped when the attitude or throttle
+/// would be held longer than max_hold, or its time does not increase.
 struct ULogConversionOptions {
   double max_hold = 0.5;  ///< [s]
+  bool accelerometer = true;  ///< rows at the accelerometer's samples
 };
 
 /// What the conversion used and dropped.
 struct ULogConversionSummary {
   std::string thrust_source;   ///< e.g. "vehicle_thrust_setpoint (-xyz[2])"
   std::string battery_source;  ///< empty without battery data
+  std::string accelerometer_source;  ///< empty without an accelerometer topic
   std::size_t rows = 0;
+  std::size_t position_rows = 0;       ///< rows with position and velocity
+  std::size_t accelerometer_rows = 0;  ///< rows with a finite specific force
   std::size_t dropped_stale = 0;       ///< attitude or throttle too old
   std::size_t dropped_time = 0;        ///< non-increasing time
-  std::size_t dropped_non_finite = 0;  ///< NaN position or velocity
+  /// NaN position or velocity: the row is dropped (one per position
+  /// sample) or, with the accelerometer, has no position.
+  std::size_t dropped_non_finite = 0;
   /// Rows whose position estimate PX4 flagged invalid (xy_valid, z_valid,
   /// v_xy_valid or v_z_valid 0); they are kept with flags in the columns
   /// of the same names.

@@ -11,6 +11,8 @@
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/estimator_summary.h"
 #include "proxima/models/integrators.h"
+#include "proxima/models/accelerometer_model.h"
+#include "proxima/models/model_outputs.h"
 #include "proxima/models/translational_model.h"
 
 namespace proxima {
@@ -23,7 +25,11 @@ namespace proxima {
 /// prediction; their noise (variance 1 / input weight) enters the process
 /// noise through the input Jacobian, which makes the filter the exact
 /// marginal of the MHE's problem for a linear model. A measured state with
-/// zero weight is treated as unmeasured. States are clipped to their bounds
+/// zero weight, or absent from a sample (the mask), is treated as unmeasured;
+/// an absent input is held from the previous sample with a million times its
+/// variance (left to the force and the model, as the MHE leaves it free);
+/// outputs are linearised at the prediction (exact for outputs linear in x,
+/// as an accelerometer's are at given inputs). States are clipped to their bounds
 /// after each update (and the summary says so).
 template <class Model>
 class BasicEkfObserver {
@@ -32,8 +38,12 @@ class BasicEkfObserver {
   static_assert(kNx <= kMaxEstimatorStates, "a summary holds at most kMaxEstimatorStates");
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kNm = Model::kNumMeasuredStates;
-  static constexpr int kNy = kNm + kNu;
+  static constexpr int kNo = ModelOutputs<Model>::kSize;
+  static constexpr int kNy = kNo + kNu;
+  /// y = [outputs (kNo), inputs (kNu)], as the MHE's.
   using Measurement = Eigen::Matrix<double, kNy, 1>;
+  /// Which entries of y a sample has (true: measured).
+  using MeasurementMask = Eigen::Array<bool, kNy, 1>;
   using StateMatrix = Eigen::Matrix<double, kNx, kNx>;
 
   /// Throws std::invalid_argument for options that do not fit the model,
@@ -50,10 +60,11 @@ class BasicEkfObserver {
   }
 
   /// Predicts to `time` with the previous sample's inputs, then corrects with
-  /// the measured states of y.
-  EstimatorSummary Update(double time, const Measurement& y) {
+  /// the present outputs of y.
+  EstimatorSummary Update(double time, const Measurement& y,
+                          const MeasurementMask& mask = MeasurementMask::Constant(true)) {
     const auto start = std::chrono::steady_clock::now();
-    if (!y.allFinite() || !std::isfinite(time)) {
+    if (!mask.select(y, Measurement::Zero()).allFinite() || !std::isfinite(time)) {
       throw std::invalid_argument("EKF sample at t = " + std::to_string(time) +
                                   " is not finite");
     }
@@ -64,7 +75,7 @@ class BasicEkfObserver {
       summary.status = EstimatorStatus::kReset;
       summary.message = !initialized_ ? "reset: first sample"
                                       : "reset: gap or non-increasing time";
-      for (int i = 0; i < kNx; ++i) x_[i] = i < kNm ? y[i] : 0.0;
+      for (int i = 0; i < kNx; ++i) x_[i] = i < kNm && mask[i] ? y[i] : 0.0;
       ClipToBounds();
       covariance_ = options_.arrival_weight.cwiseInverse().asDiagonal();
       initialized_ = true;
@@ -72,9 +83,15 @@ class BasicEkfObserver {
       summary.status = EstimatorStatus::kSolverFailure;
       summary.message = "model evaluation failed; estimate not predicted";
     }
-    Correct(y);
+    for (int i = 0; i < kNu; ++i) {
+      input_present_[i] = mask[kNo + i];
+      if (mask[kNo + i]) input_[i] = y[kNo + i];
+    }
+    if (!Correct(y, mask) && summary.status == EstimatorStatus::kConverged) {
+      summary.status = EstimatorStatus::kSolverFailure;
+      summary.message = "output model failed; estimate not corrected";
+    }
     time_ = time;
-    input_ = y.template tail<kNu>();
     summary.active_bounds = ClipToBounds();
     summary.time = time;
     summary.state = x_;
@@ -101,8 +118,7 @@ class BasicEkfObserver {
     }
     const Eigen::Matrix<double, kNx, 1> process_variance =
         options_.process_weight.cwiseInverse() * (dt / options_.dt);
-    const Eigen::Matrix<double, kNu, 1> input_variance =
-        options_.measurement_weight.tail(kNu).cwiseInverse();
+    const Eigen::Matrix<double, kNu, 1> input_variance = InputVariance();
     covariance_ = d.state * covariance_ * d.state.transpose() +
                   d.input * input_variance.asDiagonal() * d.input.transpose();
     covariance_.diagonal() += process_variance;
@@ -110,16 +126,40 @@ class BasicEkfObserver {
     return true;
   }
 
-  void Correct(const Measurement& y) {
-    for (int i = 0; i < kNm; ++i) {  // sequential scalar updates (diagonal R)
+  Eigen::Matrix<double, kNu, 1> InputVariance() const {
+    Eigen::Matrix<double, kNu, 1> variance = options_.measurement_weight.tail(kNu).cwiseInverse();
+    for (int i = 0; i < kNu; ++i) {
+      if (!input_present_[i]) variance[i] *= kAbsentInputVarianceFactor;
+    }
+    return variance;
+  }
+
+  // Sequential scalar updates (diagonal R) on the outputs linearised at the
+  // prediction; the inputs' noise adds to each output's variance.
+  bool Correct(const Measurement& y, const MeasurementMask& mask) {
+    double h[kNo];
+    Eigen::Matrix<double, kNo, kNx> hx;
+    Eigen::Matrix<double, kNo, kNu> hu;
+    if (!LinearizeOutputs(dynamics_.model(), x_.data(), input_.data(), parameters_.data(), h,
+                          &hx, &hu)) {
+      return false;
+    }
+    const Eigen::Matrix<double, kNx, 1> x0 = x_;
+    const Eigen::Matrix<double, kNu, 1> input_variance = InputVariance();
+    for (int i = 0; i < kNo; ++i) {
       const double weight = options_.measurement_weight[i];
-      if (weight <= 0.0) continue;
-      const double innovation_variance = covariance_(i, i) + 1.0 / weight;
-      const Eigen::Matrix<double, kNx, 1> gain = covariance_.col(i) / innovation_variance;
-      x_ += gain * (y[i] - x_[i]);
-      covariance_ -= gain * covariance_.row(i);
+      if (weight <= 0.0 || !mask[i]) continue;
+      const Eigen::Matrix<double, 1, kNx> row = hx.row(i);
+      const double innovation_variance = (row * covariance_ * row.transpose())(0, 0) +
+                                         1.0 / weight +
+                                         hu.row(i).cwiseAbs2().dot(input_variance);
+      const Eigen::Matrix<double, kNx, 1> pht = covariance_ * row.transpose();
+      const Eigen::Matrix<double, kNx, 1> gain = pht / innovation_variance;
+      x_ += gain * (y[i] - h[i] - row.dot(x_ - x0));
+      covariance_ -= gain * pht.transpose();
     }
     covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+    return true;
   }
 
   Eigen::Matrix<int, kNx, 1> ClipToBounds() {
@@ -140,7 +180,9 @@ class BasicEkfObserver {
   Eigen::VectorXd parameters_;
   DiscreteDynamics<Model> dynamics_;
   Eigen::Matrix<double, kNx, 1> x_ = Eigen::Matrix<double, kNx, 1>::Zero();
+  static constexpr double kAbsentInputVarianceFactor = 1e6;
   Eigen::Matrix<double, kNu, 1> input_ = Eigen::Matrix<double, kNu, 1>::Zero();
+  Eigen::Array<bool, kNu, 1> input_present_ = Eigen::Array<bool, kNu, 1>::Constant(true);
   StateMatrix covariance_ = StateMatrix::Identity();
   double time_ = 0.0;
   bool initialized_ = false;
@@ -151,6 +193,7 @@ using EkfForceObserver = BasicEkfObserver<TranslationalModel>;
 extern template class BasicEkfObserver<TranslationalModel>;
 extern template class BasicEkfObserver<ForceRateModel>;
 extern template class BasicEkfObserver<GaussMarkovForceModel>;
+extern template class BasicEkfObserver<AccelerometerModel>;
 
 }  // namespace proxima
 

@@ -60,12 +60,17 @@ std::string WindowSolverName(WindowSolver solver);
 /// Weights are cost weights on squared residuals, ||r||^2_W = r^T W r
 /// (diagonal). A weight is the inverse variance of the noise it models, so
 /// the EKF uses their inverses as covariances. The measurement vector is
-/// y = [measured states (p, v), inputs (thrust, roll, pitch, yaw)].
+/// y = [measured states (p, v), inputs (thrust, roll, pitch, yaw)], or
+/// with the accelerometer [p, v, a (body specific force), inputs] (13).
 /// State vectors (process and arrival weights, bounds) follow the force
-/// model's state: [p, v, F] (9), or [p, v, F, dF] (12) for kForceRate.
+/// model's state: [p, v, F] (9), [p, v, F, dF] (12) for kForceRate, or
+/// [p, v, F, b] (12, b the accelerometer bias) with the accelerometer.
 struct EstimatorOptions {
   /// The force's dynamics; which model the estimator factories build.
   ForceModel force_model = ForceModel::kRandomWalk;
+  /// Measure the body specific force too (AccelerometerModel: the random-
+  /// walk force plus an accelerometer bias); see WithAccelerometer.
+  bool accelerometer = false;
   double force_time_constant = 1.0;  ///< tau of kGaussMarkov [s]
   int window = 40;    ///< MHE nodes N [-]
   double dt = 0.01;   ///< nominal interval, for which process_weight is given [s]
@@ -105,6 +110,32 @@ struct EstimatorOptions {
 
 /// States of the translational model with the options' force model: 9 or 12.
 int EstimatorStateCount(const EstimatorOptions& options);
+/// Entries of its measurement vector: 10, or 13 with the accelerometer.
+int EstimatorMeasurementCount(const EstimatorOptions& options);
+
+/// The accelerometer's noise model (AccelerometerModel), per axis.
+struct AccelerometerNoise {
+  /// White noise of one specific-force sample: vibration dominates on a
+  /// multirotor (0.2 to 1 m/s^2 at 250 Hz on PX4 boards) [m/s^2].
+  double specific_force = 0.5;
+  /// Bias random walk [m/s^2 per sqrt(s)]; a calibrated MEMS bias drifts by
+  /// some 0.01 m/s^2 over minutes.
+  double bias_walk = 1e-3;
+  double initial_bias = 0.5;  ///< initial bias uncertainty [m/s^2]
+  double bias_bound = 5.0;    ///< |b| bound, far beyond a working sensor [m/s^2]
+};
+
+/// The options with the accelerometer's channel and bias states added (the
+/// random-walk force model's options; throws std::invalid_argument for
+/// another force model, as the accelerometer model has no force rate).
+/// Options that already have it get the new noise levels.
+EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
+                                   const AccelerometerNoise& noise = {});
+/// The accelerometer's levels that options with it encode.
+AccelerometerNoise AccelerometerNoiseOf(const EstimatorOptions& options);
+/// The options without the accelerometer's channel and bias (the paper's
+/// model with the same levels); the options themselves without it.
+EstimatorOptions WithoutAccelerometer(const EstimatorOptions& options);
 
 /// Where a force rate's noise level is not given, it is the force's noise
 /// per this time (a rate that changes the force by one noise level in it) [s].

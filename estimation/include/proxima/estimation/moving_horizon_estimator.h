@@ -17,6 +17,8 @@
 #include "proxima/estimation/estimator_summary.h"
 #include "proxima/estimation/internal/residuals.h"
 #include "proxima/estimation/internal/window_normal_equations.h"
+#include "proxima/models/accelerometer_model.h"
+#include "proxima/models/model_outputs.h"
 #include "proxima/models/translational_model.h"
 
 // The implementation is in internal/moving_horizon_estimator_impl.h, compiled
@@ -28,8 +30,10 @@ namespace proxima {
 ///
 /// The window holds up to N nodes; the decision variables of every node are
 /// its state x_k AND its input u_k (the measured inputs are estimated too).
-/// Residual blocks: the measurement y_k = [measured states, inputs] of every
-/// node, the process noise x_{k+1} - F(x_k, u_k; dt_k) of every interval,
+/// Residual blocks: the measurement y_k = [outputs, inputs] of every node
+/// (the outputs are the measured states, or the model's ModelOutputs, e.g.
+/// an accelerometer's; a mask leaves out the entries a multi-rate sample
+/// lacks), the process noise x_{k+1} - F(x_k, u_k; dt_k) of every interval,
 /// and the arrival cost on the first node. State bounds are Ceres parameter
 /// bounds on every node.
 ///
@@ -45,7 +49,8 @@ namespace proxima {
 /// and a gap longer than options.max_gap (or non-increasing time) resets.
 ///
 /// Model needs kNumStates, kNumInputs, kNumParameters, kNumMeasuredStates
-/// and the templated operator() of TranslationalModel.
+/// and the templated operator() of TranslationalModel (and optionally
+/// kNumOutputs and Output, see ModelOutputs).
 template <class Model>
 class BasicMovingHorizonEstimator {
  public:
@@ -53,8 +58,13 @@ class BasicMovingHorizonEstimator {
   static_assert(kNx <= kMaxEstimatorStates, "a summary holds at most kMaxEstimatorStates");
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kNm = Model::kNumMeasuredStates;
-  static constexpr int kNy = kNm + kNu;
+  static constexpr int kNo = ModelOutputs<Model>::kSize;
+  static constexpr int kNy = kNo + kNu;
+  /// y = [outputs (kNo), inputs (kNu)].
   using Measurement = Eigen::Matrix<double, kNy, 1>;
+  /// Which entries of y a sample has (true: measured). Absent entries may
+  /// hold anything (NaN); present ones must be finite.
+  using MeasurementMask = Eigen::Array<bool, kNy, 1>;
   using StateVector = Eigen::Matrix<double, kNx, 1>;
   using InputVector = Eigen::Matrix<double, kNu, 1>;
   using StateMatrix = Eigen::Matrix<double, kNx, kNx>;
@@ -65,13 +75,17 @@ class BasicMovingHorizonEstimator {
                               const Eigen::VectorXd& parameters,
                               Model model = Model());
 
-  /// Adds the sample y (at `time` [s]) and re-estimates the window.
-  EstimatorSummary Update(double time, const Measurement& y);
+  /// Adds the sample y (at `time` [s]) and re-estimates the window. An
+  /// absent input is held from the previous node as the first guess and left
+  /// to the model; the first sample after a (re)start should have p and v.
+  EstimatorSummary Update(double time, const Measurement& y,
+                          const MeasurementMask& mask = MeasurementMask::Constant(true));
 
   /// Adds the sample without solving (the new node is the model's
   /// prediction); for offline smoothing, which solves every few samples.
   /// Returns false if the sample restarted the estimator (then it solved).
-  bool Push(double time, const Measurement& y);
+  bool Push(double time, const Measurement& y,
+            const MeasurementMask& mask = MeasurementMask::Constant(true));
 
   /// Re-estimates the window as it is.
   EstimatorSummary Solve() { return SolveWindow(EstimatorStatus::kConverged); }
@@ -108,10 +122,17 @@ class BasicMovingHorizonEstimator {
   static constexpr int kNz = NormalEquations::kNz;
 
   // Adds the sample; true if it restarted the estimator (with *reason).
-  bool AddSample(double time, const Measurement& y, std::string* reason);
+  bool AddSample(double time, const Measurement& y, const MeasurementMask& mask,
+                 std::string* reason);
   void Rebuild();
-  void AddNode(double time, const Measurement& y, const double* x_guess);
-  void Slide(double time, const Measurement& y, const double* x_guess);
+  void AddNode(double time, const Measurement& y, const MeasurementMask& mask,
+               const double* x_guess);
+  void Slide(double time, const Measurement& y, const MeasurementMask& mask,
+             const double* x_guess);
+  // Writes the sample into a node: data, state guess, input guess (absent
+  // inputs from `previous_u`, which may be the node's own).
+  void StoreSample(double time, const Measurement& y, const MeasurementMask& mask,
+                   const double* x_guess, const double* previous_u, Node* node) const;
   void UpdateArrivalCost();
   EstimatorSummary SolveWindow(EstimatorStatus default_status);
   void SolveWithCeres(EstimatorSummary* summary);
@@ -127,7 +148,7 @@ class BasicMovingHorizonEstimator {
   void SaveValues();
   void RestoreValues();
   void FillSummary(EstimatorSummary* summary);
-  void InitialGuess(const Measurement& y, double* x) const;
+  void InitialGuess(const Measurement& y, const MeasurementMask& mask, double* x) const;
 
   EstimatorOptions options_;
   Eigen::VectorXd parameters_;
@@ -152,6 +173,7 @@ using MovingHorizonEstimator = BasicMovingHorizonEstimator<TranslationalModel>;
 extern template class BasicMovingHorizonEstimator<TranslationalModel>;
 extern template class BasicMovingHorizonEstimator<ForceRateModel>;
 extern template class BasicMovingHorizonEstimator<GaussMarkovForceModel>;
+extern template class BasicMovingHorizonEstimator<AccelerometerModel>;
 
 }  // namespace proxima
 

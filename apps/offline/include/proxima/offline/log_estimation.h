@@ -34,8 +34,9 @@ struct LogEstimationOptions {
   double mass = 0.0;         ///< vehicle mass [kg], required
   double linear_drag = 0.0;  ///< [N s/m]
   /// Estimator rate: the log is decimated to the first sample at or after
-  /// each tick of this grid, and each interval keeps its own dt. 0 uses
-  /// every sample [Hz].
+  /// each tick of this grid, and each interval keeps its own dt; a multi-
+  /// rate log (rows without position or velocity) also keeps every row that
+  /// has them. 0 uses every sample [Hz].
   double rate = 100.0;
   /// Smoothing window (nodes); samples are emitted from its middle half.
   int smoothing_window = 400;
@@ -45,9 +46,26 @@ struct LogEstimationOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// How often each channel reached the estimator [Hz].
+struct ChannelRates {
+  double samples = 0.0;  ///< estimator updates
+  double position = 0.0;
+  double velocity = 0.0;
+  double specific_force = 0.0;  ///< the accelerometer, 0 without
+};
+
+/// The log has the accelerometer's columns ax, ay, az.
+bool LogHasSpecificForce(const FlightLog& log);
+
 /// Per-run statistics.
 struct LogEstimationSummary {
   int steps = 0;            ///< estimator samples
+  ChannelRates rates;       ///< what the estimator actually ran at
+  bool multi_rate = false;  ///< rows without position or velocity
+  bool accelerometer = false;  ///< the accelerometer model ran
+  /// Samples whose throttle was saturated (>= kSaturatedThrottle): their
+  /// thrust was left to the model, not made a force.
+  int thrust_unreliable = 0;
   int resets = 0;
   int solver_failures = 0;
   int iteration_limits = 0;
@@ -60,14 +78,21 @@ struct LogEstimationSummary {
 struct LogEstimationResult {
   /// Columns t, fx, fy, fz, sigma_fx, sigma_fy, sigma_fz, status (a code:
   /// 0 converged, 1 iteration limit, 2 reset, 3 solver failure), on_bound,
-  /// x, y, z, vx, vy, vz (estimated), and fx_true... when the log has them.
-  /// sigma is NaN where no covariance was computed (smoothing).
+  /// x, y, z, vx, vy, vz (estimated), thrust (the thrust used, estimated
+  /// where the log's was unreliable), thrust_reliable (0 where the throttle
+  /// was saturated), fbx, fby, fbz (the force in the body frame, forward-
+  /// left-up), with the accelerometer bx, by, bz (its bias [m/s^2]), the
+  /// log's airborne column if it has one, and fx_true... when the log has
+  /// them. sigma is NaN where no covariance was computed (smoothing). The
+  /// log's metadata are kept.
   FlightLog estimate;
   LogEstimationSummary summary;
 };
 
-/// Runs an estimator over a v1 log (columns t, x..yaw, thrust). Throws
-/// std::invalid_argument for invalid options.
+/// Runs an estimator over a v1.1 log (columns t, x..yaw, thrust; ax, ay, az
+/// for the accelerometer model). Throws std::invalid_argument for invalid
+/// options, the accelerometer model on a log without ax, ay, az, or a row
+/// without an input.
 LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions& options);
 
 }  // namespace proxima

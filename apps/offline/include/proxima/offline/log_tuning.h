@@ -28,10 +28,31 @@ struct LogTuningResult {
   /// itself when the tuning failed (see tuning.status and its messages).
   EstimatorOptions options;
   NoiseTuningResult tuning;
+  /// With the accelerometer: its white noise as measured in the log
+  /// (SpecificForceNoise; 0 when too few consecutive samples) [m/s^2].
+  double specific_force_noise = 0.0;
 };
 
+/// The accelerometer's white noise in a log's ax, ay, az: the robust spread
+/// (1.4826 median absolute deviation) of the second differences of
+/// consecutive fresh samples over sqrt(6), pooled over the axes (a flight's
+/// own specific force changes little between samples at 100 Hz and more,
+/// so vibration and sensor noise dominate); repeated values (a held sample)
+/// are skipped. 0 with fewer than 50 differences. TuneEstimator uses at
+/// least kMinSpecificForceNoise: PX4 low-passes its accelerometer
+/// (IMU_ACCEL_CUTOFF, 30 Hz by default), which hides white noise from
+/// differences at 250 Hz while the samples stay correlated.
+double SpecificForceNoise(const FlightLog& log);
+
+/// The floor of SpecificForceNoise [m/s^2].
+inline constexpr double kMinSpecificForceNoise = 0.1;
+
 /// The noise model of the translational estimators fitted to a v1 log
-/// (columns t, x..yaw, thrust) by maximum likelihood (TuneNoiseLevels).
+/// (columns t, x..yaw, thrust) by maximum likelihood (TuneNoiseLevels), on
+/// the samples with position and velocity (a multi-rate log's position
+/// rate). With the accelerometer in `base`, the paper's model is tuned
+/// (random-walk force) and the accelerometer's white noise is the log's
+/// (SpecificForceNoise), its bias levels `base`'s.
 /// Throws std::invalid_argument for invalid options.
 LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& options);
 

@@ -8,7 +8,8 @@
 namespace proxima {
 
 /// Carries the arrival cost over the node that leaves the window (Kuhl et al.
-/// 2011): the quadratic prior on x0, the measurement of node 0 and the
+/// 2011): the quadratic prior on x0, the measurement of node 0 (its present
+/// entries, the outputs linearised) and the
 /// process model to x1, linearised at the current estimate (x0, u0), are
 /// marginalised over (x0, u0) by one QR factorisation. The result is the
 /// prior on x1, an EKF step in square-root information form. Returns false
@@ -18,14 +19,12 @@ bool MarginalizeFirstNode(
     const DiscreteDynamics<Model>& dynamics, const double* parameters,
     const ArrivalCost<Model::kNumStates>& prior, const double* x0,
     const double* u0,
-    const Eigen::Matrix<double, Model::kNumMeasuredStates + Model::kNumInputs, 1>&
-        measurement,
-    const Eigen::Matrix<double, Model::kNumMeasuredStates + Model::kNumInputs, 1>&
-        measurement_sqrt_weight,
+    const NodeData<kMeasurementSize<Model>>& node,
+    const Eigen::Matrix<double, kMeasurementSize<Model>, 1>& measurement_sqrt_weight,
     const Eigen::Matrix<double, Model::kNumStates, 1>& process_sqrt_weight,
     double dt, ArrivalCost<Model::kNumStates>* next) {
   constexpr int nx = Model::kNumStates, nu = Model::kNumInputs,
-                m = Model::kNumMeasuredStates, ny = m + nu;
+                m = ModelOutputs<Model>::kSize, ny = m + nu;
   constexpr int rows = nx + ny + nx, cols = nx + nu + nx + 1;
   typename DiscreteDynamics<Model>::Jacobians d;
   double predicted[nx];
@@ -37,14 +36,20 @@ bool MarginalizeFirstNode(
   Eigen::Matrix<double, rows, cols> a = Eigen::Matrix<double, rows, cols>::Zero();
   a.template block<nx, nx>(0, 0) = prior.sqrt_information;
   a.template block<nx, 1>(0, cols - 1) = prior.sqrt_information * (prior.center - x);
+  // Output rows: w (y - h - Hx dx0 - Hu du0), linearised at (x0, u0).
+  double h[m];
+  Eigen::Matrix<double, m, nx> hx;
+  Eigen::Matrix<double, m, nu> hu;
+  if (!LinearizeOutputs(dynamics.model(), x0, u0, parameters, h, &hx, &hu)) return false;
+  const Eigen::Matrix<double, ny, 1> v = measurement_sqrt_weight.cwiseProduct(node.present);
   for (int i = 0; i < m; ++i) {
-    a(nx + i, i) = measurement_sqrt_weight[i];
-    a(nx + i, cols - 1) = measurement_sqrt_weight[i] * (measurement[i] - x[i]);
+    a.template block<1, nx>(nx + i, 0) = v[i] * hx.row(i);
+    a.template block<1, nu>(nx + i, nx) = v[i] * hu.row(i);
+    a(nx + i, cols - 1) = v[i] * (node.measurement[i] - h[i]);
   }
   for (int i = 0; i < nu; ++i) {
-    a(nx + m + i, nx + i) = measurement_sqrt_weight[m + i];
-    a(nx + m + i, cols - 1) =
-        measurement_sqrt_weight[m + i] * (measurement[m + i] - u[i]);
+    a(nx + m + i, nx + i) = v[m + i];
+    a(nx + m + i, cols - 1) = v[m + i] * (node.measurement[m + i] - u[i]);
   }
   const auto w = process_sqrt_weight.asDiagonal();
   a.template block<nx, nx>(nx + ny, 0) = -(w * d.state);

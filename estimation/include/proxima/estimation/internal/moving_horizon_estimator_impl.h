@@ -54,22 +54,36 @@ void BasicMovingHorizonEstimator<Model>::Rebuild() {
 
 template <class Model>
 void BasicMovingHorizonEstimator<Model>::InitialGuess(const Measurement& y,
+                                                      const MeasurementMask& mask,
                                                       double* x) const {
   for (int i = 0; i < kNx; ++i) {
-    const double guess = i < kNm ? y[i] : 0.0;
+    const double guess = i < kNm && mask[i] ? y[i] : 0.0;
     x[i] = std::min(std::max(guess, options_.state_lower[i]), options_.state_upper[i]);
   }
 }
 
 template <class Model>
+void BasicMovingHorizonEstimator<Model>::StoreSample(double time, const Measurement& y,
+                                                     const MeasurementMask& mask,
+                                                     const double* x_guess,
+                                                     const double* previous_u,
+                                                     Node* node) const {
+  std::copy(x_guess, x_guess + kNx, node->x);
+  for (int i = 0; i < kNu; ++i) node->u[i] = mask[kNo + i] ? y[kNo + i] : previous_u[i];
+  node->data.measurement = mask.select(y, Measurement::Zero());
+  node->data.present = mask.template cast<double>().matrix();
+  node->data.time = time;
+}
+
+template <class Model>
 void BasicMovingHorizonEstimator<Model>::AddNode(double time, const Measurement& y,
+                                                 const MeasurementMask& mask,
                                                  const double* x_guess) {
+  const double zero_input[kNu] = {};
+  const double* previous_u = nodes_.empty() ? zero_input : nodes_.back().u;
   nodes_.emplace_back();
   Node& node = nodes_.back();
-  std::copy(x_guess, x_guess + kNx, node.x);
-  for (int i = 0; i < kNu; ++i) node.u[i] = y[kNm + i];
-  node.data.measurement = y;
-  node.data.time = time;
+  StoreSample(time, y, mask, x_guess, previous_u, &node);
   problem_->AddParameterBlock(node.x, kNx);
   problem_->AddParameterBlock(node.u, kNu);
   for (int i = 0; i < kNx; ++i) {
@@ -84,7 +98,9 @@ void BasicMovingHorizonEstimator<Model>::AddNode(double time, const Measurement&
   if (options_.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(options_.loss_scale);
   if (options_.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(options_.loss_scale);
   node.measurement_block = problem_->AddResidualBlock(
-      new MeasurementResidual<Model>(&node.data, measurement_sqrt_weight_), loss,
+      new MeasurementResidual<Model>(&node.data, &dynamics_.model(), parameters_.data(),
+                                     measurement_sqrt_weight_),
+      loss,
       node.x, node.u);
   if (nodes_.size() == 1) {
     arrival_block_ =
@@ -109,7 +125,7 @@ void BasicMovingHorizonEstimator<Model>::UpdateArrivalCost() {
   }
   ArrivalCost<kNx> next;
   if (MarginalizeFirstNode(dynamics_, parameters_.data(), arrival_, first.x, first.u,
-                           first.data.measurement, measurement_sqrt_weight_,
+                           first.data, measurement_sqrt_weight_,
                            first.process->ScaledSqrtWeight(), first.data.dt_next,
                            &next)) {
     arrival_ = next;
@@ -121,6 +137,7 @@ void BasicMovingHorizonEstimator<Model>::UpdateArrivalCost() {
 
 template <class Model>
 void BasicMovingHorizonEstimator<Model>::Slide(double time, const Measurement& y,
+                                               const MeasurementMask& mask,
                                                const double* x_guess) {
   UpdateArrivalCost();
   const int n = window_size();
@@ -131,16 +148,14 @@ void BasicMovingHorizonEstimator<Model>::Slide(double time, const Measurement& y
   }
   Node& newest = nodes_[n - 1];
   nodes_[n - 2].data.dt_next = time - nodes_[n - 2].data.time;
-  std::copy(x_guess, x_guess + kNx, newest.x);
-  for (int i = 0; i < kNu; ++i) newest.u[i] = y[kNm + i];
-  newest.data.measurement = y;
-  newest.data.time = time;
+  StoreSample(time, y, mask, x_guess, nodes_[n - 2].u, &newest);
 }
 
 template <class Model>
 bool BasicMovingHorizonEstimator<Model>::AddSample(double time, const Measurement& y,
+                                                   const MeasurementMask& mask,
                                                    std::string* reason) {
-  if (!y.allFinite() || !std::isfinite(time)) {
+  if (!mask.select(y, Measurement::Zero()).allFinite() || !std::isfinite(time)) {
     throw std::invalid_argument("estimator sample at t = " + std::to_string(time) +
                                 " is not finite");
   }
@@ -159,9 +174,9 @@ bool BasicMovingHorizonEstimator<Model>::AddSample(double time, const Measuremen
     Reset();
     arrival_ = initial_arrival_;
     double x0[kNx];
-    InitialGuess(y, x0);
+    InitialGuess(y, mask, x0);
     arrival_.center = Eigen::Map<const StateVector>(x0);
-    AddNode(time, y, x0);
+    AddNode(time, y, mask, x0);
     return true;
   }
   const Node& last = nodes_.back();
@@ -175,19 +190,20 @@ bool BasicMovingHorizonEstimator<Model>::AddSample(double time, const Measuremen
                         options_.state_upper[i]);
   }
   if (window_size() < options_.window) {
-    AddNode(time, y, guess);
+    AddNode(time, y, mask, guess);
   } else {
-    Slide(time, y, guess);
+    Slide(time, y, mask, guess);
   }
   return false;
 }
 
 template <class Model>
 EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time,
-                                                            const Measurement& y) {
+                                                            const Measurement& y,
+                                                            const MeasurementMask& mask) {
   const auto start = std::chrono::steady_clock::now();
   std::string reset_reason;
-  const bool reset = AddSample(time, y, &reset_reason);
+  const bool reset = AddSample(time, y, mask, &reset_reason);
   EstimatorSummary summary =
       SolveWindow(reset ? EstimatorStatus::kReset : EstimatorStatus::kConverged);
   if (reset) summary.message = "reset: " + reset_reason;
@@ -197,9 +213,10 @@ EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time,
 }
 
 template <class Model>
-bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y) {
+bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y,
+                                              const MeasurementMask& mask) {
   std::string reset_reason;
-  if (!AddSample(time, y, &reset_reason)) return true;
+  if (!AddSample(time, y, mask, &reset_reason)) return true;
   SolveWindow(EstimatorStatus::kReset);
   return false;
 }

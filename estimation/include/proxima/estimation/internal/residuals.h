@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "proxima/models/integrators.h"
+#include "proxima/models/model_outputs.h"
 
 namespace proxima {
 
@@ -18,54 +19,81 @@ using JacobianBlock =
     Eigen::Matrix<double, R, C, (C == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
 
 /// Mutable data of one estimation node that the residuals read: the node's
-/// measurement and the length of the interval to the next node. Residuals
-/// hold a pointer, so sliding the window only rewrites this data.
+/// measurement, which of its entries are present, and the length of the
+/// interval to the next node. Residuals hold a pointer, so sliding the window
+/// only rewrites this data.
 template <int NY>
 struct NodeData {
   Eigen::Matrix<double, NY, 1> measurement = Eigen::Matrix<double, NY, 1>::Zero();
+  /// 1 where the entry was measured at this node, 0 where not (a multi-rate
+  /// sample): an absent entry's residual is 0.
+  Eigen::Matrix<double, NY, 1> present = Eigen::Matrix<double, NY, 1>::Ones();
   double time = 0.0;
   double dt_next = 0.0;  ///< [s]; valid for all but the newest node
 };
 
-/// r = sqrt(V) (y - h(x, u)) with h(x, u) = [x_0..x_{m-1}, u]: the measured
-/// states and the measured inputs.
+/// The measurement vector of an estimator of Model: the outputs, then the
+/// measured inputs.
+template <class Model>
+inline constexpr int kMeasurementSize = ModelOutputs<Model>::kSize + Model::kNumInputs;
+
+/// r = sqrt(V) mask (y - h(x, u)) with h(x, u) = [outputs h_o(x, u, p), u]:
+/// the model's outputs (ModelOutputs: the measured states, or an
+/// accelerometer's specific force too) and the measured inputs; absent
+/// entries (NodeData::present) give 0.
 template <class Model>
 class MeasurementResidual
-    : public ceres::SizedCostFunction<Model::kNumMeasuredStates + Model::kNumInputs,
-                                      Model::kNumStates, Model::kNumInputs> {
+    : public ceres::SizedCostFunction<kMeasurementSize<Model>, Model::kNumStates,
+                                      Model::kNumInputs> {
  public:
-  static constexpr int kNy = Model::kNumMeasuredStates + Model::kNumInputs;
-  MeasurementResidual(const NodeData<kNy>* node,
+  static constexpr int kNo = ModelOutputs<Model>::kSize;
+  static constexpr int kNy = kMeasurementSize<Model>;
+  MeasurementResidual(const NodeData<kNy>* node, const Model* model, const double* parameters,
                       const Eigen::Matrix<double, kNy, 1>& sqrt_weight)
-      : node_(node), sqrt_weight_(sqrt_weight) {}
+      : node_(node), model_(model), parameters_(parameters), sqrt_weight_(sqrt_weight) {}
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    constexpr int m = Model::kNumMeasuredStates, nx = Model::kNumStates,
-                  nu = Model::kNumInputs;
+    constexpr int nx = Model::kNumStates, nu = Model::kNumInputs;
     const double* x = parameters[0];
     const double* u = parameters[1];
-    for (int i = 0; i < m; ++i) {
-      residuals[i] = sqrt_weight_[i] * (node_->measurement[i] - x[i]);
+    const Eigen::Matrix<double, kNy, 1> w = sqrt_weight_.cwiseProduct(node_->present);
+    double h[kNo];
+    Eigen::Matrix<double, kNo, nx> hx;
+    Eigen::Matrix<double, kNo, nu> hu;
+    if constexpr (ModelOutputs<Model>::kIdentity) {
+      for (int i = 0; i < kNo; ++i) h[i] = x[i];
+    } else if (!LinearizeOutputs(*model_, x, u, parameters_, h, &hx, &hu)) {
+      return false;
     }
+    for (int i = 0; i < kNo; ++i) residuals[i] = w[i] * (node_->measurement[i] - h[i]);
     for (int i = 0; i < nu; ++i) {
-      residuals[m + i] = sqrt_weight_[m + i] * (node_->measurement[m + i] - u[i]);
+      residuals[kNo + i] = w[kNo + i] * (node_->measurement[kNo + i] - u[i]);
     }
     if (jacobians && jacobians[0]) {
       Eigen::Map<JacobianBlock<kNy, nx>> j(jacobians[0]);
       j.setZero();
-      for (int i = 0; i < m; ++i) j(i, i) = -sqrt_weight_[i];
+      if constexpr (ModelOutputs<Model>::kIdentity) {
+        for (int i = 0; i < kNo; ++i) j(i, i) = -w[i];
+      } else {
+        j.template topRows<kNo>() = -(w.template head<kNo>().asDiagonal() * hx);
+      }
     }
     if (jacobians && jacobians[1]) {
       Eigen::Map<JacobianBlock<kNy, nu>> j(jacobians[1]);
       j.setZero();
-      for (int i = 0; i < nu; ++i) j(m + i, i) = -sqrt_weight_[m + i];
+      if constexpr (!ModelOutputs<Model>::kIdentity) {
+        j.template topRows<kNo>() = -(w.template head<kNo>().asDiagonal() * hu);
+      }
+      for (int i = 0; i < nu; ++i) j(kNo + i, i) = -w[kNo + i];
     }
     return true;
   }
 
  private:
   const NodeData<kNy>* node_;
+  const Model* model_;
+  const double* parameters_;
   Eigen::Matrix<double, kNy, 1> sqrt_weight_;
 };
 
@@ -79,7 +107,7 @@ class ProcessResidual
                                       Model::kNumInputs, Model::kNumStates> {
  public:
   static constexpr int kNx = Model::kNumStates, kNu = Model::kNumInputs;
-  static constexpr int kNy = Model::kNumMeasuredStates + Model::kNumInputs;
+  static constexpr int kNy = kMeasurementSize<Model>;
   ProcessResidual(const NodeData<kNy>* node, const DiscreteDynamics<Model>* dynamics,
                   const double* parameters,
                   const Eigen::Matrix<double, kNx, 1>& sqrt_weight, double nominal_dt)

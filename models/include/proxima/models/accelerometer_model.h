@@ -1,0 +1,72 @@
+#ifndef PROXIMA_MODELS_ACCELEROMETER_MODEL_H_
+#define PROXIMA_MODELS_ACCELEROMETER_MODEL_H_
+
+#include <cmath>
+
+#include "proxima/models/constants.h"
+#include "proxima/models/state_layout.h"
+#include "proxima/models/translational_model.h"
+
+namespace proxima {
+
+/// The translational model with an accelerometer: x = [p, v, F, b], the
+/// force a random walk (as TranslationalModel's) and b the accelerometer's
+/// bias, a slow random walk. Its outputs are y = [p, v, a] with a the body
+/// specific force the accelerometer measures (body frame forward-left-up,
+/// +g on z at rest):
+///   a = ([0, 0, thrust] + R^T (F - d v)) / m + b.
+/// The accelerometer sees thrust + F directly, where position and velocity
+/// see it only through two integrations; the bias is separable from F
+/// because F moves the vehicle and b does not.
+struct AccelerometerModel {
+  static constexpr int kNumStates = state::kSize + 3;
+  static constexpr int kNumInputs = input::kSize;
+  static constexpr int kNumParameters = parameter::kSize;
+  /// Outputs begin with the directly measured states p and v.
+  static constexpr int kNumMeasuredStates = 6;
+  static constexpr int kNumOutputs = 9;
+  static constexpr bool kLinearInState = true;
+  static constexpr int kBias = state::kSize;   ///< first index of b [m/s^2]
+  static constexpr int kSpecificForce = 6;     ///< first output of a [m/s^2]
+
+  template <typename T>
+  bool operator()(const T* x, const T* u, const T* p, T* xdot) const {
+    for (int i = 0; i < 3; ++i) {
+      xdot[state::kForce + i] = T(0.0);
+      xdot[kBias + i] = T(0.0);
+    }
+    return TranslationalDerivative(x, u, p, xdot);
+  }
+
+  /// y = [p, v, a]. Returns false if the mass is not positive.
+  template <typename T>
+  bool Output(const T* x, const T* u, const T* p, T* y) const {
+    using std::cos;
+    using std::sin;
+    const T& mass = p[parameter::kMass];
+    if (!(mass > T(0.0))) return false;
+    for (int i = 0; i < kNumMeasuredStates; ++i) y[i] = x[i];
+    const T cr = cos(u[input::kRoll]), sr = sin(u[input::kRoll]);
+    const T cp = cos(u[input::kPitch]), sp = sin(u[input::kPitch]);
+    const T cy = cos(u[input::kYaw]), sy = sin(u[input::kYaw]);
+    // R = Rz(yaw) Ry(pitch) Rx(roll), body to world; rows of R^T are its columns.
+    const T r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                       {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                       {-sp, cp * sr, cp * cr}};
+    const T& drag = p[parameter::kLinearDrag];
+    T world[3];
+    for (int i = 0; i < 3; ++i) {
+      world[i] = x[state::kForce + i] - drag * x[state::kVelocity + i];
+    }
+    for (int j = 0; j < 3; ++j) {
+      T body = r[0][j] * world[0] + r[1][j] * world[1] + r[2][j] * world[2];
+      if (j == 2) body += u[input::kThrust];
+      y[kSpecificForce + j] = body / mass + x[kBias + j];
+    }
+    return true;
+  }
+};
+
+}  // namespace proxima
+
+#endif  // PROXIMA_MODELS_ACCELEROMETER_MODEL_H_
