@@ -28,6 +28,7 @@ proxima_add_test(estimation_test
   SOURCES
     estimation/estimator_oracle_test.cc
     estimation/estimator_options_test.cc
+    estimation/masked_measurement_test.cc
     estimation/noise_tuning_family_test.cc
     estimation/noise_tuning_test.cc
     estimation/residuals_test.cc
@@ -69,6 +70,7 @@ target_compile_definitions(datasets_test PRIVATE
 
 proxima_add_test(offline_test
   SOURCES
+    offline/accelerometer_estimation_test.cc
     offline/log_estimation_test.cc
     offline/log_preparation_test.cc
   DEPENDS proxima::offline proxima::closed_loop)

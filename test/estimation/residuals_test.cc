@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "finite_difference.h"
+#include "proxima/models/accelerometer_model.h"
 #include "proxima/models/translational_model.h"
 
 namespace proxima {
@@ -55,8 +56,39 @@ TEST(Residuals, MeasurementJacobians) {
   node.measurement << 0.1, 0.2, 1.4, 0.0, 0.1, 0.3, 13.0, 0.05, -0.02, 0.4;
   Eigen::Matrix<double, 10, 1> w;
   w << 10, 10, 10, 3, 3, 3, 2, 5, 5, 5;
-  const MeasurementResidual<Model> cost(&node, w);
+  const Model model;
+  const Eigen::Vector2d p(1.3, 0.2);
+  const MeasurementResidual<Model> cost(&node, &model, p.data(), w);
   ExpectJacobiansMatch(cost, {State(), Eigen::Vector4d(14.0, 0.1, -0.2, 0.7)});
+}
+
+// The accelerometer's specific force depends on the state and the inputs
+// (the attitude turns the force into the body frame); an absent entry has no
+// residual and no Jacobian.
+TEST(Residuals, AccelerometerMeasurementJacobians) {
+  NodeData<13> node;
+  node.measurement << 0.1, 0.2, 1.4, 0.0, 0.1, 0.3, 0.4, -0.3, 9.9, 13.0, 0.05, -0.02, 0.4;
+  Eigen::Matrix<double, 13, 1> w;
+  w << 10, 10, 10, 3, 3, 3, 4, 4, 4, 2, 5, 5, 5;
+  const AccelerometerModel model;
+  const Eigen::Vector2d p(1.3, 0.2);
+  const MeasurementResidual<AccelerometerModel> cost(&node, &model, p.data(), w);
+  Eigen::VectorXd x(12);
+  x << State(), 0.05, -0.1, 0.2;
+  ExpectJacobiansMatch(cost, {x, Eigen::Vector4d(14.0, 0.1, -0.2, 0.7)});
+
+  node.present.segment<3>(6).setZero();
+  Eigen::Matrix<double, 13, 1> r;
+  JacobianBlock<13, 12> jx;
+  JacobianBlock<13, 4> ju;
+  const Eigen::Vector4d u(14.0, 0.1, -0.2, 0.7);
+  const double* parameters[] = {x.data(), u.data()};
+  double* jacobians[] = {jx.data(), ju.data()};
+  ASSERT_TRUE(cost.Evaluate(parameters, r.data(), jacobians));
+  EXPECT_EQ(r.segment<3>(6).norm(), 0.0);
+  EXPECT_EQ(jx.middleRows<3>(6).norm(), 0.0);
+  EXPECT_EQ(ju.middleRows<3>(6).norm(), 0.0);
+  EXPECT_GT(r.head<6>().norm(), 0.0);
 }
 
 TEST(Residuals, ProcessJacobiansForBothIntegrators) {
