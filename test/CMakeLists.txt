@@ -96,6 +96,7 @@ if(PROXIMA_BUILD_APPS)
     DEPENDS proxima::datasets)
   target_compile_definitions(cli_test PRIVATE
     PROXIMA_CLI="$<TARGET_FILE:proxima>"
+    PROXIMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(cli_test proxima)
 endif()

@@ -15,6 +15,17 @@ constexpr double kMaxGap = 0.25;     // [s]
 
 }  // namespace
 
+std::optional<double> AirborneThrottle(const std::vector<double>& throttle) {
+  std::vector<double> flying;
+  for (double v : throttle) {
+    if (std::isfinite(v) && v > kIdleThrottle) flying.push_back(v);
+  }
+  if (flying.empty()) return std::nullopt;
+  const std::size_t high = flying.size() * 99 / 100;
+  std::nth_element(flying.begin(), flying.begin() + high, flying.end());
+  return 0.5 * flying[high];
+}
+
 std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
                                                            double min_airborne_time) {
   for (const char* c : {"t", "throttle", "vz", "roll", "pitch"}) {
@@ -25,16 +36,9 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
   const auto& vz = log.Column("vz");
   const auto& roll = log.Column("roll");
   const auto& pitch = log.Column("pitch");
-  std::vector<double> flying;
-  for (double v : u) {
-    if (std::isfinite(v) && v > kIdleThrottle) flying.push_back(v);
-  }
-  if (flying.empty()) return std::nullopt;
-  // Half the highest throttle (its 99th percentile: climbs, ~1.3 u_hover)
-  // leaves out idling on the ground however long it is.
-  const std::size_t high = flying.size() * 99 / 100;
-  std::nth_element(flying.begin(), flying.begin() + high, flying.end());
-  const double threshold = 0.5 * flying[high];
+  const std::optional<double> airborne = AirborneThrottle(u);
+  if (!airborne) return std::nullopt;
+  const double threshold = *airborne;
 
   // Sums over the airborne stretches: sum u c dt, sum dt, and the vz change.
   double thrust_integral = 0.0, time = 0.0, velocity_change = 0.0;

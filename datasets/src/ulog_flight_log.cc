@@ -432,6 +432,20 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     last_t = t;
   }
   summary.rows = log.num_rows();
+  if (landed) {
+    log.SetMetadata("airborne_source", "vehicle_land_detected (landed, held)");
+  } else {
+    // Without a throttle above idle the vehicle never left the ground.
+    const std::optional<double> threshold = AirborneThrottle(log.Column("throttle"));
+    std::vector<double> airborne;
+    for (double u : log.Column("throttle")) {
+      airborne.push_back(threshold && u > *threshold ? 1.0 : 0.0);
+    }
+    log.SetColumn("airborne", std::move(airborne));
+    log.SetMetadata("airborne_source",
+                    threshold ? "throttle above " + Number(*threshold) + " (no vehicle_land_detected)"
+                              : "never: the throttle stays at idle (no vehicle_land_detected)");
+  }
   SetHoverThrottle(ulog, &sorted, &log);
   if (summary.rows == 0 || summary.position_rows == 0) {
     Missing(source, "no usable rows: every vehicle_local_position sample lacks a fresh "

@@ -2,8 +2,10 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -455,8 +457,93 @@ TEST(CliULog, ConvertWritesAV1LogThatEstimateReads) {
   EXPECT_NE(run.output.find("thrust from the hover throttle 0.487 (hover_thrust_estimate"),
             std::string::npos)
       << run.output;
-  EXPECT_NE(run.output.find("(" + std::to_string(log.num_rows()) + " rows)"), std::string::npos)
+  // Rows at the accelerometer, the position on its own 10 Hz rows.
+  EXPECT_TRUE(log.HasColumn("az"));
+  EXPECT_NE(run.output.find("channels         position 10.0 Hz, velocity 10.0 Hz, "
+                            "accelerometer"),
+            std::string::npos)
       << run.output;
+}
+
+// A CSV table (an estimate: no flight-log schema) with its metadata.
+FlightLog ReadTable(const std::string& path) {
+  std::ifstream in(path);
+  FlightLog table;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<double> row;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) {
+      if (header) {
+        table.AddColumn(cell);
+      } else {
+        row.push_back(cell.empty() ? std::nan("") : std::stod(cell));
+      }
+    }
+    if (!header) {
+      row.resize(table.column_names().size(), std::nan(""));
+      table.AppendRow(row);
+    }
+    header = false;
+  }
+  return table;
+}
+
+// Every real PX4 log, convert, estimate with the accelerometer, and the
+// figure: exit 0, the accelerometer used, no solver failure, the
+// estimate's body-frame force, bias and flight phases written.
+TEST(CliULog, RealLogsRunEndToEndWithTheAccelerometer) {
+  for (const char* name : {"sample.ulg", "sample_appended_multiple.ulg", "sample_log_small.ulg",
+                           "sample_logging_tagged_and_default_params.ulg",
+                           "sample_px4_events.ulg"}) {
+    SCOPED_TRACE(name);
+    const std::string converted = TempPath("converted.csv");
+    CommandResult run = Proxima("convert " + RealULog(name) + " -o " + converted);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    CsvReadOptions relaxed;
+    relaxed.throttle_may_replace_thrust = true;
+    const FlightLog log = ReadCsvLog(converted, relaxed);
+    EXPECT_TRUE(log.HasColumn("ax") && log.HasColumn("wz") && log.HasColumn("airborne"));
+    const std::string estimate = TempPath("estimate.csv");
+    run = Proxima("estimate " + RealULog(name) + " --mass 1.5 -q -o " + estimate);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("accelerometer    ax, ay, az with a bias state"),
+              std::string::npos)
+        << run.output;
+    EXPECT_NE(run.output.find(" 0 solver failures"), std::string::npos) << run.output;
+    const FlightLog e = ReadTable(estimate);
+    for (const char* c : {"fbx", "fbz", "bz", "thrust", "thrust_reliable", "airborne"}) {
+      ASSERT_TRUE(e.HasColumn(c)) << c;
+    }
+    // On the ground the ground carries what the thrust does not: there the
+    // force and the thrust add up to the weight (with the accelerometer
+    // reading g, whatever the throttle map), but for the moments around
+    // touch-down and lift-off that PX4's land detector takes to decide.
+    const auto& t = e.Column("t");
+    const auto& airborne = e.Column("airborne");
+    const auto& fz = e.Column("fz");
+    const auto& thrust = e.Column("thrust");
+    std::vector<double> error;  // relative to the weight
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (airborne[k] != 0.0 || t[k] < t.front() + 1.0) continue;
+      error.push_back(std::abs(fz[k] + thrust[k] - 1.5 * 9.81) / (1.5 * 9.81));
+    }
+    ASSERT_GT(error.size(), 100u);
+    std::sort(error.begin(), error.end());
+    EXPECT_LT(error[error.size() * 9 / 10], 0.05);
+    if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+      const std::string png = TempPath("estimate.png");
+      EXPECT_EQ(std::system(("/usr/bin/python3 " + std::string(PROXIMA_SOURCE_DIR) +
+                             "/apps/plot/plot_estimate.py " + estimate + " -o " + png +
+                             " > /dev/null")
+                                .c_str()),
+                0);
+      EXPECT_TRUE(std::ifstream(png).good());
+    }
+  }
 }
 
 TEST(CliULog, BrokenFilesExitWithThreeNamingTheByte) {

@@ -30,7 +30,9 @@ namespace proxima {
 /// t is in seconds since boot. At each row the attitude is interpolated
 /// between its neighbouring samples (normalised quaternion blend); the
 /// throttle, the battery and vehicle_land_detected (column airborne, 1 in
-/// the air) are the latest sample at or before the row (held, as the
+/// the air; without the topic, a throttle above AirborneThrottle, and 0
+/// throughout if it never leaves idle) are the
+/// latest sample at or before the row (held, as the
 /// vehicle applied them). A row is dropped when the attitude or throttle
 /// would be held longer than max_hold, or its time does not increase.
 struct ULogConversionOptions {
