@@ -36,12 +36,15 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
   const auto& vz = log.Column("vz");
   const auto& roll = log.Column("roll");
   const auto& pitch = log.Column("pitch");
+  const std::vector<double>* specific_force = log.HasColumn("az") ? &log.Column("az") : nullptr;
   const std::optional<double> airborne = AirborneThrottle(u);
   if (!airborne) return std::nullopt;
   const double threshold = *airborne;
 
   // Sums over the airborne stretches: sum u c dt, sum dt, and the vz change.
   double thrust_integral = 0.0, time = 0.0, velocity_change = 0.0;
+  // Over the rows with the accelerometer: sum u dt, sum az dt, sum dt.
+  double throttle_integral = 0.0, specific_force_integral = 0.0, specific_force_time = 0.0;
   const std::size_t n = t.size();
   std::size_t begin = 0;
   while (begin < n) {
@@ -65,15 +68,24 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
         const double dt = t[k + 1] - t[k];
         thrust_integral += u[k] * std::cos(roll[k]) * std::cos(pitch[k]) * dt;
         time += dt;
+        if (specific_force && std::isfinite((*specific_force)[k])) {
+          throttle_integral += u[k] * dt;
+          specific_force_integral += (*specific_force)[k] * dt;
+          specific_force_time += dt;
+        }
       }
       velocity_change += vz[last] - vz[first];
     }
     begin = end + 1;
   }
   if (time < min_airborne_time) return std::nullopt;
-  const double hover = kGravity * thrust_integral / (velocity_change + kGravity * time);
+  // The accelerometer where it covers most of the flight.
+  const bool accelerometer = specific_force_time > 0.5 * time;
+  const double hover = accelerometer
+                           ? kGravity * throttle_integral / specific_force_integral
+                           : kGravity * thrust_integral / (velocity_change + kGravity * time);
   if (!(hover > 0.0 && hover < 1.0)) return std::nullopt;
-  return HoverThrottleEstimate{hover, time};
+  return HoverThrottleEstimate{hover, time, accelerometer};
 }
 
 }  // namespace proxima

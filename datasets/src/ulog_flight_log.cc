@@ -246,7 +246,10 @@ void SetHoverThrottle(const ULogFile& ulog, std::deque<ULogTopic>* storage, Flig
     const auto p = ulog.Parameter("MPC_THR_HOVER");
     log->SetMetadata("hover_throttle_source",
                      "estimated from " + Number(std::round(flown->airborne_time)) +
-                         " s of flight; no hover_thrust_estimate" +
+                         " s of flight (" +
+                         (flown->from_specific_force ? "the accelerometer's specific force"
+                                                     : "vertical momentum") +
+                         "); no hover_thrust_estimate" +
                          (p ? ", MPC_THR_HOVER " + Number(*p) + " not used" : ""));
   } else if (const auto p = ulog.Parameter("MPC_THR_HOVER"); p && *p > 0.0) {
     log->SetMetadata(kHoverThrottleMetadataKey, Number(*p));

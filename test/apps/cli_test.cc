@@ -546,6 +546,19 @@ TEST(CliULog, RealLogsRunEndToEndWithTheAccelerometer) {
   }
 }
 
+// A throttle with nothing to scale it (no hover throttle, no thrust model):
+// the message says the log cannot yield thrust, not to give the mass again.
+TEST(CliULog, ALogWithoutAHoverThrottleSaysItCannotYieldThrust) {
+  const std::string csv = TempPath("no_hover.csv");
+  std::string text = "t,x,y,z,vx,vy,vz,roll,pitch,yaw,throttle\n";
+  for (int k = 0; k < 50; ++k) text += std::to_string(0.01 * k) + ",0,0,1,0,0,0,0,0,0,0.4\n";
+  WriteFile(csv, text);
+  const CommandResult run = Proxima("estimate " + csv + " --mass 1.5 -q -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 3) << run.output;
+  EXPECT_NE(run.output.find("cannot yield thrust in newtons"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("--mass KG"), std::string::npos) << run.output;
+}
+
 TEST(CliULog, BrokenFilesExitWithThreeNamingTheByte) {
   const std::string bad = TempPath("bad.ulg");
   WriteFile(bad, std::string("ULog\x01\x12\x35\x01", 8) + std::string(8, '\0') +

@@ -35,6 +35,31 @@ FlightLog Flight(double hover, double flight_time, unsigned seed) {
   return log;
 }
 
+// With the accelerometer (az = g u / u_hover + noise) the estimate no longer needs the velocity: a vz
+// that is all wrong changes nothing.
+TEST(HoverThrottle, RecoveredFromTheSpecificForce) {
+  for (double hover : {0.25, 0.36, 0.6}) {
+    FlightLog log = Flight(hover, 60.0, 2);
+    const std::vector<double>& u = log.Column("throttle");
+    const std::vector<double>& roll = log.Column("roll");
+    const std::vector<double>& pitch = log.Column("pitch");
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.3);
+    std::vector<double> az(u.size()), vz(u.size());
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      // Thrust along the body z axis over the mass (the true throttle's).
+      az[k] = kGravity * u[k] / hover + noise(rng);
+      vz[k] = 5.0 * std::sin(0.1 * k) + (roll[k] + pitch[k]);  // not the flight's
+    }
+    log.SetColumn("az", az);
+    log.SetColumn("vz", vz);
+    const auto estimate = EstimateHoverThrottle(log);
+    ASSERT_TRUE(estimate.has_value());
+    EXPECT_TRUE(estimate->from_specific_force);
+    EXPECT_NEAR(estimate->throttle, hover, 0.005 * hover) << hover;
+  }
+}
+
 TEST(HoverThrottle, RecoveredFromTheFlightNotTheGround) {
   for (double hover : {0.25, 0.36, 0.6}) {
     const auto estimate = EstimateHoverThrottle(Flight(hover, 60.0, 1));

@@ -3,6 +3,7 @@
 // attitude and the thrust setpoint on every row (the conversion interpolates
 // PX4's attitude samples to the rows; on this slow flight that is exact to
 // well below the accelerometer's noise).
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -134,6 +135,49 @@ TEST(AccelerometerEstimation, RecoversTheBias) {
     std::printf("bias %s: %.4f m/s^2 (true %.4f)\n", names[i], sum / n, kBias[i]);
     EXPECT_NEAR(sum / n, kBias[i], 0.05) << names[i];
   }
+}
+
+// A saturated throttle (1.0 for 3 s) whose implied thrust is 30 % too high:
+// flagged, its thrust is left to the model and the force does not take the
+// error; unflagged (no throttle column), the force takes it.
+TEST(AccelerometerEstimation, ASaturatedThrottleIsNotMadeAForce) {
+  FlightLog log = PX4LikeLog(5, 20.0);
+  const std::vector<double>& t = log.Column("t");
+  std::vector<double> thrust = log.Column("thrust");
+  std::vector<double> throttle(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const bool saturated = t[k] >= 12.0 && t[k] < 15.0;
+    throttle[k] = saturated ? 1.0 : 0.5 * thrust[k] / (kMass * kGravity);
+    if (saturated) thrust[k] *= 1.3;
+  }
+  log.SetColumn("thrust", thrust);
+  const LogEstimationResult unflagged = EstimateLog(log, Options(true));
+  log.SetColumn("throttle", throttle);
+  const LogEstimationResult flagged = EstimateLog(log, Options(true));
+  EXPECT_EQ(unflagged.summary.thrust_unreliable, 0);
+  EXPECT_NEAR(flagged.summary.thrust_unreliable, 3.0 * 250, 2);
+  auto saturated_error = [](const FlightLog& e) {
+    const std::vector<double>& time = e.Column("t");
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < time.size(); ++k) {
+      if (time[k] < 12.0 || time[k] >= 15.0) continue;
+      for (const char* axis : {"x", "y", "z"}) {
+        const double d = e.Column(std::string("f") + axis)[k] -
+                         e.Column(std::string("f") + axis + "_true")[k];
+        sum += d * d;
+      }
+      n += 3;
+    }
+    return std::sqrt(sum / n);
+  };
+  const double with_flag = saturated_error(flagged.estimate);
+  const double without_flag = saturated_error(unflagged.estimate);
+  std::printf("force RMSE while saturated: %.3f N flagged, %.3f N unflagged\n", with_flag,
+              without_flag);
+  EXPECT_LT(with_flag, 0.5 * without_flag);
+  const std::vector<double>& reliable = flagged.estimate.Column("thrust_reliable");
+  EXPECT_EQ(std::count(reliable.begin(), reliable.end(), 0.0), flagged.summary.thrust_unreliable);
 }
 
 }  // namespace

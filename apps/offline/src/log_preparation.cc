@@ -72,12 +72,20 @@ PreparedLog PrepareFlightLog(const std::string& path, const VehicleSource& sourc
     if (const std::optional<ThrustModel> model = ThrustModelFor(prepared, &note)) {
       AddThrust(*model, &prepared.log);
       prepared.notes.push_back(note);
-    } else if (need_thrust) {
+    } else if (need_thrust && !prepared.mass) {
       throw UnknownThrustError(path, 0, 0,
                                "log has 'throttle' but no 'thrust' column: give a thrust model "
                                "(the vehicle's throttle_max_thrust and throttle_curve, e.g. "
                                "from calibration) or, for a PX4 log with a hover throttle, the "
                                "mass");
+    } else if (need_thrust) {
+      throw UnknownThrustError(
+          path, 0, 0,
+          "the log cannot yield thrust in newtons: it has a throttle but no hover throttle to "
+          "scale it (no hover_thrust_estimate, no MPC_THR_HOVER, and too little flight above "
+          "idle to estimate it; a fixed-wing log has none of them), so the mass alone does not "
+          "help: give a thrust model (the vehicle's throttle_max_thrust and throttle_curve, e.g. "
+          "from calibration)");
     }
   }
   return prepared;
