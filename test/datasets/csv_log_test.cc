@@ -101,6 +101,25 @@ TEST(CsvLog, NonFiniteInRequiredColumn) {
   ExpectError(Lines({kHeader, "0,0,0,1,0,0,0,0,0,0,1e999"}), 2, 11, "overflows a double");
 }
 
+// Schema v1.1: a row may leave a measurement channel empty (not fresh), all
+// three cells of it; the inputs and t are on every row.
+TEST(CsvLog, MultiRateRowsLeaveWholeChannelsEmpty) {
+  std::istringstream in(Lines({std::string(kHeader) + ",ax,ay,az",
+                               "0,0,0,1,0,0,0,0,0,0,13,0,0,9.8",
+                               "0.004,,,,,,,0,0,0,13,0.1,0,9.8",
+                               "0.008,,,,0,0,0.1,0,0,0,13,,,"}));
+  const FlightLog log = ParseCsvLog(in, "multi.csv");
+  ASSERT_EQ(log.num_rows(), 3u);
+  EXPECT_TRUE(std::isnan(log.Column("x")[1]));
+  EXPECT_EQ(log.Column("vz")[2], 0.1);
+  EXPECT_TRUE(std::isnan(log.Column("az")[2]));
+  ExpectError(Lines({kHeader, "0,0,,1,0,0,0,0,0,0,13"}), 2, 3,
+              "the position cells x, y, z are all present or all empty");
+  ExpectError(Lines({std::string(kHeader) + ",ax,ay,az", "0,0,0,1,0,0,0,0,0,0,13,0,,9.8"}), 2,
+              13, "the specific force cells ax, ay, az are all present or all empty");
+  ExpectError(Lines({kHeader, "0,0,0,1,0,0,0,,0,0,13"}), 2, 8, "missing value in column 'roll'");
+}
+
 TEST(CsvLog, InfinityInOptionalColumnIsRejected) {
   ExpectError(Lines({std::string(kHeader) + ",voltage", std::string(kRow0) + ",-inf"}),
               2, 12, "non-finite value '-inf' in column 'voltage'");

@@ -273,7 +273,11 @@ TEST(ULogRealFiles, EveryFileParsesCompletelyAndConverts) {
     relaxed.throttle_may_replace_thrust = true;
     const FlightLog back = ParseCsvLog(csv, e.file, relaxed);
     EXPECT_EQ(back.num_rows(), summary.rows);
-    EXPECT_GT(summary.rows, 0.9 * f.FindTopic("vehicle_local_position")->samples);
+    EXPECT_GT(summary.position_rows, 0.9 * f.FindTopic("vehicle_local_position")->samples);
+    // Every file has sensor_combined: rows at the accelerometer.
+    EXPECT_TRUE(back.HasColumn("az"));
+    EXPECT_GT(summary.accelerometer_rows, 0.9 * summary.rows);
+    EXPECT_GE(summary.rows, summary.position_rows);
     EXPECT_TRUE(back.Metadata("px4_MPC_THR_HOVER").has_value());
   }
 }
@@ -357,6 +361,70 @@ TEST(ULogFlightLog, ConvertsNedFrdToZUpForwardLeftUp) {
   EXPECT_FLOAT_EQ(log.Column("throttle")[2], 0.45f);
   EXPECT_EQ(log.Metadata(kHoverThrottleMetadataKey), "0.400000006");
   EXPECT_EQ(summary.rows_position_invalid, 0u);
+}
+
+// A 10 Hz position and a 250 Hz accelerometer: rows at the accelerometer,
+// FRD turned to forward-left-up, each position on its nearest row moved by
+// its velocity, the other rows without position; an accelerometer topic
+// without the fields falls back to rows at the position.
+std::string ImuLog(bool with_accelerometer_fields) {
+  ULogBuilder b;
+  b.FlagBits();
+  b.Format("vehicle_local_position:uint64_t timestamp;float x;float y;float z;float vx;"
+           "float vy;float vz;");
+  b.Format("vehicle_attitude:uint64_t timestamp;float[4] q;");
+  b.Format("vehicle_thrust_setpoint:uint64_t timestamp;float[3] xyz;");
+  b.Format(with_accelerometer_fields
+               ? "sensor_combined:uint64_t timestamp;float[3] gyro_rad;float[3] accelerometer_m_s2;"
+               : "sensor_combined:uint64_t timestamp;float[3] gyro_rad;");
+  b.Subscribe(0, 1, "vehicle_local_position");
+  b.Subscribe(0, 2, "vehicle_attitude");
+  b.Subscribe(0, 3, "vehicle_thrust_setpoint");
+  b.Subscribe(0, 4, "sensor_combined");
+  for (int k = 0; k <= 50; ++k) {  // 0.2 s at 250 Hz from t = 1 s
+    const std::uint64_t t = 1000000 + 4000 * k;
+    if (k % 5 == 0) {
+      b.Data(2, Bytes(t) + Bytes(1.0f) + Bytes(0.0f) + Bytes(0.0f) + Bytes(0.0f));
+      b.Data(3, Bytes(t) + Bytes(0.0f) + Bytes(0.0f) + Bytes(-0.5f));
+    }
+    std::string imu = Bytes(t) + Bytes(0.01f) + Bytes(0.02f) + Bytes(0.03f);
+    if (with_accelerometer_fields) imu += Bytes(1.0f) + Bytes(2.0f) + Bytes(-9.8f);
+    b.Data(4, imu);
+    if (k % 25 == 0) {  // 10 Hz, 1 ms after the accelerometer's sample
+      b.Data(1, Bytes(t + 1000) + Bytes(1.0f) + Bytes(2.0f) + Bytes(-3.0f) + Bytes(0.5f) +
+                    Bytes(0.0f) + Bytes(0.0f));
+    }
+  }
+  return b.bytes();
+}
+
+TEST(ULogFlightLog, RowsFollowTheAccelerometerWithThePositionWhereFresh) {
+  ULogConversionSummary summary;
+  const FlightLog log =
+      ULogToFlightLog(ParseULog(ImuLog(true), "imu.ulg"), "imu.ulg", {}, &summary);
+  EXPECT_EQ(summary.position_rows, 3u);
+  EXPECT_EQ(log.num_rows(), 50u);  // 1.004 .. 1.2: the position's span (from 1.001)
+  EXPECT_EQ(summary.accelerometer_rows, log.num_rows());
+  EXPECT_EQ(log.Column("ax")[3], 1.0);
+  EXPECT_EQ(log.Column("ay")[3], -2.0);
+  EXPECT_FLOAT_EQ(log.Column("az")[3], 9.8f);
+  EXPECT_FLOAT_EQ(log.Column("wy")[3], -0.02f);
+  int with_position = 0;
+  for (std::size_t r = 0; r < log.num_rows(); ++r) {
+    if (std::isnan(log.Column("x")[r])) continue;
+    ++with_position;
+    // The sample 1 ms before or 3 ms after its row, moved by vx = 0.5 m/s.
+    const double shift = log.Column("t")[r] - std::round(log.Column("t")[r] * 10.0) / 10.0 - 0.001;
+    EXPECT_NEAR(log.Column("x")[r], 1.0 + 0.5 * shift, 1e-6) << r;
+    EXPECT_FALSE(std::isnan(log.Column("vz")[r]));
+  }
+  EXPECT_EQ(with_position, 3);
+  EXPECT_EQ(log.Metadata("accelerometer_source"),
+            "sensor_combined (accelerometer_m_s2, FRD turned to FLU)");
+
+  const FlightLog fallback = ULogToFlightLog(ParseULog(ImuLog(false), "imu.ulg"), "imu.ulg");
+  EXPECT_EQ(fallback.num_rows(), 3u);
+  EXPECT_FALSE(fallback.HasColumn("ax"));
 }
 
 TEST(ULogFlightLog, MissingTopicsAreNamed) {
