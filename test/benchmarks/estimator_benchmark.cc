@@ -26,29 +26,40 @@ const FlightLog& Flight() {
   return log;
 }
 
-std::vector<std::pair<double, MovingHorizonEstimator::Measurement>> Samples() {
+// The flight's samples as the estimator's measurement vectors (for the
+// accelerometer model, with the specific force thrust / m along body z).
+template <class Estimator>
+std::vector<std::pair<double, typename Estimator::Measurement>> Samples() {
   const FlightLog& log = Flight();
   const char* columns[] = {"x", "y", "z", "vx", "vy", "vz", "thrust", "roll", "pitch", "yaw"};
-  std::vector<std::pair<double, MovingHorizonEstimator::Measurement>> samples;
+  constexpr int no = Estimator::kNo;
+  std::vector<std::pair<double, typename Estimator::Measurement>> samples;
   for (size_t r = 0; r < log.num_rows(); ++r) {
-    MovingHorizonEstimator::Measurement y;
-    for (int i = 0; i < 10; ++i) y[i] = log.Column(columns[i])[r];
+    typename Estimator::Measurement y = Estimator::Measurement::Zero();
+    for (int i = 0; i < 6; ++i) y[i] = log.Column(columns[i])[r];
+    for (int i = 0; i < 4; ++i) y[no + i] = log.Column(columns[6 + i])[r];
+    if (no > 6) y[8] = y[no] / 1.4;
     samples.push_back({log.Column("t")[r], y});
   }
   return samples;
 }
 
-// Times each update after the window has filled; reports percentiles.
+// Times each update after the window has filled; reports percentiles. With
+// `position_every` > 1, position and velocity are present on one sample in
+// that many (a multi-rate log).
 template <class Estimator>
-void RunUpdates(benchmark::State& state, const EstimatorOptions& options) {
-  const auto samples = Samples();
+void RunUpdates(benchmark::State& state, const EstimatorOptions& options,
+                int position_every = 1) {
+  const auto samples = Samples<Estimator>();
   const Eigen::VectorXd p = EstimatorParameters(1.4);
   std::vector<double> times;
   for (auto _ : state) {
     Estimator estimator(options, p);
     for (size_t k = 0; k < samples.size(); ++k) {
       const auto start = std::chrono::steady_clock::now();
-      const EstimatorSummary s = estimator.Update(samples[k].first, samples[k].second);
+      typename Estimator::MeasurementMask mask = Estimator::MeasurementMask::Constant(true);
+      mask.template head<6>().setConstant(k % position_every == 0);
+      const EstimatorSummary s = estimator.Update(samples[k].first, samples[k].second, mask);
       const double dt =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       benchmark::DoNotOptimize(s.state.data());
@@ -111,6 +122,20 @@ BENCHMARK(BM_MheForceModel)
     ->Arg(0)
     ->Arg(1)
     ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// The accelerometer model (12 states, 13 measurements): position and
+// velocity on every sample (1), or on one in 10 (10, as PX4 logs them).
+void BM_MheAccelerometer(benchmark::State& state) {
+  RunUpdates<BasicMovingHorizonEstimator<AccelerometerModel>>(
+      state, WithAccelerometer(Options(1, true, IntegratorKind::kGaussLegendre4)),
+      static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_MheAccelerometer)
+    ->ArgNames({"position_every"})
+    ->Arg(1)
+    ->Arg(10)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -50,16 +50,22 @@ namespace proxima {
 namespace {
 
 // Allocations over 100 updates after 100 to fill the window, on a hover
-// with a slow drift (the solver iterates; the force is estimated).
+// with a slow drift (the solver iterates; the force is estimated). With an
+// accelerometer, position and velocity are on one sample in 4 (multi-rate).
 template <class Estimator>
 long AllocationsPerHundredUpdates(Estimator& estimator) {
-  typename Estimator::Measurement y;
-  y << 0, 0, 1, 0, 0, 0, 13.2, 0, 0, 0;
+  constexpr int no = Estimator::kNo;
+  typename Estimator::Measurement y = Estimator::Measurement::Zero();
+  y[2] = 1.0;
+  y[no] = 13.2;
+  if (no > 6) y[8] = 13.2 / 1.4;
+  typename Estimator::MeasurementMask mask = Estimator::MeasurementMask::Constant(true);
   for (int k = 0; k < 100; ++k) estimator.Update(0.01 * k, y);
   const long before = g_allocations.load();
   for (int k = 100; k < 200; ++k) {
     y[0] = 1e-3 * k;
-    const EstimatorSummary s = estimator.Update(0.01 * k, y);
+    if (no > 6) mask.template head<6>().setConstant(k % 4 == 0);
+    const EstimatorSummary s = estimator.Update(0.01 * k, y, mask);
     EXPECT_NE(s.status, EstimatorStatus::kSolverFailure) << s.message;
   }
   return g_allocations.load() - before;
@@ -87,6 +93,11 @@ TEST(EstimatorAllocation, RealTimeUpdatesAllocateNothing) {
     BasicMovingHorizonEstimator<ForceRateModel> rate(WithForceModel(o, ForceModel::kForceRate),
                                                      EstimatorParameters(1.4));
     EXPECT_EQ(AllocationsPerHundredUpdates(rate), 0) << "force-rate MHE";
+    BasicMovingHorizonEstimator<AccelerometerModel> imu(WithAccelerometer(o),
+                                                        EstimatorParameters(1.4));
+    EXPECT_EQ(AllocationsPerHundredUpdates(imu), 0) << "accelerometer MHE";
+    BasicEkfObserver<AccelerometerModel> imu_ekf(WithAccelerometer(o), EstimatorParameters(1.4));
+    EXPECT_EQ(AllocationsPerHundredUpdates(imu_ekf), 0) << "accelerometer EKF";
     EkfForceObserver ekf(o, EstimatorParameters(1.4));
     EXPECT_EQ(AllocationsPerHundredUpdates(ekf), 0) << "EKF, covariance " << covariance;
   }
