@@ -52,6 +52,11 @@ def main():
     log = window(read_log(args.log)[1]) if args.log else None
     first = estimates[0]
     px4 = "fbx" in first
+    if px4 and first["t"]:
+        # PX4's clock counts from boot (or the epoch): time from the log's start.
+        start = first["t"][0]
+        for columns in estimates + ([log] if log else []):
+            columns["t"] = [t - start for t in columns["t"]]
     panels = 3 + (1 if log else 0) + (2 if px4 else 0) + (1 if "bx" in first else 0)
     fig, axes = plt.subplots(panels, 1, figsize=(10, 2.3 * panels), sharex=True)
     for i, axis in enumerate("xyz"):
@@ -120,7 +125,7 @@ def main():
         twin = ax.twinx()
         twin.plot(log["t"], log["z"], color="tab:blue", lw=1)
         twin.set_ylabel("z [m]", color="tab:blue")
-    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlabel("time since the log's first sample [s]" if px4 else "time [s]")
     fig.tight_layout()
     fig.savefig(args.output, dpi=110)
     print(f"  figure           {args.output}")

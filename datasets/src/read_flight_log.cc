@@ -39,8 +39,9 @@ FlightLogRead ReadULogWithNotes(const std::string& path, const ULogConversionOpt
   if (summary.rows_position_invalid > 0) {
     result.notes.push_back("warning: PX4 flagged the position estimate invalid in " +
                            std::to_string(summary.rows_position_invalid) + " of " +
-                           std::to_string(summary.rows) +
-                           " rows (columns xy_valid, z_valid, v_xy_valid, v_z_valid)");
+                           std::to_string(summary.position_rows) +
+                           " position samples (columns xy_valid, z_valid, v_xy_valid, "
+                           "v_z_valid)");
   }
   return result;
 }
