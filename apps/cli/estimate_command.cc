@@ -119,21 +119,24 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   std::optional<LogTuningResult> tuned;
   const bool any_model = args.force_model == "auto";
   if (!any_model) preset = WithForceModel(preset, ParseForceModel(args.force_model));
+  // The accelerometer: on, off, or (auto) where the log has it and the
+  // force model allows it.
   const bool use_accelerometer =
       args.accelerometer == "on" ||
       (args.accelerometer == "auto" && LogHasSpecificForce(log) &&
-       preset.force_model == ForceModel::kRandomWalk &&
-       (any_model || args.force_model == ForceModelName(ForceModel::kRandomWalk)));
-  if (args.accelerometer == "on" && !LogHasSpecificForce(log)) {
+       preset.force_model == ForceModel::kRandomWalk);
+  if (use_accelerometer && !LogHasSpecificForce(log)) {
     throw CLI::ValidationError("--accelerometer",
                                "on, but " + args.input.path + " has no ax, ay, az columns");
   }
-  if (use_accelerometer && !preset.accelerometer) {
-    if (preset.force_model != ForceModel::kRandomWalk) {
-      throw CLI::ValidationError("--accelerometer",
-                                 "the accelerometer model has a random-walk force, not " +
-                                     ForceModelName(preset.force_model));
-    }
+  if (use_accelerometer && preset.force_model != ForceModel::kRandomWalk) {
+    throw CLI::ValidationError("--accelerometer",
+                               "the accelerometer model has a random-walk force, not " +
+                                   ForceModelName(preset.force_model));
+  }
+  if (!use_accelerometer) {
+    preset = WithoutAccelerometer(preset);
+  } else if (!preset.accelerometer) {
     preset = WithAccelerometer(preset);
   }
   o.estimator_options = preset;
@@ -159,7 +162,7 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
                 AccelerometerNoiseOf(o.estimator_options).specific_force,
                 measured >= kMinSpecificForceNoise ? "from the log"
                 : measured > 0.0 ? Format("the floor; the log's differences read %.3g", measured).c_str()
-                                 : "preset",
+                                 : "not tuned",
                 AccelerometerNoiseOf(o.estimator_options).bias_walk);
   } else if (LogHasSpecificForce(log)) {
     std::printf("  accelerometer    in the log, not used (--accelerometer %s, force model %s)\n",

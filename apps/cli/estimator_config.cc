@@ -37,6 +37,13 @@ class Reader {
     }
     return v;
   }
+  bool Boolean(const YAML::Node& node, const std::string& key) const {
+    bool v = false;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, v)) {
+      Fail(node, "'" + key + "' must be true or false");
+    }
+    return v;
+  }
   std::string Text(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) Fail(node, "'" + key + "' must be a word");
     return node.as<std::string>();
@@ -70,13 +77,28 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
   const Reader read(path);
   // The force model first: it sets the size of the state vectors.
   if (const YAML::Node model = root["force_model"]) {
-    *o = WithForceModel(*o, read.Choice(model, "force_model", ParseForceModel));
+    try {
+      *o = WithForceModel(*o, read.Choice(model, "force_model", ParseForceModel));
+    } catch (const std::invalid_argument& e) {
+      read.Fail(model, e.what());
+    }
+  }
+  // Then the accelerometer: it adds a channel and the bias states.
+  if (const YAML::Node accelerometer = root["accelerometer"]) {
+    try {
+      *o = read.Boolean(accelerometer, "accelerometer")
+               ? (o->accelerometer ? *o : WithAccelerometer(*o))
+               : WithoutAccelerometer(*o);
+    } catch (const std::invalid_argument& e) {
+      read.Fail(accelerometer, e.what());
+    }
   }
   const int nx = EstimatorStateCount(*o);
-  constexpr int ny = 10;
+  const int ny = EstimatorMeasurementCount(*o);
   using Setter = std::function<void(const YAML::Node&, const std::string&)>;
   const std::map<std::string, Setter> setters = {
-      {"force_model", [](auto&, auto&) {}},  // read above
+      {"force_model", [](auto&, auto&) {}},    // read above
+      {"accelerometer", [](auto&, auto&) {}},  // read above
       {"force_time_constant",
        [&](auto& n, auto& k) { o->force_time_constant = read.Number(n, k); }},
       {"window", [&](auto& n, auto& k) { o->window = read.Integer(n, k); }},
@@ -142,6 +164,7 @@ void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& o,
   for (const auto& [key, value] : flat) out << key << ": " << value << "\n";
   out << "estimator:\n"
       << "  force_model: " << ForceModelName(o.force_model) << "\n"
+      << "  accelerometer: " << (o.accelerometer ? "true" : "false") << "\n"
       << "  force_time_constant: " << number(o.force_time_constant) << "\n"
       << "  window: " << o.window << "\n"
       << "  dt: " << number(o.dt) << "\n"

@@ -546,6 +546,29 @@ TEST(CliULog, RealLogsRunEndToEndWithTheAccelerometer) {
   }
 }
 
+// The tuned config of a PX4 log keeps the accelerometer and reads back.
+TEST(CliULog, TheTunedConfigKeepsTheAccelerometer) {
+  const std::string config = TempPath("imu.yaml");
+  CommandResult run = Proxima("estimate " + RealULog("sample_px4_events.ulg") +
+                              " --mass 1.5 --tune-only -o " + config);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(ReadFile(config).find("accelerometer: true"), std::string::npos);
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --config " +
+                config + " -o " + TempPath("e.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("accelerometer    ax, ay, az with a bias state: white noise 0.1 "
+                            "m/s^2 (not tuned)"),
+            std::string::npos)
+      << run.output;
+  WriteFile(config, "estimator:\n  accelerometer: maybe\n");
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --config " +
+                config + " -o " + TempPath("e.csv"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("imu.yaml:2:18: 'accelerometer' must be true or false"),
+            std::string::npos)
+      << run.output;
+}
+
 // A throttle with nothing to scale it (no hover throttle, no thrust model):
 // the message says the log cannot yield thrust, not to give the mass again.
 TEST(CliULog, ALogWithoutAHoverThrottleSaysItCannotYieldThrust) {
