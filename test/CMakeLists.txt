@@ -73,6 +73,7 @@ proxima_add_test(offline_test
     offline/accelerometer_estimation_test.cc
     offline/log_estimation_test.cc
     offline/log_preparation_test.cc
+    offline/plausibility_test.cc
   DEPENDS proxima::offline proxima::closed_loop)
 target_compile_definitions(offline_test PRIVATE
   PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

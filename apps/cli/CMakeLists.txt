@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 # The command's pieces as a library, so the tests can link them too.
 add_library(proxima_cli_commands STATIC
   calibrate_command.cc
+  commands.cc
   estimate_command.cc
   estimator_config.cc
   experiment_command.cc

@@ -40,6 +40,7 @@ struct EstimateArguments {
   std::string tune = "auto";
   std::string force_model = "auto";
   std::string accelerometer = "auto";
+  PlausibilityLimits limits;
   bool tune_only = false;
   bool quiet = false;
 };
@@ -114,6 +115,7 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   o.estimator = ParseEstimatorKind(args.estimator);
   o.mode = ParseEstimationMode(args.mode);
   o.rate = args.rate;
+  o.limits = args.limits;
   o.linear_drag = loaded.vehicle.linear_drag;
   o.mass = *loaded.mass;
   std::optional<LogTuningResult> tuned;
@@ -147,6 +149,7 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
     t.mass = o.mass;
     t.linear_drag = o.linear_drag;
     t.rate = o.rate;
+    t.limits = o.limits;
     tuned = TuneEstimator(log, t);
     o.estimator_options = tuned->options;
   }
@@ -198,6 +201,9 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
               s.rates.velocity);
   if (s.accelerometer) std::printf(", accelerometer %.1f Hz", s.rates.specific_force);
   std::printf(", inputs %.1f Hz\n", s.rates.samples);
+  for (const SkippedSamples& skipped : s.skipped) {
+    std::printf("  skipped          %s\n", DescribeSkipped(skipped).c_str());
+  }
   if (s.thrust_unreliable > 0) {
     std::printf("  thrust           %d samples with a saturated throttle (>= %.2f): their thrust "
                 "is left to the model, not made a force (column thrust_reliable)\n",
@@ -265,6 +271,28 @@ Command AddEstimateCommand(CLI::App* app) {
                   "Use the log's ax, ay, az (body specific force) with a bias state: auto "
                   "(when the log has them and the force model is random-walk), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  sub->add_option("--max-position", args->limits.position,
+                  "Plausible |x|, |y|, |z|: beyond it a sample's position is skipped [m]")
+      ->check(kPositive)
+      ->capture_default_str();
+  sub->add_option("--max-velocity", args->limits.velocity,
+                  "Plausible velocity component: beyond it a sample's velocity is skipped [m/s]")
+      ->check(kPositive)
+      ->capture_default_str();
+  sub->add_option("--max-thrust", args->limits.thrust_in_weights,
+                  "Plausible thrust in vehicle weights: beyond it (or < 0) the thrust is left "
+                  "to the model [-]")
+      ->check(kPositive)
+      ->capture_default_str();
+  sub->add_option("--max-angle", args->limits.angle,
+                  "Plausible |roll|, |pitch|, |yaw|: beyond it the sample is dropped [rad]")
+      ->check(kPositive)
+      ->capture_default_str();
+  sub->add_option("--max-specific-force", args->limits.specific_force,
+                  "Plausible accelerometer component: beyond it the sample's specific force is "
+                  "skipped [m/s^2]")
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_flag("--tune-only", args->tune_only,
                 "Only tune, and write the tuned estimator config to -o (YAML)");

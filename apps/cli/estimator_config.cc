@@ -119,6 +119,7 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
       {"max_gap", [&](auto& n, auto& k) { o->max_gap = read.Number(n, k); }},
   };
   for (const auto& entry : root) {
+    if (!entry.first.IsScalar()) read.Fail(entry.first, "an estimator key must be a word");
     const std::string key = entry.first.as<std::string>();
     const auto it = setters.find(key);
     if (it == setters.end()) read.Fail(entry.first, "unknown estimator key '" + key + "'");
@@ -129,11 +130,16 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
 }
 
 void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options) {
+  std::ifstream input(path);
+  if (!input) throw InputError(path, 0, 0, "cannot open the estimator config");
+  ParseEstimatorConfig(input, path, options);
+}
+
+void ParseEstimatorConfig(std::istream& input, const std::string& path,
+                          EstimatorOptions* options) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, 0, 0, "cannot open the estimator config");
+    root = YAML::Load(input);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
   }

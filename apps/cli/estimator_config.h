@@ -1,6 +1,7 @@
 #ifndef PROXIMA_APPS_CLI_ESTIMATOR_CONFIG_H_
 #define PROXIMA_APPS_CLI_ESTIMATOR_CONFIG_H_
 
+#include <istream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,9 @@ void ApplyEstimatorConfig(const YAML::Node& map, const std::string& path,
 /// not read). Throws InputError naming the file, line and column when
 /// the file has no such section or a key is bad.
 void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options);
+/// The same from a stream; `source` names it in errors.
+void ParseEstimatorConfig(std::istream& input, const std::string& source,
+                          EstimatorOptions* options);
 
 /// Writes a config file that `--config` reads back: `comments` as # lines,
 /// the flat `options` (e.g. tune: none), then every key of ApplyEstimatorConfig

@@ -26,12 +26,12 @@ PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {
   try {
     return PrepareFlightLog(args.path, source, need_thrust);
   } catch (const UnknownThrustError& e) {
-    const bool mass_known = args.mass > 0.0 || !args.vehicle_file.empty();
     throw InputError(e.file(), e.line(), e.column(),
-                     e.rule() + (mass_known ? " (--vehicle FILE.yaml with a thrust model, e.g. the "
-                                              "output of proxima calibrate)"
-                                            : " (--vehicle FILE.yaml with a thrust model, e.g. "
-                                              "the output of proxima calibrate; --mass KG)"));
+                     e.rule() + (e.mass_would_help()
+                                     ? " (--vehicle FILE.yaml with a thrust model, e.g. the "
+                                       "output of proxima calibrate; --mass KG)"
+                                     : " (--vehicle FILE.yaml with a thrust model, e.g. the "
+                                       "output of proxima calibrate)"));
   }
 }
 

@@ -9,25 +9,14 @@
 #include "exit_code.h"
 #include "proxima/datasets/input_error.h"
 #include "proxima/datasets/csv_log.h"
-#include "calibrate_command.h"
-#include "estimate_command.h"
-#include "experiment_command.h"
-#include "log_commands.h"
+#include "commands.h"
 #include "proxima/datasets/ulog.h"
-#include "simulate_command.h"
 
 int main(int argc, char** argv) {
   using namespace proxima::cli;
   CLI::App app{
       "proxima: force estimation and NMPC for multirotors close to surfaces"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "proxima 0.1.0");
-  const std::vector<Command> commands = {AddSimulateCommand(&app),
-                                         AddEstimateCommand(&app),
-                                         AddExperimentCommand(&app),
-                                         AddInfoCommand(&app),
-                                         AddConvertCommand(&app),
-                                         AddCalibrateCommand(&app)};
+  const std::vector<Command> commands = AddCommands(&app);
   auto fail = [](int code, const char* what) {
     std::fprintf(stderr, "proxima: error: %s\n", what);
     if (code == kExitUsage) std::fprintf(stderr, "Run with --help for usage.\n");

@@ -49,9 +49,14 @@ VehicleParameters ReadVehicleFile(const std::string& path,
                                   VehicleParameters defaults) {
   std::ifstream file(path);
   if (!file) throw InputError(path, 0, 0, "cannot open vehicle file");
+  return ParseVehicleYaml(file, path, defaults);
+}
+
+VehicleParameters ParseVehicleYaml(std::istream& input, const std::string& path,
+                                   VehicleParameters defaults) {
   YAML::Node root;
   try {
-    root = YAML::Load(file);
+    root = YAML::Load(input);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
   }
@@ -62,8 +67,11 @@ VehicleParameters ReadVehicleFile(const std::string& path,
   const std::vector<std::pair<std::string, double*>> list = VehicleScalars(&v);
   const std::map<std::string, double*> scalars(list.begin(), list.end());
   for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
     const YAML::Mark mark = entry.first.Mark();
+    if (!entry.first.IsScalar()) {
+      throw InputError(path, mark.line + 1, mark.column + 1, "a vehicle key must be a word");
+    }
+    const std::string key = entry.first.as<std::string>();
     if (const auto it = scalars.find(key); it != scalars.end()) {
       *it->second = ReadNumber(path, entry.second, key);
     } else if (key == "inertia") {

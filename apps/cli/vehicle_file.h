@@ -1,6 +1,7 @@
 #ifndef PROXIMA_APPS_CLI_VEHICLE_FILE_H_
 #define PROXIMA_APPS_CLI_VEHICLE_FILE_H_
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ namespace proxima::cli {
 /// value that breaks VehicleParameters::IsValid.
 VehicleParameters ReadVehicleFile(const std::string& path,
                                   VehicleParameters defaults = {});
+/// The same from a stream; `source` names it in errors.
+VehicleParameters ParseVehicleYaml(std::istream& input, const std::string& source,
+                                   VehicleParameters defaults = {});
 
 /// Writes every key ReadVehicleFile() reads, after `comments` as # lines.
 /// Throws std::runtime_error naming the path if it cannot be written.

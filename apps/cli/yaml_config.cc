@@ -44,6 +44,11 @@ void ApplyYamlConfig(CLI::App* app, const std::string& path,
   if (path.empty()) return;
   std::ifstream input(path);
   if (!input) throw CLI::ConfigError(path + ":0:0: cannot open config file");
+  ApplyYamlConfig(app, input, path, sections);
+}
+
+void ApplyYamlConfig(CLI::App* app, std::istream& input, const std::string& path,
+                     const std::map<std::string, ConfigSection>& sections) {
   YAML::Node root;
   try {
     root = YAML::Load(input);
@@ -56,8 +61,9 @@ void ApplyYamlConfig(CLI::App* app, const std::string& path,
                            "a config file must be a map of option: value");
   }
   for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
     const std::string where = Where(path, entry.first.Mark());
+    if (!entry.first.IsScalar()) throw CLI::ConfigError(where + "an option name must be a word");
+    const std::string key = entry.first.as<std::string>();
     if (const auto section = sections.find(key); section != sections.end()) {
       if (!entry.second.IsMap()) {
         throw CLI::ConfigError(where + "'" + key + "' must be a map");

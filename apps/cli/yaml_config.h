@@ -2,6 +2,7 @@
 #define PROXIMA_APPS_CLI_YAML_CONFIG_H_
 
 #include <functional>
+#include <istream>
 #include <map>
 #include <string>
 
@@ -23,6 +24,9 @@ using ConfigSection = std::function<void(const YAML::Node&, const std::string&)>
 /// map, a bad value or a YAML syntax error throws CLI::ConfigError reading
 /// "file:line:column: rule".
 void ApplyYamlConfig(CLI::App* app, const std::string& path,
+                     const std::map<std::string, ConfigSection>& sections = {});
+/// The same from a stream; `source` names it in errors.
+void ApplyYamlConfig(CLI::App* app, std::istream& input, const std::string& source,
                      const std::map<std::string, ConfigSection>& sections = {});
 
 }  // namespace proxima::cli

@@ -3,5 +3,6 @@ proxima_add_library(offline
     src/log_estimation.cc
     src/log_preparation.cc
     src/log_samples.cc
+    src/plausibility.cc
     src/log_tuning.cc
   DEPENDS proxima::estimation proxima::datasets)

@@ -1,5 +1,7 @@
 #include "proxima/estimation/internal/moving_horizon_estimator_impl.h"
 
+#include <glog/logging.h>
+
 namespace proxima {
 
 template class BasicMovingHorizonEstimator<TranslationalModel>;
@@ -7,6 +9,11 @@ template class BasicMovingHorizonEstimator<TranslationalModel>;
 namespace internal {
 
 void ConfigureEstimatorSolver(int max_iterations, ceres::Solver::Options* options) {
+  options->logging_type = ceres::SILENT;
+  // Ceres logs through glog, which a program that never set it up
+  // (InitGoogleLogging) prints to stderr: solver internals are reported in
+  // the summaries instead. A program that set glog up keeps its own levels.
+  if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_FATAL;
   // The window's normal equations are block banded: sparse Cholesky. On
   // this problem CXSparse's simplicial factorisation beats CHOLMOD's
   // supernodal one (the estimator benchmark measures both).

@@ -180,8 +180,8 @@ TEST(CliEstimate, ThrottleOnlyLogsNeedAThrustModel) {
                  "0,0,0,1,0,0,0,0,0,0,0.5\n0.01,0,0,1,0,0,0,0,0,0,0.5\n");
   CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv"));
   EXPECT_EQ(run.exit_code, 3);
-  EXPECT_NE(run.output.find("no 'thrust' column: give a thrust model"), std::string::npos)
-      << run.output;
+  // The log's mass is known, but nothing scales its throttle.
+  EXPECT_NE(run.output.find("cannot yield thrust in newtons"), std::string::npos) << run.output;
   const std::string vehicle = TempPath("vehicle.yaml");
   WriteFile(vehicle, "mass: 1.4\nthrottle_max_thrust: 35.0\nthrottle_curve: 0.38\n");
   run = Proxima("estimate " + log + " --vehicle " + vehicle + " -o " + TempPath("e.csv"));

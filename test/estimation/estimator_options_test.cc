@@ -67,7 +67,7 @@ TEST(EstimatorOptions, DefaultPresetsScaleWithTheVehicle) {
   EXPECT_THROW(DefaultEstimatorOptions(0.0), std::invalid_argument);
 }
 
-TEST(MovingHorizonEstimator, RejectsNonFiniteSamplesAndResetsOnTimeGoingBack) {
+TEST(MovingHorizonEstimator, SkipsNonFiniteEntriesAndResetsOnTimeGoingBack) {
   MovingHorizonEstimator mhe(DefaultEstimatorOptions(), EstimatorParameters(1.4));
   MovingHorizonEstimator::Measurement y = MovingHorizonEstimator::Measurement::Zero();
   y[6] = 13.7;
@@ -76,8 +76,13 @@ TEST(MovingHorizonEstimator, RejectsNonFiniteSamplesAndResetsOnTimeGoingBack) {
   const EstimatorSummary back = mhe.Update(0.005, y);
   EXPECT_EQ(back.status, EstimatorStatus::kReset);
   EXPECT_NE(back.message.str().find("time did not increase"), std::string::npos);
+  // A NaN entry is left out and reported; a NaN time cannot be placed.
   y[0] = std::nan("");
-  EXPECT_THROW(mhe.Update(0.02, y), std::invalid_argument);
+  const EstimatorSummary skipped = mhe.Update(0.02, y);
+  EXPECT_EQ(skipped.skipped_entries, 1u);
+  EXPECT_NE(skipped.status, EstimatorStatus::kSolverFailure);
+  EXPECT_TRUE(skipped.state.allFinite());
+  EXPECT_THROW(mhe.Update(std::nan(""), y), std::invalid_argument);
 }
 
 }  // namespace

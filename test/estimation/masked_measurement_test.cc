@@ -112,5 +112,39 @@ TEST(MaskedMeasurement, TheAccelerometerSharpensTheForceBetweenPositionSamples) 
   for (int i = 6; i < 9; ++i) EXPECT_LT(a.covariance(i, i), 0.5 * b.covariance(i, i));
 }
 
+// An entry that overflows once weighted (1e308 m) is left out and reported;
+// the estimate is the one with that entry absent.
+template <template <class> class Estimator>
+void ExpectAnOverflowingEntryIsLeftOut() {
+  using Paper = Estimator<TranslationalModel>;
+  const EstimatorOptions options = DefaultEstimatorOptions(kMass);
+  Paper overflowing(options, EstimatorParameters(kMass));
+  Paper masked(options, EstimatorParameters(kMass));
+  int k = 0;
+  for (const Sample& s : Samples(150)) {
+    Eigen::Matrix<double, 10, 1> y = Plain(s.y);
+    typename Paper::MeasurementMask mask = Paper::MeasurementMask::Constant(true);
+    const bool bad = k++ == 100;
+    if (bad) {
+      y[2] = 1e308;
+      mask[2] = false;
+    }
+    const EstimatorSummary a = overflowing.Update(s.t, y);
+    const EstimatorSummary b = masked.Update(s.t, y, mask);
+    EXPECT_EQ(a.skipped_entries, bad ? 1u << 2 : 0u);
+    EXPECT_EQ(b.skipped_entries, 0u);
+    ASSERT_NE(a.status, EstimatorStatus::kSolverFailure) << a.message;
+    for (int i = 0; i < 9; ++i) ASSERT_EQ(a.state[i], b.state[i]) << i << " at " << s.t;
+  }
+}
+
+TEST(MaskedMeasurement, AnOverflowingEntryIsLeftOutOfTheMhe) {
+  ExpectAnOverflowingEntryIsLeftOut<BasicMovingHorizonEstimator>();
+}
+
+TEST(MaskedMeasurement, AnOverflowingEntryIsLeftOutOfTheEkf) {
+  ExpectAnOverflowingEntryIsLeftOut<BasicEkfObserver>();
+}
+
 }  // namespace
 }  // namespace proxima

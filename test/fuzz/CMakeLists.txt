@@ -1,7 +1,10 @@
-# libFuzzer targets for the log readers. Each is also a short ctest run on a
-# corpus seeded from the real PX4 files (their first 64 kB: the definitions
-# and the first data) and the CSV test logs; run them longer by hand, e.g.
-#   build-asan/test/fuzz/ulog_fuzzer -max_total_time=300 CORPUS_DIR
+# libFuzzer targets for every input: the log readers, the YAML files (vehicle,
+# estimator config, command configs) and the command-line parser. Each is
+# also a short ctest run on a corpus seeded from the real PX4 files (their
+# first 64 kB: the definitions and the first data), the CSV test logs and
+# seed configs and command lines; run them longer by hand (./bench.sh --fuzz
+# runs each for five minutes), e.g.
+#   build-sanitize/test/fuzz/ulog_fuzzer -max_total_time=300 CORPUS_DIR
 # Coverage instrumentation only where the fuzzers look (it slows everything).
 target_compile_options(proxima_datasets PRIVATE -fsanitize=fuzzer-no-link)
 foreach(reader ulog csv)
@@ -9,13 +12,25 @@ foreach(reader ulog csv)
   target_link_libraries(${reader}_fuzzer PRIVATE proxima::datasets)
   target_link_options(${reader}_fuzzer PRIVATE -fsanitize=fuzzer)
 endforeach()
+if(PROXIMA_BUILD_APPS)
+  target_compile_options(proxima_cli_commands PRIVATE -fsanitize=fuzzer-no-link)
+  foreach(input config cli)
+    add_executable(${input}_fuzzer ${input}_fuzzer.cc)
+    target_link_libraries(${input}_fuzzer PRIVATE proxima_cli_commands)
+    target_link_options(${input}_fuzzer PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz.seed_corpus
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/seed_corpus.sh ${PROJECT_SOURCE_DIR}/test/data ${corpus})
 set_tests_properties(fuzz.seed_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
-foreach(reader ulog csv)
-  add_test(NAME fuzz.${reader}_smoke
-    COMMAND ${reader}_fuzzer -runs=3000 -max_len=65536 -rss_limit_mb=2048 ${corpus}/${reader})
-  set_tests_properties(fuzz.${reader}_smoke PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
+set(fuzzed ulog csv)
+if(PROXIMA_BUILD_APPS)
+  list(APPEND fuzzed config cli)
+endif()
+foreach(input ${fuzzed})
+  add_test(NAME fuzz.${input}_smoke
+    COMMAND ${input}_fuzzer -runs=3000 -max_len=65536 -rss_limit_mb=2048 ${corpus}/${input})
+  set_tests_properties(fuzz.${input}_smoke PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
 endforeach()

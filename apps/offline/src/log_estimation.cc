@@ -105,6 +105,7 @@ bool LogEstimationOptions::IsValid(std::string* error) const {
     *error = "smoothing needs the MHE (--estimator mhe)";
     return false;
   }
+  if (!limits.IsValid(error)) return false;
   if (smoothing_window < 8) {
     *error = "smoothing window must be >= 8 nodes";
     return false;
@@ -124,7 +125,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
     throw std::invalid_argument(
         "the accelerometer model needs the log's ax, ay, az columns (body specific force)");
   }
-  const internal::LogSamples samples(log, options.rate);
+  const internal::LogSamples samples(log, options.rate, options.limits, options.mass);
   const std::vector<double>& t = log.Column("t");
   bool has_truth = true;
   for (const char* c : kTruthColumns) has_truth = has_truth && log.HasColumn(c);
@@ -149,6 +150,8 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
       options.progress(static_cast<double>(done) / rows.size());
     }
   };
+  SkippedSamples non_finite{"a measurement entry not finite once weighted (it would overflow)",
+                            "entry left out", {}};
   auto count = [&](const EstimatorSummary& e) {
     s.resets += e.status == EstimatorStatus::kReset;
     s.solver_failures += e.status == EstimatorStatus::kSolverFailure;
@@ -165,6 +168,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
       const FlightSample sample = samples.At(r);
       const EstimatorSummary e = estimator->Update(t[r], sample);
       count(e);
+      if (e.skipped_entries) non_finite.rows.push_back(r + 1);
       double f[3];
       truth(r, f);
       table.Add(t[r], e.state, e.input.head<4>(), e.covariance, e.status, e.on_bound, sample, r,
@@ -184,11 +188,15 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
       Estimator mhe(estimator_options, parameters, model);
       typename Estimator::Measurement y;
       typename Estimator::MeasurementMask mask;
+      const typename Estimator::Measurement sqrt_weight =
+          estimator_options.measurement_weight.cwiseSqrt();
       size_t emitted = 0;  // rows[emitted] is the next sample to write
       size_t since_solve = 0;
       for (size_t i = 0; i < rows.size(); ++i) {
         const size_t r = rows[i];
         ToEstimatorMeasurement<Estimator>(samples.At(r), &y, &mask);
+        // What the estimator would leave out, counted here (Push has no summary).
+        if (MaskNonFiniteEntries(sqrt_weight, y, &mask)) non_finite.rows.push_back(r + 1);
         mhe.Push(t[r], y, mask);
         ++since_solve;
         const bool last = i + 1 == rows.size();
@@ -225,6 +233,8 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
   s.multi_rate = samples.multi_rate();
   s.accelerometer = options.estimator_options.accelerometer;
   for (size_t r : rows) s.thrust_unreliable += !samples.At(r).thrust_reliable;
+  s.skipped = samples.skipped();
+  if (!non_finite.rows.empty()) s.skipped.push_back(std::move(non_finite));
   s.solve_time = ComputePercentiles(std::move(solve_times));
   s.has_truth = has_truth;
   if (has_truth) {

@@ -73,19 +73,21 @@ PreparedLog PrepareFlightLog(const std::string& path, const VehicleSource& sourc
       AddThrust(*model, &prepared.log);
       prepared.notes.push_back(note);
     } else if (need_thrust && !prepared.mass) {
-      throw UnknownThrustError(path, 0, 0,
+      throw UnknownThrustError(path,
                                "log has 'throttle' but no 'thrust' column: give a thrust model "
                                "(the vehicle's throttle_max_thrust and throttle_curve, e.g. "
                                "from calibration) or, for a PX4 log with a hover throttle, the "
-                               "mass");
+                               "mass",
+                               prepared.log.MetadataNumber(kHoverThrottleMetadataKey).has_value());
     } else if (need_thrust) {
       throw UnknownThrustError(
-          path, 0, 0,
+          path,
           "the log cannot yield thrust in newtons: it has a throttle but no hover throttle to "
           "scale it (no hover_thrust_estimate, no MPC_THR_HOVER, and too little flight above "
           "idle to estimate it; a fixed-wing log has none of them), so the mass alone does not "
           "help: give a thrust model (the vehicle's throttle_max_thrust and throttle_curve, e.g. "
-          "from calibration)");
+          "from calibration)",
+          false);
     }
   }
   return prepared;

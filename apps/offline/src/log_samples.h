@@ -7,20 +7,22 @@
 #include "proxima/datasets/flight_log.h"
 #include "proxima/estimation/force_estimator.h"
 #include "proxima/offline/log_estimation.h"
+#include "proxima/offline/plausibility.h"
 
 namespace proxima::internal {
 
 /// The rows of a v1.1 log an estimator running at `rate` sees, as samples:
 /// position, velocity and the specific force (ax, ay, az) where their cells
-/// are present, the inputs on every row, the thrust unreliable where the
-/// throttle is saturated (>= kSaturatedThrottle).
+/// are present and plausible, the inputs on every row, the thrust unreliable
+/// where the throttle is saturated (>= kSaturatedThrottle) or the thrust
+/// implausible; rows with an implausible attitude are left out.
 class LogSamples {
  public:
   /// Rows: the first at or after each tick of a grid at `rate` (every row
   /// for 0), and every row with a fresh position or velocity (multi-rate
-  /// logs keep all of those). Throws LogFormatError if an input column is
-  /// missing or empty on a row.
-  LogSamples(const FlightLog& log, double rate);
+  /// logs keep all of those). `mass` scales the thrust limit. Throws
+  /// std::invalid_argument if an input is missing on a row.
+  LogSamples(const FlightLog& log, double rate, const PlausibilityLimits& limits, double mass);
 
   const std::vector<std::size_t>& rows() const { return rows_; }
   FlightSample At(std::size_t row) const;
@@ -29,8 +31,20 @@ class LogSamples {
   /// How often each channel is fresh in the kept rows.
   ChannelRates rates() const;
   bool has_specific_force() const { return specific_force_[0] != nullptr; }
+  /// What the limits left out, a kind each (only kinds that occurred).
+  std::vector<SkippedSamples> skipped() const;
 
  private:
+  // Per log row: which limits it breaks (bits of the Implausible enum).
+  enum Implausible : unsigned char {
+    kPosition = 1,
+    kVelocity = 2,
+    kSpecificForce = 4,
+    kThrust = 8,
+    kAngle = 16,
+  };
+  unsigned char Check(std::size_t row) const;
+
   bool Fresh(const std::vector<double>* const* channel, std::size_t row) const;
 
   const std::vector<double>* time_;
@@ -39,7 +53,10 @@ class LogSamples {
   const std::vector<double>* specific_force_[3] = {nullptr, nullptr, nullptr};
   const std::vector<double>* inputs_[4];  // thrust, roll, pitch, yaw
   const std::vector<double>* throttle_ = nullptr;
+  PlausibilityLimits limits_;
+  double max_thrust_;
   bool multi_rate_ = false;
+  std::vector<unsigned char> implausible_;  // per log row
   std::vector<std::size_t> rows_;
 };
 

@@ -28,7 +28,8 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   }
   const EstimatorOptions plain = WithoutAccelerometer(options.base);
   if (options.base.accelerometer) tuning.force_models = {ForceModel::kRandomWalk};
-  const internal::LogSamples samples(log, options.rate);
+  if (!options.limits.IsValid(&error)) throw std::invalid_argument(error);
+  const internal::LogSamples samples(log, options.rate, options.limits, options.mass);
   const std::vector<double>& t = log.Column("t");
   std::vector<double> times;
   std::vector<TuningMeasurement> measurements;
@@ -36,9 +37,10 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   measurements.reserve(samples.rows().size());
   for (const std::size_t r : samples.rows()) {
     const FlightSample s = samples.At(r);
-    if (!s.has_position || !s.has_velocity) continue;
+    if (!s.has_position || !s.has_velocity || !s.thrust_reliable) continue;
     TuningMeasurement y;
     y << s.position, s.velocity, s.thrust, s.attitude;
+    if (!std::isfinite(y.squaredNorm())) continue;  // would overflow: the estimator skips it too
     times.push_back(t[r]);
     measurements.push_back(y);
   }

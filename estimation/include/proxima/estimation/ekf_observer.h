@@ -10,6 +10,7 @@
 
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/estimator_summary.h"
+#include "proxima/estimation/internal/residuals.h"
 #include "proxima/models/integrators.h"
 #include "proxima/models/accelerometer_model.h"
 #include "proxima/models/model_outputs.h"
@@ -25,7 +26,8 @@ namespace proxima {
 /// prediction; their noise (variance 1 / input weight) enters the process
 /// noise through the input Jacobian, which makes the filter the exact
 /// marginal of the MHE's problem for a linear model. A measured state with
-/// zero weight, or absent from a sample (the mask), is treated as unmeasured;
+/// zero weight, or absent from a sample (the mask), is treated as unmeasured
+/// (and one that is not finite once weighted is left out, and reported);
 /// an absent input is held from the previous sample with a million times its
 /// variance (left to the force and the model, as the MHE leaves it free);
 /// outputs are linearised at the prediction (exact for outputs linear in x,
@@ -62,13 +64,15 @@ class BasicEkfObserver {
   /// Predicts to `time` with the previous sample's inputs, then corrects with
   /// the present outputs of y.
   EstimatorSummary Update(double time, const Measurement& y,
-                          const MeasurementMask& mask = MeasurementMask::Constant(true)) {
+                          const MeasurementMask& given_mask = MeasurementMask::Constant(true)) {
     const auto start = std::chrono::steady_clock::now();
-    if (!mask.select(y, Measurement::Zero()).allFinite() || !std::isfinite(time)) {
-      throw std::invalid_argument("EKF sample at t = " + std::to_string(time) +
-                                  " is not finite");
+    if (!std::isfinite(time)) {
+      throw std::invalid_argument("EKF sample time " + std::to_string(time) + " is not finite");
     }
+    MeasurementMask mask = given_mask;
     EstimatorSummary summary;
+    summary.skipped_entries = MaskNonFiniteEntries(
+        Measurement(options_.measurement_weight.cwiseSqrt()), y, &mask);
     summary.status = EstimatorStatus::kConverged;
     const double dt = time - time_;
     if (!initialized_ || !(dt > 0.0) || dt > options_.max_gap) {
@@ -180,7 +184,8 @@ class BasicEkfObserver {
   Eigen::VectorXd parameters_;
   DiscreteDynamics<Model> dynamics_;
   Eigen::Matrix<double, kNx, 1> x_ = Eigen::Matrix<double, kNx, 1>::Zero();
-  static constexpr double kAbsentInputVarianceFactor = 1e6;
+  static constexpr double kAbsentInputVarianceFactor =
+      1.0 / (kAbsentInputSqrtWeight * kAbsentInputSqrtWeight);
   Eigen::Matrix<double, kNu, 1> input_ = Eigen::Matrix<double, kNu, 1>::Zero();
   Eigen::Array<bool, kNu, 1> input_present_ = Eigen::Array<bool, kNu, 1>::Constant(true);
   StateMatrix covariance_ = StateMatrix::Identity();

@@ -2,6 +2,7 @@
 #define PROXIMA_ESTIMATION_ESTIMATOR_SUMMARY_H_
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <ostream>
 #include <string>
@@ -20,6 +21,22 @@ enum class EstimatorStatus {
 
 /// "converged", "iteration_limit", "reset" or "solver_failure".
 std::string EstimatorStatusName(EstimatorStatus status);
+
+/// Leaves out (clears in `mask`) the present entries of y whose weighted
+/// value sqrt_weight_i * y_i is not finite: NaN, infinite, or so large that
+/// its residual would overflow. Returns them as a bitmask (bit i: entry i).
+template <class Vector, class Mask>
+unsigned MaskNonFiniteEntries(const Vector& sqrt_weight, const Vector& y, Mask* mask) {
+  static_assert(Vector::RowsAtCompileTime <= 32, "a bitmask of 32 entries");
+  unsigned skipped = 0;
+  for (int i = 0; i < y.size(); ++i) {
+    if ((*mask)[i] && !std::isfinite(sqrt_weight[i] * y[i])) {
+      (*mask)[i] = false;
+      skipped |= 1u << i;
+    }
+  }
+  return skipped;
+}
 
 /// The most states and inputs an estimator's model has (the force-rate
 /// model's 12 states): a summary holds its vectors in place.
@@ -72,6 +89,11 @@ struct EstimatorSummary {
   /// Per state: -1 on its lower bound, +1 on its upper bound, 0 inside.
   EstimatorBoundFlags active_bounds;
   bool on_bound = false;  ///< any state of the newest node on a bound
+  /// Entries of the newest sample left out because they were not finite
+  /// once weighted (e.g. 1e308 overflowing): a bitmask over the measurement
+  /// vector (bit i: entry i), 0 when the sample was used whole. The rest of
+  /// the sample is used; a sample left out whole leaves the node to the model.
+  unsigned skipped_entries = 0;
   int iterations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;

@@ -76,8 +76,11 @@ class BasicMovingHorizonEstimator {
                               Model model = Model());
 
   /// Adds the sample y (at `time` [s]) and re-estimates the window. An
-  /// absent input is held from the previous node as the first guess and left
-  /// to the model; the first sample after a (re)start should have p and v.
+  /// absent input is held from the previous node, with a million times its
+  /// variance (kAbsentInputSqrtWeight): left to the model; the first sample after a (re)start should have p and v.
+  /// Present entries that are not finite once weighted are left out and
+  /// reported (EstimatorSummary::skipped_entries); a non-finite time throws
+  /// std::invalid_argument.
   EstimatorSummary Update(double time, const Measurement& y,
                           const MeasurementMask& mask = MeasurementMask::Constant(true));
 
@@ -166,6 +169,7 @@ class BasicMovingHorizonEstimator {
   // with no state held on a bound: its newest block is the covariance.
   bool step_covariance_ = false;
   std::vector<double> saved_values_;  // kNz per node
+  unsigned skipped_entries_ = 0;      // of the newest sample
 };
 
 /// The paper's estimator: the translational model x = [p, v, F].

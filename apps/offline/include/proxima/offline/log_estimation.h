@@ -9,6 +9,7 @@
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/force_estimator.h"
 #include "proxima/models/statistics.h"
+#include "proxima/offline/plausibility.h"
 
 namespace proxima {
 
@@ -38,6 +39,9 @@ struct LogEstimationOptions {
   /// rate log (rows without position or velocity) also keeps every row that
   /// has them. 0 uses every sample [Hz].
   double rate = 100.0;
+  /// Values beyond physics: flagged as outliers and skipped (counted in
+  /// LogEstimationSummary::skipped).
+  PlausibilityLimits limits;
   /// Smoothing window (nodes); samples are emitted from its middle half.
   int smoothing_window = 400;
   /// Called with the fraction done, now and then.
@@ -66,6 +70,10 @@ struct LogEstimationSummary {
   /// Samples whose throttle was saturated (>= kSaturatedThrottle): their
   /// thrust was left to the model, not made a force.
   int thrust_unreliable = 0;
+  /// What was left out, one kind each: values beyond the plausibility
+  /// limits, and entries the estimator found not finite once weighted
+  /// (EstimatorSummary::skipped_entries). Nothing else is dropped.
+  std::vector<SkippedSamples> skipped;
   int resets = 0;
   int solver_failures = 0;
   int iteration_limits = 0;

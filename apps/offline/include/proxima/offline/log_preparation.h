@@ -38,7 +38,13 @@ struct PreparedLog {
 /// The log has throttle only and nothing turns it into newtons.
 class UnknownThrustError : public InputError {
  public:
-  using InputError::InputError;
+  /// `mass_would_help`: the log has a hover throttle, so a mass would do.
+  UnknownThrustError(const std::string& file, const std::string& rule, bool mass_would_help)
+      : InputError(file, 0, 0, rule), mass_would_help_(mass_would_help) {}
+  bool mass_would_help() const { return mass_would_help_; }
+
+ private:
+  bool mass_would_help_;
 };
 
 /// Reads a v1 CSV or a PX4 ULog (ReadFlightLog) and resolves the mass and

@@ -4,6 +4,7 @@
 #include "proxima/datasets/flight_log.h"
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/noise_tuning.h"
+#include "proxima/offline/plausibility.h"
 
 namespace proxima {
 
@@ -17,6 +18,9 @@ struct LogTuningOptions {
   /// The estimator's rate: the samples tuned on are those the estimator
   /// will see (LogEstimationOptions::rate) [Hz].
   double rate = 100.0;
+  /// Samples beyond these are left out of the fit, as the estimator leaves
+  /// them out (LogEstimationOptions::limits).
+  PlausibilityLimits limits;
   /// Likelihood settings (force_models: the models to choose from); its
   /// mass, drag, dt, max_gap and integrator are taken from the fields above
   /// and from `base`.

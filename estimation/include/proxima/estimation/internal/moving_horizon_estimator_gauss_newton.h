@@ -20,6 +20,10 @@ namespace proxima {
 template <class Model>
 void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* summary) {
   constexpr double kRelativeTolerance = 1e-12;
+  // The cost is a sum of whitened squared residuals (some ny per node on
+  // consistent data): a decrease below this is rounding, e.g. on a
+  // noise-free log whose cost is already ~0.
+  constexpr double kAbsoluteTolerance = 1e-12;
   constexpr int kMaxHalvings = 8;
   auto report = [summary](EstimatorStatus status, const char* message) {
     summary->status = status;
@@ -42,7 +46,7 @@ void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* 
       break;
     }
     step_covariance_ = !held;
-    if (normal_equations_.PredictedDecrease() <= kRelativeTolerance * cost) {
+    if (normal_equations_.PredictedDecrease() <= kRelativeTolerance * cost + kAbsoluteTolerance) {
       report(EstimatorStatus::kConverged, "Gauss-Newton: converged");
       break;
     }
@@ -61,7 +65,7 @@ void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* 
     }
     const double decrease = cost - new_cost;
     cost = new_cost;
-    if (decrease <= kRelativeTolerance * cost) {
+    if (decrease <= kRelativeTolerance * cost + kAbsoluteTolerance) {
       ++iteration;
       report(EstimatorStatus::kConverged, "Gauss-Newton: converged");
       break;

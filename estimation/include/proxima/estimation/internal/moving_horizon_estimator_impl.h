@@ -69,9 +69,17 @@ void BasicMovingHorizonEstimator<Model>::StoreSample(double time, const Measurem
                                                      const double* previous_u,
                                                      Node* node) const {
   std::copy(x_guess, x_guess + kNx, node->x);
-  for (int i = 0; i < kNu; ++i) node->u[i] = mask[kNo + i] ? y[kNo + i] : previous_u[i];
   node->data.measurement = mask.select(y, Measurement::Zero());
   node->data.present = mask.template cast<double>().matrix();
+  for (int i = 0; i < kNu; ++i) {
+    node->u[i] = mask[kNo + i] ? y[kNo + i] : previous_u[i];
+    if (!mask[kNo + i]) {
+      // Held, with a million times the variance: free, but defined on the
+      // newest node, whose input no process residual reaches yet.
+      node->data.measurement[kNo + i] = previous_u[i];
+      node->data.present[kNo + i] = kAbsentInputSqrtWeight;
+    }
+  }
   node->data.time = time;
 }
 
@@ -153,12 +161,14 @@ void BasicMovingHorizonEstimator<Model>::Slide(double time, const Measurement& y
 
 template <class Model>
 bool BasicMovingHorizonEstimator<Model>::AddSample(double time, const Measurement& y,
-                                                   const MeasurementMask& mask,
+                                                   const MeasurementMask& given_mask,
                                                    std::string* reason) {
-  if (!mask.select(y, Measurement::Zero()).allFinite() || !std::isfinite(time)) {
-    throw std::invalid_argument("estimator sample at t = " + std::to_string(time) +
+  if (!std::isfinite(time)) {
+    throw std::invalid_argument("estimator sample time " + std::to_string(time) +
                                 " is not finite");
   }
+  MeasurementMask mask = given_mask;
+  skipped_entries_ = MaskNonFiniteEntries(measurement_sqrt_weight_, y, &mask);
   reason->clear();
   if (nodes_.empty()) {
     *reason = "first sample";
@@ -207,6 +217,7 @@ EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time,
   EstimatorSummary summary =
       SolveWindow(reset ? EstimatorStatus::kReset : EstimatorStatus::kConverged);
   if (reset) summary.message = "reset: " + reset_reason;
+  summary.skipped_entries = skipped_entries_;
   summary.solve_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

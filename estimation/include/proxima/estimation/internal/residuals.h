@@ -26,11 +26,16 @@ template <int NY>
 struct NodeData {
   Eigen::Matrix<double, NY, 1> measurement = Eigen::Matrix<double, NY, 1>::Zero();
   /// 1 where the entry was measured at this node, 0 where not (a multi-rate
-  /// sample): an absent entry's residual is 0.
+  /// sample): an absent entry's residual is 0. An absent input keeps
+  /// kAbsentInputSqrtWeight on its held value instead.
   Eigen::Matrix<double, NY, 1> present = Eigen::Matrix<double, NY, 1>::Ones();
   double time = 0.0;
   double dt_next = 0.0;  ///< [s]; valid for all but the newest node
 };
+
+/// The square-root weight factor of an absent input on its held value: a
+/// million times its variance, as the EKF holds it.
+inline constexpr double kAbsentInputSqrtWeight = 1e-3;
 
 /// The measurement vector of an estimator of Model: the outputs, then the
 /// measured inputs.
@@ -69,6 +74,11 @@ class MeasurementResidual
     for (int i = 0; i < kNo; ++i) residuals[i] = w[i] * (node_->measurement[i] - h[i]);
     for (int i = 0; i < nu; ++i) {
       residuals[kNo + i] = w[kNo + i] * (node_->measurement[kNo + i] - u[i]);
+    }
+    // A non-finite residual is a failed evaluation (which the solvers
+    // report), not a value for Ceres to warn about.
+    for (int i = 0; i < kNy; ++i) {
+      if (!std::isfinite(residuals[i])) return false;
     }
     if (jacobians && jacobians[0]) {
       Eigen::Map<JacobianBlock<kNy, nx>> j(jacobians[0]);
@@ -137,7 +147,10 @@ class ProcessResidual
             ? dynamics_->LinearizeStateInput(x, u, parameters_, node_->dt_next, predicted, &d)
             : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted);
     if (!ok) return false;
-    for (int i = 0; i < kNx; ++i) residuals[i] = w[i] * (x_next[i] - predicted[i]);
+    for (int i = 0; i < kNx; ++i) {
+      residuals[i] = w[i] * (x_next[i] - predicted[i]);
+      if (!std::isfinite(residuals[i])) return false;
+    }
     if (!need_jacobians) return true;
     if (jacobians[0]) {
       Eigen::Map<JacobianBlock<kNx, kNx>> j(jacobians[0]);
