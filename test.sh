@@ -19,4 +19,4 @@ cmake --build build-sanitize -j "$(nproc)"
 # by the smaller cases (NoiseTuning.*, the CLI's tuning,
 # Calibration.CeilingAlphaFromAThrustLog..., Calibration.PredictionErrorInCalmAir).
 (cd build-sanitize && ctest -j "$(nproc)" --output-on-failure --timeout 900 \
-  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold|WindAsANuisance|AccelerometerEstimation.HalvesTheForceError|RealLogsRunEndToEnd')
+  -E 'NoiseTuningOracle|TunerFamily|CeilingAlpha.RecoveredFromAForceNmpcHold|WindAsANuisance|AccelerometerEstimation.HalvesTheForceError|RealLogsRunEndToEnd|LongRun|MonteCarlo.TwoHundredFlights')

@@ -35,6 +35,11 @@ proxima_add_test(estimation_test
     estimation/window_normal_equations_test.cc
   DEPENDS proxima::estimation proxima::offline proxima::closed_loop)
 
+# Its own binary: it reads the heap's size in use (mallinfo2) over a long log.
+proxima_add_test(long_run_test
+  SOURCES estimation/long_run_test.cc
+  DEPENDS proxima::estimation)
+
 # Its own binary: it replaces malloc to count every allocation.
 proxima_add_test(estimator_allocation_test
   SOURCES estimation/estimator_allocation_test.cc
@@ -87,6 +92,7 @@ target_include_directories(calibration_test PRIVATE ${PROJECT_SOURCE_DIR}/calibr
 proxima_add_test(closed_loop_test
   SOURCES
     closed_loop/ceiling_experiment_test.cc
+    closed_loop/monte_carlo_test.cc
     closed_loop/nmpc_closed_loop_test.cc
     closed_loop/simulation_test.cc
   DEPENDS proxima::closed_loop)

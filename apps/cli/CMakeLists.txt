@@ -12,6 +12,8 @@ add_library(proxima_cli_commands STATIC
   flight_options.cc
   log_commands.cc
   log_input.cc
+  monte_carlo_command.cc
+  plot_script.cc
   progress.cc
   simulate_command.cc
   vehicle_file.cc
@@ -30,4 +32,5 @@ target_link_libraries(proxima PRIVATE proxima_cli_commands)
 target_compile_options(proxima PRIVATE ${PROXIMA_WARNINGS})
 install(TARGETS proxima RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS ../plot/plot_flight.py ../plot/plot_estimate.py ../plot/plot_experiment.py
+  ../plot/plot_monte_carlo.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/proxima/plot)

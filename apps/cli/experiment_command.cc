@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -10,6 +9,8 @@
 
 #include "experiment_report.h"
 #include "flight_options.h"
+#include "monte_carlo_command.h"
+#include "plot_script.h"
 #include "progress.h"
 #include "proxima/closed_loop/ceiling_experiment.h"
 #include "proxima/datasets/csv_log.h"
@@ -33,38 +34,6 @@ struct ExperimentArguments {
   bool quiet = false;
   std::string python;
 };
-
-std::string ShellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-// The figure script next to the sources (build tree) or where it is installed.
-std::string PlotScript() {
-  for (const char* dir : {PROXIMA_SOURCE_PLOT_DIR, PROXIMA_INSTALLED_PLOT_DIR}) {
-    const std::filesystem::path script = std::filesystem::path(dir) / "plot_experiment.py";
-    if (std::filesystem::exists(script)) return script.string();
-  }
-  throw std::runtime_error(std::string("plot_experiment.py not found in ") +
-                           PROXIMA_SOURCE_PLOT_DIR + " or " + PROXIMA_INSTALLED_PLOT_DIR +
-                           " (run with --no-figures to skip the figures)");
-}
-
-void DrawFigures(const ExperimentArguments& args) {
-  std::string python = args.python;
-  if (python.empty()) {
-    // Debian's interpreter has python3-matplotlib; a pyenv one may not.
-    python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  }
-  const std::string command =
-      ShellQuote(python) + " " + ShellQuote(PlotScript()) + " " + ShellQuote(args.output);
-  if (std::system(command.c_str()) != 0) {
-    throw std::runtime_error("drawing the figures failed (" + command +
-                             "); the tables and logs are written; install "
-                             "python3-matplotlib or run with --no-figures");
-  }
-}
 
 void RunExperiment(const ExperimentArguments& args) {
   CeilingExperimentOptions o;
@@ -115,12 +84,12 @@ void RunExperiment(const ExperimentArguments& args) {
               "logs/ in %s\n",
               planned, seconds, args.output.c_str());
   std::fflush(stdout);
-  if (!args.no_figures) DrawFigures(args);
+  if (!args.no_figures) RunPlotScript("plot_experiment.py", args.python, args.output);
 }
 
 }  // namespace
 
-Command AddExperimentCommand(CLI::App* app) {
+std::vector<Command> AddExperimentCommands(CLI::App* app) {
   CLI::App* experiment = app->add_subcommand("experiment", "Reproduce the paper's experiments");
   experiment->require_subcommand(1);
   CLI::App* sub = experiment->add_subcommand(
@@ -162,10 +131,12 @@ Command AddExperimentCommand(CLI::App* app) {
                   "Python interpreter with matplotlib for the figures "
                   "(default /usr/bin/python3)");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
-  return {sub, [sub, args] {
-            ApplyYamlConfig(sub, args->config);
-            RunExperiment(*args);
-          }};
+  return {{sub,
+           [sub, args] {
+             ApplyYamlConfig(sub, args->config);
+             RunExperiment(*args);
+           }},
+          AddMonteCarloCommand(experiment)};
 }
 
 }  // namespace proxima::cli

@@ -188,6 +188,36 @@ TEST(CliEstimate, ThrottleOnlyLogsNeedAThrustModel) {
   EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 
+// A finite but absurd cell (z = 1e308 on data row 121): one line that names
+// the row, no solver internals, no solver failure. With the plausibility
+// limit lifted, the estimator itself leaves the overflowing entry out.
+TEST(CliEstimate, AbsurdValuesGiveOneLineNamingTheRow) {
+  std::string text = "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n";
+  for (int k = 0; k < 300; ++k) {
+    text += std::to_string(0.01 * k) + ",0,0," + (k == 120 ? "1e308" : "1") +
+            ",0,0,0,0,0,0,13.734\n";
+  }
+  const std::string log = TempPath("absurd.csv");
+  WriteFile(log, text);
+  for (const char* extra : {"", " --max-position 1.7e308", " --estimator ekf --max-position 1.7e308",
+                            " --mode smooth --max-position 1.7e308"}) {
+    SCOPED_TRACE(extra);
+    const CommandResult run =
+        Proxima("estimate " + log + " -q -o " + TempPath("e.csv") + extra);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const std::string line = std::string(extra).empty()
+                                 ? "skipped          1 sample with an implausible position "
+                                   "(|x|, |y| or |z| > 10000 m): position skipped, data row 121"
+                                 : "skipped          1 sample with a measurement entry not finite "
+                                   "once weighted (it would overflow): entry left out, data row 121";
+    EXPECT_NE(run.output.find(line), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find(" 0 solver failures"), std::string::npos) << run.output;
+    for (const char* internal : {"residual_block", "WARNING", "InitGoogleLogging", ".cc:"}) {
+      EXPECT_EQ(run.output.find(internal), std::string::npos) << internal << "\n" << run.output;
+    }
+  }
+}
+
 TEST(CliEstimate, BadLogsNameLineAndColumn) {
   const std::string log = TempPath("bad.csv");
   WriteFile(log, "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n"

@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // CLI11 takes them in reverse order, as its vector overload documents.
   std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());
   CLI::App app;
-  proxima::cli::AddCommands(&app);
+  // The commands own the storage the options write into: keep them.
+  const std::vector<proxima::cli::Command> commands = proxima::cli::AddCommands(&app);
   try {
     app.parse(reversed);
   } catch (const CLI::Error&) {  // parse errors, --help and --version

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "estimator_config.h"
@@ -27,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const proxima::InputError&) {
   }
   CLI::App app;
-  proxima::cli::AddCommands(&app);
+  // The commands own the storage the options write into: keep them.
+  const std::vector<proxima::cli::Command> commands = proxima::cli::AddCommands(&app);
   for (CLI::App* command : app.get_subcommands({})) {
     try {
       std::istringstream in(text);

@@ -126,6 +126,14 @@ bool SimulationOptions::IsValid(std::string* error) const {
              std::to_string(controller_rate);
     return false;
   }
+  if (!(model_mass >= 0.0) || !std::isfinite(model_mass)) {
+    *error = "model_mass must be >= 0 kg (0: the vehicle's), got " + std::to_string(model_mass);
+    return false;
+  }
+  if (!(delivered_thrust_scale > 0.0) || !std::isfinite(delivered_thrust_scale)) {
+    *error = "delivered_thrust_scale must be > 0, got " + std::to_string(delivered_thrust_scale);
+    return false;
+  }
   const double start_z = plant.ceiling_height - plant.vehicle.top_offset -
                          approach.start_distance;
   if (!(start_z > plant.ground_height)) {
@@ -140,13 +148,13 @@ SimulationResult Simulate(const SimulationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const VehicleParameters& vehicle = options.plant.vehicle;
+  const double mass = options.model_mass > 0.0 ? options.model_mass : vehicle.mass;
   std::unique_ptr<OuterLoopController> controller;
   if (options.controller == ControllerKind::kPid) {
-    controller = std::make_unique<PidOuterLoop>(options.pid, vehicle.mass,
-                                                options.force_switch_time);
+    controller = std::make_unique<PidOuterLoop>(options.pid, mass, options.force_switch_time);
   } else {
     controller = std::make_unique<NmpcOuterLoop>(
-        options.nmpc, vehicle.mass, vehicle.linear_drag,
+        options.nmpc, mass, vehicle.linear_drag,
         options.controller == ControllerKind::kForceNmpc, options.force_switch_time);
   }
   FlightEstimator kind = options.force_estimator;
@@ -158,7 +166,7 @@ SimulationResult Simulate(const SimulationOptions& options) {
   if (kind != FlightEstimator::kNone) {
     estimator = MakeForceEstimator(kind == FlightEstimator::kEkf ? EstimatorKind::kEkf
                                                                  : EstimatorKind::kMhe,
-                                   options.estimator, vehicle.mass, vehicle.linear_drag);
+                                   options.estimator, mass, vehicle.linear_drag);
   }
   return Simulate(options, FlightStages{controller.get(), estimator.get(), {}});
 }
@@ -287,7 +295,8 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
     const Eigen::Quaterniond desired = QuaternionFromEulerZyx(u[1], u[2], u[3]);
     const Eigen::Vector3d torque = attitude.Update(
         desired, plant.state().attitude, plant.state().body_rates, dt);
-    const Allocation allocation = allocator.Allocate(u[0], torque);
+    const Allocation allocation =
+        allocator.Allocate(options.delivered_thrust_scale * u[0], torque);
     if (allocation.saturated) ++summary.saturated_steps;
     plant.Step(allocation.rotor_speeds, dt);
 

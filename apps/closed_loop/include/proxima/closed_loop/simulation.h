@@ -75,6 +75,11 @@ struct SimulationOptions {
   /// commanded thrust [-, N].
   bool log_rotor_thrust = false;
   double rotor_thrust_noise = 0.0;
+  /// Model errors, for flying under mismatch: the mass the controller and
+  /// the estimator assume (0: the vehicle's) [kg], and the collective thrust
+  /// the rotors deliver per newton commanded (a thrust-map error) [-].
+  double model_mass = 0.0;
+  double delivered_thrust_scale = 1.0;
   /// The flight ended stuck if the top stayed within this of the ceiling
   /// for 90 % of the last second: a vehicle pressed against it bounces by
   /// micrometres, so contact alone is too strict [m].

@@ -1,0 +1,185 @@
+#include "proxima/closed_loop/monte_carlo.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+namespace proxima {
+namespace {
+
+// Non-finite values in the flight's log: the state and commands always, the
+// force estimate from its first finite value on.
+int CountNonFinite(const FlightLog& log) {
+  int count = 0;
+  for (const char* c : {"x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw"}) {
+    for (double v : log.Column(c)) count += !std::isfinite(v);
+  }
+  const char* thrust = log.HasColumn("thrust") ? "thrust" : "throttle";
+  for (double v : log.Column(thrust)) count += !std::isfinite(v);
+  for (const char* c : {"fx_est", "fy_est", "fz_est"}) {
+    bool started = false;
+    for (double v : log.Column(c)) {
+      started = started || std::isfinite(v);
+      count += started && !std::isfinite(v);
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+const char* MonteCarloFactorName(int factor) {
+  static const char* const kNames[kMonteCarloFactors] = {
+      "mass_error", "thrust_scale_error", "alpha",       "latency_s",
+      "drop",       "outliers",           "motor_tau_s", "distance_m"};
+  return factor >= 0 && factor < kMonteCarloFactors ? kNames[factor] : "?";
+}
+
+std::string FlightOutcomeName(FlightOutcome outcome) {
+  switch (outcome) {
+    case FlightOutcome::kLostControl: return "lost_control";
+    case FlightOutcome::kStuck: return "stuck";
+    case FlightOutcome::kTouches: return "touches";
+    case FlightOutcome::kHolds: break;
+  }
+  return "holds";
+}
+
+bool MonteCarloOptions::IsValid(std::string* error) const {
+  if (draws < 1) {
+    *error = "the Monte Carlo needs at least one draw";
+    return false;
+  }
+  if (controllers.empty()) {
+    *error = "the Monte Carlo needs at least one controller";
+    return false;
+  }
+  for (int f = 0; f < kMonteCarloFactors; ++f) {
+    if (!(ranges[f][0] <= ranges[f][1]) || !std::isfinite(ranges[f][0]) ||
+        !std::isfinite(ranges[f][1])) {
+      *error = std::string("the range of ") + MonteCarloFactorName(f) + " needs low <= high";
+      return false;
+    }
+  }
+  if (ranges[kMassError][0] <= -1.0 || ranges[kThrustScaleError][0] <= -1.0 ||
+      ranges[kCeilingAlpha][0] < 0.0 || ranges[kMocapLatency][0] < 0.0 ||
+      ranges[kMocapDrop][0] < 0.0 || ranges[kMocapDrop][1] >= 1.0 ||
+      ranges[kMocapOutliers][0] < 0.0 || ranges[kMocapOutliers][1] >= 1.0 ||
+      ranges[kMotorTimeConstant][0] <= 0.0 || ranges[kTargetDistance][0] < 0.0) {
+    *error = "a Monte Carlo range is outside physics (errors > -100 %, probabilities in [0, 1), "
+             "time constant > 0, distances >= 0)";
+    return false;
+  }
+  return base.IsValid(error);
+}
+
+std::vector<MonteCarloDraw> DrawMonteCarlo(const MonteCarloOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<MonteCarloDraw> draws(options.draws);
+  for (MonteCarloDraw& draw : draws) {
+    for (int f = 0; f < kMonteCarloFactors; ++f) {
+      const auto& [low, high] = options.ranges[f];
+      draw[f] = low + (high - low) * unit(rng);
+    }
+  }
+  return draws;
+}
+
+SimulationOptions ApplyDraw(const SimulationOptions& base, const MonteCarloDraw& draw,
+                            std::uint64_t sensor_seed) {
+  SimulationOptions o = base;
+  o.model_mass = base.plant.vehicle.mass * (1.0 + draw[kMassError]);
+  o.delivered_thrust_scale = 1.0 + draw[kThrustScaleError];
+  o.plant.proximity.alpha = draw[kCeilingAlpha];
+  o.mocap.latency = draw[kMocapLatency];
+  o.mocap.drop_probability = draw[kMocapDrop];
+  o.mocap.outlier_probability = draw[kMocapOutliers];
+  o.plant.vehicle.motor_time_constant = draw[kMotorTimeConstant];
+  o.approach.target_distance = draw[kTargetDistance];
+  o.mocap.seed = sensor_seed;
+  return o;
+}
+
+FlightOutcome ClassifyFlight(const SimulationSummary& summary) {
+  if (summary.lost_control) return FlightOutcome::kLostControl;
+  if (summary.ended_stuck) return FlightOutcome::kStuck;
+  if (summary.contact_time > 0.0) return FlightOutcome::kTouches;
+  return FlightOutcome::kHolds;
+}
+
+MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const std::vector<MonteCarloDraw> draws = DrawMonteCarlo(options);
+  MonteCarloResult result;
+  for (int d = 0; d < options.draws; ++d) {
+    for (ControllerKind controller : options.controllers) {
+      MonteCarloFlight flight;
+      flight.draw = d;
+      flight.factors = draws[d];
+      flight.controller = controller;
+      result.flights.push_back(flight);
+    }
+  }
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < result.flights.size();) {
+      MonteCarloFlight& flight = result.flights[i];
+      SimulationOptions o = ApplyDraw(options.base, flight.factors,
+                                      options.seed * 1000003u + static_cast<unsigned>(flight.draw));
+      o.controller = flight.controller;
+      try {
+        const SimulationResult flown = Simulate(o);
+        flight.summary = flown.summary;
+        flight.outcome = ClassifyFlight(flown.summary);
+        flight.nan_count = CountNonFinite(flown.log);
+      } catch (const std::exception& e) {
+        flight.error = e.what();
+        flight.outcome = FlightOutcome::kLostControl;
+      }
+    }
+  };
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) workers.emplace_back(work);
+  for (std::thread& w : workers) w.join();
+  return result;
+}
+
+std::vector<MonteCarloBin> BinMonteCarlo(const MonteCarloOptions& options,
+                                         const MonteCarloResult& result, int bins) {
+  std::vector<MonteCarloBin> table;
+  for (int f = 0; f < kMonteCarloFactors; ++f) {
+    const auto& [low, high] = options.ranges[f];
+    for (int b = 0; b < bins; ++b) {
+      for (ControllerKind controller : options.controllers) {
+        MonteCarloBin bin;
+        bin.factor = f;
+        bin.bin = b;
+        bin.low = low + (high - low) * b / bins;
+        bin.high = low + (high - low) * (b + 1) / bins;
+        bin.controller = controller;
+        for (const MonteCarloFlight& flight : result.flights) {
+          if (flight.controller != controller) continue;
+          const double v = flight.factors[f];
+          const int index = high > low ? std::min(bins - 1, static_cast<int>(bins * (v - low) /
+                                                                              (high - low)))
+                                       : 0;
+          if (index != b) continue;
+          ++bin.flights;
+          bin.holds += flight.outcome == FlightOutcome::kHolds;
+        }
+        table.push_back(bin);
+      }
+    }
+  }
+  return table;
+}
+
+}  // namespace proxima

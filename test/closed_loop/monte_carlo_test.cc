@@ -1,0 +1,105 @@
+// The closed loop under drawn faults: at least 200 flights with no NaN and
+// no crash, every solver failure counted, and the Force-NMPC holding at
+// least as often as the PID in every factor bin.
+#include "proxima/closed_loop/monte_carlo.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+namespace proxima {
+namespace {
+
+MonteCarloOptions Study(int draws) {
+  MonteCarloOptions o;
+  o.draws = draws;
+  o.seed = 2026;
+  o.base.force_switch_time = 1.0;
+  // A shorter flight than the paper's: 1 s hover, 3 s climb, 1 s settle, 3 s hold.
+  o.base.approach.hover_time = 1.0;
+  o.base.approach.climb_time = 3.0;
+  o.base.approach.settle_time = 1.0;
+  o.base.duration = 8.0;
+  return o;
+}
+
+TEST(MonteCarlo, DrawsSpanTheRangesAndApplyToTheFlight) {
+  const MonteCarloOptions o = Study(500);
+  const std::vector<MonteCarloDraw> draws = DrawMonteCarlo(o);
+  for (int f = 0; f < kMonteCarloFactors; ++f) {
+    double low = 1e9, high = -1e9;
+    for (const MonteCarloDraw& d : draws) {
+      low = std::min(low, d[f]);
+      high = std::max(high, d[f]);
+    }
+    const double span = o.ranges[f][1] - o.ranges[f][0];
+    EXPECT_GE(low, o.ranges[f][0]) << MonteCarloFactorName(f);
+    EXPECT_LE(high, o.ranges[f][1]) << MonteCarloFactorName(f);
+    EXPECT_LT(low, o.ranges[f][0] + 0.05 * span) << MonteCarloFactorName(f);
+    EXPECT_GT(high, o.ranges[f][1] - 0.05 * span) << MonteCarloFactorName(f);
+  }
+  const SimulationOptions s = ApplyDraw(o.base, draws[0], 7);
+  EXPECT_DOUBLE_EQ(s.model_mass, o.base.plant.vehicle.mass * (1.0 + draws[0][kMassError]));
+  EXPECT_DOUBLE_EQ(s.delivered_thrust_scale, 1.0 + draws[0][kThrustScaleError]);
+  EXPECT_DOUBLE_EQ(s.plant.proximity.alpha, draws[0][kCeilingAlpha]);
+  EXPECT_DOUBLE_EQ(s.mocap.latency, draws[0][kMocapLatency]);
+  EXPECT_DOUBLE_EQ(s.mocap.drop_probability, draws[0][kMocapDrop]);
+  EXPECT_DOUBLE_EQ(s.mocap.outlier_probability, draws[0][kMocapOutliers]);
+  EXPECT_DOUBLE_EQ(s.plant.vehicle.motor_time_constant, draws[0][kMotorTimeConstant]);
+  EXPECT_DOUBLE_EQ(s.approach.target_distance, draws[0][kTargetDistance]);
+  EXPECT_EQ(s.mocap.seed, 7u);
+  std::string error;
+  MonteCarloOptions bad = o;
+  bad.ranges[kMocapDrop] = {0.0, 1.0};
+  EXPECT_FALSE(bad.IsValid(&error));
+}
+
+// A few flights on two threads (what the sanitizer build runs; the study
+// below is 10 times slower there).
+TEST(MonteCarlo, AFewFlightsOnTwoThreads) {
+  MonteCarloOptions o = Study(3);
+  o.threads = 2;
+  const MonteCarloResult result = RunMonteCarlo(o);
+  ASSERT_EQ(result.flights.size(), 6u);
+  for (const MonteCarloFlight& f : result.flights) {
+    EXPECT_TRUE(f.error.empty()) << f.error;
+    EXPECT_EQ(f.nan_count, 0);
+    EXPECT_GT(f.summary.mocap_frames, 0);
+  }
+  EXPECT_EQ(result.flights[0].controller, ControllerKind::kPid);
+  EXPECT_EQ(result.flights[1].controller, ControllerKind::kForceNmpc);
+  EXPECT_EQ(result.flights[0].factors, result.flights[1].factors);
+}
+
+TEST(MonteCarlo, TwoHundredFlightsUnderFaults) {
+  const MonteCarloOptions o = Study(100);
+  const MonteCarloResult result = RunMonteCarlo(o);
+  ASSERT_EQ(result.flights.size(), 200u);
+  int outcomes[2][4] = {};
+  for (const MonteCarloFlight& f : result.flights) {
+    EXPECT_TRUE(f.error.empty()) << "draw " << f.draw << ": " << f.error;
+    EXPECT_EQ(f.nan_count, 0) << "draw " << f.draw;
+    ++outcomes[f.controller == ControllerKind::kPid ? 0 : 1][static_cast<int>(f.outcome)];
+  }
+  for (int c = 0; c < 2; ++c) {
+    std::printf("%s: holds %d, touches %d, stuck %d, lost control %d of 100\n",
+                c == 0 ? "pid" : "force-nmpc", outcomes[c][3], outcomes[c][2], outcomes[c][1],
+                outcomes[c][0]);
+  }
+  // The Force-NMPC holds at least as often as the PID in every bin.
+  const std::vector<MonteCarloBin> bins = BinMonteCarlo(o, result);
+  for (std::size_t i = 0; i + 1 < bins.size(); i += 2) {
+    const MonteCarloBin& pid = bins[i];
+    const MonteCarloBin& force = bins[i + 1];
+    ASSERT_EQ(pid.controller, ControllerKind::kPid);
+    ASSERT_EQ(force.controller, ControllerKind::kForceNmpc);
+    std::printf("%-18s %.3g..%.3g: pid %d/%d, force-nmpc %d/%d\n",
+                MonteCarloFactorName(pid.factor), pid.low, pid.high, pid.holds, pid.flights,
+                force.holds, force.flights);
+    EXPECT_GE(force.holds, pid.holds) << MonteCarloFactorName(pid.factor) << " bin " << pid.bin;
+  }
+}
+
+}  // namespace
+}  // namespace proxima

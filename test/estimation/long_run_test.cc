@@ -1,0 +1,92 @@
+// The MHE over a long log with gaps and resets keeps its memory flat and its
+// step time steady. PROXIMA_LONG_RUN_MINUTES sets the log's length (10 in
+// the suite; ./bench.sh runs 60).
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "proxima/estimation/force_estimator.h"
+#include "proxima/models/constants.h"
+
+namespace proxima {
+namespace {
+
+constexpr double kMass = 1.4;
+constexpr double kRate = 100.0;
+
+double Minutes() {
+  const char* text = std::getenv("PROXIMA_LONG_RUN_MINUTES");
+  const double minutes = text ? std::atof(text) : 10.0;
+  return minutes >= 3.0 ? minutes : 3.0;
+}
+
+double Median(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
+  const double minutes = Minutes();
+  EstimatorOptions options = DefaultEstimatorOptions(kMass);
+  options.compute_covariance = true;
+  const std::unique_ptr<ForceEstimator> mhe =
+      MakeForceEstimator(EstimatorKind::kMhe, options, kMass);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  // A hover with a slow sinusoidal force; every 50 s a 1 s gap (a reset),
+  // every 130 s the clock steps back (a reset), 2 % of samples dropped.
+  const long steps = static_cast<long>(minutes * 60.0 * kRate);
+  std::vector<double> minute_times;  // step times of the current minute
+  double first_minute_median = 0.0, last_minute_median = 0.0;
+  std::size_t memory_after_first_minute = 0;
+  int resets = 0, failures = 0;
+  double time = 0.0;
+  for (long k = 0; k < steps; ++k) {
+    time += 1.0 / kRate;
+    if (k > 0 && k % static_cast<long>(50 * kRate) == 0) time += 1.0;
+    if (k > 0 && k % static_cast<long>(130 * kRate) == 0) time -= 0.5;
+    if (noise(rng) > 2.05) continue;  // ~2 % dropped
+    const double force = 0.5 * std::sin(0.3 * time);
+    FlightSample s;
+    s.position = Eigen::Vector3d(0.002 * noise(rng), 0.002 * noise(rng), 1.0 + 0.002 * noise(rng));
+    s.velocity = Eigen::Vector3d(0.02 * noise(rng), 0.02 * noise(rng), 0.02 * noise(rng));
+    s.thrust = kMass * kGravity - force;
+    const auto start = std::chrono::steady_clock::now();
+    const EstimatorSummary e = mhe->Update(time, s);
+    minute_times.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    resets += e.status == EstimatorStatus::kReset;
+    failures += e.status == EstimatorStatus::kSolverFailure;
+    ASSERT_TRUE(e.state.allFinite()) << "t = " << time;
+    if ((k + 1) % static_cast<long>(60 * kRate) == 0) {  // a minute's end
+      const long minute = (k + 1) / static_cast<long>(60 * kRate);
+      if (minute == 1) {
+        first_minute_median = Median(minute_times);
+        memory_after_first_minute = mallinfo2().uordblks;
+      }
+      last_minute_median = Median(minute_times);
+      minute_times.clear();
+    }
+  }
+  const std::size_t memory_at_end = mallinfo2().uordblks;
+  const double growth = static_cast<double>(memory_at_end) - memory_after_first_minute;
+  std::printf("%.0f min at %.0f Hz: %d resets, %d solver failures; heap in use %+.1f kB after "
+              "the first minute; median step %.3f ms in the first minute, %.3f ms in the last\n",
+              minutes, kRate, resets, failures, growth / 1024.0, 1e3 * first_minute_median,
+              1e3 * last_minute_median);
+  EXPECT_GE(resets, static_cast<int>(minutes * 60.0 / 50.0));
+  EXPECT_EQ(failures, 0);
+  EXPECT_LT(growth, 64.0 * 1024.0);  // flat: no per-step or per-reset leak
+  EXPECT_LT(last_minute_median, 1.5 * first_minute_median);
+}
+
+}  // namespace
+}  // namespace proxima
