@@ -2,12 +2,24 @@
 # Builds (installing what is missing) and runs the benchmarks: per-step
 # times of the NMPC real-time iteration and of the estimators (median and
 # spread over repetitions; p99 and max over a simulated flight), a joint
-# calibration fit of three 2-minute logs, and tuning the noise model of a
-# 10-minute log.
+# calibration fit of three 2-minute logs, tuning the noise model of a
+# 10-minute log, and the MHE over a 1-hour log (memory and step time).
+# `./bench.sh --fuzz` instead runs every fuzz target for five minutes in the
+# sanitizer build (after ./test.sh has built it).
 set -euo pipefail
 cd "$(dirname "$0")"
+if [ "${1:-}" = "--fuzz" ]; then
+  corpus=$(mktemp -d)
+  sh test/fuzz/seed_corpus.sh test/data "$corpus"
+  for target in ulog csv config cli; do
+    build-sanitize/test/fuzz/${target}_fuzzer -max_total_time=300 -max_len=65536 \
+      -rss_limit_mb=2048 -print_final_stats=1 "$corpus/$target" 2>&1 | tail -12
+  done
+  exit 0
+fi
 ./build.sh
 ./build/test/benchmarks/nmpc_benchmark "$@"
 ./build/test/benchmarks/estimator_benchmark "$@"
 ./build/test/benchmarks/calibration_benchmark "$@"
 ./build/test/benchmarks/tuning_benchmark "$@"
+PROXIMA_LONG_RUN_MINUTES=60 ./build/test/long_run_test

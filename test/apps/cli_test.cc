@@ -454,6 +454,24 @@ std::string RealULog(const std::string& name) {
   return std::string(PROXIMA_TEST_DATA_DIR) + "/px4_ulog/" + name;
 }
 
+// The Monte Carlo from the command line: its tables and figure, every
+// flight's draw and outcome.
+TEST(CliExperiment, MonteCarloWritesFlightsBinsSummaryAndFigure) {
+  const std::string dir = TempPath("mc");
+  const CommandResult run = Proxima("experiment monte-carlo --draws 2 -j 2 -T 8 --hover-time 1 "
+                                    "--climb-time 3 --settle-time 1 -o " + dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(CountLines(ReadFile(dir + "/flights.csv")), 5);  // header + 2 draws x 2
+  EXPECT_NE(ReadFile(dir + "/flights.csv").find("mass_error,thrust_scale_error,alpha"),
+            std::string::npos);
+  EXPECT_EQ(CountLines(ReadFile(dir + "/bins.csv")), 1 + 8 * 4 * 2);
+  EXPECT_NE(ReadFile(dir + "/summary.md").find("| force-nmpc |"), std::string::npos);
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+    EXPECT_GT(ReadFile(dir + "/outcomes.png").size(), 1000u);
+  }
+  EXPECT_EQ(Proxima("experiment monte-carlo --draws 0 -o " + dir).exit_code, 2);
+}
+
 TEST(CliULog, InfoListsTopicsRatesAndParameters) {
   const CommandResult run = Proxima("info " + RealULog("sample_log_small.ulg"));
   ASSERT_EQ(run.exit_code, 0) << run.output;

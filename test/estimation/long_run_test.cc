@@ -28,6 +28,12 @@ double Minutes() {
   return minutes >= 3.0 ? minutes : 3.0;
 }
 
+// Heap in use: the arena's blocks and the large blocks mapped apart.
+std::size_t HeapInUse() {
+  const struct mallinfo2 info = mallinfo2();
+  return info.uordblks + info.hblkhd;
+}
+
 double Median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
@@ -70,13 +76,13 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
       const long minute = (k + 1) / static_cast<long>(60 * kRate);
       if (minute == 1) {
         first_minute_median = Median(minute_times);
-        memory_after_first_minute = mallinfo2().uordblks;
+        memory_after_first_minute = HeapInUse();
       }
       last_minute_median = Median(minute_times);
       minute_times.clear();
     }
   }
-  const std::size_t memory_at_end = mallinfo2().uordblks;
+  const std::size_t memory_at_end = HeapInUse();
   const double growth = static_cast<double>(memory_at_end) - memory_after_first_minute;
   std::printf("%.0f min at %.0f Hz: %d resets, %d solver failures; heap in use %+.1f kB after "
               "the first minute; median step %.3f ms in the first minute, %.3f ms in the last\n",
