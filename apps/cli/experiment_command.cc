@@ -121,15 +121,8 @@ std::vector<Command> AddExperimentCommands(CLI::App* app) {
                   "r-order (the other reading of R), nominal-input (the other centre), all")
       ->delimiter(',')
       ->check(CLI::IsMember({"alpha", "stress", "r-order", "nominal-input", "all"}));
-  sub->add_option("-j,--threads", args->threads,
-                  "Flights in parallel (0 = one per hardware thread)")
-      ->check(kNonNegative)
-      ->capture_default_str();
+  AddExperimentRunOptions(sub, &args->threads, &args->no_figures, &args->python);
   AddFlightOptions(sub, &args->flight);
-  sub->add_flag("--no-figures", args->no_figures, "Write tables and logs only");
-  sub->add_option("--python", args->python,
-                  "Python interpreter with matplotlib for the figures "
-                  "(default /usr/bin/python3)");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
   return {{sub,
            [sub, args] {

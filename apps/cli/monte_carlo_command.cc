@@ -155,14 +155,8 @@ Command AddMonteCarloCommand(CLI::App* experiment) {
       ->delimiter(',')
       ->check(CLI::IsMember(ControllerKindNames()))
       ->capture_default_str();
-  sub->add_option("-j,--threads", args->threads,
-                  "Flights in parallel (0 = one per hardware thread)")
-      ->check(kNonNegative)
-      ->capture_default_str();
+  AddExperimentRunOptions(sub, &args->threads, &args->no_figures, &args->python);
   AddFlightOptions(sub, &args->flight);
-  sub->add_flag("--no-figures", args->no_figures, "Write the tables only");
-  sub->add_option("--python", args->python,
-                  "Python interpreter with matplotlib for the figure (default /usr/bin/python3)");
   return {sub, [sub, args] {
             ApplyYamlConfig(sub, args->config);
             RunMonteCarloCommand(*args);

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "number_checks.h"
+
 namespace proxima::cli {
 namespace {
 
@@ -40,6 +42,17 @@ void RunPlotScript(const std::string& script, const std::string& python,
                              "); the tables and logs are written; install "
                              "python3-matplotlib or run with --no-figures");
   }
+}
+
+void AddExperimentRunOptions(CLI::App* app, int* threads, bool* no_figures,
+                             std::string* python) {
+  app->add_option("-j,--threads", *threads, "Flights in parallel (0 = one per hardware thread)")
+      ->check(kNonNegative)
+      ->capture_default_str();
+  app->add_flag("--no-figures", *no_figures, "Write tables and logs only");
+  app->add_option("--python", *python,
+                  "Python interpreter with matplotlib for the figures "
+                  "(default /usr/bin/python3)");
 }
 
 }  // namespace proxima::cli

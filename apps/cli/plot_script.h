@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 namespace proxima::cli {
 
 /// Runs apps/plot/`script` (from the sources in a build tree, else where it
@@ -11,6 +13,11 @@ namespace proxima::cli {
 /// failed and that the tables are written (--no-figures skips this).
 void RunPlotScript(const std::string& script, const std::string& python,
                    const std::string& argument);
+
+/// The options every experiment takes: `-j,--threads N` (flights in
+/// parallel), `--no-figures` and `--python PATH`.
+void AddExperimentRunOptions(CLI::App* app, int* threads, bool* no_figures,
+                             std::string* python);
 
 }  // namespace proxima::cli
 
