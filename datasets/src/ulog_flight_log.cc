@@ -163,6 +163,32 @@ void CopyMetadata(const ULogFile& ulog, const std::string& source,
   }
 }
 
+// Samples per second of a topic's time stamps (0 with fewer than two).
+double TopicRate(const std::vector<std::uint64_t>& stamps) {
+  if (stamps.size() < 2 || stamps.back() <= stamps.front()) return 0.0;
+  return (stamps.size() - 1) / ((stamps.back() - stamps.front()) * kMicroseconds);
+}
+
+// Per row, the sample of `samples` nearest it in time (a later sample on
+// the same row wins), or -1; samples more than a row spacing outside the
+// rows' span are left out.
+std::vector<long> NearestRowSamples(const std::vector<std::uint64_t>& rows,
+                                    const std::vector<std::uint64_t>& samples) {
+  std::vector<long> of(rows.size(), -1);
+  if (rows.empty()) return of;
+  const std::uint64_t spacing =
+      rows.size() > 1 ? (rows.back() - rows.front()) / (rows.size() - 1) : 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const std::uint64_t ts = samples[i];
+    if (ts + spacing < rows.front() || ts > rows.back() + spacing) continue;
+    const auto it = std::lower_bound(rows.begin(), rows.end(), ts);
+    std::size_t r = static_cast<std::size_t>(it - rows.begin());
+    if (r == rows.size() || (r > 0 && ts - rows[r - 1] < rows[r] - ts)) --r;
+    of[r] = static_cast<long>(i);
+  }
+  return of;
+}
+
 // The accelerometer: sample times and FRD specific force (and the gyro where
 // the same topic has it).
 struct ImuSource {
@@ -185,14 +211,8 @@ std::optional<ImuSource> FindImu(const ULogFile& ulog, std::deque<ULogTopic>* st
     for (int i = 0; i < 3; ++i) {
       if (!t->HasField(std::string(field) + "[" + std::to_string(i) + "]")) return;
     }
-    const double span = (t->timestamps.back() - t->timestamps.front()) * kMicroseconds;
-    if (!(span > 0.0)) return;
-    const double rate = (t->samples - 1) / span;
-    if (best && (best->topic->samples - 1) /
-                        ((best->topic->timestamps.back() - best->topic->timestamps.front()) *
-                         kMicroseconds) >= rate) {
-      return;
-    }
+    const double rate = TopicRate(t->timestamps);
+    if (!(rate > 0.0) || (best && TopicRate(best->topic->timestamps) >= rate)) return;
     ImuSource imu;
     imu.topic = t;
     imu.description = std::string(name) + " (" + field + ", FRD turned to FLU)";
@@ -329,28 +349,25 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
   CopyMetadata(ulog, source, throttle, &log);
   if (imu) log.SetMetadata("accelerometer_source", imu->description);
 
-  // Rows: one per accelerometer sample within the position's span (each
-  // position sample on the row nearest it), else one per position sample.
+  // Rows: one per sample of the faster of the accelerometer and the
+  // position, within the position's span; each sample of the other on the
+  // row nearest it. Without an accelerometer, one per position sample.
   std::vector<std::uint64_t> stamps;
-  std::vector<long> position_of;  // per row: the position sample, or -1
-  if (imu) {
+  std::vector<long> position_of, imu_of;  // per row: the sample, or -1
+  const bool rows_at_imu = imu && TopicRate(imu->stamps) >= TopicRate(position->timestamps);
+  if (rows_at_imu) {
     const std::uint64_t first = position->timestamps.front(), last = position->timestamps.back();
-    for (std::uint64_t stamp : imu->stamps) {
-      if (stamp >= first && stamp <= last) stamps.push_back(stamp);
+    for (std::size_t i = 0; i < imu->stamps.size(); ++i) {
+      if (imu->stamps[i] < first || imu->stamps[i] > last) continue;
+      stamps.push_back(imu->stamps[i]);
+      imu_of.push_back(static_cast<long>(i));
     }
-    position_of.assign(stamps.size(), -1);
-    for (std::size_t i = 0; i < position->samples && !stamps.empty(); ++i) {
-      const std::uint64_t tp = position->timestamps[i];
-      const auto it = std::lower_bound(stamps.begin(), stamps.end(), tp);
-      std::size_t r = static_cast<std::size_t>(it - stamps.begin());
-      if (r == stamps.size() || (r > 0 && tp - stamps[r - 1] < stamps[r] - tp)) --r;
-      position_of[r] = static_cast<long>(i);  // a later sample on the same row wins
-    }
+    position_of = NearestRowSamples(stamps, position->timestamps);
   } else {
     stamps = position->timestamps;
     for (std::size_t i = 0; i < stamps.size(); ++i) position_of.push_back(static_cast<long>(i));
+    if (imu) imu_of = NearestRowSamples(stamps, imu->stamps);
   }
-  std::size_t imu_index = 0;
 
   double last_t = -1.0;
   std::vector<double> row;
@@ -412,18 +429,21 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     }
     if (has_position && !valid) ++summary.rows_position_invalid;
     if (imu) {
-      while (imu->stamps[imu_index] < stamp) ++imu_index;  // the row's own sample
-      bool finite = true;
-      for (int a = 0; a < 3; ++a) finite = finite && std::isfinite((*imu->acceleration[a])[imu_index]);
+      const long j = imu_of[r];
+      const std::size_t sample = j < 0 ? 0 : static_cast<std::size_t>(j);
+      bool finite = j >= 0;
+      for (int a = 0; a < 3; ++a) {
+        finite = finite && std::isfinite((*imu->acceleration[a])[sample]);
+      }
       for (int a = 0; a < 3; ++a) {
         const double sign = a == 0 ? 1.0 : -1.0;  // FRD -> forward-left-up
-        row.push_back(finite ? sign * (*imu->acceleration[a])[imu_index] : nan);
+        row.push_back(finite ? sign * (*imu->acceleration[a])[sample] : nan);
       }
       summary.accelerometer_rows += finite;
       if (imu->gyro[0]) {
         for (int a = 0; a < 3; ++a) {
           const double sign = a == 0 ? 1.0 : -1.0;
-          row.push_back(sign * (*imu->gyro[a])[imu_index]);
+          row.push_back(j < 0 ? nan : sign * (*imu->gyro[a])[sample]);
         }
       }
     }

@@ -367,7 +367,9 @@ TEST(ULogFlightLog, ConvertsNedFrdToZUpForwardLeftUp) {
 // FRD turned to forward-left-up, each position on its nearest row moved by
 // its velocity, the other rows without position; an accelerometer topic
 // without the fields falls back to rows at the position.
-std::string ImuLog(bool with_accelerometer_fields) {
+// With `slow_imu` the rates swap: the position at 250 Hz, the accelerometer
+// at 10 Hz.
+std::string ImuLog(bool with_accelerometer_fields, bool slow_imu = false) {
   ULogBuilder b;
   b.FlagBits();
   b.Format("vehicle_local_position:uint64_t timestamp;float x;float y;float z;float vx;"
@@ -389,8 +391,8 @@ std::string ImuLog(bool with_accelerometer_fields) {
     }
     std::string imu = Bytes(t) + Bytes(0.01f) + Bytes(0.02f) + Bytes(0.03f);
     if (with_accelerometer_fields) imu += Bytes(1.0f) + Bytes(2.0f) + Bytes(-9.8f);
-    b.Data(4, imu);
-    if (k % 25 == 0) {  // 10 Hz, 1 ms after the accelerometer's sample
+    if (!slow_imu || k % 25 == 0) b.Data(4, imu);
+    if (slow_imu || k % 25 == 0) {  // 10 Hz, 1 ms after the accelerometer's sample
       b.Data(1, Bytes(t + 1000) + Bytes(1.0f) + Bytes(2.0f) + Bytes(-3.0f) + Bytes(0.5f) +
                     Bytes(0.0f) + Bytes(0.0f));
     }
@@ -425,6 +427,20 @@ TEST(ULogFlightLog, RowsFollowTheAccelerometerWithThePositionWhereFresh) {
   const FlightLog fallback = ULogToFlightLog(ParseULog(ImuLog(false), "imu.ulg"), "imu.ulg");
   EXPECT_EQ(fallback.num_rows(), 3u);
   EXPECT_FALSE(fallback.HasColumn("ax"));
+
+  // A slower accelerometer: rows at the position (1.001 to 1.201 s), the
+  // accelerometer on the rows nearest its samples (1.0, 1.1 and 1.2 s).
+  ULogConversionSummary slow;
+  const FlightLog at_position =
+      ULogToFlightLog(ParseULog(ImuLog(true, true), "imu.ulg"), "imu.ulg", {}, &slow);
+  EXPECT_EQ(at_position.num_rows(), 51u);
+  EXPECT_EQ(slow.position_rows, 51u);
+  EXPECT_EQ(slow.accelerometer_rows, 3u);
+  EXPECT_FLOAT_EQ(at_position.Column("az")[25], 9.8f);  // t = 1.101
+  EXPECT_FLOAT_EQ(at_position.Column("ax")[50], 1.0f);
+  EXPECT_FLOAT_EQ(at_position.Column("az")[0], 9.8f);
+  EXPECT_TRUE(std::isnan(at_position.Column("az")[1]));
+  EXPECT_FALSE(std::isnan(at_position.Column("x")[1]));
 }
 
 TEST(ULogFlightLog, MissingTopicsAreNamed) {

@@ -18,12 +18,12 @@ namespace proxima {
 /// angles (roll, pitch, yaw) -> (roll, -pitch, -yaw).
 ///
 /// Time base (schema v1.1, multi-rate): with an accelerometer topic, one row
-/// per accelerometer sample within the span of vehicle_local_position
-/// (instance 0), its body specific force in ax, ay, az (FRD turned to
-/// forward-left-up: +g on z at rest) and, from sensor_combined, the gyro in
-/// wx, wy, wz. Each position sample sits on the row nearest it (within
-/// half an accelerometer period; the position moved to the row's time by
-/// its velocity); the other rows leave x..vz empty. The accelerometer is
+/// per sample of the faster of the accelerometer and vehicle_local_position
+/// (instance 0), within the position's span; the body specific force in ax,
+/// ay, az (FRD turned to forward-left-up: +g on z at rest) and, from
+/// sensor_combined, the gyro in wx, wy, wz. Each sample of the slower sits
+/// on the row nearest it (a position moved to the row's time by its
+/// velocity); the other rows leave its cells empty. The accelerometer is
 /// vehicle_acceleration or sensor_combined, whichever is logged faster
 /// (the default profile: 20 Hz and 200-250 Hz). Without one (or with
 /// `accelerometer` false), one row per position sample, as schema v1.
