@@ -499,7 +499,7 @@ TEST(CliULog, ConvertWritesAV1LogThatEstimateReads) {
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.output.find("--mass"), std::string::npos) << run.output;
   // With one, the hover throttle gives the thrust, on the .ulg directly.
-  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q -o " +
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --rate 20 -o " +
                 TempPath("e.csv"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("thrust from the hover throttle 0.487 (hover_thrust_estimate"),
@@ -598,19 +598,19 @@ TEST(CliULog, RealLogsRunEndToEndWithTheAccelerometer) {
 TEST(CliULog, TheTunedConfigKeepsTheAccelerometer) {
   const std::string config = TempPath("imu.yaml");
   CommandResult run = Proxima("estimate " + RealULog("sample_px4_events.ulg") +
-                              " --mass 1.5 --tune-only -o " + config);
+                              " --mass 1.5 --rate 20 --tune-only -o " + config);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(ReadFile(config).find("accelerometer: true"), std::string::npos);
-  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --config " +
-                config + " -o " + TempPath("e.csv"));
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --rate 20 "
+                "--config " + config + " -o " + TempPath("e.csv"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("accelerometer    ax, ay, az with a bias state: white noise 0.1 "
                             "m/s^2 (not tuned)"),
             std::string::npos)
       << run.output;
   WriteFile(config, "estimator:\n  accelerometer: maybe\n");
-  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --config " +
-                config + " -o " + TempPath("e.csv"));
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --rate 20 "
+                "--config " + config + " -o " + TempPath("e.csv"));
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.output.find("imu.yaml:2:18: 'accelerometer' must be true or false"),
             std::string::npos)

@@ -80,10 +80,11 @@ FlightLog PX4LikeLog(unsigned seed, double duration = 25.0) {
   return log;
 }
 
-LogEstimationOptions Options(bool accelerometer) {
+// rate 0: every row, the accelerometer's 250 Hz.
+LogEstimationOptions Options(bool accelerometer, double rate = 0.0) {
   LogEstimationOptions o;
   o.mass = kMass;
-  o.rate = 0.0;  // every row: the accelerometer's 250 Hz
+  o.rate = rate;
   EstimatorOptions e = DefaultEstimatorOptions(kMass);
   e.measurement_weight.head<3>().setConstant(1.0 / (kPositionNoise * kPositionNoise));
   e.measurement_weight.segment<3>(3).setConstant(1.0 / (kVelocityNoise * kVelocityNoise));
@@ -117,7 +118,7 @@ TEST(AccelerometerEstimation, HalvesTheForceErrorOnAPX4LikeLog) {
 
 TEST(AccelerometerEstimation, RecoversTheBias) {
   const FlightLog log = PX4LikeLog(4);
-  const LogEstimationResult result = EstimateLog(log, Options(true));
+  const LogEstimationResult result = EstimateLog(log, Options(true, 100.0));
   const FlightLog& e = result.estimate;
   const char* names[] = {"bx", "by", "bz"};
   for (int i = 0; i < 3; ++i) {
@@ -141,7 +142,7 @@ TEST(AccelerometerEstimation, RecoversTheBias) {
 // flagged, its thrust is left to the model and the force does not take the
 // error; unflagged (no throttle column), the force takes it.
 TEST(AccelerometerEstimation, ASaturatedThrottleIsNotMadeAForce) {
-  FlightLog log = PX4LikeLog(5, 20.0);
+  FlightLog log = PX4LikeLog(5, 16.0);
   const std::vector<double>& t = log.Column("t");
   std::vector<double> thrust = log.Column("thrust");
   std::vector<double> throttle(t.size());
@@ -151,11 +152,15 @@ TEST(AccelerometerEstimation, ASaturatedThrottleIsNotMadeAForce) {
     if (saturated) thrust[k] *= 1.3;
   }
   log.SetColumn("thrust", thrust);
-  const LogEstimationResult unflagged = EstimateLog(log, Options(true));
+  const LogEstimationResult unflagged = EstimateLog(log, Options(true, 100.0));
   log.SetColumn("throttle", throttle);
-  const LogEstimationResult flagged = EstimateLog(log, Options(true));
+  const LogEstimationResult flagged = EstimateLog(log, Options(true, 100.0));
   EXPECT_EQ(unflagged.summary.thrust_unreliable, 0);
-  EXPECT_NEAR(flagged.summary.thrust_unreliable, 3.0 * 250, 2);
+  // Every estimated sample of the 3 s (the 100 Hz grid plus the position rows).
+  const std::vector<double>& times = flagged.estimate.Column("t");
+  EXPECT_EQ(flagged.summary.thrust_unreliable,
+            std::count_if(times.begin(), times.end(), [](double v) { return v >= 12.0 && v < 15.0; }));
+  EXPECT_GT(flagged.summary.thrust_unreliable, 300);
   auto saturated_error = [](const FlightLog& e) {
     const std::vector<double>& time = e.Column("t");
     double sum = 0.0;
