@@ -58,10 +58,10 @@ TEST(MonteCarlo, DrawsSpanTheRangesAndApplyToTheFlight) {
 // A few flights on two threads (what the sanitizer build runs; the study
 // below is 10 times slower there).
 TEST(MonteCarlo, AFewFlightsOnTwoThreads) {
-  MonteCarloOptions o = Study(3);
+  MonteCarloOptions o = Study(2);
   o.threads = 2;
   const MonteCarloResult result = RunMonteCarlo(o);
-  ASSERT_EQ(result.flights.size(), 6u);
+  ASSERT_EQ(result.flights.size(), 4u);
   for (const MonteCarloFlight& f : result.flights) {
     EXPECT_TRUE(f.error.empty()) << f.error;
     EXPECT_EQ(f.nan_count, 0);

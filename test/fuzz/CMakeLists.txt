@@ -29,8 +29,15 @@ set(fuzzed ulog csv)
 if(PROXIMA_BUILD_APPS)
   list(APPEND fuzzed config cli)
 endif()
+# The YAML and command-line targets build the whole command line per input
+# (about 100 inputs a second): fewer runs in the suite.
+set(runs_ulog 3000)
+set(runs_csv 3000)
+set(runs_config 800)
+set(runs_cli 800)
 foreach(input ${fuzzed})
   add_test(NAME fuzz.${input}_smoke
-    COMMAND ${input}_fuzzer -runs=3000 -max_len=65536 -rss_limit_mb=2048 ${corpus}/${input})
+    COMMAND ${input}_fuzzer -runs=${runs_${input}} -max_len=65536 -rss_limit_mb=2048
+            ${corpus}/${input})
   set_tests_properties(fuzz.${input}_smoke PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
 endforeach()
