@@ -2,6 +2,7 @@ proxima_add_library(control
   SOURCES
     src/attitude_controller.cc
     src/control_allocator.cc
+    src/force_parameterized_dynamics.cc
     src/nmpc_options.cc
     src/nonlinear_mpc.cc
     src/position_pid.cc

@@ -7,7 +7,8 @@ proxima_add_library(estimation
     src/force_estimator.cc
     src/moving_horizon_estimator.cc
     src/moving_horizon_estimator_accelerometer.cc
-    src/moving_horizon_estimator_force_models.cc
+    src/moving_horizon_estimator_force_rate.cc
+    src/moving_horizon_estimator_gauss_markov.cc
     src/noise_levels.cc
     src/noise_tuning.cc
     src/tuning_samples.cc

@@ -1,7 +1,11 @@
 proxima_add_library(models
   SOURCES
     src/battery.cc
-    src/integrators.cc
+    src/discrete_dynamics_accelerometer.cc
+    src/discrete_dynamics_force_rate.cc
+    src/discrete_dynamics_gauss_markov.cc
+    src/discrete_dynamics_translational.cc
+    src/integrator_options.cc
     src/motion_capture.cc
     src/multirotor_plant.cc
     src/proximity_effect.cc

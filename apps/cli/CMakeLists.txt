@@ -22,6 +22,10 @@ target_include_directories(proxima_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(proxima_cli_commands
   PUBLIC proxima::closed_loop proxima::offline proxima::calibration CLI11::CLI11 yaml-cpp)
 target_compile_options(proxima_cli_commands PRIVATE ${PROXIMA_WARNINGS})
+# CLI11 and yaml-cpp are header-only here: every unit that includes them
+# compiles their inline code again (8 to 10 s a unit). Two unity units
+# compile it twice in all, one on each core.
+set_target_properties(proxima_cli_commands PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 # Where `experiment` finds its figure script: the sources, else the install.
 target_compile_definitions(proxima_cli_commands PRIVATE
   PROXIMA_SOURCE_PLOT_DIR="${PROJECT_SOURCE_DIR}/apps/plot"

@@ -1,4 +1,4 @@
-#include "proxima/estimation/ekf_observer.h"
+#include "proxima/estimation/internal/ekf_observer_impl.h"
 
 namespace proxima {
 

@@ -3,6 +3,7 @@
 // Reports median, p99 and max per update (Google Benchmark's repetitions
 // and percentile counters).
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include <benchmark/benchmark.h>

@@ -50,7 +50,7 @@ struct ShootingProblem {
     x[0] = x0;
     double cost = 0.5 * (x[0] - reference).dot(options.state_weight.cwiseProduct(x[0] - reference));
     for (int k = 0; k < n; ++k) {
-      dynamics.Linearize(x[k].data(), u + 4 * k, p.data(), options.dt, x[k + 1].data(), &jac[k]);
+      dynamics.LinearizeStateInput(x[k].data(), u + 4 * k, p.data(), options.dt, x[k + 1].data(), &jac[k]);
       const Eigen::Map<const Eigen::Vector4d> uk(u + 4 * k);
       cost += 0.5 * (uk - nominal).dot(r_weight.cwiseProduct(uk - nominal));
       const auto& w = k + 1 < n + 1 && k + 1 < n ? options.state_weight : options.terminal_weight;

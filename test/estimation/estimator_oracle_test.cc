@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "linear_test_model.h"
-#include "proxima/estimation/ekf_observer.h"
+#include "proxima/estimation/internal/ekf_observer_impl.h"
 #include "proxima/estimation/internal/moving_horizon_estimator_impl.h"
 
 namespace proxima {

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "proxima/control/structured_qp.h"
-#include "proxima/models/integrators.h"
+#include "proxima/models/integrator_options.h"
 
 namespace proxima {
 

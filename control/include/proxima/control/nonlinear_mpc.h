@@ -109,6 +109,9 @@ class NonlinearMpc {
   bool prepared_ = false;
 };
 
+// The controller's discretisation, compiled once in control/src.
+PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, ForceParameterizedModel);
+
 }  // namespace proxima
 
 #endif  // PROXIMA_CONTROL_NONLINEAR_MPC_H_

@@ -6,9 +6,13 @@
 
 #include <Eigen/Core>
 
-#include "proxima/models/integrators.h"
+#include "proxima/models/integrator_options.h"
 
 namespace proxima {
+
+/// The square-root weight factor of an absent input on its held value: a
+/// million times its variance, as the EKF holds it.
+inline constexpr double kAbsentInputSqrtWeight = 1e-3;
 
 /// How the arrival cost is carried when a node leaves the window.
 enum class ArrivalCostUpdate {

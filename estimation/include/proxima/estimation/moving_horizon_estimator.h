@@ -1,30 +1,30 @@
 #ifndef PROXIMA_ESTIMATION_MOVING_HORIZON_ESTIMATOR_H_
 #define PROXIMA_ESTIMATION_MOVING_HORIZON_ESTIMATOR_H_
 
-#include <chrono>
-#include <cmath>
 #include <memory>
-#include <stdexcept>
-#include <string>
-#include <vector>
 
-#include <ceres/loss_function.h>
-#include <ceres/problem.h>
-#include <ceres/solver.h>
+#include <Eigen/Core>
 
-#include "proxima/estimation/internal/arrival_cost_update.h"
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/estimator_summary.h"
-#include "proxima/estimation/internal/residuals.h"
-#include "proxima/estimation/internal/window_normal_equations.h"
 #include "proxima/models/accelerometer_model.h"
 #include "proxima/models/model_outputs.h"
 #include "proxima/models/translational_model.h"
 
-// The implementation is in internal/moving_horizon_estimator_impl.h, compiled
-// once for the models below (include it to instantiate another model).
+// The implementation (Ceres, the window, the solvers) is behind a pointer,
+// in internal/moving_horizon_estimator_impl.h, compiled once for the models
+// below (include it to instantiate another model): this header needs
+// neither Ceres nor the internal headers.
+
+namespace ceres {
+class Problem;
+}  // namespace ceres
 
 namespace proxima {
+namespace internal {
+template <class Model>
+class MovingHorizonEstimatorImpl;
+}  // namespace internal
 
 /// Nonlinear moving-horizon estimator on Ceres (the paper's Section IV).
 ///
@@ -74,6 +74,9 @@ class BasicMovingHorizonEstimator {
   BasicMovingHorizonEstimator(const EstimatorOptions& options,
                               const Eigen::VectorXd& parameters,
                               Model model = Model());
+  ~BasicMovingHorizonEstimator();
+  BasicMovingHorizonEstimator(BasicMovingHorizonEstimator&&) noexcept;
+  BasicMovingHorizonEstimator& operator=(BasicMovingHorizonEstimator&&) noexcept;
 
   /// Adds the sample y (at `time` [s]) and re-estimates the window. An
   /// absent input is held from the previous node, with a million times its
@@ -91,85 +94,25 @@ class BasicMovingHorizonEstimator {
             const MeasurementMask& mask = MeasurementMask::Constant(true));
 
   /// Re-estimates the window as it is.
-  EstimatorSummary Solve() { return SolveWindow(EstimatorStatus::kConverged); }
+  EstimatorSummary Solve();
 
   /// Forgets everything; the next sample restarts the estimator.
   void Reset();
 
-  int window_size() const { return static_cast<int>(nodes_.size()); }
-  const EstimatorOptions& options() const { return options_; }
+  int window_size() const;
+  const EstimatorOptions& options() const;
   /// Estimate of node k of the window (0 is the oldest).
-  StateVector NodeState(int k) const {
-    return Eigen::Map<const StateVector>(nodes_.at(k).x);
-  }
-  InputVector NodeInput(int k) const {
-    return Eigen::Map<const InputVector>(nodes_.at(k).u);
-  }
+  StateVector NodeState(int k) const;
+  InputVector NodeInput(int k) const;
   /// Time of node k [s].
-  double NodeTime(int k) const { return nodes_[k].data.time; }
+  double NodeTime(int k) const;
   /// The window's problem, for inspection (Problem::Evaluate, bounds): its
   /// parameter blocks are the nodes' x and u, oldest first. Adding or
   /// removing blocks, or changing values, is not supported.
-  ceres::Problem& problem() { return *problem_; }
+  ceres::Problem& problem();
 
  private:
-  struct Node {
-    double x[kNx];
-    double u[kNu];
-    NodeData<kNy> data;
-    ProcessResidual<Model>* process = nullptr;  // owned by the problem
-    ceres::ResidualBlockId measurement_block = nullptr;
-    ceres::ResidualBlockId process_block = nullptr;  // to the next node
-  };
-  using NormalEquations = WindowNormalEquations<kNx, kNu>;
-  static constexpr int kNz = NormalEquations::kNz;
-
-  // Adds the sample; true if it restarted the estimator (with *reason).
-  bool AddSample(double time, const Measurement& y, const MeasurementMask& mask,
-                 std::string* reason);
-  void Rebuild();
-  void AddNode(double time, const Measurement& y, const MeasurementMask& mask,
-               const double* x_guess);
-  void Slide(double time, const Measurement& y, const MeasurementMask& mask,
-             const double* x_guess);
-  // Writes the sample into a node: data, state guess, input guess (absent
-  // inputs from `previous_u`, which may be the node's own).
-  void StoreSample(double time, const Measurement& y, const MeasurementMask& mask,
-                   const double* x_guess, const double* previous_u, Node* node) const;
-  void UpdateArrivalCost();
-  EstimatorSummary SolveWindow(EstimatorStatus default_status);
-  void SolveWithCeres(EstimatorSummary* summary);
-  void SolveWithGaussNewton(EstimatorSummary* summary);
-  // The window's cost at the current values and, with `linearize`, its
-  // normal equations. False if a residual block fails to evaluate.
-  bool EvaluateWindow(bool linearize, double* cost);
-  // Fixes the states that sit on a bound the gradient pushes them against;
-  // returns how many.
-  int FixActiveBounds();
-  // Nodes' values = saved values + alpha * step, projected onto the bounds.
-  void ApplyStep(double alpha);
-  void SaveValues();
-  void RestoreValues();
-  void FillSummary(EstimatorSummary* summary);
-  void InitialGuess(const Measurement& y, const MeasurementMask& mask, double* x) const;
-
-  EstimatorOptions options_;
-  Eigen::VectorXd parameters_;
-  DiscreteDynamics<Model> dynamics_;
-  Eigen::Matrix<double, kNy, 1> measurement_sqrt_weight_;
-  Eigen::Matrix<double, kNx, 1> process_sqrt_weight_;
-  ArrivalCost<kNx> initial_arrival_;
-  ArrivalCost<kNx> arrival_;
-  std::vector<Node> nodes_;  // reserved to the window: never reallocates
-  std::unique_ptr<ceres::Problem> problem_;
-  ceres::ResidualBlockId arrival_block_ = nullptr;
-  ceres::Solver::Options solver_options_;
-  NormalEquations normal_equations_;
-  // normal_equations_ hold the factorisation of the last Gauss-Newton step
-  // with no state held on a bound: its newest block is the covariance.
-  bool step_covariance_ = false;
-  std::vector<double> saved_values_;  // kNz per node
-  unsigned skipped_entries_ = 0;      // of the newest sample
+  std::unique_ptr<internal::MovingHorizonEstimatorImpl<Model>> impl_;
 };
 
 /// The paper's estimator: the translational model x = [p, v, F].

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "proxima/estimation/noise_levels.h"
-#include "proxima/models/integrators.h"
+#include "proxima/models/integrator_options.h"
 
 namespace proxima {
 

@@ -8,7 +8,10 @@
 
 #include <Eigen/Dense>
 
+#include "proxima/models/accelerometer_model.h"
 #include "proxima/models/autodiff.h"
+#include "proxima/models/integrator_options.h"
+#include "proxima/models/translational_model.h"
 
 namespace proxima {
 
@@ -20,25 +23,6 @@ struct IsLinearInState : std::false_type {};
 template <class Model>
 struct IsLinearInState<Model, std::void_t<decltype(Model::kLinearInState)>>
     : std::bool_constant<Model::kLinearInState> {};
-
-/// Options shared by the integrators.
-struct IntegratorOptions {
-  /// Integration steps per call (per shooting interval); paper: 2.
-  int steps_per_interval = 2;
-  /// Newton iterations allowed on the implicit stage equations (GL4 only).
-  int max_newton_iterations = 10;
-  /// Newton stops when the stage residual max |K - f(x + h A K)| is at most
-  /// tolerance * (1 + max |K|) (GL4 only).
-  double newton_tolerance = 1e-12;
-
-  bool IsValid(std::string* error) const;
-  /// Default options with `steps` integration steps per interval.
-  static IntegratorOptions WithSteps(int steps) {
-    IntegratorOptions o;
-    o.steps_per_interval = steps;
-    return o;
-  }
-};
 
 /// Copies a step's result out; false (and nothing copied) if it is not finite.
 template <int N, typename T>
@@ -399,14 +383,6 @@ bool Linearize(const Integrator& integrator, const double* x, const double* u,
   return true;
 }
 
-/// Which integrator discretises a model.
-enum class IntegratorKind { kGaussLegendre4, kRk4 };
-
-/// Parses "gl4" or "rk4"; throws std::invalid_argument naming both.
-IntegratorKind ParseIntegratorKind(const std::string& name);
-/// The name ParseIntegratorKind reads.
-std::string IntegratorKindName(IntegratorKind kind);
-
 /// The discrete map x_next = F(x, u, p; dt) of a model with an integrator
 /// chosen at run time, and its Jacobians. What the estimators and the
 /// controller hold.
@@ -421,26 +397,15 @@ class DiscreteDynamics {
       : kind_(kind), rk4_(model, options), gl4_(model, options) {}
 
   bool Step(const double* x, const double* u, const double* p, double dt,
-            double* x_next) const {
-    return kind_ == IntegratorKind::kRk4 ? rk4_.Step(x, u, p, dt, x_next)
-                                         : gl4_.Step(x, u, p, dt, x_next);
-  }
+            double* x_next) const;
 
   /// x_next and its Jacobians with respect to x, u and p.
   bool Linearize(const double* x, const double* u, const double* p, double dt,
-                 double* x_next, Jacobians* jacobians) const {
-    return kind_ == IntegratorKind::kRk4
-               ? proxima::Linearize<true>(rk4_, x, u, p, dt, x_next, jacobians)
-               : proxima::Linearize<true>(gl4_, x, u, p, dt, x_next, jacobians);
-  }
+                 double* x_next, Jacobians* jacobians) const;
 
   /// x_next and its Jacobians with respect to x and u only (cheaper).
   bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
-                           double* x_next, Jacobians* jacobians) const {
-    return kind_ == IntegratorKind::kRk4
-               ? proxima::Linearize<false>(rk4_, x, u, p, dt, x_next, jacobians)
-               : proxima::Linearize<false>(gl4_, x, u, p, dt, x_next, jacobians);
-  }
+                           double* x_next, Jacobians* jacobians) const;
 
   IntegratorKind kind() const { return kind_; }
   const Model& model() const { return gl4_.model(); }
@@ -450,6 +415,50 @@ class DiscreteDynamics {
   ExplicitRk4<Model> rk4_;
   GaussLegendre4<Model> gl4_;
 };
+
+// Defined out of the class, so that the declarations below keep every unit
+// that names the library's models from compiling their Jets again.
+template <class Model>
+bool DiscreteDynamics<Model>::Step(const double* x, const double* u, const double* p,
+                                   double dt, double* x_next) const {
+  return kind_ == IntegratorKind::kRk4 ? rk4_.Step(x, u, p, dt, x_next)
+                                       : gl4_.Step(x, u, p, dt, x_next);
+}
+
+template <class Model>
+bool DiscreteDynamics<Model>::Linearize(const double* x, const double* u, const double* p,
+                                        double dt, double* x_next,
+                                        Jacobians* jacobians) const {
+  return kind_ == IntegratorKind::kRk4
+             ? proxima::Linearize<true>(rk4_, x, u, p, dt, x_next, jacobians)
+             : proxima::Linearize<true>(gl4_, x, u, p, dt, x_next, jacobians);
+}
+
+template <class Model>
+bool DiscreteDynamics<Model>::LinearizeStateInput(const double* x, const double* u,
+                                                  const double* p, double dt, double* x_next,
+                                                  Jacobians* jacobians) const {
+  return kind_ == IntegratorKind::kRk4
+             ? proxima::Linearize<false>(rk4_, x, u, p, dt, x_next, jacobians)
+             : proxima::Linearize<false>(gl4_, x, u, p, dt, x_next, jacobians);
+}
+
+// Declares (`kind` extern) or defines (`kind` empty) the instances of the
+// members that the estimators and the controller use: Step and
+// LinearizeStateInput. Linearize, with dF/dp, which no library unit needs,
+// is compiled where it is called.
+#define PROXIMA_DISCRETE_DYNAMICS_INSTANCE(kind, Model)                                      \
+  kind template bool DiscreteDynamics<Model>::Step(const double*, const double*,             \
+                                                   const double*, double, double*) const;    \
+  kind template bool DiscreteDynamics<Model>::LinearizeStateInput(                           \
+      const double*, const double*, const double*, double, double*,                          \
+      DiscreteDynamics<Model>::Jacobians*) const
+
+// The library's models are discretised once, in models/src (one unit each).
+PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, TranslationalModel);
+PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, ForceRateModel);
+PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, GaussMarkovForceModel);
+PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, AccelerometerModel);
 
 }  // namespace proxima
 

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/estimation/internal/moving_horizon_estimator_core.h"
 
-namespace proxima {
+namespace proxima::internal {
 
 // Projected Gauss-Newton iterations (Bertsekas): each holds the states on an
 // active bound, solves the normal equations at the current values for the
@@ -18,7 +18,7 @@ namespace proxima {
 // iteration uses; the last iteration only evaluates the cost (the covariance
 // comes from its factorisation).
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* summary) {
+void MovingHorizonEstimatorImpl<Model>::SolveWithGaussNewton(EstimatorSummary* summary) {
   constexpr double kRelativeTolerance = 1e-12;
   // The cost is a sum of whitened squared residuals (some ny per node on
   // consistent data): a decrease below this is rounding, e.g. on a
@@ -76,7 +76,7 @@ void BasicMovingHorizonEstimator<Model>::SolveWithGaussNewton(EstimatorSummary* 
 }
 
 template <class Model>
-bool BasicMovingHorizonEstimator<Model>::EvaluateWindow(bool linearize, double* cost) {
+bool MovingHorizonEstimatorImpl<Model>::EvaluateWindow(bool linearize, double* cost) {
   const int n = window_size();
   if (linearize) normal_equations_.Reset(n);
   *cost = 0.0;
@@ -125,7 +125,7 @@ bool BasicMovingHorizonEstimator<Model>::EvaluateWindow(bool linearize, double* 
 }
 
 template <class Model>
-int BasicMovingHorizonEstimator<Model>::FixActiveBounds() {
+int MovingHorizonEstimatorImpl<Model>::FixActiveBounds() {
   int held = 0;
   for (int k = 0; k < window_size(); ++k) {
     const typename NormalEquations::NodeVector& gradient = normal_equations_.gradient(k);
@@ -143,7 +143,7 @@ int BasicMovingHorizonEstimator<Model>::FixActiveBounds() {
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::SaveValues() {
+void MovingHorizonEstimatorImpl<Model>::SaveValues() {
   for (int k = 0; k < window_size(); ++k) {
     double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
     std::copy(nodes_[k].x, nodes_[k].x + kNx, saved);
@@ -152,7 +152,7 @@ void BasicMovingHorizonEstimator<Model>::SaveValues() {
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::RestoreValues() {
+void MovingHorizonEstimatorImpl<Model>::RestoreValues() {
   for (int k = 0; k < window_size(); ++k) {
     const double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
     std::copy(saved, saved + kNx, nodes_[k].x);
@@ -161,7 +161,7 @@ void BasicMovingHorizonEstimator<Model>::RestoreValues() {
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::ApplyStep(double alpha) {
+void MovingHorizonEstimatorImpl<Model>::ApplyStep(double alpha) {
   for (int k = 0; k < window_size(); ++k) {
     const double* saved = &saved_values_[static_cast<size_t>(k) * kNz];
     const typename NormalEquations::NodeVector& step = normal_equations_.step(k);
@@ -173,6 +173,6 @@ void BasicMovingHorizonEstimator<Model>::ApplyStep(double alpha) {
   }
 }
 
-}  // namespace proxima
+}  // namespace proxima::internal
 
 #endif  // PROXIMA_ESTIMATION_INTERNAL_MOVING_HORIZON_ESTIMATOR_GAUSS_NEWTON_H_

@@ -9,20 +9,16 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <memory>
 #include <string>
 
 #include "proxima/estimation/internal/moving_horizon_estimator_gauss_newton.h"
-#include "proxima/estimation/moving_horizon_estimator.h"
+#include "proxima/estimation/internal/moving_horizon_estimator_core.h"
 
-namespace proxima {
-
-namespace internal {
-/// Sets the options' linear solver: sparse Cholesky where available.
-void ConfigureEstimatorSolver(int max_iterations, ceres::Solver::Options* options);
-}  // namespace internal
+namespace proxima::internal {
 
 template <class Model>
-BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(
+MovingHorizonEstimatorImpl<Model>::MovingHorizonEstimatorImpl(
     const EstimatorOptions& options, const Eigen::VectorXd& parameters, Model model)
     : options_(options),
       parameters_(parameters),
@@ -40,20 +36,20 @@ BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::Reset() {
+void MovingHorizonEstimatorImpl<Model>::Reset() {
   nodes_.clear();
   Rebuild();
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::Rebuild() {
+void MovingHorizonEstimatorImpl<Model>::Rebuild() {
   ceres::Problem::Options problem_options;
   problem_options.enable_fast_removal = false;
   problem_ = std::make_unique<ceres::Problem>(problem_options);
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::InitialGuess(const Measurement& y,
+void MovingHorizonEstimatorImpl<Model>::InitialGuess(const Measurement& y,
                                                       const MeasurementMask& mask,
                                                       double* x) const {
   for (int i = 0; i < kNx; ++i) {
@@ -63,7 +59,7 @@ void BasicMovingHorizonEstimator<Model>::InitialGuess(const Measurement& y,
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::StoreSample(double time, const Measurement& y,
+void MovingHorizonEstimatorImpl<Model>::StoreSample(double time, const Measurement& y,
                                                      const MeasurementMask& mask,
                                                      const double* x_guess,
                                                      const double* previous_u,
@@ -84,7 +80,7 @@ void BasicMovingHorizonEstimator<Model>::StoreSample(double time, const Measurem
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::AddNode(double time, const Measurement& y,
+void MovingHorizonEstimatorImpl<Model>::AddNode(double time, const Measurement& y,
                                                  const MeasurementMask& mask,
                                                  const double* x_guess) {
   const double zero_input[kNu] = {};
@@ -124,7 +120,7 @@ void BasicMovingHorizonEstimator<Model>::AddNode(double time, const Measurement&
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::UpdateArrivalCost() {
+void MovingHorizonEstimatorImpl<Model>::UpdateArrivalCost() {
   const Node& first = nodes_[0];
   if (options_.arrival_update == ArrivalCostUpdate::kFrozen) {
     arrival_.sqrt_information = initial_arrival_.sqrt_information;
@@ -144,7 +140,7 @@ void BasicMovingHorizonEstimator<Model>::UpdateArrivalCost() {
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::Slide(double time, const Measurement& y,
+void MovingHorizonEstimatorImpl<Model>::Slide(double time, const Measurement& y,
                                                const MeasurementMask& mask,
                                                const double* x_guess) {
   UpdateArrivalCost();
@@ -160,7 +156,7 @@ void BasicMovingHorizonEstimator<Model>::Slide(double time, const Measurement& y
 }
 
 template <class Model>
-bool BasicMovingHorizonEstimator<Model>::AddSample(double time, const Measurement& y,
+bool MovingHorizonEstimatorImpl<Model>::AddSample(double time, const Measurement& y,
                                                    const MeasurementMask& given_mask,
                                                    std::string* reason) {
   if (!std::isfinite(time)) {
@@ -208,7 +204,7 @@ bool BasicMovingHorizonEstimator<Model>::AddSample(double time, const Measuremen
 }
 
 template <class Model>
-EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time,
+EstimatorSummary MovingHorizonEstimatorImpl<Model>::Update(double time,
                                                             const Measurement& y,
                                                             const MeasurementMask& mask) {
   const auto start = std::chrono::steady_clock::now();
@@ -224,7 +220,7 @@ EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time,
 }
 
 template <class Model>
-bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y,
+bool MovingHorizonEstimatorImpl<Model>::Push(double time, const Measurement& y,
                                               const MeasurementMask& mask) {
   std::string reset_reason;
   if (!AddSample(time, y, mask, &reset_reason)) return true;
@@ -233,7 +229,7 @@ bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y,
 }
 
 template <class Model>
-EstimatorSummary BasicMovingHorizonEstimator<Model>::SolveWindow(
+EstimatorSummary MovingHorizonEstimatorImpl<Model>::SolveWindow(
     EstimatorStatus default_status) {
   const auto start = std::chrono::steady_clock::now();
   // Keep the warm start: a failed solve falls back to it, and says so.
@@ -260,7 +256,7 @@ EstimatorSummary BasicMovingHorizonEstimator<Model>::SolveWindow(
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::SolveWithCeres(EstimatorSummary* summary) {
+void MovingHorizonEstimatorImpl<Model>::SolveWithCeres(EstimatorSummary* summary) {
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(solver_options_, problem_.get(), &ceres_summary);
   if (!ceres_summary.IsSolutionUsable()) {
@@ -277,7 +273,7 @@ void BasicMovingHorizonEstimator<Model>::SolveWithCeres(EstimatorSummary* summar
 }
 
 template <class Model>
-void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) {
+void MovingHorizonEstimatorImpl<Model>::FillSummary(EstimatorSummary* summary) {
   const Node& newest = nodes_.back();
   summary->time = newest.data.time;
   summary->state = Eigen::Map<const Eigen::Matrix<double, kNx, 1>>(newest.x);
@@ -303,6 +299,80 @@ void BasicMovingHorizonEstimator<Model>::FillSummary(EstimatorSummary* summary) 
     summary->covariance.setConstant(kNx, kNx, std::nan(""));
   }
   step_covariance_ = false;
+}
+
+}  // namespace proxima::internal
+
+namespace proxima {
+
+template <class Model>
+BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(const EstimatorOptions& options,
+                                                                const Eigen::VectorXd& parameters,
+                                                                Model model)
+    : impl_(std::make_unique<internal::MovingHorizonEstimatorImpl<Model>>(options, parameters,
+                                                                          model)) {}
+
+template <class Model>
+BasicMovingHorizonEstimator<Model>::~BasicMovingHorizonEstimator() = default;
+template <class Model>
+BasicMovingHorizonEstimator<Model>::BasicMovingHorizonEstimator(
+    BasicMovingHorizonEstimator&&) noexcept = default;
+template <class Model>
+BasicMovingHorizonEstimator<Model>& BasicMovingHorizonEstimator<Model>::operator=(
+    BasicMovingHorizonEstimator&&) noexcept = default;
+
+template <class Model>
+EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time, const Measurement& y,
+                                                            const MeasurementMask& mask) {
+  return impl_->Update(time, y, mask);
+}
+
+template <class Model>
+bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y,
+                                              const MeasurementMask& mask) {
+  return impl_->Push(time, y, mask);
+}
+
+template <class Model>
+EstimatorSummary BasicMovingHorizonEstimator<Model>::Solve() {
+  return impl_->Solve();
+}
+
+template <class Model>
+void BasicMovingHorizonEstimator<Model>::Reset() {
+  impl_->Reset();
+}
+
+template <class Model>
+int BasicMovingHorizonEstimator<Model>::window_size() const {
+  return impl_->window_size();
+}
+
+template <class Model>
+const EstimatorOptions& BasicMovingHorizonEstimator<Model>::options() const {
+  return impl_->options();
+}
+
+template <class Model>
+typename BasicMovingHorizonEstimator<Model>::StateVector
+BasicMovingHorizonEstimator<Model>::NodeState(int k) const {
+  return impl_->NodeState(k);
+}
+
+template <class Model>
+typename BasicMovingHorizonEstimator<Model>::InputVector
+BasicMovingHorizonEstimator<Model>::NodeInput(int k) const {
+  return impl_->NodeInput(k);
+}
+
+template <class Model>
+double BasicMovingHorizonEstimator<Model>::NodeTime(int k) const {
+  return impl_->NodeTime(k);
+}
+
+template <class Model>
+ceres::Problem& BasicMovingHorizonEstimator<Model>::problem() {
+  return impl_->problem();
 }
 
 }  // namespace proxima

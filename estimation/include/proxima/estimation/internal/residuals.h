@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "proxima/estimation/estimator_options.h"
 #include "proxima/models/integrators.h"
 #include "proxima/models/model_outputs.h"
 
@@ -32,10 +33,6 @@ struct NodeData {
   double time = 0.0;
   double dt_next = 0.0;  ///< [s]; valid for all but the newest node
 };
-
-/// The square-root weight factor of an absent input on its held value: a
-/// million times its variance, as the EKF holds it.
-inline constexpr double kAbsentInputSqrtWeight = 1e-3;
 
 /// The measurement vector of an estimator of Model: the outputs, then the
 /// measured inputs.

@@ -1,4 +1,4 @@
-#include "proxima/models/integrators.h"
+#include "proxima/models/integrator_options.h"
 
 #include <stdexcept>
 
