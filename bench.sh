@@ -17,7 +17,7 @@ if [ "${1:-}" = "--fuzz" ]; then
   done
   exit 0
 fi
-./build.sh
+./build.sh --all
 ./build/test/benchmarks/nmpc_benchmark "$@"
 ./build/test/benchmarks/estimator_benchmark "$@"
 ./build/test/benchmarks/calibration_benchmark "$@"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages proxima needs, if any are missing (Debian 12,
 # as root or with sudo). Nothing else is downloaded. Clang and its runtime
-# libraries are for the sanitizer build and the fuzz targets of ./test.sh.
+# libraries are for the sanitizer build and the fuzz targets of ./test.sh,
+# clang-format for its layout check.
 set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config
@@ -9,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev
   python3 python3-matplotlib
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -4,6 +4,13 @@
 # headers under <folder>/include, and installs and exports both.
 set(PROXIMA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+# Eigen, Ceres' Jet and the standard headers most units include take 1.5 to
+# 2 s to parse in every unit: compiled once for the libraries (proxima_models
+# builds it, the others reuse it) and once for the tests (test/).
+option(PROXIMA_PRECOMPILE_HEADERS "Precompile the common headers once per layer" ON)
+set(PROXIMA_COMMON_HEADERS <algorithm> <cmath> <functional> <memory> <stdexcept> <string>
+    <vector> <Eigen/Dense> <ceres/jet.h>)
+
 function(proxima_add_library folder)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   set(target proxima_${folder})
@@ -16,6 +23,13 @@ function(proxima_add_library folder)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPENDS})
   target_compile_options(${target} PRIVATE ${PROXIMA_WARNINGS})
+  if(PROXIMA_PRECOMPILE_HEADERS)
+    if(target STREQUAL proxima_models)
+      target_precompile_headers(${target} PRIVATE ${PROXIMA_COMMON_HEADERS})
+    else()
+      target_precompile_headers(${target} REUSE_FROM proxima_models)
+    endif()
+  endif()
   install(TARGETS ${target} EXPORT proximaTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -4,6 +4,7 @@ proxima_add_library(control
     src/control_allocator.cc
     src/force_parameterized_dynamics.cc
     src/nmpc_options.cc
+    src/nmpc_outer_loop.cc
     src/nonlinear_mpc.cc
     src/position_pid.cc
     src/structured_qp.cc

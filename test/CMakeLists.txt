@@ -2,15 +2,61 @@ find_package(GTest REQUIRED)
 find_package(NLopt REQUIRED)
 include(GoogleTest)
 
-# proxima_add_test(<name> SOURCES ... DEPENDS ...): one gtest executable whose
-# cases ctest runs one by one (so `ctest -j` spreads them over the cores).
+# The tests' precompiled headers, built once by this object library (its
+# flags are the tests') and reused by every test executable.
+if(PROXIMA_PRECOMPILE_HEADERS)
+  add_library(proxima_test_headers OBJECT support/precompiled_headers.cc)
+  target_link_libraries(proxima_test_headers PRIVATE proxima::models GTest::gtest GTest::gmock)
+  target_compile_options(proxima_test_headers PRIVATE ${PROXIMA_WARNINGS})
+  target_precompile_headers(proxima_test_headers PRIVATE ${PROXIMA_COMMON_HEADERS}
+                            <gmock/gmock.h> <gtest/gtest.h>)
+endif()
+
+# proxima_add_test(<name> SOURCES ... DEPENDS ... [SANITIZE] [DATA]
+#                  [STUDIES pattern...] [INCLUDES dir...])
+#
+# One gtest executable whose cases ctest runs one by one (so `ctest -j`
+# spreads them over the cores), in layers (ctest labels):
+#   unit      every case not named by STUDIES: fast, each under a few seconds;
+#   study     the cases matching the STUDIES gtest patterns: statistical
+#             studies and long runs;
+#   sanitize  the unit cases of a SANITIZE executable: what meets untrusted
+#             input or does raw memory work.
+# The sanitizer configuration (PROXIMA_SANITIZE) builds the SANITIZE
+# executables only, and discovers only their unit cases. DATA gives the
+# sources PROXIMA_TEST_DATA_DIR (test/data); INCLUDES adds private include
+# directories.
 function(proxima_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "SANITIZE;DATA" "" "SOURCES;DEPENDS;STUDIES;INCLUDES" ${ARGN})
+  if(PROXIMA_SANITIZE AND NOT ARG_SANITIZE)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest_main GTest::gmock)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${ARG_INCLUDES})
+  if(ARG_DATA)
+    target_compile_definitions(${name} PRIVATE
+      PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  endif()
   target_compile_options(${name} PRIVATE ${PROXIMA_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(PROXIMA_PRECOMPILE_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM proxima_test_headers)
+  endif()
+  set(unit_labels unit)
+  if(ARG_SANITIZE)
+    set(unit_labels "unit\\;sanitize")
+  endif()
+  if(NOT ARG_STUDIES)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${unit_labels})
+    return()
+  endif()
+  list(JOIN ARG_STUDIES ":" studies)
+  gtest_discover_tests(${name} TEST_FILTER "-${studies}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${unit_labels})
+  if(NOT PROXIMA_SANITIZE)
+    gtest_discover_tests(${name} TEST_FILTER "${studies}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS study)
+  endif()
 endfunction()
 
 proxima_add_test(models_test
@@ -24,23 +70,32 @@ proxima_add_test(models_test
     models/translational_model_test.cc
   DEPENDS proxima::models)
 
+# The estimators' update paths: residuals, masks, the window's normal
+# equations and the options that configure them.
+proxima_add_test(estimation_update_test SANITIZE
+  SOURCES
+    estimation/estimator_options_test.cc
+    estimation/masked_measurement_test.cc
+    estimation/residuals_test.cc
+    estimation/window_normal_equations_test.cc
+  DEPENDS proxima::estimation)
+
 proxima_add_test(estimation_test
   SOURCES
     estimation/estimator_oracle_test.cc
-    estimation/estimator_options_test.cc
-    estimation/masked_measurement_test.cc
-    estimation/noise_tuning_family_test.cc
     estimation/noise_tuning_test.cc
-    estimation/residuals_test.cc
-    estimation/window_normal_equations_test.cc
-  DEPENDS proxima::estimation proxima::offline proxima::closed_loop)
+  DEPENDS proxima::estimation
+  STUDIES NoiseTuningOracle.*)
 
 # Its own binary: it reads the heap's size in use (mallinfo2) over a long log.
 proxima_add_test(long_run_test
   SOURCES estimation/long_run_test.cc
-  DEPENDS proxima::estimation)
+  DEPENDS proxima::estimation
+  STUDIES LongRun.*)
 
-# Its own binary: it replaces malloc to count every allocation.
+# Its own binary: it replaces malloc to count every allocation (and counts
+# nothing under AddressSanitizer, whose allocator it cannot see: the update
+# paths are sanitized through estimation_update_test).
 proxima_add_test(estimator_allocation_test
   SOURCES estimation/estimator_allocation_test.cc
   DEPENDS proxima::estimation)
@@ -51,61 +106,89 @@ proxima_add_test(control_test
     control/control_allocator_test.cc
     control/force_parameterized_model_test.cc
     control/position_pid_test.cc
-    control/structured_qp_test.cc
+  DEPENDS proxima::control)
+
+proxima_add_test(qp_test SANITIZE
+  SOURCES control/structured_qp_test.cc
   DEPENDS proxima::control NLopt::nlopt)
 
 # Its own binary: it replaces the global operator new to count allocations.
-proxima_add_test(nmpc_test
+proxima_add_test(nmpc_test SANITIZE
   SOURCES control/nonlinear_mpc_test.cc
   DEPENDS proxima::control NLopt::nlopt)
 # GCC cannot see that the replaced new and delete match.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(TARGET nmpc_test AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(nmpc_test PRIVATE -Wno-mismatched-new-delete)
 endif()
 
-proxima_add_test(datasets_test
+proxima_add_test(datasets_test SANITIZE DATA
   SOURCES
     datasets/csv_log_test.cc
     datasets/flight_log_test.cc
     datasets/hover_throttle_test.cc
     datasets/ulog_test.cc
   DEPENDS proxima::datasets)
-target_compile_definitions(datasets_test PRIVATE
-  PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-proxima_add_test(offline_test
-  SOURCES
-    offline/accelerometer_estimation_test.cc
-    offline/log_estimation_test.cc
-    offline/log_preparation_test.cc
-    offline/plausibility_test.cc
-  DEPENDS proxima::offline proxima::closed_loop)
-target_compile_definitions(offline_test PRIVATE
-  PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-
-proxima_add_test(calibration_test
-  SOURCES calibration/calibration_test.cc
-  DEPENDS proxima::calibration proxima::closed_loop)
-# The objective's gradient test reads the library's private residuals.
-target_include_directories(calibration_test PRIVATE ${PROJECT_SOURCE_DIR}/calibration/src)
-
-proxima_add_test(closed_loop_test
-  SOURCES
-    closed_loop/ceiling_experiment_test.cc
-    closed_loop/monte_carlo_test.cc
-    closed_loop/nmpc_closed_loop_test.cc
-    closed_loop/simulation_test.cc
-  DEPENDS proxima::closed_loop)
-
+# The rest flies or reads logs through the libraries under apps/ (the closed
+# loop and the offline pipeline).
 if(PROXIMA_BUILD_APPS)
-  proxima_add_test(cli_test
+  proxima_add_test(offline_test SANITIZE DATA
+    SOURCES
+      offline/accelerometer_estimation_test.cc
+      offline/log_estimation_test.cc
+      offline/log_preparation_test.cc
+      offline/plausibility_test.cc
+    DEPENDS proxima::offline proxima::closed_loop
+    STUDIES AccelerometerEstimation.*)
+
+  proxima_add_test(tuning_family_test
+    SOURCES estimation/noise_tuning_family_test.cc
+    DEPENDS proxima::offline proxima::closed_loop
+    STUDIES *TunerFamily*)
+
+  # The objective's gradient test reads the library's private residuals.
+  proxima_add_test(calibration_test
+    SOURCES calibration/calibration_test.cc
+    DEPENDS proxima::calibration proxima::closed_loop
+    INCLUDES ${PROJECT_SOURCE_DIR}/calibration/src
+    STUDIES Distances/CeilingAlpha.* Calibration.WindAsANuisanceForceLeavesTheMapUnbiased)
+
+  proxima_add_test(closed_loop_test
+    SOURCES
+      closed_loop/ceiling_experiment_test.cc
+      closed_loop/monte_carlo_test.cc
+      closed_loop/nmpc_closed_loop_test.cc
+      closed_loop/simulation_test.cc
+    DEPENDS proxima::closed_loop
+    STUDIES MonteCarlo.TwoHundredFlightsUnderFaults
+            CeilingExperiment.ReducedSweepReproducesThePapersOutcome
+            NmpcClosedLoop.ForceNmpcHoldsAtEveryPaperDistanceAndInputsStayInBounds)
+
+  proxima_add_test(cli_test SANITIZE DATA
     SOURCES apps/cli_test.cc
-    DEPENDS proxima::datasets)
+    DEPENDS proxima::datasets
+    STUDIES CliULog.RealLogsRunEndToEndWithTheAccelerometer
+            CliEstimate.TunesTheNoiseModelAndWritesItForReuse)
   target_compile_definitions(cli_test PRIVATE
     PROXIMA_CLI="$<TARGET_FILE:proxima>"
-    PROXIMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    PROXIMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(cli_test proxima)
+endif()
+
+# The layout of every source file is .clang-format's (install-deps.sh
+# installs clang-format; without it there is nothing to check with).
+find_program(PROXIMA_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(PROXIMA_CLANG_FORMAT AND NOT PROXIMA_SANITIZE)
+  set(formatted)
+  foreach(folder models estimation control calibration datasets apps test)
+    file(GLOB_RECURSE folder_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/*.h
+         ${PROJECT_SOURCE_DIR}/${folder}/*.cc)
+    list(APPEND formatted ${folder_sources})
+  endforeach()
+  add_test(NAME format.clang_format
+    COMMAND ${PROXIMA_CLANG_FORMAT} --dry-run --Werror ${formatted}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(format.clang_format PROPERTIES LABELS unit)
 endif()
 
 if(NOT PROXIMA_SANITIZE)  # the consumer is not built with the sanitizers

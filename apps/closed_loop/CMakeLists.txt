@@ -4,6 +4,5 @@ proxima_add_library(closed_loop
     src/ceiling_experiment.cc
     src/experiment_statistics.cc
     src/monte_carlo.cc
-    src/nmpc_outer_loop.cc
     src/simulation.cc
   DEPENDS proxima::control proxima::estimation proxima::datasets)

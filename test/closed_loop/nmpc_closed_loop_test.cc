@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "proxima/closed_loop/nmpc_outer_loop.h"
+#include "proxima/control/nmpc_outer_loop.h"
 #include "proxima/closed_loop/simulation.h"
 #include "proxima/models/constants.h"
 

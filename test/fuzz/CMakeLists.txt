@@ -24,7 +24,7 @@ endif()
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz.seed_corpus
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/seed_corpus.sh ${PROJECT_SOURCE_DIR}/test/data ${corpus})
-set_tests_properties(fuzz.seed_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
+set_tests_properties(fuzz.seed_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus LABELS sanitize)
 set(fuzzed ulog csv)
 if(PROXIMA_BUILD_APPS)
   list(APPEND fuzzed config cli)
@@ -39,5 +39,6 @@ foreach(input ${fuzzed})
   add_test(NAME fuzz.${input}_smoke
     COMMAND ${input}_fuzzer -runs=${runs_${input}} -max_len=65536 -rss_limit_mb=2048
             ${corpus}/${input})
-  set_tests_properties(fuzz.${input}_smoke PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
+  set_tests_properties(fuzz.${input}_smoke PROPERTIES FIXTURES_REQUIRED fuzz_corpus
+                       LABELS sanitize)
 endforeach()

@@ -11,7 +11,7 @@ constexpr double kRadius = 0.12;
 
 TEST(CeilingThrustFactor, MomentumModelAtThePapersDistances) {
   const ProximityEffectOptions options;  // momentum, alpha = 1
-  // design.md: 1.009, 1.015, 1.030, 1.085 at s = 1.83, 1.42, 1.00, 0.58.
+  // docs/design.md: 1.009, 1.015, 1.030, 1.085 at s = 1.83, 1.42, 1.00, 0.58.
   const double s[] = {1.83, 1.42, 1.00, 0.58};
   const double expected[] = {1.009, 1.015, 1.030, 1.085};
   for (int i = 0; i < 4; ++i) {

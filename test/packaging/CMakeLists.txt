@@ -18,3 +18,16 @@ set_tests_properties(packaging.consumer_build PROPERTIES
   FIXTURES_REQUIRED consumer_configured FIXTURES_SETUP consumer_built)
 set_tests_properties(packaging.consumer_run PROPERTIES
   FIXTURES_REQUIRED consumer_built PASS_REGULAR_EXPRESSION "hover thrust 13.7.*MHE force z 0.5.*NMPC thrust 13.7.*calibrated T_max 33.9. N .converged.*ULog estimate: [1-9][0-9]* steps, 0 solver failures.*PID . MHE flight: 299 rows, 299 estimator updates")
+set_tests_properties(packaging.install packaging.consumer_configure packaging.consumer_build
+                     packaging.consumer_run PROPERTIES LABELS packaging)
+
+# A consumer of the estimator's public header needs Eigen, not Ceres.
+get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME packaging.mhe_header_without_ceres
+  COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER}
+          "-DINCLUDE_DIRS=${prefix}/${CMAKE_INSTALL_INCLUDEDIR}\;${eigen_includes}"
+          -DHEADER=proxima/estimation/moving_horizon_estimator.h -DFORBIDDEN=ceres
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/header-check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header_dependencies.cmake)
+set_tests_properties(packaging.mhe_header_without_ceres PROPERTIES
+  FIXTURES_REQUIRED proxima_installed LABELS packaging)

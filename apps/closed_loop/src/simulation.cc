@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "proxima/closed_loop/nmpc_outer_loop.h"
+#include "proxima/control/nmpc_outer_loop.h"
 #include "proxima/control/control_allocator.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/models/constants.h"

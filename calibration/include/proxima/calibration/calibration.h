@@ -13,7 +13,7 @@
 
 namespace proxima {
 
-/// The vehicle parameters calibration can fit (design.md, "Throttle to
+/// The vehicle parameters calibration can fit (docs/design.md, "Throttle to
 /// thrust"): F = T_max [(1 - f) u + f u^2] (V / V_ref)^2 k_c(d / R; alpha).
 enum class CalibrationParameter {
   kMass,          ///< m [kg]

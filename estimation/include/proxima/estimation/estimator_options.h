@@ -167,7 +167,7 @@ EstimatorOptions PaperEstimatorOptions();
 /// deviations 5 cm, 5 cm/s, 1 mN, 0.05 rad); W and P_L as in the paper.
 EstimatorOptions PaperInverseEstimatorOptions();
 
-/// The vehicle the presets' newton levels were chosen for (design.md) [kg].
+/// The vehicle the presets' newton levels were chosen for (docs/design.md) [kg].
 inline constexpr double kReferenceMass = 1.4;
 /// The default presets bound every force component by this many times the
 /// vehicle's weight m g: far beyond any disturbance it can fly in, so only

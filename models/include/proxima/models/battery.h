@@ -6,7 +6,7 @@
 
 namespace proxima {
 
-/// Electrical power drawn by the rotors and the avionics (design.md): each
+/// Electrical power drawn by the rotors and the avionics (docs/design.md): each
 /// rotor draws coefficient * T^exponent [W], T its free-air thrust k_f w^2 [N].
 struct PowerModelParameters {
   double coefficient = 5.73;  ///< [W / N^exponent]

@@ -13,7 +13,7 @@
 
 namespace proxima {
 
-/// A motion-capture system (defaults: OptiTrack-like, design.md).
+/// A motion-capture system (defaults: OptiTrack-like, docs/design.md).
 struct MotionCaptureOptions {
   double rate = 240.0;              ///< frames per second [Hz]
   double position_noise = 0.0002;   ///< white noise std per axis [m]

@@ -22,7 +22,7 @@ struct PlantState {
   Eigen::Vector4d rotor_speeds = Eigen::Vector4d::Zero();  ///< [rad/s]
 };
 
-/// Everything the plant is made of (design.md, "Physics for the simulator").
+/// Everything the plant is made of (docs/design.md, "Physics of the simulator").
 struct PlantOptions {
   VehicleParameters vehicle;
   ProximityEffectOptions proximity;

@@ -24,7 +24,7 @@ CeilingModel ParseCeilingModel(const std::string& name);
 std::string CeilingModelName(CeilingModel model);
 std::vector<std::string> CeilingModelNames();
 
-/// Ceiling and ground effect on each rotor's thrust (design.md, "Physics").
+/// Ceiling and ground effect on each rotor's thrust (docs/design.md, "Physics of the simulator").
 struct ProximityEffectOptions {
   CeilingModel ceiling_model = CeilingModel::kMomentumTheory;
   double alpha = 1.0;  ///< momentum-theory coefficient [-] (0.43..1.6 seen)

@@ -5,7 +5,7 @@
 
 namespace proxima {
 
-/// PX4's throttle-to-thrust map (THR_MDL_FAC form, design.md):
+/// PX4's throttle-to-thrust map (THR_MDL_FAC form, docs/design.md):
 ///   F = T_max [(1 - f) u + f u^2] (V / V_ref)^2,
 /// with u the normalised collective throttle in [0, 1]. The voltage factor
 /// applies only when reference_voltage > 0 and a voltage is known.

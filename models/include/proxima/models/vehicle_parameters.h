@@ -11,7 +11,7 @@
 namespace proxima {
 
 /// Physical description of an X-layout quadrotor (defaults: DJI F450 class,
-/// design.md). Body frame forward-left-up.
+/// docs/design.md). Body frame forward-left-up.
 struct VehicleParameters {
   double mass = 1.4;                 ///< [kg]
   double arm_length = 0.225;         ///< centre to rotor axis [m]

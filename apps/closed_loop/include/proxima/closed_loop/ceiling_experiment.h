@@ -32,7 +32,7 @@ ExperimentVariant BaselineVariant();
 std::vector<ExperimentVariant> SensitivityVariants(
     const std::vector<std::string>& studies, const SimulationOptions& base);
 
-/// The paper's Section VI sweep (design.md, "The experiment to reproduce"):
+/// The paper's Section VI sweep (docs/design.md, "The experiment"):
 /// every variant x distance x controller x seed is one flight of
 /// base.approach to that distance. Each (distance, seed) also flies a
 /// reference: the PID on the same flight with the ceiling effect switched

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "proxima/closed_loop/ceiling_approach.h"
-#include "proxima/closed_loop/outer_loop.h"
+#include "proxima/control/outer_loop.h"
 #include "proxima/control/attitude_controller.h"
 #include "proxima/control/nmpc_options.h"
 #include "proxima/control/position_pid.h"
@@ -40,7 +40,7 @@ FlightEstimator ParseFlightEstimator(const std::string& name);
 std::string FlightEstimatorName(FlightEstimator estimator);
 std::vector<std::string> FlightEstimatorNames();
 
-/// A closed-loop flight under a ceiling (design.md, "Physics").
+/// A closed-loop flight under a ceiling (docs/design.md, "Physics of the simulator").
 struct SimulationOptions {
   PlantOptions plant;
   MotionCaptureOptions mocap;

@@ -1,4 +1,4 @@
-#include "proxima/closed_loop/nmpc_outer_loop.h"
+#include "proxima/control/nmpc_outer_loop.h"
 
 #include <chrono>
 

@@ -1,7 +1,7 @@
-#ifndef PROXIMA_CLOSED_LOOP_NMPC_OUTER_LOOP_H_
-#define PROXIMA_CLOSED_LOOP_NMPC_OUTER_LOOP_H_
+#ifndef PROXIMA_CONTROL_NMPC_OUTER_LOOP_H_
+#define PROXIMA_CONTROL_NMPC_OUTER_LOOP_H_
 
-#include "proxima/closed_loop/outer_loop.h"
+#include "proxima/control/outer_loop.h"
 #include "proxima/control/nonlinear_mpc.h"
 
 namespace proxima {
@@ -38,4 +38,4 @@ class NmpcOuterLoop : public OuterLoopController {
 
 }  // namespace proxima
 
-#endif  // PROXIMA_CLOSED_LOOP_NMPC_OUTER_LOOP_H_
+#endif  // PROXIMA_CONTROL_NMPC_OUTER_LOOP_H_

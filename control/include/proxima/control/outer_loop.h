@@ -1,5 +1,5 @@
-#ifndef PROXIMA_CLOSED_LOOP_OUTER_LOOP_H_
-#define PROXIMA_CLOSED_LOOP_OUTER_LOOP_H_
+#ifndef PROXIMA_CONTROL_OUTER_LOOP_H_
+#define PROXIMA_CONTROL_OUTER_LOOP_H_
 
 #include <functional>
 #include <optional>
@@ -69,4 +69,4 @@ class PidOuterLoop : public OuterLoopController {
 
 }  // namespace proxima
 
-#endif  // PROXIMA_CLOSED_LOOP_OUTER_LOOP_H_
+#endif  // PROXIMA_CONTROL_OUTER_LOOP_H_

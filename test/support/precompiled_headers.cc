@@ -1,0 +1,1 @@
+// The unit that builds the tests' precompiled headers (test/CMakeLists.txt).
