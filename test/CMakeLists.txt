@@ -20,12 +20,11 @@ endif()
 #   unit      every case not named by STUDIES: fast, each under a few seconds;
 #   study     the cases matching the STUDIES gtest patterns: statistical
 #             studies and long runs;
-#   sanitize  the unit cases of a SANITIZE executable: what meets untrusted
-#             input or does raw memory work.
-# The sanitizer configuration (PROXIMA_SANITIZE) builds the SANITIZE
-# executables only, and discovers only their unit cases. DATA gives the
-# sources PROXIMA_TEST_DATA_DIR (test/data); INCLUDES adds private include
-# directories.
+#   sanitize  in the sanitizer configuration (PROXIMA_SANITIZE), which builds
+#             only the SANITIZE executables (what meets untrusted input or
+#             does raw memory work): their unit cases, and the fuzz runs.
+# DATA gives the sources PROXIMA_TEST_DATA_DIR (test/data); INCLUDES adds
+# private include directories.
 function(proxima_add_test name)
   cmake_parse_arguments(ARG "SANITIZE;DATA" "" "SOURCES;DEPENDS;STUDIES;INCLUDES" ${ARGN})
   if(PROXIMA_SANITIZE AND NOT ARG_SANITIZE)
@@ -43,8 +42,8 @@ function(proxima_add_test name)
     target_precompile_headers(${name} REUSE_FROM proxima_test_headers)
   endif()
   set(unit_labels unit)
-  if(ARG_SANITIZE)
-    set(unit_labels "unit\\;sanitize")
+  if(PROXIMA_SANITIZE)
+    set(unit_labels sanitize)
   endif()
   if(NOT ARG_STUDIES)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${unit_labels})
@@ -62,6 +61,7 @@ endfunction()
 proxima_add_test(models_test
   SOURCES
     models/battery_test.cc
+    models/discretisation_test.cc
     models/integrators_test.cc
     models/motion_capture_test.cc
     models/multirotor_plant_test.cc
@@ -83,6 +83,8 @@ proxima_add_test(estimation_update_test SANITIZE
 proxima_add_test(estimation_test
   SOURCES
     estimation/estimator_oracle_test.cc
+    estimation/linear_test_ekf.cc
+    estimation/linear_test_mhe.cc
     estimation/noise_tuning_test.cc
   DEPENDS proxima::estimation
   STUDIES NoiseTuningOracle.*)

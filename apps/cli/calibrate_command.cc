@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "proxima/datasets/input_error.h"
 #include "log_input.h"
+#include "number_checks.h"
 #include "proxima/calibration/calibration.h"
 #include "proxima/calibration/vehicle_calibration.h"
 #include "proxima/datasets/flight_log_schema.h"
+#include "proxima/datasets/input_error.h"
 #include "text_format.h"
 #include "vehicle_file.h"
 #include "yaml_config.h"
-#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -38,8 +38,9 @@ struct CalibrateArguments {
 };
 
 // "name=a" or "name=a,b" -> name and the numbers.
-std::pair<CalibrationParameter, std::vector<double>> ParseAssignment(
-    const std::string& option, const std::string& text, std::size_t count) {
+std::pair<CalibrationParameter, std::vector<double>> ParseAssignment(const std::string& option,
+                                                                     const std::string& text,
+                                                                     std::size_t count) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos) {
     throw CLI::ValidationError(option, "'" + text + "' is not NAME=VALUE");
@@ -75,11 +76,12 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
     const auto p = static_cast<CalibrationParameter>(i);
     const ParameterSpec& s = o[p];
     if (s.fit) {
-      std::printf("  %-14s %12.5g %12.3g  fitted in [%g, %g]%s\n",
-                  CalibrationParameterName(p).c_str(), r.value(p), r.sigma(p), s.lower, s.upper,
-                  s.prior_sigma > 0 ? (", prior " + Format("%g", s.value) + " +- " +
-                                       Format("%g", s.prior_sigma)).c_str()
-                                    : "");
+      std::printf(
+          "  %-14s %12.5g %12.3g  fitted in [%g, %g]%s\n", CalibrationParameterName(p).c_str(),
+          r.value(p), r.sigma(p), s.lower, s.upper,
+          s.prior_sigma > 0
+              ? (", prior " + Format("%g", s.value) + " +- " + Format("%g", s.prior_sigma)).c_str()
+              : "");
     } else {
       std::printf("  %-14s %12.5g %12s  held\n", CalibrationParameterName(p).c_str(), r.value(p),
                   "-");
@@ -87,7 +89,8 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
   }
   if (r.fitted.size() > 1 && r.correlation.size() > 0) {
     std::printf("  correlation   ");
-    for (CalibrationParameter p : r.fitted) std::printf(" %12s", CalibrationParameterName(p).c_str());
+    for (CalibrationParameter p : r.fitted)
+      std::printf(" %12s", CalibrationParameterName(p).c_str());
     std::printf("\n");
     for (std::size_t a = 0; a < r.fitted.size(); ++a) {
       std::printf("  %-14s", CalibrationParameterName(r.fitted[a]).c_str());
@@ -101,10 +104,11 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
     // The nuisance force and what it costs each fitted parameter.
     const NuisanceNoiseLevels& n = r.noise_levels;
     for (int g = 0; g < 2; ++g) {
-      std::printf("  noise %-8s position %.3g m, velocity %.3g m/s; force: white %.3g N sqrt(s), "
-                  "random walk %.3g N/sqrt(s), rate walk %.3g N/s/sqrt(s)\n",
-                  g == 0 ? "x, y" : "z", n.position[g], n.velocity[g], n.force_white_noise[g],
-                  n.force_random_walk[g], n.force_rate_random_walk[g]);
+      std::printf(
+          "  noise %-8s position %.3g m, velocity %.3g m/s; force: white %.3g N sqrt(s), "
+          "random walk %.3g N/sqrt(s), rate walk %.3g N/s/sqrt(s)\n",
+          g == 0 ? "x, y" : "z", n.position[g], n.velocity[g], n.force_white_noise[g],
+          n.force_random_walk[g], n.force_rate_random_walk[g]);
     }
     std::printf("  nuisance force leaves");
     for (CalibrationParameter p : r.fitted) {
@@ -115,18 +119,19 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
   }
   const CeilingFormComparison& forms = r.ceiling_forms;
   if (forms.preferred != CeilingModel::kNone) {
-    std::printf("  ceiling form   chi-square %.4g momentum, %.4g stress (inverted "
-                "Cheeseman-Bennett): %s preferred, evidence %.3g (%s above %g)\n",
-                forms.momentum_chi_square, forms.stress_chi_square,
-                CeilingModelName(forms.preferred).c_str(), forms.evidence,
-                forms.evidence > CeilingFormComparison::kDecisive ? "decisive" : "not decisive",
-                CeilingFormComparison::kDecisive);
+    std::printf(
+        "  ceiling form   chi-square %.4g momentum, %.4g stress (inverted "
+        "Cheeseman-Bennett): %s preferred, evidence %.3g (%s above %g)\n",
+        forms.momentum_chi_square, forms.stress_chi_square,
+        CeilingModelName(forms.preferred).c_str(), forms.evidence,
+        forms.evidence > CeilingFormComparison::kDecisive ? "decisive" : "not decisive",
+        CeilingFormComparison::kDecisive);
   }
   std::printf("  fit            RMS position %.4f m, velocity %.4f m/s; reduced chi-square %.3g\n",
               r.rms_position_error, r.rms_velocity_error, r.reduced_chi_square);
   std::printf("  solver         %s (%s), %d evaluations, %d segments, %d residuals, %.2f s\n",
-              CalibrationStatusName(r.status).c_str(), r.message.c_str(), r.evaluations,
-              r.segments, r.residuals, r.solve_time);
+              CalibrationStatusName(r.status).c_str(), r.message.c_str(), r.evaluations, r.segments,
+              r.residuals, r.solve_time);
   for (const std::string& name : r.at_bounds) {
     std::printf("  warning        %s ended on a bound: widen it or check the data\n", name.c_str());
   }
@@ -135,13 +140,14 @@ void PrintResult(const CalibrationResult& r, const CalibrationOptions& o) {
 void RunCalibrate(CalibrateArguments& args) {
   CalibrationOptions& o = args.options;
   if (!args.payloads.empty() && args.payloads.size() != args.logs.size()) {
-    throw CLI::ValidationError("--payload", "give one payload per log (" +
-                                                std::to_string(args.logs.size()) + ")");
+    throw CLI::ValidationError(
+        "--payload", "give one payload per log (" + std::to_string(args.logs.size()) + ")");
   }
   std::vector<PreparedLog> loaded;
   for (const std::string& path : args.logs) {
     loaded.push_back(LoadLog({path, args.vehicle_file, args.mass}, /*need_thrust=*/false));
-    for (const std::string& note : loaded.back().notes) std::fprintf(stderr, "  %s\n", note.c_str());
+    for (const std::string& note : loaded.back().notes)
+      std::fprintf(stderr, "  %s\n", note.c_str());
   }
   const PreparedLog& first = loaded.front();
   VehicleParameters vehicle = first.vehicle;
@@ -156,9 +162,10 @@ void RunCalibrate(CalibrateArguments& args) {
   const bool fit_mass = o[CalibrationParameter::kMass].fit;
   if (!first.mass && !fit_mass) {
     throw CLI::ValidationError(
-        "--mass", "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml or a "
-                  "'# mass_kg:' line, or fit it (--fit mass) with a prior or a second log "
-                  "with a known --payload");
+        "--mass",
+        "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml or a "
+        "'# mass_kg:' line, or fit it (--fit mass) with a prior or a second log "
+        "with a known --payload");
   }
   StartFromVehicle(vehicle, first.mass, &o);
   for (const std::string& text : args.fixes) {
@@ -181,9 +188,9 @@ void RunCalibrate(CalibrateArguments& args) {
   o.global_start = args.global;
   const double mass = o[CalibrationParameter::kMass].value;
 
-  std::printf("proxima calibrate: %zu log%s, mass %s\n", args.logs.size(),
-              args.logs.size() == 1 ? "" : "s",
-              fit_mass ? "fitted" : (Format("%.3f", mass) + " kg from " + first.mass_origin).c_str());
+  std::printf(
+      "proxima calibrate: %zu log%s, mass %s\n", args.logs.size(), args.logs.size() == 1 ? "" : "s",
+      fit_mass ? "fitted" : (Format("%.3f", mass) + " kg from " + first.mass_origin).c_str());
   // The hover-throttle shortcut: T_max from the hover throttle, the first
   // guess of the fit unless the vehicle file gave one.
   const std::optional<CalibrationResult> shortcut = HoverShortcut(first.log, o);
@@ -203,7 +210,8 @@ void RunCalibrate(CalibrateArguments& args) {
   } else {
     std::vector<CalibrationLog> logs;
     for (std::size_t i = 0; i < loaded.size(); ++i) {
-      logs.push_back({&loaded[i].log, args.logs[i], args.payloads.empty() ? 0.0 : args.payloads[i]});
+      logs.push_back(
+          {&loaded[i].log, args.logs[i], args.payloads.empty() ? 0.0 : args.payloads[i]});
     }
     std::string error;
     if (!o.IsValid(&error)) throw CLI::ValidationError("calibrate", error);
@@ -237,8 +245,8 @@ void RunCalibrate(CalibrateArguments& args) {
 }  // namespace
 
 Command AddCalibrateCommand(CLI::App* app) {
-  CLI::App* sub = app->add_subcommand(
-      "calibrate", "Fit mass and thrust parameters to logged flights (NLopt)");
+  CLI::App* sub =
+      app->add_subcommand("calibrate", "Fit mass and thrust parameters to logged flights (NLopt)");
   auto args = std::make_shared<CalibrateArguments>();
   CalibrationOptions& o = args->options;
   AddConfigOption(sub, &args->config);

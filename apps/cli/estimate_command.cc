@@ -8,16 +8,16 @@
 #include <string>
 
 #include "estimator_config.h"
-#include "proxima/datasets/input_error.h"
+#include "log_input.h"
+#include "number_checks.h"
 #include "progress.h"
 #include "proxima/datasets/csv_log.h"
 #include "proxima/datasets/flight_log_schema.h"
+#include "proxima/datasets/input_error.h"
 #include "proxima/offline/log_estimation.h"
 #include "proxima/offline/log_tuning.h"
 #include "text_format.h"
-#include "log_input.h"
 #include "yaml_config.h"
-#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -48,21 +48,21 @@ struct EstimateArguments {
 void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
                  const std::string& preset_name) {
   const NoiseTuningResult& r = tuned.tuning;
-  std::printf("  tuning           %s: maximum likelihood of %d innovations (%d segments), "
-              "%d evaluations, %.2f s\n",
-              NoiseTuningStatusName(r.status).c_str(), r.samples_used, r.segments,
-              r.evaluations, r.solve_time);
+  std::printf(
+      "  tuning           %s: maximum likelihood of %d innovations (%d segments), "
+      "%d evaluations, %.2f s\n",
+      NoiseTuningStatusName(r.status).c_str(), r.samples_used, r.segments, r.evaluations,
+      r.solve_time);
   for (const std::string& m : r.messages) std::printf("    %s\n", m.c_str());
   if (!r.usable()) {
     std::printf("    the estimate uses the preset %s unchanged\n", preset_name.c_str());
     return;
   }
-  std::printf("  log-likelihood   %.1f (preset %s: %.1f)\n", r.log_likelihood,
-              preset_name.c_str(), r.initial_log_likelihood);
+  std::printf("  log-likelihood   %.1f (preset %s: %.1f)\n", r.log_likelihood, preset_name.c_str(),
+              r.initial_log_likelihood);
   std::printf("  force model      %s", ForceModelName(r.force_model).c_str());
   if (r.force_model == ForceModel::kGaussMarkov) {
-    std::printf(" (tau %.3g s, x%.2f)", r.force_time_constant,
-                std::exp(r.time_constant_log_sigma));
+    std::printf(" (tau %.3g s, x%.2f)", r.force_time_constant, std::exp(r.time_constant_log_sigma));
   }
   std::printf(" by BIC:");
   for (const ForceModelFit& f : r.fits) {
@@ -90,8 +90,7 @@ void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
   for (const InnovationCheck& c : r.innovations) std::printf(" %.2f", c.nis);
   std::printf(", lag-1 autocorrelation");
   for (const InnovationCheck& c : r.innovations) std::printf(" %+.2f", c.autocorrelation);
-  std::printf(" (p, v: x y z); %.2f %% beyond the 99.9 %% quantile\n",
-              100.0 * r.outlier_fraction);
+  std::printf(" (p, v: x y z); %.2f %% beyond the 99.9 %% quantile\n", 100.0 * r.outlier_fraction);
   std::printf("  robust loss      Huber at %.2f sigma of a measurement block\n",
               tuned.options.loss_scale);
   for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
@@ -103,8 +102,9 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   const FlightLog& log = loaded.log;
   if (!loaded.mass) {
     throw CLI::ValidationError(
-        "--mass", "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml, or a "
-                  "'# mass_kg: KG' line in the log");
+        "--mass",
+        "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml, or a "
+        "'# mass_kg: KG' line in the log");
   }
 
   // The preset for this vehicle, then the config's `estimator:` section.
@@ -124,9 +124,8 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   // The accelerometer: on, off, or (auto) where the log has it and the
   // force model allows it.
   const bool use_accelerometer =
-      args.accelerometer == "on" ||
-      (args.accelerometer == "auto" && LogHasSpecificForce(log) &&
-       preset.force_model == ForceModel::kRandomWalk);
+      args.accelerometer == "on" || (args.accelerometer == "auto" && LogHasSpecificForce(log) &&
+                                     preset.force_model == ForceModel::kRandomWalk);
   if (use_accelerometer && !LogHasSpecificForce(log)) {
     throw CLI::ValidationError("--accelerometer",
                                "on, but " + args.input.path + " has no ax, ay, az columns");
@@ -154,30 +153,31 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
     o.estimator_options = tuned->options;
   }
   const std::string source = tuned ? "tuned from preset " + args.preset : "preset " + args.preset;
-  std::printf("proxima estimate: %s (%s, %s) on %s, mass %.3f kg from %s\n",
-              args.estimator.c_str(), args.mode.c_str(), source.c_str(),
-              args.input.path.c_str(), o.mass, loaded.mass_origin.c_str());
+  std::printf("proxima estimate: %s (%s, %s) on %s, mass %.3f kg from %s\n", args.estimator.c_str(),
+              args.mode.c_str(), source.c_str(), args.input.path.c_str(), o.mass,
+              loaded.mass_origin.c_str());
   if (tuned) PrintTuning(*tuned, preset, args.preset);
   if (o.estimator_options.accelerometer) {
     const double measured = tuned ? tuned->specific_force_noise : 0.0;
-    std::printf("  accelerometer    ax, ay, az with a bias state: white noise %.3g m/s^2 (%s), "
-                "bias walk %.3g m/s^2/sqrt(s)\n",
-                AccelerometerNoiseOf(o.estimator_options).specific_force,
-                measured >= kMinSpecificForceNoise ? "from the log"
-                : measured > 0.0 ? Format("the floor; the log's differences read %.3g", measured).c_str()
-                                 : "not tuned",
-                AccelerometerNoiseOf(o.estimator_options).bias_walk);
+    std::printf(
+        "  accelerometer    ax, ay, az with a bias state: white noise %.3g m/s^2 (%s), "
+        "bias walk %.3g m/s^2/sqrt(s)\n",
+        AccelerometerNoiseOf(o.estimator_options).specific_force,
+        measured >= kMinSpecificForceNoise ? "from the log"
+        : measured > 0.0 ? Format("the floor; the log's differences read %.3g", measured).c_str()
+                         : "not tuned",
+        AccelerometerNoiseOf(o.estimator_options).bias_walk);
   } else if (LogHasSpecificForce(log)) {
     std::printf("  accelerometer    in the log, not used (--accelerometer %s, force model %s)\n",
                 args.accelerometer.c_str(), ForceModelName(preset.force_model).c_str());
   }
   if (args.tune_only) {
     if (!tuned->tuning.usable()) throw std::runtime_error("the tuning failed: nothing written");
-    WriteEstimatorConfig(args.output, tuned->options, {{"tune", "none"}},
-                         {"proxima estimate --tune-only: the noise model fitted to " +
-                              args.input.path + " (" +
-                              NoiseTuningStatusName(tuned->tuning.status) + ")",
-                          "reuse with: proxima estimate LOG --config " + args.output});
+    WriteEstimatorConfig(
+        args.output, tuned->options, {{"tune", "none"}},
+        {"proxima estimate --tune-only: the noise model fitted to " + args.input.path + " (" +
+             NoiseTuningStatusName(tuned->tuning.status) + ")",
+         "reuse with: proxima estimate LOG --config " + args.output});
     std::printf("  output           %s (the estimator: section; --config reads it)\n",
                 args.output.c_str());
     return;
@@ -192,11 +192,12 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
   WriteCsvLog(result.estimate, args.output);
 
   const LogEstimationSummary& s = result.summary;
-  std::printf("  steps            %d at %.1f Hz (%s); %d resets, %d solver failures, "
-              "%d on a bound\n",
-              s.steps, s.rates.samples,
-              args.rate > 0 ? ("grid " + Format("%g", args.rate) + " Hz").c_str() : "every sample",
-              s.resets, s.solver_failures, s.on_bound);
+  std::printf(
+      "  steps            %d at %.1f Hz (%s); %d resets, %d solver failures, "
+      "%d on a bound\n",
+      s.steps, s.rates.samples,
+      args.rate > 0 ? ("grid " + Format("%g", args.rate) + " Hz").c_str() : "every sample",
+      s.resets, s.solver_failures, s.on_bound);
   std::printf("  channels         position %.1f Hz, velocity %.1f Hz", s.rates.position,
               s.rates.velocity);
   if (s.accelerometer) std::printf(", accelerometer %.1f Hz", s.rates.specific_force);
@@ -205,9 +206,10 @@ void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section
     std::printf("  skipped          %s\n", DescribeSkipped(skipped).c_str());
   }
   if (s.thrust_unreliable > 0) {
-    std::printf("  thrust           %d samples with a saturated throttle (>= %.2f): their thrust "
-                "is left to the model, not made a force (column thrust_reliable)\n",
-                s.thrust_unreliable, kSaturatedThrottle);
+    std::printf(
+        "  thrust           %d samples with a saturated throttle (>= %.2f): their thrust "
+        "is left to the model, not made a force (column thrust_reliable)\n",
+        s.thrust_unreliable, kSaturatedThrottle);
   }
   std::printf("  solve time       median %.3f ms  p99 %.3f ms  max %.3f ms\n",
               1e3 * s.solve_time.median, 1e3 * s.solve_time.p99, 1e3 * s.solve_time.max);
@@ -297,23 +299,23 @@ Command AddEstimateCommand(CLI::App* app) {
   sub->add_flag("--tune-only", args->tune_only,
                 "Only tune, and write the tuned estimator config to -o (YAML)");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
-  return {sub, [sub, args, tune] {
-            // The config's `estimator:` section applies on top of the preset.
-            YAML::Node section;
-            ApplyYamlConfig(sub, args->config,
-                            {{"estimator", [&](const YAML::Node& node, const std::string&) {
-                                section = node;
-                              }}});
-            // Weights given by hand are kept unless tuning is asked for.
-            if (section && tune->count() == 0 &&
-                (section["measurement_weight"] || section["process_weight"])) {
-              args->tune = "none";
-            }
-            if (args->tune_only && args->tune != "auto") {
-              throw CLI::ValidationError("--tune-only", "needs --tune auto");
-            }
-            RunEstimate(*args, section);
-          }};
+  return {
+      sub, [sub, args, tune] {
+        // The config's `estimator:` section applies on top of the preset.
+        YAML::Node section;
+        ApplyYamlConfig(
+            sub, args->config,
+            {{"estimator", [&](const YAML::Node& node, const std::string&) { section = node; }}});
+        // Weights given by hand are kept unless tuning is asked for.
+        if (section && tune->count() == 0 &&
+            (section["measurement_weight"] || section["process_weight"])) {
+          args->tune = "none";
+        }
+        if (args->tune_only && args->tune != "auto") {
+          throw CLI::ValidationError("--tune-only", "needs --tune auto");
+        }
+        RunEstimate(*args, section);
+      }};
 }
 
 }  // namespace proxima::cli

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <stdexcept>
 #include <functional>
 #include <map>
+#include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
@@ -72,8 +72,7 @@ class Reader {
 
 }  // namespace
 
-void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
-                          EstimatorOptions* o) {
+void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path, EstimatorOptions* o) {
   const Reader read(path);
   // The force model first: it sets the size of the state vectors.
   if (const YAML::Node model = root["force_model"]) {
@@ -103,7 +102,8 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
        [&](auto& n, auto& k) { o->force_time_constant = read.Number(n, k); }},
       {"window", [&](auto& n, auto& k) { o->window = read.Integer(n, k); }},
       {"dt", [&](auto& n, auto& k) { o->dt = read.Number(n, k); }},
-      {"integrator", [&](auto& n, auto& k) { o->integrator = read.Choice(n, k, ParseIntegratorKind); }},
+      {"integrator",
+       [&](auto& n, auto& k) { o->integrator = read.Choice(n, k, ParseIntegratorKind); }},
       {"integrator_steps", [&](auto& n, auto& k) { o->integrator_steps = read.Integer(n, k); }},
       {"measurement_weight",
        [&](auto& n, auto& k) { o->measurement_weight = read.Vector(n, k, ny); }},
@@ -111,7 +111,8 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path,
       {"arrival_weight", [&](auto& n, auto& k) { o->arrival_weight = read.Vector(n, k, nx); }},
       {"state_lower", [&](auto& n, auto& k) { o->state_lower = read.Vector(n, k, nx); }},
       {"state_upper", [&](auto& n, auto& k) { o->state_upper = read.Vector(n, k, nx); }},
-      {"arrival_update", [&](auto& n, auto& k) { o->arrival_update = read.Choice(n, k, ParseArrivalCostUpdate); }},
+      {"arrival_update",
+       [&](auto& n, auto& k) { o->arrival_update = read.Choice(n, k, ParseArrivalCostUpdate); }},
       {"solver", [&](auto& n, auto& k) { o->solver = read.Choice(n, k, ParseWindowSolver); }},
       {"max_iterations", [&](auto& n, auto& k) { o->max_iterations = read.Integer(n, k); }},
       {"loss", [&](auto& n, auto& k) { o->loss = read.Choice(n, k, ParseRobustLoss); }},
@@ -135,8 +136,7 @@ void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options)
   ParseEstimatorConfig(input, path, options);
 }
 
-void ParseEstimatorConfig(std::istream& input, const std::string& path,
-                          EstimatorOptions* options) {
+void ParseEstimatorConfig(std::istream& input, const std::string& path, EstimatorOptions* options) {
   YAML::Node root;
   try {
     root = YAML::Load(input);
@@ -146,7 +146,7 @@ void ParseEstimatorConfig(std::istream& input, const std::string& path,
   const YAML::Node section = root.IsMap() ? root["estimator"] : YAML::Node();
   if (!section || !section.IsMap()) {
     throw InputError(path, root.Mark().line + 1, root.Mark().column + 1,
-                         "needs an 'estimator:' map (as proxima estimate --tune-only writes)");
+                     "needs an 'estimator:' map (as proxima estimate --tune-only writes)");
   }
   ApplyEstimatorConfig(section, path, options);
 }

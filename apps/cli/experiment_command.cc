@@ -10,12 +10,12 @@
 #include "experiment_report.h"
 #include "flight_options.h"
 #include "monte_carlo_command.h"
+#include "number_checks.h"
 #include "plot_script.h"
 #include "progress.h"
 #include "proxima/closed_loop/ceiling_experiment.h"
 #include "proxima/datasets/csv_log.h"
 #include "yaml_config.h"
-#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -57,10 +57,11 @@ void RunExperiment(const ExperimentArguments& args) {
   const std::filesystem::path dir(args.output);
   std::filesystem::create_directories(dir / "logs");
   const int planned = static_cast<int>(PlanCeilingExperiment(o).size());
-  std::printf("proxima experiment ceiling: %d flights (%zu variants x %zu distances x "
-              "%zu controllers x %d seeds, plus references) -> %s\n",
-              planned, o.variants.size(), o.distances.size(), o.controllers.size(),
-              o.seeds, args.output.c_str());
+  std::printf(
+      "proxima experiment ceiling: %d flights (%zu variants x %zu distances x "
+      "%zu controllers x %d seeds, plus references) -> %s\n",
+      planned, o.variants.size(), o.distances.size(), o.controllers.size(), o.seeds,
+      args.output.c_str());
   std::fflush(stdout);
   const bool progress = !args.quiet && StderrIsTerminal();
   const auto start = std::chrono::steady_clock::now();
@@ -75,14 +76,14 @@ void RunExperiment(const ExperimentArguments& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   WriteExperimentRunsCsv(result, (dir / "runs.csv").string());
-  WriteExperimentAggregatesCsv(result, o.base.plant.vehicle,
-                               (dir / "aggregates.csv").string());
+  WriteExperimentAggregatesCsv(result, o.base.plant.vehicle, (dir / "aggregates.csv").string());
   const std::string summary = ExperimentSummaryMarkdown(o, result);
   WriteExperimentSummary(summary, (dir / "summary.md").string());
   std::printf("\n%s\n", summary.c_str());
-  std::printf("  %d flights in %.1f s; tables runs.csv, aggregates.csv, summary.md and "
-              "logs/ in %s\n",
-              planned, seconds, args.output.c_str());
+  std::printf(
+      "  %d flights in %.1f s; tables runs.csv, aggregates.csv, summary.md and "
+      "logs/ in %s\n",
+      planned, seconds, args.output.c_str());
   std::fflush(stdout);
   if (!args.no_figures) RunPlotScript("plot_experiment.py", args.python, args.output);
 }
@@ -101,8 +102,7 @@ std::vector<Command> AddExperimentCommands(CLI::App* app) {
   AddConfigOption(sub, &args->config);
   sub->add_option("-o,--output", args->output, "Directory for tables, logs and figures")
       ->capture_default_str();
-  sub->add_option("--distances", args->distances,
-                  "Distances to hold, vehicle top to ceiling [m]")
+  sub->add_option("--distances", args->distances, "Distances to hold, vehicle top to ceiling [m]")
       ->delimiter(',')
       ->check(kNonNegative)
       ->capture_default_str();

@@ -39,8 +39,8 @@ std::string Milliseconds(const Percentiles& p) {
 
 std::string Percent(double fraction) { return Format("%+.1f %%", 100.0 * fraction); }
 
-const ExperimentAggregate* Find(const CeilingExperimentResult& result,
-                                ControllerKind controller, double distance) {
+const ExperimentAggregate* Find(const CeilingExperimentResult& result, ControllerKind controller,
+                                double distance) {
   for (const ExperimentAggregate& a : result.aggregates) {
     if (a.variant == "baseline" && a.controller == controller && a.distance == distance) {
       return &a;
@@ -52,8 +52,8 @@ const ExperimentAggregate* Find(const CeilingExperimentResult& result,
 std::string StuckText(const ExperimentAggregate* a) {
   if (!a) return "not run";
   std::string text = "stuck in " + std::to_string(a->stuck_runs) + " of " +
-                     std::to_string(a->runs) + " runs, " +
-                     Format("%.2f", a->mean_contact_time) + " s of contact per run";
+                     std::to_string(a->runs) + " runs, " + Format("%.2f", a->mean_contact_time) +
+                     " s of contact per run";
   if (a->lost_control_runs > 0) {
     text += ", lost control (tipped over) in " + std::to_string(a->lost_control_runs);
   }
@@ -62,9 +62,7 @@ std::string StuckText(const ExperimentAggregate* a) {
 
 }  // namespace
 
-std::string ExperimentLogName(const ExperimentRunKey& key) {
-  return "logs/" + key.Stem() + ".csv";
-}
+std::string ExperimentLogName(const ExperimentRunKey& key) { return "logs/" + key.Stem() + ".csv"; }
 
 void WriteExperimentSummary(const std::string& markdown, const std::string& path) {
   std::ofstream out = OpenOutput(path);
@@ -72,8 +70,7 @@ void WriteExperimentSummary(const std::string& markdown, const std::string& path
   CloseOutput(out, path);
 }
 
-void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
-                            const std::string& path) {
+void WriteExperimentRunsCsv(const CeilingExperimentResult& result, const std::string& path) {
   std::ofstream out = OpenOutput(path);
   out << "variant,controller,distance_m,seed,mean_position_error_m,std_position_error_m,"
          "mean_distance_error_m,std_distance_error_m,contact_time_s,ended_stuck,"
@@ -84,12 +81,11 @@ void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
   for (const ExperimentRun& r : result.runs) {
     const SimulationSummary& s = r.summary;
     out << r.key.variant << ',' << ControllerKindName(r.key.controller) << ','
-        << Number(r.key.distance) << ',' << r.key.seed << ','
-        << Number(s.mean_position_error) << ',' << Number(s.std_position_error) << ','
-        << Number(s.mean_distance_error) << ',' << Number(s.std_distance_error) << ','
-        << Number(s.contact_time) << ',' << (s.ended_stuck ? 1 : 0) << ','
-        << Number(s.max_tilt) << ',' << (s.lost_control ? 1 : 0) << ','
-        << Number(s.mean_hold_power) << ',' << Number(s.mean_hold_current) << ','
+        << Number(r.key.distance) << ',' << r.key.seed << ',' << Number(s.mean_position_error)
+        << ',' << Number(s.std_position_error) << ',' << Number(s.mean_distance_error) << ','
+        << Number(s.std_distance_error) << ',' << Number(s.contact_time) << ','
+        << (s.ended_stuck ? 1 : 0) << ',' << Number(s.max_tilt) << ',' << (s.lost_control ? 1 : 0)
+        << ',' << Number(s.mean_hold_power) << ',' << Number(s.mean_hold_current) << ','
         << Number(r.reference_power) << ',' << Number(r.reference_current) << ','
         << Number(r.power_change) << ',' << Number(r.current_change) << ','
         << TimeColumns(s.nmpc_time) << ',' << TimeColumns(s.mhe_time) << ','
@@ -99,23 +95,23 @@ void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
 }
 
 void WriteExperimentAggregatesCsv(const CeilingExperimentResult& result,
-                                  const VehicleParameters& vehicle,
-                                  const std::string& path) {
+                                  const VehicleParameters& vehicle, const std::string& path) {
   std::ofstream out = OpenOutput(path);
   out << "variant,controller,distance_m,distance_ratio,runs,mean_position_error_m,"
          "std_position_error_m,mean_distance_error_m,std_distance_error_m,"
-         "mean_contact_time_s,stuck_runs,lost_control_runs,hold_power_w,hold_current_a,power_change,"
+         "mean_contact_time_s,stuck_runs,lost_control_runs,hold_power_w,hold_current_a,power_"
+         "change,"
          "current_change,nmpc_median_s,nmpc_p99_s,nmpc_max_s,mhe_median_s,mhe_p99_s,"
          "mhe_max_s,controller_fallbacks\n";
   for (const ExperimentAggregate& a : result.aggregates) {
-    out << a.variant << ',' << ControllerKindName(a.controller) << ','
-        << Number(a.distance) << ',' << Number(DistanceRatio(vehicle, a.distance)) << ','
-        << a.runs << ',' << Number(a.mean_position_error) << ','
-        << Number(a.std_position_error) << ',' << Number(a.mean_distance_error) << ','
-        << Number(a.std_distance_error) << ',' << Number(a.mean_contact_time) << ','
-        << a.stuck_runs << ',' << a.lost_control_runs << ',' << Number(a.mean_power) << ',' << Number(a.mean_current)
-        << ',' << Number(a.mean_power_change) << ',' << Number(a.mean_current_change)
-        << ',' << TimeColumns(a.nmpc_time) << ',' << TimeColumns(a.mhe_time) << ','
+    out << a.variant << ',' << ControllerKindName(a.controller) << ',' << Number(a.distance) << ','
+        << Number(DistanceRatio(vehicle, a.distance)) << ',' << a.runs << ','
+        << Number(a.mean_position_error) << ',' << Number(a.std_position_error) << ','
+        << Number(a.mean_distance_error) << ',' << Number(a.std_distance_error) << ','
+        << Number(a.mean_contact_time) << ',' << a.stuck_runs << ',' << a.lost_control_runs << ','
+        << Number(a.mean_power) << ',' << Number(a.mean_current) << ','
+        << Number(a.mean_power_change) << ',' << Number(a.mean_current_change) << ','
+        << TimeColumns(a.nmpc_time) << ',' << TimeColumns(a.mhe_time) << ','
         << a.controller_fallbacks << '\n';
   }
   CloseOutput(out, path);
@@ -136,11 +132,11 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
        << Format("%.1f", 1e3 * a.mean_position_error) << " ± "
        << Format("%.1f", 1e3 * a.std_position_error) << " | "
        << Format("%+.1f", 1e3 * a.mean_distance_error) << " ± "
-       << Format("%.1f", 1e3 * a.std_distance_error) << " | "
-       << Format("%.2f", a.mean_contact_time) << " | " << a.stuck_runs << "/" << a.runs
-       << " | " << a.lost_control_runs << "/" << a.runs << " | " << Format("%.1f", a.mean_power) << " | " << Percent(a.mean_power_change)
-       << " | " << Percent(a.mean_current_change) << " | " << Milliseconds(a.nmpc_time)
-       << " | " << Milliseconds(a.mhe_time) << " |\n";
+       << Format("%.1f", 1e3 * a.std_distance_error) << " | " << Format("%.2f", a.mean_contact_time)
+       << " | " << a.stuck_runs << "/" << a.runs << " | " << a.lost_control_runs << "/" << a.runs
+       << " | " << Format("%.1f", a.mean_power) << " | " << Percent(a.mean_power_change) << " | "
+       << Percent(a.mean_current_change) << " | " << Milliseconds(a.nmpc_time) << " | "
+       << Milliseconds(a.mhe_time) << " |\n";
   }
   md << "\nError: of the centre of mass against the reference (Euclidean, as the "
         "paper's Fig. 6) and of the top-to-ceiling distance (true minus commanded), "
@@ -151,8 +147,7 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
         "switched off (the vehicle far from any ceiling).\n";
 
   const double closest = *std::min_element(options.distances.begin(), options.distances.end());
-  md << "\n## The paper's claims at " << Format("%.0f cm", 100.0 * closest)
-     << " (baseline)\n\n";
+  md << "\n## The paper's claims at " << Format("%.0f cm", 100.0 * closest) << " (baseline)\n\n";
   md << "- PID sticks to the ceiling: " << StuckText(Find(result, ControllerKind::kPid, closest))
      << ".\n";
   md << "- Nominal NMPC sticks: " << StuckText(Find(result, ControllerKind::kNmpc, closest))
@@ -166,8 +161,8 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
   md << ".\n";
   if (force) {
     md << "- Power down by up to 12.5 % (current 15.8 %): Force-NMPC power "
-       << Percent(force->mean_power_change) << ", current "
-       << Percent(force->mean_current_change) << ".\n";
+       << Percent(force->mean_power_change) << ", current " << Percent(force->mean_current_change)
+       << ".\n";
     md << "- Solve times (paper: NMPC 1.98 ms, NMHE 3.35 ms on its onboard computer): "
           "NMPC median "
        << Format("%.3f", 1e3 * force->nmpc_time.median) << " ms (p99 "

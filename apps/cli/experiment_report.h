@@ -11,13 +11,11 @@ namespace proxima::cli {
 std::string ExperimentLogName(const ExperimentRunKey& key);
 
 /// Every run, one row each (references included), with its log's file name.
-void WriteExperimentRunsCsv(const CeilingExperimentResult& result,
-                            const std::string& path);
+void WriteExperimentRunsCsv(const CeilingExperimentResult& result, const std::string& path);
 
 /// The statistics per (variant, controller, distance).
 void WriteExperimentAggregatesCsv(const CeilingExperimentResult& result,
-                                  const VehicleParameters& vehicle,
-                                  const std::string& path);
+                                  const VehicleParameters& vehicle, const std::string& path);
 
 /// The summary as Markdown: the aggregate table and the paper's claims
 /// against what the baseline measured. Printed and written as summary.md.

@@ -1,8 +1,8 @@
 #include "flight_options.h"
 
 #include "estimator_config.h"
-#include "vehicle_file.h"
 #include "number_checks.h"
+#include "vehicle_file.h"
 
 namespace proxima::cli {
 
@@ -35,10 +35,10 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
   sub->add_option("--start-distance", o.approach.start_distance,
                   "Distance while hovering at the start [m]")
       ->capture_default_str();
-  sub->add_option("--hover-time", o.approach.hover_time,
-                  "Hover before the climb [s]")->capture_default_str();
-  sub->add_option("--climb-time", o.approach.climb_time,
-                  "Duration of the climb [s]")->capture_default_str();
+  sub->add_option("--hover-time", o.approach.hover_time, "Hover before the climb [s]")
+      ->capture_default_str();
+  sub->add_option("--climb-time", o.approach.climb_time, "Duration of the climb [s]")
+      ->capture_default_str();
   sub->add_option("--settle-time", o.approach.settle_time,
                   "Wait after the climb before the hold statistics [s]")
       ->capture_default_str();
@@ -50,28 +50,23 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "Cheeseman-Bennett) or none")
       ->check(CLI::IsMember(CeilingModelNames()))
       ->capture_default_str();
-  sub->add_option("--alpha", o.plant.proximity.alpha,
-                  "Momentum-model coefficient alpha [-]")
+  sub->add_option("--alpha", o.plant.proximity.alpha, "Momentum-model coefficient alpha [-]")
       ->check(kNonNegative)
       ->capture_default_str();
-  sub->add_option("--ceiling-height", o.plant.ceiling_height,
-                  "World height of the ceiling [m]")->capture_default_str();
-  sub->add_flag("--no-ground-effect", args->no_ground_effect,
-                "Switch the ground effect off");
+  sub->add_option("--ceiling-height", o.plant.ceiling_height, "World height of the ceiling [m]")
+      ->capture_default_str();
+  sub->add_flag("--no-ground-effect", args->no_ground_effect, "Switch the ground effect off");
   sub->add_option("--vehicle", args->vehicle_file,
                   "Vehicle parameters (YAML, as `proxima calibrate` writes)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")
-      ->check(kPositive);
+  sub->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")->check(kPositive);
   sub->add_option("--mocap-rate", o.mocap.rate, "Motion-capture rate [Hz]")
       ->check(kPositive)
       ->capture_default_str();
-  sub->add_option("--mocap-noise", o.mocap.position_noise,
-                  "Motion-capture position noise std [m]")
+  sub->add_option("--mocap-noise", o.mocap.position_noise, "Motion-capture position noise std [m]")
       ->check(kNonNegative)
       ->capture_default_str();
-  sub->add_option("--mocap-latency", o.mocap.latency,
-                  "Motion-capture latency [s]")
+  sub->add_option("--mocap-latency", o.mocap.latency, "Motion-capture latency [s]")
       ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--mocap-drop", o.mocap.drop_probability,
@@ -82,15 +77,13 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "Probability that a frame is a glitch of --mocap-outlier-size [0, 1)")
       ->check(CLI::Range(0.0, 0.99))
       ->capture_default_str();
-  sub->add_option("--mocap-outlier-size", o.mocap.outlier_size,
-                  "Position jump of a glitch [m]")
+  sub->add_option("--mocap-outlier-size", o.mocap.outlier_size, "Position jump of a glitch [m]")
       ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--plant-rate", o.plant_rate, "Plant and attitude loop rate [Hz]")
       ->check(kPositive)
       ->capture_default_str();
-  sub->add_option("--controller-rate", o.controller_rate,
-                  "Outer loop and log rate [Hz]")
+  sub->add_option("--controller-rate", o.controller_rate, "Outer loop and log rate [Hz]")
       ->check(kPositive)
       ->capture_default_str();
 }

@@ -23,8 +23,11 @@ struct InfoArguments {
 std::string ReleaseText(double value) {
   const auto v = static_cast<std::uint32_t>(value);
   const unsigned type = v & 0xff;
-  const char* kind = type == 255 ? "" : type >= 192 ? " rc" : type >= 128 ? " beta"
-                                   : type >= 64 ? " alpha" : " dev";
+  const char* kind = type == 255   ? ""
+                     : type >= 192 ? " rc"
+                     : type >= 128 ? " beta"
+                     : type >= 64  ? " alpha"
+                                   : " dev";
   return "v" + std::to_string(v >> 24) + "." + std::to_string((v >> 16) & 0xff) + "." +
          std::to_string((v >> 8) & 0xff) + kind;
 }
@@ -46,15 +49,14 @@ void PrintULogInfo(const InfoArguments& args, const ULogFile& ulog) {
               1e-6 * static_cast<double>(ulog.start_timestamp), ulog.Duration());
   int dropped_ms = 0;
   for (const auto& d : ulog.dropouts) dropped_ms += d.duration_ms;
-  std::printf("  dropouts         %zu (%d ms in total); %d sync markers%s\n",
-              ulog.dropouts.size(), dropped_ms, ulog.sync_messages,
+  std::printf("  dropouts         %zu (%d ms in total); %d sync markers%s\n", ulog.dropouts.size(),
+              dropped_ms, ulog.sync_messages,
               ulog.appended_offsets.empty() ? "" : "; has appended data");
   std::printf("  contents         %zu parameters (%zu changed in flight), %zu logged messages\n",
-              ulog.parameters.size(), ulog.parameter_changes.size(),
-              ulog.logged_strings.size());
+              ulog.parameters.size(), ulog.parameter_changes.size(), ulog.logged_strings.size());
   for (const ULogProblem& p : ulog.problems) {
-    std::printf("  problem          byte %llu: %s\n",
-                static_cast<unsigned long long>(p.offset), p.what.c_str());
+    std::printf("  problem          byte %llu: %s\n", static_cast<unsigned long long>(p.offset),
+                p.what.c_str());
   }
   std::printf("  %-40s %8s %10s %9s\n", "topic (instance)", "fields", "samples", "rate Hz");
   std::size_t empty = 0;
@@ -64,8 +66,7 @@ void PrintULogInfo(const InfoArguments& args, const ULogFile& ulog) {
       continue;
     }
     const std::string name = t.name + " (" + std::to_string(t.multi_id) + ")";
-    std::printf("  %-40s %8zu %10zu %9.1f\n", name.c_str(), t.fields.size(), t.samples,
-                t.Rate());
+    std::printf("  %-40s %8zu %10zu %9.1f\n", name.c_str(), t.fields.size(), t.samples, t.Rate());
   }
   if (empty > 0) std::printf("  (%zu subscribed topics without data; --all lists them)\n", empty);
   std::printf("  key parameters  ");
@@ -76,8 +77,8 @@ void PrintULogInfo(const InfoArguments& args, const ULogFile& ulog) {
   std::printf("\n");
   if (args.messages) {
     for (const ULogLoggedString& s : ulog.logged_strings) {
-      std::printf("  [%9.3f s] level %d: %s\n", 1e-6 * static_cast<double>(s.timestamp),
-                  s.level, s.text.c_str());
+      std::printf("  [%9.3f s] level %d: %s\n", 1e-6 * static_cast<double>(s.timestamp), s.level,
+                  s.text.c_str());
     }
   }
 }
@@ -122,8 +123,9 @@ void RunConvert(const ConvertArguments& args) {
               args.output.c_str(), loaded.log.num_rows(), loaded.log.column_names().size());
   for (const std::string& note : loaded.notes) std::printf("  %s\n", note.c_str());
   if (!loaded.log.HasColumn("thrust")) {
-    std::printf("  no thrust column: throttle only (give --vehicle with a thrust model, "
-                "or --mass to use the log's hover throttle)\n");
+    std::printf(
+        "  no thrust column: throttle only (give --vehicle with a thrust model, "
+        "or --mass to use the log's hover throttle)\n");
   }
 }
 
@@ -140,8 +142,8 @@ Command AddInfoCommand(CLI::App* app) {
 }
 
 Command AddConvertCommand(CLI::App* app) {
-  CLI::App* sub = app->add_subcommand(
-      "convert", "Convert a PX4 ULog (or a v1 CSV) to a v1 CSV flight log");
+  CLI::App* sub =
+      app->add_subcommand("convert", "Convert a PX4 ULog (or a v1 CSV) to a v1 CSV flight log");
   auto args = std::make_shared<ConvertArguments>();
   sub->add_option("log", args->input.path, "PX4 ULog (.ulg) or v1 CSV")
       ->required()

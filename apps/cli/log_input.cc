@@ -1,7 +1,7 @@
 #include "log_input.h"
 
-#include "vehicle_file.h"
 #include "number_checks.h"
+#include "vehicle_file.h"
 
 namespace proxima::cli {
 
@@ -9,8 +9,7 @@ void AddVehicleOptions(CLI::App* app, LogInputArguments* args) {
   app->add_option("--vehicle", args->vehicle_file,
                   "Vehicle YAML (mass, drag, thrust model), e.g. from proxima calibrate")
       ->check(CLI::ExistingFile);
-  app->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")
-      ->check(kPositive);
+  app->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")->check(kPositive);
 }
 
 PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {
@@ -26,12 +25,12 @@ PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {
   try {
     return PrepareFlightLog(args.path, source, need_thrust);
   } catch (const UnknownThrustError& e) {
-    throw InputError(e.file(), e.line(), e.column(),
-                     e.rule() + (e.mass_would_help()
-                                     ? " (--vehicle FILE.yaml with a thrust model, e.g. the "
-                                       "output of proxima calibrate; --mass KG)"
-                                     : " (--vehicle FILE.yaml with a thrust model, e.g. the "
-                                       "output of proxima calibrate)"));
+    throw InputError(
+        e.file(), e.line(), e.column(),
+        e.rule() + (e.mass_would_help() ? " (--vehicle FILE.yaml with a thrust model, e.g. the "
+                                          "output of proxima calibrate; --mass KG)"
+                                        : " (--vehicle FILE.yaml with a thrust model, e.g. the "
+                                          "output of proxima calibrate)"));
   }
 }
 

@@ -1,46 +1,5 @@
 // The proxima command line: parses, loads options, calls the libraries,
 // writes results. Exit codes are in exit_code.h.
-#include <cstdio>
-#include <exception>
-#include <vector>
+#include "run_command_line.h"
 
-#include <CLI/CLI.hpp>
-
-#include "exit_code.h"
-#include "proxima/datasets/input_error.h"
-#include "proxima/datasets/csv_log.h"
-#include "commands.h"
-#include "proxima/datasets/ulog.h"
-
-int main(int argc, char** argv) {
-  using namespace proxima::cli;
-  CLI::App app{
-      "proxima: force estimation and NMPC for multirotors close to surfaces"};
-  const std::vector<Command> commands = AddCommands(&app);
-  auto fail = [](int code, const char* what) {
-    std::fprintf(stderr, "proxima: error: %s\n", what);
-    if (code == kExitUsage) std::fprintf(stderr, "Run with --help for usage.\n");
-    return code;
-  };
-  try {
-    app.parse(argc, argv);
-    for (const Command& command : commands) {
-      if (command.app->parsed()) command.run();
-    }
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return fail(kExitUsage, e.what());
-  } catch (const proxima::InputError& e) {
-    return fail(kExitBadInput, e.what());
-  } catch (const std::invalid_argument& e) {
-    return fail(kExitUsage, e.what());
-  } catch (const std::exception& e) {
-    return fail(kExitFailure, e.what());
-  }
-  return kExitOk;
-}
+int main(int argc, char** argv) { return proxima::cli::RunCommandLine(argc, argv); }

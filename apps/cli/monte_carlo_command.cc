@@ -65,8 +65,8 @@ void WriteBins(const std::vector<MonteCarloBin>& bins, const std::string& path) 
 std::string Summary(const MonteCarloOptions& o, const MonteCarloResult& result,
                     const std::vector<MonteCarloBin>& bins) {
   std::ostringstream md;
-  md << "# Monte Carlo: " << result.flights.size() << " flights (" << o.draws
-     << " draws x " << o.controllers.size() << " controllers, seed " << o.seed << ")\n\n";
+  md << "# Monte Carlo: " << result.flights.size() << " flights (" << o.draws << " draws x "
+     << o.controllers.size() << " controllers, seed " << o.seed << ")\n\n";
   md << "| controller | holds | touches | stuck | lost control | crashed | NaN values | "
         "NMPC fallbacks | estimator failures |\n|---|---|---|---|---|---|---|---|---|\n";
   for (ControllerKind c : o.controllers) {
@@ -94,8 +94,8 @@ std::string Summary(const MonteCarloOptions& o, const MonteCarloResult& result,
   for (std::size_t i = 0; i < o.controllers.size(); ++i) md << "---|";
   md << "\n";
   for (std::size_t i = 0; i < bins.size(); i += o.controllers.size()) {
-    md << "| " << MonteCarloFactorName(bins[i].factor) << " | "
-       << Format("%.3g", bins[i].low) << " to " << Format("%.3g", bins[i].high) << " |";
+    md << "| " << MonteCarloFactorName(bins[i].factor) << " | " << Format("%.3g", bins[i].low)
+       << " to " << Format("%.3g", bins[i].high) << " |";
     for (std::size_t c = 0; c < o.controllers.size(); ++c) {
       md << " " << bins[i + c].holds << " / " << bins[i + c].flights << " |";
     }
@@ -110,7 +110,8 @@ void RunMonteCarloCommand(const MonteCarloArguments& args) {
   o.draws = args.draws;
   o.seed = static_cast<std::uint64_t>(args.seed);
   o.controllers.clear();
-  for (const std::string& name : args.controllers) o.controllers.push_back(ParseControllerKind(name));
+  for (const std::string& name : args.controllers)
+    o.controllers.push_back(ParseControllerKind(name));
   o.threads = args.threads;
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("experiment monte-carlo", error);
@@ -150,7 +151,9 @@ Command AddMonteCarloCommand(CLI::App* experiment) {
   sub->add_option("--draws", args->draws, "Draws of the factors (each flown by every controller)")
       ->check(kPositive)
       ->capture_default_str();
-  sub->add_option("--seed", args->seed, "Seed of the draws")->check(kNonNegative)->capture_default_str();
+  sub->add_option("--seed", args->seed, "Seed of the draws")
+      ->check(kNonNegative)
+      ->capture_default_str();
   sub->add_option("--controllers", args->controllers, "Controllers to fly")
       ->delimiter(',')
       ->check(CLI::IsMember(ControllerKindNames()))

@@ -22,8 +22,8 @@ inline CLI::Validator NumberCheck(bool allow_zero) {
           return "'" + text + "' is not a number";
         }
         const bool ok = std::isfinite(value) && (allow_zero ? value >= 0.0 : value > 0.0);
-        return ok ? std::string() : std::string(allow_zero ? "must be >= 0" : "must be > 0") +
-                                        ", got " + text;
+        return ok ? std::string()
+                  : std::string(allow_zero ? "must be >= 0" : "must be > 0") + ", got " + text;
       },
       allow_zero ? "NONNEGATIVE" : "POSITIVE");
 }

@@ -22,7 +22,8 @@ std::string PlotScript(const std::string& name) {
     if (std::filesystem::exists(script)) return script.string();
   }
   throw std::runtime_error(name + " not found in " + PROXIMA_SOURCE_PLOT_DIR + " or " +
-                           PROXIMA_INSTALLED_PLOT_DIR + " (run with --no-figures to skip the "
+                           PROXIMA_INSTALLED_PLOT_DIR +
+                           " (run with --no-figures to skip the "
                            "figures)");
 }
 
@@ -44,8 +45,7 @@ void RunPlotScript(const std::string& script, const std::string& python,
   }
 }
 
-void AddExperimentRunOptions(CLI::App* app, int* threads, bool* no_figures,
-                             std::string* python) {
+void AddExperimentRunOptions(CLI::App* app, int* threads, bool* no_figures, std::string* python) {
   app->add_option("-j,--threads", *threads, "Flights in parallel (0 = one per hardware thread)")
       ->check(kNonNegative)
       ->capture_default_str();

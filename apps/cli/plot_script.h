@@ -16,8 +16,7 @@ void RunPlotScript(const std::string& script, const std::string& python,
 
 /// The options every experiment takes: `-j,--threads N` (flights in
 /// parallel), `--no-figures` and `--python PATH`.
-void AddExperimentRunOptions(CLI::App* app, int* threads, bool* no_figures,
-                             std::string* python);
+void AddExperimentRunOptions(CLI::App* app, int* threads, bool* no_figures, std::string* python);
 
 }  // namespace proxima::cli
 

@@ -13,8 +13,7 @@ void ShowProgress(double fraction, const std::string& label) {
   const int filled = static_cast<int>(fraction * width + 0.5);
   // \033[K clears what a longer label left behind.
   std::fprintf(stderr, "\r  [%s%s] %3.0f %% %s\033[K", std::string(filled, '#').c_str(),
-               std::string(width - filled, ' ').c_str(), 100.0 * fraction,
-               label.c_str());
+               std::string(width - filled, ' ').c_str(), 100.0 * fraction, label.c_str());
   if (fraction >= 1.0) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "flight_options.h"
+#include "number_checks.h"
 #include "proxima/closed_loop/simulation.h"
 #include "proxima/datasets/csv_log.h"
-#include "flight_options.h"
 #include "yaml_config.h"
-#include "number_checks.h"
 
 namespace proxima::cli {
 namespace {
@@ -34,22 +34,23 @@ void PrintSummary(const SimulateArguments& args, const SimulationOptions& o,
                   const SimulationResult& result) {
   const SimulationSummary& s = result.summary;
   std::printf("proxima simulate: %s, ceiling model %s (alpha %.2f), %.3f m below the ceiling\n",
-              args.controller.c_str(), args.flight.ceiling_model.c_str(),
-              o.plant.proximity.alpha, o.approach.target_distance);
+              args.controller.c_str(), args.flight.ceiling_model.c_str(), o.plant.proximity.alpha,
+              o.approach.target_distance);
   std::printf("  hold window      %.2f s to %.2f s\n", s.hold_start, o.duration);
   std::printf("  distance error   mean %+.4f m  std %.4f m  (true minus commanded)\n",
               s.mean_distance_error, s.std_distance_error);
-  std::printf("  position error   mean %.4f m  std %.4f m  (Euclidean)\n",
-              s.mean_position_error, s.std_position_error);
-  std::printf("  ceiling contact  %.2f s in total; ended stuck: %s\n",
-              s.contact_time, s.ended_stuck ? "yes" : "no");
+  std::printf("  position error   mean %.4f m  std %.4f m  (Euclidean)\n", s.mean_position_error,
+              s.std_position_error);
+  std::printf("  ceiling contact  %.2f s in total; ended stuck: %s\n", s.contact_time,
+              s.ended_stuck ? "yes" : "no");
   std::printf("  attitude         max tilt %.1f deg%s\n", s.max_tilt * 180.0 / M_PI,
               s.lost_control ? "; LOST CONTROL (tipped over)" : "");
-  const double change = s.mean_hover_power > 0.0
-                            ? 100.0 * (s.mean_hold_power / s.mean_hover_power - 1.0)
-                            : 0.0;
-  std::printf("  power            %.1f W while holding, %.1f W hovering at the start (%+.1f %%), current %.2f A\n",
-              s.mean_hold_power, s.mean_hover_power, change, s.mean_hold_current);
+  const double change =
+      s.mean_hover_power > 0.0 ? 100.0 * (s.mean_hold_power / s.mean_hover_power - 1.0) : 0.0;
+  std::printf(
+      "  power            %.1f W while holding, %.1f W hovering at the start (%+.1f %%), current "
+      "%.2f A\n",
+      s.mean_hold_power, s.mean_hover_power, change, s.mean_hold_current);
   std::printf("  motion capture   %d frames, %d dropped; mixer saturated on %d steps\n",
               s.mocap_frames, s.mocap_dropped, s.saturated_steps);
   if (s.nmpc_time.count > 0) {
@@ -63,8 +64,7 @@ void PrintSummary(const SimulateArguments& args, const SimulationOptions& o,
                 s.estimator_failures);
   }
   if (!args.output.empty()) {
-    std::printf("  log              %s (%zu rows)\n", args.output.c_str(),
-                result.log.num_rows());
+    std::printf("  log              %s (%zu rows)\n", args.output.c_str(), result.log.num_rows());
   }
 }
 
@@ -95,8 +95,7 @@ void RunSimulate(const SimulateArguments& args) {
 
 Command AddSimulateCommand(CLI::App* app) {
   CLI::App* sub = app->add_subcommand(
-      "simulate",
-      "Closed-loop flight: hover below a ceiling, climb to a distance, hold");
+      "simulate", "Closed-loop flight: hover below a ceiling, climb to a distance, hold");
   auto args = std::make_shared<SimulateArguments>();
   AddConfigOption(sub, &args->config);
   sub->add_option("--controller", args->controller, "Outer-loop controller")
@@ -111,14 +110,12 @@ Command AddSimulateCommand(CLI::App* app) {
                   "Distance to hold, vehicle top to ceiling [m]")
       ->check(kNonNegative)
       ->capture_default_str();
-  sub->add_option("--seed", args->seed, "Seed of the sensor noise")
-      ->capture_default_str();
+  sub->add_option("--seed", args->seed, "Seed of the sensor noise")->capture_default_str();
   AddFlightOptions(sub, &args->flight);
   sub->add_option("--force-step", args->force_step,
                   "External force step FX FY FZ (world frame) [N]")
       ->expected(3);
-  sub->add_option("--force-step-time", args->force_step_time,
-                  "When the force step starts [s]")
+  sub->add_option("--force-step-time", args->force_step_time, "When the force step starts [s]")
       ->capture_default_str();
   sub->add_option("--force-sine", args->force_sine,
                   "A sinusoidal external force FX FY FZ HZ: amplitudes (world frame) [N] "

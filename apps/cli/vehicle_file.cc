@@ -15,14 +15,11 @@
 namespace proxima::cli {
 namespace {
 
-double ReadNumber(const std::string& path, const YAML::Node& node,
-                  const std::string& key) {
+double ReadNumber(const std::string& path, const YAML::Node& node, const std::string& key) {
   const YAML::Mark mark = node.Mark();
   double value = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) ||
-      !std::isfinite(value)) {
-    throw InputError(path, mark.line + 1, mark.column + 1,
-                         "'" + key + "' must be a finite number");
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
+    throw InputError(path, mark.line + 1, mark.column + 1, "'" + key + "' must be a finite number");
   }
   return value;
 }
@@ -45,8 +42,7 @@ std::vector<std::pair<std::string, double*>> VehicleScalars(VehicleParameters* v
 
 }  // namespace
 
-VehicleParameters ReadVehicleFile(const std::string& path,
-                                  VehicleParameters defaults) {
+VehicleParameters ReadVehicleFile(const std::string& path, VehicleParameters defaults) {
   std::ifstream file(path);
   if (!file) throw InputError(path, 0, 0, "cannot open vehicle file");
   return ParseVehicleYaml(file, path, defaults);
@@ -77,21 +73,19 @@ VehicleParameters ParseVehicleYaml(std::istream& input, const std::string& path,
     } else if (key == "inertia") {
       if (!entry.second.IsSequence() || entry.second.size() != 3) {
         throw InputError(path, mark.line + 1, mark.column + 1,
-                             "'inertia' must be a list [Jxx, Jyy, Jzz] in kg m^2");
+                         "'inertia' must be a list [Jxx, Jyy, Jzz] in kg m^2");
       }
       for (int i = 0; i < 3; ++i) {
         v.inertia[i] = ReadNumber(path, entry.second[i], "inertia");
       }
     } else {
-      throw InputError(path, mark.line + 1, mark.column + 1,
-                           "unknown vehicle key '" + key + "'");
+      throw InputError(path, mark.line + 1, mark.column + 1, "unknown vehicle key '" + key + "'");
     }
   }
   std::string error;
   if (!v.IsValid(&error)) throw InputError(path, 0, 0, error);
   return v;
 }
-
 
 void WriteVehicleFile(const std::string& path, const VehicleParameters& vehicle,
                       const std::vector<std::string>& comments) {

@@ -16,8 +16,7 @@ namespace proxima::cli {
 /// throttle_reference_voltage); absent keys keep their defaults. Throws InputError
 /// naming the file, line and column of an unknown key, a non-number, or a
 /// value that breaks VehicleParameters::IsValid.
-VehicleParameters ReadVehicleFile(const std::string& path,
-                                  VehicleParameters defaults = {});
+VehicleParameters ReadVehicleFile(const std::string& path, VehicleParameters defaults = {});
 /// The same from a stream; `source` names it in errors.
 VehicleParameters ParseVehicleYaml(std::istream& input, const std::string& source,
                                    VehicleParameters defaults = {});

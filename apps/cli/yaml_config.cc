@@ -3,13 +3,11 @@
 #include <fstream>
 #include <vector>
 
-
 namespace proxima::cli {
 namespace {
 
 std::string Where(const std::string& file, const YAML::Mark& mark) {
-  return file + ":" + std::to_string(mark.line + 1) + ":" +
-         std::to_string(mark.column + 1) + ": ";
+  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ";
 }
 
 std::vector<std::string> Values(const std::string& file, const std::string& key,
@@ -22,8 +20,8 @@ std::vector<std::string> Values(const std::string& file, const std::string& key,
   std::vector<std::string> values;
   for (const auto& element : value) {
     if (!element.IsScalar()) {
-      throw CLI::ConfigError(Where(file, element.Mark()) + "list elements of '" +
-                             key + "' must be scalars");
+      throw CLI::ConfigError(Where(file, element.Mark()) + "list elements of '" + key +
+                             "' must be scalars");
     }
     values.push_back(element.as<std::string>());
   }
@@ -73,8 +71,8 @@ void ApplyYamlConfig(CLI::App* app, std::istream& input, const std::string& path
     }
     CLI::Option* option = app->get_option_no_throw("--" + key);
     if (option == nullptr || key == "config" || key == "help") {
-      throw CLI::ConfigError(where + "unknown option '" + key + "' for '" +
-                             app->get_name() + "' (see --help)");
+      throw CLI::ConfigError(where + "unknown option '" + key + "' for '" + app->get_name() +
+                             "' (see --help)");
     }
     if (option->count() > 0) continue;  // the command line wins
     std::vector<std::string> values = Values(path, key, entry.second);

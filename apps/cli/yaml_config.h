@@ -6,8 +6,8 @@
 #include <map>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
+#include <CLI/CLI.hpp>
 
 namespace proxima::cli {
 

@@ -7,9 +7,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include <ceres/jet.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <ceres/jet.h>
 #include <nlopt.hpp>
 
 #include "calibration_objective.h"
@@ -50,10 +50,9 @@ const NameTable<CalibrationObjective> kObjectiveNames = {
     {"output-error", CalibrationObjective::kOutputError},
     {"equation-error", CalibrationObjective::kEquationError},
     {"prediction-error", CalibrationObjective::kPredictionError}};
-const NameTable<CalibrationAlgorithm> kAlgorithmNames = {
-    {"slsqp", CalibrationAlgorithm::kSlsqp},
-    {"lbfgs", CalibrationAlgorithm::kLbfgs},
-    {"bobyqa", CalibrationAlgorithm::kBobyqa}};
+const NameTable<CalibrationAlgorithm> kAlgorithmNames = {{"slsqp", CalibrationAlgorithm::kSlsqp},
+                                                         {"lbfgs", CalibrationAlgorithm::kLbfgs},
+                                                         {"bobyqa", CalibrationAlgorithm::kBobyqa}};
 
 int Index(CalibrationParameter p) { return static_cast<int>(p); }
 std::string NameOfParameter(int index) {
@@ -70,8 +69,11 @@ class Objective {
  public:
   Objective(const std::vector<Samples>& logs, const CalibrationOptions& options,
             std::vector<int> free, bool use_voltage, CeilingModel ceiling)
-      : logs_(logs), options_(options), free_(std::move(free)),
-        use_voltage_(use_voltage), ceiling_(ceiling) {
+      : logs_(logs),
+        options_(options),
+        free_(std::move(free)),
+        use_voltage_(use_voltage),
+        ceiling_(ceiling) {
     for (int i = 0; i < kNumCalibrationParameters; ++i) theta_[i] = options.parameters[i].value;
     for (int i : free_) {
       const ParameterSpec& s = options.parameters[i];
@@ -114,8 +116,8 @@ class Objective {
     const std::array<double, kNumCalibrationParameters> theta = Theta(x);
     if (gradient.empty()) {
       double cost = 0.0;
-      const bool ok = ForEachResidual(logs_, options_, use_voltage_, ceiling_, theta.data(), filter_,
-                                      [&](double r, int, int) { cost += 0.5 * r * r; });
+      const bool ok = ForEachResidual(logs_, options_, use_voltage_, ceiling_, theta.data(),
+                                      filter_, [&](double r, int, int) { cost += 0.5 * r * r; });
       return ok ? cost + PriorCost(theta, nullptr) : kHuge;
     }
     Jet jets[kNumCalibrationParameters];
@@ -138,8 +140,8 @@ class Objective {
   // sum_seg (sum r grad r)(sum r grad r)^T for the cluster-robust
   // covariance; the data's sum of squares and count per residual kind.
   void Information(const std::array<double, kNumCalibrationParameters>& theta,
-                   Eigen::MatrixXd* information, Eigen::MatrixXd* score_spread,
-                   double sums[2], int counts[2]) const {
+                   Eigen::MatrixXd* information, Eigen::MatrixXd* score_spread, double sums[2],
+                   int counts[2]) const {
     using Matrix = Eigen::Matrix<double, kNumCalibrationParameters, kNumCalibrationParameters>;
     using Vector = Eigen::Matrix<double, kNumCalibrationParameters, 1>;
     Jet jets[kNumCalibrationParameters];
@@ -205,9 +207,12 @@ class Objective {
 
 nlopt::algorithm LocalAlgorithm(CalibrationAlgorithm a) {
   switch (a) {
-    case CalibrationAlgorithm::kSlsqp: return nlopt::LD_SLSQP;
-    case CalibrationAlgorithm::kLbfgs: return nlopt::LD_LBFGS;
-    case CalibrationAlgorithm::kBobyqa: return nlopt::LN_BOBYQA;
+    case CalibrationAlgorithm::kSlsqp:
+      return nlopt::LD_SLSQP;
+    case CalibrationAlgorithm::kLbfgs:
+      return nlopt::LD_LBFGS;
+    case CalibrationAlgorithm::kBobyqa:
+      return nlopt::LN_BOBYQA;
   }
   return nlopt::LD_SLSQP;
 }
@@ -215,18 +220,41 @@ nlopt::algorithm LocalAlgorithm(CalibrationAlgorithm a) {
 // Every NLopt outcome as a status and a message (as Drake's nlopt_solver).
 CalibrationStatus StatusOf(nlopt::result r, std::string* message) {
   switch (r) {
-    case nlopt::SUCCESS: *message = "NLopt: success"; return CalibrationStatus::kConverged;
-    case nlopt::STOPVAL_REACHED: *message = "NLopt: stopval reached"; return CalibrationStatus::kConverged;
-    case nlopt::FTOL_REACHED: *message = "NLopt: function tolerance reached"; return CalibrationStatus::kConverged;
-    case nlopt::XTOL_REACHED: *message = "NLopt: parameter tolerance reached"; return CalibrationStatus::kConverged;
-    case nlopt::MAXEVAL_REACHED: *message = "NLopt: evaluation limit reached"; return CalibrationStatus::kIterationLimit;
-    case nlopt::MAXTIME_REACHED: *message = "NLopt: time limit reached"; return CalibrationStatus::kTimeLimit;
-    case nlopt::FAILURE: *message = "NLopt: generic failure"; return CalibrationStatus::kFailure;
-    case nlopt::INVALID_ARGS: *message = "NLopt: invalid arguments"; return CalibrationStatus::kFailure;
-    case nlopt::OUT_OF_MEMORY: *message = "NLopt: out of memory"; return CalibrationStatus::kFailure;
-    case nlopt::ROUNDOFF_LIMITED: *message = "NLopt: roundoff limited"; return CalibrationStatus::kFailure;
-    case nlopt::FORCED_STOP: *message = "NLopt: forced stop"; return CalibrationStatus::kFailure;
-    default: break;
+    case nlopt::SUCCESS:
+      *message = "NLopt: success";
+      return CalibrationStatus::kConverged;
+    case nlopt::STOPVAL_REACHED:
+      *message = "NLopt: stopval reached";
+      return CalibrationStatus::kConverged;
+    case nlopt::FTOL_REACHED:
+      *message = "NLopt: function tolerance reached";
+      return CalibrationStatus::kConverged;
+    case nlopt::XTOL_REACHED:
+      *message = "NLopt: parameter tolerance reached";
+      return CalibrationStatus::kConverged;
+    case nlopt::MAXEVAL_REACHED:
+      *message = "NLopt: evaluation limit reached";
+      return CalibrationStatus::kIterationLimit;
+    case nlopt::MAXTIME_REACHED:
+      *message = "NLopt: time limit reached";
+      return CalibrationStatus::kTimeLimit;
+    case nlopt::FAILURE:
+      *message = "NLopt: generic failure";
+      return CalibrationStatus::kFailure;
+    case nlopt::INVALID_ARGS:
+      *message = "NLopt: invalid arguments";
+      return CalibrationStatus::kFailure;
+    case nlopt::OUT_OF_MEMORY:
+      *message = "NLopt: out of memory";
+      return CalibrationStatus::kFailure;
+    case nlopt::ROUNDOFF_LIMITED:
+      *message = "NLopt: roundoff limited";
+      return CalibrationStatus::kFailure;
+    case nlopt::FORCED_STOP:
+      *message = "NLopt: forced stop";
+      return CalibrationStatus::kFailure;
+    default:
+      break;
   }
   *message = "NLopt: unknown result " + std::to_string(static_cast<int>(r));
   return CalibrationStatus::kFailure;
@@ -235,16 +263,14 @@ CalibrationStatus StatusOf(nlopt::result r, std::string* message) {
 // Runs one optimiser from x; returns the status, x updated in place.
 CalibrationStatus Optimise(nlopt::algorithm algorithm, Objective& objective,
                            const CalibrationOptions& options, const std::vector<double>& lower,
-                           const std::vector<double>& upper, int max_evaluations,
-                           double max_time, std::vector<double>& x, std::string* message) {
+                           const std::vector<double>& upper, int max_evaluations, double max_time,
+                           std::vector<double>& x, std::string* message) {
   nlopt::opt opt(algorithm, static_cast<unsigned>(x.size()));
   opt.set_lower_bounds(lower);
   opt.set_upper_bounds(upper);
-  opt.set_min_objective(
-      [](const std::vector<double>& v, std::vector<double>& g, void* data) {
-        return (*static_cast<Objective*>(data))(v, g);
-      },
-      &objective);
+  opt.set_min_objective([](const std::vector<double>& v, std::vector<double>& g,
+                           void* data) { return (*static_cast<Objective*>(data))(v, g); },
+                        &objective);
   opt.set_xtol_rel(options.relative_tolerance);
   opt.set_ftol_rel(1e-14);
   opt.set_maxeval(max_evaluations);
@@ -278,7 +304,8 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   }
   Objective objective(samples, options, free, use_voltage, ceiling);
   CalibrationResult result;
-  for (int i = 0; i < kNumCalibrationParameters; ++i) result.values[i] = options.parameters[i].value;
+  for (int i = 0; i < kNumCalibrationParameters; ++i)
+    result.values[i] = options.parameters[i].value;
   std::vector<double> x = objective.Scaled(result.values), lower, upper;
   for (std::size_t j = 0; j < free.size(); ++j) {
     lower.push_back(options.parameters[free[j]].lower / objective.scale()[j]);
@@ -312,15 +339,13 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   for (bool settled = !prediction_error; !settled && status != CalibrationStatus::kFailure;) {
     if (result.noise_rounds == kMaxNoiseRounds) {
       status = CalibrationStatus::kIterationLimit;
-      message = "the noise levels did not settle in " + std::to_string(kMaxNoiseRounds) +
-                " rounds";
+      message = "the noise levels did not settle in " + std::to_string(kMaxNoiseRounds) + " rounds";
       break;
     }
     ++result.noise_rounds;
     const auto theta = objective.Theta(x);
     const auto fitted = calibration_internal::FitNoiseLevels(
-        samples, options, use_voltage, ceiling, theta, levels, result.noise_rounds == 1,
-        &message);
+        samples, options, use_voltage, ceiling, theta, levels, result.noise_rounds == 1, &message);
     if (!fitted) {
       status = CalibrationStatus::kFailure;
       break;
@@ -386,7 +411,8 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
     for (int a = 0; a < n; ++a) {
       result.sigmas[free[a]] = std::sqrt(covariance(a, a));
       for (int b = 0; b < n; ++b) {
-        result.correlation(a, b) = covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
+        result.correlation(a, b) =
+            covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
       }
     }
   }
@@ -424,13 +450,13 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
     if (free[j] == Index(CalibrationParameter::kCeilingAlpha)) {
       double closest = std::numeric_limits<double>::infinity();
       for (const auto& log : samples) closest = std::min(closest, log.min_rotor_distance);
-      std::snprintf(text, sizeof(text),
-                    ": the rotors came no closer than %.3f m to the ceiling (d/R = %.2f), where "
-                    "it changes the thrust by %.2f %% at alpha 1; fly closer",
-                    closest, closest / options.rotor_radius,
-                    100.0 * (MomentumCeilingFactor(std::max(closest / options.rotor_radius, 0.2),
-                                                   1.0) -
-                             1.0));
+      std::snprintf(
+          text, sizeof(text),
+          ": the rotors came no closer than %.3f m to the ceiling (d/R = %.2f), where "
+          "it changes the thrust by %.2f %% at alpha 1; fly closer",
+          closest, closest / options.rotor_radius,
+          100.0 *
+              (MomentumCeilingFactor(std::max(closest / options.rotor_radius, 0.2), 1.0) - 1.0));
       result.message += text;
     }
   }
@@ -445,9 +471,9 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
                   "an unmodelled force (wind, contact) or a wrong held value biases the fit "
                   "(the prediction-error objective fits a slowly varying force as a nuisance)",
                   result.reduced_chi_square, options.max_reduced_chi_square);
-    result.message = text + (result.status == CalibrationStatus::kNotIdentifiable
-                                 ? "; and " + result.message
-                                 : std::string());
+    result.message =
+        text + (result.status == CalibrationStatus::kNotIdentifiable ? "; and " + result.message
+                                                                     : std::string());
     result.status = CalibrationStatus::kPoorFit;
   }
   for (int j = 0; j < n; ++j) {
@@ -497,8 +523,7 @@ void CompareCeilingForms(const std::vector<Samples>& samples, const CalibrationO
   // Differences in units of the better fit's reduced chi-square (residuals
   // along a segment are not independent), less Akaike's 2 for alpha.
   const double dof = std::max(1, result->residuals - static_cast<int>(result->fitted.size()));
-  const double scale =
-      std::max(1.0, std::min(c.momentum_chi_square, c.stress_chi_square) / dof);
+  const double scale = std::max(1.0, std::min(c.momentum_chi_square, c.stress_chi_square) / dof);
   const double margin = (c.stress_chi_square - c.momentum_chi_square) / scale - 2.0;
   c.preferred = margin >= 0.0 ? CeilingModel::kMomentumTheory : kStress;
   c.evidence = std::abs(margin);
@@ -540,12 +565,18 @@ std::vector<std::string> CalibrationAlgorithmNames() { return NamesOf(kAlgorithm
 
 std::string CalibrationStatusName(CalibrationStatus status) {
   switch (status) {
-    case CalibrationStatus::kConverged: return "converged";
-    case CalibrationStatus::kIterationLimit: return "iteration limit";
-    case CalibrationStatus::kTimeLimit: return "time limit";
-    case CalibrationStatus::kNotIdentifiable: return "not identifiable";
-    case CalibrationStatus::kPoorFit: return "poor fit";
-    case CalibrationStatus::kFailure: return "failure";
+    case CalibrationStatus::kConverged:
+      return "converged";
+    case CalibrationStatus::kIterationLimit:
+      return "iteration limit";
+    case CalibrationStatus::kTimeLimit:
+      return "time limit";
+    case CalibrationStatus::kNotIdentifiable:
+      return "not identifiable";
+    case CalibrationStatus::kPoorFit:
+      return "poor fit";
+    case CalibrationStatus::kFailure:
+      return "failure";
   }
   return "unknown";
 }
@@ -593,8 +624,9 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   if (!(segment_duration > 0.0) || !(max_gap > 0.0) || !(position_sigma > 0.0) ||
       !(velocity_sigma > 0.0) || !(reference_voltage >= 0.0) || !(rotor_radius > 0.0) ||
       !(motor_time_constant >= 0.0) || !(measurement_latency >= 0.0)) {
-    *error = "segment_duration, max_gap, the sigmas and rotor_radius must be > 0, "
-             "reference_voltage, motor_time_constant and measurement_latency >= 0";
+    *error =
+        "segment_duration, max_gap, the sigmas and rotor_radius must be > 0, "
+        "reference_voltage, motor_time_constant and measurement_latency >= 0";
     return false;
   }
   if (!(contact_distance >= 0.0) || !(max_reduced_chi_square > 0.0) || !(arm_length >= 0.0)) {

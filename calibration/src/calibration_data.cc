@@ -32,8 +32,7 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   const FlightLog& f = *log.log;
   auto need = [&](const char* column, const char* why) -> const std::vector<double>& {
     if (!f.HasColumn(column)) {
-      throw LogFormatError(log.name, 0, 0,
-                           std::string("no '") + column + "' column, which " + why);
+      throw LogFormatError(log.name, 0, 0, std::string("no '") + column + "' column, which " + why);
     }
     return f.Column(column);
   };
@@ -43,18 +42,17 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   // Newtons serve fits that do not involve the throttle map.
   const bool newtons = !needs_thrust_map && !f.HasColumn("throttle") && f.HasColumn("thrust");
   const std::vector<double>& throttle =
-      newtons ? f.Column("thrust")
-              : need("throttle",
-                     needs_thrust_map
-                         ? "the throttle-to-thrust map is fitted from"
-                         : "(or 'thrust' in newtons) the command that drives the model");
+      newtons
+          ? f.Column("thrust")
+          : need("throttle", needs_thrust_map
+                                 ? "the throttle-to-thrust map is fitted from"
+                                 : "(or 'thrust' in newtons) the command that drives the model");
   const std::vector<double>* voltage =
       needs_voltage ? &need("voltage", "the voltage compensation needs") : nullptr;
   const std::vector<double>* ceiling =
       needs_ceiling ? &need("ceiling_distance", "fitting the ceiling alpha needs") : nullptr;
   // The state's own time: the log's capture times, else t minus the latency.
-  const std::vector<double>* captured =
-      f.HasColumn("t_capture") ? &f.Column("t_capture") : nullptr;
+  const std::vector<double>* captured = f.HasColumn("t_capture") ? &f.Column("t_capture") : nullptr;
   std::vector<const std::vector<double>*> states, angles;
   for (const char* c : kStates) states.push_back(&need(c, "every fit needs"));
   for (const char* c : kAngles) angles.push_back(&need(c, "every fit needs"));

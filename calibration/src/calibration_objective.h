@@ -18,8 +18,8 @@ namespace proxima::calibration_internal {
 
 // One log's samples, in the model's layout.
 struct Samples {
-  std::vector<double> t;           // when each row's command was issued
-  std::vector<double> measured_t;  // when its state was measured (t_capture)
+  std::vector<double> t;                        // when each row's command was issued
+  std::vector<double> measured_t;               // when its state was measured (t_capture)
   std::vector<std::array<double, 6>> pv;        // p, v
   std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw
   // The command: throttle in [0, 1] through the thrust map, or (where the
@@ -48,9 +48,9 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
 // gains follow from the noise levels and the sample times alone, not from
 // the fitted parameters, so they are computed once per set of levels.
 struct AxisUpdate {
-  double gain[4][2] = {};            // rows p, v, F, dF; columns the two innovations
+  double gain[4][2] = {};                  // rows p, v, F, dF; columns the two innovations
   double w00 = 0.0, w10 = 0.0, w11 = 0.0;  // n0 = w00 e0, n1 = w10 e0 + w11 e1
-  double log_det = 0.0;              // ln det of the innovation covariance
+  double log_det = 0.0;                    // ln det of the innovation covariance
 };
 // Per log, per sample, per axis group (0: x and y, 1: z).
 using FilterGains = std::vector<std::vector<std::array<AxisUpdate, 2>>>;
@@ -82,9 +82,7 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
     // The commanded thrust at sample k.
     auto command_at = [&](std::size_t k) {
       const T throttle(s.throttle[k]);
-      T thrust = s.thrust_in_newtons
-                     ? throttle
-                     : max_thrust * NormalizedThrust(curve, throttle);
+      T thrust = s.thrust_in_newtons ? throttle : max_thrust * NormalizedThrust(curve, throttle);
       if (use_voltage && !s.thrust_in_newtons) {
         const double ratio = s.voltage[k] / options.reference_voltage;
         thrust *= ratio * ratio;
@@ -94,8 +92,8 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
         // the rotors taken to share the thrust equally.
         T factor(0.0);
         for (double d : s.rotor_distances[k]) {
-          factor += CeilingFactor(ceiling, d / options.rotor_radius, alpha,
-                                  ProximityEffectOptions());
+          factor +=
+              CeilingFactor(ceiling, d / options.rotor_radius, alpha, ProximityEffectOptions());
         }
         thrust *= 0.25 * factor;
       }

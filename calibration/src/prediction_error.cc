@@ -18,8 +18,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kNumLevels = 10;
 std::vector<double> LogLevels(const NuisanceNoiseLevels& l) {
   std::vector<double> v;
-  for (const auto* level : {&l.position, &l.velocity, &l.force_white_noise,
-                            &l.force_random_walk, &l.force_rate_random_walk}) {
+  for (const auto* level : {&l.position, &l.velocity, &l.force_white_noise, &l.force_random_walk,
+                            &l.force_rate_random_walk}) {
     for (double x : *level) v.push_back(std::log(x));
   }
   return v;
@@ -43,10 +43,12 @@ double Square(double x) { return x * x; }
 class AxisRiccati {
  public:
   AxisRiccati(const NuisanceNoiseLevels& levels, int group, double mass)
-      : r0_(Square(levels.position[group])), r1_(Square(levels.velocity[group])),
+      : r0_(Square(levels.position[group])),
+        r1_(Square(levels.velocity[group])),
         white_(Square(levels.force_white_noise[group])),
         walk_(Square(levels.force_random_walk[group])),
-        rate_walk_(Square(levels.force_rate_random_walk[group])), mass_(mass) {}
+        rate_walk_(Square(levels.force_rate_random_walk[group])),
+        mass_(mass) {}
 
   void Start(double initial_force_sigma) {
     p_.setZero();
@@ -72,15 +74,14 @@ class AxisRiccati {
     // walk) and on F'' (the random walk of the rate).
     Eigen::Matrix4d white = Eigen::Matrix4d::Zero(), walk = Eigen::Matrix4d::Zero(),
                     rate = Eigen::Matrix4d::Zero();
-    white.topLeftCorner<2, 2>() << h[3] / (3.0 * m2), h[2] / (2.0 * m2), h[2] / (2.0 * m2),
-        dt / m2;
+    white.topLeftCorner<2, 2>() << h[3] / (3.0 * m2), h[2] / (2.0 * m2), h[2] / (2.0 * m2), dt / m2;
     walk.topLeftCorner<3, 3>() << h[5] / (20.0 * m2), h[4] / (8.0 * m2), h[3] / (6.0 * m),
-        h[4] / (8.0 * m2), h[3] / (3.0 * m2), h[2] / (2.0 * m),
-        h[3] / (6.0 * m), h[2] / (2.0 * m), dt;
+        h[4] / (8.0 * m2), h[3] / (3.0 * m2), h[2] / (2.0 * m), h[3] / (6.0 * m), h[2] / (2.0 * m),
+        dt;
     rate << h[7] / (252.0 * m2), h[6] / (72.0 * m2), h[5] / (30.0 * m), h[4] / (24.0 * m),
         h[6] / (72.0 * m2), h[5] / (20.0 * m2), h[4] / (8.0 * m), h[3] / (6.0 * m),
-        h[5] / (30.0 * m), h[4] / (8.0 * m), h[3] / 3.0, h[2] / 2.0,
-        h[4] / (24.0 * m), h[3] / (6.0 * m), h[2] / 2.0, dt;
+        h[5] / (30.0 * m), h[4] / (8.0 * m), h[3] / 3.0, h[2] / 2.0, h[4] / (24.0 * m),
+        h[3] / (6.0 * m), h[2] / 2.0, dt;
     p_ = phi * p_ * phi.transpose() + white_ * white + walk_ * walk + rate_walk_ * rate;
     const double s00 = p_(0, 0) + r0_, s01 = p_(0, 1), s11 = p_(1, 1) + r1_;
     const double conditional = s11 - s01 * s01 / s00;
@@ -222,11 +223,10 @@ std::array<double, 2> InnovationRms(const std::vector<Samples>& logs,
 }
 
 std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs,
-                                                  const CalibrationOptions& options,
-                                                  bool use_voltage, CeilingModel ceiling,
-                                                  const Parameters& theta,
-                                                  const NuisanceNoiseLevels& start,
-                                                  bool explore, std::string* message) {
+                                                const CalibrationOptions& options, bool use_voltage,
+                                                CeilingModel ceiling, const Parameters& theta,
+                                                const NuisanceNoiseLevels& start, bool explore,
+                                                std::string* message) {
   struct Problem {
     const std::vector<Samples>& logs;
     const CalibrationOptions& options;
@@ -270,9 +270,8 @@ std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs
     opt.set_min_objective(
         [](const std::vector<double>& v, std::vector<double>&, void* data) {
           auto& p = *static_cast<Problem*>(data);
-          const double cost = NegativeLogLikelihood(p.logs, p.options, p.use_voltage,
-                                                    p.ceiling, p.theta, Levels(v),
-                                                    &p.workspace);
+          const double cost = NegativeLogLikelihood(p.logs, p.options, p.use_voltage, p.ceiling,
+                                                    p.theta, Levels(v), &p.workspace);
           return std::isfinite(cost) ? cost : 1e300;
         },
         &problem);

@@ -42,17 +42,17 @@ std::array<double, 2> InnovationRms(const std::vector<Samples>& logs,
                                     const FilterGains& gains);
 
 // The maximum-likelihood levels at theta (BOBYQA over their logarithms,
-// from `start`, and with `explore` from other starts too) and how much they lower the negative log-likelihood from
-// `start`'s; nullopt, with NLopt's message, if NLopt fails.
+// from `start`, and with `explore` from other starts too) and how much they lower the negative
+// log-likelihood from `start`'s; nullopt, with NLopt's message, if NLopt fails.
 struct FittedNoiseLevels {
   NuisanceNoiseLevels levels;
   double improvement = 0.0;
 };
 std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs,
-                                   const CalibrationOptions& options, bool use_voltage,
-                                   CeilingModel ceiling, const Parameters& theta,
-                                   const NuisanceNoiseLevels& start, bool explore,
-                                   std::string* message);
+                                                const CalibrationOptions& options, bool use_voltage,
+                                                CeilingModel ceiling, const Parameters& theta,
+                                                const NuisanceNoiseLevels& start, bool explore,
+                                                std::string* message);
 
 }  // namespace proxima::calibration_internal
 

@@ -26,7 +26,8 @@ std::optional<CalibrationResult> HoverShortcut(const FlightLog& log,
   CalibrationResult result;
   result.status = CalibrationStatus::kConverged;
   result.message = "T_max from the hover throttle alone, nothing fitted";
-  for (int i = 0; i < kNumCalibrationParameters; ++i) result.values[i] = options.parameters[i].value;
+  for (int i = 0; i < kNumCalibrationParameters; ++i)
+    result.values[i] = options.parameters[i].value;
   result.values[static_cast<int>(CalibrationParameter::kMaxThrust)] =
       MaxThrustFromHover(*hover, mass, options[CalibrationParameter::kThrustCurve].value);
   return result;

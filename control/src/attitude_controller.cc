@@ -30,15 +30,13 @@ void AttitudeController::Reset() {
 
 Eigen::Vector3d AttitudeController::Update(const Eigen::Quaterniond& desired,
                                            const Eigen::Quaterniond& attitude,
-                                           const Eigen::Vector3d& body_rates,
-                                           double dt) {
+                                           const Eigen::Vector3d& body_rates, double dt) {
   // Error rotation in the body frame, taken the short way round.
   Eigen::Quaterniond error = attitude.conjugate() * desired;
   if (error.w() < 0.0) error.coeffs() *= -1.0;
-  const Eigen::Vector3d rate_setpoint =
-      (2.0 * options_.attitude_p.cwiseProduct(error.vec()))
-          .cwiseMax(-options_.max_rate)
-          .cwiseMin(options_.max_rate);
+  const Eigen::Vector3d rate_setpoint = (2.0 * options_.attitude_p.cwiseProduct(error.vec()))
+                                            .cwiseMax(-options_.max_rate)
+                                            .cwiseMin(options_.max_rate);
   const Eigen::Vector3d rate_error = rate_setpoint - body_rates;
   integral_ = (integral_ + dt * options_.rate_i.cwiseProduct(rate_error))
                   .cwiseMax(-options_.integral_limit)
@@ -49,9 +47,9 @@ Eigen::Vector3d AttitudeController::Update(const Eigen::Quaterniond& desired,
   }
   previous_rates_ = body_rates;
   has_previous_ = true;
-  const Eigen::Vector3d angular_acceleration =
-      options_.rate_p.cwiseProduct(rate_error) + integral_ -
-      options_.rate_d.cwiseProduct(rate_derivative);
+  const Eigen::Vector3d angular_acceleration = options_.rate_p.cwiseProduct(rate_error) +
+                                               integral_ -
+                                               options_.rate_d.cwiseProduct(rate_derivative);
   return inertia_.cwiseProduct(angular_acceleration) +
          body_rates.cross(inertia_.cwiseProduct(body_rates));
 }

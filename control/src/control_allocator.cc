@@ -9,8 +9,7 @@
 
 namespace proxima {
 
-ControlAllocator::ControlAllocator(const VehicleParameters& vehicle)
-    : vehicle_(vehicle) {
+ControlAllocator::ControlAllocator(const VehicleParameters& vehicle) : vehicle_(vehicle) {
   std::string error;
   if (!vehicle.IsValid(&error)) throw std::invalid_argument(error);
   const RotorGeometry geometry = RotorGeometry::QuadX(vehicle.arm_length);
@@ -24,8 +23,7 @@ ControlAllocator::ControlAllocator(const VehicleParameters& vehicle)
   inverse_ = effectiveness_.inverse();
 }
 
-Eigen::Vector4d ControlAllocator::Wrench(
-    const Eigen::Vector4d& rotor_thrusts) const {
+Eigen::Vector4d ControlAllocator::Wrench(const Eigen::Vector4d& rotor_thrusts) const {
   return effectiveness_ * rotor_thrusts;
 }
 
@@ -33,8 +31,7 @@ Allocation ControlAllocator::Allocate(double collective_thrust,
                                       const Eigen::Vector3d& torque) const {
   const double t_max = vehicle_.max_rotor_thrust;
   Eigen::Vector4d collective = inverse_.col(0) * collective_thrust;
-  Eigen::Vector4d roll_pitch =
-      inverse_.col(1) * torque.x() + inverse_.col(2) * torque.y();
+  Eigen::Vector4d roll_pitch = inverse_.col(1) * torque.x() + inverse_.col(2) * torque.y();
   const Eigen::Vector4d yaw = inverse_.col(3) * torque.z();
   Allocation out;
 
@@ -46,8 +43,8 @@ Allocation ControlAllocator::Allocate(double collective_thrust,
   }
   // 2. Shift the collective (equal on all rotors) so roll/pitch fit.
   const double per_rotor = collective[0];
-  const double shifted = std::clamp(per_rotor, -roll_pitch.minCoeff(),
-                                    t_max - roll_pitch.maxCoeff());
+  const double shifted =
+      std::clamp(per_rotor, -roll_pitch.minCoeff(), t_max - roll_pitch.maxCoeff());
   if (shifted != per_rotor) {
     collective.setConstant(shifted);
     out.saturated = true;
@@ -63,8 +60,7 @@ Allocation ControlAllocator::Allocate(double collective_thrust,
   if (yaw_scale < 1.0) out.saturated = true;
 
   out.rotor_thrusts = (base + yaw_scale * yaw).cwiseMax(0.0).cwiseMin(t_max);
-  out.rotor_speeds =
-      (out.rotor_thrusts / vehicle_.thrust_coefficient).cwiseSqrt();
+  out.rotor_speeds = (out.rotor_thrusts / vehicle_.thrust_coefficient).cwiseSqrt();
   return out;
 }
 

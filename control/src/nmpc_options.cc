@@ -16,8 +16,7 @@ NominalInput ParseNominalInput(const std::string& name) {
 InputWeightOrder ParseInputWeightOrder(const std::string& name) {
   if (name == "paper") return InputWeightOrder::kPaper;
   if (name == "symmetric") return InputWeightOrder::kSymmetric;
-  throw std::invalid_argument("unknown R order '" + name +
-                              "' (expected paper or symmetric)");
+  throw std::invalid_argument("unknown R order '" + name + "' (expected paper or symmetric)");
 }
 
 NmpcOptions::NmpcOptions() {

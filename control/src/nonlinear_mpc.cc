@@ -92,7 +92,7 @@ bool NonlinearMpc::Linearize() {
     QpStage<6, 4>& s = stages[k];
     State next;
     if (!dynamics_.LinearizeStateInput(x_[k].data(), u_[k].data(), parameters_.data(), options_.dt,
-                             next.data(), &jac)) {
+                                       next.data(), &jac)) {
       return false;
     }
     s.A = jac.state;
@@ -148,8 +148,8 @@ double NonlinearMpc::Merit(double alpha, double rho) {
     merit += 0.5 * (e.dot(options_.state_weight.cwiseProduct(e)) +
                     de.dot(input_weight_.cwiseProduct(de)));
     State next;
-    if (!dynamics_.Step(x_trial_[k].data(), u_trial_[k].data(), parameters_.data(),
-                        options_.dt, next.data())) {
+    if (!dynamics_.Step(x_trial_[k].data(), u_trial_[k].data(), parameters_.data(), options_.dt,
+                        next.data())) {
       return std::numeric_limits<double>::infinity();
     }
     merit += rho * (next - x_trial_[k + 1]).lpNorm<1>() + StateBoundPenalty(x_trial_[k + 1]);
@@ -159,7 +159,8 @@ double NonlinearMpc::Merit(double alpha, double rho) {
 }
 
 double NonlinearMpc::StateBoundPenalty(const State& x) const {
-  const State violation = (options_.state_lower - x).cwiseMax(x - options_.state_upper).cwiseMax(0.0);
+  const State violation =
+      (options_.state_lower - x).cwiseMax(x - options_.state_upper).cwiseMax(0.0);
   return options_.state_bound_l1 * violation.sum() +
          0.5 * options_.state_bound_l2 * violation.squaredNorm();
 }
@@ -232,8 +233,7 @@ NmpcSummary NonlinearMpc::Feedback(const State& x0) {
     }
     double norm = 0.0;
     for (int k = 0; k < options_.horizon; ++k) {
-      norm = std::max({norm, qp_.u(k).cwiseAbs().maxCoeff(),
-                       qp_.x(k + 1).cwiseAbs().maxCoeff()});
+      norm = std::max({norm, qp_.u(k).cwiseAbs().maxCoeff(), qp_.x(k + 1).cwiseAbs().maxCoeff()});
     }
     summary.step_norm = norm;
     x_[0] = x0;

@@ -11,19 +11,19 @@
 namespace proxima {
 
 bool PositionPidOptions::IsValid(std::string* error) const {
-  const double positive[] = {xy_position_p,   z_position_p,      xy_velocity_p,
-                             z_velocity_p,    max_xy_velocity,   max_up_velocity,
-                             max_down_velocity, max_tilt,        derivative_cutoff,
-                             max_thrust};
+  const double positive[] = {xy_position_p,     z_position_p,    xy_velocity_p,     z_velocity_p,
+                             max_xy_velocity,   max_up_velocity, max_down_velocity, max_tilt,
+                             derivative_cutoff, max_thrust};
   for (double v : positive) {
     if (!(v > 0.0)) {
-      *error = "position PID gains, velocity limits, max_tilt, "
-               "derivative_cutoff and max_thrust must be > 0";
+      *error =
+          "position PID gains, velocity limits, max_tilt, "
+          "derivative_cutoff and max_thrust must be > 0";
       return false;
     }
   }
-  if (!(xy_velocity_i >= 0.0) || !(z_velocity_i >= 0.0) ||
-      !(xy_velocity_d >= 0.0) || !(z_velocity_d >= 0.0)) {
+  if (!(xy_velocity_i >= 0.0) || !(z_velocity_i >= 0.0) || !(xy_velocity_d >= 0.0) ||
+      !(z_velocity_d >= 0.0)) {
     *error = "position PID integral and derivative gains must be >= 0";
     return false;
   }
@@ -38,13 +38,11 @@ bool PositionPidOptions::IsValid(std::string* error) const {
   return true;
 }
 
-PositionPid::PositionPid(PositionPidOptions options, double mass)
-    : options_(options), mass_(mass) {
+PositionPid::PositionPid(PositionPidOptions options, double mass) : options_(options), mass_(mass) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
   if (!(mass > 0.0)) {
-    throw std::invalid_argument("position PID mass must be > 0, got " +
-                                std::to_string(mass));
+    throw std::invalid_argument("position PID mass must be > 0, got " + std::to_string(mass));
   }
 }
 
@@ -56,45 +54,37 @@ void PositionPid::Reset() {
 
 Eigen::Vector4d PositionPid::Update(const Eigen::Vector3d& position,
                                     const Eigen::Vector3d& velocity,
-                                    const PositionReference& reference,
-                                    double dt) {
+                                    const PositionReference& reference, double dt) {
   const PositionPidOptions& o = options_;
-  const Eigen::Vector3d position_p(o.xy_position_p, o.xy_position_p,
-                                   o.z_position_p);
-  const Eigen::Vector3d velocity_p(o.xy_velocity_p, o.xy_velocity_p,
-                                   o.z_velocity_p);
-  const Eigen::Vector3d velocity_i(o.xy_velocity_i, o.xy_velocity_i,
-                                   o.z_velocity_i);
-  const Eigen::Vector3d velocity_d(o.xy_velocity_d, o.xy_velocity_d,
-                                   o.z_velocity_d);
+  const Eigen::Vector3d position_p(o.xy_position_p, o.xy_position_p, o.z_position_p);
+  const Eigen::Vector3d velocity_p(o.xy_velocity_p, o.xy_velocity_p, o.z_velocity_p);
+  const Eigen::Vector3d velocity_i(o.xy_velocity_i, o.xy_velocity_i, o.z_velocity_i);
+  const Eigen::Vector3d velocity_d(o.xy_velocity_d, o.xy_velocity_d, o.z_velocity_d);
 
   Eigen::Vector3d velocity_setpoint =
-      reference.velocity +
-      position_p.cwiseProduct(reference.position - position);
+      reference.velocity + position_p.cwiseProduct(reference.position - position);
   const double xy_speed = velocity_setpoint.head<2>().norm();
   if (xy_speed > o.max_xy_velocity) {
     velocity_setpoint.head<2>() *= o.max_xy_velocity / xy_speed;
   }
-  velocity_setpoint.z() = std::clamp(velocity_setpoint.z(),
-                                     -o.max_down_velocity, o.max_up_velocity);
+  velocity_setpoint.z() =
+      std::clamp(velocity_setpoint.z(), -o.max_down_velocity, o.max_up_velocity);
 
   // Low-passed derivative of the measured velocity (PX4: MPC_VELD_LP).
   if (has_previous_ && dt > 0.0) {
     const double a = dt / (dt + 1.0 / (2.0 * M_PI * o.derivative_cutoff));
-    filtered_acceleration_ +=
-        a * ((velocity - previous_velocity_) / dt - filtered_acceleration_);
+    filtered_acceleration_ += a * ((velocity - previous_velocity_) / dt - filtered_acceleration_);
   }
   previous_velocity_ = velocity;
   has_previous_ = true;
 
   const Eigen::Vector3d velocity_error = velocity_setpoint - velocity;
-  const Eigen::Vector3d acceleration =
-      reference.acceleration + velocity_p.cwiseProduct(velocity_error) +
-      integral_ - velocity_d.cwiseProduct(filtered_acceleration_);
+  const Eigen::Vector3d acceleration = reference.acceleration +
+                                       velocity_p.cwiseProduct(velocity_error) + integral_ -
+                                       velocity_d.cwiseProduct(filtered_acceleration_);
 
   // Thrust vector, tilt-limited, then collective thrust within its limits.
-  Eigen::Vector3d thrust_vector =
-      mass_ * (acceleration + Eigen::Vector3d(0, 0, kGravity));
+  Eigen::Vector3d thrust_vector = mass_ * (acceleration + Eigen::Vector3d(0, 0, kGravity));
   thrust_vector.z() = std::max(thrust_vector.z(), 1e-3 * mass_ * kGravity);
   bool limited = false;
   const double max_horizontal = thrust_vector.z() * std::tan(o.max_tilt);

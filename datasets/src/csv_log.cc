@@ -44,8 +44,7 @@ bool ParseNumber(const std::string& cell, double* value, bool* out_of_range) {
 }
 
 // Parses "# key: value" metadata; false for a plain comment.
-bool ParseMetadata(const std::string& line, std::string* key,
-                   std::string* value) {
+bool ParseMetadata(const std::string& line, std::string* key, std::string* value) {
   const std::string body = Trim(line.substr(1));
   const auto colon = body.find(':');
   if (colon == std::string::npos || colon == 0) return false;
@@ -56,7 +55,6 @@ bool ParseMetadata(const std::string& line, std::string* key,
 }
 
 }  // namespace
-
 
 namespace {
 
@@ -71,11 +69,10 @@ void CheckChannelsWhole(const std::vector<std::string>& header,
     for (std::size_t other = 0; other < row.size(); ++other) {
       if (channel_of[other] == channel && !std::isnan(row[other])) {
         throw LogFormatError(source_name, line_number, static_cast<int>(c) + 1,
-                             "missing value in column '" + header[c] + "' while '" +
-                                 header[other] + "' has one: the " + channel->name +
-                                 " cells " + channel->columns[0] + ", " +
-                                 channel->columns[1] + ", " + channel->columns[2] +
-                                 " are all present or all empty");
+                             "missing value in column '" + header[c] + "' while '" + header[other] +
+                                 "' has one: the " + channel->name + " cells " +
+                                 channel->columns[0] + ", " + channel->columns[1] + ", " +
+                                 channel->columns[2] + " are all present or all empty");
       }
     }
   }
@@ -116,8 +113,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
       for (std::size_t c = 0; c < cells.size(); ++c) {
         const int column = static_cast<int>(c) + 1;
         if (cells[c].empty()) {
-          throw LogFormatError(source_name, line_number, column,
-                               "empty column name in the header");
+          throw LogFormatError(source_name, line_number, column, "empty column name in the header");
         }
         if (!seen.insert(cells[c]).second) {
           throw LogFormatError(source_name, line_number, column,
@@ -127,17 +123,17 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
       std::vector<std::string> required_names;
       for (const ColumnSpec& spec : RequiredLogColumns()) {
         std::string name = spec.name;
-        if (name == "thrust" && options.throttle_may_replace_thrust &&
-            !seen.count(name) && seen.count("throttle")) {
+        if (name == "thrust" && options.throttle_may_replace_thrust && !seen.count(name) &&
+            seen.count("throttle")) {
           name = "throttle";
         }
         required_names.push_back(name);
         if (!seen.count(name)) {
-          throw LogFormatError(
-              source_name, line_number, 0,
-              std::string("missing required column '") + spec.name + "' [" +
-                  spec.unit + "] (v1 schema requires t,x,y,z,vx,vy,vz,roll,"
-                  "pitch,yaw,thrust)");
+          throw LogFormatError(source_name, line_number, 0,
+                               std::string("missing required column '") + spec.name + "' [" +
+                                   spec.unit +
+                                   "] (v1 schema requires t,x,y,z,vx,vy,vz,roll,"
+                                   "pitch,yaw,thrust)");
         }
       }
       header = cells;
@@ -156,8 +152,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
     if (cells.size() != header.size()) {
       throw LogFormatError(source_name, line_number,
                            static_cast<int>(std::min(cells.size(), header.size())) + 1,
-                           "row has " + std::to_string(cells.size()) +
-                               " cells, the header has " +
+                           "row has " + std::to_string(cells.size()) + " cells, the header has " +
                                std::to_string(header.size()));
     }
     std::vector<double> row(cells.size());
@@ -167,8 +162,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
       if (IsMissing(cells[c])) {
         if (required[c] && !channel_of[c]) {
           throw LogFormatError(source_name, line_number, column,
-                               "missing value" + where +
-                                   " (required columns must be finite)");
+                               "missing value" + where + " (required columns must be finite)");
         }
         row[c] = std::nan("");
         continue;
@@ -177,8 +171,7 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
       if (!ParseNumber(cells[c], &row[c], &out_of_range)) {
         throw LogFormatError(source_name, line_number, column,
                              "'" + cells[c] + "'" +
-                                 (out_of_range ? " overflows a double"
-                                               : " is not a number") +
+                                 (out_of_range ? " overflows a double" : " is not a number") +
                                  where);
       }
       if (!std::isfinite(row[c])) {
@@ -191,10 +184,9 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
     if (previous_time_line > 0 && !(t > previous_time)) {
       std::ostringstream rule;
       rule.precision(17);
-      rule << "time must strictly increase: t = " << t << " follows t = "
-           << previous_time << " on line " << previous_time_line;
-      throw LogFormatError(source_name, line_number, time_index + 1,
-                           rule.str());
+      rule << "time must strictly increase: t = " << t << " follows t = " << previous_time
+           << " on line " << previous_time_line;
+      throw LogFormatError(source_name, line_number, time_index + 1, rule.str());
     }
     previous_time = t;
     previous_time_line = line_number;
@@ -204,19 +196,15 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
     throw LogFormatError(source_name, line_number, 0, "read error");
   }
   if (header.empty()) {
-    throw LogFormatError(source_name, line_number, 0,
-                         "empty log: no header row");
+    throw LogFormatError(source_name, line_number, 0, "empty log: no header row");
   }
   if (log.num_rows() == 0) {
-    throw LogFormatError(source_name, line_number, 0,
-                         "log has a header but no data rows");
+    throw LogFormatError(source_name, line_number, 0, "log has a header but no data rows");
   }
   return log;
 }
 
-FlightLog ReadCsvLog(const std::string& path) {
-  return ReadCsvLog(path, CsvReadOptions());
-}
+FlightLog ReadCsvLog(const std::string& path) { return ReadCsvLog(path, CsvReadOptions()); }
 
 FlightLog ReadCsvLog(const std::string& path, const CsvReadOptions& options) {
   std::ifstream file(path, std::ios::binary);

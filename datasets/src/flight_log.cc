@@ -23,19 +23,16 @@ void FlightLog::AddColumn(const std::string& name) {
 
 void FlightLog::AppendRow(const std::vector<double>& values) {
   if (values.size() != columns_.size()) {
-    throw std::invalid_argument(
-        "log row has " + std::to_string(values.size()) + " values, expected " +
-        std::to_string(columns_.size()));
+    throw std::invalid_argument("log row has " + std::to_string(values.size()) +
+                                " values, expected " + std::to_string(columns_.size()));
   }
   for (std::size_t i = 0; i < values.size(); ++i) columns_[i].push_back(values[i]);
 }
 
 void FlightLog::SetColumn(const std::string& name, std::vector<double> values) {
   if (!columns_.empty() && values.size() != num_rows()) {
-    throw std::invalid_argument("column '" + name + "' has " +
-                                std::to_string(values.size()) +
-                                " values, the log has " +
-                                std::to_string(num_rows()) + " rows");
+    throw std::invalid_argument("column '" + name + "' has " + std::to_string(values.size()) +
+                                " values, the log has " + std::to_string(num_rows()) + " rows");
   }
   const auto it = std::find(names_.begin(), names_.end(), name);
   if (it != names_.end()) {
@@ -59,9 +56,7 @@ const std::vector<double>& FlightLog::Column(const std::string& name) const {
   return columns_[it - names_.begin()];
 }
 
-std::size_t FlightLog::num_rows() const {
-  return columns_.empty() ? 0 : columns_.front().size();
-}
+std::size_t FlightLog::num_rows() const { return columns_.empty() ? 0 : columns_.front().size(); }
 
 void FlightLog::SetMetadata(const std::string& key, const std::string& value) {
   for (auto& entry : metadata_) {
@@ -86,10 +81,8 @@ std::optional<double> FlightLog::MetadataNumber(const std::string& key) const {
   errno = 0;
   char* end = nullptr;
   const double value = std::strtod(text->c_str(), &end);
-  if (end == text->c_str() || *end != '\0' || errno == ERANGE ||
-      !std::isfinite(value)) {
-    throw std::invalid_argument("metadata '" + key + ": " + *text +
-                                "' is not a finite number");
+  if (end == text->c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
+    throw std::invalid_argument("metadata '" + key + ": " + *text + "' is not a finite number");
   }
   return value;
 }

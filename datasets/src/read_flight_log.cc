@@ -15,21 +15,21 @@ FlightLogRead ReadULogWithNotes(const std::string& path, const ULogConversionOpt
   FlightLogRead result;
   result.from_ulog = true;
   for (const ULogProblem& problem : ulog.problems) {
-    result.notes.push_back("warning: " + path + ": byte " + std::to_string(problem.offset) +
-                           ": " + problem.what);
+    result.notes.push_back("warning: " + path + ": byte " + std::to_string(problem.offset) + ": " +
+                           problem.what);
   }
   ULogConversionSummary summary;
   result.log = ULogToFlightLog(ulog, path, options, &summary);
-  const std::string rows =
-      summary.accelerometer_source.empty()
-          ? std::to_string(summary.rows) + " rows at vehicle_local_position"
-          : std::to_string(summary.rows) + " rows at the accelerometer, " +
-                summary.accelerometer_source + ", " + std::to_string(summary.position_rows) +
-                " with a vehicle_local_position sample";
-  result.notes.push_back(
-      "ULog: " + rows + ", throttle from " + summary.thrust_source +
-      (summary.battery_source.empty() ? ", no battery data"
-                                      : ", battery from " + summary.battery_source));
+  const std::string rows = summary.accelerometer_source.empty()
+                               ? std::to_string(summary.rows) + " rows at vehicle_local_position"
+                               : std::to_string(summary.rows) + " rows at the accelerometer, " +
+                                     summary.accelerometer_source + ", " +
+                                     std::to_string(summary.position_rows) +
+                                     " with a vehicle_local_position sample";
+  result.notes.push_back("ULog: " + rows + ", throttle from " + summary.thrust_source +
+                         (summary.battery_source.empty()
+                              ? ", no battery data"
+                              : ", battery from " + summary.battery_source));
   if (summary.dropped_stale + summary.dropped_time + summary.dropped_non_finite > 0) {
     result.notes.push_back("ULog: dropped " + std::to_string(summary.dropped_stale) +
                            " rows without a fresh attitude or throttle, " +

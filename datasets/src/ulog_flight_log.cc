@@ -98,8 +98,9 @@ ThrottleSource FindThrottle(const ULogFile& ulog, const std::string& source,
     }
     return s;
   }
-  Missing(source, "no collective thrust: the log has none of vehicle_thrust_setpoint, "
-                  "actuator_controls_0 or actuator_motors");
+  Missing(source,
+          "no collective thrust: the log has none of vehicle_thrust_setpoint, "
+          "actuator_controls_0 or actuator_motors");
 }
 
 // The attitude quaternion (w, x, y, z; FRD body to NED) at time t, blended
@@ -144,8 +145,8 @@ std::string Number(double value) {
   return text;
 }
 
-void CopyMetadata(const ULogFile& ulog, const std::string& source,
-                  const ThrottleSource& throttle, FlightLog* log) {
+void CopyMetadata(const ULogFile& ulog, const std::string& source, const ThrottleSource& throttle,
+                  FlightLog* log) {
   log->SetMetadata("source", source);
   log->SetMetadata("world_frame", "x north, y west, z up (PX4 NED turned about x)");
   log->SetMetadata("throttle_source", throttle.description);
@@ -204,8 +205,7 @@ struct ImuSource {
 // default profile writes the first at 20 Hz, the second at 200-250 Hz.
 std::optional<ImuSource> FindImu(const ULogFile& ulog, std::deque<ULogTopic>* storage) {
   std::optional<ImuSource> best;
-  auto consider = [&](const char* name, const char* field, const char* gyro,
-                      const char* relative) {
+  auto consider = [&](const char* name, const char* field, const char* gyro, const char* relative) {
     const ULogTopic* t = UsableTopic(ulog, name, storage);
     if (!t || t->samples < 2) return;
     for (int i = 0; i < 3; ++i) {
@@ -325,12 +325,12 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
   const std::optional<ImuSource> imu =
       options.accelerometer ? FindImu(ulog, &sorted) : std::nullopt;
   const ULogTopic* land = UsableTopic(ulog, "vehicle_land_detected", &sorted);
-  const std::vector<double>* landed = land && land->HasField("landed") ? &land->Field("landed")
-                                                                        : nullptr;
+  const std::vector<double>* landed =
+      land && land->HasField("landed") ? &land->Field("landed") : nullptr;
 
   FlightLog log;
-  for (const char* name : {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
-                           "throttle"}) {
+  for (const char* name :
+       {"t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "throttle"}) {
     log.AddColumn(name);
   }
   if (battery) {
@@ -409,12 +409,22 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     }
     double roll, pitch, yaw;
     EulerZyx(qt, &roll, &pitch, &yaw);
-    row = {t,     pv[0], pv[1], pv[2], pv[3], pv[4], pv[5], roll, -pitch, -yaw,
+    row = {t,
+           pv[0],
+           pv[1],
+           pv[2],
+           pv[3],
+           pv[4],
+           pv[5],
+           roll,
+           -pitch,
+           -yaw,
            throttle.values[static_cast<std::size_t>(k)]};
     if (battery) {
       const long b = LatestAtOrBefore(battery->timestamps, stamp);
-      const bool fresh = b >= 0 && t - battery->timestamps[static_cast<std::size_t>(b)] *
-                                           kMicroseconds <= 10.0 * options.max_hold;
+      const bool fresh =
+          b >= 0 && t - battery->timestamps[static_cast<std::size_t>(b)] * kMicroseconds <=
+                        10.0 * options.max_hold;
       // PX4 writes -1 for an unknown current and 0 for an unknown voltage.
       const double v = fresh && voltage ? (*voltage)[static_cast<std::size_t>(b)] : 0.0;
       const double a = fresh && current ? (*current)[static_cast<std::size_t>(b)] : -1.0;
@@ -466,13 +476,16 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source,
     }
     log.SetColumn("airborne", std::move(airborne));
     log.SetMetadata("airborne_source",
-                    threshold ? "throttle above " + Number(*threshold) + " (no vehicle_land_detected)"
-                              : "never: the throttle stays at idle (no vehicle_land_detected)");
+                    threshold
+                        ? "throttle above " + Number(*threshold) + " (no vehicle_land_detected)"
+                        : "never: the throttle stays at idle (no vehicle_land_detected)");
   }
   SetHoverThrottle(ulog, &sorted, &log);
   if (summary.rows == 0 || summary.position_rows == 0) {
-    Missing(source, "no usable rows: every vehicle_local_position sample lacks a fresh "
-                    "attitude or throttle (within " + Number(options.max_hold) + " s)");
+    Missing(source,
+            "no usable rows: every vehicle_local_position sample lacks a fresh "
+            "attitude or throttle (within " +
+                Number(options.max_hold) + " s)");
   }
   if (summary_out) *summary_out = summary;
   return log;

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <map>
-#include <optional>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "proxima/datasets/ulog.h"
@@ -28,8 +28,20 @@ constexpr std::size_t kMaxProblems = 100;
 // a newer message kind to skip (pyulog's heuristic).
 constexpr std::size_t kMaxUnknownMessageSize = 10000;
 
-enum class Basic { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kInt64, kUint64,
-                   kFloat, kDouble, kBool, kChar };
+enum class Basic {
+  kInt8,
+  kUint8,
+  kInt16,
+  kUint16,
+  kInt32,
+  kUint32,
+  kInt64,
+  kUint64,
+  kFloat,
+  kDouble,
+  kBool,
+  kChar
+};
 
 struct BasicInfo {
   const char* name;
@@ -37,13 +49,12 @@ struct BasicInfo {
   std::size_t size;
 };
 
-constexpr BasicInfo kBasicTypes[] = {
-    {"int8_t", Basic::kInt8, 1},    {"uint8_t", Basic::kUint8, 1},
-    {"int16_t", Basic::kInt16, 2},  {"uint16_t", Basic::kUint16, 2},
-    {"int32_t", Basic::kInt32, 4},  {"uint32_t", Basic::kUint32, 4},
-    {"int64_t", Basic::kInt64, 8},  {"uint64_t", Basic::kUint64, 8},
-    {"float", Basic::kFloat, 4},    {"double", Basic::kDouble, 8},
-    {"bool", Basic::kBool, 1},      {"char", Basic::kChar, 1}};
+constexpr BasicInfo kBasicTypes[] = {{"int8_t", Basic::kInt8, 1},   {"uint8_t", Basic::kUint8, 1},
+                                     {"int16_t", Basic::kInt16, 2}, {"uint16_t", Basic::kUint16, 2},
+                                     {"int32_t", Basic::kInt32, 4}, {"uint32_t", Basic::kUint32, 4},
+                                     {"int64_t", Basic::kInt64, 8}, {"uint64_t", Basic::kUint64, 8},
+                                     {"float", Basic::kFloat, 4},   {"double", Basic::kDouble, 8},
+                                     {"bool", Basic::kBool, 1},     {"char", Basic::kChar, 1}};
 
 const BasicInfo* FindBasic(std::string_view name) {
   for (const BasicInfo& b : kBasicTypes) {
@@ -61,18 +72,30 @@ T Load(const char* p) {
 
 double Decode(Basic type, const char* p) {
   switch (type) {
-    case Basic::kInt8: return Load<std::int8_t>(p);
-    case Basic::kUint8: return Load<std::uint8_t>(p);
-    case Basic::kInt16: return Load<std::int16_t>(p);
-    case Basic::kUint16: return Load<std::uint16_t>(p);
-    case Basic::kInt32: return Load<std::int32_t>(p);
-    case Basic::kUint32: return Load<std::uint32_t>(p);
-    case Basic::kInt64: return static_cast<double>(Load<std::int64_t>(p));
-    case Basic::kUint64: return static_cast<double>(Load<std::uint64_t>(p));
-    case Basic::kFloat: return Load<float>(p);
-    case Basic::kDouble: return Load<double>(p);
-    case Basic::kBool: return Load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
-    case Basic::kChar: return Load<char>(p);
+    case Basic::kInt8:
+      return Load<std::int8_t>(p);
+    case Basic::kUint8:
+      return Load<std::uint8_t>(p);
+    case Basic::kInt16:
+      return Load<std::int16_t>(p);
+    case Basic::kUint16:
+      return Load<std::uint16_t>(p);
+    case Basic::kInt32:
+      return Load<std::int32_t>(p);
+    case Basic::kUint32:
+      return Load<std::uint32_t>(p);
+    case Basic::kInt64:
+      return static_cast<double>(Load<std::int64_t>(p));
+    case Basic::kUint64:
+      return static_cast<double>(Load<std::uint64_t>(p));
+    case Basic::kFloat:
+      return Load<float>(p);
+    case Basic::kDouble:
+      return Load<double>(p);
+    case Basic::kBool:
+      return Load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
+    case Basic::kChar:
+      return Load<char>(p);
   }
   return std::nan("");
 }
@@ -93,10 +116,10 @@ struct FlatField {
 
 // A subscription's decoding plan.
 struct Subscription {
-  std::size_t topic;          // index into ULogFile::topics
+  std::size_t topic;              // index into ULogFile::topics
   std::vector<FlatField> layout;  // parallel to the topic's fields
   std::size_t timestamp_offset = 0;
-  std::size_t min_size = 0;   // without trailing padding (may be omitted)
+  std::size_t min_size = 0;  // without trailing padding (may be omitted)
   std::size_t full_size = 0;
   bool decode = false;
 };
@@ -205,7 +228,8 @@ std::pair<std::string, ULogValue> ParseKeyValue(Payload& payload) {
   if (value.type.rfind("char[", 0) == 0) {
     value.text = CString(bytes);
   } else if (basic && basic->type != Basic::kChar) {
-    if (bytes.size() != basic->size) throw MalformedPayload{"value of '" + key + "' has the wrong size"};
+    if (bytes.size() != basic->size)
+      throw MalformedPayload{"value of '" + key + "' has the wrong size"};
     value.number = Decode(basic->type, bytes.data());
     value.is_number = true;
   } else {
@@ -250,8 +274,7 @@ class Parser {
         }
         Truncated(pos, "the message at byte " + std::to_string(pos) + " needs " +
                            std::to_string(size) + " bytes, " +
-                           std::to_string(bytes_.size() - pos - kMessageHeaderSize) +
-                           " remain");
+                           std::to_string(bytes_.size() - pos - kMessageHeaderSize) + " remain");
         break;
       }
       const std::string_view payload = bytes_.substr(pos + kMessageHeaderSize, size);
@@ -264,8 +287,9 @@ class Parser {
       }
       if (!known) {
         if (size == 0 || size > kMaxUnknownMessageSize || type == 0) {
-          error = "corrupt message header (type " + std::to_string(static_cast<unsigned char>(type)) +
-                  ", size " + std::to_string(size) + ")";
+          error = "corrupt message header (type " +
+                  std::to_string(static_cast<unsigned char>(type)) + ", size " +
+                  std::to_string(size) + ")";
         } else {
           ++unknown_skipped_;
         }
@@ -289,8 +313,8 @@ class Parser {
                         " messages of unknown types skipped (a newer ULog version?)");
     }
     if (unsubscribed_data_ > 0) {
-      AddProblem(0, std::to_string(unsubscribed_data_) +
-                        " data messages without a subscription skipped");
+      AddProblem(
+          0, std::to_string(unsubscribed_data_) + " data messages without a subscription skipped");
     }
     if (problems_dropped_ > 0) {
       AddProblem(0, std::to_string(problems_dropped_) + " more problems not listed");
@@ -338,7 +362,9 @@ class Parser {
   bool Handle(char type, std::string_view bytes, std::size_t offset) {
     Payload payload(bytes);
     switch (type) {
-      case 'B': FlagBits(payload, offset); return true;
+      case 'B':
+        FlagBits(payload, offset);
+        return true;
       case 'F': {
         auto [name, fields] = ParseFormat(payload.Rest());
         formats_[name] = std::move(fields);
@@ -378,10 +404,17 @@ class Parser {
         if (kinds & 2) file_.airframe_defaults[key] = value.number;
         return true;
       }
-      case 'A': Subscribe(payload); return true;
-      case 'R': subscriptions_.erase(payload.Read<std::uint16_t>()); return true;
-      case 'D': Data(payload); return true;
-      case 'L': case 'C': {
+      case 'A':
+        Subscribe(payload);
+        return true;
+      case 'R':
+        subscriptions_.erase(payload.Read<std::uint16_t>());
+        return true;
+      case 'D':
+        Data(payload);
+        return true;
+      case 'L':
+      case 'C': {
         ULogLoggedString s;
         s.level = payload.Read<std::uint8_t>();
         if (s.level >= '0' && s.level <= '7') s.level -= '0';
@@ -428,10 +461,9 @@ class Parser {
   }
 
   // Flattens a format into numeric fields; returns the size in bytes.
-  std::size_t Flatten(const std::string& format, const std::string& prefix,
-                      std::size_t offset, int depth, std::vector<std::string>* names,
-                      std::vector<FlatField>* layout, std::size_t* min_size,
-                      std::size_t* timestamp_offset) {
+  std::size_t Flatten(const std::string& format, const std::string& prefix, std::size_t offset,
+                      int depth, std::vector<std::string>* names, std::vector<FlatField>* layout,
+                      std::size_t* min_size, std::size_t* timestamp_offset) {
     if (depth > kMaxNesting) throw MalformedPayload{"formats nest deeper than 8 (a cycle?)"};
     const auto it = formats_.find(format);
     if (it == formats_.end()) throw MalformedPayload{"no format for '" + format + "'"};
@@ -450,8 +482,8 @@ class Parser {
           }
           offset += basic->size;
         } else {
-          offset += Flatten(field.type, name + ".", offset, depth + 1, names, layout,
-                            min_size, timestamp_offset);
+          offset += Flatten(field.type, name + ".", offset, depth + 1, names, layout, min_size,
+                            timestamp_offset);
         }
         if (!padding) *min_size = std::max(*min_size, offset);
         if (offset > std::numeric_limits<std::uint16_t>::max()) {
@@ -469,21 +501,18 @@ class Parser {
     Subscription sub;
     std::vector<std::string> fields;
     std::size_t timestamp_offset = std::numeric_limits<std::size_t>::max();
-    sub.full_size = Flatten(name, "", 0, 0, &fields, &sub.layout, &sub.min_size,
-                            &timestamp_offset);
+    sub.full_size = Flatten(name, "", 0, 0, &fields, &sub.layout, &sub.min_size, &timestamp_offset);
     if (timestamp_offset == std::numeric_limits<std::size_t>::max()) {
       throw MalformedPayload{"topic '" + name + "' has no timestamp field"};
     }
     sub.timestamp_offset = timestamp_offset;
     sub.decode = !options_.decode_topics ||
-                 std::find(options_.decode_topics->begin(), options_.decode_topics->end(),
-                           name) != options_.decode_topics->end();
+                 std::find(options_.decode_topics->begin(), options_.decode_topics->end(), name) !=
+                     options_.decode_topics->end();
     // A topic re-added after a removal continues its instance.
-    auto same = std::find_if(file_.topics.begin(), file_.topics.end(),
-                             [&](const ULogTopic& t) {
-                               return t.name == name && t.multi_id == multi_id &&
-                                      t.fields == fields;
-                             });
+    auto same = std::find_if(file_.topics.begin(), file_.topics.end(), [&](const ULogTopic& t) {
+      return t.name == name && t.multi_id == multi_id && t.fields == fields;
+    });
     if (same == file_.topics.end()) {
       ULogTopic topic;
       topic.name = name;
@@ -510,8 +539,7 @@ class Parser {
     if (data.size() < sub.min_size || data.size() > sub.full_size) {
       throw MalformedPayload{"data of " + std::to_string(data.size()) + " bytes for '" +
                              file_.topics[sub.topic].name + "', which has " +
-                             std::to_string(sub.min_size) + " to " +
-                             std::to_string(sub.full_size)};
+                             std::to_string(sub.min_size) + " to " + std::to_string(sub.full_size)};
     }
     ULogTopic& topic = file_.topics[sub.topic];
     const std::uint64_t timestamp = Load<std::uint64_t>(data.data() + sub.timestamp_offset);
@@ -546,10 +574,8 @@ class Parser {
 
 }  // namespace
 
-
 bool LooksLikeULog(std::string_view bytes) {
-  return bytes.size() >= sizeof(kMagic) &&
-         std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) == 0;
+  return bytes.size() >= sizeof(kMagic) && std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) == 0;
 }
 
 bool ULogTopic::HasField(const std::string& field) const {
@@ -578,8 +604,7 @@ const ULogTopic* ULogFile::FindTopic(const std::string& name, int multi_id) cons
   return nullptr;
 }
 
-std::optional<double> ULogFile::Parameter(const std::string& name,
-                                          std::uint64_t timestamp) const {
+std::optional<double> ULogFile::Parameter(const std::string& name, std::uint64_t timestamp) const {
   std::optional<double> value;
   if (const auto it = parameters.find(name); it != parameters.end()) value = it->second;
   for (const ULogParameterChange& change : parameter_changes) {

@@ -92,8 +92,7 @@ class AxisKalmanLikelihood {
       axes[z].process[1] = square(levels[z ? L::kVelocityProcessZ : L::kVelocityProcessXy]);
       axes[z].process[2] = square(levels[z ? L::kForceProcessZ : L::kForceProcessXy]);
       if constexpr (NA == 4) {
-        axes[z].process[3] =
-            square(levels[z ? L::kForceRateProcessZ : L::kForceRateProcessXy]);
+        axes[z].process[3] = square(levels[z ? L::kForceRateProcessZ : L::kForceRateProcessXy]);
       }
     }
 
@@ -202,8 +201,8 @@ class AxisKalmanLikelihood {
 
   const TuningSamples& samples_;
   NoiseTuningOptions options_;
-  std::vector<int> interval_;     // per sample: its interval's discretisation
-  std::vector<double> lengths_;   // the distinct interval lengths [s]
+  std::vector<int> interval_;    // per sample: its interval's discretisation
+  std::vector<double> lengths_;  // the distinct interval lengths [s]
   std::vector<Transition> transitions_;
 };
 

@@ -18,12 +18,11 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kReferenceWeight = kReferenceMass * kGravity;
 
-bool CheckVector(const char* name, const Eigen::VectorXd& v, int size,
-                 bool allow_zero, std::string* error) {
+bool CheckVector(const char* name, const Eigen::VectorXd& v, int size, bool allow_zero,
+                 std::string* error) {
   std::ostringstream message;
   if (v.size() != size) {
-    message << name << " has " << v.size() << " entries, the model needs "
-            << size;
+    message << name << " has " << v.size() << " entries, the model needs " << size;
   } else {
     for (int i = 0; i < v.size(); ++i) {
       if (!std::isfinite(v[i]) || v[i] < 0.0 || (!allow_zero && v[i] == 0.0)) {
@@ -130,8 +129,7 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
     if (std::isnan(state_lower[i]) || std::isnan(state_upper[i]) ||
         !(state_lower[i] < state_upper[i])) {
       *error = "state bound " + std::to_string(i) + " needs lower < upper, got [" +
-               std::to_string(state_lower[i]) + ", " +
-               std::to_string(state_upper[i]) + "]";
+               std::to_string(state_lower[i]) + ", " + std::to_string(state_upper[i]) + "]";
       return false;
     }
   }
@@ -176,8 +174,8 @@ EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
     throw std::invalid_argument("the accelerometer model has a random-walk force; force model " +
                                 ForceModelName(options.force_model) + " is not available with it");
   }
-  for (double level : {noise.specific_force, noise.bias_walk, noise.initial_bias,
-                       noise.bias_bound}) {
+  for (double level :
+       {noise.specific_force, noise.bias_walk, noise.initial_bias, noise.bias_bound}) {
     if (!(level > 0.0) || !std::isfinite(level)) {
       throw std::invalid_argument("accelerometer noise levels and bound must be > 0");
     }
@@ -266,8 +264,8 @@ IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options) {
   return IntegratorOptions::WithSteps(options.integrator_steps);
 }
 
-void CheckEstimatorSetup(const EstimatorOptions& options,
-                         const Eigen::VectorXd& parameters, int nx, int ny, int np) {
+void CheckEstimatorSetup(const EstimatorOptions& options, const Eigen::VectorXd& parameters, int nx,
+                         int ny, int np) {
   std::string error;
   if (!options.IsValid(nx, ny, &error)) throw std::invalid_argument(error);
   if (parameters.size() != np || !parameters.allFinite()) {
@@ -284,8 +282,7 @@ EstimatorOptions PaperEstimatorOptions() {
   o.process_weight << Eigen::VectorXd::Constant(6, 1.0 / 30.0),
       Eigen::VectorXd::Constant(3, 1.0 / 8.0);
   o.arrival_weight = Eigen::VectorXd(9);
-  o.arrival_weight << Eigen::VectorXd::Constant(6, 0.01),
-      Eigen::VectorXd::Constant(3, 0.001);
+  o.arrival_weight << Eigen::VectorXd::Constant(6, 0.01), Eigen::VectorXd::Constant(3, 0.001);
   SetPaperBounds(&o);
   return o;
 }
@@ -310,13 +307,12 @@ EstimatorOptions DefaultEstimatorOptions(double mass) {
   const double initial_force = 2.0 / kReferenceWeight * weight;
   EstimatorOptions o;
   // Measurement noise: position 2 mm, velocity 2 cm/s, thrust, attitude 0.01 rad.
-  o.measurement_weight =
-      Weights({2e-3, 2e-3, 2e-3, 0.02, 0.02, 0.02, thrust, 0.01, 0.01, 0.01});
+  o.measurement_weight = Weights({2e-3, 2e-3, 2e-3, 0.02, 0.02, 0.02, thrust, 0.01, 0.01, 0.01});
   // Process noise per 10 ms: position 0.1 mm, velocity 5 mm/s, force.
   o.process_weight = Weights({1e-4, 1e-4, 1e-4, 5e-3, 5e-3, 5e-3, force, force, force});
   // Initial uncertainty: 1 cm, 0.1 m/s, the initial force.
-  o.arrival_weight = Weights({0.01, 0.01, 0.01, 0.1, 0.1, 0.1, initial_force,
-                              initial_force, initial_force});
+  o.arrival_weight =
+      Weights({0.01, 0.01, 0.01, 0.1, 0.1, 0.1, initial_force, initial_force, initial_force});
   o.state_lower = Eigen::VectorXd::Constant(state::kSize, -kInf);
   o.state_upper = Eigen::VectorXd::Constant(state::kSize, kInf);
   o.state_lower.tail<3>().setConstant(-kForceBoundInWeights * weight);
@@ -333,10 +329,14 @@ EstimatorOptions FastEstimatorOptions(double mass) {
 
 EstimatorOptions EstimatorPreset(const std::string& name, double mass) {
   switch (ParseName(name, kPresetNames, "estimator preset")) {
-    case Preset::kFast: return FastEstimatorOptions(mass);
-    case Preset::kPaper: return PaperEstimatorOptions();
-    case Preset::kPaperInverse: return PaperInverseEstimatorOptions();
-    case Preset::kDefault: break;
+    case Preset::kFast:
+      return FastEstimatorOptions(mass);
+    case Preset::kPaper:
+      return PaperEstimatorOptions();
+    case Preset::kPaperInverse:
+      return PaperInverseEstimatorOptions();
+    case Preset::kDefault:
+      break;
   }
   return DefaultEstimatorOptions(mass);
 }

@@ -55,8 +55,8 @@ std::string EstimatorKindName(EstimatorKind kind) { return NameOf(kind, kEstimat
 std::vector<std::string> EstimatorKindNames() { return NamesOf(kEstimatorKindNames); }
 
 std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
-                                                   const EstimatorOptions& options,
-                                                   double mass, double linear_drag) {
+                                                   const EstimatorOptions& options, double mass,
+                                                   double linear_drag) {
   const Eigen::VectorXd parameters = EstimatorParameters(mass, linear_drag);
   return VisitForceModel(options, [&](auto model) -> std::unique_ptr<ForceEstimator> {
     using Model = decltype(model);

@@ -6,16 +6,16 @@
 #include <cstdio>
 #include <functional>
 #include <future>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <nlopt.hpp>
 
 #include "axis_kalman_likelihood.h"
-#include "tuning_samples.h"
 #include "proxima/models/constants.h"
+#include "tuning_samples.h"
 
 namespace proxima {
 namespace {
@@ -109,9 +109,9 @@ Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples
       if (!likelihood->SetModel(make(tau))) return std::numeric_limits<double>::max();
       *discretised = tau;
     }
-    const double ll = likelihood->LogLikelihood(
-        parameters.LevelsOf(v, start),
-        check ? samples.segments() : samples.likelihood_runs(), check);
+    const double ll =
+        likelihood->LogLikelihood(parameters.LevelsOf(v, start),
+                                  check ? samples.segments() : samples.likelihood_runs(), check);
     return std::isfinite(ll) ? -ll : std::numeric_limits<double>::max();
   };
   return c;
@@ -164,9 +164,12 @@ void Uncertainty(Candidate& c, NoiseTuningResult* result) {
   std::vector<int> free;
   std::vector<int> on_bound(n, 0);
   for (int j = 0; j < n; ++j) {
-    if (c.x[j] <= c.lower[j] + kOnBound) on_bound[j] = -1;
-    else if (c.x[j] >= c.upper[j] - kOnBound) on_bound[j] = 1;
-    else free.push_back(j);
+    if (c.x[j] <= c.lower[j] + kOnBound)
+      on_bound[j] = -1;
+    else if (c.x[j] >= c.upper[j] - kOnBound)
+      on_bound[j] = 1;
+    else
+      free.push_back(j);
   }
   const int nf = static_cast<int>(free.size());
   const double best = -c.log_likelihood, h = kHessianStep;
@@ -244,12 +247,11 @@ NoiseTuningStatus Findings(const Candidate& c, const NoiseTuningOptions& options
         partner = k;
       }
     }
-    std::string message =
-        std::string(L::Name(i)) +
-        (std::isinf(r->log_sigma[i]) ? " not identifiable (the likelihood is flat along it)"
-                                     : " poorly identified (a factor " +
-                                           Printed("%.2g", std::exp(r->log_sigma[i])) +
-                                           " at 1 sigma)");
+    std::string message = std::string(L::Name(i)) +
+                          (std::isinf(r->log_sigma[i])
+                               ? " not identifiable (the likelihood is flat along it)"
+                               : " poorly identified (a factor " +
+                                     Printed("%.2g", std::exp(r->log_sigma[i])) + " at 1 sigma)");
     if (partner >= 0) {
       message += "; correlated " + Printed("%+.2f", r->correlation(i, partner)) + " with " +
                  L::Name(partner);
@@ -281,8 +283,7 @@ NoiseTuningStatus Findings(const Candidate& c, const NoiseTuningOptions& options
       raise(NoiseTuningStatus::kInconsistent);
     }
     if (std::abs(check.autocorrelation) > kMaxAutocorrelation) {
-      r->messages.push_back(std::string(kChannelNames[ch]) +
-                            " innovations are correlated (lag-1 " +
+      r->messages.push_back(std::string(kChannelNames[ch]) + " innovations are correlated (lag-1 " +
                             Printed("%+.2f", check.autocorrelation) +
                             "): the noise is not white, the levels are approximate");
       raise(NoiseTuningStatus::kInconsistent);
@@ -354,8 +355,7 @@ std::string NoiseTuningStatusName(NoiseTuningStatus status) {
 
 NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
                                   const std::vector<TuningMeasurement>& measurements,
-                                  const NoiseLevels& start,
-                                  const NoiseTuningOptions& options) {
+                                  const NoiseLevels& start, const NoiseTuningOptions& options) {
   const auto clock_start = std::chrono::steady_clock::now();
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
@@ -382,8 +382,7 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   if (result.samples_used < options.min_samples) {
     result.messages.push_back("only " + std::to_string(result.samples_used) +
                               " samples to tune on (after the first " +
-                              Printed("%.1f", options.burn_in) +
-                              " s of each segment); needs " +
+                              Printed("%.1f", options.burn_in) + " s of each segment); needs " +
                               std::to_string(options.min_samples));
     return finish();
   }
@@ -401,9 +400,8 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
       candidates.push_back(MakeCandidate<4>(model, samples, options, first,
                                             [](double) { return ForceRateModel(); }));
     } else if (model == ForceModel::kGaussMarkov) {
-      candidates.push_back(MakeCandidate<3>(model, samples, options, first, [](double tau) {
-        return GaussMarkovForceModel{tau};
-      }));
+      candidates.push_back(MakeCandidate<3>(model, samples, options, first,
+                                            [](double tau) { return GaussMarkovForceModel{tau}; }));
     } else {
       candidates.push_back(MakeCandidate<3>(model, samples, options, first,
                                             [](double) { return TranslationalModel(); }));

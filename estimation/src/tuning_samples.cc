@@ -30,17 +30,16 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
       s.velocity[i] = y[3 + i];
       s.acceleration[i] = thrust * body_z[i] * per_mass - (i == 2 ? kGravity : 0.0);
       s.thrust_gain[i] = body_z[i] * body_z[i] * per_mass * per_mass;
-      s.attitude_gain[i] =
-          thrust * thrust * per_mass * per_mass *
-          (d_roll[i] * d_roll[i] + d_pitch[i] * d_pitch[i] + d_yaw[i] * d_yaw[i]);
+      s.attitude_gain[i] = thrust * thrust * per_mass * per_mass *
+                           (d_roll[i] * d_roll[i] + d_pitch[i] * d_pitch[i] + d_yaw[i] * d_yaw[i]);
     }
     samples_.push_back(s);
   }
   const int n = static_cast<int>(samples_.size());
   int begin = 0;
   for (int k = 1; k <= n; ++k) {
-    const bool ends = k == n || !(times[k] - times[k - 1] > 0.0) ||
-                      times[k] - times[k - 1] > options.max_gap;
+    const bool ends =
+        k == n || !(times[k] - times[k - 1] > 0.0) || times[k] - times[k - 1] > options.max_gap;
     if (!ends) continue;
     Run run{begin, k, begin};
     SetFirstCounted(&run);

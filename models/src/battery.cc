@@ -8,8 +8,7 @@ namespace proxima {
 
 bool PowerModelParameters::IsValid(std::string* error) const {
   if (!(coefficient >= 0.0) || !(exponent > 0.0) || !(avionics >= 0.0)) {
-    *error =
-        "power model needs coefficient >= 0, exponent > 0 and avionics >= 0";
+    *error = "power model needs coefficient >= 0, exponent > 0 and avionics >= 0";
     return false;
   }
   return true;
@@ -39,8 +38,7 @@ bool BatteryParameters::IsValid(std::string* error) const {
     return false;
   }
   if (!(initial_soc >= 0.0 && initial_soc <= 1.0)) {
-    *error = "battery initial_soc must be in [0, 1], got " +
-             std::to_string(initial_soc);
+    *error = "battery initial_soc must be in [0, 1], got " + std::to_string(initial_soc);
     return false;
   }
   return true;
@@ -56,8 +54,7 @@ double Battery::OpenCircuitVoltage() const {
   const auto& s = parameters_.soc_table;
   const auto& v = parameters_.cell_ocv_table;
   const double soc = std::clamp(soc_, s.front(), s.back());
-  const size_t hi = std::max<size_t>(
-      1, std::upper_bound(s.begin(), s.end(), soc) - s.begin());
+  const size_t hi = std::max<size_t>(1, std::upper_bound(s.begin(), s.end(), soc) - s.begin());
   const size_t i = std::min(hi, s.size() - 1);
   const double w = (soc - s[i - 1]) / (s[i] - s[i - 1]);
   return parameters_.cells * (v[i - 1] + w * (v[i] - v[i - 1]));

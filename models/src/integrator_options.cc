@@ -9,8 +9,7 @@ IntegratorKind ParseIntegratorKind(const std::string& name) {
     return IntegratorKind::kGaussLegendre4;
   }
   if (name == IntegratorKindName(IntegratorKind::kRk4)) return IntegratorKind::kRk4;
-  throw std::invalid_argument("unknown integrator '" + name +
-                              "' (expected gl4 or rk4)");
+  throw std::invalid_argument("unknown integrator '" + name + "' (expected gl4 or rk4)");
 }
 
 std::string IntegratorKindName(IntegratorKind kind) {
@@ -19,18 +18,15 @@ std::string IntegratorKindName(IntegratorKind kind) {
 
 bool IntegratorOptions::IsValid(std::string* error) const {
   if (steps_per_interval < 1) {
-    *error = "steps_per_interval must be >= 1, got " +
-             std::to_string(steps_per_interval);
+    *error = "steps_per_interval must be >= 1, got " + std::to_string(steps_per_interval);
     return false;
   }
   if (max_newton_iterations < 1) {
-    *error = "max_newton_iterations must be >= 1, got " +
-             std::to_string(max_newton_iterations);
+    *error = "max_newton_iterations must be >= 1, got " + std::to_string(max_newton_iterations);
     return false;
   }
   if (!(newton_tolerance > 0.0)) {
-    *error = "newton_tolerance must be > 0, got " +
-             std::to_string(newton_tolerance);
+    *error = "newton_tolerance must be > 0, got " + std::to_string(newton_tolerance);
     return false;
   }
   return true;

@@ -11,15 +11,15 @@ bool MotionCaptureOptions::IsValid(std::string* error) const {
     *error = "motion capture rate must be > 0 Hz, got " + std::to_string(rate);
     return false;
   }
-  if (!(position_noise >= 0.0) || !(attitude_noise >= 0.0) ||
-      !(velocity_noise >= 0.0) || !(latency >= 0.0)) {
+  if (!(position_noise >= 0.0) || !(attitude_noise >= 0.0) || !(velocity_noise >= 0.0) ||
+      !(latency >= 0.0)) {
     *error = "motion capture noise levels and latency must be >= 0";
     return false;
   }
-  if (!(outlier_probability >= 0.0 && outlier_probability < 1.0) ||
-      !(outlier_size >= 0.0)) {
-    *error = "motion capture outlier_probability must be in [0, 1) and "
-             "outlier_size >= 0";
+  if (!(outlier_probability >= 0.0 && outlier_probability < 1.0) || !(outlier_size >= 0.0)) {
+    *error =
+        "motion capture outlier_probability must be in [0, 1) and "
+        "outlier_size >= 0";
     return false;
   }
   if (!(drop_probability >= 0.0 && drop_probability < 1.0)) {
@@ -49,15 +49,12 @@ void MotionCaptureSensor::Observe(double time, const PlantState& truth) {
     sample.capture_time = capture_time;
     const Eigen::Vector3d euler = EulerZyxFromQuaternion(truth.attitude);
     for (int i = 0; i < 3; ++i) {
-      sample.position[i] =
-          truth.position[i] + options_.position_noise * normal_(rng_);
-      sample.velocity[i] =
-          truth.velocity[i] + options_.velocity_noise * normal_(rng_);
+      sample.position[i] = truth.position[i] + options_.position_noise * normal_(rng_);
+      sample.velocity[i] = truth.velocity[i] + options_.velocity_noise * normal_(rng_);
       sample.euler[i] = euler[i] + options_.attitude_noise * normal_(rng_);
     }
     sample.euler[2] = WrapAngle(sample.euler[2]);
-    if (options_.outlier_probability > 0.0 &&
-        uniform_(rng_) < options_.outlier_probability) {
+    if (options_.outlier_probability > 0.0 && uniform_(rng_) < options_.outlier_probability) {
       const Eigen::Vector3d direction(normal_(rng_), normal_(rng_), normal_(rng_));
       sample.position += options_.outlier_size * direction.normalized();
     }
@@ -70,8 +67,7 @@ void MotionCaptureSensor::Observe(double time, const PlantState& truth) {
 }
 
 std::optional<MotionCaptureSample> MotionCaptureSensor::Latest(double time) {
-  while (!in_flight_.empty() &&
-         in_flight_.front().capture_time + options_.latency <= time + 1e-9) {
+  while (!in_flight_.empty() && in_flight_.front().capture_time + options_.latency <= time + 1e-9) {
     latest_ = in_flight_.front();
     in_flight_.pop_front();
   }

@@ -20,8 +20,8 @@ constexpr double kContactTolerance = 1e-6;
 }  // namespace
 
 bool PlantOptions::IsValid(std::string* error) const {
-  if (!vehicle.IsValid(error) || !proximity.IsValid(error) ||
-      !power.IsValid(error) || !battery.IsValid(error)) {
+  if (!vehicle.IsValid(error) || !proximity.IsValid(error) || !power.IsValid(error) ||
+      !battery.IsValid(error)) {
     return false;
   }
   if (has_ceiling && !(ceiling_height > ground_height)) {
@@ -31,8 +31,7 @@ bool PlantOptions::IsValid(std::string* error) const {
   return true;
 }
 
-MultirotorPlant::MultirotorPlant(PlantOptions options,
-                                 const PlantState& initial)
+MultirotorPlant::MultirotorPlant(PlantOptions options, const PlantState& initial)
     : options_(std::move(options)),
       geometry_(RotorGeometry::QuadX(options_.vehicle.arm_length)),
       battery_(options_.battery),
@@ -54,8 +53,7 @@ PlantState MultirotorPlant::HoverState(const VehicleParameters& vehicle,
 }
 
 double MultirotorPlant::TopHeight() const {
-  return (state_.position +
-          state_.attitude * Eigen::Vector3d(0, 0, options_.vehicle.top_offset))
+  return (state_.position + state_.attitude * Eigen::Vector3d(0, 0, options_.vehicle.top_offset))
       .z();
 }
 
@@ -80,9 +78,9 @@ PlantState MultirotorPlant::Unpack(const Vector17& v) const {
   return s;
 }
 
-MultirotorPlant::Vector17 MultirotorPlant::Derivative(
-    const Vector17& v, const Eigen::Vector4d& commands, double t,
-    PlantOutputs* outputs) const {
+MultirotorPlant::Vector17 MultirotorPlant::Derivative(const Vector17& v,
+                                                      const Eigen::Vector4d& commands, double t,
+                                                      PlantOutputs* outputs) const {
   const VehicleParameters& vp = options_.vehicle;
   const Eigen::Vector3d velocity = v.segment<3>(kVel);
   Eigen::Quaterniond q;
@@ -96,18 +94,16 @@ MultirotorPlant::Vector17 MultirotorPlant::Derivative(
   for (int i = 0; i < RotorGeometry::kNumRotors; ++i) {
     const double w = std::max(speeds[i], 0.0);
     free_thrust[i] = vp.thrust_coefficient * w * w;
-    const double rotor_z =
-        v[kPos + 2] + rotation.row(2).dot(geometry_.positions[i]);
-    double factor = GroundThrustFactor(rotor_z - options_.ground_height,
-                                       vp.rotor_radius, options_.proximity);
+    const double rotor_z = v[kPos + 2] + rotation.row(2).dot(geometry_.positions[i]);
+    double factor =
+        GroundThrustFactor(rotor_z - options_.ground_height, vp.rotor_radius, options_.proximity);
     if (options_.has_ceiling) {
-      factor *= CeilingThrustFactor(options_.ceiling_height - rotor_z,
-                                    vp.rotor_radius, options_.proximity);
+      factor *= CeilingThrustFactor(options_.ceiling_height - rotor_z, vp.rotor_radius,
+                                    options_.proximity);
     }
     thrust[i] = factor * free_thrust[i];
     torque += geometry_.positions[i].cross(Eigen::Vector3d(0, 0, thrust[i]));
-    torque.z() += geometry_.yaw_torque_sign[i] * vp.torque_to_thrust *
-                  free_thrust[i];
+    torque.z() += geometry_.yaw_torque_sign[i] * vp.torque_to_thrust * free_thrust[i];
   }
 
   const Eigen::Vector3d body_z = rotation.col(2);
@@ -130,12 +126,10 @@ MultirotorPlant::Vector17 MultirotorPlant::Derivative(
   Vector17 d;
   d.segment<3>(kPos) = velocity;
   d.segment<3>(kVel) = force / vp.mass - Eigen::Vector3d(0, 0, kGravity);
-  const Eigen::Quaterniond rate_quaternion(0.0, rates.x(), rates.y(),
-                                           rates.z());
+  const Eigen::Quaterniond rate_quaternion(0.0, rates.x(), rates.y(), rates.z());
   d.segment<4>(kQuat) = 0.5 * (q * rate_quaternion).coeffs();
   const Eigen::Vector3d j = vp.inertia;
-  d.segment<3>(kRates) =
-      (torque - rates.cross(j.cwiseProduct(rates))).cwiseQuotient(j);
+  d.segment<3>(kRates) = (torque - rates.cross(j.cwiseProduct(rates))).cwiseQuotient(j);
   const double max_speed = vp.MaxRotorSpeed();
   for (int i = 0; i < RotorGeometry::kNumRotors; ++i) {
     const double command = std::clamp(commands[i], 0.0, max_speed);
@@ -144,24 +138,21 @@ MultirotorPlant::Vector17 MultirotorPlant::Derivative(
   return d;
 }
 
-void MultirotorPlant::Step(const Eigen::Vector4d& rotor_speed_commands,
-                           double dt) {
+void MultirotorPlant::Step(const Eigen::Vector4d& rotor_speed_commands, double dt) {
   const Vector17 x = Pack(state_);
   const Vector17 k1 = Derivative(x, rotor_speed_commands, time_, &outputs_);
-  const Vector17 k2 = Derivative(x + 0.5 * dt * k1, rotor_speed_commands,
-                                 time_ + 0.5 * dt, nullptr);
-  const Vector17 k3 = Derivative(x + 0.5 * dt * k2, rotor_speed_commands,
-                                 time_ + 0.5 * dt, nullptr);
-  const Vector17 k4 =
-      Derivative(x + dt * k3, rotor_speed_commands, time_ + dt, nullptr);
+  const Vector17 k2 =
+      Derivative(x + 0.5 * dt * k1, rotor_speed_commands, time_ + 0.5 * dt, nullptr);
+  const Vector17 k3 =
+      Derivative(x + 0.5 * dt * k2, rotor_speed_commands, time_ + 0.5 * dt, nullptr);
+  const Vector17 k4 = Derivative(x + dt * k3, rotor_speed_commands, time_ + dt, nullptr);
   state_ = Unpack(x + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4));
   time_ += dt;
 
   double free_thrust_power = options_.power.avionics;
   for (int i = 0; i < RotorGeometry::kNumRotors; ++i) {
     const double w = state_.rotor_speeds[i];
-    free_thrust_power += options_.power.RotorPower(
-        options_.vehicle.thrust_coefficient * w * w);
+    free_thrust_power += options_.power.RotorPower(options_.vehicle.thrust_coefficient * w * w);
   }
   outputs_.electrical_power = free_thrust_power;
   outputs_.battery = battery_.Draw(free_thrust_power, dt);

@@ -27,8 +27,7 @@ std::vector<std::string> CeilingModelNames() { return NamesOf(kCeilingModelNames
 
 bool ProximityEffectOptions::IsValid(std::string* error) const {
   if (!(alpha >= 0.0) || !std::isfinite(alpha)) {
-    *error = "ceiling alpha must be finite and >= 0, got " +
-             std::to_string(alpha);
+    *error = "ceiling alpha must be finite and >= 0, got " + std::to_string(alpha);
     return false;
   }
   if (!(min_ceiling_ratio > 0.0)) {

@@ -13,12 +13,10 @@ Eigen::Vector3d EulerZyxFromQuaternion(const Eigen::Quaterniond& q) {
   return {roll, pitch, yaw};
 }
 
-Eigen::Quaterniond QuaternionFromEulerZyx(double roll, double pitch,
-                                          double yaw) {
-  return Eigen::Quaterniond(
-      Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-      Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+Eigen::Quaterniond QuaternionFromEulerZyx(double roll, double pitch, double yaw) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
 }
 
 double WrapAngle(double angle) {

@@ -10,8 +10,7 @@ bool ThrustModel::IsValid(std::string* error) const {
     return false;
   }
   if (!(curve >= 0.0 && curve <= 1.0)) {
-    *error = "thrust model curve (THR_MDL_FAC) must be in [0, 1], got " +
-             std::to_string(curve);
+    *error = "thrust model curve (THR_MDL_FAC) must be in [0, 1], got " + std::to_string(curve);
     return false;
   }
   if (!(reference_voltage >= 0.0)) {

@@ -11,8 +11,7 @@ namespace {
 bool RequirePositive(const char* name, double value, std::string* error) {
   if (value > 0.0 && std::isfinite(value)) return true;
   std::ostringstream message;
-  message << "vehicle parameter " << name << " must be positive and finite, got "
-          << value;
+  message << "vehicle parameter " << name << " must be positive and finite, got " << value;
   *error = message.str();
   return false;
 }
@@ -24,8 +23,7 @@ double VehicleParameters::MaxRotorSpeed() const {
 }
 
 bool VehicleParameters::IsValid(std::string* error) const {
-  if (!RequirePositive("mass", mass, error) ||
-      !RequirePositive("arm_length", arm_length, error) ||
+  if (!RequirePositive("mass", mass, error) || !RequirePositive("arm_length", arm_length, error) ||
       !RequirePositive("rotor_radius", rotor_radius, error) ||
       !RequirePositive("inertia.x", inertia.x(), error) ||
       !RequirePositive("inertia.y", inertia.y(), error) ||
@@ -43,9 +41,8 @@ bool VehicleParameters::IsValid(std::string* error) const {
   if (thrust_model.IsSet() && !thrust_model.IsValid(error)) return false;
   if (4.0 * max_rotor_thrust <= mass * kGravity) {
     std::ostringstream message;
-    message << "vehicle cannot hover: 4 * max_rotor_thrust = "
-            << 4.0 * max_rotor_thrust << " N <= m g = " << mass * kGravity
-            << " N";
+    message << "vehicle cannot hover: 4 * max_rotor_thrust = " << 4.0 * max_rotor_thrust
+            << " N <= m g = " << mass * kGravity << " N";
     *error = message.str();
     return false;
   }

@@ -2,8 +2,8 @@
 #include <sys/wait.h>
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -44,9 +44,7 @@ std::string TempPath(const std::string& name) {
          ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
 }
 
-void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+void WriteFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(Cli, HelpListsTheSubcommands) {
   const CommandResult run = Proxima("--help");
@@ -72,7 +70,8 @@ TEST(Cli, UsageErrorsExitWithTwo) {
 
 TEST(Cli, SimulateWritesAV1LogAndASummary) {
   const std::string log_path = TempPath("flight.csv");
-  const CommandResult run = Proxima("simulate --controller pid -d 0.01 -T 10 --seed 3 -o " + log_path);
+  const CommandResult run =
+      Proxima("simulate --controller pid -d 0.01 -T 10 --seed 3 -o " + log_path);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("ended stuck: yes"), std::string::npos) << run.output;
   const FlightLog log = ReadCsvLog(log_path);
@@ -101,8 +100,8 @@ TEST(Cli, BadConfigNamesFileLineAndColumn) {
   WriteFile(config, "duration: 9\nceiling-distanse: 0.11\n");
   run = Proxima("simulate --config " + config);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.output.find(config + ":2:1: unknown option 'ceiling-distanse'"),
-            std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(config + ":2:1: unknown option 'ceiling-distanse'"), std::string::npos)
+      << run.output;
 }
 
 TEST(Cli, VehicleFileIsReadAndCheckedStrictly) {
@@ -130,7 +129,6 @@ TEST(Cli, UnwritableOutputFails) {
   EXPECT_NE(run.output.find("/nonexistent/dir/flight.csv"), std::string::npos);
 }
 
-
 // A short simulated log to estimate on (written once per test).
 std::string SimulatedLog(const std::string& extra = "") {
   const std::string path = TempPath("flight.csv");
@@ -157,17 +155,17 @@ TEST(CliEstimate, WritesTheForceWithUncertaintyAndASummary) {
     std::string header;
     while (std::getline(file, header) && header[0] == '#') {
     }
-    EXPECT_EQ(header.rfind("t,fx,fy,fz,sigma_fx,sigma_fy,sigma_fz,status,on_bound,x,y,z,vx,vy,vz",
-                           0),
-              0u)
+    EXPECT_EQ(
+        header.rfind("t,fx,fy,fz,sigma_fx,sigma_fy,sigma_fz,status,on_bound,x,y,z,vx,vy,vz", 0), 0u)
         << header;
   }
 }
 
 TEST(CliEstimate, MassMustComeFromSomewhere) {
   const std::string log = TempPath("nomass.csv");
-  WriteFile(log, "t,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n0,0,0,1,0,0,0,0,0,0,13.7\n"
-                 "0.01,0,0,1,0,0,0,0,0,0,13.7\n");
+  WriteFile(log,
+            "t,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n0,0,0,1,0,0,0,0,0,0,13.7\n"
+            "0.01,0,0,1,0,0,0,0,0,0,13.7\n");
   const CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv"));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("mass is unknown"), std::string::npos) << run.output;
@@ -176,8 +174,9 @@ TEST(CliEstimate, MassMustComeFromSomewhere) {
 
 TEST(CliEstimate, ThrottleOnlyLogsNeedAThrustModel) {
   const std::string log = TempPath("throttle.csv");
-  WriteFile(log, "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,throttle\n"
-                 "0,0,0,1,0,0,0,0,0,0,0.5\n0.01,0,0,1,0,0,0,0,0,0,0.5\n");
+  WriteFile(log,
+            "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,throttle\n"
+            "0,0,0,1,0,0,0,0,0,0,0.5\n0.01,0,0,1,0,0,0,0,0,0,0.5\n");
   CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv"));
   EXPECT_EQ(run.exit_code, 3);
   // The log's mass is known, but nothing scales its throttle.
@@ -194,22 +193,23 @@ TEST(CliEstimate, ThrottleOnlyLogsNeedAThrustModel) {
 TEST(CliEstimate, AbsurdValuesGiveOneLineNamingTheRow) {
   std::string text = "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n";
   for (int k = 0; k < 300; ++k) {
-    text += std::to_string(0.01 * k) + ",0,0," + (k == 120 ? "1e308" : "1") +
-            ",0,0,0,0,0,0,13.734\n";
+    text +=
+        std::to_string(0.01 * k) + ",0,0," + (k == 120 ? "1e308" : "1") + ",0,0,0,0,0,0,13.734\n";
   }
   const std::string log = TempPath("absurd.csv");
   WriteFile(log, text);
-  for (const char* extra : {"", " --max-position 1.7e308", " --estimator ekf --max-position 1.7e308",
-                            " --mode smooth --max-position 1.7e308"}) {
+  for (const char* extra :
+       {"", " --max-position 1.7e308", " --estimator ekf --max-position 1.7e308",
+        " --mode smooth --max-position 1.7e308"}) {
     SCOPED_TRACE(extra);
-    const CommandResult run =
-        Proxima("estimate " + log + " -q -o " + TempPath("e.csv") + extra);
+    const CommandResult run = Proxima("estimate " + log + " -q -o " + TempPath("e.csv") + extra);
     ASSERT_EQ(run.exit_code, 0) << run.output;
-    const std::string line = std::string(extra).empty()
-                                 ? "skipped          1 sample with an implausible position "
-                                   "(|x|, |y| or |z| > 10000 m): position skipped, data row 121"
-                                 : "skipped          1 sample with a measurement entry not finite "
-                                   "once weighted (it would overflow): entry left out, data row 121";
+    const std::string line =
+        std::string(extra).empty()
+            ? "skipped          1 sample with an implausible position "
+              "(|x|, |y| or |z| > 10000 m): position skipped, data row 121"
+            : "skipped          1 sample with a measurement entry not finite "
+              "once weighted (it would overflow): entry left out, data row 121";
     EXPECT_NE(run.output.find(line), std::string::npos) << run.output;
     EXPECT_NE(run.output.find(" 0 solver failures"), std::string::npos) << run.output;
     for (const char* internal : {"residual_block", "WARNING", "InitGoogleLogging", ".cc:"}) {
@@ -220,12 +220,12 @@ TEST(CliEstimate, AbsurdValuesGiveOneLineNamingTheRow) {
 
 TEST(CliEstimate, BadLogsNameLineAndColumn) {
   const std::string log = TempPath("bad.csv");
-  WriteFile(log, "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n"
-                 "0,0,0,1,0,0,0,0,0,0,13.7\n0.01,0,0,oops,0,0,0,0,0,0,13.7\n");
+  WriteFile(log,
+            "# mass_kg: 1.4\nt,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n"
+            "0,0,0,1,0,0,0,0,0,0,13.7\n0.01,0,0,oops,0,0,0,0,0,0,13.7\n");
   const CommandResult run = Proxima("estimate " + log + " -o " + TempPath("e.csv"));
   EXPECT_EQ(run.exit_code, 3);
-  EXPECT_NE(run.output.find(log + ":4:4: 'oops' is not a number in column 'z'"),
-            std::string::npos)
+  EXPECT_NE(run.output.find(log + ":4:4: 'oops' is not a number in column 'z'"), std::string::npos)
       << run.output;
 }
 
@@ -255,7 +255,8 @@ TEST(CliEstimate, EstimatorTuningFromTheConfigSection) {
   const std::string log = SimulatedLog();
   const std::string config = TempPath("estimate.yaml");
   WriteFile(config, "estimator: mhe\nestimator:\n  window: 20\n");
-  CommandResult run = Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
+  CommandResult run =
+      Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
   EXPECT_NE(run.exit_code, 0) << "duplicate key";
   WriteFile(config, "preset: paper\nestimator:\n  window: 20\n  loss: cauchy\n");
   run = Proxima("estimate " + log + " --tune none -o " + TempPath("e.csv") + " --config " + config);
@@ -269,9 +270,12 @@ TEST(CliEstimate, EstimatorTuningFromTheConfigSection) {
   // Both window solvers on the same log give the same estimate.
   const std::string gauss_newton = TempPath("gn.csv"), ceres = TempPath("ceres.csv");
   WriteFile(config, "estimator:\n  solver: gauss-newton\n  max_iterations: 10\n");
-  ASSERT_EQ(Proxima("estimate " + log + " --tune none -o " + gauss_newton + " --config " + config).exit_code, 0);
+  ASSERT_EQ(Proxima("estimate " + log + " --tune none -o " + gauss_newton + " --config " + config)
+                .exit_code,
+            0);
   WriteFile(config, "estimator:\n  solver: ceres\n  max_iterations: 10\n");
-  ASSERT_EQ(Proxima("estimate " + log + " --tune none -o " + ceres + " --config " + config).exit_code, 0);
+  ASSERT_EQ(
+      Proxima("estimate " + log + " --tune none -o " + ceres + " --config " + config).exit_code, 0);
   const std::vector<double> a = CsvColumn(gauss_newton, "fz"), b = CsvColumn(ceres, "fz");
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 100u);
@@ -330,17 +334,17 @@ TEST(CliEstimate, TunesTheNoiseModelAndWritesItForReuse) {
 // at 1 cm: it holds without touching.
 TEST(CliSimulate, ForceNmpcFliesATunedEstimatorConfig) {
   const std::string first = TempPath("first.csv"), config = TempPath("tuned.yaml");
-  ASSERT_EQ(Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 -o " + first)
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 -o " + first).exit_code, 0);
   CommandResult run =
       Proxima("estimate " + first + " --force-model force-rate --tune-only -o " + config);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  run = Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 --seed 2 "
-                "--estimator-config " + config + " -o " + TempPath("second.csv"));
+  run = Proxima(
+      "simulate --controller force-nmpc -d 0.01 --switch-time 1 --seed 2 "
+      "--estimator-config " +
+      config + " -o " + TempPath("second.csv"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("ceiling contact  0.00 s in total; ended stuck: no"),
-            std::string::npos)
+  EXPECT_NE(run.output.find("ceiling contact  0.00 s in total; ended stuck: no"), std::string::npos)
       << run.output;
   const std::string bad = TempPath("bad.yaml");
   WriteFile(bad, "preset: fast\n");
@@ -362,14 +366,12 @@ TEST(CliEstimate, SmoothModeWritesEveryStep) {
   EXPECT_EQ(rows - 1, ReadCsvLog(log).num_rows());
 }
 
-
 TEST(CliSimulate, ForceNmpcHoldsOneCentimetreBelowTheCeilingAndReportsSolveTimes) {
   const std::string log = TempPath("force_nmpc.csv");
   const CommandResult run =
       Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 -o " + log);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("ceiling contact  0.00 s in total; ended stuck: no"),
-            std::string::npos)
+  EXPECT_NE(run.output.find("ceiling contact  0.00 s in total; ended stuck: no"), std::string::npos)
       << run.output;
   EXPECT_NE(run.output.find("NMPC step        median"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("estimator step   median"), std::string::npos) << run.output;
@@ -380,8 +382,8 @@ TEST(CliSimulate, ForceNmpcHoldsOneCentimetreBelowTheCeilingAndReportsSolveTimes
 
 TEST(CliSimulate, NmpcClearanceHoldsTheVehicleAtTheSoftBound) {
   const std::string log = TempPath("clearance.csv");
-  const CommandResult run = Proxima(
-      "simulate --controller force-nmpc -d 0.01 --nmpc-clearance 0.05 -o " + log);
+  const CommandResult run =
+      Proxima("simulate --controller force-nmpc -d 0.01 --nmpc-clearance 0.05 -o " + log);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   // Commanded to 1 cm, held about 5 cm below: an error of about +4 cm.
   const FlightLog flight = ReadCsvLog(log);
@@ -400,7 +402,6 @@ TEST(CliSimulate, NmpcOptionsAreChecked) {
   EXPECT_EQ(Proxima("simulate --controller nmpc --sqp-iterations 0").exit_code, 2);
   EXPECT_EQ(Proxima("simulate --controller nmpc --nmpc-clearance -0.1").exit_code, 2);
 }
-
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -422,8 +423,7 @@ TEST(CliExperiment, WritesTablesLogsAndFigures) {
   // Header plus the two flights and the free-air reference.
   EXPECT_EQ(CountLines(ReadFile(dir + "/runs.csv")), 4);
   EXPECT_EQ(CountLines(ReadFile(dir + "/aggregates.csv")), 3);
-  EXPECT_NE(ReadFile(dir + "/summary.md").find("## The paper's claims at 1 cm"),
-            std::string::npos);
+  EXPECT_NE(ReadFile(dir + "/summary.md").find("## The paper's claims at 1 cm"), std::string::npos);
   const FlightLog log = ReadCsvLog(dir + "/logs/baseline_force-nmpc_01cm_seed1.csv");
   EXPECT_EQ(log.Metadata("controller"), "force-nmpc");
   EXPECT_TRUE(log.HasColumn("fz_est"));
@@ -449,7 +449,6 @@ TEST(CliExperiment, BadOptionsNameTheRule) {
   EXPECT_EQ(run.exit_code, 2);
 }
 
-
 std::string RealULog(const std::string& name) {
   return std::string(PROXIMA_TEST_DATA_DIR) + "/px4_ulog/" + name;
 }
@@ -458,8 +457,10 @@ std::string RealULog(const std::string& name) {
 // flight's draw and outcome.
 TEST(CliExperiment, MonteCarloWritesFlightsBinsSummaryAndFigure) {
   const std::string dir = TempPath("mc");
-  const CommandResult run = Proxima("experiment monte-carlo --draws 2 -j 2 -T 8 --hover-time 1 "
-                                    "--climb-time 3 --settle-time 1 -o " + dir);
+  const CommandResult run = Proxima(
+      "experiment monte-carlo --draws 2 -j 2 -T 8 --hover-time 1 "
+      "--climb-time 3 --settle-time 1 -o " +
+      dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(CountLines(ReadFile(dir + "/flights.csv")), 5);  // header + 2 draws x 2
   EXPECT_NE(ReadFile(dir + "/flights.csv").find("mass_error,thrust_scale_error,alpha"),
@@ -544,9 +545,9 @@ FlightLog ReadTable(const std::string& path) {
 // figure: exit 0, the accelerometer used, no solver failure, the
 // estimate's body-frame force, bias and flight phases written.
 TEST(CliULog, RealLogsRunEndToEndWithTheAccelerometer) {
-  for (const char* name : {"sample.ulg", "sample_appended_multiple.ulg", "sample_log_small.ulg",
-                           "sample_logging_tagged_and_default_params.ulg",
-                           "sample_px4_events.ulg"}) {
+  for (const char* name :
+       {"sample.ulg", "sample_appended_multiple.ulg", "sample_log_small.ulg",
+        "sample_logging_tagged_and_default_params.ulg", "sample_px4_events.ulg"}) {
     SCOPED_TRACE(name);
     const std::string converted = TempPath("converted.csv");
     CommandResult run = Proxima("convert " + RealULog(name) + " -o " + converted);
@@ -558,8 +559,7 @@ TEST(CliULog, RealLogsRunEndToEndWithTheAccelerometer) {
     const std::string estimate = TempPath("estimate.csv");
     run = Proxima("estimate " + RealULog(name) + " --mass 1.5 -q -o " + estimate);
     ASSERT_EQ(run.exit_code, 0) << run.output;
-    EXPECT_NE(run.output.find("accelerometer    ax, ay, az with a bias state"),
-              std::string::npos)
+    EXPECT_NE(run.output.find("accelerometer    ax, ay, az with a bias state"), std::string::npos)
         << run.output;
     EXPECT_NE(run.output.find(" 0 solver failures"), std::string::npos) << run.output;
     const FlightLog e = ReadTable(estimate);
@@ -584,11 +584,11 @@ TEST(CliULog, RealLogsRunEndToEndWithTheAccelerometer) {
     EXPECT_LT(error[error.size() * 9 / 10], 0.05);
     if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
       const std::string png = TempPath("estimate.png");
-      EXPECT_EQ(std::system(("/usr/bin/python3 " + std::string(PROXIMA_SOURCE_DIR) +
-                             "/apps/plot/plot_estimate.py " + estimate + " -o " + png +
-                             " > /dev/null")
-                                .c_str()),
-                0);
+      EXPECT_EQ(
+          std::system(("/usr/bin/python3 " + std::string(PROXIMA_SOURCE_DIR) +
+                       "/apps/plot/plot_estimate.py " + estimate + " -o " + png + " > /dev/null")
+                          .c_str()),
+          0);
       EXPECT_TRUE(std::ifstream(png).good());
     }
   }
@@ -601,16 +601,20 @@ TEST(CliULog, TheTunedConfigKeepsTheAccelerometer) {
                               " --mass 1.5 --rate 20 --tune-only -o " + config);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(ReadFile(config).find("accelerometer: true"), std::string::npos);
-  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --rate 20 "
-                "--config " + config + " -o " + TempPath("e.csv"));
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") +
+                " --mass 1.5 -q --rate 20 "
+                "--config " +
+                config + " -o " + TempPath("e.csv"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("accelerometer    ax, ay, az with a bias state: white noise 0.1 "
                             "m/s^2 (not tuned)"),
             std::string::npos)
       << run.output;
   WriteFile(config, "estimator:\n  accelerometer: maybe\n");
-  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -q --rate 20 "
-                "--config " + config + " -o " + TempPath("e.csv"));
+  run = Proxima("estimate " + RealULog("sample_px4_events.ulg") +
+                " --mass 1.5 -q --rate 20 "
+                "--config " +
+                config + " -o " + TempPath("e.csv"));
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.output.find("imu.yaml:2:18: 'accelerometer' must be true or false"),
             std::string::npos)
@@ -646,10 +650,8 @@ TEST(CliULog, BrokenFilesExitWithThreeNamingTheByte) {
                      std::string("\x00\x04", 2) + std::string(30, '\0'));
   run = Proxima("info " + bad);
   EXPECT_EQ(run.exit_code, 3);
-  EXPECT_NE(run.output.find("byte 16: unknown incompatible flag"), std::string::npos)
-      << run.output;
+  EXPECT_NE(run.output.find("byte 16: unknown incompatible flag"), std::string::npos) << run.output;
 }
-
 
 // Throttle-only flights of a vehicle whose throttle map is known.
 std::vector<std::string> ThrottleFlights(const std::string& extra = "") {
@@ -658,11 +660,13 @@ std::vector<std::string> ThrottleFlights(const std::string& extra = "") {
   std::vector<std::string> logs;
   for (int i = 1; i <= 3; ++i) {
     logs.push_back(TempPath("throttle" + std::to_string(i) + ".csv"));
-    const CommandResult run = Proxima(
-        "simulate --vehicle " + vehicle + " --log-throttle --ceiling-model none "
-        "--no-ground-effect --ceiling-height 4 --start-distance " + std::to_string(1.0 + 0.5 * i) +
-        " -d 0.5 --hover-time 1 --climb-time " + std::to_string(1.0 + 0.5 * i) +
-        " -T 6 --seed " + std::to_string(i) + " " + extra + " -o " + logs.back());
+    const CommandResult run =
+        Proxima("simulate --vehicle " + vehicle +
+                " --log-throttle --ceiling-model none "
+                "--no-ground-effect --ceiling-height 4 --start-distance " +
+                std::to_string(1.0 + 0.5 * i) + " -d 0.5 --hover-time 1 --climb-time " +
+                std::to_string(1.0 + 0.5 * i) + " -T 6 --seed " + std::to_string(i) + " " + extra +
+                " -o " + logs.back());
     EXPECT_EQ(run.exit_code, 0) << run.output;
   }
   return logs;

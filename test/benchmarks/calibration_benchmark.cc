@@ -35,7 +35,10 @@ void BM_CalibrateThreeTwoMinuteLogs(benchmark::State& state) {
   }
   state.counters["evaluations"] = evaluations;
 }
-BENCHMARK(BM_CalibrateThreeTwoMinuteLogs)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(5)
+BENCHMARK(BM_CalibrateThreeTwoMinuteLogs)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(5)
     ->ReportAggregatesOnly(false);
 
 }  // namespace

@@ -49,8 +49,7 @@ std::vector<std::pair<double, typename Estimator::Measurement>> Samples() {
 // `position_every` > 1, position and velocity are present on one sample in
 // that many (a multi-rate log).
 template <class Estimator>
-void RunUpdates(benchmark::State& state, const EstimatorOptions& options,
-                int position_every = 1) {
+void RunUpdates(benchmark::State& state, const EstimatorOptions& options, int position_every = 1) {
   const auto samples = Samples<Estimator>();
   const Eigen::VectorXd p = EstimatorParameters(1.4);
   std::vector<double> times;

@@ -56,43 +56,64 @@ void TimePhase(benchmark::State& state, Untimed untimed, Timed timed) {
 
 void BM_NmpcRtiStep(benchmark::State& state) {
   Scenario s;
-  TimePhase(state, [&] { s.Perturb(); }, [&] {
-    s.mpc.Preparation();
-    benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data());
-  });
+  TimePhase(
+      state, [&] { s.Perturb(); },
+      [&] {
+        s.mpc.Preparation();
+        benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data());
+      });
 }
-BENCHMARK(BM_NmpcRtiStep)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
+BENCHMARK(BM_NmpcRtiStep)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
 void BM_NmpcPreparation(benchmark::State& state) {
   Scenario s;
-  TimePhase(state, [&] {
-    s.mpc.Feedback(s.x);
-    s.Perturb();
-  }, [&] { s.mpc.Preparation(); });
+  TimePhase(
+      state,
+      [&] {
+        s.mpc.Feedback(s.x);
+        s.Perturb();
+      },
+      [&] { s.mpc.Preparation(); });
 }
-BENCHMARK(BM_NmpcPreparation)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
+BENCHMARK(BM_NmpcPreparation)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
 void BM_NmpcFeedback(benchmark::State& state) {
   Scenario s;
-  TimePhase(state, [&] {
-    s.Perturb();
-    s.mpc.Preparation();
-  }, [&] { benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data()); });
+  TimePhase(
+      state,
+      [&] {
+        s.Perturb();
+        s.mpc.Preparation();
+      },
+      [&] { benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data()); });
 }
-BENCHMARK(BM_NmpcFeedback)->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)
+BENCHMARK(BM_NmpcFeedback)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
 // Times the feedback of a scenario where a bound binds (the interior point
 // runs).
 void TimeBoundFeedback(benchmark::State& state, Scenario* s) {
-  TimePhase(state, [&] {
-    s->Perturb();
-    s->mpc.Preparation();
-  }, [&] {
-    if (!s->mpc.Feedback(s->x).constraints_active) state.SkipWithError("bounds were not active");
-  });
+  TimePhase(
+      state,
+      [&] {
+        s->Perturb();
+        s->mpc.Preparation();
+      },
+      [&] {
+        if (!s->mpc.Feedback(s->x).constraints_active)
+          state.SkipWithError("bounds were not active");
+      });
 }
 
 // The feedback when an input bound binds.
@@ -103,8 +124,11 @@ void BM_NmpcFeedbackConstrained(benchmark::State& state) {
   s.mpc.SetSetpoint(far, 0.0);
   TimeBoundFeedback(state, &s);
 }
-BENCHMARK(BM_NmpcFeedbackConstrained)->UseManualTime()->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedbackConstrained)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // The feedback at the hover when a soft upper bound on the height binds
 // (the set-point lies 1 cm above it).
@@ -114,8 +138,11 @@ void BM_NmpcFeedbackSoftStateBound(benchmark::State& state) {
   Scenario s(options);
   TimeBoundFeedback(state, &s);
 }
-BENCHMARK(BM_NmpcFeedbackSoftStateBound)->UseManualTime()->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedbackSoftStateBound)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // Parts of the preparation: one interval's GL4 sensitivities, and the
 // Riccati factorisation of the whole horizon.

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include <gtest/gtest.h>
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include "calibration_objective.h"  // the residuals, for their gradient
 #include "prediction_error.h"
@@ -227,7 +227,6 @@ TEST(Calibration, VehicleInAndOut) {
                                       "thrust_curve = 0.35 +- 0.01 (1 sigma)"}));
 }
 
-
 TEST(Calibration, VoltageCompensationIsFittedThrough) {
   // The vehicle's throttle map compensates the battery sag: (V / 15 V)^2.
   std::vector<FlightLog> flights;
@@ -246,7 +245,6 @@ TEST(Calibration, VoltageCompensationIsFittedThrough) {
   EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
   EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.02 * kCurve);
 }
-
 
 TEST(Calibration, CeilingAlphaFromFlightsAtKnownDistances) {
   // PID flights holding 11 and 16 cm below a ceiling of alpha 1.6, logged
@@ -323,8 +321,8 @@ INSTANTIATE_TEST_SUITE_P(Distances, CeilingAlpha, ::testing::Values(0.01, 0.03, 
 // Cheeseman-Bennett (stress) ceiling prefers that, and says alpha is only
 // the momentum form's closest fit.
 TEST(Calibration, CeilingFormFromTheLogs) {
-  for (CeilingModel truth : {CeilingModel::kMomentumTheory,
-                             CeilingModel::kInvertedCheesemanBennett}) {
+  for (CeilingModel truth :
+       {CeilingModel::kMomentumTheory, CeilingModel::kInvertedCheesemanBennett}) {
     SimulationOptions o;
     o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
     o.log_throttle = true;
@@ -336,11 +334,12 @@ TEST(Calibration, CeilingFormFromTheLogs) {
     const CalibrationResult r = Calibrate({{&flight, "hold"}}, CeilingOnly());
     ASSERT_TRUE(r.IsUsable()) << r.message;
     const CeilingFormComparison& c = r.ceiling_forms;
-    std::printf("%s ceiling: alpha %.3f +- %.3f; chi-square momentum %.1f, stress %.1f; "
-                "prefers %s by %.1f\n",
-                CeilingModelName(truth).c_str(), r.value(CalibrationParameter::kCeilingAlpha),
-                r.sigma(CalibrationParameter::kCeilingAlpha), c.momentum_chi_square,
-                c.stress_chi_square, CeilingModelName(c.preferred).c_str(), c.evidence);
+    std::printf(
+        "%s ceiling: alpha %.3f +- %.3f; chi-square momentum %.1f, stress %.1f; "
+        "prefers %s by %.1f\n",
+        CeilingModelName(truth).c_str(), r.value(CalibrationParameter::kCeilingAlpha),
+        r.sigma(CalibrationParameter::kCeilingAlpha), c.momentum_chi_square, c.stress_chi_square,
+        CeilingModelName(c.preferred).c_str(), c.evidence);
     EXPECT_EQ(c.preferred, truth);
     EXPECT_GT(c.evidence, CeilingFormComparison::kDecisive);
     const bool says = r.message.find("prefer the inverted Cheeseman-Bennett") != std::string::npos;
@@ -426,8 +425,8 @@ TEST(Calibration, WindAsANuisanceForceLeavesTheMapUnbiased) {
   const double t_max = r.value(CalibrationParameter::kMaxThrust);
   const double sigma = r.sigma(CalibrationParameter::kMaxThrust);
   const double curve = r.value(CalibrationParameter::kThrustCurve);
-  std::printf("T_max %.3f +- %.3f N, f %.4f +- %.4f, retained %.2g, rounds %d, chi2 %.2f\n",
-              t_max, sigma, curve, r.sigma(CalibrationParameter::kThrustCurve),
+  std::printf("T_max %.3f +- %.3f N, f %.4f +- %.4f, retained %.2g, rounds %d, chi2 %.2f\n", t_max,
+              sigma, curve, r.sigma(CalibrationParameter::kThrustCurve),
               r.information_retained[static_cast<int>(CalibrationParameter::kMaxThrust)],
               r.noise_rounds, r.reduced_chi_square);
   EXPECT_NEAR(t_max, kMaxThrust, 0.01 * kMaxThrust);
@@ -475,13 +474,11 @@ TEST(Calibration, GlobalStartFindsTheMapFromAnywhereInTheBounds) {
   o[CalibrationParameter::kThrustCurve] = {true, 0.95, 0.0, 1.0, 0.0};
   o.global_start = true;
   o.max_evaluations = 600;
-  const CalibrationResult r =
-      Calibrate({{&up, "up"}, {&slow, "slow"}, {&fast, "fast"}}, o);
+  const CalibrationResult r = Calibrate({{&up, "up"}, {&slow, "slow"}, {&fast, "fast"}}, o);
   ASSERT_TRUE(r.IsUsable()) << r.message;
   EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
   EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.01 * kCurve);
 }
-
 
 TEST(Calibration, LinearDragWithTheThrottleMap) {
   std::vector<FlightLog> flights;
@@ -554,9 +551,9 @@ TEST(CalibrationObjective, JetGradientsMatchFiniteDifferences) {
         error = std::max(error, std::abs((up[k] - down[k]) / (2.0 * step) - analytic[k].v[j]));
         scale = std::max(scale, std::abs(analytic[k].v[j]));
       }
-      EXPECT_LT(error, 1e-5 * scale) << CalibrationObjectiveName(objective) << ", "
-                                     << CalibrationParameterName(
-                                            static_cast<CalibrationParameter>(j));
+      EXPECT_LT(error, 1e-5 * scale)
+          << CalibrationObjectiveName(objective) << ", "
+          << CalibrationParameterName(static_cast<CalibrationParameter>(j));
     }
   }
 }

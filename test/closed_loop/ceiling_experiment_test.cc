@@ -9,13 +9,12 @@
 namespace proxima {
 namespace {
 
-const ExperimentAggregate& Find(const CeilingExperimentResult& result,
-                                ControllerKind controller, double distance) {
+const ExperimentAggregate& Find(const CeilingExperimentResult& result, ControllerKind controller,
+                                double distance) {
   for (const ExperimentAggregate& a : result.aggregates) {
     if (a.controller == controller && a.distance == distance) return a;
   }
-  ADD_FAILURE() << "no aggregate for " << ControllerKindName(controller) << " at "
-                << distance;
+  ADD_FAILURE() << "no aggregate for " << ControllerKindName(controller) << " at " << distance;
   static const ExperimentAggregate none;
   return none;
 }
@@ -27,8 +26,7 @@ TEST(CeilingExperiment, ReducedSweepReproducesThePapersOutcome) {
   options.base.force_switch_time = 1.0;
   int callbacks = 0;
   const CeilingExperimentResult result = RunCeilingExperiment(
-      options, [&](const ExperimentRun& run, const SimulationResult& flight, int done,
-                   int total) {
+      options, [&](const ExperimentRun& run, const SimulationResult& flight, int done, int total) {
         ++callbacks;
         EXPECT_EQ(total, 8);
         EXPECT_LE(done, total);
@@ -61,8 +59,7 @@ TEST(CeilingExperiment, ReducedSweepReproducesThePapersOutcome) {
 TEST(CeilingExperiment, PlanCoversEverySettingOncePlusReferences) {
   CeilingExperimentOptions options;
   options.seeds = 2;
-  options.variants.push_back(
-      SensitivityVariants({"r-order"}, options.base).front());  // NMPC only
+  options.variants.push_back(SensitivityVariants({"r-order"}, options.base).front());  // NMPC only
   const std::vector<ExperimentRunKey> plan = PlanCeilingExperiment(options);
   // baseline 4 x 3 x 2, r-order 4 x 2 x 2, references 4 x 2.
   EXPECT_EQ(plan.size(), 24u + 16u + 8u);
@@ -80,8 +77,8 @@ TEST(CeilingExperiment, SensitivityStudiesNameWhatTheyChange) {
   const std::vector<ExperimentVariant> all = SensitivityVariants({"all", "alpha"}, base);
   std::vector<std::string> names;
   for (const ExperimentVariant& v : all) names.push_back(v.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"alpha-0.43", "alpha-1.6", "stress",
-                                             "r-symmetric", "hover-input"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"alpha-0.43", "alpha-1.6", "stress", "r-symmetric",
+                                             "hover-input"}));
   SimulationOptions changed = base;
   all[0].apply(&changed);
   EXPECT_EQ(changed.plant.proximity.alpha, 0.43);

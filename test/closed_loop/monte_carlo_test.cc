@@ -94,9 +94,8 @@ TEST(MonteCarlo, TwoHundredFlightsUnderFaults) {
     const MonteCarloBin& force = bins[i + 1];
     ASSERT_EQ(pid.controller, ControllerKind::kPid);
     ASSERT_EQ(force.controller, ControllerKind::kForceNmpc);
-    std::printf("%-18s %.3g..%.3g: pid %d/%d, force-nmpc %d/%d\n",
-                MonteCarloFactorName(pid.factor), pid.low, pid.high, pid.holds, pid.flights,
-                force.holds, force.flights);
+    std::printf("%-18s %.3g..%.3g: pid %d/%d, force-nmpc %d/%d\n", MonteCarloFactorName(pid.factor),
+                pid.low, pid.high, pid.holds, pid.flights, force.holds, force.flights);
     EXPECT_GE(force.holds, pid.holds) << MonteCarloFactorName(pid.factor) << " bin " << pid.bin;
   }
 }

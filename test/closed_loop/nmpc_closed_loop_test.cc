@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "proxima/control/nmpc_outer_loop.h"
 #include "proxima/closed_loop/simulation.h"
+#include "proxima/control/nmpc_outer_loop.h"
 #include "proxima/models/constants.h"
 
 namespace proxima {

@@ -25,10 +25,9 @@ TEST(AttitudeController, TracksAnAttitudeStepOnThePlant) {
   };
   double tilt_error_at_half_second = 0.0;
   for (int k = 0; k < 3000; ++k) {
-    const Eigen::Vector3d torque = controller.Update(
-        desired, plant.state().attitude, plant.state().body_rates, 0.001);
-    plant.Step(allocator.Allocate(o.vehicle.mass * 9.8, torque).rotor_speeds,
-               0.001);
+    const Eigen::Vector3d torque =
+        controller.Update(desired, plant.state().attitude, plant.state().body_rates, 0.001);
+    plant.Step(allocator.Allocate(o.vehicle.mass * 9.8, torque).rotor_speeds, 0.001);
     if (k == 499) tilt_error_at_half_second = tilt_error();
   }
   EXPECT_LT(tilt_error_at_half_second, 0.01);
@@ -40,8 +39,7 @@ TEST(AttitudeController, TracksAnAttitudeStepOnThePlant) {
 TEST(AttitudeController, RejectsInvalidGains) {
   AttitudeControllerOptions o;
   o.rate_p.x() = 0.0;
-  EXPECT_THROW(AttitudeController(o, Eigen::Vector3d::Ones()),
-               std::invalid_argument);
+  EXPECT_THROW(AttitudeController(o, Eigen::Vector3d::Ones()), std::invalid_argument);
 }
 
 }  // namespace

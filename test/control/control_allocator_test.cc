@@ -17,8 +17,8 @@ TEST(ControlAllocator, ReproducesAFeasibleWrench) {
   EXPECT_NEAR(wrench[0], 14.0, 1e-12);
   EXPECT_NEAR((wrench.tail<3>() - torque).norm(), 0.0, 1e-12);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(v.thrust_coefficient * a.rotor_speeds[i] * a.rotor_speeds[i],
-                a.rotor_thrusts[i], 1e-12);
+    EXPECT_NEAR(v.thrust_coefficient * a.rotor_speeds[i] * a.rotor_speeds[i], a.rotor_thrusts[i],
+                1e-12);
   }
 }
 
@@ -51,8 +51,8 @@ TEST(ControlAllocator, StaysWithinRotorLimitsForAnyDemand) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> force(-10.0, 60.0), torque(-5.0, 5.0);
   for (int k = 0; k < 1000; ++k) {
-    const Allocation a = allocator.Allocate(
-        force(rng), Eigen::Vector3d(torque(rng), torque(rng), torque(rng)));
+    const Allocation a =
+        allocator.Allocate(force(rng), Eigen::Vector3d(torque(rng), torque(rng), torque(rng)));
     EXPECT_GE(a.rotor_thrusts.minCoeff(), 0.0);
     EXPECT_LE(a.rotor_thrusts.maxCoeff(), v.max_rotor_thrust);
   }

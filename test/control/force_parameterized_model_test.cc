@@ -11,8 +11,8 @@ namespace {
 
 template <class Discretisation>
 class ForceParameterizedDiscretisation : public ::testing::Test {};
-using Discretisations = ::testing::Types<ExplicitRk4<ForceParameterizedModel>,
-                                         GaussLegendre4<ForceParameterizedModel>>;
+using Discretisations =
+    ::testing::Types<ExplicitRk4<ForceParameterizedModel>, GaussLegendre4<ForceParameterizedModel>>;
 TYPED_TEST_SUITE(ForceParameterizedDiscretisation, Discretisations,
                  ::testing::internal::DefaultNameGenerator);
 

@@ -50,7 +50,8 @@ struct ShootingProblem {
     x[0] = x0;
     double cost = 0.5 * (x[0] - reference).dot(options.state_weight.cwiseProduct(x[0] - reference));
     for (int k = 0; k < n; ++k) {
-      dynamics.LinearizeStateInput(x[k].data(), u + 4 * k, p.data(), options.dt, x[k + 1].data(), &jac[k]);
+      dynamics.LinearizeStateInput(x[k].data(), u + 4 * k, p.data(), options.dt, x[k + 1].data(),
+                                   &jac[k]);
       const Eigen::Map<const Eigen::Vector4d> uk(u + 4 * k);
       cost += 0.5 * (uk - nominal).dot(r_weight.cwiseProduct(uk - nominal));
       const auto& w = k + 1 < n + 1 && k + 1 < n ? options.state_weight : options.terminal_weight;
@@ -93,7 +94,8 @@ TEST(NonlinearMpc, ConvergedSqpEqualsAnIndependentNlpSolve) {
       << s.step_norm << ", qp " << QpStatusName(s.qp_status);
   EXPECT_TRUE(s.constraints_active);
 
-  ShootingProblem nlp{o, x0, reference, force, DiscreteDynamics<ForceParameterizedModel>(), {}, {}, {}};
+  ShootingProblem nlp{o,  x0, reference, force, DiscreteDynamics<ForceParameterizedModel>(),
+                      {}, {}, {}};
   nlp.p << kMass, 0.0, force;
   nlp.r_weight = o.InputWeightInInputOrder();
   nlp.r_weight[0] /= std::pow(kMass * kGravity, 2);
@@ -132,7 +134,8 @@ TEST(NonlinearMpc, ConvergedSqpEqualsAnIndependentNlpSolve) {
   const DiscreteDynamics<ForceParameterizedModel> dynamics;
   for (int k = 0; k < o.horizon; ++k) {
     State next;
-    ASSERT_TRUE(dynamics.Step(x.data(), mpc.PlannedInput(k).data(), nlp.p.data(), o.dt, next.data()));
+    ASSERT_TRUE(
+        dynamics.Step(x.data(), mpc.PlannedInput(k).data(), nlp.p.data(), o.dt, next.data()));
     x = next;
     EXPECT_LE((x - mpc.PredictedState(k + 1)).norm(), 1e-8) << k;
   }

@@ -24,13 +24,13 @@ TEST(PositionPid, TiltsTowardsTheTarget) {
   PositionPid pid({}, 1.4);
   PositionReference r;
   r.position = {1.0, 0.0, 0.0};
-  const Eigen::Vector4d forward = pid.Update(Eigen::Vector3d::Zero(),
-                                             Eigen::Vector3d::Zero(), r, 0.01);
+  const Eigen::Vector4d forward =
+      pid.Update(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), r, 0.01);
   EXPECT_GT(forward[2], 0.0);  // positive pitch tilts thrust to +x
   r.position = {0.0, 1.0, 0.0};
   pid.Reset();
-  const Eigen::Vector4d left = pid.Update(Eigen::Vector3d::Zero(),
-                                          Eigen::Vector3d::Zero(), r, 0.01);
+  const Eigen::Vector4d left =
+      pid.Update(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), r, 0.01);
   EXPECT_LT(left[1], 0.0);  // negative roll tilts thrust to +y (left)
 }
 
@@ -40,8 +40,7 @@ TEST(PositionPid, RespectsTiltAndThrustLimits) {
   PositionPid pid(o, 1.4);
   PositionReference r;
   r.position = {100.0, 0.0, 100.0};
-  const Eigen::Vector4d u = pid.Update(Eigen::Vector3d::Zero(),
-                                       Eigen::Vector3d(0, 0, -5), r, 0.01);
+  const Eigen::Vector4d u = pid.Update(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -5), r, 0.01);
   EXPECT_LE(u[0], o.max_thrust);
   EXPECT_LE(std::acos(std::cos(u[1]) * std::cos(u[2])), 0.3 + 1e-9);
 }
@@ -57,8 +56,7 @@ TEST(PositionPid, IntegralRemovesASteadyForce) {
     const Eigen::Vector3d body_z =
         QuaternionFromEulerZyx(u[1], u[2], u[3]) * Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d a =
-        (u[0] * body_z + Eigen::Vector3d(0, 0, -2.0)) / m -
-        Eigen::Vector3d(0, 0, kGravity);
+        (u[0] * body_z + Eigen::Vector3d(0, 0, -2.0)) / m - Eigen::Vector3d(0, 0, kGravity);
     v += 0.01 * a;
     p += 0.01 * v;
   }

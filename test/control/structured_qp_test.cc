@@ -19,9 +19,9 @@ void HoverDynamics(QpStage<6, 4>* s, double dt) {
   s->A.topRightCorner<3, 3>() = dt * Eigen::Matrix3d::Identity();
   s->B.setZero();
   const double g = 9.81;
-  s->B(5, 0) = dt / 1.4;        // thrust -> vz
-  s->B(4, 1) = -g * dt;         // roll -> vy
-  s->B(3, 2) = g * dt;          // pitch -> vx
+  s->B(5, 0) = dt / 1.4;  // thrust -> vz
+  s->B(4, 1) = -g * dt;   // roll -> vy
+  s->B(3, 2) = g * dt;    // pitch -> vx
   s->B(2, 0) = 0.5 * dt * dt / 1.4;
   s->B(1, 1) = -0.5 * g * dt * dt;
   s->B(0, 2) = 0.5 * g * dt * dt;
@@ -184,8 +184,7 @@ Eigen::VectorXd SolveWithSlsqp(const DenseQp& dense) {
         const Eigen::Map<const Eigen::VectorXd> v(x, inputs), s(x + inputs, n - inputs);
         if (grad) {
           Eigen::Map<Eigen::VectorXd>(grad, inputs) = qp->h * v + qp->g;
-          Eigen::Map<Eigen::VectorXd>(grad + inputs, n - inputs) =
-              qp->l1 + qp->l2.cwiseProduct(s);
+          Eigen::Map<Eigen::VectorXd>(grad + inputs, n - inputs) = qp->l1 + qp->l2.cwiseProduct(s);
         }
         return qp->Cost(v) + qp->l1.dot(s) + 0.5 * s.dot(qp->l2.cwiseProduct(s));
       },

@@ -19,8 +19,7 @@ FlightLog Parse(const std::string& text) {
 }
 
 // Expects a LogFormatError at the given place whose rule mentions `needle`.
-void ExpectError(const std::string& text, int line, int column,
-                 const std::string& needle) {
+void ExpectError(const std::string& text, int line, int column, const std::string& needle) {
   try {
     Parse(text);
     FAIL() << "no error for:\n" << text;
@@ -78,8 +77,8 @@ TEST(CsvLog, OnlyComments) { ExpectError("# x: 1\n\n", 2, 0, "empty log"); }
 TEST(CsvLog, HeaderWithoutRows) { ExpectError(Lines({kHeader}), 1, 0, "no data rows"); }
 
 TEST(CsvLog, MissingRequiredColumn) {
-  ExpectError(Lines({"t,x,y,z,vx,vy,vz,roll,pitch,yaw", "0,0,0,0,0,0,0,0,0,0"}),
-              1, 0, "missing required column 'thrust'");
+  ExpectError(Lines({"t,x,y,z,vx,vy,vz,roll,pitch,yaw", "0,0,0,0,0,0,0,0,0,0"}), 1, 0,
+              "missing required column 'thrust'");
 }
 
 TEST(CsvLog, DuplicateAndEmptyColumnNames) {
@@ -90,8 +89,7 @@ TEST(CsvLog, DuplicateAndEmptyColumnNames) {
 TEST(CsvLog, NonNumericCell) {
   ExpectError(Lines({kHeader, kRow0, "0.02,0,0,abc,0,0,0,0,0,0,13"}), 3, 4,
               "'abc' is not a number in column 'z'");
-  ExpectError(Lines({kHeader, "0.02,0,0,1.5m,0,0,0,0,0,0,13"}), 2, 4,
-              "'1.5m' is not a number");
+  ExpectError(Lines({kHeader, "0.02,0,0,1.5m,0,0,0,0,0,0,13"}), 2, 4, "'1.5m' is not a number");
 }
 
 TEST(CsvLog, NonFiniteInRequiredColumn) {
@@ -104,10 +102,8 @@ TEST(CsvLog, NonFiniteInRequiredColumn) {
 // Schema v1.1: a row may leave a measurement channel empty (not fresh), all
 // three cells of it; the inputs and t are on every row.
 TEST(CsvLog, MultiRateRowsLeaveWholeChannelsEmpty) {
-  std::istringstream in(Lines({std::string(kHeader) + ",ax,ay,az",
-                               "0,0,0,1,0,0,0,0,0,0,13,0,0,9.8",
-                               "0.004,,,,,,,0,0,0,13,0.1,0,9.8",
-                               "0.008,,,,0,0,0.1,0,0,0,13,,,"}));
+  std::istringstream in(Lines({std::string(kHeader) + ",ax,ay,az", "0,0,0,1,0,0,0,0,0,0,13,0,0,9.8",
+                               "0.004,,,,,,,0,0,0,13,0.1,0,9.8", "0.008,,,,0,0,0.1,0,0,0,13,,,"}));
   const FlightLog log = ParseCsvLog(in, "multi.csv");
   ASSERT_EQ(log.num_rows(), 3u);
   EXPECT_TRUE(std::isnan(log.Column("x")[1]));
@@ -115,14 +111,14 @@ TEST(CsvLog, MultiRateRowsLeaveWholeChannelsEmpty) {
   EXPECT_TRUE(std::isnan(log.Column("az")[2]));
   ExpectError(Lines({kHeader, "0,0,,1,0,0,0,0,0,0,13"}), 2, 3,
               "the position cells x, y, z are all present or all empty");
-  ExpectError(Lines({std::string(kHeader) + ",ax,ay,az", "0,0,0,1,0,0,0,0,0,0,13,0,,9.8"}), 2,
-              13, "the specific force cells ax, ay, az are all present or all empty");
+  ExpectError(Lines({std::string(kHeader) + ",ax,ay,az", "0,0,0,1,0,0,0,0,0,0,13,0,,9.8"}), 2, 13,
+              "the specific force cells ax, ay, az are all present or all empty");
   ExpectError(Lines({kHeader, "0,0,0,1,0,0,0,,0,0,13"}), 2, 8, "missing value in column 'roll'");
 }
 
 TEST(CsvLog, InfinityInOptionalColumnIsRejected) {
-  ExpectError(Lines({std::string(kHeader) + ",voltage", std::string(kRow0) + ",-inf"}),
-              2, 12, "non-finite value '-inf' in column 'voltage'");
+  ExpectError(Lines({std::string(kHeader) + ",voltage", std::string(kRow0) + ",-inf"}), 2, 12,
+              "non-finite value '-inf' in column 'voltage'");
 }
 
 TEST(CsvLog, NonMonotonicAndDuplicateTime) {

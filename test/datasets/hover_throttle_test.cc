@@ -25,8 +25,7 @@ FlightLog Flight(double hover, double flight_time, unsigned seed) {
     const double pitch = flying ? 0.2 * std::cos(0.5 * t) : 0.0;
     // The commanded vertical acceleration makes the climbs and descents.
     const double az = flying ? 2.0 * std::sin(1.3 * t) : 0.0;
-    const double u = flying ? hover * (1.0 + az / kGravity) /
-                                  (std::cos(roll) * std::cos(pitch)) +
+    const double u = flying ? hover * (1.0 + az / kGravity) / (std::cos(roll) * std::cos(pitch)) +
                                   0.003 * noise(rng)
                             : 0.05;
     log.AppendRow({t, u, vz + 0.02 * noise(rng), roll, pitch});
@@ -35,8 +34,8 @@ FlightLog Flight(double hover, double flight_time, unsigned seed) {
   return log;
 }
 
-// With the accelerometer (az = g u / u_hover + noise) the estimate no longer needs the velocity: a vz
-// that is all wrong changes nothing.
+// With the accelerometer (az = g u / u_hover + noise) the estimate no longer needs the velocity: a
+// vz that is all wrong changes nothing.
 TEST(HoverThrottle, RecoveredFromTheSpecificForce) {
   for (double hover : {0.25, 0.36, 0.6}) {
     FlightLog log = Flight(hover, 60.0, 2);

@@ -45,8 +45,8 @@ class ULogBuilder {
   }
   void DefaultParameter(std::uint8_t kinds, const std::string& name, std::int32_t value) {
     const std::string key = "int32_t " + name;
-    Message('Q', std::string(1, static_cast<char>(kinds)) + static_cast<char>(key.size()) +
-                     key + Bytes(value));
+    Message('Q', std::string(1, static_cast<char>(kinds)) + static_cast<char>(key.size()) + key +
+                     Bytes(value));
   }
   void Subscribe(std::uint8_t multi_id, std::uint16_t msg_id, const std::string& name) {
     Message('A', std::string(1, static_cast<char>(multi_id)) + Bytes(msg_id) + name);

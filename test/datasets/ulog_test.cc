@@ -41,8 +41,9 @@ ULogBuilder NestedFile() {
   b.Parameter("MPC_THR_HOVER", 0.42f);
   b.DefaultParameter(3, "SYS_AUTOSTART", 4001);
   b.Format("esc:uint16_t rpm;int8_t temperature;uint8_t[1] _padding0;");
-  b.Format("motors:uint64_t timestamp;float[2] control;uint8_t armed;uint8_t[3] _padding0;"
-           "esc[2] esc;bool ok;uint8_t[7] _padding1;");
+  b.Format(
+      "motors:uint64_t timestamp;float[2] control;uint8_t armed;uint8_t[3] _padding0;"
+      "esc[2] esc;bool ok;uint8_t[7] _padding1;");
   b.Subscribe(0, 7, "motors");
   b.Subscribe(1, 8, "motors");
   return b;
@@ -74,9 +75,9 @@ TEST(ULogReader, DecodesNestedArraysPaddingAndInstances) {
   ASSERT_EQ(f.topics.size(), 2u);
   const ULogTopic* m0 = f.FindTopic("motors", 0);
   ASSERT_NE(m0, nullptr);
-  EXPECT_EQ(m0->fields, (std::vector<std::string>{"timestamp", "control[0]", "control[1]",
-                                                  "armed", "esc[0].rpm", "esc[0].temperature",
-                                                  "esc[1].rpm", "esc[1].temperature", "ok"}));
+  EXPECT_EQ(m0->fields, (std::vector<std::string>{"timestamp", "control[0]", "control[1]", "armed",
+                                                  "esc[0].rpm", "esc[0].temperature", "esc[1].rpm",
+                                                  "esc[1].temperature", "ok"}));
   ASSERT_EQ(m0->samples, 2u);
   EXPECT_EQ(m0->timestamps, (std::vector<std::uint64_t>{2000, 3000}));
   EXPECT_EQ(m0->Field("control[1]"), (std::vector<double>{-0.5, 0.0}));
@@ -165,7 +166,7 @@ TEST(ULogReader, CorruptionResumesAtTheNextSyncMarker) {
   b.Raw(std::string("\x05\x00\x00garbage-bytes", 16));  // a type-0 message
   b.Sync();
   b.Data(7, MotorsSample(3000, 0.75f, 0.0f, 2, true));
-  b.Data(7, std::string(10, '\0'));  // too short for the topic
+  b.Data(7, std::string(10, '\0'));                     // too short for the topic
   b.Data(7, MotorsSample(4000, 0.75f, 0.0f, 3, true));  // no sync after: lost
   const ULogFile f = ParseULog(b.bytes(), "corrupt.ulg");
   ASSERT_EQ(f.problems.size(), 2u);
@@ -216,14 +217,23 @@ TEST(ULogRealFiles, SampleMatchesPyulog) {
   EXPECT_EQ(f.info.at("ver_hw").text, "AUAV_X21");
   EXPECT_EQ(f.info.at("ver_sw").text, "fd483321a5cf50ead91164356d15aa474643aa73");
   EXPECT_NEAR(1e-6 * f.start_timestamp, 112.5, 0.1);  // "0:01:52"
-  EXPECT_NEAR(f.Duration(), 68.5, 0.5);                // "0:01:08"
+  EXPECT_NEAR(f.Duration(), 68.5, 0.5);               // "0:01:08"
   EXPECT_EQ(f.dropouts.size(), 4u);
-  const std::pair<const char*, std::size_t> counts[] = {
-      {"actuator_controls_0", 3269}, {"actuator_outputs", 1311}, {"commander_state", 678},
-      {"control_state", 3268},       {"cpuload", 69},            {"ekf2_innovations", 3271},
-      {"estimator_status", 1311},    {"sensor_combined", 17070}, {"sensor_preflight", 17072},
-      {"telemetry_status", 70},      {"vehicle_attitude", 6461}, {"vehicle_attitude_setpoint", 3272},
-      {"vehicle_local_position", 678}, {"vehicle_rates_setpoint", 6448}, {"vehicle_status", 294}};
+  const std::pair<const char*, std::size_t> counts[] = {{"actuator_controls_0", 3269},
+                                                        {"actuator_outputs", 1311},
+                                                        {"commander_state", 678},
+                                                        {"control_state", 3268},
+                                                        {"cpuload", 69},
+                                                        {"ekf2_innovations", 3271},
+                                                        {"estimator_status", 1311},
+                                                        {"sensor_combined", 17070},
+                                                        {"sensor_preflight", 17072},
+                                                        {"telemetry_status", 70},
+                                                        {"vehicle_attitude", 6461},
+                                                        {"vehicle_attitude_setpoint", 3272},
+                                                        {"vehicle_local_position", 678},
+                                                        {"vehicle_rates_setpoint", 6448},
+                                                        {"vehicle_status", 294}};
   for (const auto& [name, samples] : counts) {
     ASSERT_NE(f.FindTopic(name), nullptr) << name;
     EXPECT_EQ(f.FindTopic(name)->samples, samples) << name;
@@ -284,7 +294,8 @@ TEST(ULogRealFiles, EveryFileParsesCompletelyAndConverts) {
 
 TEST(ULogRealFiles, TruncationAnywhereNeverCrashes) {
   const std::string bytes = ReadBytes(DataPath("sample_log_small.ulg"));
-  const std::size_t full = ReadULog(DataPath("sample_log_small.ulg")).FindTopic("vehicle_attitude")->samples;
+  const std::size_t full =
+      ReadULog(DataPath("sample_log_small.ulg")).FindTopic("vehicle_attitude")->samples;
   std::size_t previous = 0;
   for (std::size_t n = 0; n <= bytes.size(); n += 7919) {
     try {
@@ -302,7 +313,8 @@ TEST(ULogRealFiles, TruncationAnywhereNeverCrashes) {
 
 TEST(ULogRealFiles, RandomCorruptionIsRecoveredAtSyncMarkers) {
   const std::string clean = ReadBytes(DataPath("sample_px4_events.ulg"));
-  const std::size_t full = ReadULog(DataPath("sample_px4_events.ulg")).FindTopic("sensor_combined")->samples;
+  const std::size_t full =
+      ReadULog(DataPath("sample_px4_events.ulg")).FindTopic("sensor_combined")->samples;
   std::mt19937 random(7);
   for (int trial = 0; trial < 20; ++trial) {
     std::string bytes = clean;
@@ -323,8 +335,9 @@ TEST(ULogFlightLog, ConvertsNedFrdToZUpForwardLeftUp) {
   ULogBuilder b;
   b.FlagBits();
   b.Parameter("MPC_THR_HOVER", 0.4f);
-  b.Format("vehicle_local_position:uint64_t timestamp;float x;float y;float z;float vx;"
-           "float vy;float vz;bool xy_valid;bool z_valid;bool v_xy_valid;bool v_z_valid;");
+  b.Format(
+      "vehicle_local_position:uint64_t timestamp;float x;float y;float z;float vx;"
+      "float vy;float vz;bool xy_valid;bool z_valid;bool v_xy_valid;bool v_z_valid;");
   b.Format("vehicle_attitude:uint64_t timestamp;float[4] q;");
   b.Format("vehicle_thrust_setpoint:uint64_t timestamp;float[3] xyz;");
   b.Subscribe(0, 1, "vehicle_local_position");
@@ -342,8 +355,8 @@ TEST(ULogFlightLog, ConvertsNedFrdToZUpForwardLeftUp) {
     if (i != 0) b.Data(2, Bytes(t - 1000) + Bytes(q[0]) + Bytes(q[1]) + Bytes(q[2]) + Bytes(q[3]));
     if (i == 1) b.Data(2, Bytes(late) + Bytes(q[0]) + Bytes(q[1]) + Bytes(q[2]) + Bytes(q[3]));
     b.Data(3, Bytes(t - 2000) + Bytes(0.0f) + Bytes(0.0f) + Bytes(-0.45f));
-    b.Data(1, Bytes(t) + Bytes(1.0f) + Bytes(2.0f) + Bytes(-3.0f) + Bytes(0.5f) +
-                  Bytes(-0.25f) + Bytes(0.125f) + std::string("\1\1\1\1", 4));
+    b.Data(1, Bytes(t) + Bytes(1.0f) + Bytes(2.0f) + Bytes(-3.0f) + Bytes(0.5f) + Bytes(-0.25f) +
+                  Bytes(0.125f) + std::string("\1\1\1\1", 4));
   }
   ULogConversionSummary summary;
   const FlightLog log = ULogToFlightLog(ParseULog(b.bytes(), "f.ulg"), "f.ulg", {}, &summary);
@@ -372,8 +385,9 @@ TEST(ULogFlightLog, ConvertsNedFrdToZUpForwardLeftUp) {
 std::string ImuLog(bool with_accelerometer_fields, bool slow_imu = false) {
   ULogBuilder b;
   b.FlagBits();
-  b.Format("vehicle_local_position:uint64_t timestamp;float x;float y;float z;float vx;"
-           "float vy;float vz;");
+  b.Format(
+      "vehicle_local_position:uint64_t timestamp;float x;float y;float z;float vx;"
+      "float vy;float vz;");
   b.Format("vehicle_attitude:uint64_t timestamp;float[4] q;");
   b.Format("vehicle_thrust_setpoint:uint64_t timestamp;float[3] xyz;");
   b.Format(with_accelerometer_fields

@@ -4,11 +4,11 @@
 #include <random>
 #include <vector>
 
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
 #include <gtest/gtest.h>
 
-#include "linear_test_model.h"
-#include "proxima/estimation/internal/ekf_observer_impl.h"
-#include "proxima/estimation/internal/moving_horizon_estimator_impl.h"
+#include "linear_test_estimators.h"
 
 namespace proxima {
 namespace {

@@ -84,10 +84,11 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
   }
   const std::size_t memory_at_end = HeapInUse();
   const double growth = static_cast<double>(memory_at_end) - memory_after_first_minute;
-  std::printf("%.0f min at %.0f Hz: %d resets, %d solver failures; heap in use %+.1f kB after "
-              "the first minute; median step %.3f ms in the first minute, %.3f ms in the last\n",
-              minutes, kRate, resets, failures, growth / 1024.0, 1e3 * first_minute_median,
-              1e3 * last_minute_median);
+  std::printf(
+      "%.0f min at %.0f Hz: %d resets, %d solver failures; heap in use %+.1f kB after "
+      "the first minute; median step %.3f ms in the first minute, %.3f ms in the last\n",
+      minutes, kRate, resets, failures, growth / 1024.0, 1e3 * first_minute_median,
+      1e3 * last_minute_median);
   EXPECT_GE(resets, static_cast<int>(minutes * 60.0 / 50.0));
   EXPECT_EQ(failures, 0);
   EXPECT_LT(growth, 64.0 * 1024.0);  // flat: no per-step or per-reset leak

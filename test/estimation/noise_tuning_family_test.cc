@@ -84,8 +84,8 @@ TEST(TunerFamilyMedians, TunedMheMatchesTrueLevelsAndBeatsPresetsAndFiniteDiffer
     const LogTuningResult tuned = Tune(log, f.mass);
     ASSERT_TRUE(tuned.tuning.usable()) << f.name;
     const double auto_rmse = Rmse(log, f.mass, tuned.options);
-    const EstimatorOptions true_levels = TunedEstimatorOptions(
-        DefaultEstimatorOptions(f.mass), [&] {
+    const EstimatorOptions true_levels =
+        TunedEstimatorOptions(DefaultEstimatorOptions(f.mass), [&] {
           NoiseTuningResult r = tuned.tuning;
           r.levels = testing::TrueNoiseLevels(f, flight, log);
           return r;
@@ -105,9 +105,10 @@ TEST(TunerFamilyMedians, TunedMheMatchesTrueLevelsAndBeatsPresetsAndFiniteDiffer
     }
     std::printf("\n");
   }
-  std::printf("medians: auto / true levels %.3f, auto / finite difference %.3f, "
-              "auto / tuned EKF %.3f",
-              Median(to_truth), Median(to_finite_difference), Median(to_ekf));
+  std::printf(
+      "medians: auto / true levels %.3f, auto / finite difference %.3f, "
+      "auto / tuned EKF %.3f",
+      Median(to_truth), Median(to_finite_difference), Median(to_ekf));
   for (size_t p = 0; p < presets.size(); ++p) {
     std::printf(", auto / %s %.3f", presets[p].c_str(), Median(to_preset[p]));
   }

@@ -54,18 +54,17 @@ struct ForceDynamics {
 // (levels by state: the force rate's from the last three); measured inputs
 // and states carry white noise.
 template <class Model>
-Data DrawWith(const Model& model, const NoiseLevels& l, double duration, double dt,
-              unsigned seed) {
+Data DrawWith(const Model& model, const NoiseLevels& l, double duration, double dt, unsigned seed) {
   constexpr int nx = Model::kNumStates;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
   const DiscreteDynamics<Model> dynamics(IntegratorKind::kGaussLegendre4,
                                          IntegratorOptions::WithSteps(2), model);
   const auto parameters = MakeModelParameters(kMass);
-  EstimatorOptions levels = WithNoiseLevels(
-      WithForceModel(DefaultEstimatorOptions(kMass),
-                     nx == 12 ? ForceModel::kForceRate : ForceModel::kRandomWalk),
-      l);
+  EstimatorOptions levels =
+      WithNoiseLevels(WithForceModel(DefaultEstimatorOptions(kMass),
+                                     nx == 12 ? ForceModel::kForceRate : ForceModel::kRandomWalk),
+                      l);
   const Eigen::VectorXd process_sigma = levels.process_weight.cwiseInverse().cwiseSqrt();
   Eigen::Matrix<double, nx, 1> x = Eigen::Matrix<double, nx, 1>::Zero(), next;
   x.template segment<3>(state::kForce) << 0.3, -0.2, 0.5;
@@ -140,8 +139,7 @@ TEST(NoiseTuningOracle, FindsTheLevelsOfItsOwnModelWithinItsUncertainty) {
   EXPECT_NE(r.status, NoiseTuningStatus::kInconsistent);
   EXPECT_NE(r.status, NoiseTuningStatus::kFailed);
   for (const std::string& m : r.messages) {
-    EXPECT_TRUE(m.find("thrust") == 0 || m.find("attitude") == 0 ||
-                m.find("velocity_process") == 0)
+    EXPECT_TRUE(m.find("thrust") == 0 || m.find("attitude") == 0 || m.find("velocity_process") == 0)
         << m;
   }
 
@@ -163,7 +161,7 @@ TEST(NoiseTuningOracle, FindsTheLevelsOfItsOwnModelWithinItsUncertainty) {
 TEST(NoiseTuningOracle, ChoosesTheForceRateForASmoothForce) {
   NoiseLevels truth = TrueLevels();
   truth[L::kForceProcessXy] = truth[L::kForceProcessZ] = 2e-3;  // little jump,
-  truth[L::kForceRateProcessXy] = 0.3;                         // much drift
+  truth[L::kForceRateProcessXy] = 0.3;                          // much drift
   truth[L::kForceRateProcessZ] = 0.2;
   const Data d = Draw(truth, 120.0, 0.01, 11, {ForceModel::kForceRate});
   const NoiseTuningResult r =
@@ -227,7 +225,7 @@ TEST(NoiseTuning, GapsSplitTheLogIntoSegments) {
 
 TEST(NoiseTuningOracle, ALevelBelowItsFloorIsANoteAndTheFloorIsKept) {
   NoiseLevels truth = TrueLevels();
-  truth[L::kVelocityXy] = 1e-6;  // far below the floor of 2e-4 m/s, and
+  truth[L::kVelocityXy] = 1e-6;         // far below the floor of 2e-4 m/s, and
   truth[L::kVelocityProcessXy] = 5e-5;  // nothing else blurs the velocity
   truth[L::kAttitude] = 1e-4;
   truth[L::kThrust] = 0.01;
@@ -235,8 +233,8 @@ TEST(NoiseTuningOracle, ALevelBelowItsFloorIsANoteAndTheFloorIsKept) {
   const NoiseTuningResult r = TuneNoiseLevels(d.t, d.y, TrueLevels(), Options());
   ASSERT_TRUE(r.usable());
   EXPECT_EQ(r.on_bound[L::kVelocityXy], -1);
-  EXPECT_NEAR(r.levels[L::kVelocityXy] / DefaultNoiseTuningBounds(kMass).lower[L::kVelocityXy],
-              1.0, 1e-9);
+  EXPECT_NEAR(r.levels[L::kVelocityXy] / DefaultNoiseTuningBounds(kMass).lower[L::kVelocityXy], 1.0,
+              1e-9);
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes[0].find("velocity_xy on its floor"), std::string::npos) << r.notes[0];
 }

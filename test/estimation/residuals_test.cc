@@ -12,8 +12,7 @@ namespace {
 using Model = TranslationalModel;
 
 // Compares a cost function's Jacobians with central differences, block by block.
-void ExpectJacobiansMatch(const ceres::CostFunction& cost,
-                          std::vector<Eigen::VectorXd> blocks) {
+void ExpectJacobiansMatch(const ceres::CostFunction& cost, std::vector<Eigen::VectorXd> blocks) {
   const int nr = cost.num_residuals();
   std::vector<const double*> pointers;
   for (const auto& b : blocks) pointers.push_back(b.data());

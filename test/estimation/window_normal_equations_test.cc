@@ -66,7 +66,8 @@ TEST(WindowNormalEquations, StepAndNewestCovarianceEqualTheDenseSolve) {
       EXPECT_LE((equations.step(k) - step.segment(k * kNz, kNz)).norm(), 1e-10 * step.norm())
           << "seed " << seed << " node " << k;
     }
-    EXPECT_NEAR(equations.PredictedDecrease(), -0.5 * gradient.dot(step), 1e-10 * gradient.norm() * step.norm());
+    EXPECT_NEAR(equations.PredictedDecrease(), -0.5 * gradient.dot(step),
+                1e-10 * gradient.norm() * step.norm());
     const Eigen::MatrixXd newest = covariance.bottomRightCorner(kNz, kNz);
     EXPECT_LE((equations.NewestCovariance() - newest).norm(), 1e-10 * newest.norm());
   }
@@ -83,8 +84,7 @@ TEST(WindowNormalEquations, FixedVariablesKeepTheirValueAndTheRestIsOptimal) {
   for (int column : fixed) free_jacobian.col(column).setZero();
   Eigen::MatrixXd hessian = free_jacobian.transpose() * free_jacobian;
   for (int column : fixed) hessian(column, column) = 1.0;
-  const Eigen::VectorXd step =
-      hessian.ldlt().solve(-(free_jacobian.transpose() * window.residual));
+  const Eigen::VectorXd step = hessian.ldlt().solve(-(free_jacobian.transpose() * window.residual));
   ASSERT_TRUE(equations.Solve());
   EXPECT_EQ(equations.step(1)[2], 0.0);
   EXPECT_EQ(equations.step(4)[kNx], 0.0);

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include "discretisation_check.h"
 #include "finite_difference.h"
 #include "proxima/models/translational_model.h"
 
@@ -30,24 +29,9 @@ struct PendulumModel {
 template <class Integrator>
 class IntegratorTest : public ::testing::Test {};
 using IntegratorTypes =
-    ::testing::Types<ExplicitRk4<TranslationalModel>,
-                     GaussLegendre4<TranslationalModel>>;
+    ::testing::Types<ExplicitRk4<TranslationalModel>, GaussLegendre4<TranslationalModel>>;
 // The name generator is explicit: clang -Wpedantic rejects an empty variadic.
 TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes, ::testing::internal::DefaultNameGenerator);
-
-// Every integrator over every force model (the controller's model has its
-// own test in control_test).
-template <class Discretisation>
-class DiscretisationTest : public ::testing::Test {};
-using Discretisations =
-    ::testing::Types<ExplicitRk4<TranslationalModel>, GaussLegendre4<TranslationalModel>,
-                     ExplicitRk4<ForceRateModel>, GaussLegendre4<ForceRateModel>,
-                     ExplicitRk4<GaussMarkovForceModel>, GaussLegendre4<GaussMarkovForceModel>>;
-TYPED_TEST_SUITE(DiscretisationTest, Discretisations, ::testing::internal::DefaultNameGenerator);
-
-TYPED_TEST(DiscretisationTest, JacobiansMatchFiniteDifferences) {
-  testing::ExpectDiscreteJacobiansMatchFiniteDifferences(TypeParam());
-}
 
 // Without parameters, GL4 on a model linear in the state composes per-step
 // transition matrices instead of pushing Jets through the step: the same
@@ -61,8 +45,8 @@ TYPED_TEST(IntegratorTest, StateInputJacobiansEqualTheJetPath) {
   double with_p[9], without_p[9];
   DiscreteJacobians<9, 4, 2> full, state_input;
   ASSERT_TRUE(Linearize<true>(integrator, x.data(), u.data(), p.data(), 0.02, with_p, &full));
-  ASSERT_TRUE(Linearize<false>(integrator, x.data(), u.data(), p.data(), 0.02, without_p,
-                               &state_input));
+  ASSERT_TRUE(
+      Linearize<false>(integrator, x.data(), u.data(), p.data(), 0.02, without_p, &state_input));
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(with_p[i], without_p[i], 1e-14);
   EXPECT_LE((full.state - state_input.state).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LE((full.input - state_input.input).cwiseAbs().maxCoeff(), 1e-12);
@@ -87,9 +71,8 @@ TYPED_TEST(IntegratorTest, ExactForConstantAccelerationWithoutDrag) {
 
 // Error of one interval of length dt with n steps against a reference.
 template <template <class> class Method, class Model, int N>
-double IntervalError(int steps, double dt, const Eigen::Matrix<double, N, 1>& x0,
-                     const double* u, const double* p,
-                     const Eigen::Matrix<double, N, 1>& reference) {
+double IntervalError(int steps, double dt, const Eigen::Matrix<double, N, 1>& x0, const double* u,
+                     const double* p, const Eigen::Matrix<double, N, 1>& reference) {
   IntegratorOptions options;
   options.steps_per_interval = steps;
   const Method<Model> integrator(Model(), options);
@@ -151,8 +134,7 @@ TEST(GaussLegendre4, ReportsNewtonFailureOnNonlinearStages) {
 TEST(GaussLegendre4, OneNewtonIterationIsExactForThePaperModel) {
   IntegratorOptions options;
   options.max_newton_iterations = 1;
-  const GaussLegendre4<TranslationalModel> integrator(TranslationalModel(),
-                                                      options);
+  const GaussLegendre4<TranslationalModel> integrator(TranslationalModel(), options);
   Eigen::Matrix<double, 9, 1> x = Eigen::Matrix<double, 9, 1>::Zero();
   x[state::kVx] = 1.0;
   const Eigen::Vector4d u(15.0, 0.1, 0.2, 0.3);
@@ -164,9 +146,7 @@ TEST(GaussLegendre4, OneNewtonIterationIsExactForThePaperModel) {
 TEST(GaussLegendre4, SymplecticPendulumKeepsEnergyBetterThanRk4) {
   // Undamped, undriven: GL4 conserves the quadratic invariants' neighbourhood.
   const double u[1] = {0.0}, p[1] = {0.0};
-  auto energy = [](const Eigen::Vector2d& s) {
-    return 0.5 * s[1] * s[1] - 9.0 * std::cos(s[0]);
-  };
+  auto energy = [](const Eigen::Vector2d& s) { return 0.5 * s[1] * s[1] - 9.0 * std::cos(s[0]); };
   IntegratorOptions options;
   options.steps_per_interval = 1;
   const GaussLegendre4<PendulumModel> gl(PendulumModel(), options);

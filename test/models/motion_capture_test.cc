@@ -9,8 +9,8 @@ namespace {
 
 // Observes a still vehicle for `duration` at 1 kHz, returning each newly
 // delivered frame.
-std::vector<MotionCaptureSample> Record(MotionCaptureOptions options,
-                                        double duration, double check_latency = -1) {
+std::vector<MotionCaptureSample> Record(MotionCaptureOptions options, double duration,
+                                        double check_latency = -1) {
   MotionCaptureSensor sensor(options);
   PlantState truth;
   truth.position = {1.0, 2.0, 3.0};
@@ -63,8 +63,7 @@ TEST(MotionCaptureSensor, DropsFramesWithTheConfiguredProbability) {
   o.drop_probability = 0.2;
   MotionCaptureSensor sensor(o);
   for (int k = 0; k <= 20000; ++k) sensor.Observe(k * 0.001, PlantState());
-  const double fraction =
-      static_cast<double>(sensor.frames_dropped()) / sensor.frames_captured();
+  const double fraction = static_cast<double>(sensor.frames_dropped()) / sensor.frames_captured();
   EXPECT_NEAR(fraction, 0.2, 0.02);
 }
 

@@ -18,8 +18,7 @@ PlantOptions FreeAir() {
 
 // Hover state whose rotor plane sits `distance` below the ceiling.
 PlantState BelowCeiling(const PlantOptions& o, double distance) {
-  return MultirotorPlant::HoverState(
-      o.vehicle, Eigen::Vector3d(0, 0, o.ceiling_height - distance));
+  return MultirotorPlant::HoverState(o.vehicle, Eigen::Vector3d(0, 0, o.ceiling_height - distance));
 }
 
 double HoverSpeed(const VehicleParameters& v) {
@@ -34,8 +33,7 @@ TEST(MultirotorPlant, HoversInFreeAirWithTheDesignPower) {
   EXPECT_NEAR((plant.state().position - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-9);
   EXPECT_NEAR(plant.outputs().external_force.norm(), 0.0, 1e-9);
   const double per_rotor = o.vehicle.mass * kGravity / 4.0;
-  EXPECT_NEAR(plant.outputs().electrical_power,
-              4.0 * 5.73 * std::pow(per_rotor, 1.6) + 6.0, 1e-6);
+  EXPECT_NEAR(plant.outputs().electrical_power, 4.0 * 5.73 * std::pow(per_rotor, 1.6) + 6.0, 1e-6);
   EXPECT_NEAR(plant.outputs().battery.voltage * plant.outputs().battery.current,
               plant.outputs().electrical_power, 1e-6);
 }
@@ -58,8 +56,7 @@ TEST(MultirotorPlant, ThrustRatiosAtThePapersDistances) {
   for (int i = 0; i < 4; ++i) {
     MultirotorPlant plant(o, BelowCeiling(o, s[i] * o.vehicle.rotor_radius));
     const PlantState& st = plant.state();
-    const double free = o.vehicle.thrust_coefficient * st.rotor_speeds[0] *
-                        st.rotor_speeds[0];
+    const double free = o.vehicle.thrust_coefficient * st.rotor_speeds[0] * st.rotor_speeds[0];
     for (int r = 0; r < 4; ++r) {
       EXPECT_NEAR(plant.outputs().rotor_thrusts[r] / free, expected[i], 6e-4);
     }
@@ -89,8 +86,7 @@ TEST(MultirotorPlant, CeilingContactIsInelasticAndHolds) {
   PlantOptions o;
   o.proximity.ground_effect = false;
   MultirotorPlant plant(o, BelowCeiling(o, 0.2));
-  const Eigen::Vector4d climb =
-      Eigen::Vector4d::Constant(1.2 * HoverSpeed(o.vehicle));
+  const Eigen::Vector4d climb = Eigen::Vector4d::Constant(1.2 * HoverSpeed(o.vehicle));
   for (int k = 0; k < 3000; ++k) plant.Step(climb, 0.001);
   EXPECT_TRUE(plant.outputs().ceiling_contact);
   EXPECT_NEAR(plant.TopHeight(), o.ceiling_height, 1e-9);
@@ -98,10 +94,9 @@ TEST(MultirotorPlant, CeilingContactIsInelasticAndHolds) {
   EXPECT_EQ(plant.outputs().ceiling_distance, 0.0);
   // The contact force cancels the net upward force: no vertical motion and
   // the lumped external force includes the ceiling pushing down.
-  const double free = 4.0 * o.vehicle.thrust_coefficient *
-                      std::pow(plant.state().rotor_speeds[0], 2);
-  EXPECT_NEAR(plant.outputs().external_force.z(),
-              o.vehicle.mass * kGravity - free, 1e-6);
+  const double free =
+      4.0 * o.vehicle.thrust_coefficient * std::pow(plant.state().rotor_speeds[0], 2);
+  EXPECT_NEAR(plant.outputs().external_force.z(), o.vehicle.mass * kGravity - free, 1e-6);
   // Cutting the rotors lets it fall away again.
   for (int k = 0; k < 300; ++k) plant.Step(Eigen::Vector4d::Zero(), 0.001);
   EXPECT_FALSE(plant.outputs().ceiling_contact);
@@ -131,8 +126,7 @@ TEST(MultirotorPlant, MotorsLagWithTheirTimeConstantAndSaturate) {
   for (int k = 0; k < 2000; ++k) {
     plant.Step(Eigen::Vector4d::Constant(1e5), 0.0001);
   }
-  EXPECT_LE(plant.state().rotor_speeds.maxCoeff(),
-            o.vehicle.MaxRotorSpeed() + 1e-9);
+  EXPECT_LE(plant.state().rotor_speeds.maxCoeff(), o.vehicle.MaxRotorSpeed() + 1e-9);
 }
 
 TEST(MultirotorPlant, DifferentialRotorSpeedYaws) {
@@ -148,9 +142,7 @@ TEST(MultirotorPlant, DifferentialRotorSpeedYaws) {
 
 TEST(MultirotorPlant, DisturbanceIsPartOfTheTrueExternalForce) {
   PlantOptions o = FreeAir();
-  o.disturbance = [](double t) {
-    return Eigen::Vector3d(t >= 0.5 ? 1.0 : 0.0, 0.0, 0.0);
-  };
+  o.disturbance = [](double t) { return Eigen::Vector3d(t >= 0.5 ? 1.0 : 0.0, 0.0, 0.0); };
   MultirotorPlant plant(o, MultirotorPlant::HoverState(o.vehicle, {0, 0, 5}));
   const Eigen::Vector4d hover = Eigen::Vector4d::Constant(HoverSpeed(o.vehicle));
   for (int k = 0; k < 1000; ++k) plant.Step(hover, 0.001);

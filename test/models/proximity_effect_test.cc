@@ -15,8 +15,7 @@ TEST(CeilingThrustFactor, MomentumModelAtThePapersDistances) {
   const double s[] = {1.83, 1.42, 1.00, 0.58};
   const double expected[] = {1.009, 1.015, 1.030, 1.085};
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(CeilingThrustFactor(s[i] * kRadius, kRadius, options),
-                expected[i], 6e-4)
+    EXPECT_NEAR(CeilingThrustFactor(s[i] * kRadius, kRadius, options), expected[i], 6e-4)
         << "s = " << s[i];
   }
 }
@@ -52,8 +51,7 @@ TEST(CeilingThrustFactor, StressModelIsStrongerAndClampedBeforeItsPole) {
 
 TEST(GroundThrustFactor, CheesemanBennettWithClamp) {
   const ProximityEffectOptions options;
-  EXPECT_NEAR(GroundThrustFactor(kRadius, kRadius, options),
-              1.0 / (1.0 - 1.0 / 16.0), 1e-12);
+  EXPECT_NEAR(GroundThrustFactor(kRadius, kRadius, options), 1.0 / (1.0 - 1.0 / 16.0), 1e-12);
   EXPECT_DOUBLE_EQ(GroundThrustFactor(0.0, kRadius, options),
                    GroundThrustFactor(0.5 * kRadius, kRadius, options));
   EXPECT_NEAR(GroundThrustFactor(10.0, kRadius, options), 1.0, 1e-5);

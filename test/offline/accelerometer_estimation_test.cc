@@ -18,9 +18,9 @@ namespace proxima {
 namespace {
 
 constexpr double kMass = 1.5;
-constexpr double kPositionNoise = 0.02;        // [m], PX4's fused estimate
-constexpr double kVelocityNoise = 0.05;        // [m/s]
-constexpr double kSpecificForceNoise = 0.3;    // [m/s^2]
+constexpr double kPositionNoise = 0.02;          // [m], PX4's fused estimate
+constexpr double kVelocityNoise = 0.05;          // [m/s]
+constexpr double kSpecificForceNoise = 0.3;      // [m/s^2]
 const Eigen::Vector3d kBias(0.25, -0.15, 0.35);  // [m/s^2]
 
 Eigen::Vector3d TrueForce(double t) {
@@ -46,7 +46,8 @@ FlightLog PX4LikeLog(unsigned seed, double duration = 25.0) {
   for (int k = 0; k * h < duration; ++k) {
     const double t = k * h;
     if (k % per_command == 0) {
-      const Eigen::Vector3d reference(std::cos(0.3 * t), std::sin(0.3 * t), 1.0 + 0.3 * std::sin(0.5 * t));
+      const Eigen::Vector3d reference(std::cos(0.3 * t), std::sin(0.3 * t),
+                                      1.0 + 0.3 * std::sin(0.5 * t));
       const Eigen::Vector3d f =
           kMass * (4.0 * (reference - p) - 3.0 * v + Eigen::Vector3d(0.0, 0.0, kGravity));
       thrust = f.norm();
@@ -158,8 +159,9 @@ TEST(AccelerometerEstimation, ASaturatedThrottleIsNotMadeAForce) {
   EXPECT_EQ(unflagged.summary.thrust_unreliable, 0);
   // Every estimated sample of the 3 s (the 100 Hz grid plus the position rows).
   const std::vector<double>& times = flagged.estimate.Column("t");
-  EXPECT_EQ(flagged.summary.thrust_unreliable,
-            std::count_if(times.begin(), times.end(), [](double v) { return v >= 12.0 && v < 15.0; }));
+  EXPECT_EQ(
+      flagged.summary.thrust_unreliable,
+      std::count_if(times.begin(), times.end(), [](double v) { return v >= 12.0 && v < 15.0; }));
   EXPECT_GT(flagged.summary.thrust_unreliable, 300);
   auto saturated_error = [](const FlightLog& e) {
     const std::vector<double>& time = e.Column("t");
@@ -168,8 +170,8 @@ TEST(AccelerometerEstimation, ASaturatedThrottleIsNotMadeAForce) {
     for (std::size_t k = 0; k < time.size(); ++k) {
       if (time[k] < 12.0 || time[k] >= 15.0) continue;
       for (const char* axis : {"x", "y", "z"}) {
-        const double d = e.Column(std::string("f") + axis)[k] -
-                         e.Column(std::string("f") + axis + "_true")[k];
+        const double d =
+            e.Column(std::string("f") + axis)[k] - e.Column(std::string("f") + axis + "_true")[k];
         sum += d * d;
       }
       n += 3;

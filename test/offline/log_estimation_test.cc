@@ -35,15 +35,14 @@ LogEstimationOptions EstimateOptions(EstimatorKind kind, EstimationMode mode, do
 }
 
 LogEstimationResult Estimate(const FlightLog& log, EstimatorKind kind,
-                             EstimationMode mode = EstimationMode::kFilter,
-                             double rate = 100.0) {
+                             EstimationMode mode = EstimationMode::kFilter, double rate = 100.0) {
   return EstimateLog(log, EstimateOptions(kind, mode, rate));
 }
 
 struct StepResponse {
-  double rise_time;    // after the step, to 90 % of it
-  double bias;         // mean error from 3 s after the step
-  double noise;        // standard deviation of the error there
+  double rise_time;  // after the step, to 90 % of it
+  double bias;       // mean error from 3 s after the step
+  double noise;      // standard deviation of the error there
 };
 
 StepResponse Response(const FlightLog& estimate, const char* axis, double step) {
@@ -134,9 +133,8 @@ TEST(EstimatorSimulation, TracksAtOtherLogRates) {
     o.controller_rate = log_rate;
     const FlightLog log = Simulate(o).log;
     for (double rate : {100.0, 0.0}) {  // decimated, and every sample
-      const StepResponse r =
-          Response(Estimate(log, EstimatorKind::kMhe, EstimationMode::kFilter, rate).estimate,
-                   "fz", 1.5);
+      const StepResponse r = Response(
+          Estimate(log, EstimatorKind::kMhe, EstimationMode::kFilter, rate).estimate, "fz", 1.5);
       EXPECT_LT(r.rise_time, 0.3) << log_rate << " Hz log, rate " << rate;
       EXPECT_LT(std::abs(r.bias), 0.05) << log_rate << " Hz log, rate " << rate;
     }

@@ -51,8 +51,9 @@ TEST(ReadFlightLog, BothFormatsThroughOneEntry) {
 TEST(ReadFlightLog, EveryBadInputIsAnInputErrorThatSaysWhere) {
   // A text log: line and column.
   try {
-    ReadFlightLog(WriteFile("bad.csv", "t,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n0,0,0,1,0,0,0,0,"
-                                       "0,0,abc\n"));
+    ReadFlightLog(WriteFile("bad.csv",
+                            "t,x,y,z,vx,vy,vz,roll,pitch,yaw,thrust\n0,0,0,1,0,0,0,0,"
+                            "0,0,abc\n"));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 2);
@@ -63,7 +64,10 @@ TEST(ReadFlightLog, EveryBadInputIsAnInputErrorThatSaysWhere) {
   // 'B') with an incompatible flag this reader does not know.
   std::string bytes("ULog\x01\x12\x35\x01", 8);
   bytes += std::string(8, '\0');  // timestamp
-  bytes += std::string("\x28\x00" "B", 3);
+  bytes += std::string(
+      "\x28\x00"
+      "B",
+      3);
   std::string flags(40, '\0');
   flags[8] = 4;
   bytes += flags;

@@ -23,9 +23,10 @@ set_tests_properties(packaging.install packaging.consumer_configure packaging.co
 
 # A consumer of the estimator's public header needs Eigen, not Ceres.
 get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(header_path ${prefix}/${CMAKE_INSTALL_INCLUDEDIR} ${eigen_includes})
+list(JOIN header_path "|" header_path)
 add_test(NAME packaging.mhe_header_without_ceres
-  COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER}
-          "-DINCLUDE_DIRS=${prefix}/${CMAKE_INSTALL_INCLUDEDIR}\;${eigen_includes}"
+  COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DINCLUDE_DIRS=${header_path}"
           -DHEADER=proxima/estimation/moving_horizon_estimator.h -DFORBIDDEN=ceres
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/header-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header_dependencies.cmake)

@@ -1,4 +1,4 @@
-# cmake -DCOMPILER=... -DINCLUDE_DIRS="a;b" -DHEADER=proxima/x.h -DFORBIDDEN=ceres
+# cmake -DCOMPILER=... -DINCLUDE_DIRS="a|b" -DHEADER=proxima/x.h -DFORBIDDEN=ceres
 #       -DWORK_DIR=... -P check_header_dependencies.cmake
 #
 # Compiles a unit that includes only HEADER, with only INCLUDE_DIRS on its
@@ -10,7 +10,8 @@ file(MAKE_DIRECTORY ${WORK_DIR})
 set(unit ${WORK_DIR}/only_header.cc)
 file(WRITE ${unit} "#include \"${HEADER}\"\nint main() { return 0; }\n")
 set(flags -std=c++17 -fsyntax-only -H)
-foreach(dir ${INCLUDE_DIRS})
+string(REPLACE "|" ";" include_dirs "${INCLUDE_DIRS}")
+foreach(dir ${include_dirs})
   list(APPEND flags -I${dir})
 endforeach()
 execute_process(COMMAND ${COMPILER} ${flags} ${unit}

@@ -35,14 +35,13 @@ void ExpectDiscreteJacobiansMatchFiniteDifferences(const Integrator& integrator)
   const double dt = 0.01;
   double x_next[nx];
   DiscreteJacobians<nx, nu, np> jac;
-  ASSERT_TRUE(Linearize(integrator, z.data(), z.data() + nx, z.data() + nx + nu, dt, x_next,
-                        &jac));
+  ASSERT_TRUE(Linearize(integrator, z.data(), z.data() + nx, z.data() + nx + nu, dt, x_next, &jac));
   const double h = 1e-5;
   const Eigen::MatrixXd numeric = CentralDifference(
       [&](const Eigen::VectorXd& zv) {
         Eigen::VectorXd out(nx);
-        EXPECT_TRUE(integrator.Step(zv.data(), zv.data() + nx, zv.data() + nx + nu, dt,
-                                    out.data()));
+        EXPECT_TRUE(
+            integrator.Step(zv.data(), zv.data() + nx, zv.data() + nx + nu, dt, out.data()));
         return out;
       },
       z, h);

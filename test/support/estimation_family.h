@@ -30,16 +30,16 @@ struct Sinusoid {
 
 struct FamilyFlight {
   std::string name;
-  double mass;           // [kg]
-  double rate;           // log and motion-capture rate [Hz]
+  double mass;            // [kg]
+  double rate;            // log and motion-capture rate [Hz]
   double position_noise;  // [m]
   double velocity_noise;  // [m/s]
   double thrust_noise;    // measured thrust's noise [N]; < 0: the setpoint is logged
   Eigen::Vector3d step = Eigen::Vector3d::Zero();  // at 6 s [N]
   std::vector<Sinusoid> sinusoids;
   Eigen::Vector3d turbulence = Eigen::Vector3d::Zero();  // rms per axis, 0.1-2 Hz [N]
-  double ceiling_distance = -1.0;  // >= 0: held this far below a ceiling [m]
-  double duration = 12.0;          // [s]
+  double ceiling_distance = -1.0;                        // >= 0: held this far below a ceiling [m]
+  double duration = 12.0;                                // [s]
 };
 
 // gtest prints a flight by its name.
@@ -81,8 +81,7 @@ inline std::vector<FamilyFlight> EstimationFamily() {
 
 /// Band-limited turbulence: per axis, 40 sinusoids evenly spread over
 /// 0.1-2 Hz with random phases, scaled to the rms asked for.
-inline std::function<Eigen::Vector3d(double)> Disturbance(const FamilyFlight& f,
-                                                          unsigned seed) {
+inline std::function<Eigen::Vector3d(double)> Disturbance(const FamilyFlight& f, unsigned seed) {
   constexpr int kComponents = 40;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
@@ -92,7 +91,8 @@ inline std::function<Eigen::Vector3d(double)> Disturbance(const FamilyFlight& f,
   return [f, frequencies, phases](double t) {
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
     if (t >= 6.0) force += f.step;
-    for (const Sinusoid& s : f.sinusoids) force += s.amplitude * std::sin(2 * M_PI * s.frequency * t);
+    for (const Sinusoid& s : f.sinusoids)
+      force += s.amplitude * std::sin(2 * M_PI * s.frequency * t);
     for (int a = 0; a < 3; ++a) {
       // Each component of amplitude sqrt(2 / n) rms gives unit rms in all.
       const double scale = f.turbulence[a] * std::sqrt(2.0 / kComponents);

@@ -11,8 +11,8 @@ namespace proxima::testing {
 
 /// Central differences of f: R^n -> R^m at x with relative step h.
 inline Eigen::MatrixXd CentralDifference(
-    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-    const Eigen::VectorXd& x, double h) {
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    double h) {
   const Eigen::VectorXd f0 = f(x);
   Eigen::MatrixXd jacobian(f0.size(), x.size());
   for (int j = 0; j < x.size(); ++j) {

@@ -22,8 +22,7 @@ std::string FormatValue(double value) {
 }
 
 ExperimentVariant AlphaVariant(double alpha) {
-  return {"alpha-" + FormatValue(alpha),
-          "momentum ceiling model with alpha " + FormatValue(alpha),
+  return {"alpha-" + FormatValue(alpha), "momentum ceiling model with alpha " + FormatValue(alpha),
           [alpha](SimulationOptions* o) {
             o->plant.proximity.ceiling_model = CeilingModel::kMomentumTheory;
             o->plant.proximity.alpha = alpha;
@@ -32,8 +31,7 @@ ExperimentVariant AlphaVariant(double alpha) {
 }
 
 // The options of one flight.
-SimulationOptions RunOptions(const CeilingExperimentOptions& options,
-                             const ExperimentRunKey& key) {
+SimulationOptions RunOptions(const CeilingExperimentOptions& options, const ExperimentRunKey& key) {
   SimulationOptions o = options.base;
   if (key.is_reference()) {
     o.plant.proximity.ceiling_model = CeilingModel::kNone;
@@ -50,20 +48,17 @@ SimulationOptions RunOptions(const CeilingExperimentOptions& options,
 
 }  // namespace
 
-ExperimentVariant BaselineVariant() {
-  return {"baseline", "the paper's setting", {}, false};
-}
+ExperimentVariant BaselineVariant() { return {"baseline", "the paper's setting", {}, false}; }
 
-std::vector<ExperimentVariant> SensitivityVariants(
-    const std::vector<std::string>& studies, const SimulationOptions& base) {
+std::vector<ExperimentVariant> SensitivityVariants(const std::vector<std::string>& studies,
+                                                   const SimulationOptions& base) {
   std::vector<ExperimentVariant> variants;
   for (const std::string& study : studies) {
     const bool all = study == "all";
     if (!all && study != "alpha" && study != "stress" && study != "r-order" &&
         study != "nominal-input") {
-      throw std::invalid_argument(
-          "unknown sensitivity study '" + study +
-          "' (expected alpha, stress, r-order, nominal-input or all)");
+      throw std::invalid_argument("unknown sensitivity study '" + study +
+                                  "' (expected alpha, stress, r-order, nominal-input or all)");
     }
     if (all || study == "alpha") {
       variants.push_back(AlphaVariant(0.43));
@@ -78,29 +73,25 @@ std::vector<ExperimentVariant> SensitivityVariants(
                           false});
     }
     if (all || study == "r-order") {
-      const InputWeightOrder other =
-          base.nmpc.input_weight_order == InputWeightOrder::kPaper
-              ? InputWeightOrder::kSymmetric
-              : InputWeightOrder::kPaper;
+      const InputWeightOrder other = base.nmpc.input_weight_order == InputWeightOrder::kPaper
+                                         ? InputWeightOrder::kSymmetric
+                                         : InputWeightOrder::kPaper;
       const bool symmetric = other == InputWeightOrder::kSymmetric;
-      variants.push_back(
-          {symmetric ? "r-symmetric" : "r-paper",
-           symmetric ? "R read as [roll, pitch, thrust, yaw]"
-                     : "R read as [thrust, roll, pitch, yaw]",
-           [other](SimulationOptions* o) { o->nmpc.input_weight_order = other; },
-           true});
+      variants.push_back({symmetric ? "r-symmetric" : "r-paper",
+                          symmetric ? "R read as [roll, pitch, thrust, yaw]"
+                                    : "R read as [thrust, roll, pitch, yaw]",
+                          [other](SimulationOptions* o) { o->nmpc.input_weight_order = other; },
+                          true});
     }
     if (all || study == "nominal-input") {
       const NominalInput other = base.nmpc.nominal_input == NominalInput::kHover
                                      ? NominalInput::kEquilibrium
                                      : NominalInput::kHover;
       const bool hover = other == NominalInput::kHover;
-      variants.push_back(
-          {hover ? "hover-input" : "equilibrium-input",
-           hover ? "NMPC input cost centred on the plain hover"
-                 : "NMPC input cost centred on the force equilibrium",
-           [other](SimulationOptions* o) { o->nmpc.nominal_input = other; },
-           true});
+      variants.push_back({hover ? "hover-input" : "equilibrium-input",
+                          hover ? "NMPC input cost centred on the plain hover"
+                                : "NMPC input cost centred on the force equilibrium",
+                          [other](SimulationOptions* o) { o->nmpc.nominal_input = other; }, true});
     }
   }
   // "all" next to a named study would repeat variants.
@@ -128,8 +119,7 @@ bool CeilingExperimentOptions::IsValid(std::string* error) const {
   }
   for (const ExperimentVariant& variant : variants) {
     if (variant.name.empty() || variant.name == kReferenceVariant) {
-      *error = "a variant needs a name other than '" +
-               std::string(kReferenceVariant) + "'";
+      *error = "a variant needs a name other than '" + std::string(kReferenceVariant) + "'";
       return false;
     }
   }
@@ -145,12 +135,11 @@ bool CeilingExperimentOptions::IsValid(std::string* error) const {
 std::string ExperimentRunKey::Stem() const {
   char distance_cm[16];
   std::snprintf(distance_cm, sizeof(distance_cm), "%02.0fcm", 100.0 * distance);
-  return variant + "_" + ControllerKindName(controller) + "_" + distance_cm +
-         "_seed" + std::to_string(seed);
+  return variant + "_" + ControllerKindName(controller) + "_" + distance_cm + "_seed" +
+         std::to_string(seed);
 }
 
-std::vector<ExperimentRunKey> PlanCeilingExperiment(
-    const CeilingExperimentOptions& options) {
+std::vector<ExperimentRunKey> PlanCeilingExperiment(const CeilingExperimentOptions& options) {
   std::vector<ExperimentRunKey> keys;
   for (const ExperimentVariant& variant : options.variants) {
     for (double distance : options.distances) {
@@ -164,15 +153,14 @@ std::vector<ExperimentRunKey> PlanCeilingExperiment(
   }
   for (double distance : options.distances) {
     for (int i = 0; i < options.seeds; ++i) {
-      keys.push_back({kReferenceVariant, ControllerKind::kPid, distance,
-                      options.first_seed + i});
+      keys.push_back({kReferenceVariant, ControllerKind::kPid, distance, options.first_seed + i});
     }
   }
   return keys;
 }
 
-CeilingExperimentResult RunCeilingExperiment(
-    const CeilingExperimentOptions& options, const ExperimentRunCallback& on_run) {
+CeilingExperimentResult RunCeilingExperiment(const CeilingExperimentOptions& options,
+                                             const ExperimentRunCallback& on_run) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const std::vector<ExperimentRunKey> keys = PlanCeilingExperiment(options);

@@ -10,8 +10,8 @@ namespace {
 // Pooled mean and standard deviation of groups of equal size given by their
 // means and standard deviations: total variance = mean within-group
 // variance + variance of the group means.
-void Pool(const std::vector<double>& means, const std::vector<double>& stds,
-          double* mean, double* std) {
+void Pool(const std::vector<double>& means, const std::vector<double>& stds, double* mean,
+          double* std) {
   const double n = static_cast<double>(means.size());
   double sum = 0.0;
   for (double m : means) sum += m;
@@ -39,20 +39,18 @@ Percentiles CombineTimes(const std::vector<Percentiles>& runs) {
 }
 
 bool SameSetting(const ExperimentAggregate& a, const ExperimentRunKey& key) {
-  return a.variant == key.variant && a.controller == key.controller &&
-         a.distance == key.distance;
+  return a.variant == key.variant && a.controller == key.controller && a.distance == key.distance;
 }
 
 }  // namespace
 
-std::vector<ExperimentAggregate> AggregateExperimentRuns(
-    const std::vector<ExperimentRun>& runs) {
+std::vector<ExperimentAggregate> AggregateExperimentRuns(const std::vector<ExperimentRun>& runs) {
   std::vector<ExperimentAggregate> aggregates;
   for (const ExperimentRun& run : runs) {
     if (run.key.is_reference()) continue;
-    const bool seen = std::any_of(
-        aggregates.begin(), aggregates.end(),
-        [&run](const ExperimentAggregate& a) { return SameSetting(a, run.key); });
+    const bool seen =
+        std::any_of(aggregates.begin(), aggregates.end(),
+                    [&run](const ExperimentAggregate& a) { return SameSetting(a, run.key); });
     if (seen) continue;
     ExperimentAggregate a;
     a.variant = run.key.variant;

@@ -40,10 +40,14 @@ const char* MonteCarloFactorName(int factor) {
 
 std::string FlightOutcomeName(FlightOutcome outcome) {
   switch (outcome) {
-    case FlightOutcome::kLostControl: return "lost_control";
-    case FlightOutcome::kStuck: return "stuck";
-    case FlightOutcome::kTouches: return "touches";
-    case FlightOutcome::kHolds: break;
+    case FlightOutcome::kLostControl:
+      return "lost_control";
+    case FlightOutcome::kStuck:
+      return "stuck";
+    case FlightOutcome::kTouches:
+      return "touches";
+    case FlightOutcome::kHolds:
+      break;
   }
   return "holds";
 }
@@ -69,8 +73,9 @@ bool MonteCarloOptions::IsValid(std::string* error) const {
       ranges[kMocapDrop][0] < 0.0 || ranges[kMocapDrop][1] >= 1.0 ||
       ranges[kMocapOutliers][0] < 0.0 || ranges[kMocapOutliers][1] >= 1.0 ||
       ranges[kMotorTimeConstant][0] <= 0.0 || ranges[kTargetDistance][0] < 0.0) {
-    *error = "a Monte Carlo range is outside physics (errors > -100 %, probabilities in [0, 1), "
-             "time constant > 0, distances >= 0)";
+    *error =
+        "a Monte Carlo range is outside physics (errors > -100 %, probabilities in [0, 1), "
+        "time constant > 0, distances >= 0)";
     return false;
   }
   return base.IsValid(error);
@@ -143,9 +148,8 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
       }
     }
   };
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1u, std::thread::hardware_concurrency());
+  const int threads =
+      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> workers;
   for (int t = 0; t < threads; ++t) workers.emplace_back(work);
   for (std::thread& w : workers) w.join();
@@ -168,9 +172,9 @@ std::vector<MonteCarloBin> BinMonteCarlo(const MonteCarloOptions& options,
         for (const MonteCarloFlight& flight : result.flights) {
           if (flight.controller != controller) continue;
           const double v = flight.factors[f];
-          const int index = high > low ? std::min(bins - 1, static_cast<int>(bins * (v - low) /
-                                                                              (high - low)))
-                                       : 0;
+          const int index =
+              high > low ? std::min(bins - 1, static_cast<int>(bins * (v - low) / (high - low)))
+                         : 0;
           if (index != b) continue;
           ++bin.flights;
           bin.holds += flight.outcome == FlightOutcome::kHolds;

@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "proxima/control/nmpc_outer_loop.h"
 #include "proxima/control/control_allocator.h"
+#include "proxima/control/nmpc_outer_loop.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/name_table.h"
@@ -37,18 +37,41 @@ class RunningStats {
 };
 
 const std::vector<std::string>& LogColumns() {
-  static const std::vector<std::string> columns = {
-      "t",       "x",       "y",       "z",         "vx",      "vy",
-      "vz",      "roll",    "pitch",   "yaw",       "thrust",  "voltage",
-      "current", "fx_true", "fy_true", "fz_true",   "ceiling_distance",
-      "x_ref",   "y_ref",   "z_ref",   "x_true",    "y_true",  "z_true",
-      "power",   "contact", "t_capture", "fx_est", "fy_est", "fz_est"};
+  static const std::vector<std::string> columns = {"t",
+                                                   "x",
+                                                   "y",
+                                                   "z",
+                                                   "vx",
+                                                   "vy",
+                                                   "vz",
+                                                   "roll",
+                                                   "pitch",
+                                                   "yaw",
+                                                   "thrust",
+                                                   "voltage",
+                                                   "current",
+                                                   "fx_true",
+                                                   "fy_true",
+                                                   "fz_true",
+                                                   "ceiling_distance",
+                                                   "x_ref",
+                                                   "y_ref",
+                                                   "z_ref",
+                                                   "x_true",
+                                                   "y_true",
+                                                   "z_true",
+                                                   "power",
+                                                   "contact",
+                                                   "t_capture",
+                                                   "fx_est",
+                                                   "fy_est",
+                                                   "fz_est"};
   return columns;
 }
 
 const NameTable<ControllerKind> kControllerNames = {{"pid", ControllerKind::kPid},
-                                                   {"nmpc", ControllerKind::kNmpc},
-                                                   {"force-nmpc", ControllerKind::kForceNmpc}};
+                                                    {"nmpc", ControllerKind::kNmpc},
+                                                    {"force-nmpc", ControllerKind::kForceNmpc}};
 const NameTable<FlightEstimator> kEstimatorNames = {{"default", FlightEstimator::kDefault},
                                                     {"none", FlightEstimator::kNone},
                                                     {"mhe", FlightEstimator::kMhe},
@@ -75,14 +98,12 @@ std::string FlightEstimatorName(FlightEstimator estimator) {
 std::vector<std::string> FlightEstimatorNames() { return NamesOf(kEstimatorNames); }
 
 bool SimulationOptions::IsValid(std::string* error) const {
-  if (!plant.IsValid(error) || !mocap.IsValid(error) ||
-      !attitude.IsValid(error) || !pid.IsValid(error) ||
-      !approach.IsValid(error) || !nmpc.IsValid(error) ||
+  if (!plant.IsValid(error) || !mocap.IsValid(error) || !attitude.IsValid(error) ||
+      !pid.IsValid(error) || !approach.IsValid(error) || !nmpc.IsValid(error) ||
       !estimator.IsValid(EstimatorStateCount(estimator), 10, error)) {
     return false;
   }
-  if (controller != ControllerKind::kPid &&
-      std::abs(nmpc.dt * controller_rate - 1.0) > 1e-9) {
+  if (controller != ControllerKind::kPid && std::abs(nmpc.dt * controller_rate - 1.0) > 1e-9) {
     *error = "the NMPC's dt must be the control period 1 / controller_rate";
     return false;
   }
@@ -122,8 +143,7 @@ bool SimulationOptions::IsValid(std::string* error) const {
   const double ratio = plant_rate / controller_rate;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
     *error = "plant_rate must be a whole multiple of controller_rate, got " +
-             std::to_string(plant_rate) + " / " +
-             std::to_string(controller_rate);
+             std::to_string(plant_rate) + " / " + std::to_string(controller_rate);
     return false;
   }
   if (!(model_mass >= 0.0) || !std::isfinite(model_mass)) {
@@ -134,11 +154,11 @@ bool SimulationOptions::IsValid(std::string* error) const {
     *error = "delivered_thrust_scale must be > 0, got " + std::to_string(delivered_thrust_scale);
     return false;
   }
-  const double start_z = plant.ceiling_height - plant.vehicle.top_offset -
-                         approach.start_distance;
+  const double start_z = plant.ceiling_height - plant.vehicle.top_offset - approach.start_distance;
   if (!(start_z > plant.ground_height)) {
-    *error = "the start position (start_distance below the ceiling) is not "
-             "above the ground";
+    *error =
+        "the start position (start_distance below the ceiling) is not "
+        "above the ground";
     return false;
   }
   return true;
@@ -153,20 +173,20 @@ SimulationResult Simulate(const SimulationOptions& options) {
   if (options.controller == ControllerKind::kPid) {
     controller = std::make_unique<PidOuterLoop>(options.pid, mass, options.force_switch_time);
   } else {
-    controller = std::make_unique<NmpcOuterLoop>(
-        options.nmpc, mass, vehicle.linear_drag,
-        options.controller == ControllerKind::kForceNmpc, options.force_switch_time);
+    controller = std::make_unique<NmpcOuterLoop>(options.nmpc, mass, vehicle.linear_drag,
+                                                 options.controller == ControllerKind::kForceNmpc,
+                                                 options.force_switch_time);
   }
   FlightEstimator kind = options.force_estimator;
   if (kind == FlightEstimator::kDefault) {
-    kind = options.controller == ControllerKind::kPid ? FlightEstimator::kNone
-                                                      : FlightEstimator::kMhe;
+    kind =
+        options.controller == ControllerKind::kPid ? FlightEstimator::kNone : FlightEstimator::kMhe;
   }
   std::unique_ptr<ForceEstimator> estimator;
   if (kind != FlightEstimator::kNone) {
-    estimator = MakeForceEstimator(kind == FlightEstimator::kEkf ? EstimatorKind::kEkf
-                                                                 : EstimatorKind::kMhe,
-                                   options.estimator, mass, vehicle.linear_drag);
+    estimator = MakeForceEstimator(
+        kind == FlightEstimator::kEkf ? EstimatorKind::kEkf : EstimatorKind::kMhe,
+        options.estimator, mass, vehicle.linear_drag);
   }
   return Simulate(options, FlightStages{controller.get(), estimator.get(), {}});
 }
@@ -181,10 +201,10 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   const CeilingApproach& approach = options.approach;
   const double top_offset = vehicle.top_offset;
   const ReferenceTrajectory reference_at =
-      stages.reference ? stages.reference : ReferenceTrajectory([&approach, ceiling, top_offset](
-                                                double t) {
-        return approach.ReferenceAt(t, ceiling, top_offset);
-      });
+      stages.reference ? stages.reference
+                       : ReferenceTrajectory([&approach, ceiling, top_offset](double t) {
+                           return approach.ReferenceAt(t, ceiling, top_offset);
+                         });
 
   const PositionReference start = reference_at(0.0);
   PlantOptions plant_options = options.plant;
@@ -199,8 +219,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
       return f + sine * std::sin(omega * t);
     };
   }
-  MultirotorPlant plant(plant_options,
-                        MultirotorPlant::HoverState(vehicle, start.position));
+  MultirotorPlant plant(plant_options, MultirotorPlant::HoverState(vehicle, start.position));
   MotionCaptureSensor mocap(options.mocap);
   AttitudeController attitude(options.attitude, vehicle.inertia);
   const ControlAllocator allocator(vehicle);
@@ -214,8 +233,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   log.SetMetadata("controller", ControllerKindName(options.controller));
   log.SetMetadata("ceiling_height_m", std::to_string(ceiling));
   log.SetMetadata("target_distance_m", std::to_string(approach.target_distance));
-  log.SetMetadata("ceiling_model",
-                  CeilingModelName(options.plant.proximity.ceiling_model));
+  log.SetMetadata("ceiling_model", CeilingModelName(options.plant.proximity.ceiling_model));
   log.SetMetadata("seed", std::to_string(options.mocap.seed));
   log.SetMetadata("hold_start_s", std::to_string(approach.HoldStart()));
   if (options.controller == ControllerKind::kForceNmpc) {
@@ -224,8 +242,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
 
   const double dt = 1.0 / options.plant_rate;
   const long steps = std::lround(options.duration * options.plant_rate);
-  const long controller_every =
-      std::lround(options.plant_rate / options.controller_rate);
+  const long controller_every = std::lround(options.plant_rate / options.controller_rate);
   const double controller_dt = controller_every * dt;
   const long last_second_start = steps - std::lround(options.plant_rate);
   long last_second_pinned = 0;
@@ -237,12 +254,10 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   auto logged_thrust = [&](double voltage) {
     if (options.log_throttle) return vehicle.thrust_model.Throttle(u[0], voltage);
     if (!options.log_rotor_thrust) return u[0];
-    const double rotors =
-        vehicle.thrust_coefficient * plant.state().rotor_speeds.squaredNorm();
+    const double rotors = vehicle.thrust_coefficient * plant.state().rotor_speeds.squaredNorm();
     return rotors + (options.rotor_thrust_noise > 0.0 ? thrust_noise(thrust_rng) : 0.0);
   };
-  RunningStats distance_error, position_error, hold_power, hold_current,
-      hover_power;
+  RunningStats distance_error, position_error, hold_power, hold_current, hover_power;
   SimulationSummary& summary = result.summary;
   summary.hold_start = approach.HoldStart();
 
@@ -261,9 +276,9 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
         if (stages.estimator) {
           ForceEstimator::Measurement y;
           y << frame->position, frame->velocity, u[0], frame->euler;
-          const auto start = std::chrono::steady_clock::now();
+          const auto update_start = std::chrono::steady_clock::now();
           const EstimatorSummary estimate = stages.estimator->Update(t, y);
-          estimator_times.push_back(Seconds(start));
+          estimator_times.push_back(Seconds(update_start));
           if (estimate.status == EstimatorStatus::kSolverFailure) {
             ++summary.estimator_failures;
           } else {
@@ -277,26 +292,40 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
         const PlantOutputs& out = plant.outputs();
         const PlantState& s = plant.state();
         log.AppendRow({t,
-                       frame->position.x(), frame->position.y(),
-                       frame->position.z(), frame->velocity.x(),
-                       frame->velocity.y(), frame->velocity.z(),
-                       frame->euler.x(), frame->euler.y(), frame->euler.z(),
+                       frame->position.x(),
+                       frame->position.y(),
+                       frame->position.z(),
+                       frame->velocity.x(),
+                       frame->velocity.y(),
+                       frame->velocity.z(),
+                       frame->euler.x(),
+                       frame->euler.y(),
+                       frame->euler.z(),
                        logged_thrust(out.battery.voltage),
-                       out.battery.voltage, out.battery.current,
-                       out.external_force.x(), out.external_force.y(),
-                       out.external_force.z(), out.ceiling_distance,
-                       reference.position.x(), reference.position.y(),
-                       reference.position.z(), s.position.x(), s.position.y(),
-                       s.position.z(), out.electrical_power,
-                       out.ceiling_contact ? 1.0 : 0.0, frame->capture_time,
-                       logged_force.x(), logged_force.y(), logged_force.z()});
+                       out.battery.voltage,
+                       out.battery.current,
+                       out.external_force.x(),
+                       out.external_force.y(),
+                       out.external_force.z(),
+                       out.ceiling_distance,
+                       reference.position.x(),
+                       reference.position.y(),
+                       reference.position.z(),
+                       s.position.x(),
+                       s.position.y(),
+                       s.position.z(),
+                       out.electrical_power,
+                       out.ceiling_contact ? 1.0 : 0.0,
+                       frame->capture_time,
+                       logged_force.x(),
+                       logged_force.y(),
+                       logged_force.z()});
       }
     }
     const Eigen::Quaterniond desired = QuaternionFromEulerZyx(u[1], u[2], u[3]);
-    const Eigen::Vector3d torque = attitude.Update(
-        desired, plant.state().attitude, plant.state().body_rates, dt);
-    const Allocation allocation =
-        allocator.Allocate(options.delivered_thrust_scale * u[0], torque);
+    const Eigen::Vector3d torque =
+        attitude.Update(desired, plant.state().attitude, plant.state().body_rates, dt);
+    const Allocation allocation = allocator.Allocate(options.delivered_thrust_scale * u[0], torque);
     if (allocation.saturated) ++summary.saturated_steps;
     plant.Step(allocation.rotor_speeds, dt);
 

@@ -24,9 +24,26 @@ class OutputTable {
  public:
   OutputTable(const FlightLog& input, bool has_truth, bool accelerometer)
       : has_truth_(has_truth), accelerometer_(accelerometer) {
-    for (const char* c : {"t", "fx", "fy", "fz", "sigma_fx", "sigma_fy", "sigma_fz", "status",
-                          "on_bound", "x", "y", "z", "vx", "vy", "vz", "thrust",
-                          "thrust_reliable", "fbx", "fby", "fbz"}) {
+    for (const char* c : {"t",
+                          "fx",
+                          "fy",
+                          "fz",
+                          "sigma_fx",
+                          "sigma_fy",
+                          "sigma_fz",
+                          "status",
+                          "on_bound",
+                          "x",
+                          "y",
+                          "z",
+                          "vx",
+                          "vy",
+                          "vz",
+                          "thrust",
+                          "thrust_reliable",
+                          "fbx",
+                          "fby",
+                          "fbz"}) {
       log_.AddColumn(c);
     }
     if (accelerometer) {
@@ -56,8 +73,7 @@ class OutputTable {
     out.push_back(u[input::kThrust]);
     out.push_back(sample.thrust_reliable ? 1.0 : 0.0);
     const Eigen::Vector3d body =
-        QuaternionFromEulerZyx(u[input::kRoll], u[input::kPitch], u[input::kYaw])
-            .conjugate() *
+        QuaternionFromEulerZyx(u[input::kRoll], u[input::kPitch], u[input::kYaw]).conjugate() *
         Eigen::Vector3d(x.segment<3>(state::kForce));
     out.insert(out.end(), body.data(), body.data() + 3);
     if (accelerometer_) {
@@ -93,8 +109,9 @@ std::vector<std::string> EstimationModeNames() { return NamesOf(kModeNames); }
 
 bool LogEstimationOptions::IsValid(std::string* error) const {
   if (!(mass > 0.0) || !std::isfinite(mass)) {
-    *error = "the vehicle mass is missing or not positive (a PreparedLog's mass, from "
-             "the vehicle, an override or the log's # mass_kg line)";
+    *error =
+        "the vehicle mass is missing or not positive (a PreparedLog's mass, from "
+        "the vehicle, an override or the log's # mass_kg line)";
     return false;
   }
   if (!(rate >= 0.0)) {
@@ -150,8 +167,8 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
       options.progress(static_cast<double>(done) / rows.size());
     }
   };
-  SkippedSamples non_finite{"a measurement entry not finite once weighted (it would overflow)",
-                            "entry left out", {}};
+  SkippedSamples non_finite{
+      "a measurement entry not finite once weighted (it would overflow)", "entry left out", {}};
   auto count = [&](const EstimatorSummary& e) {
     s.resets += e.status == EstimatorStatus::kReset;
     s.solver_failures += e.status == EstimatorStatus::kSolverFailure;
@@ -171,8 +188,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
       if (e.skipped_entries) non_finite.rows.push_back(r + 1);
       double f[3];
       truth(r, f);
-      table.Add(t[r], e.state, e.input.head<4>(), e.covariance, e.status, e.on_bound, sample, r,
-                f);
+      table.Add(t[r], e.state, e.input.head<4>(), e.covariance, e.status, e.on_bound, sample, r, f);
       report(i + 1);
     }
   } else {
@@ -218,8 +234,8 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
             const Eigen::VectorXd x = mhe.NodeState(k);
             const bool on_bound = (x.array() <= estimator_options.state_lower.array()).any() ||
                                   (x.array() >= estimator_options.state_upper.array()).any();
-            table.Add(t[rows[emitted]], x, mhe.NodeInput(k), Eigen::MatrixXd(), e.status,
-                      on_bound, samples.At(rows[emitted]), rows[emitted], f);
+            table.Add(t[rows[emitted]], x, mhe.NodeInput(k), Eigen::MatrixXd(), e.status, on_bound,
+                      samples.At(rows[emitted]), rows[emitted], f);
           }
         }
         report(i + 1);

@@ -37,8 +37,7 @@ std::optional<ThrustModel> ThrustModelFor(const PreparedLog& prepared, std::stri
   std::snprintf(text, sizeof(text),
                 "thrust from the hover throttle %.3f (%s): F = m g u / u_hover = %.2f N x u; "
                 "calibrate for better",
-                *hover,
-                prepared.log.Metadata("hover_throttle_source").value_or("log").c_str(),
+                *hover, prepared.log.Metadata("hover_throttle_source").value_or("log").c_str(),
                 model.max_thrust);
   *note = text;
   return model;

@@ -24,7 +24,9 @@ void Bind(const FlightLog& log, const char* const (&names)[3],
 
 LogSamples::LogSamples(const FlightLog& log, double rate, const PlausibilityLimits& limits,
                        double mass)
-    : time_(&log.Column("t")), limits_(limits), max_thrust_(limits.thrust_in_weights * mass * kGravity) {
+    : time_(&log.Column("t")),
+      limits_(limits),
+      max_thrust_(limits.thrust_in_weights * mass * kGravity) {
   Bind(log, {"x", "y", "z"}, position_);
   Bind(log, {"vx", "vy", "vz"}, velocity_);
   if (log.HasColumn("ax") && log.HasColumn("ay") && log.HasColumn("az")) {
@@ -35,9 +37,9 @@ LogSamples::LogSamples(const FlightLog& log, double rate, const PlausibilityLimi
     inputs_[i] = &log.Column(inputs[i]);
     for (std::size_t r = 0; r < time_->size(); ++r) {
       if (!std::isfinite((*inputs_[i])[r])) {
-        throw std::invalid_argument("data row " + std::to_string(r + 1) + " (t = " +
-                                    std::to_string((*time_)[r]) + " s) has no " + inputs[i] +
-                                    ": the inputs are needed on every row");
+        throw std::invalid_argument("data row " + std::to_string(r + 1) +
+                                    " (t = " + std::to_string((*time_)[r]) + " s) has no " +
+                                    inputs[i] + ": the inputs are needed on every row");
       }
     }
   }
@@ -88,16 +90,21 @@ std::vector<SkippedSamples> LogSamples::skipped() const {
   std::snprintf(limit[3], sizeof(limit[3]), "%g rad", limits_.angle);
   std::vector<SkippedSamples> kinds = {
       {std::string("an implausible position (|x|, |y| or |z| > ") + limit[0] + ")",
-       "position skipped", {}},
+       "position skipped",
+       {}},
       {std::string("an implausible velocity (a component beyond ") + limit[1] + ")",
-       "velocity skipped", {}},
+       "velocity skipped",
+       {}},
       {std::string("an implausible specific force (a component beyond ") + limit[2] + ")",
-       "accelerometer skipped", {}},
-      {"an implausible thrust (< 0 or > " + std::to_string(static_cast<int>(limits_.thrust_in_weights)) +
-           " m g)",
-       "thrust left to the model", {}},
+       "accelerometer skipped",
+       {}},
+      {"an implausible thrust (< 0 or > " +
+           std::to_string(static_cast<int>(limits_.thrust_in_weights)) + " m g)",
+       "thrust left to the model",
+       {}},
       {std::string("an implausible attitude (an angle beyond ") + limit[3] + ")",
-       "sample dropped", {}},
+       "sample dropped",
+       {}},
   };
   for (std::size_t r = 0; r < implausible_.size(); ++r) {
     for (int k = 0; k < 5; ++k) {
@@ -124,7 +131,8 @@ FlightSample LogSamples::At(std::size_t row) const {
     s.attitude[i] = (*inputs_[1 + i])[row];
   }
   s.thrust = (*inputs_[0])[row];
-  s.thrust_reliable = !(implausible & kThrust) && (!throttle_ || !((*throttle_)[row] >= kSaturatedThrottle));
+  s.thrust_reliable =
+      !(implausible & kThrust) && (!throttle_ || !((*throttle_)[row] >= kSaturatedThrottle));
   return s;
 }
 

@@ -23,8 +23,8 @@ bool PlausibilityLimits::IsValid(std::string* error) const {
 std::string DescribeSkipped(const SkippedSamples& skipped, std::size_t ranges) {
   const std::vector<std::size_t>& rows = skipped.rows;
   std::string text = std::to_string(rows.size()) +
-                     (rows.size() == 1 ? " sample with " : " samples with ") + skipped.what +
-                     ": " + skipped.action + ", data row" + (rows.size() == 1 ? " " : "s ");
+                     (rows.size() == 1 ? " sample with " : " samples with ") + skipped.what + ": " +
+                     skipped.action + ", data row" + (rows.size() == 1 ? " " : "s ");
   std::size_t listed = 0;
   for (std::size_t i = 0; i < rows.size();) {
     std::size_t j = i;

@@ -18,8 +18,8 @@
 int main() {
   proxima::PositionPid pid({}, 1.4);
   proxima::PositionReference reference;
-  const Eigen::Vector4d u = pid.Update(Eigen::Vector3d::Zero(),
-                                       Eigen::Vector3d::Zero(), reference, 0.01);
+  const Eigen::Vector4d u =
+      pid.Update(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), reference, 0.01);
   const proxima::GaussLegendre4<proxima::TranslationalModel> integrator;
   const auto p = proxima::MakeModelParameters(1.4);
   double x[9] = {0}, x_next[9];

@@ -31,8 +31,8 @@ CalibrationParameter ParseCalibrationParameter(const std::string& name);
 
 /// How one parameter enters the fit.
 struct ParameterSpec {
-  bool fit = false;     ///< estimated, else held at `value`
-  double value = 0.0;   ///< the fixed value, or the initial guess when fitted
+  bool fit = false;                 ///< estimated, else held at `value`
+  double value = 0.0;               ///< the fixed value, or the initial guess when fitted
   double lower = 0.0, upper = 0.0;  ///< bounds when fitted
   /// A Gaussian prior (mean `value`, this standard deviation); 0 for none.
   double prior_sigma = 0.0;
@@ -61,8 +61,8 @@ enum class CalibrationObjective {
 /// The noise levels of the prediction-error objective, for the horizontal
 /// axes (index 0) and the vertical one (index 1).
 struct NuisanceNoiseLevels {
-  std::array<double, 2> position{};           ///< measurement noise [m]
-  std::array<double, 2> velocity{};           ///< measurement noise [m/s]
+  std::array<double, 2> position{};  ///< measurement noise [m]
+  std::array<double, 2> velocity{};  ///< measurement noise [m/s]
   /// White noise on the force (thrust ripple, turbulence) [N sqrt(s)].
   std::array<double, 2> force_white_noise{};
   std::array<double, 2> force_random_walk{};  ///< the force's random walk [N/sqrt(s)]
@@ -94,12 +94,12 @@ struct CalibrationOptions {
   /// ceiling otherwise.
   std::array<ParameterSpec, kNumCalibrationParameters> parameters = DefaultParameters();
   CalibrationObjective objective = CalibrationObjective::kOutputError;
-  double segment_duration = 1.0;   ///< output-error segment length [s]
-  double max_gap = 0.1;            ///< a longer gap between samples starts a segment [s]
+  double segment_duration = 1.0;  ///< output-error segment length [s]
+  double max_gap = 0.1;           ///< a longer gap between samples starts a segment [s]
   /// Residual weights: measurement noise (the prediction-error objective's
   /// first guess of it) [m].
   double position_sigma = 0.005;
-  double velocity_sigma = 0.05;    ///< [m/s]
+  double velocity_sigma = 0.05;  ///< [m/s]
   /// The prediction-error objective's first guess of the force's random
   /// walk [N/sqrt(s)]; 0 takes 5 % of the vehicle's weight.
   double force_random_walk = 0.0;
@@ -126,7 +126,7 @@ struct CalibrationOptions {
   /// A global search (NLopt GN_DIRECT_L within the bounds) before the local fit.
   bool global_start = false;
   int max_evaluations = 1000;
-  double max_time = 60.0;  ///< [s]
+  double max_time = 60.0;             ///< [s]
   double relative_tolerance = 1e-10;  ///< on the parameters (xtol_rel)
 
   static std::array<ParameterSpec, kNumCalibrationParameters> DefaultParameters();
@@ -148,16 +148,16 @@ struct CalibrationLog {
 };
 
 enum class CalibrationStatus {
-  kConverged,         ///< NLopt met a tolerance
-  kIterationLimit,    ///< max_evaluations reached (the values are usable)
-  kTimeLimit,         ///< max_time reached (usable)
-  kNotIdentifiable,   ///< the data cannot separate or determine the fitted parameters
+  kConverged,        ///< NLopt met a tolerance
+  kIterationLimit,   ///< max_evaluations reached (the values are usable)
+  kTimeLimit,        ///< max_time reached (usable)
+  kNotIdentifiable,  ///< the data cannot separate or determine the fitted parameters
   /// The fit converged but the model does not explain the logs (reduced
   /// chi-square above CalibrationOptions::max_reduced_chi_square): an
   /// unmodelled force (wind, contact) or a wrong fixed value; the values
   /// may be biased.
   kPoorFit,
-  kFailure,           ///< NLopt failed (message says how); values unusable
+  kFailure,  ///< NLopt failed (message says how); values unusable
 };
 std::string CalibrationStatusName(CalibrationStatus status);
 
@@ -167,7 +167,7 @@ std::string CalibrationStatusName(CalibrationStatus status);
 struct CeilingFormComparison {
   /// Evidence above this decides between the forms.
   static constexpr double kDecisive = 10.0;
-  CeilingModel preferred = CeilingModel::kNone;  ///< kNone: not compared
+  CeilingModel preferred = CeilingModel::kNone;               ///< kNone: not compared
   double momentum_chi_square = 0.0, stress_chi_square = 0.0;  ///< weighted sums of squares
   /// The chi-square difference in units of the better fit's reduced
   /// chi-square, less Akaike's penalty of 2 for alpha, in favour of
@@ -208,8 +208,7 @@ struct CalibrationResult {
 
   bool IsUsable() const {
     return status == CalibrationStatus::kConverged ||
-           status == CalibrationStatus::kIterationLimit ||
-           status == CalibrationStatus::kTimeLimit;
+           status == CalibrationStatus::kIterationLimit || status == CalibrationStatus::kTimeLimit;
   }
   double value(CalibrationParameter p) const { return values[static_cast<int>(p)]; }
   double sigma(CalibrationParameter p) const { return sigmas[static_cast<int>(p)]; }

@@ -25,8 +25,7 @@ class ControlAllocator {
   explicit ControlAllocator(const VehicleParameters& vehicle);
 
   /// Rotor thrusts and speeds for collective thrust [N] and body torque [N m].
-  Allocation Allocate(double collective_thrust,
-                      const Eigen::Vector3d& torque) const;
+  Allocation Allocate(double collective_thrust, const Eigen::Vector3d& torque) const;
 
   /// [F; tau] produced by the given rotor thrusts.
   Eigen::Vector4d Wrench(const Eigen::Vector4d& rotor_thrusts) const;

@@ -31,8 +31,8 @@ InputWeightOrder ParseInputWeightOrder(const std::string& name);
 /// paper's "0.5 <= Fz <= 1.5 (mg)": in newtons R's 30 or 80 make a 0.4 s
 /// horizon very sluggish).
 struct NmpcOptions {
-  int horizon = 40;   ///< shooting intervals N [-]
-  double dt = 0.01;   ///< interval [s]
+  int horizon = 40;  ///< shooting intervals N [-]
+  double dt = 0.01;  ///< interval [s]
   IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
   int integrator_steps = 2;
   Eigen::Matrix<double, 6, 1> state_weight;     ///< Q on [p, v]

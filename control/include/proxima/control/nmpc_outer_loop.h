@@ -1,8 +1,8 @@
 #ifndef PROXIMA_CONTROL_NMPC_OUTER_LOOP_H_
 #define PROXIMA_CONTROL_NMPC_OUTER_LOOP_H_
 
-#include "proxima/control/outer_loop.h"
 #include "proxima/control/nonlinear_mpc.h"
+#include "proxima/control/outer_loop.h"
 
 namespace proxima {
 

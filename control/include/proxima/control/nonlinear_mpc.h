@@ -71,7 +71,10 @@ class NonlinearMpc {
   NmpcSummary Feedback(const State& x0);
 
   /// Forgets the trajectory; the next Feedback() starts from hover at x0.
-  void Reset() { initialized_ = false; prepared_ = false; }
+  void Reset() {
+    initialized_ = false;
+    prepared_ = false;
+  }
 
   const State& PredictedState(int k) const { return x_[k]; }
   const Eigen::Vector4d& PlannedInput(int k) const { return u_[k]; }

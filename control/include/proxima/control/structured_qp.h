@@ -36,9 +36,9 @@ struct QpStage {
 };
 
 enum class QpStatus {
-  kSolved,          ///< KKT conditions met to the tolerance
-  kIterationLimit,  ///< the interior point ran out of iterations
-  kInfeasible,      ///< a lower bound exceeds its upper bound (or is NaN)
+  kSolved,            ///< KKT conditions met to the tolerance
+  kIterationLimit,    ///< the interior point ran out of iterations
+  kInfeasible,        ///< a lower bound exceeds its upper bound (or is NaN)
   kNumericalFailure,  ///< a factorisation failed or a value is not finite
 };
 std::string QpStatusName(QpStatus status);
@@ -104,8 +104,12 @@ class StructuredQpSolver {
   const InputVector& upper_multiplier(int k) const { return input_barriers_[k].multiplier(1); }
   /// Multipliers of the lower and upper bounds of x_k (k = 1..N), and the
   /// violations of its soft bounds (zero for hard ones).
-  const StateVector& state_lower_multiplier(int k) const { return state_barriers_[k].multiplier(0); }
-  const StateVector& state_upper_multiplier(int k) const { return state_barriers_[k].multiplier(1); }
+  const StateVector& state_lower_multiplier(int k) const {
+    return state_barriers_[k].multiplier(0);
+  }
+  const StateVector& state_upper_multiplier(int k) const {
+    return state_barriers_[k].multiplier(1);
+  }
   const StateVector& state_lower_violation(int k) const { return state_barriers_[k].violation(0); }
   const StateVector& state_upper_violation(int k) const { return state_barriers_[k].violation(1); }
   /// Feedback gain K_k and feed-forward k_k of the last Riccati recursion
@@ -121,13 +125,11 @@ class StructuredQpSolver {
   bool Factorize(bool with_barrier);
   // Solves the LQ problem with linear terms (lin_x, lin_u), dynamics offsets
   // and initial state on the current factorisation.
-  void RiccatiSolve(const std::vector<StateVector>& lin_x,
-                    const std::vector<InputVector>& lin_u,
+  void RiccatiSolve(const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
                     const std::vector<StateVector>& offset, const StateVector& x_init,
                     std::vector<StateVector>* xs, std::vector<InputVector>* us,
                     std::vector<StateVector>* costates);
-  void BackwardPass(const std::vector<StateVector>& lin_x,
-                    const std::vector<InputVector>& lin_u,
+  void BackwardPass(const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
                     const std::vector<StateVector>& offset);
   void ForwardSweep(const std::vector<StateVector>& offset, const StateVector& x_init,
                     std::vector<StateVector>* xs, std::vector<InputVector>* us,

@@ -35,9 +35,7 @@ class FlightLog {
   /// A metadata value parsed as a number; nullopt if absent, throws
   /// std::invalid_argument if present but not a finite number.
   std::optional<double> MetadataNumber(const std::string& key) const;
-  const std::vector<std::pair<std::string, std::string>>& metadata() const {
-    return metadata_;
-  }
+  const std::vector<std::pair<std::string, std::string>>& metadata() const { return metadata_; }
 
  private:
   std::vector<std::string> names_;

@@ -71,7 +71,7 @@ struct ULogProblem {
 /// A parsed ULog file (PX4's format specification, versions 0 and 1).
 struct ULogFile {
   int version = 0;
-  std::uint64_t start_timestamp = 0;  ///< [us]
+  std::uint64_t start_timestamp = 0;                       ///< [us]
   std::vector<std::uint8_t> compat_flags, incompat_flags;  ///< 8 each, or empty
   std::vector<std::uint64_t> appended_offsets;
   std::map<std::string, ULogValue> info;
@@ -99,8 +99,7 @@ struct ULogFile {
   const ULogTopic* FindTopic(const std::string& name, int multi_id = 0) const;
   /// A parameter's value during the flight at `timestamp` (initial value
   /// plus the changes up to then); nullopt if never set.
-  std::optional<double> Parameter(const std::string& name,
-                                  std::uint64_t timestamp = 0) const;
+  std::optional<double> Parameter(const std::string& name, std::uint64_t timestamp = 0) const;
   std::uint64_t last_timestamp = 0;  ///< of all data [us]
   /// From the header's start to the last data timestamp, as pyulog [s].
   double Duration() const;

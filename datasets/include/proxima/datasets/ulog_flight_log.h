@@ -36,14 +36,14 @@ namespace proxima {
 /// vehicle applied them). A row is dropped when the attitude or throttle
 /// would be held longer than max_hold, or its time does not increase.
 struct ULogConversionOptions {
-  double max_hold = 0.5;  ///< [s]
+  double max_hold = 0.5;      ///< [s]
   bool accelerometer = true;  ///< rows at the accelerometer's samples
 };
 
 /// What the conversion used and dropped.
 struct ULogConversionSummary {
-  std::string thrust_source;   ///< e.g. "vehicle_thrust_setpoint (-xyz[2])"
-  std::string battery_source;  ///< empty without battery data
+  std::string thrust_source;         ///< e.g. "vehicle_thrust_setpoint (-xyz[2])"
+  std::string battery_source;        ///< empty without battery data
   std::string accelerometer_source;  ///< empty without an accelerometer topic
   std::size_t rows = 0;
   std::size_t position_rows = 0;       ///< rows with position and velocity
@@ -74,8 +74,7 @@ FlightLog ULogToFlightLog(const ULogFile& ulog, const std::string& source_name,
                           ULogConversionSummary* summary = nullptr);
 
 /// Reads a .ulg file and converts it (decoding only the topics needed).
-FlightLog ReadULogFlightLog(const std::string& path,
-                            const ULogConversionOptions& options = {},
+FlightLog ReadULogFlightLog(const std::string& path, const ULogConversionOptions& options = {},
                             ULogConversionSummary* summary = nullptr);
 
 /// Metadata key of the hover throttle the log implies (PX4's hover-thrust

@@ -5,8 +5,8 @@
 
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/estimator_summary.h"
-#include "proxima/models/integrators.h"
 #include "proxima/models/accelerometer_model.h"
+#include "proxima/models/integrators.h"
 #include "proxima/models/model_outputs.h"
 #include "proxima/models/translational_model.h"
 

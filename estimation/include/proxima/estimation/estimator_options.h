@@ -76,8 +76,8 @@ struct EstimatorOptions {
   /// walk force plus an accelerometer bias); see WithAccelerometer.
   bool accelerometer = false;
   double force_time_constant = 1.0;  ///< tau of kGaussMarkov [s]
-  int window = 40;    ///< MHE nodes N [-]
-  double dt = 0.01;   ///< nominal interval, for which process_weight is given [s]
+  int window = 40;                   ///< MHE nodes N [-]
+  double dt = 0.01;                  ///< nominal interval, for which process_weight is given [s]
   IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
   int integrator_steps = 2;  ///< steps per interval [-]
 
@@ -156,8 +156,8 @@ IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options);
 
 /// Throws std::invalid_argument unless the options fit a model with nx
 /// states and ny measurements and `parameters` holds np finite values.
-void CheckEstimatorSetup(const EstimatorOptions& options,
-                         const Eigen::VectorXd& parameters, int nx, int ny, int np);
+void CheckEstimatorSetup(const EstimatorOptions& options, const Eigen::VectorXd& parameters, int nx,
+                         int ny, int np);
 
 /// Table I of the paper for the translational model, read literally: V, W
 /// and P_L are the cost weights; -6 <= Fz <= 2 N.

@@ -42,10 +42,8 @@ unsigned MaskNonFiniteEntries(const Vector& sqrt_weight, const Vector& y, Mask* 
 /// model's 12 states): a summary holds its vectors in place.
 inline constexpr int kMaxEstimatorStates = 12;
 inline constexpr int kMaxEstimatorInputs = 4;
-using EstimatorStateVector =
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEstimatorStates, 1>;
-using EstimatorInputVector =
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEstimatorInputs, 1>;
+using EstimatorStateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEstimatorStates, 1>;
+using EstimatorInputVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEstimatorInputs, 1>;
 using EstimatorCovariance = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
                                           kMaxEstimatorStates, kMaxEstimatorStates>;
 using EstimatorBoundFlags = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxEstimatorStates, 1>;
@@ -56,7 +54,7 @@ class SummaryText {
  public:
   static constexpr std::size_t kCapacity = 160;
   SummaryText() = default;
-  SummaryText(const char* text) { Assign(text, std::strlen(text)); }  // NOLINT: implicit
+  SummaryText(const char* text) { Assign(text, std::strlen(text)); }          // NOLINT: implicit
   SummaryText(const std::string& text) { Assign(text.data(), text.size()); }  // NOLINT
   const char* c_str() const { return text_; }
   std::string str() const { return text_; }
@@ -78,8 +76,8 @@ inline std::ostream& operator<<(std::ostream& out, const SummaryText& text) {
 /// vectors and text are held in place: an update allocates nothing for it.
 struct EstimatorSummary {
   EstimatorStatus status = EstimatorStatus::kReset;
-  SummaryText message;  ///< solver report or the reason for a reset/failure
-  double time = 0.0;    ///< time of the newest sample [s]
+  SummaryText message;         ///< solver report or the reason for a reset/failure
+  double time = 0.0;           ///< time of the newest sample [s]
   EstimatorStateVector state;  ///< newest state estimate (nx)
   EstimatorInputVector input;  ///< newest input estimate (nu; the EKF's is the measured one)
   /// Covariance of the newest state (nx x nx), empty unless requested. For

@@ -46,7 +46,7 @@ struct FlightSample {
 /// estimator type (BasicMovingHorizonEstimator or BasicEkfObserver of a model).
 template <class Estimator>
 void ToEstimatorMeasurement(const FlightSample& sample, typename Estimator::Measurement* y,
-                   typename Estimator::MeasurementMask* mask) {
+                            typename Estimator::MeasurementMask* mask) {
   constexpr int no = Estimator::kNo;
   y->setZero();
   mask->setConstant(true);
@@ -85,8 +85,8 @@ class ForceEstimator {
 /// `mass` [kg] and `linear_drag` [N s/m]. Throws std::invalid_argument for
 /// options that do not fit that model.
 std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
-                                                   const EstimatorOptions& options,
-                                                   double mass, double linear_drag = 0.0);
+                                                   const EstimatorOptions& options, double mass,
+                                                   double linear_drag = 0.0);
 
 /// Calls visit(model) with the model functor of the options' force model
 /// (TranslationalModel, ForceRateModel, GaussMarkovForceModel, or

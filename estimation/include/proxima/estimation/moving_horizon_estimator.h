@@ -71,8 +71,7 @@ class BasicMovingHorizonEstimator {
 
   /// Throws std::invalid_argument if the options do not fit the model or the
   /// parameters (np values, e.g. [mass, drag]) are not finite.
-  BasicMovingHorizonEstimator(const EstimatorOptions& options,
-                              const Eigen::VectorXd& parameters,
+  BasicMovingHorizonEstimator(const EstimatorOptions& options, const Eigen::VectorXd& parameters,
                               Model model = Model());
   ~BasicMovingHorizonEstimator();
   BasicMovingHorizonEstimator(BasicMovingHorizonEstimator&&) noexcept;
@@ -80,8 +79,8 @@ class BasicMovingHorizonEstimator {
 
   /// Adds the sample y (at `time` [s]) and re-estimates the window. An
   /// absent input is held from the previous node, with a million times its
-  /// variance (kAbsentInputSqrtWeight): left to the model; the first sample after a (re)start should have p and v.
-  /// Present entries that are not finite once weighted are left out and
+  /// variance (kAbsentInputSqrtWeight): left to the model; the first sample after a (re)start
+  /// should have p and v. Present entries that are not finite once weighted are left out and
   /// reported (EstimatorSummary::skipped_entries); a non-finite time throws
   /// std::invalid_argument.
   EstimatorSummary Update(double time, const Measurement& y,

@@ -15,17 +15,17 @@ namespace proxima {
 /// length h the variance is scaled by h / dt).
 struct NoiseLevels {
   enum Level {
-    kPositionXy,         ///< position measurement, x and y [m]
-    kPositionZ,          ///< position measurement, z [m]
-    kVelocityXy,         ///< velocity measurement, x and y [m/s]
-    kVelocityZ,          ///< velocity measurement, z [m/s]
-    kThrust,             ///< thrust measurement [N]
-    kAttitude,           ///< roll, pitch and yaw measurement [rad]
-    kPositionProcess,    ///< position process noise, every axis [m]
-    kVelocityProcessXy,  ///< velocity process noise, x and y [m/s]
-    kVelocityProcessZ,   ///< velocity process noise, z [m/s]
-    kForceProcessXy,     ///< force random walk, x and y [N]
-    kForceProcessZ,      ///< force random walk, z [N]
+    kPositionXy,          ///< position measurement, x and y [m]
+    kPositionZ,           ///< position measurement, z [m]
+    kVelocityXy,          ///< velocity measurement, x and y [m/s]
+    kVelocityZ,           ///< velocity measurement, z [m/s]
+    kThrust,              ///< thrust measurement [N]
+    kAttitude,            ///< roll, pitch and yaw measurement [rad]
+    kPositionProcess,     ///< position process noise, every axis [m]
+    kVelocityProcessXy,   ///< velocity process noise, x and y [m/s]
+    kVelocityProcessZ,    ///< velocity process noise, z [m/s]
+    kForceProcessXy,      ///< force random walk, x and y [N]
+    kForceProcessZ,       ///< force random walk, z [N]
     kForceRateProcessXy,  ///< force-rate random walk (ForceRateModel), x and y [N/s]
     kForceRateProcessZ,   ///< force-rate random walk, z [N/s]
     kCount,
@@ -49,8 +49,7 @@ NoiseLevels NoiseLevelsOf(const EstimatorOptions& options);
 /// The options with their measurement and process weights set from the
 /// levels (weight = 1 / sigma^2; the force-rate levels where the force
 /// model has a force rate); everything else is kept.
-EstimatorOptions WithNoiseLevels(const EstimatorOptions& options,
-                                 const NoiseLevels& levels);
+EstimatorOptions WithNoiseLevels(const EstimatorOptions& options, const NoiseLevels& levels);
 
 }  // namespace proxima
 

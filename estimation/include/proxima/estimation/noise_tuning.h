@@ -66,10 +66,10 @@ NoiseTuningBounds DefaultNoiseTuningBounds(double mass);
 
 /// Outcome of a tuning.
 enum class NoiseTuningStatus {
-  kOk,                 ///< every level identified, innovations consistent
-  kPoorlyIdentified,   ///< some level uncertain or on its floor / ceiling (message)
-  kInconsistent,       ///< the innovations do not fit the model (message)
-  kFailed,             ///< no fit (too few samples, optimiser failure): levels not usable
+  kOk,                ///< every level identified, innovations consistent
+  kPoorlyIdentified,  ///< some level uncertain or on its floor / ceiling (message)
+  kInconsistent,      ///< the innovations do not fit the model (message)
+  kFailed,            ///< no fit (too few samples, optimiser failure): levels not usable
 };
 
 /// "ok", "poorly_identified", "inconsistent" or "failed".
@@ -88,9 +88,9 @@ struct InnovationCheck {
 /// One force model's maximum of the likelihood.
 struct ForceModelFit {
   ForceModel model = ForceModel::kRandomWalk;
-  bool fitted = false;         ///< false if its optimisation failed
+  bool fitted = false;  ///< false if its optimisation failed
   double log_likelihood = 0.0;
-  int parameters = 0;          ///< levels (and tau) fitted
+  int parameters = 0;  ///< levels (and tau) fitted
   /// Bayesian information criterion -2 ln L + k ln(samples used): lower is better.
   double bic = 0.0;
 };
@@ -120,10 +120,10 @@ struct NoiseTuningResult {
   Eigen::MatrixXd correlation;
   double log_likelihood = 0.0;          ///< at the levels, of the counted samples
   double initial_log_likelihood = 0.0;  ///< at the starting levels
-  int samples = 0;         ///< samples given
-  int samples_used = 0;    ///< innovations counted in the likelihood
-  int segments = 0;        ///< gap-free segments of the log
-  int evaluations = 0;     ///< likelihood evaluations, every model
+  int samples = 0;                      ///< samples given
+  int samples_used = 0;                 ///< innovations counted in the likelihood
+  int segments = 0;                     ///< gap-free segments of the log
+  int evaluations = 0;                  ///< likelihood evaluations, every model
   /// Innovation check over every sample (position x, y, z, velocity x, y, z).
   std::array<InnovationCheck, 6> innovations{};
   /// Share of samples whose normalised innovation squared (6 channels) is
@@ -145,8 +145,7 @@ struct NoiseTuningResult {
 /// increase; the caller picks the samples (the estimator's rate).
 NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
                                   const std::vector<TuningMeasurement>& measurements,
-                                  const NoiseLevels& start,
-                                  const NoiseTuningOptions& options);
+                                  const NoiseLevels& start, const NoiseTuningOptions& options);
 
 /// The tuned estimator options: `base` (window, bounds, solver...) with
 /// the result's force model and levels, and the robust loss (Huber) at the

@@ -26,8 +26,8 @@ struct AccelerometerModel {
   static constexpr int kNumMeasuredStates = 6;
   static constexpr int kNumOutputs = 9;
   static constexpr bool kLinearInState = true;
-  static constexpr int kBias = state::kSize;   ///< first index of b [m/s^2]
-  static constexpr int kSpecificForce = 6;     ///< first output of a [m/s^2]
+  static constexpr int kBias = state::kSize;  ///< first index of b [m/s^2]
+  static constexpr int kSpecificForce = 6;    ///< first output of a [m/s^2]
 
   template <typename T>
   bool operator()(const T* x, const T* u, const T* p, T* xdot) const {

@@ -19,11 +19,10 @@ double ScalarPart(const ceres::Jet<T, N>& jet) {
 /// Evaluates xdot = f(x, u, p) and its Jacobian with respect to x
 /// (kArgument 0) or u (kArgument 1) by forward-mode automatic
 /// differentiation. Returns false if the model does.
-template <int kArgument, class Model, int kCols = kArgument == 0 ? Model::kNumStates
-                                                                 : Model::kNumInputs>
-bool EvaluateWithJacobian(const Model& model, const double* x, const double* u,
-                          const double* p, double* xdot,
-                          Eigen::Matrix<double, Model::kNumStates, kCols>* jacobian) {
+template <int kArgument, class Model,
+          int kCols = kArgument == 0 ? Model::kNumStates : Model::kNumInputs>
+bool EvaluateWithJacobian(const Model& model, const double* x, const double* u, const double* p,
+                          double* xdot, Eigen::Matrix<double, Model::kNumStates, kCols>* jacobian) {
   static_assert(kArgument == 0 || kArgument == 1, "x (0) or u (1)");
   constexpr int nx = Model::kNumStates, nu = Model::kNumInputs;
   using Jet = ceres::Jet<double, kCols>;
@@ -42,8 +41,7 @@ bool EvaluateWithJacobian(const Model& model, const double* x, const double* u,
 /// The Jacobian of f with respect to x.
 template <class Model>
 bool EvaluateWithStateJacobian(
-    const Model& model, const double* x, const double* u, const double* p,
-    double* xdot,
+    const Model& model, const double* x, const double* u, const double* p, double* xdot,
     Eigen::Matrix<double, Model::kNumStates, Model::kNumStates>* jacobian) {
   return EvaluateWithJacobian<0>(model, x, u, p, xdot, jacobian);
 }
@@ -55,8 +53,7 @@ bool LinearizeOutputs(
     const Model& model, const double* x, const double* u, const double* p, double* y,
     Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumStates>* state_jacobian,
     Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumInputs>* input_jacobian) {
-  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs,
-                ny = ModelOutputs<Model>::kSize;
+  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, ny = ModelOutputs<Model>::kSize;
   using Jet = ceres::Jet<double, nx + nu>;
   Jet xj[nx], uj[nu], pj[Model::kNumParameters], yj[ny];
   for (int i = 0; i < nx; ++i) xj[i] = Jet(x[i], i);

@@ -24,18 +24,18 @@ struct BatteryParameters {
   int cells = 4;
   std::vector<double> soc_table{0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0};
   std::vector<double> cell_ocv_table{3.5, 3.55, 3.65, 3.75, 3.9, 4.1, 4.2};  ///< [V]
-  double internal_resistance = 0.05;  ///< pack [Ohm]
-  double capacity = 5.0;              ///< [Ah]
-  double initial_soc = 1.0;           ///< [0, 1]
+  double internal_resistance = 0.05;                                         ///< pack [Ohm]
+  double capacity = 5.0;                                                     ///< [Ah]
+  double initial_soc = 1.0;                                                  ///< [0, 1]
 
   bool IsValid(std::string* error) const;
 };
 
 /// Terminal voltage and current for a power demand.
 struct BatteryReading {
-  double voltage = 0.0;  ///< terminal voltage [V]
-  double current = 0.0;  ///< [A]
-  double soc = 0.0;      ///< state of charge after the draw [0, 1]
+  double voltage = 0.0;     ///< terminal voltage [V]
+  double current = 0.0;     ///< [A]
+  double soc = 0.0;         ///< state of charge after the draw [0, 1]
   bool overloaded = false;  ///< the demand exceeded what the pack can give
 };
 

@@ -92,8 +92,7 @@ class GaussLegendre4 {
  public:
   static constexpr int kNumStates = Model::kNumStates;
 
-  explicit GaussLegendre4(Model model = Model(),
-                          IntegratorOptions options = {})
+  explicit GaussLegendre4(Model model = Model(), IntegratorOptions options = {})
       : model_(model), options_(options) {}
 
   /// x_next = F(x, u, p) over an interval of dt seconds. Returns false if a
@@ -110,8 +109,8 @@ class GaussLegendre4 {
     for (int i = 0; i < n; ++i) xs[i] = x[i];
     // For a model linear in the state, dG/dK depends on (u, p, h) only: its
     // inverse, computed once, serves every step of the interval.
-    StageLu lu;            // dG/dK of a nonlinear model at the converged stages
-    StageMatrix inverse;   // (dG/dK)^-1: linear models, or Jets of nonlinear ones
+    StageLu lu;           // dG/dK of a nonlinear model at the converged stages
+    StageMatrix inverse;  // (dG/dK)^-1: linear models, or Jets of nonlinear ones
     bool factorised = false;
     for (int s = 0; s < options_.steps_per_interval; ++s) {
       double x0[n];
@@ -148,10 +147,10 @@ class GaussLegendre4 {
   /// and dK/du = M^-1 [f_u(X_1); f_u(X_2)], M = dG/dK, and since M and J
   /// do not depend on x, one factorisation and one transition matrix serve
   /// every step of the interval. What Linearize() uses for such models.
-  bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
-                           double* x_next,
-                           Eigen::Matrix<double, kNumStates, kNumStates>* state_jacobian,
-                           Eigen::Matrix<double, kNumStates, Model::kNumInputs>* input_jacobian) const {
+  bool LinearizeStateInput(
+      const double* x, const double* u, const double* p, double dt, double* x_next,
+      Eigen::Matrix<double, kNumStates, kNumStates>* state_jacobian,
+      Eigen::Matrix<double, kNumStates, Model::kNumInputs>* input_jacobian) const {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
     constexpr int n = kNumStates, nu = Model::kNumInputs;
     using StateMatrix = Eigen::Matrix<double, n, n>;
@@ -222,8 +221,8 @@ class GaussLegendre4 {
   // Newton on G(K) = K - f(x + h A K) = 0 (models not linear in the state).
   // On success *lu factorises dG/dK at the converged stages (needed for the
   // sensitivities).
-  bool SolveStages(const double* x, const double* u, const double* p,
-                   double h, StageVector* k, StageLu* lu) const {
+  bool SolveStages(const double* x, const double* u, const double* p, double h, StageVector* k,
+                   StageLu* lu) const {
     double f0[n_];
     if (!model_(x, u, p, f0)) return false;
     for (int r = 0; r < n_; ++r) (*k)[r] = (*k)[n_ + r] = f0[r];
@@ -252,8 +251,8 @@ class GaussLegendre4 {
   // D = I - h tr(A) J + h^2 det(A) J^2: one n x n inverse instead of a
   // 2n x 2n factorisation (D is invertible exactly when M is).
   bool InvertLinearStages(const double* x, const double* u, const double* p, double h,
-                             StageVector* k, StageMatrix* inverse,
-                             Eigen::Matrix<double, n_, n_>* jac) const {
+                          StageVector* k, StageMatrix* inverse,
+                          Eigen::Matrix<double, n_, n_>* jac) const {
     using Block = Eigen::Matrix<double, n_, n_>;
     double f0[n_];
     if (!EvaluateWithStateJacobian(model_, x, u, p, f0, jac)) return false;
@@ -274,8 +273,8 @@ class GaussLegendre4 {
   // The exact stages of a model linear in the state, from the inverse of
   // dG/dK: with f(X) = f(x) + J (X - x), G(K) = M K - [f(x); f(x)], so
   // K = M^-1 [f(x); f(x)] from one model evaluation.
-  bool LinearStages(const double* x, const double* u, const double* p,
-                    const StageMatrix& inverse, StageVector* k) const {
+  bool LinearStages(const double* x, const double* u, const double* p, const StageMatrix& inverse,
+                    StageVector* k) const {
     double f0[n_];
     if (!model_(x, u, p, f0)) return false;
     return LinearStagesFromDerivative(f0, inverse, k);
@@ -288,8 +287,8 @@ class GaussLegendre4 {
   }
 
   // G(K) and dG/dK = I - h (A kron J(X_i)) row block by row block.
-  bool StageResidual(const double* x, const double* u, const double* p,
-                     double h, const StageVector& k, StageVector* residual,
+  bool StageResidual(const double* x, const double* u, const double* p, double h,
+                     const StageVector& k, StageVector* residual,
                      StageMatrix* newton_matrix) const {
     Eigen::Matrix<double, n_, n_> jac;
     for (int i = 0; i < 2; ++i) {
@@ -300,8 +299,7 @@ class GaussLegendre4 {
       }
       for (int r = 0; r < n_; ++r) (*residual)[i * n_ + r] = k[i * n_ + r] - f[r];
       for (int j = 0; j < 2; ++j) {
-        newton_matrix->template block<n_, n_>(i * n_, j * n_) =
-            -h * A(i, j) * jac;
+        newton_matrix->template block<n_, n_>(i * n_, j * n_) = -h * A(i, j) * jac;
       }
     }
     newton_matrix->diagonal().array() += 1.0;
@@ -310,8 +308,8 @@ class GaussLegendre4 {
 
   // K_T = K* - (dG/dK)^-1 G(K*, x_T, u_T, p_T): exact first derivatives.
   template <typename T>
-  bool ImplicitFunctionStep(const T* x, const T* u, const T* p, double h,
-                            const StageVector& k, const StageMatrix& inverse, T* kt) const {
+  bool ImplicitFunctionStep(const T* x, const T* u, const T* p, double h, const StageVector& k,
+                            const StageMatrix& inverse, T* kt) const {
     constexpr int nd = decltype(ScalarDerivatives(std::declval<T>()))::RowsAtCompileTime;
     StageVector value;
     Eigen::Matrix<double, 2 * n_, nd> derivative;
@@ -353,12 +351,11 @@ struct DiscreteJacobians {
 /// controller need.
 template <bool kWithParameters = true, class Integrator,
           class Model = typename std::decay_t<decltype(std::declval<Integrator>().model())>>
-bool Linearize(const Integrator& integrator, const double* x, const double* u,
-               const double* p, double dt, double* x_next,
-               DiscreteJacobians<Model::kNumStates, Model::kNumInputs,
-                                 Model::kNumParameters>* jacobians) {
-  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs,
-                np = Model::kNumParameters;
+bool Linearize(
+    const Integrator& integrator, const double* x, const double* u, const double* p, double dt,
+    double* x_next,
+    DiscreteJacobians<Model::kNumStates, Model::kNumInputs, Model::kNumParameters>* jacobians) {
+  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, np = Model::kNumParameters;
   if constexpr (!kWithParameters && IsLinearInState<Model>::value &&
                 std::is_same_v<Integrator, GaussLegendre4<Model>>) {
     // No Jets over the state for GL4 on such models (several times cheaper).
@@ -389,19 +386,17 @@ bool Linearize(const Integrator& integrator, const double* x, const double* u,
 template <class Model>
 class DiscreteDynamics {
  public:
-  using Jacobians = DiscreteJacobians<Model::kNumStates, Model::kNumInputs,
-                                      Model::kNumParameters>;
+  using Jacobians = DiscreteJacobians<Model::kNumStates, Model::kNumInputs, Model::kNumParameters>;
 
   explicit DiscreteDynamics(IntegratorKind kind = IntegratorKind::kGaussLegendre4,
                             IntegratorOptions options = {}, Model model = Model())
       : kind_(kind), rk4_(model, options), gl4_(model, options) {}
 
-  bool Step(const double* x, const double* u, const double* p, double dt,
-            double* x_next) const;
+  bool Step(const double* x, const double* u, const double* p, double dt, double* x_next) const;
 
   /// x_next and its Jacobians with respect to x, u and p.
-  bool Linearize(const double* x, const double* u, const double* p, double dt,
-                 double* x_next, Jacobians* jacobians) const;
+  bool Linearize(const double* x, const double* u, const double* p, double dt, double* x_next,
+                 Jacobians* jacobians) const;
 
   /// x_next and its Jacobians with respect to x and u only (cheaper).
   bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
@@ -419,24 +414,23 @@ class DiscreteDynamics {
 // Defined out of the class, so that the declarations below keep every unit
 // that names the library's models from compiling their Jets again.
 template <class Model>
-bool DiscreteDynamics<Model>::Step(const double* x, const double* u, const double* p,
-                                   double dt, double* x_next) const {
+bool DiscreteDynamics<Model>::Step(const double* x, const double* u, const double* p, double dt,
+                                   double* x_next) const {
   return kind_ == IntegratorKind::kRk4 ? rk4_.Step(x, u, p, dt, x_next)
                                        : gl4_.Step(x, u, p, dt, x_next);
 }
 
 template <class Model>
 bool DiscreteDynamics<Model>::Linearize(const double* x, const double* u, const double* p,
-                                        double dt, double* x_next,
-                                        Jacobians* jacobians) const {
+                                        double dt, double* x_next, Jacobians* jacobians) const {
   return kind_ == IntegratorKind::kRk4
              ? proxima::Linearize<true>(rk4_, x, u, p, dt, x_next, jacobians)
              : proxima::Linearize<true>(gl4_, x, u, p, dt, x_next, jacobians);
 }
 
 template <class Model>
-bool DiscreteDynamics<Model>::LinearizeStateInput(const double* x, const double* u,
-                                                  const double* p, double dt, double* x_next,
+bool DiscreteDynamics<Model>::LinearizeStateInput(const double* x, const double* u, const double* p,
+                                                  double dt, double* x_next,
                                                   Jacobians* jacobians) const {
   return kind_ == IntegratorKind::kRk4
              ? proxima::Linearize<false>(rk4_, x, u, p, dt, x_next, jacobians)
@@ -447,11 +441,11 @@ bool DiscreteDynamics<Model>::LinearizeStateInput(const double* x, const double*
 // members that the estimators and the controller use: Step and
 // LinearizeStateInput. Linearize, with dF/dp, which no library unit needs,
 // is compiled where it is called.
-#define PROXIMA_DISCRETE_DYNAMICS_INSTANCE(kind, Model)                                      \
-  kind template bool DiscreteDynamics<Model>::Step(const double*, const double*,             \
-                                                   const double*, double, double*) const;    \
-  kind template bool DiscreteDynamics<Model>::LinearizeStateInput(                           \
-      const double*, const double*, const double*, double, double*,                          \
+#define PROXIMA_DISCRETE_DYNAMICS_INSTANCE(kind, Model)                                         \
+  kind template bool DiscreteDynamics<Model>::Step(const double*, const double*, const double*, \
+                                                   double, double*) const;                      \
+  kind template bool DiscreteDynamics<Model>::LinearizeStateInput(                              \
+      const double*, const double*, const double*, double, double*,                             \
       DiscreteDynamics<Model>::Jacobians*) const
 
 // The library's models are discretised once, in models/src (one unit each).

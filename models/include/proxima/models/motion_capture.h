@@ -15,13 +15,13 @@ namespace proxima {
 
 /// A motion-capture system (defaults: OptiTrack-like, docs/design.md).
 struct MotionCaptureOptions {
-  double rate = 240.0;              ///< frames per second [Hz]
-  double position_noise = 0.0002;   ///< white noise std per axis [m]
-  double attitude_noise = 0.0012;   ///< white noise std per angle [rad] (~0.07 deg)
+  double rate = 240.0;             ///< frames per second [Hz]
+  double position_noise = 0.0002;  ///< white noise std per axis [m]
+  double attitude_noise = 0.0012;  ///< white noise std per angle [rad] (~0.07 deg)
   /// White noise std of the velocity the system's own filter reports [m/s].
   double velocity_noise = 0.005;
-  double latency = 0.007;           ///< capture to delivery [s]
-  double drop_probability = 0.01;   ///< chance a frame is lost [0, 1)
+  double latency = 0.007;          ///< capture to delivery [s]
+  double drop_probability = 0.01;  ///< chance a frame is lost [0, 1)
   /// Chance that a frame is a glitch: its position jumps by outlier_size in
   /// a random direction (a marker swap or reflection) [0, 1).
   double outlier_probability = 0.0;
@@ -33,10 +33,10 @@ struct MotionCaptureOptions {
 
 /// One delivered frame.
 struct MotionCaptureSample {
-  double capture_time = 0.0;  ///< when the frame was taken [s]
+  double capture_time = 0.0;                           ///< when the frame was taken [s]
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world [m]
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< world [m/s]
-  Eigen::Vector3d euler = Eigen::Vector3d::Zero();  ///< roll, pitch, yaw [rad]
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();     ///< roll, pitch, yaw [rad]
 };
 
 /// Samples a plant state at a fixed frame rate, adds noise, drops frames and

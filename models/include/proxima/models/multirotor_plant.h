@@ -15,11 +15,11 @@ namespace proxima {
 /// Rigid-body state of the simulated vehicle. The position is that of the
 /// centre of mass, which is taken to lie in the rotor plane.
 struct PlantState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world, z up [m]
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< world [m/s]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< world, z up [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();            ///< world [m/s]
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  ///< body to world
-  Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();   ///< body FLU [rad/s]
-  Eigen::Vector4d rotor_speeds = Eigen::Vector4d::Zero();  ///< [rad/s]
+  Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();          ///< body FLU [rad/s]
+  Eigen::Vector4d rotor_speeds = Eigen::Vector4d::Zero();        ///< [rad/s]
 };
 
 /// Everything the plant is made of (docs/design.md, "Physics of the simulator").
@@ -74,15 +74,14 @@ class MultirotorPlant {
 
   /// A state hovering at `position` with level attitude and every rotor at
   /// the free-air hover speed.
-  static PlantState HoverState(const VehicleParameters& vehicle,
-                               const Eigen::Vector3d& position);
+  static PlantState HoverState(const VehicleParameters& vehicle, const Eigen::Vector3d& position);
 
  private:
   using Vector17 = Eigen::Matrix<double, 17, 1>;
   Vector17 Pack(const PlantState& s) const;
   PlantState Unpack(const Vector17& v) const;
-  Vector17 Derivative(const Vector17& v, const Eigen::Vector4d& commands,
-                      double t, PlantOutputs* outputs) const;
+  Vector17 Derivative(const Vector17& v, const Eigen::Vector4d& commands, double t,
+                      PlantOutputs* outputs) const;
   void ResolveContacts();
 
   PlantOptions options_;

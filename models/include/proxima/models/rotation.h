@@ -10,8 +10,7 @@ namespace proxima {
 Eigen::Vector3d EulerZyxFromQuaternion(const Eigen::Quaterniond& q);
 
 /// The body-to-world rotation of the ZYX Euler angles [roll, pitch, yaw].
-Eigen::Quaterniond QuaternionFromEulerZyx(double roll, double pitch,
-                                          double yaw);
+Eigen::Quaterniond QuaternionFromEulerZyx(double roll, double pitch, double yaw);
 
 /// Wraps an angle to (-pi, pi].
 double WrapAngle(double angle);

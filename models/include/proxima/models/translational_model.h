@@ -28,8 +28,7 @@ bool TranslationalDerivative(const T* x, const T* u, const T* p, T* xdot) {
   for (int i = 0; i < 3; ++i) {
     xdot[state::kPosition + i] = x[state::kVelocity + i];
     xdot[state::kVelocity + i] =
-        (u[input::kThrust] * body_z[i] + x[state::kForce + i] -
-         drag * x[state::kVelocity + i]) /
+        (u[input::kThrust] * body_z[i] + x[state::kForce + i] - drag * x[state::kVelocity + i]) /
         mass;
   }
   xdot[state::kVz] -= T(kGravity);
@@ -101,8 +100,8 @@ struct GaussMarkovForceModel {
 };
 
 /// Model parameters p for a vehicle of the given mass and drag.
-inline std::array<double, parameter::kSize> MakeModelParameters(
-    double mass, double linear_drag = 0.0) {
+inline std::array<double, parameter::kSize> MakeModelParameters(double mass,
+                                                                double linear_drag = 0.0) {
   std::array<double, parameter::kSize> p{};
   p[parameter::kMass] = mass;
   p[parameter::kLinearDrag] = linear_drag;

@@ -13,16 +13,16 @@ namespace proxima {
 /// Physical description of an X-layout quadrotor (defaults: DJI F450 class,
 /// docs/design.md). Body frame forward-left-up.
 struct VehicleParameters {
-  double mass = 1.4;                 ///< [kg]
-  double arm_length = 0.225;         ///< centre to rotor axis [m]
-  double rotor_radius = 0.12;        ///< [m]
+  double mass = 1.4;                             ///< [kg]
+  double arm_length = 0.225;                     ///< centre to rotor axis [m]
+  double rotor_radius = 0.12;                    ///< [m]
   Eigen::Vector3d inertia{0.014, 0.014, 0.026};  ///< diagonal of J [kg m^2]
-  double thrust_coefficient = 1.12e-5;  ///< k_f: T = k_f w^2 [N/(rad/s)^2]
-  double torque_to_thrust = 0.0152;     ///< k_m / k_f: drag torque per thrust [m]
-  double max_rotor_thrust = 10.0;       ///< free-air thrust at full speed [N]
-  double motor_time_constant = 0.02;    ///< first-order motor lag [s]
-  double top_offset = 0.06;    ///< vehicle top above the rotor plane [m]
-  double linear_drag = 0.0;    ///< body drag force per speed [N s/m]
+  double thrust_coefficient = 1.12e-5;           ///< k_f: T = k_f w^2 [N/(rad/s)^2]
+  double torque_to_thrust = 0.0152;              ///< k_m / k_f: drag torque per thrust [m]
+  double max_rotor_thrust = 10.0;                ///< free-air thrust at full speed [N]
+  double motor_time_constant = 0.02;             ///< first-order motor lag [s]
+  double top_offset = 0.06;                      ///< vehicle top above the rotor plane [m]
+  double linear_drag = 0.0;                      ///< body drag force per speed [N s/m]
   /// Throttle-to-thrust map, for logs that have throttle but no thrust
   /// (unset until calibrated).
   ThrustModel thrust_model;

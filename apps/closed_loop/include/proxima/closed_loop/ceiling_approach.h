@@ -24,8 +24,7 @@ struct CeilingApproach {
   double HoldStart() const { return hover_time + climb_time + settle_time; }
   /// Reference of the centre of mass at time t for a ceiling at world height
   /// `ceiling_height` and a vehicle top `top_offset` above the centre [m].
-  PositionReference ReferenceAt(double t, double ceiling_height,
-                                double top_offset) const;
+  PositionReference ReferenceAt(double t, double ceiling_height, double top_offset) const;
 };
 
 }  // namespace proxima

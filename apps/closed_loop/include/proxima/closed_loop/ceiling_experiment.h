@@ -29,8 +29,8 @@ ExperimentVariant BaselineVariant();
 /// (the other NMPC input-cost centre), or "all". Relative to `base`, so
 /// r-order and nominal-input give the reading base does not use. Throws
 /// std::invalid_argument naming an unknown study.
-std::vector<ExperimentVariant> SensitivityVariants(
-    const std::vector<std::string>& studies, const SimulationOptions& base);
+std::vector<ExperimentVariant> SensitivityVariants(const std::vector<std::string>& studies,
+                                                   const SimulationOptions& base);
 
 /// The paper's Section VI sweep (docs/design.md, "The experiment"):
 /// every variant x distance x controller x seed is one flight of
@@ -42,9 +42,9 @@ struct CeilingExperimentOptions {
   SimulationOptions base;  ///< controller, distance and seed are overridden
   /// Vehicle top to ceiling [m]; the paper's d/R = 1.83, 1.42, 1.00, 0.58.
   std::vector<double> distances = {0.16, 0.11, 0.06, 0.01};
-  std::vector<ControllerKind> controllers = {
-      ControllerKind::kPid, ControllerKind::kNmpc, ControllerKind::kForceNmpc};
-  int seeds = 5;       ///< runs per setting, seeds first_seed, first_seed+1, ...
+  std::vector<ControllerKind> controllers = {ControllerKind::kPid, ControllerKind::kNmpc,
+                                             ControllerKind::kForceNmpc};
+  int seeds = 5;  ///< runs per setting, seeds first_seed, first_seed+1, ...
   int first_seed = 1;
   std::vector<ExperimentVariant> variants = {BaselineVariant()};
   int threads = 0;  ///< worker threads; 0 = one per hardware thread
@@ -84,43 +84,39 @@ struct ExperimentAggregate {
   /// deviation; runs have equal hold windows) [m].
   double mean_position_error = 0.0, std_position_error = 0.0;
   double mean_distance_error = 0.0, std_distance_error = 0.0;
-  double mean_contact_time = 0.0;  ///< [s]
-  int stuck_runs = 0;              ///< runs that ended stuck to the ceiling
-  int lost_control_runs = 0;       ///< runs that tipped over (SimulationSummary)
+  double mean_contact_time = 0.0;               ///< [s]
+  int stuck_runs = 0;                           ///< runs that ended stuck to the ceiling
+  int lost_control_runs = 0;                    ///< runs that tipped over (SimulationSummary)
   double mean_power = 0.0, mean_current = 0.0;  ///< while holding [W, A]
-  double mean_power_change = 0.0;    ///< against the references [-]
-  double mean_current_change = 0.0;  ///< [-]
+  double mean_power_change = 0.0;               ///< against the references [-]
+  double mean_current_change = 0.0;             ///< [-]
   /// Solve times: median of the runs' medians, largest p99 and max [s].
   Percentiles nmpc_time, mhe_time;
   int controller_fallbacks = 0;
 };
 
 struct CeilingExperimentResult {
-  std::vector<ExperimentRun> runs;  ///< in sweep order, references last
+  std::vector<ExperimentRun> runs;              ///< in sweep order, references last
   std::vector<ExperimentAggregate> aggregates;  ///< references excluded
 };
 
 /// Called after each flight, from one thread at a time (the runner holds a
 /// lock): the run, its full result (log included), and progress.
 using ExperimentRunCallback = std::function<void(
-    const ExperimentRun& run, const SimulationResult& result, int done,
-    int total)>;
+    const ExperimentRun& run, const SimulationResult& result, int done, int total)>;
 
 /// The flights the options ask for, in sweep order (references last).
-std::vector<ExperimentRunKey> PlanCeilingExperiment(
-    const CeilingExperimentOptions& options);
+std::vector<ExperimentRunKey> PlanCeilingExperiment(const CeilingExperimentOptions& options);
 
 /// Flies the sweep on options.threads workers. Throws std::invalid_argument
 /// for invalid options; an exception in a flight stops the sweep and is
 /// rethrown, naming the run.
-CeilingExperimentResult RunCeilingExperiment(
-    const CeilingExperimentOptions& options,
-    const ExperimentRunCallback& on_run = {});
+CeilingExperimentResult RunCeilingExperiment(const CeilingExperimentOptions& options,
+                                             const ExperimentRunCallback& on_run = {});
 
 /// The statistics per (variant, controller, distance) of runs whose
 /// power_change is already set; references are skipped.
-std::vector<ExperimentAggregate> AggregateExperimentRuns(
-    const std::vector<ExperimentRun>& runs);
+std::vector<ExperimentAggregate> AggregateExperimentRuns(const std::vector<ExperimentRun>& runs);
 
 }  // namespace proxima
 

@@ -12,14 +12,14 @@ namespace proxima {
 
 /// The factors a Monte Carlo flight draws, each uniform over its range.
 enum MonteCarloFactor {
-  kMassError,         ///< the controller's and estimator's mass / the true one - 1 [-]
-  kThrustScaleError,  ///< delivered / commanded thrust - 1 [-]
-  kCeilingAlpha,      ///< the momentum model's alpha [-]
-  kMocapLatency,      ///< motion capture, capture to delivery [s]
-  kMocapDrop,         ///< chance a frame is lost [-]
-  kMocapOutliers,     ///< chance a frame is an outlier (5 cm) [-]
-  kMotorTimeConstant, ///< [s]
-  kTargetDistance,    ///< vehicle top to ceiling to hold [m]
+  kMassError,          ///< the controller's and estimator's mass / the true one - 1 [-]
+  kThrustScaleError,   ///< delivered / commanded thrust - 1 [-]
+  kCeilingAlpha,       ///< the momentum model's alpha [-]
+  kMocapLatency,       ///< motion capture, capture to delivery [s]
+  kMocapDrop,          ///< chance a frame is lost [-]
+  kMocapOutliers,      ///< chance a frame is an outlier (5 cm) [-]
+  kMotorTimeConstant,  ///< [s]
+  kTargetDistance,     ///< vehicle top to ceiling to hold [m]
   kMonteCarloFactors,
 };
 

@@ -6,16 +6,16 @@
 #include <vector>
 
 #include "proxima/closed_loop/ceiling_approach.h"
-#include "proxima/control/outer_loop.h"
 #include "proxima/control/attitude_controller.h"
 #include "proxima/control/nmpc_options.h"
+#include "proxima/control/outer_loop.h"
 #include "proxima/control/position_pid.h"
+#include "proxima/datasets/flight_log.h"
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/force_estimator.h"
-#include "proxima/models/statistics.h"
-#include "proxima/datasets/flight_log.h"
 #include "proxima/models/motion_capture.h"
 #include "proxima/models/multirotor_plant.h"
+#include "proxima/models/statistics.h"
 
 namespace proxima {
 
@@ -93,7 +93,7 @@ struct SimulationOptions {
 
 /// Outcome of a flight; errors are of the true distance while holding.
 struct SimulationSummary {
-  double hold_start = 0.0;          ///< [s]
+  double hold_start = 0.0;           ///< [s]
   double mean_distance_error = 0.0;  ///< true minus commanded distance [m]
   double std_distance_error = 0.0;   ///< [m]
   double mean_position_error = 0.0;  ///< Euclidean, as the paper's Fig. 6 [m]
@@ -102,16 +102,16 @@ struct SimulationSummary {
   /// Within stuck_distance of the ceiling during at least 90 % of the last
   /// second of the flight.
   bool ended_stuck = false;
-  double max_tilt = 0.0;     ///< over the flight [rad]
-  bool lost_control = false;  ///< max_tilt beyond lost_control_tilt
+  double max_tilt = 0.0;           ///< over the flight [rad]
+  bool lost_control = false;       ///< max_tilt beyond lost_control_tilt
   double mean_hold_power = 0.0;    ///< electrical, while holding [W]
   double mean_hold_current = 0.0;  ///< [A]
   double mean_hover_power = 0.0;   ///< during the initial hover [W]
   int mocap_frames = 0;
   int mocap_dropped = 0;
-  int saturated_steps = 0;  ///< plant steps whose allocation saturated
-  Percentiles nmpc_time;   ///< the outer loop's per tick (NMPC feedback + preparation) [s]
-  Percentiles mhe_time;    ///< the force estimator's per tick (MHE or EKF) [s]
+  int saturated_steps = 0;       ///< plant steps whose allocation saturated
+  Percentiles nmpc_time;         ///< the outer loop's per tick (NMPC feedback + preparation) [s]
+  Percentiles mhe_time;          ///< the force estimator's per tick (MHE or EKF) [s]
   int controller_fallbacks = 0;  ///< NMPC steps that applied the fallback input
   int estimator_failures = 0;    ///< estimator updates that failed (the last estimate kept)
 };

@@ -63,9 +63,9 @@ bool LogHasSpecificForce(const FlightLog& log);
 
 /// Per-run statistics.
 struct LogEstimationSummary {
-  int steps = 0;            ///< estimator samples
-  ChannelRates rates;       ///< what the estimator actually ran at
-  bool multi_rate = false;  ///< rows without position or velocity
+  int steps = 0;               ///< estimator samples
+  ChannelRates rates;          ///< what the estimator actually ran at
+  bool multi_rate = false;     ///< rows without position or velocity
   bool accelerometer = false;  ///< the accelerometer model ran
   /// Samples whose throttle was saturated (>= kSaturatedThrottle): their
   /// thrust was left to the model, not made a force.
@@ -77,7 +77,7 @@ struct LogEstimationSummary {
   int resets = 0;
   int solver_failures = 0;
   int iteration_limits = 0;
-  int on_bound = 0;         ///< samples whose newest estimate sat on a bound
+  int on_bound = 0;        ///< samples whose newest estimate sat on a bound
   Percentiles solve_time;  ///< per solve [s]
   bool has_truth = false;
   double rms_error[3] = {0.0, 0.0, 0.0};  ///< force vs f*_true, per axis [N]

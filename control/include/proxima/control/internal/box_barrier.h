@@ -153,8 +153,8 @@ class BoxBarrier {
           s.r_comp_soft[i] =
               s.s[i] * s.kappa[i] - sigma_mu + (corrector ? s.ds[i] * s.dkappa[i] : 0.0);
           const double own = ViolationCurvature(s, i);
-          s.soft_rhs[i] = -s.r_soft[i] - s.r_comp[i] / s.t[i] - d * s.r_primal[i] -
-                          s.r_comp_soft[i] / s.s[i];
+          s.soft_rhs[i] =
+              -s.r_soft[i] - s.r_comp[i] / s.t[i] - d * s.r_primal[i] - s.r_comp_soft[i] / s.s[i];
           term += d * s.soft_rhs[i] / (d + own);
         }
         (*gradient)[i] += Sign(side) * term;
@@ -236,8 +236,7 @@ class BoxBarrier {
   struct Side {
     Vector bound = Vector::Zero(), active = Vector::Zero(), soft = Vector::Zero();
     Vector l1 = Vector::Zero(), l2 = Vector::Zero();
-    Vector t = Vector::Zero(), lambda = Vector::Zero(), s = Vector::Zero(),
-           kappa = Vector::Zero();
+    Vector t = Vector::Zero(), lambda = Vector::Zero(), s = Vector::Zero(), kappa = Vector::Zero();
     Vector dt = Vector::Zero(), dlambda = Vector::Zero(), ds = Vector::Zero(),
            dkappa = Vector::Zero();
     Vector r_primal = Vector::Zero(), r_soft = Vector::Zero(), r_comp = Vector::Zero(),
@@ -246,9 +245,7 @@ class BoxBarrier {
   // lambda / t: the barrier's curvature on the constraint.
   static double SlackRatio(const Side& s, int i) { return s.lambda[i] / s.t[i]; }
   // l2 + kappa / s: a soft violation's own curvature (penalty and barrier).
-  static double ViolationCurvature(const Side& s, int i) {
-    return s.l2[i] + s.kappa[i] / s.s[i];
-  }
+  static double ViolationCurvature(const Side& s, int i) { return s.l2[i] + s.kappa[i] / s.s[i]; }
 
   Side sides_[2];
   int count_ = 0;

@@ -56,9 +56,8 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier) {
 template <int NX, int NU>
 void StructuredQpSolver<NX, NU>::RiccatiSolve(
     const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
-    const std::vector<StateVector>& offset, const StateVector& x_init,
-    std::vector<StateVector>* xs, std::vector<InputVector>* us,
-    std::vector<StateVector>* costates) {
+    const std::vector<StateVector>& offset, const StateVector& x_init, std::vector<StateVector>* xs,
+    std::vector<InputVector>* us, std::vector<StateVector>* costates) {
   BackwardPass(lin_x, lin_u, offset);
   ForwardSweep(offset, x_init, xs, us, costates);
 }
@@ -165,8 +164,8 @@ template <int NX, int NU>
 double StructuredQpSolver<NX, NU>::DualityMeasure(double alpha) const {
   double sum = 0.0;
   for (int k = 0; k < horizon_; ++k) {
-    sum += input_barriers_[k].Complementarity(alpha) +
-           state_barriers_[k + 1].Complementarity(alpha);
+    sum +=
+        input_barriers_[k].Complementarity(alpha) + state_barriers_[k + 1].Complementarity(alpha);
   }
   return sum / num_inequalities_;
 }
@@ -178,7 +177,8 @@ bool StructuredQpSolver<NX, NU>::SetupBarriers() {
     Box<NU> input_box;
     input_box.lower = stages_[k].lower;
     input_box.upper = stages_[k].upper;
-    if (!input_barriers_[k].Setup(input_box) || !state_barriers_[k + 1].Setup(state_boxes_[k + 1])) {
+    if (!input_barriers_[k].Setup(input_box) ||
+        !state_barriers_[k + 1].Setup(state_boxes_[k + 1])) {
       return false;
     }
     num_inequalities_ += input_barriers_[k].count() + state_barriers_[k + 1].count();
@@ -232,9 +232,9 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
   // The tolerance is relative to the size of the problem's linear terms.
   double scale = terminal_q_.template lpNorm<Eigen::Infinity>();
   for (const QpStage<NX, NU>& s : stages_) {
-    scale = std::max({scale, s.q.template lpNorm<Eigen::Infinity>(),
-                      s.r.template lpNorm<Eigen::Infinity>(),
-                      s.b.template lpNorm<Eigen::Infinity>()});
+    scale =
+        std::max({scale, s.q.template lpNorm<Eigen::Infinity>(),
+                  s.r.template lpNorm<Eigen::Infinity>(), s.b.template lpNorm<Eigen::Infinity>()});
   }
   const double tolerance = options_.tolerance * (1.0 + scale);
 

@@ -17,14 +17,13 @@ namespace proxima {
 template <class Model>
 bool MarginalizeFirstNode(
     const DiscreteDynamics<Model>& dynamics, const double* parameters,
-    const ArrivalCost<Model::kNumStates>& prior, const double* x0,
-    const double* u0,
+    const ArrivalCost<Model::kNumStates>& prior, const double* x0, const double* u0,
     const NodeData<kMeasurementSize<Model>>& node,
     const Eigen::Matrix<double, kMeasurementSize<Model>, 1>& measurement_sqrt_weight,
-    const Eigen::Matrix<double, Model::kNumStates, 1>& process_sqrt_weight,
-    double dt, ArrivalCost<Model::kNumStates>* next) {
-  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs,
-                m = ModelOutputs<Model>::kSize, ny = m + nu;
+    const Eigen::Matrix<double, Model::kNumStates, 1>& process_sqrt_weight, double dt,
+    ArrivalCost<Model::kNumStates>* next) {
+  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, m = ModelOutputs<Model>::kSize,
+                ny = m + nu;
   constexpr int rows = nx + ny + nx, cols = nx + nu + nx + 1;
   typename DiscreteDynamics<Model>::Jacobians d;
   double predicted[nx];
@@ -60,8 +59,7 @@ bool MarginalizeFirstNode(
   }
 
   const Eigen::HouseholderQR<Eigen::Matrix<double, rows, cols>> qr(a);
-  const Eigen::Matrix<double, rows, cols> r =
-      qr.matrixQR().template triangularView<Eigen::Upper>();
+  const Eigen::Matrix<double, rows, cols> r = qr.matrixQR().template triangularView<Eigen::Upper>();
   const Eigen::Matrix<double, nx, nx> r22 = r.template block<nx, nx>(nx + nu, nx + nu);
   const Eigen::Matrix<double, nx, 1> d2 = r.template block<nx, 1>(nx + nu, cols - 1);
   next->sqrt_information = r22;

@@ -34,14 +34,13 @@ EstimatorSummary BasicEkfObserver<Model>::Update(double time, const Measurement&
   }
   MeasurementMask mask = given_mask;
   EstimatorSummary summary;
-  summary.skipped_entries = MaskNonFiniteEntries(
-      Measurement(options_.measurement_weight.cwiseSqrt()), y, &mask);
+  summary.skipped_entries =
+      MaskNonFiniteEntries(Measurement(options_.measurement_weight.cwiseSqrt()), y, &mask);
   summary.status = EstimatorStatus::kConverged;
   const double dt = time - time_;
   if (!initialized_ || !(dt > 0.0) || dt > options_.max_gap) {
     summary.status = EstimatorStatus::kReset;
-    summary.message = !initialized_ ? "reset: first sample"
-                                    : "reset: gap or non-increasing time";
+    summary.message = !initialized_ ? "reset: first sample" : "reset: gap or non-increasing time";
     for (int i = 0; i < kNx; ++i) x_[i] = i < kNm && mask[i] ? y[i] : 0.0;
     ClipToBounds();
     covariance_ = options_.arrival_weight.cwiseInverse().asDiagonal();
@@ -75,8 +74,8 @@ template <class Model>
 bool BasicEkfObserver<Model>::Predict(double dt) {
   typename DiscreteDynamics<Model>::Jacobians d;
   Eigen::Matrix<double, kNx, 1> next;
-  if (!dynamics_.LinearizeStateInput(x_.data(), input_.data(), parameters_.data(), dt,
-                                     next.data(), &d)) {
+  if (!dynamics_.LinearizeStateInput(x_.data(), input_.data(), parameters_.data(), dt, next.data(),
+                                     &d)) {
     return false;
   }
   const Eigen::Matrix<double, kNx, 1> process_variance =
@@ -103,8 +102,8 @@ bool BasicEkfObserver<Model>::Correct(const Measurement& y, const MeasurementMas
   double h[kNo];
   Eigen::Matrix<double, kNo, kNx> hx;
   Eigen::Matrix<double, kNo, kNu> hu;
-  if (!LinearizeOutputs(dynamics_.model(), x_.data(), input_.data(), parameters_.data(), h,
-                        &hx, &hu)) {
+  if (!LinearizeOutputs(dynamics_.model(), x_.data(), input_.data(), parameters_.data(), h, &hx,
+                        &hu)) {
     return false;
   }
   const Eigen::Matrix<double, kNx, 1> x0 = x_;
@@ -113,8 +112,7 @@ bool BasicEkfObserver<Model>::Correct(const Measurement& y, const MeasurementMas
     const double weight = options_.measurement_weight[i];
     if (weight <= 0.0 || !mask[i]) continue;
     const Eigen::Matrix<double, 1, kNx> row = hx.row(i);
-    const double innovation_variance = (row * covariance_ * row.transpose())(0, 0) +
-                                       1.0 / weight +
+    const double innovation_variance = (row * covariance_ * row.transpose())(0, 0) + 1.0 / weight +
                                        hu.row(i).cwiseAbs2().dot(input_variance);
     const Eigen::Matrix<double, kNx, 1> pht = covariance_ * row.transpose();
     const Eigen::Matrix<double, kNx, 1> gain = pht / innovation_variance;

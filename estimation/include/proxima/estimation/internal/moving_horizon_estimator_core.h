@@ -31,15 +31,15 @@ template <class Model>
 class MovingHorizonEstimatorImpl {
  public:
   using Public = BasicMovingHorizonEstimator<Model>;
-  static constexpr int kNx = Public::kNx, kNu = Public::kNu, kNm = Public::kNm,
-                       kNo = Public::kNo, kNy = Public::kNy;
+  static constexpr int kNx = Public::kNx, kNu = Public::kNu, kNm = Public::kNm, kNo = Public::kNo,
+                       kNy = Public::kNy;
   using Measurement = typename Public::Measurement;
   using MeasurementMask = typename Public::MeasurementMask;
   using StateVector = typename Public::StateVector;
   using InputVector = typename Public::InputVector;
 
-  MovingHorizonEstimatorImpl(const EstimatorOptions& options,
-                             const Eigen::VectorXd& parameters, Model model);
+  MovingHorizonEstimatorImpl(const EstimatorOptions& options, const Eigen::VectorXd& parameters,
+                             Model model);
 
   // The public class's operations, which forward here.
   EstimatorSummary Update(double time, const Measurement& y, const MeasurementMask& mask);
@@ -71,8 +71,7 @@ class MovingHorizonEstimatorImpl {
   void Rebuild();
   void AddNode(double time, const Measurement& y, const MeasurementMask& mask,
                const double* x_guess);
-  void Slide(double time, const Measurement& y, const MeasurementMask& mask,
-             const double* x_guess);
+  void Slide(double time, const Measurement& y, const MeasurementMask& mask, const double* x_guess);
   // Writes the sample into a node: data, state guess, input guess (absent
   // inputs from `previous_u`, which may be the node's own).
   void StoreSample(double time, const Measurement& y, const MeasurementMask& mask,

@@ -8,18 +8,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
-#include "proxima/estimation/internal/moving_horizon_estimator_gauss_newton.h"
 #include "proxima/estimation/internal/moving_horizon_estimator_core.h"
+#include "proxima/estimation/internal/moving_horizon_estimator_gauss_newton.h"
 
 namespace proxima::internal {
 
 template <class Model>
-MovingHorizonEstimatorImpl<Model>::MovingHorizonEstimatorImpl(
-    const EstimatorOptions& options, const Eigen::VectorXd& parameters, Model model)
+MovingHorizonEstimatorImpl<Model>::MovingHorizonEstimatorImpl(const EstimatorOptions& options,
+                                                              const Eigen::VectorXd& parameters,
+                                                              Model model)
     : options_(options),
       parameters_(parameters),
       dynamics_(options.integrator, EstimatorIntegratorOptions(options), model),
@@ -27,8 +28,7 @@ MovingHorizonEstimatorImpl<Model>::MovingHorizonEstimatorImpl(
   CheckEstimatorSetup(options_, parameters_, kNx, kNy, Model::kNumParameters);
   measurement_sqrt_weight_ = options_.measurement_weight.cwiseSqrt();
   process_sqrt_weight_ = options_.process_weight.cwiseSqrt();
-  initial_arrival_.sqrt_information =
-      options_.arrival_weight.cwiseSqrt().asDiagonal();
+  initial_arrival_.sqrt_information = options_.arrival_weight.cwiseSqrt().asDiagonal();
   internal::ConfigureEstimatorSolver(options_.max_iterations, &solver_options_);
   nodes_.reserve(options_.window);
   saved_values_.resize(static_cast<size_t>(options_.window) * kNz);
@@ -50,8 +50,7 @@ void MovingHorizonEstimatorImpl<Model>::Rebuild() {
 
 template <class Model>
 void MovingHorizonEstimatorImpl<Model>::InitialGuess(const Measurement& y,
-                                                      const MeasurementMask& mask,
-                                                      double* x) const {
+                                                     const MeasurementMask& mask, double* x) const {
   for (int i = 0; i < kNx; ++i) {
     const double guess = i < kNm && mask[i] ? y[i] : 0.0;
     x[i] = std::min(std::max(guess, options_.state_lower[i]), options_.state_upper[i]);
@@ -60,10 +59,9 @@ void MovingHorizonEstimatorImpl<Model>::InitialGuess(const Measurement& y,
 
 template <class Model>
 void MovingHorizonEstimatorImpl<Model>::StoreSample(double time, const Measurement& y,
-                                                     const MeasurementMask& mask,
-                                                     const double* x_guess,
-                                                     const double* previous_u,
-                                                     Node* node) const {
+                                                    const MeasurementMask& mask,
+                                                    const double* x_guess, const double* previous_u,
+                                                    Node* node) const {
   std::copy(x_guess, x_guess + kNx, node->x);
   node->data.measurement = mask.select(y, Measurement::Zero());
   node->data.present = mask.template cast<double>().matrix();
@@ -81,8 +79,8 @@ void MovingHorizonEstimatorImpl<Model>::StoreSample(double time, const Measureme
 
 template <class Model>
 void MovingHorizonEstimatorImpl<Model>::AddNode(double time, const Measurement& y,
-                                                 const MeasurementMask& mask,
-                                                 const double* x_guess) {
+                                                const MeasurementMask& mask,
+                                                const double* x_guess) {
   const double zero_input[kNu] = {};
   const double* previous_u = nodes_.empty() ? zero_input : nodes_.back().u;
   nodes_.emplace_back();
@@ -104,8 +102,7 @@ void MovingHorizonEstimatorImpl<Model>::AddNode(double time, const Measurement& 
   node.measurement_block = problem_->AddResidualBlock(
       new MeasurementResidual<Model>(&node.data, &dynamics_.model(), parameters_.data(),
                                      measurement_sqrt_weight_),
-      loss,
-      node.x, node.u);
+      loss, node.x, node.u);
   if (nodes_.size() == 1) {
     arrival_block_ =
         problem_->AddResidualBlock(new ArrivalResidual<kNx>(&arrival_), nullptr, node.x);
@@ -113,10 +110,10 @@ void MovingHorizonEstimatorImpl<Model>::AddNode(double time, const Measurement& 
   }
   Node& previous = nodes_[nodes_.size() - 2];
   previous.data.dt_next = time - previous.data.time;
-  previous.process = new ProcessResidual<Model>(
-      &previous.data, &dynamics_, parameters_.data(), process_sqrt_weight_, options_.dt);
-  previous.process_block = problem_->AddResidualBlock(previous.process, nullptr,
-                                                      previous.x, previous.u, node.x);
+  previous.process = new ProcessResidual<Model>(&previous.data, &dynamics_, parameters_.data(),
+                                                process_sqrt_weight_, options_.dt);
+  previous.process_block =
+      problem_->AddResidualBlock(previous.process, nullptr, previous.x, previous.u, node.x);
 }
 
 template <class Model>
@@ -128,10 +125,9 @@ void MovingHorizonEstimatorImpl<Model>::UpdateArrivalCost() {
     return;
   }
   ArrivalCost<kNx> next;
-  if (MarginalizeFirstNode(dynamics_, parameters_.data(), arrival_, first.x, first.u,
-                           first.data, measurement_sqrt_weight_,
-                           first.process->ScaledSqrtWeight(), first.data.dt_next,
-                           &next)) {
+  if (MarginalizeFirstNode(dynamics_, parameters_.data(), arrival_, first.x, first.u, first.data,
+                           measurement_sqrt_weight_, first.process->ScaledSqrtWeight(),
+                           first.data.dt_next, &next)) {
     arrival_ = next;
   } else {
     // The model failed at the estimate: keep the information, move the centre.
@@ -141,8 +137,7 @@ void MovingHorizonEstimatorImpl<Model>::UpdateArrivalCost() {
 
 template <class Model>
 void MovingHorizonEstimatorImpl<Model>::Slide(double time, const Measurement& y,
-                                               const MeasurementMask& mask,
-                                               const double* x_guess) {
+                                              const MeasurementMask& mask, const double* x_guess) {
   UpdateArrivalCost();
   const int n = window_size();
   for (int k = 0; k + 1 < n; ++k) {
@@ -157,11 +152,10 @@ void MovingHorizonEstimatorImpl<Model>::Slide(double time, const Measurement& y,
 
 template <class Model>
 bool MovingHorizonEstimatorImpl<Model>::AddSample(double time, const Measurement& y,
-                                                   const MeasurementMask& given_mask,
-                                                   std::string* reason) {
+                                                  const MeasurementMask& given_mask,
+                                                  std::string* reason) {
   if (!std::isfinite(time)) {
-    throw std::invalid_argument("estimator sample time " + std::to_string(time) +
-                                " is not finite");
+    throw std::invalid_argument("estimator sample time " + std::to_string(time) + " is not finite");
   }
   MeasurementMask mask = given_mask;
   skipped_entries_ = MaskNonFiniteEntries(measurement_sqrt_weight_, y, &mask);
@@ -187,13 +181,11 @@ bool MovingHorizonEstimatorImpl<Model>::AddSample(double time, const Measurement
   }
   const Node& last = nodes_.back();
   double guess[kNx];
-  if (!dynamics_.Step(last.x, last.u, parameters_.data(), time - last.data.time,
-                      guess)) {
+  if (!dynamics_.Step(last.x, last.u, parameters_.data(), time - last.data.time, guess)) {
     std::copy(last.x, last.x + kNx, guess);
   }
   for (int i = 0; i < kNx; ++i) {
-    guess[i] = std::min(std::max(guess[i], options_.state_lower[i]),
-                        options_.state_upper[i]);
+    guess[i] = std::min(std::max(guess[i], options_.state_lower[i]), options_.state_upper[i]);
   }
   if (window_size() < options_.window) {
     AddNode(time, y, mask, guess);
@@ -204,9 +196,8 @@ bool MovingHorizonEstimatorImpl<Model>::AddSample(double time, const Measurement
 }
 
 template <class Model>
-EstimatorSummary MovingHorizonEstimatorImpl<Model>::Update(double time,
-                                                            const Measurement& y,
-                                                            const MeasurementMask& mask) {
+EstimatorSummary MovingHorizonEstimatorImpl<Model>::Update(double time, const Measurement& y,
+                                                           const MeasurementMask& mask) {
   const auto start = std::chrono::steady_clock::now();
   std::string reset_reason;
   const bool reset = AddSample(time, y, mask, &reset_reason);
@@ -221,7 +212,7 @@ EstimatorSummary MovingHorizonEstimatorImpl<Model>::Update(double time,
 
 template <class Model>
 bool MovingHorizonEstimatorImpl<Model>::Push(double time, const Measurement& y,
-                                              const MeasurementMask& mask) {
+                                             const MeasurementMask& mask) {
   std::string reset_reason;
   if (!AddSample(time, y, mask, &reset_reason)) return true;
   SolveWindow(EstimatorStatus::kReset);
@@ -229,8 +220,7 @@ bool MovingHorizonEstimatorImpl<Model>::Push(double time, const Measurement& y,
 }
 
 template <class Model>
-EstimatorSummary MovingHorizonEstimatorImpl<Model>::SolveWindow(
-    EstimatorStatus default_status) {
+EstimatorSummary MovingHorizonEstimatorImpl<Model>::SolveWindow(EstimatorStatus default_status) {
   const auto start = std::chrono::steady_clock::now();
   // Keep the warm start: a failed solve falls back to it, and says so.
   Node& newest = nodes_.back();
@@ -293,8 +283,7 @@ void MovingHorizonEstimatorImpl<Model>::FillSummary(EstimatorSummary* summary) {
   // held states on a bound.
   double cost = 0.0;
   if (step_covariance_ || (EvaluateWindow(true, &cost) && normal_equations_.Solve())) {
-    summary->covariance =
-        normal_equations_.NewestCovariance().template topLeftCorner<kNx, kNx>();
+    summary->covariance = normal_equations_.NewestCovariance().template topLeftCorner<kNx, kNx>();
   } else {
     summary->covariance.setConstant(kNx, kNx, std::nan(""));
   }

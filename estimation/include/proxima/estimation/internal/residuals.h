@@ -16,8 +16,7 @@ namespace proxima {
 /// The layout of a Ceres Jacobian block (row-major; a single column is the
 /// same in either order, and Eigen insists on column-major for it).
 template <int R, int C>
-using JacobianBlock =
-    Eigen::Matrix<double, R, C, (C == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
+using JacobianBlock = Eigen::Matrix<double, R, C, (C == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
 
 /// Mutable data of one estimation node that the residuals read: the node's
 /// measurement, which of its entries are present, and the length of the
@@ -44,9 +43,8 @@ inline constexpr int kMeasurementSize = ModelOutputs<Model>::kSize + Model::kNum
 /// accelerometer's specific force too) and the measured inputs; absent
 /// entries (NodeData::present) give 0.
 template <class Model>
-class MeasurementResidual
-    : public ceres::SizedCostFunction<kMeasurementSize<Model>, Model::kNumStates,
-                                      Model::kNumInputs> {
+class MeasurementResidual : public ceres::SizedCostFunction<kMeasurementSize<Model>,
+                                                            Model::kNumStates, Model::kNumInputs> {
  public:
   static constexpr int kNo = ModelOutputs<Model>::kSize;
   static constexpr int kNy = kMeasurementSize<Model>;
@@ -109,15 +107,14 @@ class MeasurementResidual
 /// Jacobians of F are exact (Jets through the integrator, with the implicit
 /// function theorem for GL4).
 template <class Model>
-class ProcessResidual
-    : public ceres::SizedCostFunction<Model::kNumStates, Model::kNumStates,
-                                      Model::kNumInputs, Model::kNumStates> {
+class ProcessResidual : public ceres::SizedCostFunction<Model::kNumStates, Model::kNumStates,
+                                                        Model::kNumInputs, Model::kNumStates> {
  public:
   static constexpr int kNx = Model::kNumStates, kNu = Model::kNumInputs;
   static constexpr int kNy = kMeasurementSize<Model>;
   ProcessResidual(const NodeData<kNy>* node, const DiscreteDynamics<Model>* dynamics,
-                  const double* parameters,
-                  const Eigen::Matrix<double, kNx, 1>& sqrt_weight, double nominal_dt)
+                  const double* parameters, const Eigen::Matrix<double, kNx, 1>& sqrt_weight,
+                  double nominal_dt)
       : node_(node),
         dynamics_(dynamics),
         parameters_(parameters),
@@ -136,13 +133,11 @@ class ProcessResidual
     const double* x_next = parameters[2];
     const Eigen::Matrix<double, kNx, 1> w = ScaledSqrtWeight();
     double predicted[kNx];
-    const bool need_jacobians =
-        jacobians && (jacobians[0] || jacobians[1] || jacobians[2]);
+    const bool need_jacobians = jacobians && (jacobians[0] || jacobians[1] || jacobians[2]);
     typename DiscreteDynamics<Model>::Jacobians d;
-    const bool ok =
-        need_jacobians
-            ? dynamics_->LinearizeStateInput(x, u, parameters_, node_->dt_next, predicted, &d)
-            : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted);
+    const bool ok = need_jacobians ? dynamics_->LinearizeStateInput(x, u, parameters_,
+                                                                    node_->dt_next, predicted, &d)
+                                   : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted);
     if (!ok) return false;
     for (int i = 0; i < kNx; ++i) {
       residuals[i] = w[i] * (x_next[i] - predicted[i]);
@@ -177,8 +172,7 @@ class ProcessResidual
 template <int NX>
 struct ArrivalCost {
   Eigen::Matrix<double, NX, 1> center = Eigen::Matrix<double, NX, 1>::Zero();
-  Eigen::Matrix<double, NX, NX> sqrt_information =
-      Eigen::Matrix<double, NX, NX>::Identity();
+  Eigen::Matrix<double, NX, NX> sqrt_information = Eigen::Matrix<double, NX, NX>::Identity();
 };
 
 /// r = R (x_0 - center), reading an ArrivalCost that the estimator updates.

@@ -27,8 +27,13 @@ class WindowNormalEquations {
   using NodeMatrix = Eigen::Matrix<double, kNz, kNz>;
 
   explicit WindowNormalEquations(int max_nodes)
-      : hessian_(max_nodes), coupling_(max_nodes), gradient_(max_nodes),
-        inverse_(max_nodes), gain_(max_nodes), forward_(max_nodes), step_(max_nodes) {}
+      : hessian_(max_nodes),
+        coupling_(max_nodes),
+        gradient_(max_nodes),
+        inverse_(max_nodes),
+        gain_(max_nodes),
+        forward_(max_nodes),
+        step_(max_nodes) {}
 
   /// Clears the equations and sizes them for n <= max_nodes nodes.
   void Reset(int n) {
@@ -54,8 +59,7 @@ class WindowNormalEquations {
                    const Eigen::Matrix<double, R, NX>& jx_next,
                    const Eigen::Matrix<double, R, 1>& r) {
     AddNode(k, jz, r);
-    hessian_[k + 1].template topLeftCorner<NX, NX>() +=
-        jx_next.transpose().lazyProduct(jx_next);
+    hessian_[k + 1].template topLeftCorner<NX, NX>() += jx_next.transpose().lazyProduct(jx_next);
     gradient_[k + 1].template head<NX>() += jx_next.transpose().lazyProduct(r);
     coupling_[k] += jz.transpose().lazyProduct(jx_next);
   }
