@@ -1,4 +1,4 @@
-# proxima_add_library(<folder> SOURCES ... [DEPENDS ...])
+# proxima_add_library(<folder> SOURCES ... [DEPENDS ...] [NO_PRECOMPILED_HEADERS])
 #
 # Creates the target proxima_<folder> with the alias proxima::<folder>, public
 # headers under <folder>/include, and installs and exports both.
@@ -12,7 +12,7 @@ set(PROXIMA_COMMON_HEADERS <algorithm> <cmath> <functional> <memory> <stdexcept>
     <vector> <Eigen/Dense> <ceres/jet.h>)
 
 function(proxima_add_library folder)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_PRECOMPILED_HEADERS" "" "SOURCES;DEPENDS" ${ARGN})
   set(target proxima_${folder})
   add_library(${target} ${ARG_SOURCES})
   add_library(proxima::${folder} ALIAS ${target})
@@ -23,7 +23,7 @@ function(proxima_add_library folder)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPENDS})
   target_compile_options(${target} PRIVATE ${PROXIMA_WARNINGS})
-  if(PROXIMA_PRECOMPILE_HEADERS)
+  if(PROXIMA_PRECOMPILE_HEADERS AND NOT ARG_NO_PRECOMPILED_HEADERS)
     if(target STREQUAL proxima_models)
       target_precompile_headers(${target} PRIVATE ${PROXIMA_COMMON_HEADERS})
     else()

@@ -1,4 +1,6 @@
-proxima_add_library(datasets
+# No precompiled headers: the readers use neither Eigen nor Jets, and the
+# fuzz build instruments them with flags that no shared header set fits.
+proxima_add_library(datasets NO_PRECOMPILED_HEADERS
   SOURCES
     src/csv_log.cc
     src/flight_log.cc

@@ -13,7 +13,8 @@ if(PROXIMA_PRECOMPILE_HEADERS)
 endif()
 
 # proxima_add_test(<name> SOURCES ... DEPENDS ... [SANITIZE] [DATA]
-#                  [STUDIES pattern...] [INCLUDES dir...])
+#                  [STUDIES pattern...] [SANITIZER_SKIPS pattern...]
+#                  [INCLUDES dir...])
 #
 # One gtest executable whose cases ctest runs one by one (so `ctest -j`
 # spreads them over the cores), in layers (ctest labels):
@@ -22,11 +23,15 @@ endif()
 #             studies and long runs;
 #   sanitize  in the sanitizer configuration (PROXIMA_SANITIZE), which builds
 #             only the SANITIZE executables (what meets untrusted input or
-#             does raw memory work): their unit cases, and the fuzz runs.
+#             does raw memory work): their unit cases, and the fuzz runs;
+#             but for SANITIZER_SKIPS, unit cases that repeat, ten to fifty
+#             times slower there, paths that other cases take under the
+#             sanitizers (docs/building.md says which).
 # DATA gives the sources PROXIMA_TEST_DATA_DIR (test/data); INCLUDES adds
 # private include directories.
 function(proxima_add_test name)
-  cmake_parse_arguments(ARG "SANITIZE;DATA" "" "SOURCES;DEPENDS;STUDIES;INCLUDES" ${ARGN})
+  cmake_parse_arguments(ARG "SANITIZE;DATA" "" "SOURCES;DEPENDS;STUDIES;SANITIZER_SKIPS;INCLUDES"
+                        ${ARGN})
   if(PROXIMA_SANITIZE AND NOT ARG_SANITIZE)
     return()
   endif()
@@ -42,17 +47,19 @@ function(proxima_add_test name)
     target_precompile_headers(${name} REUSE_FROM proxima_test_headers)
   endif()
   set(unit_labels unit)
+  set(left_out ${ARG_STUDIES})
   if(PROXIMA_SANITIZE)
     set(unit_labels sanitize)
+    list(APPEND left_out ${ARG_SANITIZER_SKIPS})
   endif()
-  if(NOT ARG_STUDIES)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${unit_labels})
-    return()
+  set(filter)
+  if(left_out)
+    list(JOIN left_out ":" left_out)
+    set(filter TEST_FILTER "-${left_out}")
   endif()
-  list(JOIN ARG_STUDIES ":" studies)
-  gtest_discover_tests(${name} TEST_FILTER "-${studies}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${unit_labels})
-  if(NOT PROXIMA_SANITIZE)
+  gtest_discover_tests(${name} ${filter} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${unit_labels})
+  if(ARG_STUDIES AND NOT PROXIMA_SANITIZE)
+    list(JOIN ARG_STUDIES ":" studies)
     gtest_discover_tests(${name} TEST_FILTER "${studies}" DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS study)
   endif()
@@ -141,7 +148,13 @@ if(PROXIMA_BUILD_APPS)
       offline/log_preparation_test.cc
       offline/plausibility_test.cc
     DEPENDS proxima::offline proxima::closed_loop
-    STUDIES AccelerometerEstimation.*)
+    STUDIES AccelerometerEstimation.*
+    SANITIZER_SKIPS EstimatorSimulation.MheTracksAForceStepQuicklyAndWithoutBias
+                    EstimatorSimulation.AShortGaussMarkovTimeConstantPullsALastingForceToZero
+                    EstimatorSimulation.TracksAtOtherLogRates
+                    EstimatorSimulation.SmoothingBeatsFiltering
+                    Distances/UnderCeiling.*
+                    EstimatorSimulation.RobustLossRejectsMotionCaptureGlitches)
 
   proxima_add_test(tuning_family_test
     SOURCES estimation/noise_tuning_family_test.cc
@@ -193,7 +206,9 @@ if(PROXIMA_CLANG_FORMAT AND NOT PROXIMA_SANITIZE)
   set_tests_properties(format.clang_format PROPERTIES LABELS unit)
 endif()
 
-if(NOT PROXIMA_SANITIZE)  # the consumer is not built with the sanitizers
+# The consumer is not built with the sanitizers, and it links the libraries
+# under apps/ too.
+if(NOT PROXIMA_SANITIZE AND PROXIMA_BUILD_APPS)
   add_subdirectory(packaging)
 endif()
 if(PROXIMA_BUILD_BENCHMARKS)

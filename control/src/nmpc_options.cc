@@ -22,7 +22,7 @@ InputWeightOrder ParseInputWeightOrder(const std::string& name) {
 NmpcOptions::NmpcOptions() {
   // Table II with the velocity and height weights raised (vx, vy 1 -> 5,
   // z 10 -> 30, vz 2.5 -> 10): with Table II's, Force-NMPC is sucked to the
-  // ceiling at 1 cm and a 0.5 m lateral step overshoots by 23 cm (README).
+  // ceiling at 1 cm and a 0.5 m lateral step overshoots by 23 cm (docs/deviations.md).
   state_weight << 30, 30, 30, 5, 5, 10;
   terminal_weight << 60, 60, 60, 10, 10, 20;
   state_lower.setConstant(-std::numeric_limits<double>::infinity());

@@ -23,19 +23,14 @@ constexpr int kProcessLevel[state::kSize + 3] = {
 }  // namespace
 
 const char* NoiseLevels::Name(int level) {
-  static const char* const kNames[kCount] = {"position_xy",
-                                             "position_z",
-                                             "velocity_xy",
-                                             "velocity_z",
-                                             "thrust",
-                                             "attitude",
-                                             "position_process",
-                                             "velocity_process_xy",
-                                             "velocity_process_z",
-                                             "force_process_xy",
-                                             "force_process_z",
-                                             "force_rate_process_xy",
-                                             "force_rate_process_z"};
+  // A table, several names a line.
+  // clang-format off
+  static const char* const kNames[kCount] = {
+      "position_xy",         "position_z",         "velocity_xy",     "velocity_z",
+      "thrust",              "attitude",           "position_process", "velocity_process_xy",
+      "velocity_process_z",  "force_process_xy",   "force_process_z",
+      "force_rate_process_xy", "force_rate_process_z"};
+  // clang-format on
   return kNames[level];
 }
 

@@ -37,35 +37,15 @@ class RunningStats {
 };
 
 const std::vector<std::string>& LogColumns() {
-  static const std::vector<std::string> columns = {"t",
-                                                   "x",
-                                                   "y",
-                                                   "z",
-                                                   "vx",
-                                                   "vy",
-                                                   "vz",
-                                                   "roll",
-                                                   "pitch",
-                                                   "yaw",
-                                                   "thrust",
-                                                   "voltage",
-                                                   "current",
-                                                   "fx_true",
-                                                   "fy_true",
-                                                   "fz_true",
-                                                   "ceiling_distance",
-                                                   "x_ref",
-                                                   "y_ref",
-                                                   "z_ref",
-                                                   "x_true",
-                                                   "y_true",
-                                                   "z_true",
-                                                   "power",
-                                                   "contact",
-                                                   "t_capture",
-                                                   "fx_est",
-                                                   "fy_est",
-                                                   "fz_est"};
+  // A table, several names a line.
+  // clang-format off
+  static const std::vector<std::string> columns = {
+      "t",       "x",       "y",       "z",         "vx",      "vy",
+      "vz",      "roll",    "pitch",   "yaw",       "thrust",  "voltage",
+      "current", "fx_true", "fy_true", "fz_true",   "ceiling_distance",
+      "x_ref",   "y_ref",   "z_ref",   "x_true",    "y_true",  "z_true",
+      "power",   "contact", "t_capture", "fx_est", "fy_est", "fz_est"};
+  // clang-format on
   return columns;
 }
 

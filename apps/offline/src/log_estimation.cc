@@ -24,26 +24,12 @@ class OutputTable {
  public:
   OutputTable(const FlightLog& input, bool has_truth, bool accelerometer)
       : has_truth_(has_truth), accelerometer_(accelerometer) {
-    for (const char* c : {"t",
-                          "fx",
-                          "fy",
-                          "fz",
-                          "sigma_fx",
-                          "sigma_fy",
-                          "sigma_fz",
-                          "status",
-                          "on_bound",
-                          "x",
-                          "y",
-                          "z",
-                          "vx",
-                          "vy",
-                          "vz",
-                          "thrust",
-                          "thrust_reliable",
-                          "fbx",
-                          "fby",
-                          "fbz"}) {
+    // A table, several names a line.
+    // clang-format off
+    for (const char* c : {"t", "fx", "fy", "fz", "sigma_fx", "sigma_fy", "sigma_fz", "status",
+                          "on_bound", "x", "y", "z", "vx", "vy", "vz", "thrust",
+                          "thrust_reliable", "fbx", "fby", "fbz"}) {
+      // clang-format on
       log_.AddColumn(c);
     }
     if (accelerometer) {

@@ -95,7 +95,7 @@ struct EstimatorOptions {
   WindowSolver solver = WindowSolver::kGaussNewton;
   /// Gauss-Newton iterations per update. 1 is the real-time iteration (one
   /// step from the shifted warm start, as ACADO's RTI estimators take; on
-  /// simulated flights as accurate as converging, see the README); more
+  /// simulated flights as accurate as converging, see docs/estimator.md); more
   /// converge (the update stops early when converged).
   int max_iterations = 1;
   RobustLoss loss = RobustLoss::kNone;
@@ -176,9 +176,9 @@ inline constexpr double kReferenceMass = 1.4;
 inline constexpr double kForceBoundInWeights = 2.0;
 
 /// proxima's default for the translational model of a vehicle of `mass`:
-/// weights from noise levels that hold across vehicles and rates (see the
-/// README for how they were chosen; thrust and force levels scale with the
-/// weight), force bounds of +-kForceBoundInWeights m g. `proxima estimate`
+/// weights from noise levels that hold across vehicles and rates (see
+/// docs/estimator.md for how they were chosen; thrust and force levels scale
+/// with the weight), force bounds of +-kForceBoundInWeights m g. `proxima estimate`
 /// tunes these levels to the log (TuneEstimator) unless told not to.
 EstimatorOptions DefaultEstimatorOptions(double mass = kReferenceMass);
 
