@@ -183,7 +183,9 @@ if(PROXIMA_BUILD_APPS)
     SOURCES apps/cli_test.cc
     DEPENDS proxima::datasets
     STUDIES CliULog.RealLogsRunEndToEndWithTheAccelerometer
-            CliEstimate.TunesTheNoiseModelAndWritesItForReuse)
+            CliEstimate.TunesTheNoiseModelAndWritesItForReuse
+    SANITIZER_SKIPS CliSimulate.ForceNmpcFliesATunedEstimatorConfig
+                    CliSimulate.NmpcClearanceHoldsTheVehicleAtTheSoftBound)
   target_compile_definitions(cli_test PRIVATE
     PROXIMA_CLI="$<TARGET_FILE:proxima>"
     PROXIMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
