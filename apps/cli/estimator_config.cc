@@ -1,16 +1,16 @@
 #include "estimator_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <stdexcept>
+#include <type_traits>
 
 #include <yaml-cpp/yaml.h>
 
 #include "proxima/datasets/input_error.h"
-#include "proxima/models/state_layout.h"
 
 namespace proxima::cli {
 namespace {
@@ -70,64 +70,135 @@ class Reader {
   std::string path_;
 };
 
+std::string FormatNumber(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.9g", v);
+  return text;
+}
+
+std::string FormatVector(const Eigen::VectorXd& v) {
+  std::string text = "[";
+  for (int i = 0; i < v.size(); ++i) text += (i ? ", " : "") + FormatNumber(v[i]);
+  return text + "]";
+}
+
+// One key of the `estimator:` section: how it is read into the options and
+// written back from them. The one list of the keys, in the order they are
+// applied and written.
+struct EstimatorKey {
+  const char* name;
+  std::function<void(const Reader&, const YAML::Node&, EstimatorOptions*)> read;
+  std::function<std::string(const EstimatorOptions&)> write;
+};
+
+template <typename T>
+EstimatorKey NumberKey(const char* name, T EstimatorOptions::*field) {
+  return {name,
+          [=](const Reader& read, const YAML::Node& node, EstimatorOptions* o) {
+            if constexpr (std::is_same_v<T, int>) {
+              o->*field = read.Integer(node, name);
+            } else {
+              o->*field = read.Number(node, name);
+            }
+          },
+          [=](const EstimatorOptions& o) {
+            if constexpr (std::is_same_v<T, int>) {
+              return std::to_string(o.*field);
+            } else {
+              return FormatNumber(o.*field);
+            }
+          }};
+}
+
+// A vector over the states (or, with `measurements`, over y), whose size
+// the force model and the accelerometer read before it decide.
+EstimatorKey VectorKey(const char* name, Eigen::VectorXd EstimatorOptions::*field,
+                       bool measurements = false) {
+  return {name,
+          [=](const Reader& read, const YAML::Node& node, EstimatorOptions* o) {
+            const int size = measurements ? EstimatorMeasurementCount(*o) : EstimatorStateCount(*o);
+            o->*field = read.Vector(node, name, size);
+          },
+          [=](const EstimatorOptions& o) { return FormatVector(o.*field); }};
+}
+
+// A word, parsed and named by the library's Parse* and *Name functions.
+template <typename T, class Parse, class Name>
+EstimatorKey ChoiceKey(const char* name, T EstimatorOptions::*field, Parse parse, Name word) {
+  return {name,
+          [=](const Reader& read, const YAML::Node& node, EstimatorOptions* o) {
+            o->*field = read.Choice(node, name, parse);
+          },
+          [=](const EstimatorOptions& o) { return word(o.*field); }};
+}
+
+const std::vector<EstimatorKey>& EstimatorKeys() {
+  static const std::vector<EstimatorKey> keys = {
+      // The force model first: it sets the size of the state vectors.
+      {"force_model",
+       [](const Reader& read, const YAML::Node& node, EstimatorOptions* o) {
+         try {
+           *o = WithForceModel(*o, read.Choice(node, "force_model", ParseForceModel));
+         } catch (const std::invalid_argument& e) {
+           read.Fail(node, e.what());
+         }
+       },
+       [](const EstimatorOptions& o) { return ForceModelName(o.force_model); }},
+      // Then the accelerometer: it adds a channel and the bias states.
+      {"accelerometer",
+       [](const Reader& read, const YAML::Node& node, EstimatorOptions* o) {
+         try {
+           *o = read.Boolean(node, "accelerometer")
+                    ? (o->accelerometer ? *o : WithAccelerometer(*o))
+                    : WithoutAccelerometer(*o);
+         } catch (const std::invalid_argument& e) {
+           read.Fail(node, e.what());
+         }
+       },
+       [](const EstimatorOptions& o) { return std::string(o.accelerometer ? "true" : "false"); }},
+      NumberKey("force_time_constant", &EstimatorOptions::force_time_constant),
+      NumberKey("window", &EstimatorOptions::window),
+      NumberKey("dt", &EstimatorOptions::dt),
+      ChoiceKey("integrator", &EstimatorOptions::integrator, ParseIntegratorKind,
+                IntegratorKindName),
+      NumberKey("integrator_steps", &EstimatorOptions::integrator_steps),
+      VectorKey("measurement_weight", &EstimatorOptions::measurement_weight, true),
+      VectorKey("process_weight", &EstimatorOptions::process_weight),
+      VectorKey("arrival_weight", &EstimatorOptions::arrival_weight),
+      VectorKey("state_lower", &EstimatorOptions::state_lower),
+      VectorKey("state_upper", &EstimatorOptions::state_upper),
+      ChoiceKey("arrival_update", &EstimatorOptions::arrival_update, ParseArrivalCostUpdate,
+                ArrivalCostUpdateName),
+      ChoiceKey("solver", &EstimatorOptions::solver, ParseWindowSolver, WindowSolverName),
+      NumberKey("max_iterations", &EstimatorOptions::max_iterations),
+      ChoiceKey("loss", &EstimatorOptions::loss, ParseRobustLoss, RobustLossName),
+      NumberKey("loss_scale", &EstimatorOptions::loss_scale),
+      NumberKey("max_gap", &EstimatorOptions::max_gap),
+  };
+  return keys;
+}
+
 }  // namespace
 
 void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path, EstimatorOptions* o) {
   const Reader read(path);
-  // The force model first: it sets the size of the state vectors.
-  if (const YAML::Node model = root["force_model"]) {
-    try {
-      *o = WithForceModel(*o, read.Choice(model, "force_model", ParseForceModel));
-    } catch (const std::invalid_argument& e) {
-      read.Fail(model, e.what());
-    }
-  }
-  // Then the accelerometer: it adds a channel and the bias states.
-  if (const YAML::Node accelerometer = root["accelerometer"]) {
-    try {
-      *o = read.Boolean(accelerometer, "accelerometer")
-               ? (o->accelerometer ? *o : WithAccelerometer(*o))
-               : WithoutAccelerometer(*o);
-    } catch (const std::invalid_argument& e) {
-      read.Fail(accelerometer, e.what());
-    }
-  }
-  const int nx = EstimatorStateCount(*o);
-  const int ny = EstimatorMeasurementCount(*o);
-  using Setter = std::function<void(const YAML::Node&, const std::string&)>;
-  const std::map<std::string, Setter> setters = {
-      {"force_model", [](auto&, auto&) {}},    // read above
-      {"accelerometer", [](auto&, auto&) {}},  // read above
-      {"force_time_constant",
-       [&](auto& n, auto& k) { o->force_time_constant = read.Number(n, k); }},
-      {"window", [&](auto& n, auto& k) { o->window = read.Integer(n, k); }},
-      {"dt", [&](auto& n, auto& k) { o->dt = read.Number(n, k); }},
-      {"integrator",
-       [&](auto& n, auto& k) { o->integrator = read.Choice(n, k, ParseIntegratorKind); }},
-      {"integrator_steps", [&](auto& n, auto& k) { o->integrator_steps = read.Integer(n, k); }},
-      {"measurement_weight",
-       [&](auto& n, auto& k) { o->measurement_weight = read.Vector(n, k, ny); }},
-      {"process_weight", [&](auto& n, auto& k) { o->process_weight = read.Vector(n, k, nx); }},
-      {"arrival_weight", [&](auto& n, auto& k) { o->arrival_weight = read.Vector(n, k, nx); }},
-      {"state_lower", [&](auto& n, auto& k) { o->state_lower = read.Vector(n, k, nx); }},
-      {"state_upper", [&](auto& n, auto& k) { o->state_upper = read.Vector(n, k, nx); }},
-      {"arrival_update",
-       [&](auto& n, auto& k) { o->arrival_update = read.Choice(n, k, ParseArrivalCostUpdate); }},
-      {"solver", [&](auto& n, auto& k) { o->solver = read.Choice(n, k, ParseWindowSolver); }},
-      {"max_iterations", [&](auto& n, auto& k) { o->max_iterations = read.Integer(n, k); }},
-      {"loss", [&](auto& n, auto& k) { o->loss = read.Choice(n, k, ParseRobustLoss); }},
-      {"loss_scale", [&](auto& n, auto& k) { o->loss_scale = read.Number(n, k); }},
-      {"max_gap", [&](auto& n, auto& k) { o->max_gap = read.Number(n, k); }},
-  };
   for (const auto& entry : root) {
     if (!entry.first.IsScalar()) read.Fail(entry.first, "an estimator key must be a word");
     const std::string key = entry.first.as<std::string>();
-    const auto it = setters.find(key);
-    if (it == setters.end()) read.Fail(entry.first, "unknown estimator key '" + key + "'");
-    it->second(entry.second, key);
+    const auto& keys = EstimatorKeys();
+    if (std::none_of(keys.begin(), keys.end(),
+                     [&](const EstimatorKey& k) { return key == k.name; })) {
+      read.Fail(entry.first, "unknown estimator key '" + key + "'");
+    }
+  }
+  for (const EstimatorKey& key : EstimatorKeys()) {
+    if (const YAML::Node node = root[key.name]) key.read(read, node, o);
   }
   std::string error;
-  if (!o->IsValid(nx, ny, &error)) read.Fail(root, error);
+  if (!o->IsValid(EstimatorStateCount(*o), EstimatorMeasurementCount(*o), &error)) {
+    read.Fail(root, error);
+  }
 }
 
 void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options) {
@@ -155,38 +226,11 @@ void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& o,
                           const std::vector<std::pair<std::string, std::string>>& flat,
                           const std::vector<std::string>& comments) {
   std::ofstream out(path);
-  auto number = [](double v) {
-    if (std::isinf(v)) return std::string(v > 0 ? ".inf" : "-.inf");
-    char text[32];
-    std::snprintf(text, sizeof(text), "%.9g", v);
-    return std::string(text);
-  };
-  auto vector = [&](const Eigen::VectorXd& v) {
-    std::string text = "[";
-    for (int i = 0; i < v.size(); ++i) text += (i ? ", " : "") + number(v[i]);
-    return text + "]";
-  };
   for (const std::string& c : comments) out << "# " << c << "\n";
   for (const auto& [key, value] : flat) out << key << ": " << value << "\n";
-  out << "estimator:\n"
-      << "  force_model: " << ForceModelName(o.force_model) << "\n"
-      << "  accelerometer: " << (o.accelerometer ? "true" : "false") << "\n"
-      << "  force_time_constant: " << number(o.force_time_constant) << "\n"
-      << "  window: " << o.window << "\n"
-      << "  dt: " << number(o.dt) << "\n"
-      << "  integrator: " << IntegratorKindName(o.integrator) << "\n"
-      << "  integrator_steps: " << o.integrator_steps << "\n"
-      << "  measurement_weight: " << vector(o.measurement_weight) << "\n"
-      << "  process_weight: " << vector(o.process_weight) << "\n"
-      << "  arrival_weight: " << vector(o.arrival_weight) << "\n"
-      << "  state_lower: " << vector(o.state_lower) << "\n"
-      << "  state_upper: " << vector(o.state_upper) << "\n"
-      << "  arrival_update: " << ArrivalCostUpdateName(o.arrival_update) << "\n"
-      << "  solver: " << WindowSolverName(o.solver) << "\n"
-      << "  max_iterations: " << o.max_iterations << "\n"
-      << "  loss: " << RobustLossName(o.loss) << "\n"
-      << "  loss_scale: " << number(o.loss_scale) << "\n"
-      << "  max_gap: " << number(o.max_gap) << "\n";
+  out << "estimator:\n";
+  for (const EstimatorKey& key : EstimatorKeys())
+    out << "  " << key.name << ": " << key.write(o) << "\n";
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 

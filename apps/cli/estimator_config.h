@@ -13,14 +13,17 @@
 namespace proxima::cli {
 
 /// Overrides estimator options from a YAML map (the `estimator:` section of
-/// a config file `path`): keys force_model (random-walk|force-rate|
-/// gauss-markov; read first, it sets the state vectors' size: 9, or 12 with
-/// the force rate), force_time_constant, window, dt, integrator (gl4|rk4),
+/// a config file `path`), applying its keys in the order of the one key list
+/// that WriteEstimatorConfig writes too: force_model (random-walk|force-rate|
+/// gauss-markov; first, it sets the state vectors' size: 9, or 12 with the
+/// force rate), accelerometer (true|false; adds the bias states),
+/// force_time_constant, window, dt, integrator (gl4|rk4),
 /// integrator_steps, measurement_weight (10 values), process_weight,
 /// arrival_weight, state_lower, state_upper (9 or 12; .inf allowed),
 /// arrival_update (ekf|frozen), solver (gauss-newton|ceres), max_iterations,
 /// loss (none|huber|cauchy), loss_scale, max_gap. Unknown keys, wrong sizes
-/// and bad values throw InputError naming file, line and column.
+/// and bad values throw InputError naming file, line and column (unknown
+/// keys before any value is applied).
 void ApplyEstimatorConfig(const YAML::Node& map, const std::string& path,
                           EstimatorOptions* options);
 
