@@ -27,8 +27,9 @@ target_compile_options(proxima_cli_commands PRIVATE ${PROXIMA_WARNINGS})
 # compiles their inline code again (8 to 10 s a unit). Two unity units
 # compile it twice in all, one on each core.
 set_target_properties(proxima_cli_commands PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-# The commands parse, check and print; the numerics are in the libraries. -O1
-# compiles that glue 35 % faster than -O3, and no command runs slower for it.
+# The commands parse, check and print; the work they start runs in the
+# libraries, at the build's own optimisation. -O1 compiles that glue 35 %
+# faster than -O3.
 target_compile_options(proxima_cli_commands PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
 # Where `experiment` finds its figure script: the sources, else the install.
 target_compile_definitions(proxima_cli_commands PRIVATE
