@@ -7,7 +7,6 @@
 
 #include <Eigen/Core>
 
-#include "proxima/estimation/estimator_options.h"
 #include "proxima/models/integrators.h"
 #include "proxima/models/model_outputs.h"
 
@@ -27,7 +26,7 @@ struct NodeData {
   Eigen::Matrix<double, NY, 1> measurement = Eigen::Matrix<double, NY, 1>::Zero();
   /// 1 where the entry was measured at this node, 0 where not (a multi-rate
   /// sample): an absent entry's residual is 0. An absent input keeps
-  /// kAbsentInputSqrtWeight on its held value instead.
+  /// kAbsentInputSqrtWeight (estimator_options.h) on its held value instead.
   Eigen::Matrix<double, NY, 1> present = Eigen::Matrix<double, NY, 1>::Ones();
   double time = 0.0;
   double dt_next = 0.0;  ///< [s]; valid for all but the newest node
