@@ -11,6 +11,7 @@ proxima_add_library(models
     src/proximity_effect.cc
     src/rotation.cc
     src/statistics.cc
+    src/string_printf.cc
     src/thrust_model.cc
     src/vehicle_parameters.cc
   DEPENDS Eigen3::Eigen Ceres::ceres)

@@ -1,9 +1,8 @@
 #include "estimate_command.h"
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -12,11 +11,7 @@
 #include "number_checks.h"
 #include "progress.h"
 #include "proxima/datasets/csv_log.h"
-#include "proxima/datasets/flight_log_schema.h"
-#include "proxima/datasets/input_error.h"
-#include "proxima/offline/log_estimation.h"
-#include "proxima/offline/log_tuning.h"
-#include "text_format.h"
+#include "proxima/offline/log_file_estimation.h"
 #include "yaml_config.h"
 
 namespace proxima::cli {
@@ -45,180 +40,65 @@ struct EstimateArguments {
   bool quiet = false;
 };
 
-void PrintTuning(const LogTuningResult& tuned, const EstimatorOptions& preset,
-                 const std::string& preset_name) {
-  const NoiseTuningResult& r = tuned.tuning;
-  std::printf(
-      "  tuning           %s: maximum likelihood of %d innovations (%d segments), "
-      "%d evaluations, %.2f s\n",
-      NoiseTuningStatusName(r.status).c_str(), r.samples_used, r.segments, r.evaluations,
-      r.solve_time);
-  for (const std::string& m : r.messages) std::printf("    %s\n", m.c_str());
-  if (!r.usable()) {
-    std::printf("    the estimate uses the preset %s unchanged\n", preset_name.c_str());
-    return;
-  }
-  std::printf("  log-likelihood   %.1f (preset %s: %.1f)\n", r.log_likelihood, preset_name.c_str(),
-              r.initial_log_likelihood);
-  std::printf("  force model      %s", ForceModelName(r.force_model).c_str());
-  if (r.force_model == ForceModel::kGaussMarkov) {
-    std::printf(" (tau %.3g s, x%.2f)", r.force_time_constant, std::exp(r.time_constant_log_sigma));
-  }
-  std::printf(" by BIC:");
-  for (const ForceModelFit& f : r.fits) {
-    std::printf(" %s %s", ForceModelName(f.model).c_str(),
-                f.fitted ? Format("%.1f", f.bic).c_str() : "failed");
-  }
-  std::printf("\n");
-  const NoiseLevels before = NoiseLevelsOf(WithoutAccelerometer(preset));
-  std::printf("  level                       tuned   1-sigma     preset\n");
-  const bool rate = r.force_model == ForceModel::kForceRate;
-  for (int i = 0; i < NoiseLevels::kCount; ++i) {
-    if (!rate && (i == NoiseLevels::kForceRateProcessXy || i == NoiseLevels::kForceRateProcessZ)) {
-      continue;
-    }
-    const std::string spread = r.on_bound[i] < 0   ? "floor"
-                               : r.on_bound[i] > 0 ? "ceiling"
-                               : std::isfinite(r.log_sigma[i])
-                                   ? "x" + Format("%.2f", std::exp(r.log_sigma[i]))
-                                   : "-";
-    const std::string preset_level = before[i] > 0.0 ? Format("%9.3g", before[i]) : "        -";
-    std::printf("  %-21s %9.3g %-4s %7s  %s\n", NoiseLevels::Name(i), r.levels[i],
-                NoiseLevels::Unit(i), spread.c_str(), preset_level.c_str());
-  }
-  std::printf("  innovations      NIS");
-  for (const InnovationCheck& c : r.innovations) std::printf(" %.2f", c.nis);
-  std::printf(", lag-1 autocorrelation");
-  for (const InnovationCheck& c : r.innovations) std::printf(" %+.2f", c.autocorrelation);
-  std::printf(" (p, v: x y z); %.2f %% beyond the 99.9 %% quantile\n", 100.0 * r.outlier_fraction);
-  std::printf("  robust loss      Huber at %.2f sigma of a measurement block\n",
-              tuned.options.loss_scale);
-  for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
+// The library's option error in the command line's words ("--accelerometer").
+CLI::ValidationError AsOptionError(const OptionError& e) {
+  std::string option = e.option();
+  std::replace(option.begin(), option.end(), '_', '-');
+  return CLI::ValidationError("--" + option, e.rule());
 }
 
 void RunEstimate(const EstimateArguments& args, const YAML::Node& config_section) {
   PreparedLog loaded = LoadLog(args.input, /*need_thrust=*/true);
   for (const std::string& note : loaded.notes) std::fprintf(stderr, "  %s\n", note.c_str());
-  const FlightLog& log = loaded.log;
   if (!loaded.mass) {
     throw CLI::ValidationError(
         "--mass",
         "the vehicle mass is unknown: give --mass KG, --vehicle FILE.yaml, or a "
         "'# mass_kg: KG' line in the log");
   }
-
-  // The preset for this vehicle, then the config's `estimator:` section.
-  EstimatorOptions preset = EstimatorPreset(args.preset, *loaded.mass);
-  if (config_section) ApplyEstimatorConfig(config_section, args.config, &preset);
-
-  LogEstimationOptions o;
+  LogFileEstimationOptions o;
+  o.preset = args.preset;
+  // The config's `estimator:` section applies on top of the preset.
+  if (config_section) {
+    o.configure = [&](EstimatorOptions* preset) {
+      ApplyEstimatorConfig(config_section, args.config, preset);
+    };
+  }
   o.estimator = ParseEstimatorKind(args.estimator);
   o.mode = ParseEstimationMode(args.mode);
   o.rate = args.rate;
+  o.iterations = args.iterations;
+  o.tune = args.tune == "auto";
+  if (args.force_model != "auto") o.force_model = ParseForceModel(args.force_model);
+  o.accelerometer = ParseAccelerometerUse(args.accelerometer);
   o.limits = args.limits;
-  o.linear_drag = loaded.vehicle.linear_drag;
-  o.mass = *loaded.mass;
-  std::optional<LogTuningResult> tuned;
-  const bool any_model = args.force_model == "auto";
-  if (!any_model) preset = WithForceModel(preset, ParseForceModel(args.force_model));
-  // The accelerometer: on, off, or (auto) where the log has it and the
-  // force model allows it.
-  const bool use_accelerometer =
-      args.accelerometer == "on" || (args.accelerometer == "auto" && LogHasSpecificForce(log) &&
-                                     preset.force_model == ForceModel::kRandomWalk);
-  if (use_accelerometer && !LogHasSpecificForce(log)) {
-    throw CLI::ValidationError("--accelerometer",
-                               "on, but " + args.input.path + " has no ax, ay, az columns");
+  o.tune_only = args.tune_only;
+  if (!args.quiet && StderrIsTerminal()) {
+    o.progress = [](double fraction) { ShowProgress(fraction); };
   }
-  if (use_accelerometer && preset.force_model != ForceModel::kRandomWalk) {
-    throw CLI::ValidationError("--accelerometer",
-                               "the accelerometer model has a random-walk force, not " +
-                                   ForceModelName(preset.force_model));
-  }
-  if (!use_accelerometer) {
-    preset = WithoutAccelerometer(preset);
-  } else if (!preset.accelerometer) {
-    preset = WithAccelerometer(preset);
-  }
-  o.estimator_options = preset;
-  if (args.tune == "auto") {
-    LogTuningOptions t;
-    t.base = preset;
-    if (!any_model) t.tuning.force_models = {preset.force_model};
-    t.mass = o.mass;
-    t.linear_drag = o.linear_drag;
-    t.rate = o.rate;
-    t.limits = o.limits;
-    tuned = TuneEstimator(log, t);
-    o.estimator_options = tuned->options;
-  }
-  const std::string source = tuned ? "tuned from preset " + args.preset : "preset " + args.preset;
-  std::printf("proxima estimate: %s (%s, %s) on %s, mass %.3f kg from %s\n", args.estimator.c_str(),
-              args.mode.c_str(), source.c_str(), args.input.path.c_str(), o.mass,
-              loaded.mass_origin.c_str());
-  if (tuned) PrintTuning(*tuned, preset, args.preset);
-  if (o.estimator_options.accelerometer) {
-    const double measured = tuned ? tuned->specific_force_noise : 0.0;
-    std::printf(
-        "  accelerometer    ax, ay, az with a bias state: white noise %.3g m/s^2 (%s), "
-        "bias walk %.3g m/s^2/sqrt(s)\n",
-        AccelerometerNoiseOf(o.estimator_options).specific_force,
-        measured >= kMinSpecificForceNoise ? "from the log"
-        : measured > 0.0 ? Format("the floor; the log's differences read %.3g", measured).c_str()
-                         : "not tuned",
-        AccelerometerNoiseOf(o.estimator_options).bias_walk);
-  } else if (LogHasSpecificForce(log)) {
-    std::printf("  accelerometer    in the log, not used (--accelerometer %s, force model %s)\n",
-                args.accelerometer.c_str(), ForceModelName(preset.force_model).c_str());
+  LogFileEstimate e;
+  try {
+    e = EstimatePreparedLog(std::move(loaded), args.input.path, o);
+  } catch (const OptionError& error) {
+    throw AsOptionError(error);
   }
   if (args.tune_only) {
-    if (!tuned->tuning.usable()) throw std::runtime_error("the tuning failed: nothing written");
+    // The plan and the tuning are reported before the file is written.
+    std::fputs(e.FullReport().c_str(), stdout);
+    if (!e.tuning->tuning.usable()) throw std::runtime_error("the tuning failed: nothing written");
     WriteEstimatorConfig(
-        args.output, tuned->options, {{"tune", "none"}},
+        args.output, e.tuning->options, {{"tune", "none"}},
         {"proxima estimate --tune-only: the noise model fitted to " + args.input.path + " (" +
-             NoiseTuningStatusName(tuned->tuning.status) + ")",
+             NoiseTuningStatusName(e.tuning->tuning.status) + ")",
          "reuse with: proxima estimate LOG --config " + args.output});
     std::printf("  output           %s (the estimator: section; --config reads it)\n",
                 args.output.c_str());
     return;
   }
-  if (args.iterations > 0) o.estimator_options.max_iterations = args.iterations;
-  o.estimator_options.compute_covariance = true;
-  if (!args.quiet && StderrIsTerminal()) {
-    o.progress = [](double fraction) { ShowProgress(fraction); };
-  }
-
-  const LogEstimationResult result = EstimateLog(log, o);
-  WriteCsvLog(result.estimate, args.output);
-
-  const LogEstimationSummary& s = result.summary;
-  std::printf(
-      "  steps            %d at %.1f Hz (%s); %d resets, %d solver failures, "
-      "%d on a bound\n",
-      s.steps, s.rates.samples,
-      args.rate > 0 ? ("grid " + Format("%g", args.rate) + " Hz").c_str() : "every sample",
-      s.resets, s.solver_failures, s.on_bound);
-  std::printf("  channels         position %.1f Hz, velocity %.1f Hz", s.rates.position,
-              s.rates.velocity);
-  if (s.accelerometer) std::printf(", accelerometer %.1f Hz", s.rates.specific_force);
-  std::printf(", inputs %.1f Hz\n", s.rates.samples);
-  for (const SkippedSamples& skipped : s.skipped) {
-    std::printf("  skipped          %s\n", DescribeSkipped(skipped).c_str());
-  }
-  if (s.thrust_unreliable > 0) {
-    std::printf(
-        "  thrust           %d samples with a saturated throttle (>= %.2f): their thrust "
-        "is left to the model, not made a force (column thrust_reliable)\n",
-        s.thrust_unreliable, kSaturatedThrottle);
-  }
-  std::printf("  solve time       median %.3f ms  p99 %.3f ms  max %.3f ms\n",
-              1e3 * s.solve_time.median, 1e3 * s.solve_time.p99, 1e3 * s.solve_time.max);
-  if (s.has_truth) {
-    std::printf("  RMS error        fx %.4f N  fy %.4f N  fz %.4f N  (against f*_true)\n",
-                s.rms_error[0], s.rms_error[1], s.rms_error[2]);
-  }
+  std::fputs(e.FullReport().c_str(), stdout);
+  WriteCsvLog(e.estimation->estimate, args.output);
   std::printf("  output           %s (%zu rows)\n", args.output.c_str(),
-              result.estimate.num_rows());
+              e.estimation->estimate.num_rows());
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 proxima_add_library(offline
   SOURCES
     src/log_estimation.cc
+    src/log_file_estimation.cc
+    src/log_file_estimation_report.cc
     src/log_preparation.cc
     src/log_samples.cc
     src/plausibility.cc

@@ -91,6 +91,8 @@ EstimationMode ParseEstimationMode(const std::string& name) {
   return ParseName(name, kModeNames, "mode");
 }
 
+std::string EstimationModeName(EstimationMode mode) { return NameOf(mode, kModeNames); }
+
 std::vector<std::string> EstimationModeNames() { return NamesOf(kModeNames); }
 
 bool LogEstimationOptions::IsValid(std::string* error) const {

@@ -4,7 +4,6 @@
 #include <cstdio>
 
 #include "proxima/datasets/flight_log_schema.h"
-#include "proxima/datasets/read_flight_log.h"
 #include "proxima/models/constants.h"
 
 namespace proxima {
@@ -47,7 +46,11 @@ std::optional<ThrustModel> ThrustModelFor(const PreparedLog& prepared, std::stri
 
 PreparedLog PrepareFlightLog(const std::string& path, const VehicleSource& source,
                              bool need_thrust) {
-  FlightLogRead read = ReadFlightLog(path);
+  return PrepareFlightLog(ReadFlightLog(path), path, source, need_thrust);
+}
+
+PreparedLog PrepareFlightLog(FlightLogRead read, const std::string& path,
+                             const VehicleSource& source, bool need_thrust) {
   PreparedLog prepared;
   prepared.log = std::move(read.log);
   prepared.notes = std::move(read.notes);

@@ -24,6 +24,7 @@ enum class EstimationMode {
 
 /// "filter" or "smooth"; throws std::invalid_argument.
 EstimationMode ParseEstimationMode(const std::string& name);
+std::string EstimationModeName(EstimationMode mode);
 std::vector<std::string> EstimationModeNames();
 
 struct LogEstimationOptions {

@@ -7,6 +7,7 @@
 
 #include "proxima/datasets/flight_log.h"
 #include "proxima/datasets/input_error.h"
+#include "proxima/datasets/read_flight_log.h"
 #include "proxima/models/vehicle_parameters.h"
 
 namespace proxima {
@@ -55,6 +56,11 @@ class UnknownThrustError : public InputError {
 /// UnknownThrustError; other bad input throws its InputError.
 PreparedLog PrepareFlightLog(const std::string& path, const VehicleSource& source,
                              bool need_thrust);
+
+/// The same for a log already read (ReadFlightLog); `path` names it in
+/// errors and notes.
+PreparedLog PrepareFlightLog(FlightLogRead read, const std::string& path,
+                             const VehicleSource& source, bool need_thrust);
 
 }  // namespace proxima
 
