@@ -11,6 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(PROXIMA_BUILD_TESTS "Build the test suites" ON)
 option(PROXIMA_BUILD_APPS "Build the proxima command line" ON)
+option(PROXIMA_BUILD_PYTHON "Build the proxima Python package (with the apps)" ON)
 option(PROXIMA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PROXIMA_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(PROXIMA_FUZZ "Build the libFuzzer targets of the log readers (Clang)" OFF)

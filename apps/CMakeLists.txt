@@ -1,3 +1,6 @@
 add_subdirectory(closed_loop)
 add_subdirectory(offline)
 add_subdirectory(cli)
+if(PROXIMA_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,126 @@
+"""proxima: force estimation and NMPC for multirotors close to surfaces.
+
+The C++ library from Python: read a flight log (v1 CSV or PX4 ULog), estimate the external
+force over it as ``proxima estimate`` does (the same options, the same report, the same
+numbers), and run the moving-horizon estimator, the EKF and the NMPC step by step.
+
+    import proxima
+    log = proxima.read_log("flight.ulg")
+    result = proxima.estimate(log, mass=1.5)
+    print(result)                      # the report of `proxima estimate`
+    frame = result.table.to_pandas()   # t, fx, fy, fz, sigma_fx, ...
+
+C++ work runs without the GIL, so threads estimate logs in parallel;
+``proxima.dask.estimate_many`` spreads logs over a Dask cluster.
+"""
+
+from ._proxima import (  # noqa: F401
+    EkfForceObserver,
+    EstimateOptions,
+    EstimatorOptions,
+    EstimatorUpdate,
+    InputError,
+    Log,
+    MovingHorizonEstimator,
+    NmpcOptions,
+    NmpcStep,
+    NonlinearMpc,
+    OptionError,
+    estimator_presets,
+    read_log,
+)
+from . import _proxima
+from ._options import apply_keywords as _apply_keywords
+from ._results import Estimate, EstimateSummary, Tuning
+
+__all__ = [
+    "EkfForceObserver", "Estimate", "EstimateOptions", "EstimateSummary", "EstimatorOptions",
+    "EstimatorUpdate", "InputError", "Log", "MovingHorizonEstimator", "NmpcOptions", "NmpcStep",
+    "NonlinearMpc", "OptionError", "Tuning", "estimate", "estimate_options", "estimator_options",
+    "estimator_presets", "nmpc_options", "read_log", "summary_table", "tune",
+]
+
+
+def estimate_options(**options):
+    """EstimateOptions from keywords (see estimate); TypeError for an unknown name."""
+    return _apply_keywords(EstimateOptions(), options, "estimate")
+
+
+def estimate(log, **options):
+    """Estimates the external force over a log, as ``proxima estimate`` does.
+
+    `log` is a path (v1 CSV or PX4 ULog) or a Log from read_log. Options (the CLI's, by the
+    same names): mass [kg] (else the log's ``# mass_kg``), linear_drag [N s/m],
+    preset ("default", "fast", "paper", "paper-inverse"), estimator ("mhe", "ekf"),
+    mode ("filter", "smooth"), rate [Hz] (0: every sample), iterations, tune (True: fit
+    the noise model to the log first), force_model ("auto", "random-walk", "force-rate",
+    "gauss-markov"), accelerometer ("auto", "on", "off"), max_position, max_velocity,
+    max_thrust, max_angle, max_specific_force, estimator_options (an EstimatorOptions that
+    replaces the preset). Returns an Estimate: .table (a Log), .tuning, .summary, and
+    str() the CLI's report. Raises InputError for a bad log, OptionError or ValueError
+    for options the log cannot meet.
+    """
+    return Estimate(_proxima._estimate(log, estimate_options(**options)))
+
+
+def tune(log, **options):
+    """Fits the estimator's noise model to a log (estimate's options), without estimating.
+
+    Returns an Estimate whose .tuning holds the levels and whose .estimator_options are
+    the tuned options (pass them to MovingHorizonEstimator or to estimate).
+    """
+    options.setdefault("tune", True)
+    return Estimate(_proxima._estimate(log, estimate_options(tune_only=True, **options)))
+
+
+def estimator_options(preset="default", mass=1.4, **fields):
+    """EstimatorOptions of a preset for `mass` [kg], with fields set by keyword."""
+    return _apply_keywords(EstimatorOptions(preset, mass), fields, "EstimatorOptions")
+
+
+def nmpc_options(paper=False, **fields):
+    """NmpcOptions (the defaults, or the paper's Table II), with fields set by keyword."""
+    return _apply_keywords(NmpcOptions.paper() if paper else NmpcOptions(), fields, "NmpcOptions")
+
+
+def summary_table(results):
+    """One pandas DataFrame row per result (estimate's, or dask.estimate_many's).
+
+    Columns: log, rows, steps, rate_hz, position_hz, tuning, force_model, solver_failures,
+    resets, on_bound, rms_fx, rms_fy, rms_fz (NaN without truth), time_s, error (a failed
+    log's message, where the result is an exception).
+    """
+    import pandas
+
+    rows = []
+    for result in results:
+        if isinstance(result, BaseException):
+            rows.append({"log": getattr(result, "path", ""), "error": str(result)})
+            continue
+        row = {
+            "log": result.path,
+            "rows": result.rows,
+            "tuning": result.tuning.status if result.tuning is not None else "none",
+            "force_model": result.estimator_options.force_model,
+            "time_s": result.wall_time,
+            "error": "",
+        }
+        summary = result.summary
+        if summary is not None:
+            rms = summary.rms_error or (float("nan"),) * 3
+            row.update(
+                steps=summary.steps,
+                rate_hz=summary.rates["samples"],
+                position_hz=summary.rates["position"],
+                solver_failures=summary.solver_failures,
+                resets=summary.resets,
+                on_bound=summary.on_bound,
+                rms_fx=rms[0],
+                rms_fy=rms[1],
+                rms_fz=rms[2],
+            )
+        rows.append(row)
+    columns = ["log", "rows", "steps", "rate_hz", "position_hz", "tuning", "force_model",
+               "solver_failures", "resets", "on_bound", "rms_fx", "rms_fy", "rms_fz", "time_s",
+               "error"]
+    return pandas.DataFrame(rows, columns=columns)
