@@ -2,7 +2,9 @@
 # Installs the Debian packages proxima needs, if any are missing (Debian 12,
 # as root or with sudo). Nothing else is downloaded. Clang and its runtime
 # libraries are for the sanitizer build and the fuzz targets of ./test.sh,
-# clang-format for its layout check.
+# clang-format for its layout check; pybind11 and the python3- packages for
+# the Python package (pandas and Dask's distributed where it asks for them,
+# pytest for its tests).
 set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config
@@ -10,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev
   python3 python3-matplotlib
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-distributed
   clang libclang-rt-14-dev clang-format
 )
 missing=()

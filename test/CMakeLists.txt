@@ -192,6 +192,22 @@ if(PROXIMA_BUILD_APPS)
   add_dependencies(cli_test proxima)
 endif()
 
+# The Python package's tests (pytest), one ctest per file, against the
+# command line of this build and the shared PX4 log.
+if(PROXIMA_BUILD_APPS AND PROXIMA_BUILD_PYTHON AND NOT PROXIMA_SANITIZE)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)  # pytest's --basetemp parents
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${python_tests})
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME python.${stem}
+      COMMAND ${PROXIMA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python/${stem} ${file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${stem} PROPERTIES LABELS unit ENVIRONMENT
+      "PYTHONPATH=${PROXIMA_PYTHON_DIR};PROXIMA_CLI=$<TARGET_FILE:proxima>;PROXIMA_SHARED_ULOG=${CMAKE_CURRENT_SOURCE_DIR}/data/px4_ulog/sample.ulg")
+  endforeach()
+endif()
+
 # The layout of every source file is .clang-format's (install-deps.sh
 # installs clang-format; without it there is nothing to check with).
 find_program(PROXIMA_CLANG_FORMAT NAMES clang-format clang-format-14)

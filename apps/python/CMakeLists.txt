@@ -9,6 +9,7 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PROXIMA_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "")
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 

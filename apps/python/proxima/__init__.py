@@ -31,10 +31,10 @@ from ._proxima import (  # noqa: F401
 )
 from . import _proxima
 from ._options import apply_keywords as _apply_keywords
-from ._results import Estimate, EstimateSummary, Tuning
+from ._results import Estimate, EstimateFailure, EstimateSummary, Tuning
 
 __all__ = [
-    "EkfForceObserver", "Estimate", "EstimateOptions", "EstimateSummary", "EstimatorOptions",
+    "EkfForceObserver", "Estimate", "EstimateFailure", "EstimateOptions", "EstimateSummary", "EstimatorOptions",
     "EstimatorUpdate", "InputError", "Log", "MovingHorizonEstimator", "NmpcOptions", "NmpcStep",
     "NonlinearMpc", "OptionError", "Tuning", "estimate", "estimate_options", "estimator_options",
     "estimator_presets", "nmpc_options", "read_log", "summary_table", "tune",
@@ -84,18 +84,19 @@ def nmpc_options(paper=False, **fields):
 
 
 def summary_table(results):
-    """One pandas DataFrame row per result (estimate's, or dask.estimate_many's).
+    """One pandas DataFrame row per result (Estimate, or EstimateFailure for a failed log).
 
     Columns: log, rows, steps, rate_hz, position_hz, tuning, force_model, solver_failures,
     resets, on_bound, rms_fx, rms_fy, rms_fz (NaN without truth), time_s, error (a failed
-    log's message, where the result is an exception).
+    log's exception and message).
     """
     import pandas
 
     rows = []
     for result in results:
-        if isinstance(result, BaseException):
-            rows.append({"log": getattr(result, "path", ""), "error": str(result)})
+        if isinstance(result, EstimateFailure):
+            rows.append({"log": result.path, "error": f"{type(result.error).__name__}: "
+                                                     f"{result.error}"})
             continue
         row = {
             "log": result.path,

@@ -88,3 +88,16 @@ class Estimate:
 
     def __repr__(self):
         return f"<proxima.Estimate {self._brief_report}>"
+
+
+class EstimateFailure:
+    """A log whose estimate failed: its path and the error (summary_table lists it)."""
+
+    def __init__(self, path, error):
+        self.path = path
+        self.error = error
+
+    def __str__(self):
+        return f"{self.path}: {type(self.error).__name__}: {self.error}"
+
+    __repr__ = __str__

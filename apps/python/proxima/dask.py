@@ -13,19 +13,7 @@ The paths must be readable where the workers run (a shared file system); with
 import os
 
 import proxima
-
-
-class EstimateFailure:
-    """A log that failed: its path and the error (summary_table lists it)."""
-
-    def __init__(self, path, error):
-        self.path = path
-        self.error = error
-
-    def __str__(self):
-        return f"{self.path}: {type(self.error).__name__}: {self.error}"
-
-    __repr__ = __str__
+from proxima import EstimateFailure
 
 
 def output_path(output_dir, path):

@@ -127,7 +127,9 @@ pandas DataFrame: ``Log(dict(frame.items()))``).)")
       .def(
           "__getitem__",
           [](py::object self, const std::string& name) {
-            const std::vector<double>& column = self.cast<const PyLog&>().log.Column(name);
+            const PyLog& l = self.cast<const PyLog&>();
+            if (!l.log.HasColumn(name)) throw py::key_error(name);
+            const std::vector<double>& column = l.log.Column(name);
             py::array_t<double> view(static_cast<py::ssize_t>(column.size()), column.data(), self);
             view.attr("setflags")(py::arg("write") = false);
             return view;
