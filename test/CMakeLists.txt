@@ -180,11 +180,13 @@ if(PROXIMA_BUILD_APPS)
             NmpcClosedLoop.ForceNmpcHoldsAtEveryPaperDistanceAndInputsStayInBounds)
 
   proxima_add_test(cli_test SANITIZE DATA
-    SOURCES apps/cli_test.cc
+    SOURCES apps/cli_test.cc apps/cli_batch_test.cc
     DEPENDS proxima::datasets
     STUDIES CliULog.RealLogsRunEndToEndWithTheAccelerometer
             CliEstimate.TunesTheNoiseModelAndWritesItForReuse
     SANITIZER_SKIPS CliSimulate.ForceNmpcFliesATunedEstimatorConfig
+                    CliBatch.EstimatesEveryLogAsEstimateDoesAndReportsTheBadOne
+                    CliBatch.ResumesAfterAnInterruptedRun
                     CliSimulate.NmpcClearanceHoldsTheVehicleAtTheSoftBound)
   target_compile_definitions(cli_test PRIVATE
     PROXIMA_CLI="$<TARGET_FILE:proxima>"

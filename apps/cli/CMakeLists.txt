@@ -3,9 +3,11 @@ find_package(yaml-cpp REQUIRED)
 
 # The command's pieces as a library, so the tests can link them too.
 add_library(proxima_cli_commands STATIC
+  batch_command.cc
   calibrate_command.cc
   commands.cc
   estimate_command.cc
+  estimate_options.cc
   estimator_config.cc
   experiment_command.cc
   experiment_report.cc

@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include "batch_command.h"
 #include "calibrate_command.h"
 #include "estimate_command.h"
 #include "experiment_command.h"
@@ -13,7 +14,8 @@ std::vector<Command> AddCommands(CLI::App* app) {
   app->set_version_flag("--version", "proxima 0.1.0");
   std::vector<Command> commands = {AddSimulateCommand(app), AddEstimateCommand(app)};
   for (Command& command : AddExperimentCommands(app)) commands.push_back(std::move(command));
-  for (Command command : {AddInfoCommand(app), AddConvertCommand(app), AddCalibrateCommand(app)}) {
+  for (Command command : {AddInfoCommand(app), AddConvertCommand(app), AddCalibrateCommand(app),
+                          AddBatchCommand(app)}) {
     commands.push_back(std::move(command));
   }
   return commands;

@@ -1,5 +1,7 @@
 proxima_add_library(offline
   SOURCES
+    src/batch_estimation.cc
+    src/batch_summary.cc
     src/log_estimation.cc
     src/log_file_estimation.cc
     src/log_file_estimation_report.cc

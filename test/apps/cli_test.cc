@@ -1,5 +1,4 @@
 // End-to-end tests of the proxima command line: exit codes, messages, files.
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
@@ -14,37 +13,11 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_runner.h"
 #include "proxima/datasets/csv_log.h"
 
 namespace proxima {
 namespace {
-
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult Proxima(const std::string& arguments) {
-  const std::string command = std::string(PROXIMA_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  CommandResult run{-1, ""};
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
-    run.output.append(buffer.data(), n);
-  }
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
-}
-
-void WriteFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(Cli, HelpListsTheSubcommands) {
   const CommandResult run = Proxima("--help");

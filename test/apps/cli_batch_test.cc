@@ -1,0 +1,121 @@
+// `proxima batch estimate`: many logs, the same estimates as one by one,
+// resumable, and a bad log reported without stopping the others.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+
+namespace proxima {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A folder of three short simulated flights and a malformed log.
+std::string LogFolder() {
+  const std::string dir = TempPath("logs");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (int seed = 1; seed <= 3; ++seed) {
+    const CommandResult run =
+        Proxima("simulate -T 4 --hover-time 1 --climb-time 1.5 --settle-time 1 --seed " +
+                std::to_string(seed) + " -o " + dir + "/flight" + std::to_string(seed) + ".csv");
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+  }
+  WriteFile(dir + "/broken.csv", "t,x\n0,zero\n");
+  return dir;
+}
+
+TEST(CliBatch, EstimatesEveryLogAsEstimateDoesAndReportsTheBadOne) {
+  const std::string dir = LogFolder(), out = TempPath("out");
+  fs::remove_all(out);
+  const CommandResult run = Proxima("batch estimate " + dir + " -o " + out + " -j 2 --rate 0");
+  EXPECT_EQ(run.exit_code, 1) << run.output;  // one log failed
+  EXPECT_NE(run.output.find("3 estimated, 0 up to date, 1 failed"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find(dir + "/broken.csv:1:0: missing required column 'y'"),
+            std::string::npos)
+      << run.output;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const std::string stem = "flight" + std::to_string(seed);
+    const std::string single = TempPath(stem + ".csv");
+    const CommandResult one =
+        Proxima("estimate " + dir + "/" + stem + ".csv --rate 0 -o " + single);
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    EXPECT_EQ(ReadText(out + "/" + stem + ".estimate.csv"), ReadText(single)) << stem;
+    // The report is the one estimate prints, without the timings' lines.
+    const std::string report = ReadText(out + "/" + stem + ".report.txt");
+    const std::size_t steps = report.find("  steps  ");
+    ASSERT_NE(steps, std::string::npos) << report;
+    EXPECT_NE(one.output.find(report.substr(steps, report.find('\n', steps) - steps)),
+              std::string::npos);
+  }
+  const std::string summary = ReadText(out + "/summary.csv");
+  EXPECT_EQ(summary.rfind("log,outcome,rows,steps,rate_hz,position_hz,tuning,force_model", 0), 0u);
+  EXPECT_NE(summary.find(dir + "/flight2.csv,estimated,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(dir + "/broken.csv,failed,"), std::string::npos) << summary;
+  const std::string markdown = ReadText(out + "/summary.md");
+  EXPECT_NE(markdown.find("4 logs: 3 estimated, 0 up to date, 1 failed"), std::string::npos);
+  EXPECT_NE(markdown.find("| " + dir + "/flight1.csv | estimated | "), std::string::npos);
+}
+
+TEST(CliBatch, ResumesAfterAnInterruptedRun) {
+  const std::string dir = LogFolder(), out = TempPath("out");
+  fs::remove(dir + "/broken.csv");
+  fs::remove_all(out);
+  ASSERT_EQ(Proxima("batch estimate " + dir + " -o " + out + " -q").exit_code, 0);
+  const std::string first = ReadText(out + "/flight1.estimate.csv");
+  // An interrupted run: flight2's summary (written last) never came, a
+  // partial file is left behind.
+  fs::remove(out + "/flight2.summary.csv");
+  WriteFile(out + "/flight2.estimate.csv.part", "t,fx\n0.01,");
+  CommandResult run = Proxima("batch estimate " + dir + " -o " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("1 estimated, 2 up to date, 0 failed"), std::string::npos)
+      << run.output;
+  EXPECT_EQ(ReadText(out + "/flight1.estimate.csv"), first);
+  // A log changed since: estimated again.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  fs::last_write_time(dir + "/flight3.csv", fs::file_time_type::clock::now());
+  run = Proxima("batch estimate " + dir + " -o " + out);
+  EXPECT_NE(run.output.find("1 estimated, 2 up to date, 0 failed"), std::string::npos)
+      << run.output;
+  // Other options: every log again.
+  run = Proxima("batch estimate " + dir + " -o " + out + " --tune none");
+  EXPECT_NE(run.output.find("3 estimated, 0 up to date, 0 failed"), std::string::npos)
+      << run.output;
+  run = Proxima("batch estimate " + dir + " -o " + out + " --tune none --no-resume");
+  EXPECT_NE(run.output.find("3 estimated, 0 up to date"), std::string::npos) << run.output;
+}
+
+TEST(CliBatch, BadArgumentsNameWhatIsWrong) {
+  CommandResult run = Proxima("batch estimate /nonexistent -o " + TempPath("o"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("/nonexistent:0:0: no such file or directory"), std::string::npos)
+      << run.output;
+  const std::string a = TempPath("a"), b = TempPath("b");
+  fs::create_directories(a);
+  fs::create_directories(b);
+  WriteFile(a + "/same.csv", "t\n");
+  WriteFile(b + "/same.csv", "t\n");
+  run = Proxima("batch estimate " + a + " " + b + " -o " + TempPath("o"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.output.find("has the same name as"), std::string::npos) << run.output;
+  fs::create_directories(TempPath("empty"));
+  run = Proxima("batch estimate " + TempPath("empty") + " -o " + TempPath("o"));
+  EXPECT_NE(run.output.find("a directory without *.csv or *.ulg logs"), std::string::npos);
+  run = Proxima("batch estimate " + a + " -o " + TempPath("o") + " -j -1");
+  EXPECT_EQ(run.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace proxima
