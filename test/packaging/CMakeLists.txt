@@ -32,3 +32,16 @@ add_test(NAME packaging.mhe_header_without_ceres
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header_dependencies.cmake)
 set_tests_properties(packaging.mhe_header_without_ceres PROPERTIES
   FIXTURES_REQUIRED proxima_installed LABELS packaging)
+
+# The Python package as `cmake --install` lays it out: importable from the
+# prefix's site-packages, alone (not the build tree's copy), and working.
+if(PROXIMA_BUILD_PYTHON)
+  add_test(NAME packaging.python_import
+    COMMAND ${PROXIMA_PYTHON_EXECUTABLE} -c
+      "import sys, proxima; assert proxima.__file__.startswith(sys.argv[1]), proxima.__file__; r = proxima.estimate(sys.argv[2], mass=1.5, tune=False); print('installed', proxima.__file__, r.summary.steps, 'steps')"
+      ${prefix} ${PROJECT_SOURCE_DIR}/test/data/px4_ulog/sample.ulg)
+  set_tests_properties(packaging.python_import PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${prefix}/${PROXIMA_PYTHON_INSTALL_DIR}"
+    FIXTURES_REQUIRED proxima_installed LABELS packaging
+    PASS_REGULAR_EXPRESSION "installed .*/proxima/__init__.py [1-9][0-9]* steps")
+endif()
