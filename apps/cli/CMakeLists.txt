@@ -8,9 +8,7 @@ add_library(proxima_cli_commands STATIC
   commands.cc
   estimate_command.cc
   estimate_options.cc
-  estimator_config.cc
   experiment_command.cc
-  experiment_report.cc
   flight_options.cc
   log_commands.cc
   log_input.cc
@@ -19,7 +17,6 @@ add_library(proxima_cli_commands STATIC
   progress.cc
   run_command_line.cc
   simulate_command.cc
-  vehicle_file.cc
   yaml_config.cc)
 target_include_directories(proxima_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(proxima_cli_commands

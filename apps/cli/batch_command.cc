@@ -12,7 +12,7 @@
 #include "number_checks.h"
 #include "progress.h"
 #include "proxima/offline/batch_estimation.h"
-#include "vehicle_file.h"
+#include "proxima/offline/vehicle_file.h"
 #include "yaml_config.h"
 
 namespace proxima::cli {

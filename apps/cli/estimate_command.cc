@@ -6,10 +6,10 @@
 #include <string>
 
 #include "estimate_options.h"
-#include "estimator_config.h"
 #include "log_input.h"
 #include "progress.h"
 #include "proxima/datasets/csv_log.h"
+#include "proxima/offline/estimator_config.h"
 #include "proxima/offline/log_file_estimation.h"
 #include "yaml_config.h"
 

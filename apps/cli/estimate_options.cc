@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "estimator_config.h"
 #include "number_checks.h"
+#include "proxima/offline/estimator_config.h"
 #include "yaml_config.h"
 
 namespace proxima::cli {

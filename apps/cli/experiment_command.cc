@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "experiment_report.h"
 #include "flight_options.h"
 #include "monte_carlo_command.h"
 #include "number_checks.h"
 #include "plot_script.h"
 #include "progress.h"
 #include "proxima/closed_loop/ceiling_experiment.h"
+#include "proxima/closed_loop/experiment_report.h"
 #include "proxima/datasets/csv_log.h"
 #include "yaml_config.h"
 

@@ -1,8 +1,8 @@
 #include "flight_options.h"
 
-#include "estimator_config.h"
 #include "number_checks.h"
-#include "vehicle_file.h"
+#include "proxima/offline/estimator_config.h"
+#include "proxima/offline/vehicle_file.h"
 
 namespace proxima::cli {
 

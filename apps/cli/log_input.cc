@@ -1,7 +1,7 @@
 #include "log_input.h"
 
 #include "number_checks.h"
-#include "vehicle_file.h"
+#include "proxima/offline/vehicle_file.h"
 
 namespace proxima::cli {
 

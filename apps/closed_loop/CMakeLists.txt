@@ -2,6 +2,7 @@ proxima_add_library(closed_loop
   SOURCES
     src/ceiling_approach.cc
     src/ceiling_experiment.cc
+    src/experiment_report.cc
     src/experiment_statistics.cc
     src/monte_carlo.cc
     src/simulation.cc

@@ -9,22 +9,22 @@
 #include <vector>
 
 #include "commands.h"
-#include "estimator_config.h"
+#include "proxima/offline/estimator_config.h"
 #include "proxima/datasets/input_error.h"
-#include "vehicle_file.h"
+#include "proxima/offline/vehicle_file.h"
 #include "yaml_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     std::istringstream in(text);
-    proxima::cli::ParseVehicleYaml(in, "fuzz.yaml");
+    proxima::ParseVehicleYaml(in, "fuzz.yaml");
   } catch (const proxima::InputError&) {
   }
   try {
     std::istringstream in(text);
     proxima::EstimatorOptions options = proxima::DefaultEstimatorOptions();
-    proxima::cli::ParseEstimatorConfig(in, "fuzz.yaml", &options);
+    proxima::ParseEstimatorConfig(in, "fuzz.yaml", &options);
   } catch (const proxima::InputError&) {
   }
   CLI::App app;

@@ -1,5 +1,5 @@
-#ifndef PROXIMA_APPS_CLI_VEHICLE_FILE_H_
-#define PROXIMA_APPS_CLI_VEHICLE_FILE_H_
+#ifndef PROXIMA_OFFLINE_VEHICLE_FILE_H_
+#define PROXIMA_OFFLINE_VEHICLE_FILE_H_
 
 #include <istream>
 #include <string>
@@ -7,7 +7,7 @@
 
 #include "proxima/models/vehicle_parameters.h"
 
-namespace proxima::cli {
+namespace proxima {
 
 /// Reads a vehicle YAML: a flat map whose keys are VehicleParameters fields
 /// (mass, arm_length, rotor_radius, inertia: [x, y, z], thrust_coefficient,
@@ -26,6 +26,6 @@ VehicleParameters ParseVehicleYaml(std::istream& input, const std::string& sourc
 void WriteVehicleFile(const std::string& path, const VehicleParameters& vehicle,
                       const std::vector<std::string>& comments = {});
 
-}  // namespace proxima::cli
+}  // namespace proxima
 
-#endif  // PROXIMA_APPS_CLI_VEHICLE_FILE_H_
+#endif  // PROXIMA_OFFLINE_VEHICLE_FILE_H_

@@ -1,4 +1,4 @@
-#include "estimator_config.h"
+#include "proxima/offline/estimator_config.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 
 #include "proxima/datasets/input_error.h"
 
-namespace proxima::cli {
+namespace proxima {
 namespace {
 
 class Reader {
@@ -234,4 +234,4 @@ void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& o,
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-}  // namespace proxima::cli
+}  // namespace proxima

@@ -1,5 +1,5 @@
-#ifndef PROXIMA_APPS_CLI_ESTIMATOR_CONFIG_H_
-#define PROXIMA_APPS_CLI_ESTIMATOR_CONFIG_H_
+#ifndef PROXIMA_OFFLINE_ESTIMATOR_CONFIG_H_
+#define PROXIMA_OFFLINE_ESTIMATOR_CONFIG_H_
 
 #include <istream>
 #include <string>
@@ -10,7 +10,7 @@
 
 #include "proxima/estimation/estimator_options.h"
 
-namespace proxima::cli {
+namespace proxima {
 
 /// Overrides estimator options from a YAML map (the `estimator:` section of
 /// a config file `path`), applying its keys in the order of the one key list
@@ -44,6 +44,6 @@ void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& optio
                           const std::vector<std::pair<std::string, std::string>>& flat,
                           const std::vector<std::string>& comments);
 
-}  // namespace proxima::cli
+}  // namespace proxima
 
-#endif  // PROXIMA_APPS_CLI_ESTIMATOR_CONFIG_H_
+#endif  // PROXIMA_OFFLINE_ESTIMATOR_CONFIG_H_

@@ -1,4 +1,4 @@
-#include "vehicle_file.h"
+#include "proxima/offline/vehicle_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -10,9 +10,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "proxima/datasets/input_error.h"
-#include "text_format.h"
+#include "proxima/models/string_printf.h"
 
-namespace proxima::cli {
+namespace proxima {
 namespace {
 
 double ReadNumber(const std::string& path, const YAML::Node& node, const std::string& key) {
@@ -93,11 +93,11 @@ void WriteVehicleFile(const std::string& path, const VehicleParameters& vehicle,
   for (const std::string& line : comments) out << "# " << line << "\n";
   VehicleParameters v = vehicle;
   for (const auto& [key, value] : VehicleScalars(&v)) {
-    out << key << ": " << Format("%.9g", *value) << "\n";
+    out << key << ": " << StringPrintf("%.9g", *value) << "\n";
   }
   out << "inertia: [" << v.inertia[0] << ", " << v.inertia[1] << ", " << v.inertia[2] << "]\n";
   out.close();
   if (!out) throw std::runtime_error("cannot write the vehicle file " + path);
 }
 
-}  // namespace proxima::cli
+}  // namespace proxima

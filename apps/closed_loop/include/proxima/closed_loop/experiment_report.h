@@ -1,11 +1,11 @@
-#ifndef PROXIMA_APPS_CLI_EXPERIMENT_REPORT_H_
-#define PROXIMA_APPS_CLI_EXPERIMENT_REPORT_H_
+#ifndef PROXIMA_CLOSED_LOOP_EXPERIMENT_REPORT_H_
+#define PROXIMA_CLOSED_LOOP_EXPERIMENT_REPORT_H_
 
 #include <string>
 
 #include "proxima/closed_loop/ceiling_experiment.h"
 
-namespace proxima::cli {
+namespace proxima {
 
 /// Where a run's log goes, relative to the output folder: logs/STEM.csv.
 std::string ExperimentLogName(const ExperimentRunKey& key);
@@ -25,6 +25,6 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
 /// Writes that summary under a "# Ceiling experiment" title.
 void WriteExperimentSummary(const std::string& markdown, const std::string& path);
 
-}  // namespace proxima::cli
+}  // namespace proxima
 
-#endif  // PROXIMA_APPS_CLI_EXPERIMENT_REPORT_H_
+#endif  // PROXIMA_CLOSED_LOOP_EXPERIMENT_REPORT_H_

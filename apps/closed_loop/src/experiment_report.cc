@@ -1,4 +1,4 @@
-#include "experiment_report.h"
+#include "proxima/closed_loop/experiment_report.h"
 
 #include <algorithm>
 #include <fstream>
@@ -6,11 +6,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "text_format.h"
-namespace proxima::cli {
+#include "proxima/models/string_printf.h"
+namespace proxima {
 namespace {
 
-std::string Number(double value) { return Format("%.6g", value); }
+std::string Number(double value) { return StringPrintf("%.6g", value); }
 
 std::ofstream OpenOutput(const std::string& path) {
   std::ofstream out(path);
@@ -34,10 +34,10 @@ double DistanceRatio(const VehicleParameters& vehicle, double distance) {
 
 std::string Milliseconds(const Percentiles& p) {
   if (p.count == 0) return "-";
-  return Format("%.3f", 1e3 * p.median) + " / " + Format("%.3f", 1e3 * p.p99);
+  return StringPrintf("%.3f", 1e3 * p.median) + " / " + StringPrintf("%.3f", 1e3 * p.p99);
 }
 
-std::string Percent(double fraction) { return Format("%+.1f %%", 100.0 * fraction); }
+std::string Percent(double fraction) { return StringPrintf("%+.1f %%", 100.0 * fraction); }
 
 const ExperimentAggregate* Find(const CeilingExperimentResult& result, ControllerKind controller,
                                 double distance) {
@@ -52,8 +52,8 @@ const ExperimentAggregate* Find(const CeilingExperimentResult& result, Controlle
 std::string StuckText(const ExperimentAggregate* a) {
   if (!a) return "not run";
   std::string text = "stuck in " + std::to_string(a->stuck_runs) + " of " +
-                     std::to_string(a->runs) + " runs, " + Format("%.2f", a->mean_contact_time) +
-                     " s of contact per run";
+                     std::to_string(a->runs) + " runs, " +
+                     StringPrintf("%.2f", a->mean_contact_time) + " s of contact per run";
   if (a->lost_control_runs > 0) {
     text += ", lost control (tipped over) in " + std::to_string(a->lost_control_runs);
   }
@@ -127,14 +127,15 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ExperimentAggregate& a : result.aggregates) {
     md << "| " << a.variant << " | " << ControllerKindName(a.controller) << " | "
-       << Format("%.0f cm", 100.0 * a.distance) << " | "
-       << Format("%.2f", DistanceRatio(vehicle, a.distance)) << " | "
-       << Format("%.1f", 1e3 * a.mean_position_error) << " ± "
-       << Format("%.1f", 1e3 * a.std_position_error) << " | "
-       << Format("%+.1f", 1e3 * a.mean_distance_error) << " ± "
-       << Format("%.1f", 1e3 * a.std_distance_error) << " | " << Format("%.2f", a.mean_contact_time)
-       << " | " << a.stuck_runs << "/" << a.runs << " | " << a.lost_control_runs << "/" << a.runs
-       << " | " << Format("%.1f", a.mean_power) << " | " << Percent(a.mean_power_change) << " | "
+       << StringPrintf("%.0f cm", 100.0 * a.distance) << " | "
+       << StringPrintf("%.2f", DistanceRatio(vehicle, a.distance)) << " | "
+       << StringPrintf("%.1f", 1e3 * a.mean_position_error) << " ± "
+       << StringPrintf("%.1f", 1e3 * a.std_position_error) << " | "
+       << StringPrintf("%+.1f", 1e3 * a.mean_distance_error) << " ± "
+       << StringPrintf("%.1f", 1e3 * a.std_distance_error) << " | "
+       << StringPrintf("%.2f", a.mean_contact_time) << " | " << a.stuck_runs << "/" << a.runs
+       << " | " << a.lost_control_runs << "/" << a.runs << " | "
+       << StringPrintf("%.1f", a.mean_power) << " | " << Percent(a.mean_power_change) << " | "
        << Percent(a.mean_current_change) << " | " << Milliseconds(a.nmpc_time) << " | "
        << Milliseconds(a.mhe_time) << " |\n";
   }
@@ -147,7 +148,8 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
         "switched off (the vehicle far from any ceiling).\n";
 
   const double closest = *std::min_element(options.distances.begin(), options.distances.end());
-  md << "\n## The paper's claims at " << Format("%.0f cm", 100.0 * closest) << " (baseline)\n\n";
+  md << "\n## The paper's claims at " << StringPrintf("%.0f cm", 100.0 * closest)
+     << " (baseline)\n\n";
   md << "- PID sticks to the ceiling: " << StuckText(Find(result, ControllerKind::kPid, closest))
      << ".\n";
   md << "- Nominal NMPC sticks: " << StuckText(Find(result, ControllerKind::kNmpc, closest))
@@ -155,8 +157,8 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
   const ExperimentAggregate* force = Find(result, ControllerKind::kForceNmpc, closest);
   md << "- Force-NMPC holds without sticking: " << StuckText(force);
   if (force) {
-    md << "; position error " << Format("%.1f", 1e3 * force->mean_position_error) << " ± "
-       << Format("%.1f", 1e3 * force->std_position_error) << " mm";
+    md << "; position error " << StringPrintf("%.1f", 1e3 * force->mean_position_error) << " ± "
+       << StringPrintf("%.1f", 1e3 * force->std_position_error) << " mm";
   }
   md << ".\n";
   if (force) {
@@ -165,14 +167,14 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
        << ".\n";
     md << "- Solve times (paper: NMPC 1.98 ms, NMHE 3.35 ms on its onboard computer): "
           "NMPC median "
-       << Format("%.3f", 1e3 * force->nmpc_time.median) << " ms (p99 "
-       << Format("%.3f", 1e3 * force->nmpc_time.p99) << "), MHE median "
-       << Format("%.3f", 1e3 * force->mhe_time.median) << " ms (p99 "
-       << Format("%.3f", 1e3 * force->mhe_time.p99) << "), with "
+       << StringPrintf("%.3f", 1e3 * force->nmpc_time.median) << " ms (p99 "
+       << StringPrintf("%.3f", 1e3 * force->nmpc_time.p99) << "), MHE median "
+       << StringPrintf("%.3f", 1e3 * force->mhe_time.median) << " ms (p99 "
+       << StringPrintf("%.3f", 1e3 * force->mhe_time.p99) << "), with "
        << (options.threads > 0 ? std::to_string(options.threads) : std::string("all"))
        << " flights in parallel.\n";
   }
   return md.str();
 }
 
-}  // namespace proxima::cli
+}  // namespace proxima
