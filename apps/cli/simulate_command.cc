@@ -30,44 +30,6 @@ struct SimulateArguments {
   bool log_throttle = false;
 };
 
-void PrintSummary(const SimulateArguments& args, const SimulationOptions& o,
-                  const SimulationResult& result) {
-  const SimulationSummary& s = result.summary;
-  std::printf("proxima simulate: %s, ceiling model %s (alpha %.2f), %.3f m below the ceiling\n",
-              args.controller.c_str(), args.flight.ceiling_model.c_str(), o.plant.proximity.alpha,
-              o.approach.target_distance);
-  std::printf("  hold window      %.2f s to %.2f s\n", s.hold_start, o.duration);
-  std::printf("  distance error   mean %+.4f m  std %.4f m  (true minus commanded)\n",
-              s.mean_distance_error, s.std_distance_error);
-  std::printf("  position error   mean %.4f m  std %.4f m  (Euclidean)\n", s.mean_position_error,
-              s.std_position_error);
-  std::printf("  ceiling contact  %.2f s in total; ended stuck: %s\n", s.contact_time,
-              s.ended_stuck ? "yes" : "no");
-  std::printf("  attitude         max tilt %.1f deg%s\n", s.max_tilt * 180.0 / M_PI,
-              s.lost_control ? "; LOST CONTROL (tipped over)" : "");
-  const double change =
-      s.mean_hover_power > 0.0 ? 100.0 * (s.mean_hold_power / s.mean_hover_power - 1.0) : 0.0;
-  std::printf(
-      "  power            %.1f W while holding, %.1f W hovering at the start (%+.1f %%), current "
-      "%.2f A\n",
-      s.mean_hold_power, s.mean_hover_power, change, s.mean_hold_current);
-  std::printf("  motion capture   %d frames, %d dropped; mixer saturated on %d steps\n",
-              s.mocap_frames, s.mocap_dropped, s.saturated_steps);
-  if (s.nmpc_time.count > 0) {
-    std::printf("  NMPC step        median %.3f ms  p99 %.3f ms  max %.3f ms; %d fallbacks\n",
-                1e3 * s.nmpc_time.median, 1e3 * s.nmpc_time.p99, 1e3 * s.nmpc_time.max,
-                s.controller_fallbacks);
-  }
-  if (s.mhe_time.count > 0) {
-    std::printf("  estimator step   median %.3f ms  p99 %.3f ms  max %.3f ms; %d failures\n",
-                1e3 * s.mhe_time.median, 1e3 * s.mhe_time.p99, 1e3 * s.mhe_time.max,
-                s.estimator_failures);
-  }
-  if (!args.output.empty()) {
-    std::printf("  log              %s (%zu rows)\n", args.output.c_str(), result.log.num_rows());
-  }
-}
-
 void RunSimulate(const SimulateArguments& args) {
   SimulationOptions o = ResolveFlightOptions(args.flight);
   o.controller = ParseControllerKind(args.controller);
@@ -88,7 +50,10 @@ void RunSimulate(const SimulateArguments& args) {
   if (!o.IsValid(&error)) throw CLI::ValidationError("simulate", error);
   const SimulationResult result = Simulate(o);
   if (!args.output.empty()) WriteCsvLog(result.log, args.output);
-  PrintSummary(args, o, result);
+  std::fputs(result.FullReport().c_str(), stdout);
+  if (!args.output.empty()) {
+    std::printf("  log              %s (%zu rows)\n", args.output.c_str(), result.log.num_rows());
+  }
 }
 
 }  // namespace

@@ -5,5 +5,7 @@ proxima_add_library(closed_loop
     src/experiment_report.cc
     src/experiment_statistics.cc
     src/monte_carlo.cc
+    src/monte_carlo_report.cc
     src/simulation.cc
+    src/simulation_report.cc
   DEPENDS proxima::control proxima::estimation proxima::datasets)

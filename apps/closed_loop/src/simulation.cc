@@ -205,6 +205,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   const ControlAllocator allocator(vehicle);
 
   SimulationResult result;
+  result.options = options;
   FlightLog& log = result.log;
   for (const std::string& name : LogColumns()) {
     log.AddColumn(name == "thrust" && options.log_throttle ? "throttle" : name);

@@ -122,6 +122,11 @@ struct SimulationResult {
   /// and fx_est,fy_est,fz_est (NaN without an estimator).
   FlightLog log;
   SimulationSummary summary;
+  SimulationOptions options;  ///< what it flew with
+
+  /// The report `proxima simulate` prints: distance and position errors,
+  /// contact, tilt, power, motion capture, solver times.
+  std::string FullReport() const;
 };
 
 /// Runs one flight. Throws std::invalid_argument for invalid options.

@@ -1,0 +1,112 @@
+// The Monte Carlo's tables and rates, for every front end.
+#include "proxima/closed_loop/monte_carlo_report.h"
+
+#include <algorithm>
+#include <fstream>
+#include <stdexcept>
+
+#include "proxima/models/string_printf.h"
+
+namespace proxima {
+
+void WriteMonteCarloFlightsCsv(const MonteCarloResult& result, const std::string& path) {
+  std::ofstream out(path);
+  out << "draw,controller";
+  for (int f = 0; f < kMonteCarloFactors; ++f) out << "," << MonteCarloFactorName(f);
+  out << ",outcome,mean_position_error_m,mean_distance_error_m,contact_time_s,max_tilt_rad,"
+         "controller_fallbacks,estimator_failures,nan_count,error\n";
+  for (const MonteCarloFlight& f : result.flights) {
+    out << f.draw << "," << ControllerKindName(f.controller);
+    for (double v : f.factors) out << "," << StringPrintf("%.6g", v);
+    const SimulationSummary& s = f.summary;
+    out << "," << FlightOutcomeName(f.outcome) << "," << StringPrintf("%.6g", s.mean_position_error)
+        << "," << StringPrintf("%.6g", s.mean_distance_error) << ","
+        << StringPrintf("%.4g", s.contact_time) << "," << StringPrintf("%.4g", s.max_tilt) << ","
+        << s.controller_fallbacks << "," << s.estimator_failures << "," << f.nan_count << ",\""
+        << f.error << "\"\n";
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+void WriteMonteCarloBinsCsv(const std::vector<MonteCarloBin>& bins, const std::string& path) {
+  std::ofstream out(path);
+  out << "factor,bin,low,high,controller,flights,holds\n";
+  for (const MonteCarloBin& b : bins) {
+    out << MonteCarloFactorName(b.factor) << "," << b.bin << "," << StringPrintf("%.6g", b.low)
+        << "," << StringPrintf("%.6g", b.high) << "," << ControllerKindName(b.controller) << ","
+        << b.flights << "," << b.holds << "\n";
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::vector<MonteCarloRates> MonteCarloRatesOf(const MonteCarloOptions& options,
+                                               const MonteCarloResult& result) {
+  std::vector<MonteCarloRates> rates;
+  for (const ControllerKind c : options.controllers) {
+    MonteCarloRates r;
+    r.controller = c;
+    for (const MonteCarloFlight& f : result.flights) {
+      if (f.controller != c) continue;
+      ++r.flights;
+      if (!f.error.empty()) {
+        ++r.crashed;
+        continue;
+      }
+      switch (f.outcome) {
+        case FlightOutcome::kHolds:
+          ++r.holds;
+          break;
+        case FlightOutcome::kTouches:
+          ++r.touches;
+          break;
+        case FlightOutcome::kStuck:
+          ++r.stuck;
+          break;
+        case FlightOutcome::kLostControl:
+          ++r.lost_control;
+          break;
+      }
+      r.nan_values += f.nan_count;
+      r.controller_fallbacks += f.summary.controller_fallbacks;
+      r.estimator_failures += f.summary.estimator_failures;
+    }
+    rates.push_back(r);
+  }
+  return rates;
+}
+
+std::string MonteCarloSummaryMarkdown(const MonteCarloOptions& o, const MonteCarloResult& result,
+                                      const std::vector<MonteCarloBin>& bins) {
+  std::string md =
+      StringPrintf("# Monte Carlo: %zu flights (%d draws x %zu controllers, seed %llu)\n\n",
+                   result.flights.size(), o.draws, o.controllers.size(),
+                   static_cast<unsigned long long>(o.seed));
+  md +=
+      "| controller | holds | touches | stuck | lost control | crashed | NaN values | "
+      "NMPC fallbacks | estimator failures |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const MonteCarloRates& r : MonteCarloRatesOf(o, result)) {
+    // Percentages of every flight (crashed ones too), as counted before.
+    auto rate = [&r](int k) { return StringPrintf("%.0f %%", 100.0 * k / std::max(r.flights, 1)); };
+    StringAppendF(&md, "| %s | %s | %s | %s | %s | %d | %d | %d | %d |\n",
+                  ControllerKindName(r.controller).c_str(), rate(r.holds).c_str(),
+                  rate(r.touches).c_str(), rate(r.stuck).c_str(), rate(r.lost_control).c_str(),
+                  r.crashed, r.nan_values, r.controller_fallbacks, r.estimator_failures);
+  }
+  md += "\nHold rate per factor bin (holds / flights):\n\n| factor | bin |";
+  for (ControllerKind c : o.controllers) md += " " + ControllerKindName(c) + " |";
+  md += "\n|---|---|";
+  for (std::size_t i = 0; i < o.controllers.size(); ++i) md += "---|";
+  md += "\n";
+  for (std::size_t i = 0; i < bins.size(); i += o.controllers.size()) {
+    StringAppendF(&md, "| %s | %s to %s |", MonteCarloFactorName(bins[i].factor),
+                  StringPrintf("%.3g", bins[i].low).c_str(),
+                  StringPrintf("%.3g", bins[i].high).c_str());
+    for (std::size_t c = 0; c < o.controllers.size(); ++c) {
+      StringAppendF(&md, " %d / %d |", bins[i + c].holds, bins[i + c].flights);
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace proxima
