@@ -7,6 +7,7 @@ proxima_add_library(datasets NO_PRECOMPILED_HEADERS
     src/flight_log_schema.cc
     src/hover_throttle.cc
     src/input_error.cc
+    src/log_info.cc
     src/read_flight_log.cc
     src/ulog_flight_log.cc
     src/ulog_reader.cc
