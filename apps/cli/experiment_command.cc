@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,7 +13,6 @@
 #include "progress.h"
 #include "proxima/closed_loop/ceiling_experiment.h"
 #include "proxima/closed_loop/experiment_report.h"
-#include "proxima/datasets/csv_log.h"
 #include "yaml_config.h"
 
 namespace proxima::cli {
@@ -54,8 +52,6 @@ void RunExperiment(const ExperimentArguments& args) {
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("experiment ceiling", error);
 
-  const std::filesystem::path dir(args.output);
-  std::filesystem::create_directories(dir / "logs");
   const int planned = static_cast<int>(PlanCeilingExperiment(o).size());
   std::printf(
       "proxima experiment ceiling: %d flights (%zu variants x %zu distances x "
@@ -65,20 +61,15 @@ void RunExperiment(const ExperimentArguments& args) {
   std::fflush(stdout);
   const bool progress = !args.quiet && StderrIsTerminal();
   const auto start = std::chrono::steady_clock::now();
-  const CeilingExperimentResult result = RunCeilingExperiment(
-      o, [&](const ExperimentRun& run, const SimulationResult& flight, int done, int total) {
-        WriteCsvLog(flight.log, (dir / ExperimentLogName(run.key)).string());
-        if (progress) {
-          ShowProgress(static_cast<double>(done) / total, run.key.Stem());
-        }
-      });
+  std::string summary;
+  RunCeilingExperimentInto(
+      o, args.output,
+      [&](int done, int total, const std::string& stem) {
+        if (progress) ShowProgress(static_cast<double>(done) / total, stem);
+      },
+      &summary);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  WriteExperimentRunsCsv(result, (dir / "runs.csv").string());
-  WriteExperimentAggregatesCsv(result, o.base.plant.vehicle, (dir / "aggregates.csv").string());
-  const std::string summary = ExperimentSummaryMarkdown(o, result);
-  WriteExperimentSummary(summary, (dir / "summary.md").string());
   std::printf("\n%s\n", summary.c_str());
   std::printf(
       "  %d flights in %.1f s; tables runs.csv, aggregates.csv, summary.md and "

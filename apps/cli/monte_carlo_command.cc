@@ -1,9 +1,6 @@
 #include "monte_carlo_command.h"
 
-#include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,7 +8,6 @@
 #include "flight_options.h"
 #include "number_checks.h"
 #include "plot_script.h"
-#include "proxima/closed_loop/monte_carlo.h"
 #include "proxima/closed_loop/monte_carlo_report.h"
 #include "yaml_config.h"
 
@@ -41,22 +37,13 @@ void RunMonteCarloCommand(const MonteCarloArguments& args) {
   o.threads = args.threads;
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("experiment monte-carlo", error);
-  const std::filesystem::path dir(args.output);
-  std::filesystem::create_directories(dir);
   std::printf("proxima experiment monte-carlo: %d draws x %zu controllers -> %s\n", o.draws,
               o.controllers.size(), args.output.c_str());
   std::fflush(stdout);
-  const auto start = std::chrono::steady_clock::now();
-  const MonteCarloResult result = RunMonteCarlo(o);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::vector<MonteCarloBin> bins = BinMonteCarlo(o, result);
-  WriteMonteCarloFlightsCsv(result, (dir / "flights.csv").string());
-  WriteMonteCarloBinsCsv(bins, (dir / "bins.csv").string());
-  const std::string summary = MonteCarloSummaryMarkdown(o, result, bins);
-  std::ofstream(dir / "summary.md") << summary;
+  const MonteCarloStudy study = RunMonteCarloStudy(o, args.output);
   std::printf("\n%s\n  %zu flights in %.1f s; flights.csv, bins.csv, summary.md in %s\n",
-              summary.c_str(), result.flights.size(), seconds, args.output.c_str());
+              study.summary.c_str(), study.result.flights.size(), study.seconds,
+              args.output.c_str());
   std::fflush(stdout);
   if (!args.no_figures) RunPlotScript("plot_monte_carlo.py", args.python, args.output);
 }

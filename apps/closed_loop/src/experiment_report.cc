@@ -1,11 +1,13 @@
 #include "proxima/closed_loop/experiment_report.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "proxima/datasets/csv_log.h"
 #include "proxima/models/string_printf.h"
 namespace proxima {
 namespace {
@@ -175,6 +177,25 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
        << " flights in parallel.\n";
   }
   return md.str();
+}
+
+CeilingExperimentResult RunCeilingExperimentInto(
+    const CeilingExperimentOptions& options, const std::string& output_dir,
+    const std::function<void(int, int, const std::string&)>& progress, std::string* summary) {
+  const std::filesystem::path dir(output_dir);
+  std::filesystem::create_directories(dir / "logs");
+  const CeilingExperimentResult result = RunCeilingExperiment(
+      options, [&](const ExperimentRun& run, const SimulationResult& flight, int done, int total) {
+        WriteCsvLog(flight.log, (dir / ExperimentLogName(run.key)).string());
+        if (progress) progress(done, total, run.key.Stem());
+      });
+  WriteExperimentRunsCsv(result, (dir / "runs.csv").string());
+  WriteExperimentAggregatesCsv(result, options.base.plant.vehicle,
+                               (dir / "aggregates.csv").string());
+  const std::string markdown = ExperimentSummaryMarkdown(options, result);
+  WriteExperimentSummary(markdown, (dir / "summary.md").string());
+  if (summary) *summary = markdown;
+  return result;
 }
 
 }  // namespace proxima

@@ -2,6 +2,8 @@
 #include "proxima/closed_loop/monte_carlo_report.h"
 
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -107,6 +109,26 @@ std::string MonteCarloSummaryMarkdown(const MonteCarloOptions& o, const MonteCar
     md += "\n";
   }
   return md;
+}
+
+MonteCarloStudy RunMonteCarloStudy(const MonteCarloOptions& options,
+                                   const std::string& output_dir) {
+  MonteCarloStudy study;
+  const auto start = std::chrono::steady_clock::now();
+  study.result = RunMonteCarlo(options);
+  study.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  study.bins = BinMonteCarlo(options, study.result);
+  study.rates = MonteCarloRatesOf(options, study.result);
+  study.summary = MonteCarloSummaryMarkdown(options, study.result, study.bins);
+  if (!output_dir.empty()) {
+    const std::filesystem::path dir(output_dir);
+    std::filesystem::create_directories(dir);
+    WriteMonteCarloFlightsCsv(study.result, (dir / "flights.csv").string());
+    WriteMonteCarloBinsCsv(study.bins, (dir / "bins.csv").string());
+    std::ofstream summary(dir / "summary.md");
+    if (!(summary << study.summary)) throw std::runtime_error("cannot write " + output_dir);
+  }
+  return study;
 }
 
 }  // namespace proxima

@@ -1,6 +1,7 @@
 #ifndef PROXIMA_CLOSED_LOOP_EXPERIMENT_REPORT_H_
 #define PROXIMA_CLOSED_LOOP_EXPERIMENT_REPORT_H_
 
+#include <functional>
 #include <string>
 
 #include "proxima/closed_loop/ceiling_experiment.h"
@@ -24,6 +25,17 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
 
 /// Writes that summary under a "# Ceiling experiment" title.
 void WriteExperimentSummary(const std::string& markdown, const std::string& path);
+
+/// Flies the sweep (RunCeilingExperiment) and writes into `output_dir`
+/// every flight's log as it lands (ExperimentLogName), then runs.csv,
+/// aggregates.csv and summary.md (ExperimentSummaryMarkdown, returned in
+/// *summary when given). `progress(done, total, stem)` after each flight.
+/// Throws as RunCeilingExperiment, and std::runtime_error for a file it
+/// cannot write.
+CeilingExperimentResult RunCeilingExperimentInto(
+    const CeilingExperimentOptions& options, const std::string& output_dir,
+    const std::function<void(int done, int total, const std::string& stem)>& progress = {},
+    std::string* summary = nullptr);
 
 }  // namespace proxima
 

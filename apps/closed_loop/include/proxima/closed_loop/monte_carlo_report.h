@@ -37,6 +37,21 @@ std::string MonteCarloSummaryMarkdown(const MonteCarloOptions& options,
 void WriteMonteCarloFlightsCsv(const MonteCarloResult& result, const std::string& path);
 void WriteMonteCarloBinsCsv(const std::vector<MonteCarloBin>& bins, const std::string& path);
 
+/// A Monte Carlo with its tables: what `proxima experiment monte-carlo` runs.
+struct MonteCarloStudy {
+  MonteCarloResult result;
+  std::vector<MonteCarloBin> bins;     ///< BinMonteCarlo's, 4 per factor
+  std::vector<MonteCarloRates> rates;  ///< per controller
+  std::string summary;                 ///< MonteCarloSummaryMarkdown
+  double seconds = 0.0;                ///< wall time of the flights
+};
+
+/// Flies the study (RunMonteCarlo) and, with an `output_dir`, writes
+/// flights.csv, bins.csv and summary.md there. Throws std::invalid_argument
+/// for invalid options, std::runtime_error for a file it cannot write.
+MonteCarloStudy RunMonteCarloStudy(const MonteCarloOptions& options,
+                                   const std::string& output_dir = "");
+
 }  // namespace proxima
 
 #endif  // PROXIMA_CLOSED_LOOP_MONTE_CARLO_REPORT_H_
