@@ -1,4 +1,4 @@
-#include "batch_command.h"
+#include "commands.h"
 
 #include <cstdio>
 #include <fstream>
@@ -87,9 +87,7 @@ Command AddBatchCommand(CLI::App* app) {
   sub->add_option("-o,--output", args->output, "Output directory")->required();
   AddVehicleOptions(sub, &args->vehicle);
   AddEstimateOptions(sub, &args->estimate);
-  sub->add_option("-j,--threads", args->threads, "Workers (0 = one per core)")
-      ->check(kNonNegative)
-      ->capture_default_str();
+  AddChecked(sub, "-j,--threads", &args->threads, "Workers (0 = one per core)", kNonNegative);
   sub->add_flag("--no-resume", args->no_resume, "Estimate every log again");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
   return {batch, [sub, args] {

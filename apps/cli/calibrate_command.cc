@@ -1,4 +1,4 @@
-#include "calibrate_command.h"
+#include "commands.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -166,48 +166,30 @@ Command AddCalibrateCommand(CLI::App* app) {
   sub->add_option("--payload", args->payloads,
                   "Payload each log carried on top of the mass, one per log [kg]")
       ->delimiter(',');
-  sub->add_option("--objective", args->objective,
-                  "output-error (integrated segments), equation-error (one-step) or "
-                  "prediction-error (wind and other slow external forces fitted as a nuisance)")
-      ->check(CLI::IsMember(CalibrationObjectiveNames()))
-      ->capture_default_str();
-  sub->add_option("--algorithm", args->algorithm,
-                  "NLopt local algorithm: slsqp or lbfgs (exact gradients), bobyqa (none)")
-      ->check(CLI::IsMember(CalibrationAlgorithmNames()))
-      ->capture_default_str();
+  AddChecked(sub, "--objective", &args->objective,
+             "output-error (integrated segments), equation-error (one-step) or "
+             "prediction-error (wind and other slow external forces fitted as a nuisance)",
+             CLI::IsMember(CalibrationObjectiveNames()));
+  AddChecked(sub, "--algorithm", &args->algorithm,
+             "NLopt local algorithm: slsqp or lbfgs (exact gradients), bobyqa (none)",
+             CLI::IsMember(CalibrationAlgorithmNames()));
   sub->add_flag("--global", args->global, "A global search (DIRECT-L) before the local fit");
   sub->add_flag("--force-write", args->force_write,
                 "Write the vehicle file even when the fit is poor (reduced chi-square "
                 "far above 1)");
   sub->add_flag("--hover-shortcut", args->hover_shortcut,
                 "Only T_max from the hover throttle (the curve held), no fit");
-  sub->add_option("--segment", o.segment_duration, "Output-error segment length [s]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--reference-voltage", o.reference_voltage,
-                  "Voltage compensation (V / V_ref)^2 with this V_ref; 0 = off [V]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--motor-time-constant", o.motor_time_constant,
-                  "First-order motor response to the logged command [s]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--latency", o.measurement_latency,
-                  "State measured this long before its row's time, without t_capture [s]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--position-sigma", o.position_sigma, "Position noise [m]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--velocity-sigma", o.velocity_sigma, "Velocity noise [m/s]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--max-evaluations", o.max_evaluations, "NLopt evaluation limit")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--max-time", o.max_time, "NLopt time limit [s]")
-      ->check(kPositive)
-      ->capture_default_str();
+  AddChecked(sub, "--segment", &o.segment_duration, "Output-error segment length [s]", kPositive);
+  AddChecked(sub, "--reference-voltage", &o.reference_voltage,
+             "Voltage compensation (V / V_ref)^2 with this V_ref; 0 = off [V]", kNonNegative);
+  AddChecked(sub, "--motor-time-constant", &o.motor_time_constant,
+             "First-order motor response to the logged command [s]", kNonNegative);
+  AddChecked(sub, "--latency", &o.measurement_latency,
+             "State measured this long before its row's time, without t_capture [s]", kNonNegative);
+  AddChecked(sub, "--position-sigma", &o.position_sigma, "Position noise [m]", kPositive);
+  AddChecked(sub, "--velocity-sigma", &o.velocity_sigma, "Velocity noise [m/s]", kPositive);
+  AddChecked(sub, "--max-evaluations", &o.max_evaluations, "NLopt evaluation limit", kPositive);
+  AddChecked(sub, "--max-time", &o.max_time, "NLopt time limit [s]", kPositive);
   return {sub, [sub, args] {
             ApplyYamlConfig(sub, args->config);
             RunCalibrate(*args);

@@ -1,12 +1,5 @@
 #include "commands.h"
 
-#include "batch_command.h"
-#include "calibrate_command.h"
-#include "estimate_command.h"
-#include "experiment_command.h"
-#include "log_commands.h"
-#include "simulate_command.h"
-
 namespace proxima::cli {
 
 std::vector<Command> AddCommands(CLI::App* app) {

@@ -19,67 +19,53 @@ std::vector<std::string> WithAuto(std::vector<std::string> names) {
 }  // namespace
 
 void AddEstimateOptions(CLI::App* sub, EstimateOptionArguments* args) {
-  sub->add_option("--estimator", args->estimator, "mhe or ekf")
-      ->check(CLI::IsMember(EstimatorKindNames()))
-      ->capture_default_str();
-  sub->add_option("--preset", args->preset,
-                  "Estimator tuning: default, fast (3x force process noise, as the "
-                  "Force-NMPC uses), paper (Table I as weights) or paper-inverse "
-                  "(V read as a covariance)")
-      ->check(CLI::IsMember(EstimatorPresetNames()))
-      ->capture_default_str();
-  sub->add_option("--mode", args->mode,
-                  "filter (causal, as on the vehicle) or smooth (offline, "
-                  "uses the whole log)")
-      ->check(CLI::IsMember(EstimationModeNames()))
-      ->capture_default_str();
-  sub->add_option("--rate", args->rate,
-                  "Estimator rate: decimate the log to this rate, 0 = every sample [Hz]")
-      ->check(kNonNegative)
-      ->capture_default_str();
+  AddChecked(sub, "--estimator", &args->estimator, "mhe or ekf",
+             CLI::IsMember(EstimatorKindNames()));
+  AddChecked(sub, "--preset", &args->preset,
+             "Estimator tuning: default, fast (3x force process noise, as the "
+             "Force-NMPC uses), paper (Table I as weights) or paper-inverse "
+             "(V read as a covariance)",
+             CLI::IsMember(EstimatorPresetNames()));
+  AddChecked(sub, "--mode", &args->mode,
+             "filter (causal, as on the vehicle) or smooth (offline, "
+             "uses the whole log)",
+             CLI::IsMember(EstimationModeNames()));
+  AddChecked(sub, "--rate", &args->rate,
+             "Estimator rate: decimate the log to this rate, 0 = every sample [Hz]", kNonNegative);
   sub->add_option("--iterations", args->iterations,
                   "Solver iterations per step (overrides the preset)")
       ->check(kPositive);
   args->tune_option =
-      sub->add_option("--tune", args->tune,
-                      "auto: fit the noise model to the log (maximum likelihood), starting "
-                      "from the preset; none: the preset as it is (default auto, none when "
-                      "the config sets weights)")
-          ->check(CLI::IsMember({"auto", "none"}))
-          ->capture_default_str();
+      AddChecked(sub, "--tune", &args->tune,
+                 "auto: fit the noise model to the log (maximum likelihood), starting "
+                 "from the preset; none: the preset as it is (default auto, none when "
+                 "the config sets weights)",
+                 CLI::IsMember({"auto", "none"}));
   sub->add_option("--force-model", args->force_model,
                   "The force's dynamics: random-walk, force-rate (integrated random walk), "
                   "gauss-markov (first order), or auto: chosen by the tuning (BIC), else "
                   "the preset's")
       ->check(CLI::IsMember(WithAuto(ForceModelNames())))
       ->capture_default_str();
-  sub->add_option("--accelerometer", args->accelerometer,
-                  "Use the log's ax, ay, az (body specific force) with a bias state: auto "
-                  "(when the log has them and the force model is random-walk), on, off")
-      ->check(CLI::IsMember({"auto", "on", "off"}))
-      ->capture_default_str();
-  sub->add_option("--max-position", args->limits.position,
-                  "Plausible |x|, |y|, |z|: beyond it a sample's position is skipped [m]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--max-velocity", args->limits.velocity,
-                  "Plausible velocity component: beyond it a sample's velocity is skipped [m/s]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--max-thrust", args->limits.thrust_in_weights,
-                  "Plausible thrust in vehicle weights: beyond it (or < 0) the thrust is left "
-                  "to the model [-]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--max-angle", args->limits.angle,
-                  "Plausible |roll|, |pitch|, |yaw|: beyond it the sample is dropped [rad]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--max-specific-force", args->limits.specific_force,
-                  "Plausible accelerometer component: beyond it the sample's specific force is "
-                  "skipped [m/s^2]")
-      ->check(kPositive)
-      ->capture_default_str();
+  AddChecked(sub, "--accelerometer", &args->accelerometer,
+             "Use the log's ax, ay, az (body specific force) with a bias state: auto "
+             "(when the log has them and the force model is random-walk), on, off",
+             CLI::IsMember({"auto", "on", "off"}));
+  AddChecked(sub, "--max-position", &args->limits.position,
+             "Plausible |x|, |y|, |z|: beyond it a sample's position is skipped [m]", kPositive);
+  AddChecked(sub, "--max-velocity", &args->limits.velocity,
+             "Plausible velocity component: beyond it a sample's velocity is skipped [m/s]",
+             kPositive);
+  AddChecked(sub, "--max-thrust", &args->limits.thrust_in_weights,
+             "Plausible thrust in vehicle weights: beyond it (or < 0) the thrust is left "
+             "to the model [-]",
+             kPositive);
+  AddChecked(sub, "--max-angle", &args->limits.angle,
+             "Plausible |roll|, |pitch|, |yaw|: beyond it the sample is dropped [rad]", kPositive);
+  AddChecked(sub, "--max-specific-force", &args->limits.specific_force,
+             "Plausible accelerometer component: beyond it the sample's specific force is "
+             "skipped [m/s^2]",
+             kPositive);
 }
 
 void ReadEstimateConfig(CLI::App* sub, EstimateOptionArguments* args) {

@@ -1,4 +1,4 @@
-#include "experiment_command.h"
+#include "commands.h"
 
 #include <chrono>
 #include <cstdio>
@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "flight_options.h"
-#include "monte_carlo_command.h"
 #include "number_checks.h"
 #include "plot_script.h"
 #include "progress.h"
@@ -91,8 +90,7 @@ std::vector<Command> AddExperimentCommands(CLI::App* app) {
   auto args = std::make_shared<ExperimentArguments>();
   args->flight.options.force_switch_time = 1.0;  // on the hover, before the climb
   AddConfigOption(sub, &args->config);
-  sub->add_option("-o,--output", args->output, "Directory for tables, logs and figures")
-      ->capture_default_str();
+  AddValue(sub, "-o,--output", &args->output, "Directory for tables, logs and figures");
   sub->add_option("--distances", args->distances, "Distances to hold, vehicle top to ceiling [m]")
       ->delimiter(',')
       ->check(kNonNegative)
@@ -101,12 +99,8 @@ std::vector<Command> AddExperimentCommands(CLI::App* app) {
       ->delimiter(',')
       ->check(CLI::IsMember(ControllerKindNames()))
       ->capture_default_str();
-  sub->add_option("--seeds", args->seeds, "Flights per setting (sensor-noise seeds)")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--first-seed", args->first_seed, "Seed of the first flight")
-      ->check(kNonNegative)
-      ->capture_default_str();
+  AddChecked(sub, "--seeds", &args->seeds, "Flights per setting (sensor-noise seeds)", kPositive);
+  AddChecked(sub, "--first-seed", &args->first_seed, "Seed of the first flight", kNonNegative);
   sub->add_option("--sensitivity", args->sensitivity,
                   "Also run sensitivity studies: alpha (0.43 and 1.6), stress (model), "
                   "r-order (the other reading of R), nominal-input (the other centre), all")

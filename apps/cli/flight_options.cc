@@ -8,22 +8,17 @@ namespace proxima::cli {
 
 void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
   SimulationOptions& o = args->options;
-  sub->add_option("--switch-time", o.force_switch_time,
-                  "Force-NMPC: when the force estimate starts being used [s]")
-      ->capture_default_str();
-  sub->add_option("--nominal-input", args->nominal_input,
-                  "NMPC input-cost centre: equilibrium (for the force estimate) or hover")
-      ->check(CLI::IsMember({"equilibrium", "hover"}))
-      ->capture_default_str();
-  sub->add_option("--r-order", args->r_order,
-                  "How Table II's R maps to the inputs: paper [thrust, roll, pitch, yaw] "
-                  "or symmetric [roll, pitch, thrust, yaw]")
-      ->check(CLI::IsMember({"symmetric", "paper"}))
-      ->capture_default_str();
-  sub->add_option("--sqp-iterations", o.nmpc.max_sqp_iterations,
-                  "NMPC SQP iterations per step (1 = real-time iteration)")
-      ->check(kPositive)
-      ->capture_default_str();
+  AddValue(sub, "--switch-time", &o.force_switch_time,
+           "Force-NMPC: when the force estimate starts being used [s]");
+  AddChecked(sub, "--nominal-input", &args->nominal_input,
+             "NMPC input-cost centre: equilibrium (for the force estimate) or hover",
+             CLI::IsMember({"equilibrium", "hover"}));
+  AddChecked(sub, "--r-order", &args->r_order,
+             "How Table II's R maps to the inputs: paper [thrust, roll, pitch, yaw] "
+             "or symmetric [roll, pitch, thrust, yaw]",
+             CLI::IsMember({"symmetric", "paper"}));
+  AddChecked(sub, "--sqp-iterations", &o.nmpc.max_sqp_iterations,
+             "NMPC SQP iterations per step (1 = real-time iteration)", kPositive);
   sub->add_option("--nmpc-clearance", args->nmpc_clearance,
                   "NMPC soft bound: keep the vehicle's top at least this far below the "
                   "ceiling (none by default) [m]")
@@ -32,60 +27,39 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "Force-NMPC: the MHE's options from this file's estimator: section, "
                   "e.g. from proxima estimate --tune-only (else the fast preset)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--start-distance", o.approach.start_distance,
-                  "Distance while hovering at the start [m]")
-      ->capture_default_str();
-  sub->add_option("--hover-time", o.approach.hover_time, "Hover before the climb [s]")
-      ->capture_default_str();
-  sub->add_option("--climb-time", o.approach.climb_time, "Duration of the climb [s]")
-      ->capture_default_str();
-  sub->add_option("--settle-time", o.approach.settle_time,
-                  "Wait after the climb before the hold statistics [s]")
-      ->capture_default_str();
-  sub->add_option("-T,--duration", o.duration, "Flight duration [s]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--ceiling-model", args->ceiling_model,
-                  "Ceiling effect: momentum, stress (inverted "
-                  "Cheeseman-Bennett) or none")
-      ->check(CLI::IsMember(CeilingModelNames()))
-      ->capture_default_str();
-  sub->add_option("--alpha", o.plant.proximity.alpha, "Momentum-model coefficient alpha [-]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--ceiling-height", o.plant.ceiling_height, "World height of the ceiling [m]")
-      ->capture_default_str();
+  AddValue(sub, "--start-distance", &o.approach.start_distance,
+           "Distance while hovering at the start [m]");
+  AddValue(sub, "--hover-time", &o.approach.hover_time, "Hover before the climb [s]");
+  AddValue(sub, "--climb-time", &o.approach.climb_time, "Duration of the climb [s]");
+  AddValue(sub, "--settle-time", &o.approach.settle_time,
+           "Wait after the climb before the hold statistics [s]");
+  AddChecked(sub, "-T,--duration", &o.duration, "Flight duration [s]", kPositive);
+  AddChecked(sub, "--ceiling-model", &args->ceiling_model,
+             "Ceiling effect: momentum, stress (inverted "
+             "Cheeseman-Bennett) or none",
+             CLI::IsMember(CeilingModelNames()));
+  AddChecked(sub, "--alpha", &o.plant.proximity.alpha, "Momentum-model coefficient alpha [-]",
+             kNonNegative);
+  AddValue(sub, "--ceiling-height", &o.plant.ceiling_height, "World height of the ceiling [m]");
   sub->add_flag("--no-ground-effect", args->no_ground_effect, "Switch the ground effect off");
   sub->add_option("--vehicle", args->vehicle_file,
                   "Vehicle parameters (YAML, as `proxima calibrate` writes)")
       ->check(CLI::ExistingFile);
   sub->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")->check(kPositive);
-  sub->add_option("--mocap-rate", o.mocap.rate, "Motion-capture rate [Hz]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--mocap-noise", o.mocap.position_noise, "Motion-capture position noise std [m]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--mocap-latency", o.mocap.latency, "Motion-capture latency [s]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--mocap-drop", o.mocap.drop_probability,
-                  "Probability that a frame is dropped [0, 1)")
-      ->check(CLI::Range(0.0, 0.99))
-      ->capture_default_str();
-  sub->add_option("--mocap-outliers", o.mocap.outlier_probability,
-                  "Probability that a frame is a glitch of --mocap-outlier-size [0, 1)")
-      ->check(CLI::Range(0.0, 0.99))
-      ->capture_default_str();
-  sub->add_option("--mocap-outlier-size", o.mocap.outlier_size, "Position jump of a glitch [m]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--plant-rate", o.plant_rate, "Plant and attitude loop rate [Hz]")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--controller-rate", o.controller_rate, "Outer loop and log rate [Hz]")
-      ->check(kPositive)
-      ->capture_default_str();
+  AddChecked(sub, "--mocap-rate", &o.mocap.rate, "Motion-capture rate [Hz]", kPositive);
+  AddChecked(sub, "--mocap-noise", &o.mocap.position_noise, "Motion-capture position noise std [m]",
+             kNonNegative);
+  AddChecked(sub, "--mocap-latency", &o.mocap.latency, "Motion-capture latency [s]", kNonNegative);
+  AddChecked(sub, "--mocap-drop", &o.mocap.drop_probability,
+             "Probability that a frame is dropped [0, 1)", CLI::Range(0.0, 0.99));
+  AddChecked(sub, "--mocap-outliers", &o.mocap.outlier_probability,
+             "Probability that a frame is a glitch of --mocap-outlier-size [0, 1)",
+             CLI::Range(0.0, 0.99));
+  AddChecked(sub, "--mocap-outlier-size", &o.mocap.outlier_size, "Position jump of a glitch [m]",
+             kNonNegative);
+  AddChecked(sub, "--plant-rate", &o.plant_rate, "Plant and attitude loop rate [Hz]", kPositive);
+  AddChecked(sub, "--controller-rate", &o.controller_rate, "Outer loop and log rate [Hz]",
+             kPositive);
 }
 
 SimulationOptions ResolveFlightOptions(const FlightArguments& args) {

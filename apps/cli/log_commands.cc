@@ -1,4 +1,4 @@
-#include "log_commands.h"
+#include "commands.h"
 
 #include <cstdio>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "monte_carlo_command.h"
+#include "commands.h"
 
 #include <cstdio>
 #include <memory>
@@ -59,14 +59,10 @@ Command AddMonteCarloCommand(CLI::App* experiment) {
   auto args = std::make_shared<MonteCarloArguments>();
   args->flight.options.force_switch_time = 1.0;  // on the hover, before the climb
   AddConfigOption(sub, &args->config);
-  sub->add_option("-o,--output", args->output, "Directory for the tables and the figure")
-      ->capture_default_str();
-  sub->add_option("--draws", args->draws, "Draws of the factors (each flown by every controller)")
-      ->check(kPositive)
-      ->capture_default_str();
-  sub->add_option("--seed", args->seed, "Seed of the draws")
-      ->check(kNonNegative)
-      ->capture_default_str();
+  AddValue(sub, "-o,--output", &args->output, "Directory for the tables and the figure");
+  AddChecked(sub, "--draws", &args->draws, "Draws of the factors (each flown by every controller)",
+             kPositive);
+  AddChecked(sub, "--seed", &args->seed, "Seed of the draws", kNonNegative);
   sub->add_option("--controllers", args->controllers, "Controllers to fly")
       ->delimiter(',')
       ->check(CLI::IsMember(ControllerKindNames()))

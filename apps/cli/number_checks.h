@@ -30,6 +30,19 @@ inline CLI::Validator NumberCheck(bool allow_zero) {
 inline const CLI::Validator kPositive = NumberCheck(false);
 inline const CLI::Validator kNonNegative = NumberCheck(true);
 
+/// `name VALUE` bound to *value, with its default in the help.
+template <class T>
+CLI::Option* AddValue(CLI::App* app, const std::string& name, T* value, const std::string& help) {
+  return app->add_option(name, *value, help)->capture_default_str();
+}
+
+/// The same, checked.
+template <class T>
+CLI::Option* AddChecked(CLI::App* app, const std::string& name, T* value, const std::string& help,
+                        const CLI::Validator& check) {
+  return AddValue(app, name, value, help)->check(check);
+}
+
 }  // namespace proxima::cli
 
 #endif  // PROXIMA_APPS_CLI_NUMBER_CHECKS_H_

@@ -46,9 +46,8 @@ void RunPlotScript(const std::string& script, const std::string& python,
 }
 
 void AddExperimentRunOptions(CLI::App* app, int* threads, bool* no_figures, std::string* python) {
-  app->add_option("-j,--threads", *threads, "Flights in parallel (0 = one per hardware thread)")
-      ->check(kNonNegative)
-      ->capture_default_str();
+  AddChecked(app, "-j,--threads", threads, "Flights in parallel (0 = one per hardware thread)",
+             kNonNegative);
   app->add_flag("--no-figures", *no_figures, "Write tables and logs only");
   app->add_option("--python", *python,
                   "Python interpreter with matplotlib for the figures "

@@ -1,4 +1,4 @@
-#include "simulate_command.h"
+#include "commands.h"
 
 #include <cmath>
 #include <cstdint>
@@ -63,25 +63,20 @@ Command AddSimulateCommand(CLI::App* app) {
       "simulate", "Closed-loop flight: hover below a ceiling, climb to a distance, hold");
   auto args = std::make_shared<SimulateArguments>();
   AddConfigOption(sub, &args->config);
-  sub->add_option("--controller", args->controller, "Outer-loop controller")
-      ->check(CLI::IsMember(ControllerKindNames()))
-      ->capture_default_str();
-  sub->add_option("--estimator", args->estimator,
-                  "Force estimator: default (none for pid, mhe for the NMPCs), none, mhe or ekf; "
-                  "force-nmpc and pid use its estimate (pid as feed-forward), nmpc only logs it")
-      ->check(CLI::IsMember(FlightEstimatorNames()))
-      ->capture_default_str();
-  sub->add_option("-d,--ceiling-distance", args->target_distance,
-                  "Distance to hold, vehicle top to ceiling [m]")
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--seed", args->seed, "Seed of the sensor noise")->capture_default_str();
+  AddChecked(sub, "--controller", &args->controller, "Outer-loop controller",
+             CLI::IsMember(ControllerKindNames()));
+  AddChecked(sub, "--estimator", &args->estimator,
+             "Force estimator: default (none for pid, mhe for the NMPCs), none, mhe or ekf; "
+             "force-nmpc and pid use its estimate (pid as feed-forward), nmpc only logs it",
+             CLI::IsMember(FlightEstimatorNames()));
+  AddChecked(sub, "-d,--ceiling-distance", &args->target_distance,
+             "Distance to hold, vehicle top to ceiling [m]", kNonNegative);
+  AddValue(sub, "--seed", &args->seed, "Seed of the sensor noise");
   AddFlightOptions(sub, &args->flight);
   sub->add_option("--force-step", args->force_step,
                   "External force step FX FY FZ (world frame) [N]")
       ->expected(3);
-  sub->add_option("--force-step-time", args->force_step_time, "When the force step starts [s]")
-      ->capture_default_str();
+  AddValue(sub, "--force-step-time", &args->force_step_time, "When the force step starts [s]");
   sub->add_option("--force-sine", args->force_sine,
                   "A sinusoidal external force FX FY FZ HZ: amplitudes (world frame) [N] "
                   "and frequency [Hz], as a gust to test estimators")
