@@ -68,17 +68,13 @@ SimulationOptions ResolveFlightOptions(const FlightArguments& args) {
     o.plant.vehicle = ReadVehicleFile(args.vehicle_file, o.plant.vehicle);
   }
   if (args.mass > 0.0) o.plant.vehicle.mass = args.mass;
-  o.estimator = FastEstimatorOptions(o.plant.vehicle.mass);
+  ApplyVehicleDefaults(&o);
   if (!args.estimator_config.empty()) ReadEstimatorConfigFile(args.estimator_config, &o.estimator);
-  o.nmpc.dt = 1.0 / o.controller_rate;  // one interval per control step
   o.nmpc.nominal_input = ParseNominalInput(args.nominal_input);
   o.nmpc.input_weight_order = ParseInputWeightOrder(args.r_order);
   o.plant.proximity.ceiling_model = ParseCeilingModel(args.ceiling_model);
   o.plant.proximity.ground_effect = !args.no_ground_effect;
-  if (args.nmpc_clearance >= 0.0) {
-    o.nmpc.state_upper[2] =
-        o.plant.ceiling_height - o.plant.vehicle.top_offset - args.nmpc_clearance;
-  }
+  if (args.nmpc_clearance >= 0.0) SetNmpcClearance(&o, args.nmpc_clearance);
   return o;
 }
 

@@ -21,14 +21,17 @@ pybind11_add_module(_proxima MODULE NO_EXTRAS
   src/logs.cc
   src/estimator_options.cc
   src/estimate.cc
-  src/real_time.cc)
-target_link_libraries(_proxima PRIVATE proxima::offline proxima::control)
+  src/real_time.cc
+  src/flights.cc
+  src/calibration.cc)
+target_link_libraries(_proxima PRIVATE proxima::offline proxima::closed_loop)
 target_compile_options(_proxima PRIVATE ${PROXIMA_WARNINGS})
 # Glue: the work runs in the libraries at the build's optimisation.
 target_compile_options(_proxima PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
 set_target_properties(_proxima PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 
-set(python_sources __init__.py __init__.pyi _options.py _results.py dask.py py.typed)
+set(python_sources __init__.py __init__.pyi _options.py _results.py dask.py experiment.py
+    py.typed)
 foreach(file ${python_sources})
   configure_file(proxima/${file} ${package_dir}/${file} COPYONLY)
 endforeach()

@@ -90,6 +90,11 @@ def test_tune_returns_the_options_estimate_then_runs_with(log, tmp_path):
     run_cli("estimate", log, "--config", config, "-q", "-o", out)
     reused = read_csv_columns(out)
     np.testing.assert_allclose(again.table["fx"], reused["fx"], rtol=0, atol=1e-9)
+    # Python reading that config is the command line reading it, bit for bit.
+    from_config = proxima.estimate(log, config=str(config), tune=False)
+    assert_table_equals_cli(from_config.table, out)
+    with pytest.raises(ValueError, match="not both"):
+        proxima.estimate(log, config=str(config), estimator_options=tuned.estimator_options)
 
 
 def test_errors_carry_the_cpp_message(log, tmp_path):

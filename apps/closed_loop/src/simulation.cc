@@ -344,4 +344,14 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   return result;
 }
 
+void ApplyVehicleDefaults(SimulationOptions* options) {
+  options->estimator = FastEstimatorOptions(options->plant.vehicle.mass);
+  options->nmpc.dt = 1.0 / options->controller_rate;  // one interval per control step
+}
+
+void SetNmpcClearance(SimulationOptions* options, double clearance) {
+  options->nmpc.state_upper[2] =
+      options->plant.ceiling_height - options->plant.vehicle.top_offset - clearance;
+}
+
 }  // namespace proxima

@@ -19,6 +19,7 @@ from ._proxima import (  # noqa: F401
     EstimateOptions,
     EstimatorOptions,
     EstimatorUpdate,
+    FlightOptions,
     InputError,
     Log,
     MovingHorizonEstimator,
@@ -31,13 +32,15 @@ from ._proxima import (  # noqa: F401
 )
 from . import _proxima
 from ._options import apply_keywords as _apply_keywords
-from ._results import Estimate, EstimateFailure, EstimateSummary, Tuning
+from ._results import Calibration, Estimate, EstimateFailure, EstimateSummary, Flight, Tuning
 
 __all__ = [
-    "EkfForceObserver", "Estimate", "EstimateFailure", "EstimateOptions", "EstimateSummary", "EstimatorOptions",
-    "EstimatorUpdate", "InputError", "Log", "MovingHorizonEstimator", "NmpcOptions", "NmpcStep",
-    "NonlinearMpc", "OptionError", "Tuning", "estimate", "estimate_options", "estimator_options",
-    "estimator_presets", "nmpc_options", "read_log", "summary_table", "tune",
+    "Calibration", "EkfForceObserver", "Estimate", "EstimateFailure", "EstimateOptions",
+    "EstimateSummary", "EstimatorOptions", "EstimatorUpdate", "Flight", "FlightOptions",
+    "InputError", "Log", "MovingHorizonEstimator", "NmpcOptions", "NmpcStep", "NonlinearMpc",
+    "OptionError", "Tuning", "calibrate", "estimate", "estimate_options", "estimator_options",
+    "estimator_presets", "flight_options", "nmpc_options", "read_log", "simulate",
+    "summary_table", "tune",
 ]
 
 
@@ -50,7 +53,9 @@ def estimate(log, **options):
     """Estimates the external force over a log, as ``proxima estimate`` does.
 
     `log` is a path (v1 CSV or PX4 ULog) or a Log from read_log. Options (the CLI's, by the
-    same names): mass [kg] (else the log's ``# mass_kg``), linear_drag [N s/m],
+    same names): mass [kg] (else the vehicle's, else the log's ``# mass_kg``), vehicle (a
+    vehicle YAML, e.g. from calibrate), config (a config file whose ``estimator:`` section
+    applies to the preset, e.g. from ``proxima estimate --tune-only``), linear_drag [N s/m],
     preset ("default", "fast", "paper", "paper-inverse"), estimator ("mhe", "ekf"),
     mode ("filter", "smooth"), rate [Hz] (0: every sample), iterations, tune (True: fit
     the noise model to the log first), force_model ("auto", "random-walk", "force-rate",
@@ -125,3 +130,43 @@ def summary_table(results):
                "solver_failures", "resets", "on_bound", "rms_fx", "rms_fy", "rms_fz", "time_s",
                "error"]
     return pandas.DataFrame(rows, columns=columns)
+
+
+def flight_options(**options):
+    """FlightOptions from keywords (see simulate); TypeError for an unknown name."""
+    return _apply_keywords(FlightOptions(), options, "simulate")
+
+
+def simulate(**options):
+    """One closed-loop flight under a ceiling, as ``proxima simulate`` flies it.
+
+    Options (the CLI's, by the same names): controller ("pid", "nmpc", "force-nmpc"),
+    estimator ("default", "none", "mhe", "ekf"), ceiling_distance [m], seed, duration,
+    switch_time, start_distance, hover_time, climb_time, settle_time [s], ceiling_model
+    ("momentum", "stress", "none"), alpha, ceiling_height, ground_effect, vehicle (YAML),
+    mass, mocap_rate, mocap_noise, mocap_latency, mocap_drop, mocap_outliers, plant_rate,
+    controller_rate, nominal_input, sqp_iterations, nmpc_clearance [m], estimator_options,
+    force_step (3 values [N]) with force_step_time, force_sine with force_sine_frequency,
+    log_throttle. Returns a Flight: .log, .summary, str() the report.
+    """
+    return Flight(_proxima._simulate(flight_options(**options)))
+
+
+def calibrate(logs, fit=("max_thrust", "thrust_curve"), mass=None, vehicle="", fixed=None,
+              priors=None, bounds=None, payloads=(), objective="output-error",
+              algorithm="slsqp", global_start=False, hover_shortcut=False, output=""):
+    """Fits mass and thrust parameters to logged flights, as ``proxima calibrate`` does.
+
+    `logs`: paths (v1 CSV or PX4 ULog, with throttle). fit: parameter names (mass,
+    max_thrust, thrust_curve, linear_drag, ceiling_alpha); fixed {name: value}; priors
+    {name: (mean, sigma)}; bounds {name: (low, high)}; payloads: one per log [kg];
+    objective "output-error", "equation-error" or "prediction-error"; algorithm "slsqp",
+    "lbfgs" or "bobyqa". With output, a usable fit is written there as a vehicle YAML.
+    Returns a Calibration (a failed fit is its status, not an exception).
+    """
+    import os
+
+    paths = [os.fspath(logs)] if isinstance(logs, (str, os.PathLike)) else [os.fspath(p) for p in logs]
+    return Calibration(_proxima._calibrate(paths, list(fit), mass, vehicle, fixed or {},
+                                           priors or {}, bounds or {}, list(payloads), objective,
+                                           algorithm, global_start, hover_shortcut, output))

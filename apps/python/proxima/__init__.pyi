@@ -79,6 +79,8 @@ def estimator_options(preset: str = "default", mass: float = 1.4,
 
 class EstimateOptions:
     mass: Optional[float]
+    vehicle: str
+    config: str
     linear_drag: float
     preset: str
     estimator: str
@@ -150,7 +152,8 @@ class EstimateFailure:
     path: str
     error: BaseException
 
-def estimate(log: Union[PathLike, Log], *, mass: Optional[float] = ...,
+def estimate(log: Union[PathLike, Log], *, mass: Optional[float] = ..., vehicle: str = ...,
+             config: str = ...,
              linear_drag: float = ..., preset: str = ..., estimator: str = ...,
              mode: str = ..., rate: float = ..., iterations: int = ..., tune: bool = ...,
              force_model: str = ..., accelerometer: str = ..., max_position: float = ...,
@@ -241,3 +244,73 @@ class NonlinearMpc:
     def horizon(self) -> int: ...
     @property
     def options(self) -> NmpcOptions: ...
+
+class FlightOptions:
+    """A simulated flight's options (see simulate for the names)."""
+    controller: str
+    estimator: str
+    ceiling_distance: float
+    seed: int
+    duration: float
+    switch_time: float
+    start_distance: float
+    hover_time: float
+    climb_time: float
+    settle_time: float
+    ceiling_model: str
+    alpha: float
+    ceiling_height: float
+    ground_effect: bool
+    vehicle: str
+    mass: Optional[float]
+    mocap_rate: float
+    mocap_noise: float
+    mocap_latency: float
+    mocap_drop: float
+    mocap_outliers: float
+    plant_rate: float
+    controller_rate: float
+    nominal_input: str
+    sqp_iterations: int
+    nmpc_clearance: Optional[float]
+    estimator_options: Optional[EstimatorOptions]
+    force_step: npt.NDArray[np.float64]
+    force_step_time: float
+    force_sine: npt.NDArray[np.float64]
+    force_sine_frequency: float
+    log_throttle: bool
+
+def flight_options(**options: Any) -> FlightOptions: ...
+
+class Flight:
+    log: Log
+    summary: Dict[str, Any]
+
+def simulate(**options: Any) -> Flight:
+    """One closed-loop flight under a ceiling, as `proxima simulate` flies it."""
+
+class Calibration:
+    status: str
+    message: str
+    usable: bool
+    values: Dict[str, float]
+    sigmas: Dict[str, float]
+    fitted: List[str]
+    correlation: npt.NDArray[np.float64]
+    reduced_chi_square: float
+    rms_position_error: float
+    rms_velocity_error: float
+    at_bounds: List[str]
+    notes: List[str]
+    vehicle: Dict[str, float]
+
+def calibrate(logs: Union[PathLike, Sequence[PathLike]],
+              fit: Sequence[str] = ("max_thrust", "thrust_curve"),
+              mass: Optional[float] = None, vehicle: str = "",
+              fixed: Optional[Dict[str, float]] = None,
+              priors: Optional[Dict[str, Tuple[float, float]]] = None,
+              bounds: Optional[Dict[str, Tuple[float, float]]] = None,
+              payloads: Sequence[float] = (), objective: str = "output-error",
+              algorithm: str = "slsqp", global_start: bool = False,
+              hover_shortcut: bool = False, output: str = "") -> Calibration:
+    """Fits mass and thrust parameters to logged flights, as `proxima calibrate` does."""

@@ -101,3 +101,39 @@ class EstimateFailure:
         return f"{self.path}: {type(self.error).__name__}: {self.error}"
 
     __repr__ = __str__
+
+
+class Flight:
+    """A simulated flight: log (a Log: the v1 columns with the truth, f*_true, and the
+    estimate), summary (errors, contact, tilt, power, solver times), str() the report of
+    ``proxima simulate``."""
+
+    def __init__(self, result):
+        self.log = result["log"]
+        self.summary = result["summary"]
+        self._report = result["report"]
+
+    def __str__(self):
+        return self._report
+
+    def __repr__(self):
+        s = self.summary
+        return (f"<proxima.Flight {len(self.log)} rows, position error "
+                f"{s['mean_position_error']:.4f} m, contact {s['contact_time']:.2f} s>")
+
+
+class Calibration:
+    """What proxima.calibrate fitted: status, message, usable, values and sigmas (by
+    parameter name), fitted (names), correlation (of the fitted, in that order),
+    reduced_chi_square, rms_position_error, rms_velocity_error, at_bounds, notes, vehicle
+    (the calibrated values), str() the report of ``proxima calibrate``."""
+
+    def __init__(self, result):
+        self._report = result.pop("report")
+        self.__dict__.update(result)
+
+    def __str__(self):
+        return self._report
+
+    def __repr__(self):
+        return f"<proxima.Calibration {self.status}: {self.values}>"

@@ -34,6 +34,8 @@ void BindLogs(pybind11::module_& m);
 void BindEstimatorOptions(pybind11::module_& m);
 void BindEstimate(pybind11::module_& m);
 void BindRealTime(pybind11::module_& m);
+void BindFlights(pybind11::module_& m);
+void BindCalibration(pybind11::module_& m);
 
 }  // namespace proxima::python
 

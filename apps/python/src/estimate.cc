@@ -7,7 +7,9 @@
 
 #include "bindings.h"
 #include "proxima/estimation/noise_levels.h"
+#include "proxima/offline/estimator_config.h"
 #include "proxima/offline/log_file_estimation.h"
+#include "proxima/offline/vehicle_file.h"
 
 namespace py = pybind11;
 
@@ -19,6 +21,8 @@ namespace {
 struct EstimateOptions {
   LogFileEstimationOptions job;
   std::optional<EstimatorOptions> estimator_options;
+  std::string config;   ///< a config file whose `estimator:` section applies to the preset
+  std::string vehicle;  ///< a vehicle YAML file (mass, drag, thrust model)
 };
 
 // A job's result; its table moved into a Log that Python can view.
@@ -27,10 +31,19 @@ struct Estimate {
   PyLogPtr table;  ///< null after tune()
 };
 
+// The job's options; reads the vehicle file (InputError for a bad one).
 LogFileEstimationOptions JobOptions(const EstimateOptions& o) {
   LogFileEstimationOptions job = o.job;
+  if (!o.vehicle.empty()) {
+    job.vehicle.vehicle = ReadVehicleFile(o.vehicle);
+    job.vehicle.vehicle_origin = o.vehicle;
+  }
   if (o.estimator_options) {
     job.configure = [given = *o.estimator_options](EstimatorOptions* options) { *options = given; };
+  } else if (!o.config.empty()) {
+    job.configure = [path = o.config](EstimatorOptions* options) {
+      ReadEstimatorConfigFile(path, options);
+    };
   }
   return job;
 }
@@ -44,6 +57,9 @@ Estimate Finish(LogFileEstimate job) {
 
 // Runs the job on a path or an already read Log, without the GIL.
 Estimate Run(const py::object& source, const EstimateOptions& options) {
+  if (options.estimator_options && !options.config.empty()) {
+    throw std::invalid_argument("estimator_options: give it or config, not both");
+  }
   const LogFileEstimationOptions job = JobOptions(options);
   if (py::isinstance<PyLog>(source)) {
     const PyLog& log = source.cast<const PyLog&>();
@@ -132,6 +148,8 @@ void BindOptions(py::module_& m) {
           [](const EstimateOptions& o) { return o.job.limits.specific_force; },
           [](EstimateOptions& o, double v) { o.job.limits.specific_force = v; })
       .def_readwrite("estimator_options", &EstimateOptions::estimator_options)
+      .def_readwrite("config", &EstimateOptions::config)
+      .def_readwrite("vehicle", &EstimateOptions::vehicle)
       .def_property(
           "tune_only", [](const EstimateOptions& o) { return o.job.tune_only; },
           [](EstimateOptions& o, bool t) { o.job.tune_only = t; })

@@ -91,6 +91,16 @@ struct SimulationOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// What follows from the vehicle and the rates, set in the options: the
+/// force estimator the fast preset for the vehicle's mass (the Force-NMPC's
+/// default) and the NMPC's interval the control period. Call after setting
+/// the vehicle and controller_rate, before adjusting the estimator.
+void ApplyVehicleDefaults(SimulationOptions* options);
+
+/// The NMPC's soft height bound: the vehicle's top at least `clearance`
+/// below the ceiling [m].
+void SetNmpcClearance(SimulationOptions* options, double clearance);
+
 /// Outcome of a flight; errors are of the true distance while holding.
 struct SimulationSummary {
   double hold_start = 0.0;           ///< [s]
