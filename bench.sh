@@ -3,7 +3,9 @@
 # times of the NMPC real-time iteration and of the estimators (median and
 # spread over repetitions; p99 and max over a simulated flight), a joint
 # calibration fit of three 2-minute logs, tuning the noise model of a
-# 10-minute log, and the MHE over a 1-hour log (memory and step time).
+# 10-minute log, the MHE over a 1-hour log (memory and step time), and the
+# front ends over many logs (batch on 1 and 2 workers, two Python threads,
+# the Python call's overhead: test/benchmarks/python_benchmark.py).
 # `./bench.sh --fuzz` instead runs every fuzz target for five minutes in the
 # sanitizer build (after ./test.sh has built it).
 set -euo pipefail
@@ -23,3 +25,5 @@ fi
 ./build/test/benchmarks/calibration_benchmark "$@"
 ./build/test/benchmarks/tuning_benchmark "$@"
 PROXIMA_LONG_RUN_MINUTES=60 ./build/test/long_run_test
+PYTHONPATH=build/python /usr/bin/python3 test/benchmarks/python_benchmark.py \
+  --cli build/apps/cli/proxima --repeats 2

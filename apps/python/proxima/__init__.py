@@ -55,7 +55,8 @@ def estimate(log, **options):
     `log` is a path (v1 CSV or PX4 ULog) or a Log from read_log. Options (the CLI's, by the
     same names): mass [kg] (else the vehicle's, else the log's ``# mass_kg``), vehicle (a
     vehicle YAML, e.g. from calibrate), config (a config file whose ``estimator:`` section
-    applies to the preset, e.g. from ``proxima estimate --tune-only``), linear_drag [N s/m],
+    applies to the preset, e.g. from ``proxima estimate --tune-only``; its weights are then
+    kept: tune defaults to False), linear_drag [N s/m],
     preset ("default", "fast", "paper", "paper-inverse"), estimator ("mhe", "ekf"),
     mode ("filter", "smooth"), rate [Hz] (0: every sample), iterations, tune (True: fit
     the noise model to the log first), force_model ("auto", "random-walk", "force-rate",
@@ -65,6 +66,8 @@ def estimate(log, **options):
     str() the CLI's report. Raises InputError for a bad log, OptionError or ValueError
     for options the log cannot meet.
     """
+    if options.get("config"):
+        options.setdefault("tune", False)
     return Estimate(_proxima._estimate(log, estimate_options(**options)))
 
 
