@@ -5,6 +5,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(proxima_cli_commands STATIC
   batch_command.cc
   calibrate_command.cc
+  calibrate_options.cc
   commands.cc
   estimate_command.cc
   estimate_options.cc

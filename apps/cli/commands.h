@@ -21,8 +21,8 @@ std::vector<Command> AddCommands(CLI::App* app);
 Command AddSimulateCommand(CLI::App* app);
 /// Registers `proxima estimate LOG -o OUT.csv`: the external force over a log.
 Command AddEstimateCommand(CLI::App* app);
-/// Registers `proxima batch estimate LOG_OR_DIR... -o DIR`: many logs on
-/// all cores, resumable, with one summary table.
+/// Registers `proxima batch estimate|calibrate LOG_OR_DIR... -o DIR`: many
+/// logs on all cores, resumable, with one summary table.
 Command AddBatchCommand(CLI::App* app);
 /// `proxima calibrate LOG... -o VEHICLE.yaml`: fits mass and thrust
 /// parameters to logged flights with NLopt.

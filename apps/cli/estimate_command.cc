@@ -9,7 +9,6 @@
 #include "log_input.h"
 #include "progress.h"
 #include "proxima/datasets/csv_log.h"
-#include "proxima/offline/estimator_config.h"
 #include "proxima/offline/log_file_estimation.h"
 #include "yaml_config.h"
 
@@ -47,12 +46,7 @@ void RunEstimate(const EstimateArguments& args) {
   if (args.tune_only) {
     // The plan and the tuning are reported before the file is written.
     std::fputs(e.FullReport().c_str(), stdout);
-    if (!e.tuning->tuning.usable()) throw std::runtime_error("the tuning failed: nothing written");
-    WriteEstimatorConfig(
-        args.output, e.tuning->options, {{"tune", "none"}},
-        {"proxima estimate --tune-only: the noise model fitted to " + args.input.path + " (" +
-             NoiseTuningStatusName(e.tuning->tuning.status) + ")",
-         "reuse with: proxima estimate LOG --config " + args.output});
+    WriteTunedConfig(e, args.output);
     std::printf("  output           %s (the estimator: section; --config reads it)\n",
                 args.output.c_str());
     return;

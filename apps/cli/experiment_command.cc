@@ -1,6 +1,5 @@
 #include "commands.h"
 
-#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -19,12 +18,9 @@ namespace {
 
 struct ExperimentArguments {
   FlightArguments flight;
-  std::vector<double> distances = CeilingExperimentOptions{}.distances;
+  CeilingExperimentOptions options;  ///< distances, seeds, threads as parsed
   std::vector<std::string> controllers = {"pid", "nmpc", "force-nmpc"};
-  int seeds = CeilingExperimentOptions{}.seeds;
-  int first_seed = CeilingExperimentOptions{}.first_seed;
   std::vector<std::string> sensitivity;
-  int threads = 0;
   std::string output = "ceiling-experiment";
   std::string config;
   bool no_figures = false;
@@ -33,16 +29,9 @@ struct ExperimentArguments {
 };
 
 void RunExperiment(const ExperimentArguments& args) {
-  CeilingExperimentOptions o;
+  CeilingExperimentOptions o = args.options;
   o.base = ResolveFlightOptions(args.flight);
-  o.distances = args.distances;
-  o.controllers.clear();
-  for (const std::string& name : args.controllers) {
-    o.controllers.push_back(ParseControllerKind(name));
-  }
-  o.seeds = args.seeds;
-  o.first_seed = args.first_seed;
-  o.threads = args.threads;
+  o.controllers = ParseControllers(args.controllers);
   if (!args.sensitivity.empty()) {
     for (ExperimentVariant& v : SensitivityVariants(args.sensitivity, o.base)) {
       o.variants.push_back(std::move(v));
@@ -59,21 +48,18 @@ void RunExperiment(const ExperimentArguments& args) {
       args.output.c_str());
   std::fflush(stdout);
   const bool progress = !args.quiet && StderrIsTerminal();
-  const auto start = std::chrono::steady_clock::now();
   std::string summary;
-  RunCeilingExperimentInto(
+  const CeilingExperimentResult result = RunCeilingExperimentInto(
       o, args.output,
       [&](int done, int total, const std::string& stem) {
         if (progress) ShowProgress(static_cast<double>(done) / total, stem);
       },
       &summary);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("\n%s\n", summary.c_str());
   std::printf(
       "  %d flights in %.1f s; tables runs.csv, aggregates.csv, summary.md and "
       "logs/ in %s\n",
-      planned, seconds, args.output.c_str());
+      planned, result.seconds, args.output.c_str());
   std::fflush(stdout);
   if (!args.no_figures) RunPlotScript("plot_experiment.py", args.python, args.output);
 }
@@ -91,22 +77,22 @@ std::vector<Command> AddExperimentCommands(CLI::App* app) {
   args->flight.options.force_switch_time = 1.0;  // on the hover, before the climb
   AddConfigOption(sub, &args->config);
   AddValue(sub, "-o,--output", &args->output, "Directory for tables, logs and figures");
-  sub->add_option("--distances", args->distances, "Distances to hold, vehicle top to ceiling [m]")
-      ->delimiter(',')
-      ->check(kNonNegative)
-      ->capture_default_str();
-  sub->add_option("--controllers", args->controllers, "Controllers to fly")
-      ->delimiter(',')
-      ->check(CLI::IsMember(ControllerKindNames()))
-      ->capture_default_str();
-  AddChecked(sub, "--seeds", &args->seeds, "Flights per setting (sensor-noise seeds)", kPositive);
-  AddChecked(sub, "--first-seed", &args->first_seed, "Seed of the first flight", kNonNegative);
+  AddChecked(sub, "--distances", &args->options.distances,
+             "Distances to hold, vehicle top to ceiling [m]", kNonNegative)
+      ->delimiter(',');
+  AddChecked(sub, "--controllers", &args->controllers, "Controllers to fly",
+             CLI::IsMember(ControllerKindNames()))
+      ->delimiter(',');
+  AddChecked(sub, "--seeds", &args->options.seeds, "Flights per setting (sensor-noise seeds)",
+             kPositive);
+  AddChecked(sub, "--first-seed", &args->options.first_seed, "Seed of the first flight",
+             kNonNegative);
   sub->add_option("--sensitivity", args->sensitivity,
                   "Also run sensitivity studies: alpha (0.43 and 1.6), stress (model), "
                   "r-order (the other reading of R), nominal-input (the other centre), all")
       ->delimiter(',')
       ->check(CLI::IsMember({"alpha", "stress", "r-order", "nominal-input", "all"}));
-  AddExperimentRunOptions(sub, &args->threads, &args->no_figures, &args->python);
+  AddExperimentRunOptions(sub, &args->options.threads, &args->no_figures, &args->python);
   AddFlightOptions(sub, &args->flight);
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
   return {{sub,

@@ -62,6 +62,12 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
              kPositive);
 }
 
+std::vector<ControllerKind> ParseControllers(const std::vector<std::string>& names) {
+  std::vector<ControllerKind> kinds;
+  for (const std::string& name : names) kinds.push_back(ParseControllerKind(name));
+  return kinds;
+}
+
 SimulationOptions ResolveFlightOptions(const FlightArguments& args) {
   SimulationOptions o = args.options;
   if (!args.vehicle_file.empty()) {

@@ -2,6 +2,7 @@
 #define PROXIMA_APPS_CLI_FLIGHT_OPTIONS_H_
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -27,6 +28,9 @@ struct FlightArguments {
 /// Registers the shared options on a subcommand, bound to *args (which must
 /// outlive the parse).
 void AddFlightOptions(CLI::App* app, FlightArguments* args);
+
+/// Controller names (already checked by the option) as kinds.
+std::vector<ControllerKind> ParseControllers(const std::vector<std::string>& names);
 
 /// The simulation options once the command line and config are parsed:
 /// vehicle file and mass applied, names resolved, the NMPC's dt set to the

@@ -12,7 +12,7 @@ void AddVehicleOptions(CLI::App* app, LogInputArguments* args) {
   app->add_option("--mass", args->mass, "Vehicle mass, overrides --vehicle [kg]")->check(kPositive);
 }
 
-PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {
+VehicleSource VehicleSourceOf(const LogInputArguments& args) {
   VehicleSource source;
   if (!args.vehicle_file.empty()) {
     source.vehicle = ReadVehicleFile(args.vehicle_file);
@@ -22,8 +22,12 @@ PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {
     source.mass = args.mass;
     source.mass_origin = "--mass";
   }
+  return source;
+}
+
+PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {
   try {
-    return PrepareFlightLog(args.path, source, need_thrust);
+    return PrepareFlightLog(args.path, VehicleSourceOf(args), need_thrust);
   } catch (const UnknownThrustError& e) {
     throw InputError(
         e.file(), e.line(), e.column(),

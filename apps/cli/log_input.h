@@ -19,6 +19,9 @@ struct LogInputArguments {
 /// Adds `--vehicle FILE.yaml` and `--mass KG` to a command.
 void AddVehicleOptions(CLI::App* app, LogInputArguments* args);
 
+/// The vehicle file (read) and mass of the command line.
+VehicleSource VehicleSourceOf(const LogInputArguments& args);
+
 /// PrepareFlightLog with the vehicle file and mass of the command line; a
 /// log without newtons is told which options give them.
 PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust);

@@ -16,10 +16,8 @@ namespace {
 
 struct MonteCarloArguments {
   FlightArguments flight;
-  int draws = MonteCarloOptions{}.draws;
-  int seed = 1;
+  MonteCarloOptions options;  ///< draws, seed, threads as parsed
   std::vector<std::string> controllers = {"pid", "force-nmpc"};
-  int threads = 0;
   std::string output = "monte-carlo";
   std::string config;
   bool no_figures = false;
@@ -27,14 +25,9 @@ struct MonteCarloArguments {
 };
 
 void RunMonteCarloCommand(const MonteCarloArguments& args) {
-  MonteCarloOptions o;
+  MonteCarloOptions o = args.options;
   o.base = ResolveFlightOptions(args.flight);
-  o.draws = args.draws;
-  o.seed = static_cast<std::uint64_t>(args.seed);
-  o.controllers.clear();
-  for (const std::string& name : args.controllers)
-    o.controllers.push_back(ParseControllerKind(name));
-  o.threads = args.threads;
+  o.controllers = ParseControllers(args.controllers);
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("experiment monte-carlo", error);
   std::printf("proxima experiment monte-carlo: %d draws x %zu controllers -> %s\n", o.draws,
@@ -60,14 +53,13 @@ Command AddMonteCarloCommand(CLI::App* experiment) {
   args->flight.options.force_switch_time = 1.0;  // on the hover, before the climb
   AddConfigOption(sub, &args->config);
   AddValue(sub, "-o,--output", &args->output, "Directory for the tables and the figure");
-  AddChecked(sub, "--draws", &args->draws, "Draws of the factors (each flown by every controller)",
-             kPositive);
-  AddChecked(sub, "--seed", &args->seed, "Seed of the draws", kNonNegative);
-  sub->add_option("--controllers", args->controllers, "Controllers to fly")
-      ->delimiter(',')
-      ->check(CLI::IsMember(ControllerKindNames()))
-      ->capture_default_str();
-  AddExperimentRunOptions(sub, &args->threads, &args->no_figures, &args->python);
+  AddChecked(sub, "--draws", &args->options.draws,
+             "Draws of the factors (each flown by every controller)", kPositive);
+  AddChecked(sub, "--seed", &args->options.seed, "Seed of the draws", kNonNegative);
+  AddChecked(sub, "--controllers", &args->controllers, "Controllers to fly",
+             CLI::IsMember(ControllerKindNames()))
+      ->delimiter(',');
+  AddExperimentRunOptions(sub, &args->options.threads, &args->no_figures, &args->python);
   AddFlightOptions(sub, &args->flight);
   return {sub, [sub, args] {
             ApplyYamlConfig(sub, args->config);

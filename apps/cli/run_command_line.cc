@@ -8,7 +8,6 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
-#include "exit_code.h"
 #include "proxima/datasets/input_error.h"
 
 namespace proxima::cli {

@@ -3,8 +3,16 @@
 
 namespace proxima::cli {
 
+/// Process exit codes of the proxima command line.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,   ///< the job ran and failed (e.g. an output not written)
+  kExitUsage = 2,     ///< bad command line or option value
+  kExitBadInput = 3,  ///< a malformed input file
+};
+
 /// Parses the command line, runs the command it names and returns the exit
-/// code (exit_code.h); errors are printed on stderr. Declared apart from
+/// code (ExitCode); errors are printed on stderr. Declared apart from
 /// commands.h so that main() does not compile the parser's headers again.
 int RunCommandLine(int argc, char** argv);
 

@@ -1,7 +1,5 @@
 #include "commands.h"
 
-#include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -20,26 +18,18 @@ struct SimulateArguments {
   FlightArguments flight;
   std::string controller = "pid";
   std::string estimator = "default";
-  double target_distance = CeilingApproach{}.target_distance;
-  std::uint64_t seed = MotionCaptureOptions{}.seed;
   std::string output;
   std::string config;
   std::vector<double> force_step;
-  double force_step_time = 0.0;
   std::vector<double> force_sine;
-  bool log_throttle = false;
 };
 
 void RunSimulate(const SimulateArguments& args) {
   SimulationOptions o = ResolveFlightOptions(args.flight);
   o.controller = ParseControllerKind(args.controller);
   o.force_estimator = ParseFlightEstimator(args.estimator);
-  o.approach.target_distance = args.target_distance;
-  o.mocap.seed = args.seed;
-  o.log_throttle = args.log_throttle;
   if (!args.force_step.empty()) {
     o.force_step = Eigen::Vector3d(args.force_step[0], args.force_step[1], args.force_step[2]);
-    o.force_step_time = args.force_step_time;
   }
   if (!args.force_sine.empty()) {
     o.force_sine_amplitude =
@@ -69,19 +59,20 @@ Command AddSimulateCommand(CLI::App* app) {
              "Force estimator: default (none for pid, mhe for the NMPCs), none, mhe or ekf; "
              "force-nmpc and pid use its estimate (pid as feed-forward), nmpc only logs it",
              CLI::IsMember(FlightEstimatorNames()));
-  AddChecked(sub, "-d,--ceiling-distance", &args->target_distance,
+  SimulationOptions& o = args->flight.options;
+  AddChecked(sub, "-d,--ceiling-distance", &o.approach.target_distance,
              "Distance to hold, vehicle top to ceiling [m]", kNonNegative);
-  AddValue(sub, "--seed", &args->seed, "Seed of the sensor noise");
+  AddValue(sub, "--seed", &o.mocap.seed, "Seed of the sensor noise");
   AddFlightOptions(sub, &args->flight);
   sub->add_option("--force-step", args->force_step,
                   "External force step FX FY FZ (world frame) [N]")
       ->expected(3);
-  AddValue(sub, "--force-step-time", &args->force_step_time, "When the force step starts [s]");
+  AddValue(sub, "--force-step-time", &o.force_step_time, "When the force step starts [s]");
   sub->add_option("--force-sine", args->force_sine,
                   "A sinusoidal external force FX FY FZ HZ: amplitudes (world frame) [N] "
                   "and frequency [Hz], as a gust to test estimators")
       ->expected(4);
-  sub->add_flag("--log-throttle", args->log_throttle,
+  sub->add_flag("--log-throttle", o.log_throttle,
                 "Log throttle through the vehicle's thrust model instead of thrust, as PX4");
   sub->add_option("-o,--output", args->output, "Write the flight log (v1 CSV)");
   return {sub, [sub, args] {

@@ -3,7 +3,8 @@ find_package(yaml-cpp REQUIRED)
 proxima_add_library(offline
   SOURCES
     src/batch_estimation.cc
-    src/batch_summary.cc
+    src/batch_calibration.cc
+    src/batch_support.cc
     src/estimator_config.cc
     src/log_estimation.cc
     src/log_file_calibration.cc

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "proxima/offline/estimator_config.h"
 #include "proxima/datasets/input_error.h"
+#include "proxima/offline/estimator_config.h"
 #include "proxima/offline/vehicle_file.h"
 #include "yaml_config.h"
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -163,6 +164,7 @@ CeilingExperimentResult RunCeilingExperiment(const CeilingExperimentOptions& opt
                                              const ExperimentRunCallback& on_run) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const auto start = std::chrono::steady_clock::now();
   const std::vector<ExperimentRunKey> keys = PlanCeilingExperiment(options);
   const int total = static_cast<int>(keys.size());
   CeilingExperimentResult result;
@@ -214,6 +216,7 @@ CeilingExperimentResult RunCeilingExperiment(const CeilingExperimentOptions& opt
     run.current_change = run.summary.mean_hold_current / run.reference_current - 1.0;
   }
   result.aggregates = AggregateExperimentRuns(result.runs);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

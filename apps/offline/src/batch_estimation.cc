@@ -1,36 +1,19 @@
 #include "proxima/offline/batch_estimation.h"
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <mutex>
-#include <thread>
 
-#include "batch_summary.h"
+#include "batch_support.h"
 #include "proxima/datasets/csv_log.h"
-#include "proxima/datasets/input_error.h"
 #include "proxima/models/string_printf.h"
 
 namespace proxima {
 namespace {
 
-namespace fs = std::filesystem;
-
-bool IsLogFile(const fs::path& path) {
-  const std::string ext = path.extension().string();
-  return ext == ".csv" || ext == ".ulg";
-}
-
-struct OutputPaths {
-  std::string estimate, report, summary;
-};
-
-OutputPaths OutputsOf(const std::string& log, const std::string& dir) {
-  const std::string stem = (fs::path(dir) / fs::path(log).stem()).string();
-  return {stem + ".estimate.csv", stem + ".report.txt", stem + ".summary.csv"};
-}
+const char* const kHeader =
+    "log,outcome,rows,steps,rate_hz,position_hz,tuning,force_model,solver_failures,resets,"
+    "rms_fx,rms_fy,rms_fz,time_s,error";
 
 // The options that decide an estimate, as text: a log is up to date only
 // for the options it was estimated with.
@@ -43,54 +26,53 @@ std::string Signature(const BatchEstimationOptions& o) {
       e.rate, e.iterations, e.tune, e.force_model ? ForceModelName(*e.force_model).c_str() : "auto",
       AccelerometerUseName(e.accelerometer).c_str(), e.vehicle.mass.value_or(0.0),
       e.limits.position, e.limits.velocity, e.limits.thrust_in_weights, e.limits.angle,
-      e.limits.specific_force, o.configuration.c_str());
+      e.limits.specific_force, internal::ConfigurationText(o.batch).c_str());
 }
 
-// Writes through a temporary file, so a file under its final name is whole.
-template <class Write>
-void WriteWhole(const std::string& path, Write&& write) {
-  const std::string part = path + ".part";
-  write(part);
-  fs::rename(part, path);
+std::string Rms(const BatchLogResult& r, int axis) {
+  return r.has_truth ? StringPrintf("%.6g", r.rms_error[axis]) : "";
 }
 
-void WriteText(const std::string& path, const std::string& text) {
-  WriteWhole(path, [&](const std::string& part) {
-    std::ofstream out(part);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + part);
-  });
+std::string Row(const BatchLogResult& r) {
+  return internal::CsvField(r.log) + "," + BatchOutcomeName(r.outcome) + "," +
+         std::to_string(r.rows) + "," + std::to_string(r.steps) + "," +
+         StringPrintf("%.2f", r.rate) + "," + StringPrintf("%.2f", r.position_rate) + "," +
+         r.tuning + "," + r.force_model + "," + std::to_string(r.solver_failures) + "," +
+         std::to_string(r.resets) + "," + Rms(r, 0) + "," + Rms(r, 1) + "," + Rms(r, 2) + "," +
+         StringPrintf("%.3f", r.seconds) + "," + internal::CsvField(r.error);
 }
 
-// The summary row of a log whose outputs are complete, newer than the log
-// and made with these options.
-std::optional<BatchLogResult> UpToDate(const std::string& log, const OutputPaths& out,
-                                       const std::string& signature) {
-  std::error_code error;
-  const auto log_time = fs::last_write_time(log, error);
-  if (error) return std::nullopt;
-  for (const std::string& path : {out.estimate, out.report, out.summary}) {
-    const auto time = fs::last_write_time(path, error);
-    if (error || time < log_time) return std::nullopt;
+// A row read back from a log's summary; nullopt for one not of this job.
+std::optional<BatchLogResult> FromFields(const std::vector<std::string>& f) {
+  if (f.size() != 15 || f[1] != BatchOutcomeName(BatchOutcome::kDone)) return std::nullopt;
+  try {
+    BatchLogResult r;
+    r.outcome = BatchOutcome::kUpToDate;
+    r.rows = std::stoul(f[2]);
+    r.steps = std::stoi(f[3]);
+    r.rate = std::stod(f[4]);
+    r.position_rate = std::stod(f[5]);
+    r.tuning = f[6];
+    r.force_model = f[7];
+    r.solver_failures = std::stoi(f[8]);
+    r.resets = std::stoi(f[9]);
+    r.has_truth = !f[10].empty();
+    for (int i = 0; i < 3 && r.has_truth; ++i) r.rms_error[i] = std::stod(f[10 + i]);
+    r.seconds = std::stod(f[13]);
+    return r;
+  } catch (const std::exception&) {
+    return std::nullopt;
   }
-  std::ifstream in(out.summary + ".options");
-  std::string written;
-  if (!std::getline(in, written) || written != signature) return std::nullopt;
-  std::optional<BatchLogResult> row = internal::ReadSummaryRow(out.summary);
-  if (!row || row->outcome == BatchLogResult::Outcome::kFailed) return std::nullopt;
-  row->outcome = BatchLogResult::Outcome::kUpToDate;
-  row->log = log;
-  return row;
 }
 
 BatchLogResult Estimate(const std::string& log, const LogFileEstimationOptions& options,
-                        const OutputPaths& out, const std::string& signature) {
+                        const std::string& stem, const std::string& signature) {
   BatchLogResult r;
   r.log = log;
   try {
     const LogFileEstimate e = EstimateLogFile(log, options);
     const LogEstimationSummary& s = e.estimation->summary;
-    r.outcome = BatchLogResult::Outcome::kEstimated;
+    r.outcome = BatchOutcome::kDone;
     r.rows = e.prepared.log.num_rows();
     r.steps = s.steps;
     r.rate = s.rates.samples;
@@ -102,14 +84,13 @@ BatchLogResult Estimate(const std::string& log, const LogFileEstimationOptions& 
     r.has_truth = s.has_truth;
     std::copy(s.rms_error, s.rms_error + 3, r.rms_error);
     r.seconds = e.wall_time;
-    WriteWhole(out.estimate,
-               [&](const std::string& part) { WriteCsvLog(e.estimation->estimate, part); });
-    WriteText(out.report, e.FullReport());
-    WriteText(out.summary + ".options", signature + "\n");
-    // Last: the mark that this log's outputs are complete.
-    WriteText(out.summary, internal::SummaryHeader() + "\n" + internal::SummaryRow(r) + "\n");
+    internal::WriteWhole(stem + ".estimate.csv", [&](const std::string& part) {
+      WriteCsvLog(e.estimation->estimate, part);
+    });
+    internal::WriteText(stem + ".report.txt", e.FullReport());
+    internal::WriteSummaryRow(stem + ".summary.csv", kHeader, Row(r), signature);
   } catch (const std::exception& error) {
-    r.outcome = BatchLogResult::Outcome::kFailed;
+    r.outcome = BatchOutcome::kFailed;
     r.error = error.what();
   }
   return r;
@@ -117,57 +98,8 @@ BatchLogResult Estimate(const std::string& log, const LogFileEstimationOptions& 
 
 }  // namespace
 
-std::vector<std::string> FindLogs(const std::vector<std::string>& paths) {
-  std::vector<std::string> logs;
-  for (const std::string& path : paths) {
-    std::error_code error;
-    if (fs::is_directory(path, error)) {
-      std::vector<std::string> found;
-      for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
-        if (entry.is_regular_file() && IsLogFile(entry.path())) found.push_back(entry.path());
-      }
-      if (found.empty()) throw InputError(path, 0, 0, "a directory without *.csv or *.ulg logs");
-      std::sort(found.begin(), found.end());
-      logs.insert(logs.end(), found.begin(), found.end());
-    } else if (fs::is_regular_file(path, error)) {
-      logs.push_back(path);
-    } else {
-      throw InputError(path, 0, 0, "no such file or directory");
-    }
-  }
-  std::map<std::string, std::string> by_stem;
-  for (const std::string& log : logs) {
-    const auto [it, added] = by_stem.emplace(fs::path(log).stem().string(), log);
-    if (!added) {
-      throw InputError(log, 0, 0,
-                       "has the same name as " + it->second +
-                           ": their outputs would overwrite each other (rename one)");
-    }
-  }
-  return logs;
-}
-
-std::string BatchOutcomeName(BatchLogResult::Outcome outcome) {
-  switch (outcome) {
-    case BatchLogResult::Outcome::kEstimated:
-      return "estimated";
-    case BatchLogResult::Outcome::kUpToDate:
-      return "up_to_date";
-    case BatchLogResult::Outcome::kFailed:
-      break;
-  }
-  return "failed";
-}
-
 bool BatchEstimationOptions::IsValid(std::string* error) const {
-  if (output_dir.empty()) {
-    *error = "output_dir: must name a directory";
-    return false;
-  }
-  if (threads < 0) {
-    *error = "threads: must be >= 0 (0 = one per hardware thread)";
-    return false;
-  }
+  if (!batch.IsValid(error)) return false;
   if (estimate.tune_only) {
     *error = "tune_only: a batch estimates";
     return false;
@@ -175,15 +107,16 @@ bool BatchEstimationOptions::IsValid(std::string* error) const {
   return estimate.IsValid(error);
 }
 
-std::vector<BatchLogResult> RunBatchEstimation(
-    const std::vector<std::string>& logs, const BatchEstimationOptions& options,
-    const std::function<void(const BatchLogResult&, int, int)>& on_log) {
+std::vector<BatchLogResult> RunBatchEstimation(const std::vector<std::string>& logs,
+                                               const BatchEstimationOptions& options,
+                                               const BatchProgress& progress) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const std::string& dir = options.batch.output_dir;
   std::error_code made;
-  fs::create_directories(options.output_dir, made);
-  if (!fs::is_directory(options.output_dir)) {
-    throw std::runtime_error("cannot make the output directory " + options.output_dir);
+  std::filesystem::create_directories(dir, made);
+  if (!std::filesystem::is_directory(dir)) {
+    throw std::runtime_error("cannot make the output directory " + dir);
   }
   const std::string signature = Signature(options);
   std::mutex lock;
@@ -195,36 +128,49 @@ std::vector<BatchLogResult> RunBatchEstimation(
       configure(o);
     };
   }
-  std::vector<BatchLogResult> results(logs.size());
-  std::atomic<std::size_t> next{0};
-  int done = 0;
-  auto work = [&] {
-    for (std::size_t i = next++; i < logs.size(); i = next++) {
-      const OutputPaths out = OutputsOf(logs[i], options.output_dir);
-      std::optional<BatchLogResult> kept;
-      if (options.resume) kept = UpToDate(logs[i], out, signature);
-      results[i] = kept ? *kept : Estimate(logs[i], job, out, signature);
-      std::lock_guard<std::mutex> hold(lock);
-      ++done;
-      if (on_log) on_log(results[i], done, static_cast<int>(logs.size()));
-    }
-  };
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers = std::min<std::size_t>(
-      logs.size(), options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware);
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  return results;
+  return internal::RunBatch<BatchLogResult>(
+      logs, options.batch,
+      [&](const std::string& log) -> std::optional<BatchLogResult> {
+        const std::string stem = internal::OutputStem(log, dir);
+        const auto fields =
+            internal::CurrentSummaryRow(log, {stem + ".estimate.csv", stem + ".report.txt"},
+                                        stem + ".summary.csv", kHeader, signature);
+        std::optional<BatchLogResult> row = fields ? FromFields(*fields) : std::nullopt;
+        if (row) row->log = log;
+        return row;
+      },
+      [&](const std::string& log) {
+        return Estimate(log, job, internal::OutputStem(log, dir), signature);
+      },
+      progress, &lock);
 }
 
 void WriteBatchSummary(const std::vector<BatchLogResult>& results, const std::string& csv_path,
                        const std::string& markdown_path) {
-  std::string csv = internal::SummaryHeader() + "\n";
-  for (const BatchLogResult& r : results) csv += internal::SummaryRow(r) + "\n";
-  WriteText(csv_path, csv);
-  WriteText(markdown_path, internal::SummaryMarkdown(results));
+  std::string csv = std::string(kHeader) + "\n";
+  std::vector<BatchOutcome> outcomes;
+  for (const BatchLogResult& r : results) {
+    csv += Row(r) + "\n";
+    outcomes.push_back(r.outcome);
+  }
+  internal::WriteText(csv_path, csv);
+  std::string md = StringPrintf(
+      "%zu logs: %s\n\n"
+      "| log | outcome | rows | steps | rate [Hz] | position [Hz] | tuning | force model | "
+      "solver failures | RMS fx, fy, fz [N] | time [s] | error |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      results.size(), internal::OutcomeCounts(outcomes).c_str());
+  for (const BatchLogResult& r : results) {
+    const std::string rms = r.has_truth ? StringPrintf("%.4f, %.4f, %.4f", r.rms_error[0],
+                                                       r.rms_error[1], r.rms_error[2])
+                                        : "-";
+    StringAppendF(&md, "| %s | %s | %zu | %d | %.1f | %.1f | %s | %s | %d | %s | %.2f | %s |\n",
+                  internal::MarkdownCell(r.log).c_str(), BatchOutcomeName(r.outcome).c_str(),
+                  r.rows, r.steps, r.rate, r.position_rate, r.tuning.c_str(), r.force_model.c_str(),
+                  r.solver_failures, rms.c_str(), r.seconds,
+                  internal::MarkdownCell(r.error).c_str());
+  }
+  internal::WriteText(markdown_path, md);
 }
 
 }  // namespace proxima

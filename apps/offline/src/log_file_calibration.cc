@@ -84,6 +84,16 @@ LogFileCalibration CalibrateLogFiles(const std::vector<std::string>& paths,
   return CalibratePreparedLogs(logs, paths, options);
 }
 
+std::optional<std::string> LogFileCalibration::ReasonNotToWrite(bool force_write) const {
+  if (result.status == CalibrationStatus::kNotIdentifiable ||
+      (result.status == CalibrationStatus::kPoorFit && !force_write)) {
+    return "no vehicle file written: " + result.message;
+  }
+  if (result.status == CalibrationStatus::kPoorFit) return std::nullopt;
+  if (!result.IsUsable()) return "calibration failed: " + result.message;
+  return std::nullopt;
+}
+
 VehicleParameters LogFileCalibration::Vehicle() const {
   return CalibratedVehicle(start, result, options);
 }

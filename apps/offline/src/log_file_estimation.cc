@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "proxima/models/name_table.h"
+#include "proxima/offline/estimator_config.h"
 
 namespace proxima {
 namespace {
@@ -128,6 +129,16 @@ LogFileEstimate EstimateLogFile(const std::string& path, const LogFileEstimation
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+void WriteTunedConfig(const LogFileEstimate& estimate, const std::string& path) {
+  if (!estimate.tuning || !estimate.tuning->tuning.usable()) {
+    throw std::runtime_error("the tuning failed: nothing written");
+  }
+  WriteEstimatorConfig(path, estimate.tuning->options, {{"tune", "none"}},
+                       {"proxima estimate --tune-only: the noise model fitted to " + estimate.path +
+                            " (" + NoiseTuningStatusName(estimate.tuning->tuning.status) + ")",
+                        "reuse with: proxima estimate LOG --config " + path});
 }
 
 }  // namespace proxima

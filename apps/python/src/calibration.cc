@@ -92,7 +92,7 @@ py::dict Calibrate(const std::vector<std::string>& paths, const std::vector<std:
   out["report"] = c.FullReport();
   out["notes"] = c.notes;
   out["vehicle"] = VehicleDict(c.Vehicle());
-  if (!output.empty() && r.IsUsable()) {
+  if (!output.empty() && !c.ReasonNotToWrite(/*force_write=*/false)) {
     WriteVehicleFile(output, c.Vehicle(), c.VehicleFileComments());
   }
   return out;

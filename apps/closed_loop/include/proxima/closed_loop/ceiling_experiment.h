@@ -98,6 +98,7 @@ struct ExperimentAggregate {
 struct CeilingExperimentResult {
   std::vector<ExperimentRun> runs;              ///< in sweep order, references last
   std::vector<ExperimentAggregate> aggregates;  ///< references excluded
+  double seconds = 0.0;                         ///< wall time of the sweep
 };
 
 /// Called after each flight, from one thread at a time (the runner holds a

@@ -50,6 +50,9 @@ struct LogFileCalibration {
   /// each parameter with its uncertainty and how it entered, correlations,
   /// the fit and the solver; a failure's reason.
   std::string FullReport() const;
+  /// Why no vehicle file should be written (a fit that failed, cannot be
+  /// identified, or is poor without `force_write`); nullopt to write it.
+  std::optional<std::string> ReasonNotToWrite(bool force_write) const;
   /// The vehicle with the calibrated values (CalibratedVehicle).
   VehicleParameters Vehicle() const;
   /// The vehicle file's comment lines: the logs and each fitted value.

@@ -110,6 +110,12 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
 /// EstimatePreparedLog. Throws InputError for a malformed or unusable log.
 LogFileEstimate EstimateLogFile(const std::string& path, const LogFileEstimationOptions& options);
 
+/// Writes the tuned estimator options of `estimate` as a config file that
+/// `proxima estimate --config` (and estimate(config=) in Python) reads back,
+/// without tuning again. Throws std::runtime_error when the tuning failed
+/// (nothing to write) or the file cannot be written.
+void WriteTunedConfig(const LogFileEstimate& estimate, const std::string& path);
+
 /// The report of a tuning (the lines FullReport prints for it), against the
 /// preset it started from.
 std::string TuningReport(const LogTuningResult& tuned, const EstimatorOptions& preset,
