@@ -80,30 +80,25 @@ BatchCalibrationResult Calibrate(const std::string& log, const BatchCalibrationO
   BatchCalibrationResult r;
   r.log = log;
   const auto start = std::chrono::steady_clock::now();
-  try {
-    const LogFileCalibration c = CalibrateLogFiles({log}, options.calibrate);
-    r.outcome = BatchOutcome::kDone;
-    r.status = CalibrationStatusName(c.result.status);
-    r.values = c.result.values;
-    r.sigmas = c.result.sigmas;
-    r.reduced_chi_square = c.result.reduced_chi_square;
-    r.rms_position_error = c.result.rms_position_error;
-    const bool write = !c.ReasonNotToWrite(options.force_write);
-    const std::string vehicle = stem + ".vehicle.yaml";
-    std::filesystem::remove(vehicle);  // none from an earlier fit stays beside this report
-    if (write) {
-      internal::WriteWhole(vehicle, [&](const std::string& part) {
-        WriteVehicleFile(part, c.Vehicle(), c.VehicleFileComments());
-      });
-      r.vehicle_file = vehicle;
-    }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    internal::WriteText(stem + ".report.txt", c.FullReport());
-    internal::WriteSummaryRow(stem + ".summary.csv", Header(), Row(r), signature);
-  } catch (const std::exception& error) {
-    r.outcome = BatchOutcome::kFailed;
-    r.error = error.what();
+  const LogFileCalibration c = CalibrateLogFiles({log}, options.calibrate);
+  r.outcome = BatchOutcome::kDone;
+  r.status = CalibrationStatusName(c.result.status);
+  r.values = c.result.values;
+  r.sigmas = c.result.sigmas;
+  r.reduced_chi_square = c.result.reduced_chi_square;
+  r.rms_position_error = c.result.rms_position_error;
+  const bool write = !c.ReasonNotToWrite(options.force_write);
+  const std::string vehicle = stem + ".vehicle.yaml";
+  std::filesystem::remove(vehicle);  // none from an earlier fit stays beside this report
+  if (write) {
+    internal::WriteWhole(vehicle, [&](const std::string& part) {
+      WriteVehicleFile(part, c.Vehicle(), c.VehicleFileComments());
+    });
+    r.vehicle_file = vehicle;
   }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  internal::WriteText(stem + ".report.txt", c.FullReport());
+  internal::WriteSummaryRow(stem + ".summary.csv", Header(), Row(r), signature);
   return r;
 }
 
@@ -124,11 +119,6 @@ std::vector<BatchCalibrationResult> RunBatchCalibration(const std::vector<std::s
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const std::string& dir = options.batch.output_dir;
-  std::error_code made;
-  std::filesystem::create_directories(dir, made);
-  if (!std::filesystem::is_directory(dir)) {
-    throw std::runtime_error("cannot make the output directory " + dir);
-  }
   const std::string signature = Signature(options), header = Header();
   std::mutex lock;
   return internal::RunBatch<BatchCalibrationResult>(

@@ -69,30 +69,24 @@ BatchLogResult Estimate(const std::string& log, const LogFileEstimationOptions& 
                         const std::string& stem, const std::string& signature) {
   BatchLogResult r;
   r.log = log;
-  try {
-    const LogFileEstimate e = EstimateLogFile(log, options);
-    const LogEstimationSummary& s = e.estimation->summary;
-    r.outcome = BatchOutcome::kDone;
-    r.rows = e.prepared.log.num_rows();
-    r.steps = s.steps;
-    r.rate = s.rates.samples;
-    r.position_rate = s.rates.position;
-    r.tuning = e.tuning ? NoiseTuningStatusName(e.tuning->tuning.status) : "none";
-    r.force_model = ForceModelName(e.estimator_options.force_model);
-    r.solver_failures = s.solver_failures;
-    r.resets = s.resets;
-    r.has_truth = s.has_truth;
-    std::copy(s.rms_error, s.rms_error + 3, r.rms_error);
-    r.seconds = e.wall_time;
-    internal::WriteWhole(stem + ".estimate.csv", [&](const std::string& part) {
-      WriteCsvLog(e.estimation->estimate, part);
-    });
-    internal::WriteText(stem + ".report.txt", e.FullReport());
-    internal::WriteSummaryRow(stem + ".summary.csv", kHeader, Row(r), signature);
-  } catch (const std::exception& error) {
-    r.outcome = BatchOutcome::kFailed;
-    r.error = error.what();
-  }
+  const LogFileEstimate e = EstimateLogFile(log, options);
+  const LogEstimationSummary& s = e.estimation->summary;
+  r.outcome = BatchOutcome::kDone;
+  r.rows = e.prepared.log.num_rows();
+  r.steps = s.steps;
+  r.rate = s.rates.samples;
+  r.position_rate = s.rates.position;
+  r.tuning = e.tuning ? NoiseTuningStatusName(e.tuning->tuning.status) : "none";
+  r.force_model = ForceModelName(e.estimator_options.force_model);
+  r.solver_failures = s.solver_failures;
+  r.resets = s.resets;
+  r.has_truth = s.has_truth;
+  std::copy(s.rms_error, s.rms_error + 3, r.rms_error);
+  r.seconds = e.wall_time;
+  internal::WriteWhole(stem + ".estimate.csv",
+                       [&](const std::string& part) { WriteCsvLog(e.estimation->estimate, part); });
+  internal::WriteText(stem + ".report.txt", e.FullReport());
+  internal::WriteSummaryRow(stem + ".summary.csv", kHeader, Row(r), signature);
   return r;
 }
 
@@ -113,11 +107,6 @@ std::vector<BatchLogResult> RunBatchEstimation(const std::vector<std::string>& l
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const std::string& dir = options.batch.output_dir;
-  std::error_code made;
-  std::filesystem::create_directories(dir, made);
-  if (!std::filesystem::is_directory(dir)) {
-    throw std::runtime_error("cannot make the output directory " + dir);
-  }
   const std::string signature = Signature(options);
   std::mutex lock;
   LogFileEstimationOptions job = options.estimate;

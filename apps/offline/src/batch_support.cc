@@ -103,6 +103,12 @@ void WriteText(const std::string& path, const std::string& text) {
   });
 }
 
+void MakeOutputDirectory(const std::string& dir) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (!fs::is_directory(dir)) throw std::runtime_error("cannot make the output directory " + dir);
+}
+
 std::string OutputStem(const std::string& log, const std::string& dir) {
   return (fs::path(dir) / fs::path(log).stem()).string();
 }

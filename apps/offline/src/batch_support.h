@@ -49,19 +49,32 @@ std::string ConfigurationText(const BatchSettings& settings);
 /// "N done, N up to date, N failed".
 std::string OutcomeCounts(const std::vector<BatchOutcome>& outcomes);
 
+/// Makes the output directory; std::runtime_error if it cannot.
+void MakeOutputDirectory(const std::string& dir);
+
 /// The batch loop: for each log, `kept` (the up-to-date row, if resuming)
-/// or `run`, then `progress`. Rows in the order of `logs`.
+/// or `run` (a row with its error when it throws), then `progress`. Rows in
+/// the order of `logs`.
 template <class Row>
 std::vector<Row> RunBatch(const std::vector<std::string>& logs, const BatchSettings& settings,
                           const std::function<std::optional<Row>(const std::string&)>& kept,
                           const std::function<Row(const std::string&)>& run,
                           const BatchProgress& progress, std::mutex* lock) {
+  MakeOutputDirectory(settings.output_dir);
   std::vector<Row> rows(logs.size());
   int done = 0;
   ForEachInParallel(logs.size(), settings.threads, [&](std::size_t i) {
     std::optional<Row> row;
     if (settings.resume) row = kept(logs[i]);
-    rows[i] = row ? *row : run(logs[i]);
+    try {
+      if (!row) row = run(logs[i]);
+    } catch (const std::exception& error) {
+      row = Row{};
+      row->outcome = BatchOutcome::kFailed;
+      row->error = error.what();
+    }
+    rows[i] = *row;
+    rows[i].log = logs[i];
     std::lock_guard<std::mutex> hold(*lock);
     ++done;
     if (progress) {
