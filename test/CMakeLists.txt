@@ -145,11 +145,13 @@ if(PROXIMA_BUILD_APPS)
     SOURCES
       offline/accelerometer_estimation_test.cc
       offline/log_estimation_test.cc
+      offline/log_file_estimation_test.cc
       offline/log_preparation_test.cc
       offline/plausibility_test.cc
     DEPENDS proxima::offline proxima::closed_loop
     STUDIES AccelerometerEstimation.*
-    SANITIZER_SKIPS EstimatorSimulation.MheTracksAForceStepQuicklyAndWithoutBias
+    SANITIZER_SKIPS LogFileEstimation.*
+                    EstimatorSimulation.MheTracksAForceStepQuicklyAndWithoutBias
                     EstimatorSimulation.AShortGaussMarkovTimeConstantPullsALastingForceToZero
                     EstimatorSimulation.TracksAtOtherLogRates
                     EstimatorSimulation.SmoothingBeatsFiltering

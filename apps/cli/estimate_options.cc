@@ -31,7 +31,9 @@ void AddEstimateOptions(CLI::App* sub, EstimateOptionArguments* args) {
              "uses the whole log)",
              CLI::IsMember(EstimationModeNames()));
   AddChecked(sub, "--rate", &args->rate,
-             "Estimator rate: decimate the log to this rate, 0 = every sample [Hz]", kNonNegative);
+             "Estimator rate: 0 = every sample (the most accurate offline), else decimate the log "
+             "to this rate [Hz]",
+             kNonNegative);
   sub->add_option("--iterations", args->iterations,
                   "Solver iterations per step (overrides the preset)")
       ->check(kPositive);

@@ -16,7 +16,7 @@ struct EstimateOptionArguments {
   std::string estimator = "mhe";
   std::string preset = "default";
   std::string mode = "filter";
-  double rate = 100.0;
+  double rate = 0.0;
   int iterations = 0;
   std::string tune = "auto";
   std::string force_model = "auto";

@@ -41,7 +41,7 @@ void ApplyYamlConfig(CLI::App* app, const std::string& path,
                      const std::map<std::string, ConfigSection>& sections) {
   if (path.empty()) return;
   std::ifstream input(path);
-  if (!input) throw CLI::ConfigError(path + ":0:0: cannot open config file");
+  if (!input) throw CLI::ConfigError(path + ": cannot open config file");
   ApplyYamlConfig(app, input, path, sections);
 }
 

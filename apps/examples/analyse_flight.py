@@ -24,8 +24,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("log", help="PX4 ULog or v1 CSV")
     parser.add_argument("--mass", type=float, help="vehicle mass [kg] (else the log's)")
-    parser.add_argument("--rate", type=float, default=100.0,
-                        help="estimator rate [Hz], 0 = every sample")
+    parser.add_argument("--rate", type=float, default=0.0,
+                        help="estimator rate [Hz]; 0 (the default) = every sample")
     parser.add_argument("-o", "--output", default="force.png", help="figure to write (PNG)")
     args = parser.parse_args()
 

@@ -41,8 +41,7 @@ TEST(CliBatch, EstimatesEveryLogAsEstimateDoesAndReportsTheBadOne) {
   const CommandResult run = Proxima("batch estimate " + dir + " -o " + out + " -j 2 --rate 0");
   EXPECT_EQ(run.exit_code, 1) << run.output;  // one log failed
   EXPECT_NE(run.output.find("3 done, 0 up to date, 1 failed"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find(dir + "/broken.csv:1:0: missing required column 'y'"),
-            std::string::npos)
+  EXPECT_NE(run.output.find(dir + "/broken.csv:1: missing required column 'y'"), std::string::npos)
       << run.output;
   for (int seed = 1; seed <= 3; ++seed) {
     const std::string stem = "flight" + std::to_string(seed);
@@ -135,7 +134,7 @@ TEST(CliBatch, CalibratesEachLogOnItsOwn) {
 TEST(CliBatch, BadArgumentsNameWhatIsWrong) {
   CommandResult run = Proxima("batch estimate /nonexistent -o " + TempPath("o"));
   EXPECT_EQ(run.exit_code, 3);
-  EXPECT_NE(run.output.find("/nonexistent:0:0: no such file or directory"), std::string::npos)
+  EXPECT_NE(run.output.find("/nonexistent: no such file or directory"), std::string::npos)
       << run.output;
   const std::string a = TempPath("a"), b = TempPath("b");
   fs::create_directories(a);

@@ -738,7 +738,7 @@ TEST(CliCalibrate, UnidentifiableMassIsReportedNotGuessed) {
   ASSERT_EQ(Proxima("simulate -T 9 -o " + thrust_only).exit_code, 0);
   run = Proxima("calibrate " + thrust_only + " -o " + out);
   EXPECT_EQ(run.exit_code, 3) << run.output;
-  EXPECT_NE(run.output.find(thrust_only + ":0:0: no 'throttle' column"), std::string::npos)
+  EXPECT_NE(run.output.find(thrust_only + ": no 'throttle' column"), std::string::npos)
       << run.output;
   run = Proxima("calibrate " + logs[0] + " --bounds max_thrust=40,20 -o " + out);
   EXPECT_EQ(run.exit_code, 2);

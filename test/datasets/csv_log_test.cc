@@ -28,7 +28,10 @@ void ExpectError(const std::string& text, int line, int column, const std::strin
     EXPECT_EQ(e.line(), line) << e.what();
     EXPECT_EQ(e.column(), column) << e.what();
     EXPECT_NE(e.rule().find(needle), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).rfind("log.csv:" + std::to_string(line) + ":", 0), 0u);
+    // The position as far as it is known: "log.csv:L:C: ", "log.csv:L: ", "log.csv: ".
+    const std::string where = "log.csv" + (line > 0 ? ":" + std::to_string(line) : "") +
+                              (line > 0 && column > 0 ? ":" + std::to_string(column) : "") + ": ";
+    EXPECT_EQ(std::string(e.what()).rfind(where, 0), 0u) << e.what();
   }
 }
 

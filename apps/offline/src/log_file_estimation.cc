@@ -4,7 +4,9 @@
 #include <chrono>
 #include <utility>
 
+#include "proxima/estimation/noise_levels.h"
 #include "proxima/models/name_table.h"
+#include "proxima/models/string_printf.h"
 #include "proxima/offline/estimator_config.h"
 
 namespace proxima {
@@ -34,6 +36,18 @@ EstimatorOptions PlanEstimator(const FlightLog& log, const std::string& path, do
   }
   if (!use_accelerometer) return WithoutAccelerometer(preset);
   return preset.accelerometer ? preset : WithAccelerometer(preset);
+}
+
+// The first noise level the tuning left on its ceiling, described.
+std::optional<std::string> LevelOnCeiling(const LogTuningResult& tuned) {
+  if (!tuned.tuning.usable()) return std::nullopt;
+  for (int i = 0; i < NoiseLevels::kCount; ++i) {
+    if (tuned.tuning.on_bound[i] > 0) {
+      return StringPrintf("%s on its ceiling (%.3g %s)", NoiseLevels::Name(i),
+                          tuned.tuning.levels[i], NoiseLevels::Unit(i));
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -87,20 +101,53 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
   result.options = options;
   result.options.configure = nullptr;
   result.options.progress = nullptr;
+  const std::vector<double>& time = prepared.log.Column("t");
+  if (time.size() > 1 && time.back() > time.front()) {
+    result.log_rate = static_cast<double>(time.size() - 1) / (time.back() - time.front());
+  }
   result.preset = PlanEstimator(prepared.log, path, result.mass, options);
   result.estimator_options = result.preset;
 
   const double linear_drag = prepared.vehicle.linear_drag;
-  if (options.tune) {
+  auto tune = [&](const EstimatorOptions& base) {
     LogTuningOptions t;
-    t.base = result.preset;
-    if (options.force_model) t.tuning.force_models = {result.preset.force_model};
+    t.base = base;
+    if (options.force_model) t.tuning.force_models = {base.force_model};
     t.mass = result.mass;
     t.linear_drag = linear_drag;
     t.rate = options.rate;
     t.limits = options.limits;
-    result.tuning = TuneEstimator(prepared.log, t);
+    return TuneEstimator(prepared.log, t);
+  };
+  bool tuned = false;  // the estimate runs with a tuned noise model
+  if (options.tune) {
+    result.tuning = tune(result.preset);
     result.estimator_options = result.tuning->options;
+    tuned = result.tuning->tuning.usable();
+    // A level the data pushed to its ceiling: the model does not fit this
+    // log, and its estimate can fail. Without the accelerometer's model (if
+    // it was chosen for the log), else with the preset.
+    if (const std::optional<std::string> ceiling = LevelOnCeiling(*result.tuning)) {
+      const bool retry =
+          result.preset.accelerometer && options.accelerometer == AccelerometerUse::kAuto;
+      std::optional<LogTuningResult> without;
+      if (retry) without = tune(WithoutAccelerometer(result.preset));
+      if (without && without->tuning.usable() && !LevelOnCeiling(*without)) {
+        result.guard.push_back(*ceiling +
+                               " with the accelerometer's model: tuned and estimated "
+                               "without it");
+        result.preset = WithoutAccelerometer(result.preset);
+        result.tuning = std::move(without);
+        result.estimator_options = result.tuning->options;
+      } else {
+        result.guard.push_back(*ceiling +
+                               ": the tuned model does not fit this log; the "
+                               "estimate uses the preset " +
+                               options.preset);
+        result.estimator_options = result.preset;
+        tuned = false;
+      }
+    }
   }
   if (!options.tune_only) {
     LogEstimationOptions o;
@@ -110,11 +157,29 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
     o.limits = options.limits;
     o.linear_drag = linear_drag;
     o.mass = result.mass;
-    o.estimator_options = result.estimator_options;
-    if (options.iterations > 0) o.estimator_options.max_iterations = options.iterations;
-    o.estimator_options.compute_covariance = true;
+    auto estimate = [&](const EstimatorOptions& estimator_options) {
+      o.estimator_options = estimator_options;
+      if (options.iterations > 0) o.estimator_options.max_iterations = options.iterations;
+      o.estimator_options.compute_covariance = true;
+      return EstimateLog(prepared.log, o);
+    };
     o.progress = options.progress;
-    result.estimation = EstimateLog(prepared.log, o);
+    result.estimation = estimate(result.estimator_options);
+    // A tuned model must not make the estimator fail where the preset does not.
+    const LogEstimationSummary& s = result.estimation->summary;
+    if (tuned && s.solver_failures > std::max(5, s.steps / 100)) {
+      o.progress = nullptr;
+      LogEstimationResult with_preset = estimate(result.preset);
+      const int preset_failures = with_preset.summary.solver_failures;
+      if (preset_failures < s.solver_failures) {
+        result.guard.push_back(StringPrintf(
+            "the tuned model failed %d of %d steps, the preset %s %d: the estimate uses the "
+            "preset",
+            s.solver_failures, s.steps, options.preset.c_str(), preset_failures));
+        result.estimator_options = result.preset;
+        result.estimation = std::move(with_preset);
+      }
+    }
   }
   result.prepared = std::move(prepared);
   result.wall_time =

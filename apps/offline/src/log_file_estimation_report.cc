@@ -38,6 +38,13 @@ void AppendRun(const LogFileEstimate& e, std::string* text) {
                 "  steps            %d at %.1f Hz (%s); %d resets, %d solver failures, "
                 "%d on a bound\n",
                 s.steps, s.rates.samples, grid.c_str(), s.resets, s.solver_failures, s.on_bound);
+  // Decimating a dense log throws samples away; offline they are free.
+  if (e.options.rate > 0.0 && e.log_rate > 1.25 * s.rates.samples) {
+    StringAppendF(text,
+                  "  rate             the log has %.0f rows a second and the estimator ran at %.0f "
+                  "Hz: the estimate is best from every sample (--rate 0, the default)\n",
+                  e.log_rate, s.rates.samples);
+  }
   StringAppendF(text, "  channels         position %.1f Hz, velocity %.1f Hz", s.rates.position,
                 s.rates.velocity);
   if (s.accelerometer) StringAppendF(text, ", accelerometer %.1f Hz", s.rates.specific_force);
@@ -126,6 +133,8 @@ std::string LogFileEstimate::FullReport() const {
                                   EstimationModeName(options.mode).c_str(), source.c_str(),
                                   path.c_str(), mass, prepared.mass_origin.c_str());
   if (tuning) text += TuningReport(*tuning, preset, options.preset);
+  for (const std::string& line : guard)
+    StringAppendF(&text, "  guard            %s\n", line.c_str());
   AppendAccelerometer(*this, &text);
   if (estimation) AppendRun(*this, &text);
   return text;

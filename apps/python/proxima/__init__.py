@@ -58,7 +58,7 @@ def estimate(log, **options):
     applies to the preset, e.g. from ``proxima estimate --tune-only``; its weights are then
     kept: tune defaults to False), linear_drag [N s/m],
     preset ("default", "fast", "paper", "paper-inverse"), estimator ("mhe", "ekf"),
-    mode ("filter", "smooth"), rate [Hz] (0: every sample), iterations, tune (True: fit
+    mode ("filter", "smooth"), rate [Hz] (0, the default: every sample), iterations, tune (True: fit
     the noise model to the log first), force_model ("auto", "random-walk", "force-rate",
     "gauss-markov"), accelerometer ("auto", "on", "off"), max_position, max_velocity,
     max_thrust, max_angle, max_specific_force, estimator_options (an EstimatorOptions that

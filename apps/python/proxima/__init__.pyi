@@ -139,6 +139,7 @@ class Estimate:
     summary: Optional[EstimateSummary]
     estimator_options: EstimatorOptions
     preset_options: EstimatorOptions
+    guard: List[str]
     path: str
     mass: float
     mass_origin: str

@@ -56,7 +56,8 @@ class Estimate:
 
     table: the estimate as a Log (the columns of ``proxima estimate -o``; None after tune),
     tuning (Tuning or None), summary (EstimateSummary or None), estimator_options (what ran),
-    preset_options (what the tuning started from), path, mass, mass_origin, notes, rows,
+    preset_options (what the tuning started from), guard (why a tuned model was not used, one
+    line each), path, mass, mass_origin, notes, rows,
     wall_time [s]. str() is the report ``proxima estimate`` prints; brief_report() one line.
     """
 
@@ -66,6 +67,7 @@ class Estimate:
         self.summary = EstimateSummary(job.summary) if job.summary is not None else None
         self.estimator_options = job.estimator_options
         self.preset_options = job.preset_options
+        self.guard = job.guard
         self.path = job.path
         self.mass = job.mass
         self.mass_origin = job.mass_origin

@@ -262,6 +262,7 @@ void BindEstimate(py::module_& m) {
       .def_property_readonly("estimator_options",
                              [](const Estimate& e) { return e.job.estimator_options; })
       .def_property_readonly("preset_options", [](const Estimate& e) { return e.job.preset; })
+      .def_property_readonly("guard", [](const Estimate& e) { return e.job.guard; })
       .def_property_readonly("path", [](const Estimate& e) { return e.job.path; })
       .def_property_readonly("mass", [](const Estimate& e) { return e.job.mass; })
       .def_property_readonly("mass_origin",

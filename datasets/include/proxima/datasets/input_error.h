@@ -8,9 +8,10 @@
 namespace proxima {
 
 /// A bad input file: a flight log, a vehicle or configuration file. It says
-/// where: a text position ("file:line:column: rule", 1-based, 0 for "not
-/// at one place") or, for a binary file, a byte offset ("file: byte N:
-/// rule"). Catch this one type for every malformed input.
+/// where: a text position ("file:line:column: rule", 1-based; a part that is
+/// 0, "not at one place", is left out: "file:line: rule", "file: rule") or,
+/// for a binary file, a byte offset ("file: byte N: rule"). Catch this one
+/// type for every malformed input.
 class InputError : public std::runtime_error {
  public:
   /// At a text position.

@@ -35,11 +35,12 @@ struct LogEstimationOptions {
   EstimatorOptions estimator_options = DefaultEstimatorOptions();
   double mass = 0.0;         ///< vehicle mass [kg], required
   double linear_drag = 0.0;  ///< [N s/m]
-  /// Estimator rate: the log is decimated to the first sample at or after
-  /// each tick of this grid, and each interval keeps its own dt; a multi-
-  /// rate log (rows without position or velocity) also keeps every row that
-  /// has them. 0 uses every sample [Hz].
-  double rate = 100.0;
+  /// Estimator rate: 0 (the default) uses every sample, which offline is
+  /// the most accurate; else the log is decimated to the first sample at or
+  /// after each tick of this grid, and each interval keeps its own dt; a
+  /// multi-rate log (rows without position or velocity) also keeps every
+  /// row that has them [Hz].
+  double rate = 0.0;
   /// Values beyond physics: flagged as outliers and skipped (counted in
   /// LogEstimationSummary::skipped).
   PlausibilityLimits limits;

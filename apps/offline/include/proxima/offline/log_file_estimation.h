@@ -52,8 +52,9 @@ struct LogFileEstimationOptions {
   std::function<void(EstimatorOptions*)> configure;
   EstimatorKind estimator = EstimatorKind::kMhe;
   EstimationMode mode = EstimationMode::kFilter;
-  /// Estimator rate; 0 uses every sample (LogEstimationOptions::rate) [Hz].
-  double rate = 100.0;
+  /// Estimator rate; 0 (the default) uses every sample
+  /// (LogEstimationOptions::rate) [Hz].
+  double rate = 0.0;
   /// Solver iterations per step; 0 keeps the preset's (or the tuning's).
   int iterations = 0;
   /// Fit the noise model to the log first (TuneEstimator).
@@ -79,11 +80,18 @@ struct LogFileEstimate {
   /// The log read and prepared (thrust in newtons), its notes (ULog
   /// conversion, thrust source) and where the mass came from.
   PreparedLog prepared;
-  double mass = 0.0;  ///< [kg]
+  double mass = 0.0;      ///< [kg]
+  double log_rate = 0.0;  ///< the log's own rows per second [Hz]
   /// The preset for this mass with `configure`, the force model and the
   /// accelerometer applied: what the tuning started from.
   EstimatorOptions preset;
   std::optional<LogTuningResult> tuning;  ///< with `tune`
+  /// What protected the estimate from the tuning: a level the data pushed
+  /// to its ceiling (the model does not fit: tuned again without the
+  /// accelerometer's model when it was chosen for the log, else the
+  /// preset), or a tuned model that made the estimator fail more often
+  /// than the preset (then the preset's estimate). One line each.
+  std::vector<std::string> guard;
   /// The options the estimate ran with (the tuning's when it was usable).
   EstimatorOptions estimator_options;
   std::optional<LogEstimationResult> estimation;  ///< without `tune_only`
@@ -110,7 +118,8 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
 /// EstimatePreparedLog. Throws InputError for a malformed or unusable log.
 LogFileEstimate EstimateLogFile(const std::string& path, const LogFileEstimationOptions& options);
 
-/// Writes the tuned estimator options of `estimate` as a config file that
+/// Writes the estimator options `estimate` chose (the tuned ones, or the
+/// preset where its guard rejected them) as a config file that
 /// `proxima estimate --config` (and estimate(config=) in Python) reads back,
 /// without tuning again. Throws std::runtime_error when the tuning failed
 /// (nothing to write) or the file cannot be written.

@@ -17,7 +17,7 @@ struct LogTuningOptions {
   double linear_drag = 0.0;  ///< [N s/m]
   /// The estimator's rate: the samples tuned on are those the estimator
   /// will see (LogEstimationOptions::rate) [Hz].
-  double rate = 100.0;
+  double rate = 0.0;
   /// Samples beyond these are left out of the fit, as the estimator leaves
   /// them out (LogEstimationOptions::limits).
   PlausibilityLimits limits;
