@@ -41,31 +41,36 @@ def spread(samples):
     return f"{statistics.median(samples):7.2f} s [{min(samples):.2f}, {max(samples):.2f}]"
 
 
-def batch(cli, logs_dir, out, repeats):
+def batch(cli, logs_dir, out, repeats, extra, label):
+    """1 worker against 2. With tuning, one worker's tuner already fits its three force
+    models in threads (both cores busy part of the time); 2 workers tune one model
+    family each in one thread."""
     times = {1: [], 2: []}
     for _ in range(repeats):  # interleaved, so drift of the machine hits both alike
         for workers in (1, 2):
             times[workers].append(timed(lambda: subprocess.run(
                 [cli, "batch", "estimate", logs_dir, "-o", out, "--no-resume", "-q", "-j",
-                 str(workers)], check=True, capture_output=True)))
+                 str(workers), *extra], check=True, capture_output=True)))
     serial, parallel = statistics.median(times[1]), statistics.median(times[2])
-    print(f"  batch, 1 worker        {spread(times[1])}")
-    print(f"  batch, 2 workers       {spread(times[2])}")
+    print(f"  batch {label}, 1 worker   {spread(times[1])}")
+    print(f"  batch {label}, 2 workers  {spread(times[2])}")
     print(f"  speed-up               {serial / parallel:.2f}x (aim >= 1.8x on 2 cores)")
 
 
 def threads(paths, repeats):
+    """The estimator alone (no tuning, whose own threads would blur the GIL's share)."""
     one_by_one, together = [], []
 
     def both_in_threads():
-        workers = [threading.Thread(target=proxima.estimate, args=(p,)) for p in paths]
+        workers = [threading.Thread(target=proxima.estimate, args=(p,), kwargs={"tune": False})
+                   for p in paths]
         for w in workers:
             w.start()
         for w in workers:
             w.join()
 
     for _ in range(repeats):
-        one_by_one.append(timed(lambda: [proxima.estimate(p) for p in paths]))
+        one_by_one.append(timed(lambda: [proxima.estimate(p, tune=False) for p in paths]))
         together.append(timed(both_in_threads))
     print(f"  2 logs, one by one     {spread(one_by_one)}")
     print(f"  2 logs, 2 threads      {spread(together)}")
@@ -99,7 +104,9 @@ def main():
           f"{os.cpu_count()} cores")
     paths = [simulate(args.cli, os.path.join(logs_dir, f"flight{i:02d}.csv"), args.minutes, i + 1)
              for i in range(args.logs)]
-    batch(args.cli, logs_dir, os.path.join(args.work, "out"), args.repeats)
+    batch(args.cli, logs_dir, os.path.join(args.work, "out"), args.repeats, [], "tuned")
+    batch(args.cli, logs_dir, os.path.join(args.work, "out"), args.repeats, ["--tune", "none"],
+          "preset")
     threads(paths[:2], args.repeats)
     long_log = simulate(args.cli, os.path.join(args.work, "ten_minutes.csv"), 10, 99)
     overhead(long_log, args.repeats)

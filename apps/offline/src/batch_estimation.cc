@@ -111,6 +111,8 @@ std::vector<BatchLogResult> RunBatchEstimation(const std::vector<std::string>& l
   std::mutex lock;
   LogFileEstimationOptions job = options.estimate;
   job.progress = nullptr;
+  // The workers use the cores; a tuner's own threads would oversubscribe them.
+  if (options.batch.threads != 1 && logs.size() > 1) job.parallel_tuning = false;
   if (options.estimate.configure) {
     job.configure = [&lock, configure = options.estimate.configure](EstimatorOptions* o) {
       std::lock_guard<std::mutex> hold(lock);

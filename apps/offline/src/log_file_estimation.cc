@@ -117,6 +117,7 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
     t.linear_drag = linear_drag;
     t.rate = options.rate;
     t.limits = options.limits;
+    t.tuning.parallel = options.parallel_tuning;
     return TuneEstimator(prepared.log, t);
   };
   bool tuned = false;  // the estimate runs with a tuned noise model

@@ -62,7 +62,8 @@ def estimate(log, **options):
     the noise model to the log first), force_model ("auto", "random-walk", "force-rate",
     "gauss-markov"), accelerometer ("auto", "on", "off"), max_position, max_velocity,
     max_thrust, max_angle, max_specific_force, estimator_options (an EstimatorOptions that
-    replaces the preset). Returns an Estimate: .table (a Log), .tuning, .summary, and
+    replaces the preset), parallel_tuning (fit the force models in threads; False where
+    logs already run in parallel). Returns an Estimate: .table (a Log), .tuning, .summary, and
     str() the CLI's report. Raises InputError for a bad log, OptionError or ValueError
     for options the log cannot meet.
     """

@@ -97,6 +97,7 @@ class EstimateOptions:
     max_specific_force: float
     estimator_options: Optional[EstimatorOptions]
     tune_only: bool
+    parallel_tuning: bool
     def validate(self) -> None:
         """ValueError naming the option and the rule broken."""
 

@@ -25,7 +25,8 @@ def output_path(output_dir, path):
 def estimate_one(path, options, output_dir=None, errors="raise"):
     """proxima.estimate on one path (the task each worker runs)."""
     try:
-        result = proxima.estimate(path, **options)
+        # One log per worker: the tuner's own threads would oversubscribe its cores.
+        result = proxima.estimate(path, **{"parallel_tuning": False, **options})
     except Exception as error:  # the C++ message travels in the exception
         if errors == "raise":
             raise

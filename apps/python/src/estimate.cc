@@ -153,6 +153,9 @@ void BindOptions(py::module_& m) {
       .def_property(
           "tune_only", [](const EstimateOptions& o) { return o.job.tune_only; },
           [](EstimateOptions& o, bool t) { o.job.tune_only = t; })
+      .def_property(
+          "parallel_tuning", [](const EstimateOptions& o) { return o.job.parallel_tuning; },
+          [](EstimateOptions& o, bool p) { o.job.parallel_tuning = p; })
       .def("validate", [](const EstimateOptions& o) {
         std::string error;
         if (!o.job.IsValid(&error)) throw std::invalid_argument(error);

@@ -66,6 +66,10 @@ struct LogFileEstimationOptions {
   PlausibilityLimits limits;
   /// Stop after the tuning (LogFileEstimate::estimation stays empty).
   bool tune_only = false;
+  /// Fit the force models in parallel threads (one per model); off where
+  /// logs already run in parallel (a batch's workers), so as not to
+  /// oversubscribe the cores.
+  bool parallel_tuning = true;
   /// Called with the fraction of the estimate done, now and then.
   std::function<void(double)> progress;
 
