@@ -162,6 +162,14 @@ void BindOptions(py::module_& m) {
       });
 }
 
+// One value per noise level, keyed by its name.
+template <class Values>
+py::dict ByLevel(const Values& values) {
+  py::dict d;
+  for (int i = 0; i < NoiseLevels::kCount; ++i) d[NoiseLevels::Name(i)] = values[i];
+  return d;
+}
+
 void BindTuning(py::module_& m) {
   py::class_<LogTuningResult>(m, "_Tuning",
                               "The noise model fitted to a log by maximum likelihood.")
@@ -172,22 +180,10 @@ void BindTuning(py::module_& m) {
           "force_model",
           [](const LogTuningResult& t) { return ForceModelName(t.tuning.force_model); })
       .def_property_readonly(
-          "levels",
-          [](const LogTuningResult& t) {
-            py::dict d;
-            for (int i = 0; i < NoiseLevels::kCount; ++i)
-              d[NoiseLevels::Name(i)] = t.tuning.levels[i];
-            return d;
-          },
+          "levels", [](const LogTuningResult& t) { return ByLevel(t.tuning.levels.sigma); },
           "The tuned standard deviations by name (position_xy [m], ...).")
       .def_property_readonly(
-          "on_bound",
-          [](const LogTuningResult& t) {
-            py::dict d;
-            for (int i = 0; i < NoiseLevels::kCount; ++i)
-              d[NoiseLevels::Name(i)] = t.tuning.on_bound[i];
-            return d;
-          },
+          "on_bound", [](const LogTuningResult& t) { return ByLevel(t.tuning.on_bound); },
           "-1 on the floor, +1 on the ceiling, 0 inside, by level.")
       .def_property_readonly("log_likelihood",
                              [](const LogTuningResult& t) { return t.tuning.log_likelihood; })
