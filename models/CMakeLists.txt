@@ -8,6 +8,7 @@ proxima_add_library(models
     src/integrator_options.cc
     src/motion_capture.cc
     src/multirotor_plant.cc
+    src/parallel_for.cc
     src/proximity_effect.cc
     src/rotation.cc
     src/statistics.cc

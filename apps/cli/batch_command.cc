@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -67,12 +68,12 @@ BatchProgress Progress(const BatchArguments& args) {
 // The counts and where the summary is; exit code 1 when a log failed.
 template <class Row>
 void Finish(const std::vector<Row>& rows, const std::string& dir) {
-  int counts[3] = {0, 0, 0};
-  for (const Row& r : rows) ++counts[static_cast<int>(r.outcome)];
-  std::printf("  logs             %d done, %d up to date, %d failed\n", counts[0], counts[1],
-              counts[2]);
+  std::vector<BatchOutcome> outcomes;
+  for (const Row& r : rows) outcomes.push_back(r.outcome);
+  std::printf("  logs             %s\n", BatchOutcomeCounts(outcomes).c_str());
   std::printf("  summary          %s/summary.csv, %s/summary.md\n", dir.c_str(), dir.c_str());
-  if (counts[2] > 0) throw std::runtime_error(std::to_string(counts[2]) + " logs failed");
+  const auto failed = std::count(outcomes.begin(), outcomes.end(), BatchOutcome::kFailed);
+  if (failed > 0) throw std::runtime_error(std::to_string(failed) + " logs failed");
 }
 
 }  // namespace

@@ -13,16 +13,9 @@ void AddVehicleOptions(CLI::App* app, LogInputArguments* args) {
 }
 
 VehicleSource VehicleSourceOf(const LogInputArguments& args) {
-  VehicleSource source;
-  if (!args.vehicle_file.empty()) {
-    source.vehicle = ReadVehicleFile(args.vehicle_file);
-    source.vehicle_origin = args.vehicle_file;
-  }
-  if (args.mass > 0.0) {
-    source.mass = args.mass;
-    source.mass_origin = "--mass";
-  }
-  return source;
+  return ReadVehicleSource(args.vehicle_file,
+                           args.mass > 0.0 ? std::optional<double>(args.mass) : std::nullopt,
+                           "--mass");
 }
 
 PreparedLog LoadLog(const LogInputArguments& args, bool need_thrust) {

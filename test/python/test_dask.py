@@ -1,8 +1,6 @@
 """proxima.dask.estimate_many on a local cluster of two worker processes equals
 proxima.estimate run serially, log by log, in the order given."""
 
-import os
-
 import numpy as np
 import pytest
 
@@ -65,4 +63,3 @@ def test_bad_options_fail_before_any_task(client, logs):
         proxima.dask.estimate_many(logs, client=client, speed=2)
     with pytest.raises(ValueError, match="rate"):
         proxima.dask.estimate_many(logs, client=client, rate=-2)
-    assert not os.path.exists("never-written")

@@ -83,7 +83,7 @@ def test_the_ceiling_experiment_writes_what_the_command_line_writes(tmp_path):
         assert float(row["mean_position_error_m"]) == pytest.approx(
             match.mean_position_error.iloc[0], rel=1e-5, abs=1e-12)
     assert set(study.aggregates.controller) == {"pid", "force-nmpc"}
-    assert "| controller |" in study.summary or "| variant |" in study.summary
+    assert "| variant | controller | distance |" in study.summary
 
 
 def test_the_monte_carlo_counts_as_the_command_line(tmp_path):

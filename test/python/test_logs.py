@@ -32,8 +32,9 @@ def test_columns_are_read_only_views_and_to_numpy_copies(log):
     np.testing.assert_array_equal(table[:, read.columns.index("z")], read["z"])
     with pytest.raises(KeyError):
         read["no_such_column"]
+    expected = column.copy()
     del read  # the view keeps the log alive
-    assert np.isfinite(column).all()
+    np.testing.assert_array_equal(column, expected)
 
 
 def test_to_pandas_and_back_through_the_constructor_and_pickle(log):

@@ -9,7 +9,8 @@
 #include <exception>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
+
+#include "proxima/models/parallel_for.h"
 
 namespace proxima {
 namespace {
@@ -170,36 +171,28 @@ CeilingExperimentResult RunCeilingExperiment(const CeilingExperimentOptions& opt
   CeilingExperimentResult result;
   result.runs.resize(keys.size());
 
-  std::atomic<int> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;
   int done = 0;
   std::exception_ptr failure;
-  auto work = [&] {
-    for (int i = next++; i < total && !failed; i = next++) {
-      try {
-        const SimulationResult flight = Simulate(RunOptions(options, keys[i]));
-        ExperimentRun& run = result.runs[i];
-        run.key = keys[i];
-        run.summary = flight.summary;
-        const std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-        if (on_run) on_run(run, flight, done, total);
-      } catch (const std::exception& e) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (!failed.exchange(true)) {
-          failure = std::make_exception_ptr(
-              std::runtime_error("run " + keys[i].Stem() + ": " + e.what()));
-        }
+  ParallelFor(keys.size(), options.threads, [&](std::size_t i) {
+    if (failed) return;  // the sweep stops at its first failure
+    try {
+      const SimulationResult flight = Simulate(RunOptions(options, keys[i]));
+      ExperimentRun& run = result.runs[i];
+      run.key = keys[i];
+      run.summary = flight.summary;
+      const std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      if (on_run) on_run(run, flight, done, total);
+    } catch (const std::exception& e) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!failed.exchange(true)) {
+        failure =
+            std::make_exception_ptr(std::runtime_error("run " + keys[i].Stem() + ": " + e.what()));
       }
     }
-  };
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int workers = std::min(total, options.threads > 0 ? options.threads : hardware);
-  std::vector<std::thread> threads;
-  for (int w = 1; w < workers; ++w) threads.emplace_back(work);
-  work();
-  for (std::thread& thread : threads) thread.join();
+  });
   if (failure) std::rethrow_exception(failure);
 
   // Power against the reference of the same distance and seed.

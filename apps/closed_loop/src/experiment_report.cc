@@ -182,6 +182,8 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
 CeilingExperimentResult RunCeilingExperimentInto(
     const CeilingExperimentOptions& options, const std::string& output_dir,
     const std::function<void(int, int, const std::string&)>& progress, std::string* summary) {
+  std::string error;  // before any directory is made
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const std::filesystem::path dir(output_dir);
   std::filesystem::create_directories(dir / "logs");
   const CeilingExperimentResult result = RunCeilingExperiment(

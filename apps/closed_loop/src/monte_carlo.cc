@@ -1,11 +1,11 @@
 #include "proxima/closed_loop/monte_carlo.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <random>
 #include <stdexcept>
-#include <thread>
+
+#include "proxima/models/parallel_for.h"
 
 namespace proxima {
 namespace {
@@ -130,29 +130,21 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
       result.flights.push_back(flight);
     }
   }
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next++) < result.flights.size();) {
-      MonteCarloFlight& flight = result.flights[i];
-      SimulationOptions o = ApplyDraw(options.base, flight.factors,
-                                      options.seed * 1000003u + static_cast<unsigned>(flight.draw));
-      o.controller = flight.controller;
-      try {
-        const SimulationResult flown = Simulate(o);
-        flight.summary = flown.summary;
-        flight.outcome = ClassifyFlight(flown.summary);
-        flight.nan_count = CountNonFinite(flown.log);
-      } catch (const std::exception& e) {
-        flight.error = e.what();
-        flight.outcome = FlightOutcome::kLostControl;
-      }
+  ParallelFor(result.flights.size(), options.threads, [&](std::size_t i) {
+    MonteCarloFlight& flight = result.flights[i];
+    SimulationOptions o = ApplyDraw(options.base, flight.factors,
+                                    options.seed * 1000003u + static_cast<unsigned>(flight.draw));
+    o.controller = flight.controller;
+    try {
+      const SimulationResult flown = Simulate(o);
+      flight.summary = flown.summary;
+      flight.outcome = ClassifyFlight(flown.summary);
+      flight.nan_count = CountNonFinite(flown.log);
+    } catch (const std::exception& e) {
+      flight.error = e.what();
+      flight.outcome = FlightOutcome::kLostControl;
     }
-  };
-  const int threads =
-      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> workers;
-  for (int t = 0; t < threads; ++t) workers.emplace_back(work);
-  for (std::thread& w : workers) w.join();
+  });
   return result;
 }
 

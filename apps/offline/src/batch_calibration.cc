@@ -55,10 +55,9 @@ std::string Row(const BatchCalibrationResult& r) {
 
 std::optional<BatchCalibrationResult> FromFields(const std::vector<std::string>& f) {
   constexpr std::size_t kFields = 3 + 2 * kNumCalibrationParameters + 5;
-  if (f.size() != kFields || f[1] != BatchOutcomeName(BatchOutcome::kDone)) return std::nullopt;
+  if (f.size() != kFields) return std::nullopt;
   try {
     BatchCalibrationResult r;
-    r.outcome = BatchOutcome::kUpToDate;
     r.status = f[2];
     for (int i = 0; i < kNumCalibrationParameters; ++i) {
       r.values[i] = std::stod(f[3 + i]);
@@ -76,12 +75,10 @@ std::optional<BatchCalibrationResult> FromFields(const std::vector<std::string>&
 }
 
 BatchCalibrationResult Calibrate(const std::string& log, const BatchCalibrationOptions& options,
-                                 const std::string& stem, const std::string& signature) {
-  BatchCalibrationResult r;
-  r.log = log;
+                                 const std::string& stem) {
   const auto start = std::chrono::steady_clock::now();
   const LogFileCalibration c = CalibrateLogFiles({log}, options.calibrate);
-  r.outcome = BatchOutcome::kDone;
+  BatchCalibrationResult r;
   r.status = CalibrationStatusName(c.result.status);
   r.values = c.result.values;
   r.sigmas = c.result.sigmas;
@@ -98,7 +95,6 @@ BatchCalibrationResult Calibrate(const std::string& log, const BatchCalibrationO
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   internal::WriteText(stem + ".report.txt", c.FullReport());
-  internal::WriteSummaryRow(stem + ".summary.csv", Header(), Row(r), signature);
   return r;
 }
 
@@ -118,36 +114,23 @@ std::vector<BatchCalibrationResult> RunBatchCalibration(const std::vector<std::s
                                                         const BatchProgress& progress) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  const std::string& dir = options.batch.output_dir;
-  const std::string signature = Signature(options), header = Header();
   std::mutex lock;
   return internal::RunBatch<BatchCalibrationResult>(
       logs, options.batch,
-      [&](const std::string& log) -> std::optional<BatchCalibrationResult> {
-        const std::string stem = internal::OutputStem(log, dir);
-        const auto fields = internal::CurrentSummaryRow(log, {stem + ".report.txt"},
-                                                        stem + ".summary.csv", header, signature);
-        std::optional<BatchCalibrationResult> row = fields ? FromFields(*fields) : std::nullopt;
-        if (row) row->log = log;
-        return row;
-      },
-      [&](const std::string& log) {
-        return Calibrate(log, options, internal::OutputStem(log, dir), signature);
-      },
+      {Header(),
+       Signature(options),
+       {".report.txt"},
+       Row,
+       FromFields,
+       [&](const std::string& log, const std::string& stem) {
+         return Calibrate(log, options, stem);
+       }},
       progress, &lock);
 }
 
 void WriteBatchCalibrationSummary(const std::vector<BatchCalibrationResult>& results,
                                   const std::string& csv_path, const std::string& markdown_path) {
-  std::string csv = Header() + "\n";
-  std::vector<BatchOutcome> outcomes;
-  for (const BatchCalibrationResult& r : results) {
-    csv += Row(r) + "\n";
-    outcomes.push_back(r.outcome);
-  }
-  internal::WriteText(csv_path, csv);
-  std::string md = StringPrintf("%zu logs: %s\n\n| log | outcome | status |", results.size(),
-                                internal::OutcomeCounts(outcomes).c_str());
+  std::string md = "| log | outcome | status |";
   for (int i = 0; i < kNumCalibrationParameters; ++i) {
     md += " " + CalibrationParameterName(static_cast<CalibrationParameter>(i)) + " |";
   }
@@ -168,7 +151,8 @@ void WriteBatchCalibrationSummary(const std::vector<BatchCalibrationResult>& res
                   internal::MarkdownCell(r.vehicle_file).c_str(), r.seconds,
                   internal::MarkdownCell(r.error).c_str());
   }
-  internal::WriteText(markdown_path, md);
+  internal::WriteSummaryFiles<BatchCalibrationResult>(results, Header(), Row, md, csv_path,
+                                                      markdown_path);
 }
 
 }  // namespace proxima

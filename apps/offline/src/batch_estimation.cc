@@ -44,10 +44,9 @@ std::string Row(const BatchLogResult& r) {
 
 // A row read back from a log's summary; nullopt for one not of this job.
 std::optional<BatchLogResult> FromFields(const std::vector<std::string>& f) {
-  if (f.size() != 15 || f[1] != BatchOutcomeName(BatchOutcome::kDone)) return std::nullopt;
+  if (f.size() != 15) return std::nullopt;
   try {
     BatchLogResult r;
-    r.outcome = BatchOutcome::kUpToDate;
     r.rows = std::stoul(f[2]);
     r.steps = std::stoi(f[3]);
     r.rate = std::stod(f[4]);
@@ -66,12 +65,10 @@ std::optional<BatchLogResult> FromFields(const std::vector<std::string>& f) {
 }
 
 BatchLogResult Estimate(const std::string& log, const LogFileEstimationOptions& options,
-                        const std::string& stem, const std::string& signature) {
-  BatchLogResult r;
-  r.log = log;
+                        const std::string& stem) {
   const LogFileEstimate e = EstimateLogFile(log, options);
   const LogEstimationSummary& s = e.estimation->summary;
-  r.outcome = BatchOutcome::kDone;
+  BatchLogResult r;
   r.rows = e.prepared.log.num_rows();
   r.steps = s.steps;
   r.rate = s.rates.samples;
@@ -86,7 +83,6 @@ BatchLogResult Estimate(const std::string& log, const LogFileEstimationOptions& 
   internal::WriteWhole(stem + ".estimate.csv",
                        [&](const std::string& part) { WriteCsvLog(e.estimation->estimate, part); });
   internal::WriteText(stem + ".report.txt", e.FullReport());
-  internal::WriteSummaryRow(stem + ".summary.csv", kHeader, Row(r), signature);
   return r;
 }
 
@@ -106,8 +102,6 @@ std::vector<BatchLogResult> RunBatchEstimation(const std::vector<std::string>& l
                                                const BatchProgress& progress) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  const std::string& dir = options.batch.output_dir;
-  const std::string signature = Signature(options);
   std::mutex lock;
   LogFileEstimationOptions job = options.estimate;
   job.progress = nullptr;
@@ -121,47 +115,33 @@ std::vector<BatchLogResult> RunBatchEstimation(const std::vector<std::string>& l
   }
   return internal::RunBatch<BatchLogResult>(
       logs, options.batch,
-      [&](const std::string& log) -> std::optional<BatchLogResult> {
-        const std::string stem = internal::OutputStem(log, dir);
-        const auto fields =
-            internal::CurrentSummaryRow(log, {stem + ".estimate.csv", stem + ".report.txt"},
-                                        stem + ".summary.csv", kHeader, signature);
-        std::optional<BatchLogResult> row = fields ? FromFields(*fields) : std::nullopt;
-        if (row) row->log = log;
-        return row;
-      },
-      [&](const std::string& log) {
-        return Estimate(log, job, internal::OutputStem(log, dir), signature);
-      },
+      {kHeader,
+       Signature(options),
+       {".estimate.csv", ".report.txt"},
+       Row,
+       FromFields,
+       [&](const std::string& log, const std::string& stem) { return Estimate(log, job, stem); }},
       progress, &lock);
 }
 
 void WriteBatchSummary(const std::vector<BatchLogResult>& results, const std::string& csv_path,
                        const std::string& markdown_path) {
-  std::string csv = std::string(kHeader) + "\n";
-  std::vector<BatchOutcome> outcomes;
-  for (const BatchLogResult& r : results) {
-    csv += Row(r) + "\n";
-    outcomes.push_back(r.outcome);
-  }
-  internal::WriteText(csv_path, csv);
-  std::string md = StringPrintf(
-      "%zu logs: %s\n\n"
+  std::string table =
       "| log | outcome | rows | steps | rate [Hz] | position [Hz] | tuning | force model | "
       "solver failures | RMS fx, fy, fz [N] | time [s] | error |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-      results.size(), internal::OutcomeCounts(outcomes).c_str());
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BatchLogResult& r : results) {
     const std::string rms = r.has_truth ? StringPrintf("%.4f, %.4f, %.4f", r.rms_error[0],
                                                        r.rms_error[1], r.rms_error[2])
                                         : "-";
-    StringAppendF(&md, "| %s | %s | %zu | %d | %.1f | %.1f | %s | %s | %d | %s | %.2f | %s |\n",
+    StringAppendF(&table, "| %s | %s | %zu | %d | %.1f | %.1f | %s | %s | %d | %s | %.2f | %s |\n",
                   internal::MarkdownCell(r.log).c_str(), BatchOutcomeName(r.outcome).c_str(),
                   r.rows, r.steps, r.rate, r.position_rate, r.tuning.c_str(), r.force_model.c_str(),
                   r.solver_failures, rms.c_str(), r.seconds,
                   internal::MarkdownCell(r.error).c_str());
   }
-  internal::WriteText(markdown_path, md);
+  internal::WriteSummaryFiles<BatchLogResult>(results, kHeader, Row, table, csv_path,
+                                              markdown_path);
 }
 
 }  // namespace proxima

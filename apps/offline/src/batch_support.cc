@@ -1,12 +1,10 @@
 #include "batch_support.h"
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <thread>
 
 #include "proxima/datasets/input_error.h"
 #include "proxima/models/string_printf.h"
@@ -60,6 +58,12 @@ std::string BatchOutcomeName(BatchOutcome outcome) {
   return "failed";
 }
 
+std::string BatchOutcomeCounts(const std::vector<BatchOutcome>& outcomes) {
+  int counts[3] = {0, 0, 0};
+  for (const BatchOutcome o : outcomes) ++counts[static_cast<int>(o)];
+  return StringPrintf("%d done, %d up to date, %d failed", counts[0], counts[1], counts[2]);
+}
+
 bool BatchSettings::IsValid(std::string* error) const {
   if (output_dir.empty()) {
     *error = "output_dir: must name a directory";
@@ -73,21 +77,6 @@ bool BatchSettings::IsValid(std::string* error) const {
 }
 
 namespace internal {
-
-void ForEachInParallel(std::size_t count, int threads,
-                       const std::function<void(std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < count; i = next++) work(i);
-  };
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers =
-      std::min<std::size_t>(count, threads > 0 ? static_cast<unsigned>(threads) : hardware);
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-}
 
 void WriteWhole(const std::string& path, const std::function<void(const std::string&)>& write) {
   const std::string part = path + ".part";
@@ -182,12 +171,6 @@ std::string ConfigurationText(const BatchSettings& settings) {
             std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   return text;
-}
-
-std::string OutcomeCounts(const std::vector<BatchOutcome>& outcomes) {
-  int counts[3] = {0, 0, 0};
-  for (const BatchOutcome o : outcomes) ++counts[static_cast<int>(o)];
-  return StringPrintf("%d done, %d up to date, %d failed", counts[0], counts[1], counts[2]);
 }
 
 }  // namespace internal

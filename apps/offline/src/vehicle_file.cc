@@ -100,4 +100,18 @@ void WriteVehicleFile(const std::string& path, const VehicleParameters& vehicle,
   if (!out) throw std::runtime_error("cannot write the vehicle file " + path);
 }
 
+VehicleSource ReadVehicleSource(const std::string& vehicle_file, std::optional<double> mass,
+                                const std::string& mass_origin) {
+  VehicleSource source;
+  if (!vehicle_file.empty()) {
+    source.vehicle = ReadVehicleFile(vehicle_file);
+    source.vehicle_origin = vehicle_file;
+  }
+  if (mass) {
+    source.mass = mass;
+    source.mass_origin = mass_origin;
+  }
+  return source;
+}
+
 }  // namespace proxima

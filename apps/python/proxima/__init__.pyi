@@ -81,7 +81,7 @@ class EstimateOptions:
     mass: Optional[float]
     vehicle: str
     config: str
-    linear_drag: float
+    linear_drag: Optional[float]
     preset: str
     estimator: str
     mode: str

@@ -51,14 +51,7 @@ py::dict Calibrate(const std::vector<std::string>& paths, const std::vector<std:
                    const std::string& algorithm, bool global_start, bool hover_shortcut,
                    const std::string& output) {
   LogFileCalibrationOptions o;
-  if (!vehicle.empty()) {
-    o.vehicle.vehicle = ReadVehicleFile(vehicle);
-    o.vehicle.vehicle_origin = vehicle;
-  }
-  if (mass) {
-    o.vehicle.mass = mass;
-    o.vehicle.mass_origin = "the mass argument";
-  }
+  o.vehicle = ReadVehicleSource(vehicle, mass, "the mass argument");
   o.fit.clear();
   for (const std::string& name : fit) o.fit.push_back(ParseCalibrationParameter(name));
   o.fixed = ByParameter(fixed);

@@ -21,8 +21,10 @@ namespace {
 struct EstimateOptions {
   LogFileEstimationOptions job;
   std::optional<EstimatorOptions> estimator_options;
-  std::string config;   ///< a config file whose `estimator:` section applies to the preset
-  std::string vehicle;  ///< a vehicle YAML file (mass, drag, thrust model)
+  std::string config;          ///< a config file whose `estimator:` section applies to the preset
+  std::string vehicle;         ///< a vehicle YAML file (mass, drag, thrust model)
+  std::optional<double> mass;  ///< overrides the vehicle's [kg]
+  std::optional<double> linear_drag;  ///< overrides the vehicle's [N s/m]
 };
 
 // A job's result; its table moved into a Log that Python can view.
@@ -34,9 +36,13 @@ struct Estimate {
 // The job's options; reads the vehicle file (InputError for a bad one).
 LogFileEstimationOptions JobOptions(const EstimateOptions& o) {
   LogFileEstimationOptions job = o.job;
-  if (!o.vehicle.empty()) {
-    job.vehicle.vehicle = ReadVehicleFile(o.vehicle);
-    job.vehicle.vehicle_origin = o.vehicle;
+  job.vehicle = ReadVehicleSource(o.vehicle, o.mass, "the mass argument");
+  if (o.linear_drag) {
+    if (!job.vehicle.vehicle) {
+      job.vehicle.vehicle = VehicleParameters{};
+      job.vehicle.vehicle_origin = "the linear_drag argument";
+    }
+    job.vehicle.vehicle->linear_drag = *o.linear_drag;
   }
   if (o.estimator_options) {
     job.configure = [given = *o.estimator_options](EstimatorOptions* options) { *options = given; };
@@ -80,24 +86,9 @@ void BindOptions(py::module_& m) {
   py::class_<EstimateOptions>(m, "EstimateOptions",
                               "Options of estimate() and tune(); see proxima.estimate.")
       .def(py::init<>())
-      .def_property(
-          "mass", [](const EstimateOptions& o) { return o.job.vehicle.mass; },
-          [](EstimateOptions& o, std::optional<double> mass) {
-            o.job.vehicle.mass = mass;
-            o.job.vehicle.mass_origin = "the mass argument";
-          })
-      .def_property(
-          "linear_drag",
-          [](const EstimateOptions& o) {
-            return o.job.vehicle.vehicle ? o.job.vehicle.vehicle->linear_drag : 0.0;
-          },
-          [](EstimateOptions& o, double drag) {
-            if (!o.job.vehicle.vehicle) {
-              o.job.vehicle.vehicle = VehicleParameters{};
-              o.job.vehicle.vehicle_origin = "the linear_drag argument";
-            }
-            o.job.vehicle.vehicle->linear_drag = drag;
-          })
+      .def_readwrite("mass", &EstimateOptions::mass, "[kg]; None: the vehicle's or the log's")
+      .def_readwrite("linear_drag", &EstimateOptions::linear_drag,
+                     "[N s/m]; None: the vehicle's (0 without one)")
       .def_property(
           "preset", [](const EstimateOptions& o) { return o.job.preset; },
           [](EstimateOptions& o, const std::string& p) { o.job.preset = p; })
@@ -157,8 +148,10 @@ void BindOptions(py::module_& m) {
           "parallel_tuning", [](const EstimateOptions& o) { return o.job.parallel_tuning; },
           [](EstimateOptions& o, bool p) { o.job.parallel_tuning = p; })
       .def("validate", [](const EstimateOptions& o) {
+        LogFileEstimationOptions job = o.job;  // without reading the vehicle file
+        job.vehicle.mass = o.mass;
         std::string error;
-        if (!o.job.IsValid(&error)) throw std::invalid_argument(error);
+        if (!job.IsValid(&error)) throw std::invalid_argument(error);
       });
 }
 

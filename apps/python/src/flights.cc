@@ -34,9 +34,7 @@ SimulationOptions Resolve(const FlightOptions& f) {
   ApplyVehicleDefaults(&o);
   if (f.estimator_options) o.estimator = *f.estimator_options;
   if (f.nmpc_clearance) SetNmpcClearance(&o, *f.nmpc_clearance);
-  std::string error;
-  if (!o.IsValid(&error)) throw std::invalid_argument(error);
-  return o;
+  return o;  // the library's runs check it
 }
 
 // A number of the options, read and written through `field` (a generic
@@ -215,8 +213,6 @@ py::dict Ceiling(const FlightOptions& f, const std::vector<double>& distances,
       o.variants.push_back(std::move(v));
     }
   }
-  std::string error;
-  if (!o.IsValid(&error)) throw std::invalid_argument(error);
   CeilingExperimentResult result;
   std::string summary;
   {
@@ -272,8 +268,6 @@ py::dict MonteCarlo(const FlightOptions& f, int draws, std::uint64_t seed,
   o.seed = seed;
   o.controllers = Controllers(controllers);
   o.threads = threads;
-  std::string error;
-  if (!o.IsValid(&error)) throw std::invalid_argument(error);
   MonteCarloStudy study;
   {
     py::gil_scoped_release release;

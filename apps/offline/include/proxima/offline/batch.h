@@ -21,6 +21,8 @@ enum class BatchOutcome {
 };
 /// "done", "up_to_date", "failed".
 std::string BatchOutcomeName(BatchOutcome outcome);
+/// "N done, N up to date, N failed".
+std::string BatchOutcomeCounts(const std::vector<BatchOutcome>& outcomes);
 
 /// Where and how a batch runs, whatever its job.
 struct BatchSettings {

@@ -2,10 +2,12 @@
 #define PROXIMA_OFFLINE_VEHICLE_FILE_H_
 
 #include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "proxima/models/vehicle_parameters.h"
+#include "proxima/offline/log_preparation.h"
 
 namespace proxima {
 
@@ -20,6 +22,12 @@ VehicleParameters ReadVehicleFile(const std::string& path, VehicleParameters def
 /// The same from a stream; `source` names it in errors.
 VehicleParameters ParseVehicleYaml(std::istream& input, const std::string& source,
                                    VehicleParameters defaults = {});
+
+/// What a front end knows of a log's vehicle: a vehicle file (read, named
+/// as its origin; none when the path is empty) and a mass that overrides it
+/// (none when unset; `mass_origin` names where it came from).
+VehicleSource ReadVehicleSource(const std::string& vehicle_file, std::optional<double> mass,
+                                const std::string& mass_origin);
 
 /// Writes every key ReadVehicleFile() reads, after `comments` as # lines.
 /// Throws std::runtime_error naming the path if it cannot be written.
