@@ -159,9 +159,10 @@ if(PROXIMA_BUILD_APPS)
                     EstimatorSimulation.RobustLossRejectsMotionCaptureGlitches)
 
   proxima_add_test(tuning_family_test
-    SOURCES estimation/noise_tuning_family_test.cc
+    SOURCES estimation/noise_tuning_family_test.cc estimation/setpoint_thrust_test.cc
+            estimation/smoother_family_test.cc
     DEPENDS proxima::offline proxima::closed_loop
-    STUDIES *TunerFamily*)
+    STUDIES *TunerFamily* *SmootherFamily* SmootherAggressiveFlight.*)
 
   # The objective's gradient test reads the library's private residuals.
   proxima_add_test(calibration_test

@@ -104,7 +104,13 @@ FlightLog ParseCsvLog(std::istream& input, const std::string& source_name,
     if (Trim(line).empty()) continue;
     if (Trim(line)[0] == '#') {
       std::string key, value;
-      if (ParseMetadata(Trim(line), &key, &value)) log.SetMetadata(key, value);
+      if (ParseMetadata(Trim(line), &key, &value)) {
+        if (key == kThrustSourceMetadataKey && !ParseThrustSource(value)) {
+          throw LogFormatError(source_name, line_number, 1,
+                               "'# thrust_source: " + value + "' must be setpoint or measured");
+        }
+        log.SetMetadata(key, value);
+      }
       continue;
     }
     const std::vector<std::string> cells = SplitCells(line);

@@ -75,6 +75,14 @@ std::optional<std::string> FlightLog::Metadata(const std::string& key) const {
   return std::nullopt;
 }
 
+ThrustSource FlightLog::thrust_source() const {
+  const std::optional<std::string> text = Metadata(kThrustSourceMetadataKey);
+  if (!text) return ThrustSource::kUnknown;
+  if (const std::optional<ThrustSource> source = ParseThrustSource(*text)) return *source;
+  throw std::invalid_argument(std::string("metadata '") + kThrustSourceMetadataKey + ": " + *text +
+                              "' is neither setpoint nor measured");
+}
+
 std::optional<double> FlightLog::MetadataNumber(const std::string& key) const {
   const std::optional<std::string> text = Metadata(key);
   if (!text) return std::nullopt;

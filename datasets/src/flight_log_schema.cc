@@ -48,6 +48,24 @@ const std::vector<MeasurementChannel>& MeasurementChannels() {
   return channels;
 }
 
+std::optional<ThrustSource> ParseThrustSource(const std::string& value) {
+  if (value == "setpoint") return ThrustSource::kSetpoint;
+  if (value == "measured") return ThrustSource::kMeasured;
+  return std::nullopt;
+}
+
+std::string ThrustSourceName(ThrustSource source) {
+  switch (source) {
+    case ThrustSource::kSetpoint:
+      return "setpoint";
+    case ThrustSource::kMeasured:
+      return "measured";
+    case ThrustSource::kUnknown:
+      break;
+  }
+  return "unknown";
+}
+
 const MeasurementChannel* ChannelOfColumn(const std::string& column) {
   for (const MeasurementChannel& channel : MeasurementChannels()) {
     for (const char* c : channel.columns) {

@@ -150,6 +150,8 @@ void CopyMetadata(const ULogFile& ulog, const std::string& source, const Throttl
   log->SetMetadata("source", source);
   log->SetMetadata("world_frame", "x north, y west, z up (PX4 NED turned about x)");
   log->SetMetadata("throttle_source", throttle.description);
+  // PX4 logs what its controller commanded, not what the rotors gave.
+  log->SetMetadata(kThrustSourceMetadataKey, "setpoint");
   for (const char* key : {"sys_name", "ver_hw", "ver_sw", "ver_sw_release"}) {
     const auto it = ulog.info.find(key);
     if (it == ulog.info.end()) continue;

@@ -84,7 +84,9 @@ Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples
   c.model = model;
   for (int i = 0; i < kN; ++i) {
     const bool rate = i == L::kForceRateProcessXy || i == L::kForceRateProcessZ;
-    if (!rate || NA == 4) c.levels.push_back(i);
+    const bool held = std::find(options.held_levels.begin(), options.held_levels.end(), i) !=
+                      options.held_levels.end();
+    if ((!rate || NA == 4) && !held) c.levels.push_back(i);
   }
   c.time_constant = model == ForceModel::kGaussMarkov;
   const NoiseTuningBounds bounds = DefaultNoiseTuningBounds(options.mass);
@@ -313,6 +315,11 @@ bool NoiseTuningOptions::IsValid(std::string* error) const {
   }
   if (!(identifiability_factor > 1.0)) return fail("identifiability_factor must be > 1");
   if (force_models.empty()) return fail("tuning needs at least one force model");
+  for (int level : held_levels) {
+    if (level < 0 || level >= L::kCount) {
+      return fail("held level " + std::to_string(level) + " is not a NoiseLevels::Level");
+    }
+  }
   return true;
 }
 

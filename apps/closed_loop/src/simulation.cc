@@ -44,7 +44,8 @@ const std::vector<std::string>& LogColumns() {
       "vz",      "roll",    "pitch",   "yaw",       "thrust",  "voltage",
       "current", "fx_true", "fy_true", "fz_true",   "ceiling_distance",
       "x_ref",   "y_ref",   "z_ref",   "x_true",    "y_true",  "z_true",
-      "power",   "contact", "t_capture", "fx_est", "fy_est", "fz_est"};
+      "power",   "contact", "t_capture", "fx_est", "fy_est", "fz_est",
+      "thrust_true"};
   // clang-format on
   return columns;
 }
@@ -217,6 +218,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   log.SetMetadata("ceiling_model", CeilingModelName(options.plant.proximity.ceiling_model));
   log.SetMetadata("seed", std::to_string(options.mocap.seed));
   log.SetMetadata("hold_start_s", std::to_string(approach.HoldStart()));
+  log.SetMetadata(kThrustSourceMetadataKey, options.log_rotor_thrust ? "measured" : "setpoint");
   if (options.controller == ControllerKind::kForceNmpc) {
     log.SetMetadata("force_switch_time_s", std::to_string(options.force_switch_time));
   }
@@ -232,11 +234,14 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   // The thrust a row logs: commanded, through the throttle map, or measured.
   std::mt19937_64 thrust_rng(options.mocap.seed ^ 0x7468727573747ULL);
   std::normal_distribution<double> thrust_noise(0.0, options.rotor_thrust_noise);
+  // The rotors' free-air thrust k_f sum(w^2) [N].
+  auto rotor_thrust = [&] {
+    return vehicle.thrust_coefficient * plant.state().rotor_speeds.squaredNorm();
+  };
   auto logged_thrust = [&](double voltage) {
     if (options.log_throttle) return vehicle.thrust_model.Throttle(u[0], voltage);
     if (!options.log_rotor_thrust) return u[0];
-    const double rotors = vehicle.thrust_coefficient * plant.state().rotor_speeds.squaredNorm();
-    return rotors + (options.rotor_thrust_noise > 0.0 ? thrust_noise(thrust_rng) : 0.0);
+    return rotor_thrust() + (options.rotor_thrust_noise > 0.0 ? thrust_noise(thrust_rng) : 0.0);
   };
   RunningStats distance_error, position_error, hold_power, hold_current, hover_power;
   SimulationSummary& summary = result.summary;
@@ -300,7 +305,8 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
                        frame->capture_time,
                        logged_force.x(),
                        logged_force.y(),
-                       logged_force.z()});
+                       logged_force.z(),
+                       rotor_thrust()});
       }
     }
     const Eigen::Quaterniond desired = QuaternionFromEulerZyx(u[1], u[2], u[3]);

@@ -165,23 +165,39 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
     solve_times.push_back(e.solve_time);
   };
 
-  if (options.mode == EstimationMode::kFilter) {
+  // Runs a causal estimator over the samples, handing on every update.
+  auto run_filter = [&](EstimatorKind kind, const auto& use) {
     const std::unique_ptr<ForceEstimator> estimator =
-        MakeForceEstimator(options.estimator, estimator_options, options.mass, options.linear_drag);
+        MakeForceEstimator(kind, estimator_options, options.mass, options.linear_drag);
     for (size_t i = 0; i < rows.size(); ++i) {
+      const FlightSample sample = samples.At(rows[i]);
+      use(i, sample, estimator->Update(t[rows[i]], sample));
+    }
+  };
+
+  if (options.mode == EstimationMode::kFilter) {
+    run_filter(options.estimator, [&](size_t i, const FlightSample& sample,
+                                      const EstimatorSummary& e) {
       const size_t r = rows[i];
-      const FlightSample sample = samples.At(r);
-      const EstimatorSummary e = estimator->Update(t[r], sample);
       count(e);
       if (e.skipped_entries) non_finite.rows.push_back(r + 1);
       double f[3];
       truth(r, f);
       table.Add(t[r], e.state, e.input.head<4>(), e.covariance, e.status, e.on_bound, sample, r, f);
       report(i + 1);
-    }
+    });
   } else {
     // Windows of W nodes solved every W/2 samples; each emits the samples
-    // in its middle half (the first window from its start, the last to the end).
+    // in its middle half (the first window from its start, the last to the
+    // end). Every node starts from the EKF's estimate with the same noise
+    // model (a few microseconds a sample): the Gauss-Newton then descends
+    // from a trajectory near the optimum, where the model's prediction over
+    // W/2 unsolved samples drifts far on an aggressive flight, and a window
+    // started there can end at the iteration limit between the bounds.
+    std::vector<Eigen::VectorXd> starts;
+    run_filter(EstimatorKind::kEkf, [&](size_t, const FlightSample&, const EstimatorSummary& e) {
+      starts.push_back(e.state);
+    });
     const int window = options.smoothing_window;
     const int stride = window / 2;
     estimator_options.window = window;
@@ -201,7 +217,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
         ToEstimatorMeasurement<Estimator>(samples.At(r), &y, &mask);
         // What the estimator would leave out, counted here (Push has no summary).
         if (MaskNonFiniteEntries(sqrt_weight, y, &mask)) non_finite.rows.push_back(r + 1);
-        mhe.Push(t[r], y, mask);
+        mhe.Push(t[r], y, mask, starts[i]);
         ++since_solve;
         const bool last = i + 1 == rows.size();
         const bool segment_ends =
@@ -210,6 +226,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
         if ((full && since_solve >= static_cast<size_t>(stride)) || segment_ends) {
           const EstimatorSummary e = mhe.Solve();
           count(e);
+          ++s.windows;
           since_solve = 0;
           // Emit up to the window's three-quarter point, or all of it where
           // the segment ends. Node k of the window holds rows[first + k].

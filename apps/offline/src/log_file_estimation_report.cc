@@ -38,6 +38,13 @@ void AppendRun(const LogFileEstimate& e, std::string* text) {
                 "  steps            %d at %.1f Hz (%s); %d resets, %d solver failures, "
                 "%d on a bound\n",
                 s.steps, s.rates.samples, grid.c_str(), s.resets, s.solver_failures, s.on_bound);
+  if (s.windows > 0) {
+    StringAppendF(text,
+                  "  smoothing        %d windows started from the EKF: %d converged, %d at "
+                  "the iteration limit, %d failed (column status, per window)\n",
+                  s.windows, s.windows - s.iteration_limits - s.solver_failures, s.iteration_limits,
+                  s.solver_failures);
+  }
   // Decimating a dense log throws samples away; offline they are free.
   if (e.options.rate > 0.0 && e.log_rate > 1.25 * s.rates.samples) {
     StringAppendF(text,

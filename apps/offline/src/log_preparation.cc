@@ -74,6 +74,10 @@ PreparedLog PrepareFlightLog(FlightLogRead read, const std::string& path,
     if (const std::optional<ThrustModel> model = ThrustModelFor(prepared, &note)) {
       AddThrust(*model, &prepared.log);
       prepared.notes.push_back(note);
+      // A throttle is a command: the thrust it maps to is a set-point.
+      if (prepared.log.thrust_source() == ThrustSource::kUnknown) {
+        prepared.log.SetMetadata(kThrustSourceMetadataKey, "setpoint");
+      }
     } else if (need_thrust && !prepared.mass) {
       throw UnknownThrustError(path,
                                "log has 'throttle' but no 'thrust' column: give a thrust model "

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -44,8 +45,26 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
     times.push_back(t[r]);
     measurements.push_back(y);
   }
+  // A set-point thrust is exact as the command it is: what the rotors did
+  // otherwise (their lag, a thrust-map error) is not white noise but part
+  // of the force the estimator reports, so its noise is not fitted.
+  NoiseLevels start = NoiseLevelsOf(plain);
+  const bool setpoint = log.thrust_source() == ThrustSource::kSetpoint;
+  const double thrust_floor = DefaultNoiseTuningBounds(options.mass).lower[NoiseLevels::kThrust];
+  if (setpoint) {
+    start[NoiseLevels::kThrust] = thrust_floor;
+    tuning.held_levels.push_back(NoiseLevels::kThrust);
+  }
   LogTuningResult result;
-  result.tuning = TuneNoiseLevels(times, measurements, NoiseLevelsOf(plain), tuning);
+  result.tuning = TuneNoiseLevels(times, measurements, start, tuning);
+  if (setpoint) {
+    char note[240];
+    std::snprintf(note, sizeof(note),
+                  "thrust is the set-point (# thrust_source: setpoint): its noise held at %.3g N, "
+                  "so what the rotors did otherwise (lag, thrust-map error) is part of the force",
+                  thrust_floor);
+    result.tuning.notes.push_back(note);
+  }
   result.options = result.tuning.usable() ? TunedEstimatorOptions(plain, result.tuning) : plain;
   if (options.base.accelerometer) {
     AccelerometerNoise noise = AccelerometerNoiseOf(options.base);

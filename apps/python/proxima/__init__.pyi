@@ -129,6 +129,7 @@ class EstimateSummary:
     resets: int
     solver_failures: int
     iteration_limits: int
+    windows: int
     on_bound: int
     solve_time: Dict[str, float]
     has_truth: bool

@@ -8,8 +8,8 @@ _TUNING_FIELDS = ("status", "usable", "force_model", "levels", "on_bound", "log_
                   "initial_log_likelihood", "samples_used", "evaluations", "messages", "notes",
                   "correlation", "options", "specific_force_noise")
 _SUMMARY_FIELDS = ("steps", "rates", "multi_rate", "accelerometer", "thrust_unreliable",
-                   "skipped", "resets", "solver_failures", "iteration_limits", "on_bound",
-                   "solve_time", "has_truth", "rms_error")
+                   "skipped", "resets", "solver_failures", "iteration_limits", "windows",
+                   "on_bound", "solve_time", "has_truth", "rms_error")
 
 
 class _Record:
@@ -44,7 +44,8 @@ class EstimateSummary(_Record):
 
     steps, rates (samples, position, velocity, specific_force [Hz]), multi_rate,
     accelerometer, thrust_unreliable, skipped (one line per kind of sample left out),
-    resets, solver_failures, iteration_limits, on_bound, solve_time (median, p99, max [s]),
+    resets, solver_failures and iteration_limits (per window when smoothing), windows
+    (smoothing windows solved, 0 when filtering), on_bound, solve_time (median, p99, max [s]),
     has_truth, rms_error ((fx, fy, fz) [N] against f*_true, None without truth).
     """
 

@@ -221,6 +221,7 @@ void BindSummary(py::module_& m) {
       .def_readonly("resets", &LogEstimationSummary::resets)
       .def_readonly("solver_failures", &LogEstimationSummary::solver_failures)
       .def_readonly("iteration_limits", &LogEstimationSummary::iteration_limits)
+      .def_readonly("windows", &LogEstimationSummary::windows)
       .def_readonly("on_bound", &LogEstimationSummary::on_bound)
       .def_property_readonly(
           "solve_time", [](const LogEstimationSummary& s) { return PercentilesDict(s.solve_time); })

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "proxima/datasets/flight_log_schema.h"
+
 namespace proxima {
 
 /// A flight log in memory: named columns of equal length, plus `key: value`
@@ -36,6 +38,9 @@ class FlightLog {
   /// std::invalid_argument if present but not a finite number.
   std::optional<double> MetadataNumber(const std::string& key) const;
   const std::vector<std::pair<std::string, std::string>>& metadata() const { return metadata_; }
+  /// The `thrust_source` metadata (kUnknown if absent); throws
+  /// std::invalid_argument if it is neither "setpoint" nor "measured".
+  ThrustSource thrust_source() const;
 
  private:
   std::vector<std::string> names_;

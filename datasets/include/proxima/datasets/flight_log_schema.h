@@ -1,6 +1,7 @@
 #ifndef PROXIMA_DATASETS_FLIGHT_LOG_SCHEMA_H_
 #define PROXIMA_DATASETS_FLIGHT_LOG_SCHEMA_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,19 @@ inline constexpr double kSaturatedThrottle = 0.99;
 
 /// Metadata key holding the vehicle mass [kg].
 inline constexpr const char* kMassMetadataKey = "mass_kg";
+
+/// What a log's `thrust` is, from its `# thrust_source:` line.
+enum class ThrustSource {
+  kUnknown,   ///< no line: its noise is fitted, as a measurement's
+  kSetpoint,  ///< "setpoint": what the controller commanded (PX4, a throttle)
+  kMeasured,  ///< "measured": from motor speeds or a load cell
+};
+/// Metadata key of the thrust's source: "setpoint" or "measured".
+inline constexpr const char* kThrustSourceMetadataKey = "thrust_source";
+/// "setpoint" or "measured" (nullopt for anything else).
+std::optional<ThrustSource> ParseThrustSource(const std::string& value);
+/// "setpoint", "measured" or "unknown".
+std::string ThrustSourceName(ThrustSource source);
 
 }  // namespace proxima
 

@@ -91,6 +91,12 @@ class BasicMovingHorizonEstimator {
   /// Returns false if the sample restarted the estimator (then it solved).
   bool Push(double time, const Measurement& y,
             const MeasurementMask& mask = MeasurementMask::Constant(true));
+  /// As Push, the new node starting from `start` (clamped to the bounds)
+  /// instead of the model's prediction: a smoother starts its windows from
+  /// a filter's estimates, as near the optimum as one can be without
+  /// solving, where a prediction over many unsolved samples drifts.
+  bool Push(double time, const Measurement& y, const MeasurementMask& mask,
+            const StateVector& start);
 
   /// Re-estimates the window as it is.
   EstimatorSummary Solve();

@@ -49,6 +49,9 @@ struct NoiseTuningOptions {
   /// A level is reported poorly identified when its 1-sigma uncertainty is
   /// more than this factor [-].
   double identifiability_factor = 1.5;
+  /// Levels (NoiseLevels::Level) not fitted but held at their starting
+  /// value: TuneEstimator holds a set-point thrust's at its floor.
+  std::vector<int> held_levels;
 
   bool IsValid(std::string* error) const;
 };

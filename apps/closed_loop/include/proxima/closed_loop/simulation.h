@@ -129,7 +129,10 @@ struct SimulationSummary {
 struct SimulationResult {
   /// v1 log at the controller rate, with the truth columns and extras:
   /// x_ref,y_ref,z_ref, x_true,y_true,z_true, power, contact, t_capture,
-  /// and fx_est,fy_est,fz_est (NaN without an estimator).
+  /// fx_est,fy_est,fz_est (NaN without an estimator), and thrust_true (the
+  /// rotors' free-air thrust k_f sum(w^2), what the logged thrust stands
+  /// for); `# thrust_source:` says whether `thrust` is the set-point or
+  /// measured (log_rotor_thrust).
   FlightLog log;
   SimulationSummary summary;
   SimulationOptions options;  ///< what it flew with

@@ -17,8 +17,9 @@ enum class EstimationMode {
   /// Causal: the estimate a controller would have had at each sample.
   kFilter,
   /// Offline fixed-interval estimate: the MHE's residuals over long
-  /// overlapping windows solved to convergence, each sample taken from the
-  /// middle of a window (so it sees as much future as past).
+  /// overlapping windows solved to convergence from the EKF's estimate,
+  /// each sample taken from the middle of a window (so it sees as much
+  /// future as past).
   kSmooth,
 };
 
@@ -77,8 +78,12 @@ struct LogEstimationSummary {
   /// (EstimatorSummary::skipped_entries). Nothing else is dropped.
   std::vector<SkippedSamples> skipped;
   int resets = 0;
+  /// Solves that failed or stopped at the iteration limit: per sample when
+  /// filtering, per window when smoothing (each sample's status is then
+  /// its window's).
   int solver_failures = 0;
   int iteration_limits = 0;
+  int windows = 0;         ///< smoothing windows solved (0 when filtering)
   int on_bound = 0;        ///< samples whose newest estimate sat on a bound
   Percentiles solve_time;  ///< per solve [s]
   bool has_truth = false;

@@ -56,7 +56,9 @@ inline constexpr double kMinSpecificForceNoise = 0.1;
 /// the samples with position and velocity (a multi-rate log's position
 /// rate). With the accelerometer in `base`, the paper's model is tuned
 /// (random-walk force) and the accelerometer's white noise is the log's
-/// (SpecificForceNoise), its bias levels `base`'s.
+/// (SpecificForceNoise), its bias levels `base`'s. A set-point thrust
+/// (the log's `# thrust_source: setpoint`) has its noise held at its floor
+/// (NoiseTuningOptions::held_levels), with a note saying so.
 /// Throws std::invalid_argument for invalid options.
 LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& options);
 

@@ -43,7 +43,8 @@ class MovingHorizonEstimatorImpl {
 
   // The public class's operations, which forward here.
   EstimatorSummary Update(double time, const Measurement& y, const MeasurementMask& mask);
-  bool Push(double time, const Measurement& y, const MeasurementMask& mask);
+  bool Push(double time, const Measurement& y, const MeasurementMask& mask,
+            const StateVector* start);
   EstimatorSummary Solve() { return SolveWindow(EstimatorStatus::kConverged); }
   void Reset();
   int window_size() const { return static_cast<int>(nodes_.size()); }
@@ -65,13 +66,16 @@ class MovingHorizonEstimatorImpl {
   using NormalEquations = WindowNormalEquations<kNx, kNu>;
   static constexpr int kNz = NormalEquations::kNz;
 
-  // Adds the sample; true if it restarted the estimator (with *reason).
+  // Adds the sample, its node's state from `start` (clamped to the bounds)
+  // or, when null, the model's prediction (on a restart, the measurement);
+  // true if it restarted the estimator (with *reason).
   bool AddSample(double time, const Measurement& y, const MeasurementMask& mask,
-                 std::string* reason);
+                 const StateVector* start, std::string* reason);
   void Rebuild();
   void AddNode(double time, const Measurement& y, const MeasurementMask& mask,
                const double* x_guess);
   void Slide(double time, const Measurement& y, const MeasurementMask& mask, const double* x_guess);
+  void ClampToBounds(const double* x, double* clamped) const;
   // Writes the sample into a node: data, state guess, input guess (absent
   // inputs from `previous_u`, which may be the node's own).
   void StoreSample(double time, const Measurement& y, const MeasurementMask& mask,

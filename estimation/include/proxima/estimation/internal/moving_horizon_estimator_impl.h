@@ -58,6 +58,13 @@ void MovingHorizonEstimatorImpl<Model>::InitialGuess(const Measurement& y,
 }
 
 template <class Model>
+void MovingHorizonEstimatorImpl<Model>::ClampToBounds(const double* x, double* clamped) const {
+  for (int i = 0; i < kNx; ++i) {
+    clamped[i] = std::min(std::max(x[i], options_.state_lower[i]), options_.state_upper[i]);
+  }
+}
+
+template <class Model>
 void MovingHorizonEstimatorImpl<Model>::StoreSample(double time, const Measurement& y,
                                                     const MeasurementMask& mask,
                                                     const double* x_guess, const double* previous_u,
@@ -153,7 +160,7 @@ void MovingHorizonEstimatorImpl<Model>::Slide(double time, const Measurement& y,
 template <class Model>
 bool MovingHorizonEstimatorImpl<Model>::AddSample(double time, const Measurement& y,
                                                   const MeasurementMask& given_mask,
-                                                  std::string* reason) {
+                                                  const StateVector* start, std::string* reason) {
   if (!std::isfinite(time)) {
     throw std::invalid_argument("estimator sample time " + std::to_string(time) + " is not finite");
   }
@@ -177,16 +184,17 @@ bool MovingHorizonEstimatorImpl<Model>::AddSample(double time, const Measurement
     InitialGuess(y, mask, x0);
     arrival_.center = Eigen::Map<const StateVector>(x0);
     AddNode(time, y, mask, x0);
+    if (start) ClampToBounds(start->data(), nodes_.back().x);
     return true;
   }
   const Node& last = nodes_.back();
   double guess[kNx];
-  if (!dynamics_.Step(last.x, last.u, parameters_.data(), time - last.data.time, guess)) {
+  if (start) {
+    std::copy(start->data(), start->data() + kNx, guess);
+  } else if (!dynamics_.Step(last.x, last.u, parameters_.data(), time - last.data.time, guess)) {
     std::copy(last.x, last.x + kNx, guess);
   }
-  for (int i = 0; i < kNx; ++i) {
-    guess[i] = std::min(std::max(guess[i], options_.state_lower[i]), options_.state_upper[i]);
-  }
+  ClampToBounds(guess, guess);
   if (window_size() < options_.window) {
     AddNode(time, y, mask, guess);
   } else {
@@ -200,7 +208,7 @@ EstimatorSummary MovingHorizonEstimatorImpl<Model>::Update(double time, const Me
                                                            const MeasurementMask& mask) {
   const auto start = std::chrono::steady_clock::now();
   std::string reset_reason;
-  const bool reset = AddSample(time, y, mask, &reset_reason);
+  const bool reset = AddSample(time, y, mask, nullptr, &reset_reason);
   EstimatorSummary summary =
       SolveWindow(reset ? EstimatorStatus::kReset : EstimatorStatus::kConverged);
   if (reset) summary.message = "reset: " + reset_reason;
@@ -212,9 +220,10 @@ EstimatorSummary MovingHorizonEstimatorImpl<Model>::Update(double time, const Me
 
 template <class Model>
 bool MovingHorizonEstimatorImpl<Model>::Push(double time, const Measurement& y,
-                                             const MeasurementMask& mask) {
+                                             const MeasurementMask& mask,
+                                             const StateVector* start) {
   std::string reset_reason;
-  if (!AddSample(time, y, mask, &reset_reason)) return true;
+  if (!AddSample(time, y, mask, start, &reset_reason)) return true;
   SolveWindow(EstimatorStatus::kReset);
   return false;
 }
@@ -319,7 +328,14 @@ EstimatorSummary BasicMovingHorizonEstimator<Model>::Update(double time, const M
 template <class Model>
 bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y,
                                               const MeasurementMask& mask) {
-  return impl_->Push(time, y, mask);
+  return impl_->Push(time, y, mask, nullptr);
+}
+
+template <class Model>
+bool BasicMovingHorizonEstimator<Model>::Push(double time, const Measurement& y,
+                                              const MeasurementMask& mask,
+                                              const StateVector& start) {
+  return impl_->Push(time, y, mask, &start);
 }
 
 template <class Model>
