@@ -60,8 +60,11 @@ function(proxima_add_test name)
   gtest_discover_tests(${name} ${filter} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${unit_labels})
   if(ARG_STUDIES AND NOT PROXIMA_SANITIZE)
     list(JOIN ARG_STUDIES ":" studies)
+    # A study takes longer than a unit case: started first (ctest runs in
+    # descending COST where no timings of an earlier run exist), it does not
+    # finish alone on one core after the rest.
     gtest_discover_tests(${name} TEST_FILTER "${studies}" DISCOVERY_TIMEOUT 60
-                         PROPERTIES LABELS study)
+                         PROPERTIES LABELS study COST 10)
   endif()
 endfunction()
 
@@ -208,7 +211,8 @@ if(PROXIMA_BUILD_APPS AND PROXIMA_BUILD_PYTHON AND NOT PROXIMA_SANITIZE)
       COMMAND ${PROXIMA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
               --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python/${stem} ${file}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-    set_tests_properties(python.${stem} PROPERTIES LABELS unit ENVIRONMENT
+    # COST 10: the pytest files are among the longest unit tests; start them first.
+    set_tests_properties(python.${stem} PROPERTIES LABELS unit COST 10 ENVIRONMENT
       "PYTHONPATH=${PROXIMA_PYTHON_DIR};PROXIMA_CLI=$<TARGET_FILE:proxima>;PROXIMA_SHARED_ULOG=${CMAKE_CURRENT_SOURCE_DIR}/data/px4_ulog/sample.ulg")
   endforeach()
 endif()

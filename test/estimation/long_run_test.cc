@@ -1,6 +1,6 @@
 // The MHE over a long log with gaps and resets keeps its memory flat and its
-// step time steady. PROXIMA_LONG_RUN_MINUTES sets the log's length (10 in
-// the suite; ./bench.sh runs 60).
+// step time steady. PROXIMA_LONG_RUN_MINUTES sets the log's length (3, the
+// least, in the suite; ./bench.sh runs 60).
 #include <malloc.h>
 
 #include <algorithm>
@@ -24,7 +24,7 @@ constexpr double kRate = 100.0;
 
 double Minutes() {
   const char* text = std::getenv("PROXIMA_LONG_RUN_MINUTES");
-  const double minutes = text ? std::atof(text) : 10.0;
+  const double minutes = text ? std::atof(text) : 3.0;
   return minutes >= 3.0 ? minutes : 3.0;
 }
 

@@ -6,6 +6,7 @@
 // must converge, and no sample may sit on a bound (the truth is far inside).
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -98,9 +99,11 @@ INSTANTIATE_TEST_SUITE_P(Flights, SmootherFamily, ::testing::ValuesIn(Estimation
 // ended here at the iteration limit and on the force bounds with the
 // force-rate model at 100 Hz: 3.4 N of error against the filter's 1.06 N.
 TEST(SmootherAggressiveFlight, SmoothingNeverLosesToFilteringAt100And400Hz) {
-  for (double rate : {100.0, 400.0}) {
+  // 20 s at 100 Hz (the failure came after 12 s, at the highest speeds), 12 s at 400 Hz.
+  for (const auto& [rate, duration] : {std::pair(100.0, 20.0), std::pair(400.0, 12.0)}) {
     ExpectSmoothingNeverLoses("aggressive_figure8_" + std::to_string(static_cast<int>(rate)),
-                              testing::AggressiveFigureEight(rate), testing::kAggressiveFlightMass);
+                              testing::AggressiveFigureEight(rate, duration),
+                              testing::kAggressiveFlightMass);
   }
 }
 

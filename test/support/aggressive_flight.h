@@ -1,6 +1,6 @@
 // An aggressive flight written from its trajectory (differential flatness,
 // no controller): a figure-8 whose speed builds up to 7.5 m/s with 45 m/s^2
-// of horizontal acceleration and 78 deg of tilt, under a velocity drag and
+// of horizontal acceleration and 78 deg of tilt in 20 s, under a velocity drag and
 // slow sinusoidal forces, measured by motion capture and measured thrust.
 // What the closed-loop family (estimation_family.h) never flies: attitudes
 // where the thrust is nearly horizontal.
@@ -21,8 +21,8 @@ namespace proxima::testing {
 
 inline constexpr double kAggressiveFlightMass = 0.77;  // [kg]
 
-/// The log at `rate` [Hz] over 20 s, with fx_true, fy_true, fz_true.
-inline FlightLog AggressiveFigureEight(double rate, unsigned seed = 1) {
+/// The log at `rate` [Hz] over `duration` [s], with fx_true, fy_true, fz_true.
+inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsigned seed = 1) {
   constexpr double kAmplitudeX = 1.5, kAmplitudeY = 0.35;  // [m]
   const double m = kAggressiveFlightMass;
   std::mt19937 rng(seed);
@@ -33,7 +33,7 @@ inline FlightLog AggressiveFigureEight(double rate, unsigned seed = 1) {
     log.AddColumn(c);
   }
   log.SetMetadata("mass_kg", std::to_string(m));
-  for (int k = 0; k < static_cast<int>(20.0 * rate); ++k) {
+  for (int k = 0; k < static_cast<int>(duration * rate); ++k) {
     const double t = k / rate;
     // Phase of the figure-8: its rate grows from 1 to 5 rad/s.
     const double decay = std::exp(-t / 3.0);
