@@ -147,6 +147,7 @@ if(PROXIMA_BUILD_APPS)
   proxima_add_test(offline_test SANITIZE DATA
     SOURCES
       offline/accelerometer_estimation_test.cc
+      offline/log_file_calibration_test.cc
       offline/log_estimation_test.cc
       offline/log_file_estimation_test.cc
       offline/log_preparation_test.cc

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <utility>
 
+#include "estimate_options.h"
 #include "number_checks.h"
 
 namespace proxima::cli {
@@ -58,7 +59,7 @@ void AddCalibrateOptions(CLI::App* sub, CalibrateOptionArguments* args) {
   AddChecked(sub, "--algorithm", &args->algorithm,
              "NLopt local algorithm: slsqp or lbfgs (exact gradients), bobyqa (none)",
              CLI::IsMember(CalibrationAlgorithmNames()));
-  sub->add_flag("--global", args->global, "A global search (DIRECT-L) before the local fit");
+  sub->add_flag("--global", o.global_start, "A global search (DIRECT-L) before the local fit");
   sub->add_flag("--force-write", args->force_write,
                 "Write the vehicle file even when the fit is poor (reduced chi-square "
                 "far above 1)");
@@ -75,6 +76,7 @@ void AddCalibrateOptions(CLI::App* sub, CalibrateOptionArguments* args) {
   AddChecked(sub, "--velocity-sigma", &o.velocity_sigma, "Velocity noise [m/s]", kPositive);
   AddChecked(sub, "--max-evaluations", &o.max_evaluations, "NLopt evaluation limit", kPositive);
   AddChecked(sub, "--max-time", &o.max_time, "NLopt time limit [s]", kPositive);
+  AddPlausibilityLimits(sub, &args->limits);
 }
 
 LogFileCalibrationOptions CalibrationJobOptions(const CalibrateOptionArguments& args) {
@@ -102,8 +104,8 @@ LogFileCalibrationOptions CalibrationJobOptions(const CalibrateOptionArguments& 
   }
   o.settings.objective = ParseCalibrationObjective(args.objective);
   o.settings.algorithm = ParseCalibrationAlgorithm(args.algorithm);
-  o.settings.global_start = args.global;
   o.hover_shortcut = args.hover_shortcut;
+  o.limits = args.limits;
   return o;
 }
 

@@ -16,14 +16,14 @@ struct CalibrateOptionArguments {
   std::vector<std::string> fixes, priors, bounds;
   std::string objective = "output-error";
   std::string algorithm = "slsqp";
-  bool global = false;
   bool hover_shortcut = false;
   bool force_write = false;
   CalibrationOptions options;
+  PlausibilityLimits limits;
 };
 
 /// Adds --fit, --fix, --prior, --bounds, --objective, --algorithm, --global,
-/// --force-write, --hover-shortcut and the fit's settings (--segment ...).
+/// --force-write, --hover-shortcut, the fit's settings (--segment ...) and the --max-* limits.
 void AddCalibrateOptions(CLI::App* app, CalibrateOptionArguments* args);
 
 /// The job's options, without the vehicle and payloads (the caller's);

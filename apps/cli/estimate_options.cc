@@ -53,18 +53,22 @@ void AddEstimateOptions(CLI::App* sub, EstimateOptionArguments* args) {
              "Use the log's ax, ay, az (body specific force) with a bias state: auto "
              "(when the log has them and the force model is random-walk), on, off",
              CLI::IsMember({"auto", "on", "off"}));
-  AddChecked(sub, "--max-position", &args->limits.position,
+  AddPlausibilityLimits(sub, &args->limits);
+}
+
+void AddPlausibilityLimits(CLI::App* sub, PlausibilityLimits* limits) {
+  AddChecked(sub, "--max-position", &limits->position,
              "Plausible |x|, |y|, |z|: beyond it a sample's position is skipped [m]", kPositive);
-  AddChecked(sub, "--max-velocity", &args->limits.velocity,
+  AddChecked(sub, "--max-velocity", &limits->velocity,
              "Plausible velocity component: beyond it a sample's velocity is skipped [m/s]",
              kPositive);
-  AddChecked(sub, "--max-thrust", &args->limits.thrust_in_weights,
+  AddChecked(sub, "--max-thrust", &limits->thrust_in_weights,
              "Plausible thrust in vehicle weights: beyond it (or < 0) the thrust is left "
              "to the model [-]",
              kPositive);
-  AddChecked(sub, "--max-angle", &args->limits.angle,
+  AddChecked(sub, "--max-angle", &limits->angle,
              "Plausible |roll|, |pitch|, |yaw|: beyond it the sample is dropped [rad]", kPositive);
-  AddChecked(sub, "--max-specific-force", &args->limits.specific_force,
+  AddChecked(sub, "--max-specific-force", &limits->specific_force,
              "Plausible accelerometer component: beyond it the sample's specific force is "
              "skipped [m/s^2]",
              kPositive);

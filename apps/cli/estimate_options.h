@@ -30,6 +30,8 @@ struct EstimateOptionArguments {
 /// Adds --estimator, --preset, --mode, --rate, --iterations, --tune,
 /// --force-model, --accelerometer and the --max-* limits.
 void AddEstimateOptions(CLI::App* app, EstimateOptionArguments* args);
+/// The --max-* plausibility limits (estimate and calibrate).
+void AddPlausibilityLimits(CLI::App* app, PlausibilityLimits* limits);
 
 /// Applies --config (flat options, and its `estimator:` section kept for
 /// the job); weights given there switch the tuning off unless --tune asks.

@@ -86,3 +86,33 @@ TEST(LogFileEstimation, AGoodTuningPassesTheGuard) {
 
 }  // namespace
 }  // namespace proxima
+
+namespace proxima {
+namespace {
+
+TEST(LogFileEstimation, ALogFlownAtFullThrottleSaysWhyItCannotBeTunedAndUsesThePreset) {
+  FlightLog log = Flight(/*rate=*/100.0);
+  // The throttle saturated on all but the first 2 s: 200 samples to tune on.
+  const std::vector<double>& t = log.Column("t");
+  std::vector<double> throttle(t.size());
+  int saturated = 0;
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    throttle[r] = t[r] < 2.0 ? 0.5 : 1.0;
+    saturated += throttle[r] == 1.0;
+  }
+  log.SetColumn("throttle", std::move(throttle));
+  const LogFileEstimate e = Estimate(log, LogFileEstimationOptions());
+  ASSERT_TRUE(e.tuning.has_value());
+  EXPECT_FALSE(e.tuning->tuning.usable());
+  const std::string report = e.FullReport();
+  EXPECT_NE(report.find("samples with position and velocity left out: their throttle was "
+                        "saturated"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("the estimate uses the preset default unchanged"), std::string::npos)
+      << report;
+  EXPECT_EQ(e.estimation->summary.thrust_unreliable, saturated);
+}
+
+}  // namespace
+}  // namespace proxima

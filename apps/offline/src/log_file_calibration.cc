@@ -1,5 +1,9 @@
 #include "proxima/offline/log_file_calibration.h"
 
+#include <cmath>
+#include <limits>
+
+#include "log_samples.h"
 #include "proxima/calibration/vehicle_calibration.h"
 #include "proxima/datasets/input_error.h"
 #include "proxima/offline/log_file_estimation.h"
@@ -65,11 +69,30 @@ LogFileCalibration CalibratePreparedLogs(const std::vector<PreparedLog>& logs,
     return c;
   }
   std::string error;
-  if (!o.IsValid(&error)) throw std::invalid_argument(error);
+  if (!o.IsValid(&error) || !options.limits.IsValid(&error)) throw std::invalid_argument(error);
+  // Rows beyond the limits become holes (a NaN position), which cut the
+  // fit's segments as a dropped frame does.
+  std::vector<FlightLog> plausible;
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    FlightLog log = logs[i].log;
+    std::vector<unsigned char> flags = internal::FindImplausible(
+        log, options.limits, first.mass.value_or(std::numeric_limits<double>::infinity()));
+    std::vector<double> x = log.Column("x");
+    for (std::size_t r = 0; r < flags.size(); ++r) {
+      flags[r] &= ~internal::kSpecificForce;  // the fit does not use the accelerometer
+      if (flags[r]) x[r] = std::nan("");
+    }
+    log.SetColumn("x", std::move(x));
+    for (const SkippedSamples& kind :
+         internal::DescribeImplausible(flags, options.limits, "left out of the fit")) {
+      c.skipped.push_back(paths[i] + ": " + DescribeSkipped(kind));
+    }
+    plausible.push_back(std::move(log));
+  }
   std::vector<CalibrationLog> fitted;
   for (std::size_t i = 0; i < logs.size(); ++i) {
     fitted.push_back(
-        {&logs[i].log, paths[i], options.payloads.empty() ? 0.0 : options.payloads[i]});
+        {&plausible[i], paths[i], options.payloads.empty() ? 0.0 : options.payloads[i]});
   }
   c.result = Calibrate(fitted, o);
   return c;

@@ -88,6 +88,8 @@ std::string LogFileCalibration::FullReport() const {
                                      " kg from " + mass_origin;
   std::string text = StringPrintf("proxima calibrate: %zu log%s, mass %s\n", paths.size(),
                                   paths.size() == 1 ? "" : "s", mass.c_str());
+  for (const std::string& line : skipped)
+    StringAppendF(&text, "  skipped        %s\n", line.c_str());
   if (shortcut) {
     StringAppendF(&text, "  hover throttle %.4f -> T_max %.2f N (the shortcut, curve %.3f)\n",
                   *hover_throttle, shortcut->value(CalibrationParameter::kMaxThrust),

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <cstdio>
+#include <initializer_list>
 
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/models/constants.h"
@@ -24,9 +25,7 @@ void Bind(const FlightLog& log, const char* const (&names)[3],
 
 LogSamples::LogSamples(const FlightLog& log, double rate, const PlausibilityLimits& limits,
                        double mass)
-    : time_(&log.Column("t")),
-      limits_(limits),
-      max_thrust_(limits.thrust_in_weights * mass * kGravity) {
+    : time_(&log.Column("t")), limits_(limits) {
   Bind(log, {"x", "y", "z"}, position_);
   Bind(log, {"vx", "vy", "vz"}, velocity_);
   if (log.HasColumn("ax") && log.HasColumn("ay") && log.HasColumn("az")) {
@@ -47,8 +46,7 @@ LogSamples::LogSamples(const FlightLog& log, double rate, const PlausibilityLimi
   for (std::size_t r = 0; r < time_->size(); ++r) {
     multi_rate_ = multi_rate_ || !Fresh(position_, r) || !Fresh(velocity_, r);
   }
-  implausible_.resize(time_->size());
-  for (std::size_t r = 0; r < time_->size(); ++r) implausible_[r] = Check(r);
+  implausible_ = FindImplausible(log, limits, mass);
   double next = -std::numeric_limits<double>::infinity();
   for (std::size_t r = 0; r < time_->size(); ++r) {
     const double t = (*time_)[r];
@@ -65,29 +63,47 @@ bool LogSamples::Fresh(const std::vector<double>* const* channel, std::size_t ro
   return channel[0] && std::isfinite((*channel[0])[row]);
 }
 
-unsigned char LogSamples::Check(std::size_t row) const {
-  auto beyond = [row](const std::vector<double>* const* channel, int count, double limit) {
-    for (int i = 0; i < count; ++i) {
-      if (channel[i] && std::abs((*channel[i])[row]) > limit) return true;  // NaN: absent
+std::vector<unsigned char> FindImplausible(const FlightLog& log, const PlausibilityLimits& limits,
+                                           double mass) {
+  auto bound = [&log](std::initializer_list<const char*> names) {
+    std::vector<const std::vector<double>*> columns;
+    for (const char* name : names) {
+      if (log.HasColumn(name)) columns.push_back(&log.Column(name));
     }
-    return false;
+    return columns;
   };
-  const double thrust = (*inputs_[0])[row];
-  unsigned char flags = 0;
-  if (beyond(position_, 3, limits_.position)) flags |= kPosition;
-  if (beyond(velocity_, 3, limits_.velocity)) flags |= kVelocity;
-  if (beyond(specific_force_, 3, limits_.specific_force)) flags |= kSpecificForce;
-  if (thrust < 0.0 || thrust > max_thrust_) flags |= kThrust;
-  if (beyond(inputs_ + 1, 3, limits_.angle)) flags |= kAngle;
+  const struct {
+    std::vector<const std::vector<double>*> columns;
+    double limit;
+    Implausible flag;
+  } checks[] = {
+      {bound({"x", "y", "z"}), limits.position, kPosition},
+      {bound({"vx", "vy", "vz"}), limits.velocity, kVelocity},
+      {bound({"ax", "ay", "az"}), limits.specific_force, kSpecificForce},
+      {bound({"roll", "pitch", "yaw"}), limits.angle, kAngle},
+  };
+  const std::vector<double>* thrust = log.HasColumn("thrust") ? &log.Column("thrust") : nullptr;
+  const double max_thrust = limits.thrust_in_weights * mass * kGravity;
+  std::vector<unsigned char> flags(log.num_rows(), 0);
+  for (std::size_t r = 0; r < flags.size(); ++r) {
+    for (const auto& check : checks) {
+      for (const std::vector<double>* c : check.columns) {
+        if (std::abs((*c)[r]) > check.limit) flags[r] |= check.flag;  // NaN: absent
+      }
+    }
+    if (thrust && ((*thrust)[r] < 0.0 || (*thrust)[r] > max_thrust)) flags[r] |= kThrust;
+  }
   return flags;
 }
 
-std::vector<SkippedSamples> LogSamples::skipped() const {
+std::vector<SkippedSamples> DescribeImplausible(const std::vector<unsigned char>& flags,
+                                                const PlausibilityLimits& limits,
+                                                const char* action) {
   char limit[4][48];
-  std::snprintf(limit[0], sizeof(limit[0]), "%g m", limits_.position);
-  std::snprintf(limit[1], sizeof(limit[1]), "%g m/s", limits_.velocity);
-  std::snprintf(limit[2], sizeof(limit[2]), "%g m/s^2", limits_.specific_force);
-  std::snprintf(limit[3], sizeof(limit[3]), "%g rad", limits_.angle);
+  std::snprintf(limit[0], sizeof(limit[0]), "%g m", limits.position);
+  std::snprintf(limit[1], sizeof(limit[1]), "%g m/s", limits.velocity);
+  std::snprintf(limit[2], sizeof(limit[2]), "%g m/s^2", limits.specific_force);
+  std::snprintf(limit[3], sizeof(limit[3]), "%g rad", limits.angle);
   std::vector<SkippedSamples> kinds = {
       {std::string("an implausible position (|x|, |y| or |z| > ") + limit[0] + ")",
        "position skipped",
@@ -99,23 +115,29 @@ std::vector<SkippedSamples> LogSamples::skipped() const {
        "accelerometer skipped",
        {}},
       {"an implausible thrust (< 0 or > " +
-           std::to_string(static_cast<int>(limits_.thrust_in_weights)) + " m g)",
+           std::to_string(static_cast<int>(limits.thrust_in_weights)) + " m g)",
        "thrust left to the model",
        {}},
       {std::string("an implausible attitude (an angle beyond ") + limit[3] + ")",
        "sample dropped",
        {}},
   };
-  for (std::size_t r = 0; r < implausible_.size(); ++r) {
+  for (std::size_t r = 0; r < flags.size(); ++r) {
     for (int k = 0; k < 5; ++k) {
-      if (implausible_[r] & (1u << k)) kinds[k].rows.push_back(r + 1);
+      if (flags[r] & (1u << k)) kinds[k].rows.push_back(r + 1);
     }
   }
   std::vector<SkippedSamples> found;
   for (SkippedSamples& kind : kinds) {
-    if (!kind.rows.empty()) found.push_back(std::move(kind));
+    if (kind.rows.empty()) continue;
+    if (action) kind.action = action;
+    found.push_back(std::move(kind));
   }
   return found;
+}
+
+std::vector<SkippedSamples> LogSamples::skipped() const {
+  return DescribeImplausible(implausible_, limits_);
 }
 
 FlightSample LogSamples::At(std::size_t row) const {

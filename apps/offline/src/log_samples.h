@@ -11,6 +11,28 @@
 
 namespace proxima::internal {
 
+/// Which limits a log row breaks (bits).
+enum Implausible : unsigned char {
+  kPosition = 1,
+  kVelocity = 2,
+  kSpecificForce = 4,
+  kThrust = 8,
+  kAngle = 16,
+};
+
+/// Per log row, the channels beyond the limits (bits of Implausible): the
+/// thrust only where the log has `thrust` [N] (its limit in weights of
+/// `mass`), the others where the log has them; absent cells are not
+/// implausible.
+std::vector<unsigned char> FindImplausible(const FlightLog& log, const PlausibilityLimits& limits,
+                                           double mass);
+
+/// What those flags leave out, a kind each that occurred, with the
+/// estimator's action per kind or `action` for every kind when given.
+std::vector<SkippedSamples> DescribeImplausible(const std::vector<unsigned char>& flags,
+                                                const PlausibilityLimits& limits,
+                                                const char* action = nullptr);
+
 /// The rows of a v1.1 log an estimator running at `rate` sees, as samples:
 /// position, velocity and the specific force (ax, ay, az) where their cells
 /// are present and plausible, the inputs on every row, the thrust unreliable
@@ -35,16 +57,6 @@ class LogSamples {
   std::vector<SkippedSamples> skipped() const;
 
  private:
-  // Per log row: which limits it breaks (bits of the Implausible enum).
-  enum Implausible : unsigned char {
-    kPosition = 1,
-    kVelocity = 2,
-    kSpecificForce = 4,
-    kThrust = 8,
-    kAngle = 16,
-  };
-  unsigned char Check(std::size_t row) const;
-
   bool Fresh(const std::vector<double>* const* channel, std::size_t row) const;
 
   const std::vector<double>* time_;
@@ -54,7 +66,6 @@ class LogSamples {
   const std::vector<double>* inputs_[4];  // thrust, roll, pitch, yaw
   const std::vector<double>* throttle_ = nullptr;
   PlausibilityLimits limits_;
-  double max_thrust_;
   bool multi_rate_ = false;
   std::vector<unsigned char> implausible_;  // per log row
   std::vector<std::size_t> rows_;

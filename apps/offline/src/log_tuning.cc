@@ -36,9 +36,14 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   std::vector<TuningMeasurement> measurements;
   times.reserve(samples.rows().size());
   measurements.reserve(samples.rows().size());
+  int saturated = 0;  // samples with position and velocity but no thrust to trust
   for (const std::size_t r : samples.rows()) {
     const FlightSample s = samples.At(r);
-    if (!s.has_position || !s.has_velocity || !s.thrust_reliable) continue;
+    if (!s.has_position || !s.has_velocity) continue;
+    if (!s.thrust_reliable) {
+      ++saturated;
+      continue;
+    }
     TuningMeasurement y;
     y << s.position, s.velocity, s.thrust, s.attitude;
     if (!std::isfinite(y.squaredNorm())) continue;  // would overflow: the estimator skips it too
@@ -57,6 +62,16 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   }
   LogTuningResult result;
   result.tuning = TuneNoiseLevels(times, measurements, start, tuning);
+  if (saturated > 0) {
+    // Where the throttle saturated, the thrust is unknown: too many such
+    // samples is why a tuning fails on a log flown at full throttle.
+    char line[200];
+    std::snprintf(line, sizeof(line),
+                  "%d of %d samples with position and velocity left out: their throttle was "
+                  "saturated (>= %.2f), so their thrust is unknown",
+                  saturated, saturated + static_cast<int>(times.size()), kSaturatedThrottle);
+    (result.tuning.usable() ? result.tuning.notes : result.tuning.messages).push_back(line);
+  }
   if (setpoint) {
     char note[240];
     std::snprintf(note, sizeof(note),

@@ -9,6 +9,7 @@
 
 #include "proxima/calibration/calibration.h"
 #include "proxima/offline/log_preparation.h"
+#include "proxima/offline/plausibility.h"
 
 namespace proxima {
 
@@ -31,6 +32,10 @@ struct LogFileCalibrationOptions {
   CalibrationOptions settings;
   /// Only T_max from the first log's hover throttle, no fit.
   bool hover_shortcut = false;
+  /// Samples beyond these are left out of the fit (they cut its segments),
+  /// as `estimate` leaves them out; the thrust's limit applies to a log in
+  /// newtons, with the known mass.
+  PlausibilityLimits limits;
 };
 
 /// What CalibrateLogFiles did, with its report.
@@ -45,6 +50,9 @@ struct LogFileCalibration {
   std::string mass_origin;         ///< where the mass came from ("" when fitted)
   VehicleParameters start;         ///< the vehicle the fit started from
   std::vector<std::string> notes;  ///< what reading the logs did
+  /// What the plausibility limits left out: "PATH: DescribeSkipped", a line
+  /// per kind and log.
+  std::vector<std::string> skipped;
 
   /// The report `proxima calibrate` prints: the plan, the hover shortcut,
   /// each parameter with its uncertainty and how it entered, correlations,
