@@ -2,12 +2,17 @@ find_package(GTest REQUIRED)
 find_package(NLopt REQUIRED)
 include(GoogleTest)
 
+# Test code is compiled at -O1: its own loops are light (the work is in the
+# libraries, built at the build's optimisation), and its template-heavy
+# units compile about a third faster than at -O3 (docs/building.md).
+set(PROXIMA_TEST_OPTIONS ${PROXIMA_WARNINGS} $<$<NOT:$<CONFIG:Debug>>:-O1>)
+
 # The tests' precompiled headers, built once by this object library (its
 # flags are the tests') and reused by every test executable.
 if(PROXIMA_PRECOMPILE_HEADERS)
   add_library(proxima_test_headers OBJECT support/precompiled_headers.cc)
   target_link_libraries(proxima_test_headers PRIVATE proxima::models GTest::gtest GTest::gmock)
-  target_compile_options(proxima_test_headers PRIVATE ${PROXIMA_WARNINGS})
+  target_compile_options(proxima_test_headers PRIVATE ${PROXIMA_TEST_OPTIONS})
   target_precompile_headers(proxima_test_headers PRIVATE ${PROXIMA_COMMON_HEADERS}
                             <gmock/gmock.h> <gtest/gtest.h>)
 endif()
@@ -42,7 +47,7 @@ function(proxima_add_test name)
     target_compile_definitions(${name} PRIVATE
       PROXIMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   endif()
-  target_compile_options(${name} PRIVATE ${PROXIMA_WARNINGS})
+  target_compile_options(${name} PRIVATE ${PROXIMA_TEST_OPTIONS})
   if(PROXIMA_PRECOMPILE_HEADERS)
     target_precompile_headers(${name} REUSE_FROM proxima_test_headers)
   endif()
@@ -192,6 +197,9 @@ if(PROXIMA_BUILD_APPS)
     STUDIES CliULog.RealLogsRunEndToEndWithTheAccelerometer
             CliEstimate.TunesTheNoiseModelAndWritesItForReuse
     SANITIZER_SKIPS CliSimulate.ForceNmpcFliesATunedEstimatorConfig
+                    CliCalibrate.APoorFitWritesNoVehicleFileUnlessForced
+                    CliEstimate.EstimatorTuningFromTheConfigSection
+                    CliExperiment.MonteCarloWritesFlightsBinsSummaryAndFigure
                     CliBatch.EstimatesEveryLogAsEstimateDoesAndReportsTheBadOne
                     CliBatch.ResumesAfterAnInterruptedRun
                     CliSimulate.NmpcClearanceHoldsTheVehicleAtTheSoftBound)

@@ -145,9 +145,8 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
     *error = "max_gap must be > 0 s, got " + std::to_string(max_gap);
     return false;
   }
-  if (accelerometer && force_model != ForceModel::kRandomWalk) {
-    *error = "the accelerometer model has a random-walk force; force model " +
-             ForceModelName(force_model) + " is not available with it";
+  if (accelerometer && !AccelerometerModelConflict(force_model).empty()) {
+    *error = AccelerometerModelConflict(force_model);
     return false;
   }
   if (!(force_time_constant > 0.0) || !std::isfinite(force_time_constant)) {
@@ -168,11 +167,17 @@ int EstimatorMeasurementCount(const EstimatorOptions& options) {
                                : TranslationalModel::kNumMeasuredStates + input::kSize;
 }
 
+std::string AccelerometerModelConflict(ForceModel model) {
+  if (model == kAccelerometerForceModel) return "";
+  return "the accelerometer model has a " + ForceModelName(kAccelerometerForceModel) +
+         " force; force model " + ForceModelName(model) + " is not available with it";
+}
+
 EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
                                    const AccelerometerNoise& noise) {
-  if (options.force_model != ForceModel::kRandomWalk) {
-    throw std::invalid_argument("the accelerometer model has a random-walk force; force model " +
-                                ForceModelName(options.force_model) + " is not available with it");
+  if (const std::string conflict = AccelerometerModelConflict(options.force_model);
+      !conflict.empty()) {
+    throw std::invalid_argument(conflict);
   }
   for (double level :
        {noise.specific_force, noise.bias_walk, noise.initial_bias, noise.bias_bound}) {
@@ -234,10 +239,7 @@ EstimatorOptions WithoutAccelerometer(const EstimatorOptions& options) {
 
 EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model) {
   if (options.force_model == model) return options;  // keep its own rate weights
-  if (options.accelerometer) {
-    throw std::invalid_argument("the accelerometer model has a random-walk force; force model " +
-                                ForceModelName(model) + " is not available with it");
-  }
+  if (options.accelerometer) throw std::invalid_argument(AccelerometerModelConflict(model));
   EstimatorOptions o = options;
   o.force_model = model;
   const int nx = EstimatorStateCount(o);

@@ -26,13 +26,12 @@ EstimatorOptions PlanEstimator(const FlightLog& log, const std::string& path, do
   const bool use_accelerometer =
       options.accelerometer == AccelerometerUse::kOn ||
       (options.accelerometer == AccelerometerUse::kAuto && has_accelerometer &&
-       preset.force_model == ForceModel::kRandomWalk);
+       preset.force_model == kAccelerometerForceModel);
   if (use_accelerometer && !has_accelerometer) {
     throw OptionError("accelerometer", "on, but " + path + " has no ax, ay, az columns");
   }
-  if (use_accelerometer && preset.force_model != ForceModel::kRandomWalk) {
-    throw OptionError("accelerometer", "the accelerometer model has a random-walk force, not " +
-                                           ForceModelName(preset.force_model));
+  if (use_accelerometer && !AccelerometerModelConflict(preset.force_model).empty()) {
+    throw OptionError("accelerometer", AccelerometerModelConflict(preset.force_model));
   }
   if (!use_accelerometer) return WithoutAccelerometer(preset);
   return preset.accelerometer ? preset : WithAccelerometer(preset);

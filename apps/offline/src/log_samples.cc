@@ -99,11 +99,13 @@ std::vector<unsigned char> FindImplausible(const FlightLog& log, const Plausibil
 std::vector<SkippedSamples> DescribeImplausible(const std::vector<unsigned char>& flags,
                                                 const PlausibilityLimits& limits,
                                                 const char* action) {
-  char limit[4][48];
+  // %g: a limit may be any positive double (1e300 switches one off).
+  char limit[5][48];
   std::snprintf(limit[0], sizeof(limit[0]), "%g m", limits.position);
   std::snprintf(limit[1], sizeof(limit[1]), "%g m/s", limits.velocity);
   std::snprintf(limit[2], sizeof(limit[2]), "%g m/s^2", limits.specific_force);
   std::snprintf(limit[3], sizeof(limit[3]), "%g rad", limits.angle);
+  std::snprintf(limit[4], sizeof(limit[4]), "%g m g", limits.thrust_in_weights);
   std::vector<SkippedSamples> kinds = {
       {std::string("an implausible position (|x|, |y| or |z| > ") + limit[0] + ")",
        "position skipped",
@@ -114,8 +116,7 @@ std::vector<SkippedSamples> DescribeImplausible(const std::vector<unsigned char>
       {std::string("an implausible specific force (a component beyond ") + limit[2] + ")",
        "accelerometer skipped",
        {}},
-      {"an implausible thrust (< 0 or > " +
-           std::to_string(static_cast<int>(limits.thrust_in_weights)) + " m g)",
+      {std::string("an implausible thrust (< 0 or > ") + limit[4] + ")",
        "thrust left to the model",
        {}},
       {std::string("an implausible attitude (an angle beyond ") + limit[3] + ")",

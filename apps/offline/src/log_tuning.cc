@@ -28,7 +28,7 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
     throw std::invalid_argument(error);
   }
   const EstimatorOptions plain = WithoutAccelerometer(options.base);
-  if (options.base.accelerometer) tuning.force_models = {ForceModel::kRandomWalk};
+  if (options.base.accelerometer) tuning.force_models = {kAccelerometerForceModel};
   if (!options.limits.IsValid(&error)) throw std::invalid_argument(error);
   const internal::LogSamples samples(log, options.rate, options.limits, options.mass);
   const std::vector<double>& t = log.Column("t");

@@ -17,8 +17,8 @@ namespace {
 // One estimator of a kind chosen at construction, as ForceEstimator holds it.
 template <EstimatorKind kKind>
 struct Estimator {
-  Estimator(double mass, const EstimatorOptions& options, double linear_drag)
-      : options(options), estimator(MakeForceEstimator(kKind, options, mass, linear_drag)) {}
+  Estimator(double mass, const EstimatorOptions& given, double linear_drag)
+      : options(given), estimator(MakeForceEstimator(kKind, given, mass, linear_drag)) {}
   EstimatorOptions options;
   std::unique_ptr<ForceEstimator> estimator;
 };

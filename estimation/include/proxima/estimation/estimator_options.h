@@ -117,6 +117,13 @@ int EstimatorStateCount(const EstimatorOptions& options);
 /// Entries of its measurement vector: 10, or 13 with the accelerometer.
 int EstimatorMeasurementCount(const EstimatorOptions& options);
 
+/// The one force model the accelerometer model has (AccelerometerModel: the
+/// random walk, with a bias state per axis where a force rate would be).
+inline constexpr ForceModel kAccelerometerForceModel = ForceModel::kRandomWalk;
+/// Empty if the accelerometer model can run with the force model `model`,
+/// else the rule broken, in words.
+std::string AccelerometerModelConflict(ForceModel model);
+
 /// The accelerometer's noise model (AccelerometerModel), per axis.
 struct AccelerometerNoise {
   /// White noise of one specific-force sample: vibration dominates on a
