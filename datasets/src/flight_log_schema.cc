@@ -54,18 +54,6 @@ std::optional<ThrustSource> ParseThrustSource(const std::string& value) {
   return std::nullopt;
 }
 
-std::string ThrustSourceName(ThrustSource source) {
-  switch (source) {
-    case ThrustSource::kSetpoint:
-      return "setpoint";
-    case ThrustSource::kMeasured:
-      return "measured";
-    case ThrustSource::kUnknown:
-      break;
-  }
-  return "unknown";
-}
-
 const MeasurementChannel* ChannelOfColumn(const std::string& column) {
   for (const MeasurementChannel& channel : MeasurementChannels()) {
     for (const char* c : channel.columns) {

@@ -75,6 +75,16 @@ TEST(CsvLog, WriteThenReadIsExact) {
   EXPECT_EQ(back.Metadata("mass_kg"), "1.4");
 }
 
+TEST(CsvLog, TheThrustSourceIsSetpointMeasuredOrAbsent) {
+  EXPECT_EQ(Parse(Lines({kHeader, kRow0})).thrust_source(), ThrustSource::kUnknown);
+  EXPECT_EQ(Parse(Lines({"# thrust_source: setpoint", kHeader, kRow0})).thrust_source(),
+            ThrustSource::kSetpoint);
+  EXPECT_EQ(Parse(Lines({"# thrust_source: measured", kHeader, kRow0})).thrust_source(),
+            ThrustSource::kMeasured);
+  ExpectError(Lines({"# mass_kg: 1", "# thrust_source: commanded", kHeader, kRow0}), 2, 1,
+              "'# thrust_source: commanded' must be setpoint or measured");
+}
+
 TEST(CsvLog, EmptyFile) { ExpectError("", 0, 0, "empty log"); }
 TEST(CsvLog, OnlyComments) { ExpectError("# x: 1\n\n", 2, 0, "empty log"); }
 TEST(CsvLog, HeaderWithoutRows) { ExpectError(Lines({kHeader}), 1, 0, "no data rows"); }

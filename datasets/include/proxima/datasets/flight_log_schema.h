@@ -55,8 +55,6 @@ enum class ThrustSource {
 inline constexpr const char* kThrustSourceMetadataKey = "thrust_source";
 /// "setpoint" or "measured" (nullopt for anything else).
 std::optional<ThrustSource> ParseThrustSource(const std::string& value);
-/// "setpoint", "measured" or "unknown".
-std::string ThrustSourceName(ThrustSource source);
 
 }  // namespace proxima
 
