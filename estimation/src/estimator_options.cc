@@ -145,9 +145,9 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
     *error = "max_gap must be > 0 s, got " + std::to_string(max_gap);
     return false;
   }
-  if (accelerometer && !AccelerometerModelConflict(force_model).empty()) {
+  if (accelerometer) {
     *error = AccelerometerModelConflict(force_model);
-    return false;
+    if (!error->empty()) return false;
   }
   if (!(force_time_constant > 0.0) || !std::isfinite(force_time_constant)) {
     *error = "force_time_constant must be > 0 s, got " + std::to_string(force_time_constant);

@@ -64,29 +64,21 @@ TEST(SetpointThrust, TunedMheMatchesAKalmanFilterThatTakesTheSetpointAsExact) {
   const testing::AxisKalmanOracle oracle = testing::FitAxisKalmanOracle(log, mass);
   const double oracle_rmse = Rmse(log, truth, [&](int a, size_t k) { return oracle.force[a][k]; });
 
-  auto tuned_rmse = [&](const FlightLog& tuned_on, LogTuningResult* tuned) {
-    LogTuningOptions tuning;
-    tuning.base = DefaultEstimatorOptions(mass);
-    tuning.mass = mass;
-    *tuned = TuneEstimator(tuned_on, tuning);
-    LogEstimationOptions o;
-    o.estimator_options = tuned->options;
-    o.mass = mass;
-    const FlightLog estimate = EstimateLog(tuned_on, o).estimate;
-    const char* axes[3] = {"fx", "fy", "fz"};
-    return Rmse(log, truth, [&](int a, size_t k) { return estimate.Column(axes[a])[k]; });
-  };
-  LogTuningResult setpoint;
-  const double setpoint_rmse = tuned_rmse(log, &setpoint);
-  FlightLog as_measured = log;
-  as_measured.SetMetadata(kThrustSourceMetadataKey, "measured");
-  LogTuningResult measured;
-  const double measured_rmse = tuned_rmse(as_measured, &measured);
+  LogTuningOptions tuning;
+  tuning.base = DefaultEstimatorOptions(mass);
+  tuning.mass = mass;
+  const LogTuningResult setpoint = TuneEstimator(log, tuning);
+  LogEstimationOptions o;
+  o.estimator_options = setpoint.options;
+  o.mass = mass;
+  const FlightLog estimate = EstimateLog(log, o).estimate;
+  const char* axes[3] = {"fx", "fy", "fz"};
+  const double setpoint_rmse =
+      Rmse(log, truth, [&](int a, size_t k) { return estimate.Column(axes[a])[k]; });
   std::printf(
       "RMS error against the set-point's force: oracle %.4f N, tuned MHE %.4f N (thrust noise "
-      "held at %.3g N), tuned as if measured %.4f N (thrust noise fitted %.3g N)\n",
-      oracle_rmse, setpoint_rmse, setpoint.tuning.levels[NoiseLevels::kThrust], measured_rmse,
-      measured.tuning.levels[NoiseLevels::kThrust]);
+      "held at %.3g N)\n",
+      oracle_rmse, setpoint_rmse, setpoint.tuning.levels[NoiseLevels::kThrust]);
 
   ASSERT_TRUE(setpoint.tuning.usable());
   EXPECT_EQ(setpoint.tuning.levels[NoiseLevels::kThrust],

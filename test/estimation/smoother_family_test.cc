@@ -28,15 +28,17 @@ using testing::FamilyFlight;
 // Rows within this of a contact's onset are left out of the comparison [s].
 constexpr double kImpactMargin = 0.5;
 
-// Vector RMS error from 1 s on, away from the impacts.
-double RmseAwayFromImpacts(const FlightLog& estimate, const std::vector<double>& impacts) {
+// Vector RMS error from 1 s on, away from the impacts (or, with `near`,
+// only within kImpactMargin of them; NaN where no row is).
+double RmseAwayFromImpacts(const FlightLog& estimate, const std::vector<double>& impacts,
+                           bool near = false) {
   const auto& t = estimate.Column("t");
   double sum = 0.0;
   int n = 0;
   for (size_t k = 0; k < t.size(); ++k) {
     bool near_impact = false;
     for (double impact : impacts) near_impact |= std::abs(t[k] - impact) < kImpactMargin;
-    if (t[k] < 1.0 || near_impact) continue;
+    if (t[k] < 1.0 || near_impact != near) continue;
     for (const char* axis : {"x", "y", "z"}) {
       const std::string f = std::string("f") + axis;
       const double e = estimate.Column(f)[k] - estimate.Column(f + "_true")[k];
@@ -62,7 +64,8 @@ void ExpectSmoothingNeverLoses(const std::string& name, const FlightLog& log, do
     LogEstimationOptions o;
     o.estimator_options = tuned.options;
     o.mass = mass;
-    const double filter_rmse = RmseAwayFromImpacts(EstimateLog(log, o).estimate, impacts);
+    const FlightLog filtered = EstimateLog(log, o).estimate;
+    const double filter_rmse = RmseAwayFromImpacts(filtered, impacts);
     o.mode = EstimationMode::kSmooth;
     const LogEstimationResult smoothed = EstimateLog(log, o);
     const double smooth_rmse = RmseAwayFromImpacts(smoothed.estimate, impacts);
@@ -70,6 +73,11 @@ void ExpectSmoothingNeverLoses(const std::string& name, const FlightLog& log, do
     std::printf("%-24s %-13s filter %.4f N  smooth %.4f N (%.3f), %d windows, %d not converged\n",
                 name.c_str(), ForceModelName(model).c_str(), filter_rmse, smooth_rmse,
                 smooth_rmse / filter_rmse, s.windows, s.iteration_limits + s.solver_failures);
+    if (!impacts.empty()) {  // what the comparison leaves out, for the record
+      std::printf("%-24s %-13s near the impacts: filter %.4f N  smooth %.4f N\n", name.c_str(),
+                  ForceModelName(model).c_str(), RmseAwayFromImpacts(filtered, impacts, true),
+                  RmseAwayFromImpacts(smoothed.estimate, impacts, true));
+    }
     EXPECT_LE(smooth_rmse, filter_rmse) << what;
     EXPECT_GT(s.windows, 0) << what;
     EXPECT_EQ(s.iteration_limits + s.solver_failures, 0) << what;

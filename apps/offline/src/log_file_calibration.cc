@@ -71,28 +71,30 @@ LogFileCalibration CalibratePreparedLogs(const std::vector<PreparedLog>& logs,
   std::string error;
   if (!o.IsValid(&error) || !options.limits.IsValid(&error)) throw std::invalid_argument(error);
   // Rows beyond the limits become holes (a NaN position), which cut the
-  // fit's segments as a dropped frame does.
-  std::vector<FlightLog> plausible;
-  for (std::size_t i = 0; i < logs.size(); ++i) {
-    FlightLog log = logs[i].log;
-    std::vector<unsigned char> flags = internal::FindImplausible(
-        log, options.limits, first.mass.value_or(std::numeric_limits<double>::infinity()));
-    std::vector<double> x = log.Column("x");
-    for (std::size_t r = 0; r < flags.size(); ++r) {
-      flags[r] &= ~internal::kSpecificForce;  // the fit does not use the accelerometer
-      if (flags[r]) x[r] = std::nan("");
-    }
-    log.SetColumn("x", std::move(x));
-    for (const SkippedSamples& kind :
-         internal::DescribeImplausible(flags, options.limits, "left out of the fit")) {
-      c.skipped.push_back(paths[i] + ": " + DescribeSkipped(kind));
-    }
-    plausible.push_back(std::move(log));
-  }
+  // fit's segments as a dropped frame does; only such logs are copied.
+  std::vector<FlightLog> with_holes;
+  with_holes.reserve(logs.size());  // `fitted` points into it
   std::vector<CalibrationLog> fitted;
   for (std::size_t i = 0; i < logs.size(); ++i) {
-    fitted.push_back(
-        {&plausible[i], paths[i], options.payloads.empty() ? 0.0 : options.payloads[i]});
+    std::vector<unsigned char> flags = internal::FindImplausible(
+        logs[i].log, options.limits, first.mass.value_or(std::numeric_limits<double>::infinity()));
+    for (unsigned char& f : flags) f &= ~internal::kSpecificForce;  // not used by the fit
+    const std::vector<SkippedSamples> skipped =
+        internal::DescribeImplausible(flags, options.limits, "left out of the fit");
+    const FlightLog* log = &logs[i].log;
+    if (!skipped.empty()) {
+      std::vector<double> x = log->Column("x");
+      for (std::size_t r = 0; r < flags.size(); ++r) {
+        if (flags[r]) x[r] = std::nan("");
+      }
+      with_holes.push_back(*log);
+      with_holes.back().SetColumn("x", std::move(x));
+      log = &with_holes.back();
+    }
+    for (const SkippedSamples& kind : skipped) {
+      c.skipped.push_back(paths[i] + ": " + DescribeSkipped(kind));
+    }
+    fitted.push_back({log, paths[i], options.payloads.empty() ? 0.0 : options.payloads[i]});
   }
   c.result = Calibrate(fitted, o);
   return c;

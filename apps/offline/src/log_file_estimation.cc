@@ -30,8 +30,9 @@ EstimatorOptions PlanEstimator(const FlightLog& log, const std::string& path, do
   if (use_accelerometer && !has_accelerometer) {
     throw OptionError("accelerometer", "on, but " + path + " has no ax, ay, az columns");
   }
-  if (use_accelerometer && !AccelerometerModelConflict(preset.force_model).empty()) {
-    throw OptionError("accelerometer", AccelerometerModelConflict(preset.force_model));
+  if (const std::string conflict = AccelerometerModelConflict(preset.force_model);
+      use_accelerometer && !conflict.empty()) {
+    throw OptionError("accelerometer", conflict);
   }
   if (!use_accelerometer) return WithoutAccelerometer(preset);
   return preset.accelerometer ? preset : WithAccelerometer(preset);

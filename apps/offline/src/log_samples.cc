@@ -2,16 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
-
 #include <stdexcept>
 #include <string>
 
-#include <cstdio>
-#include <initializer_list>
-
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/string_printf.h"
 
 namespace proxima::internal {
 namespace {
@@ -100,26 +98,21 @@ std::vector<SkippedSamples> DescribeImplausible(const std::vector<unsigned char>
                                                 const PlausibilityLimits& limits,
                                                 const char* action) {
   // %g: a limit may be any positive double (1e300 switches one off).
-  char limit[5][48];
-  std::snprintf(limit[0], sizeof(limit[0]), "%g m", limits.position);
-  std::snprintf(limit[1], sizeof(limit[1]), "%g m/s", limits.velocity);
-  std::snprintf(limit[2], sizeof(limit[2]), "%g m/s^2", limits.specific_force);
-  std::snprintf(limit[3], sizeof(limit[3]), "%g rad", limits.angle);
-  std::snprintf(limit[4], sizeof(limit[4]), "%g m g", limits.thrust_in_weights);
   std::vector<SkippedSamples> kinds = {
-      {std::string("an implausible position (|x|, |y| or |z| > ") + limit[0] + ")",
+      {StringPrintf("an implausible position (|x|, |y| or |z| > %g m)", limits.position),
        "position skipped",
        {}},
-      {std::string("an implausible velocity (a component beyond ") + limit[1] + ")",
+      {StringPrintf("an implausible velocity (a component beyond %g m/s)", limits.velocity),
        "velocity skipped",
        {}},
-      {std::string("an implausible specific force (a component beyond ") + limit[2] + ")",
+      {StringPrintf("an implausible specific force (a component beyond %g m/s^2)",
+                    limits.specific_force),
        "accelerometer skipped",
        {}},
-      {std::string("an implausible thrust (< 0 or > ") + limit[4] + ")",
+      {StringPrintf("an implausible thrust (< 0 or > %g m g)", limits.thrust_in_weights),
        "thrust left to the model",
        {}},
-      {std::string("an implausible attitude (an angle beyond ") + limit[3] + ")",
+      {StringPrintf("an implausible attitude (an angle beyond %g rad)", limits.angle),
        "sample dropped",
        {}},
   };

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
 #include "log_samples.h"
 #include "proxima/estimation/noise_levels.h"
 #include "proxima/models/statistics.h"
+#include "proxima/models/string_printf.h"
 
 namespace proxima {
 
@@ -65,20 +65,17 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   if (saturated > 0) {
     // Where the throttle saturated, the thrust is unknown: too many such
     // samples is why a tuning fails on a log flown at full throttle.
-    char line[200];
-    std::snprintf(line, sizeof(line),
-                  "%d of %d samples with position and velocity left out: their throttle was "
-                  "saturated (>= %.2f), so their thrust is unknown",
-                  saturated, saturated + static_cast<int>(times.size()), kSaturatedThrottle);
-    (result.tuning.usable() ? result.tuning.notes : result.tuning.messages).push_back(line);
+    (result.tuning.usable() ? result.tuning.notes : result.tuning.messages)
+        .push_back(StringPrintf("%d of %d samples with position and velocity left out: their "
+                                "throttle was saturated (>= %.2f), so their thrust is unknown",
+                                saturated, saturated + static_cast<int>(times.size()),
+                                kSaturatedThrottle));
   }
   if (setpoint) {
-    char note[240];
-    std::snprintf(note, sizeof(note),
-                  "thrust is the set-point (# thrust_source: setpoint): its noise held at %.3g N, "
-                  "so what the rotors did otherwise (lag, thrust-map error) is part of the force",
-                  thrust_floor);
-    result.tuning.notes.push_back(note);
+    result.tuning.notes.push_back(StringPrintf(
+        "thrust is the set-point (# thrust_source: setpoint): its noise held at %.3g N, so what "
+        "the rotors did otherwise (lag, thrust-map error) is part of the force",
+        thrust_floor));
   }
   result.options = result.tuning.usable() ? TunedEstimatorOptions(plain, result.tuning) : plain;
   if (options.base.accelerometer) {
