@@ -11,6 +11,7 @@ proxima_add_library(models
     src/parallel_for.cc
     src/proximity_effect.cc
     src/rotation.cc
+    src/rotor_drag.cc
     src/statistics.cc
     src/string_printf.cc
     src/thrust_model.cc

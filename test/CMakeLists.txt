@@ -169,9 +169,9 @@ if(PROXIMA_BUILD_APPS)
 
   proxima_add_test(tuning_family_test
     SOURCES estimation/noise_tuning_family_test.cc estimation/setpoint_thrust_test.cc
-            estimation/smoother_family_test.cc
+            estimation/smoother_family_test.cc estimation/rotor_drag_test.cc
     DEPENDS proxima::offline proxima::closed_loop
-    STUDIES *TunerFamily* *SmootherFamily* SmootherAggressiveFlight.*)
+    STUDIES *TunerFamily* *SmootherFamily* SmootherAggressiveFlight.* RotorDrag.*)
 
   # The objective's gradient test reads the library's private residuals.
   proxima_add_test(calibration_test

@@ -9,6 +9,15 @@
 namespace proxima::cli {
 namespace {
 
+// A parameter's name, or the option's error.
+CalibrationParameter ParameterNamed(const std::string& option, const std::string& name) {
+  try {
+    return ParseCalibrationParameter(name);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError(option, e.what());
+  }
+}
+
 // "name=a" or "name=a,b" -> name and the numbers.
 std::pair<CalibrationParameter, std::vector<double>> ParseAssignment(const std::string& option,
                                                                      const std::string& text,
@@ -17,12 +26,7 @@ std::pair<CalibrationParameter, std::vector<double>> ParseAssignment(const std::
   if (eq == std::string::npos) {
     throw CLI::ValidationError(option, "'" + text + "' is not NAME=VALUE");
   }
-  CalibrationParameter parameter;
-  try {
-    parameter = ParseCalibrationParameter(text.substr(0, eq));
-  } catch (const std::invalid_argument& e) {
-    throw CLI::ValidationError(option, e.what());
-  }
+  const CalibrationParameter parameter = ParameterNamed(option, text.substr(0, eq));
   std::vector<double> values;
   std::stringstream in(text.substr(eq + 1));
   std::string item;
@@ -47,7 +51,8 @@ std::pair<CalibrationParameter, std::vector<double>> ParseAssignment(const std::
 void AddCalibrateOptions(CLI::App* sub, CalibrateOptionArguments* args) {
   CalibrationOptions& o = args->options;
   AddValue(sub, "--fit", &args->fit,
-           "Parameters to fit: mass, max_thrust, thrust_curve, linear_drag, ceiling_alpha")
+           "Parameters to fit: mass, max_thrust, thrust_curve, drag_horizontal, drag_vertical, "
+           "ceiling_alpha")
       ->delimiter(',');
   sub->add_option("--fix", args->fixes, "Hold a parameter: NAME=VALUE (repeatable)");
   sub->add_option("--prior", args->priors, "Gaussian prior: NAME=MEAN,STD (repeatable)");
@@ -83,13 +88,7 @@ LogFileCalibrationOptions CalibrationJobOptions(const CalibrateOptionArguments& 
   LogFileCalibrationOptions o;
   o.settings = args.options;
   o.fit.clear();
-  for (const std::string& name : args.fit) {
-    try {
-      o.fit.push_back(ParseCalibrationParameter(name));
-    } catch (const std::invalid_argument& e) {
-      throw CLI::ValidationError("--fit", e.what());
-    }
-  }
+  for (const std::string& name : args.fit) o.fit.push_back(ParameterNamed("--fit", name));
   for (const std::string& text : args.fixes) {
     const auto [p, v] = ParseAssignment("--fix", text, 1);
     o.fixed[p] = v[0];

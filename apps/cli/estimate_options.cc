@@ -22,37 +22,35 @@ void AddEstimateOptions(CLI::App* sub, EstimateOptionArguments* args) {
   AddChecked(sub, "--estimator", &args->estimator, "mhe or ekf",
              CLI::IsMember(EstimatorKindNames()));
   AddChecked(sub, "--preset", &args->preset,
-             "Estimator tuning: default, fast (3x force process noise, as the "
-             "Force-NMPC uses), paper (Table I as weights) or paper-inverse "
-             "(V read as a covariance)",
+             "Estimator tuning: default, fast (3x force process noise, as the Force-NMPC uses), "
+             "paper (Table I as weights) or paper-inverse (V read as a covariance)",
              CLI::IsMember(EstimatorPresetNames()));
   AddChecked(sub, "--mode", &args->mode,
-             "filter (causal, as on the vehicle) or smooth (offline, "
-             "uses the whole log)",
+             "filter (causal, as on the vehicle) or smooth (offline, uses the whole log)",
              CLI::IsMember(EstimationModeNames()));
   AddChecked(sub, "--rate", &args->rate,
              "Estimator rate: 0 = every sample (the most accurate offline), else decimate the log "
              "to this rate [Hz]",
              kNonNegative);
-  sub->add_option("--iterations", args->iterations,
-                  "Solver iterations per step (overrides the preset)")
-      ->check(kPositive);
+  AddChecked(sub, "--iterations", &args->iterations, "Solver iterations per step (0: the preset's)",
+             kNonNegative);
   args->tune_option =
       AddChecked(sub, "--tune", &args->tune,
                  "auto: fit the noise model to the log (maximum likelihood), starting "
                  "from the preset; none: the preset as it is (default auto, none when "
                  "the config sets weights)",
                  CLI::IsMember({"auto", "none"}));
-  sub->add_option("--force-model", args->force_model,
-                  "The force's dynamics: random-walk, force-rate (integrated random walk), "
-                  "gauss-markov (first order), or auto: chosen by the tuning (BIC), else "
-                  "the preset's")
-      ->check(CLI::IsMember(WithAuto(ForceModelNames())))
-      ->capture_default_str();
+  AddChecked(sub, "--force-model", &args->force_model,
+             "The force's dynamics: random-walk, force-rate (integrated random walk), gauss-markov "
+             "(first order), or auto: chosen by the tuning (BIC), else the preset's",
+             CLI::IsMember(WithAuto(ForceModelNames())));
   AddChecked(sub, "--accelerometer", &args->accelerometer,
              "Use the log's ax, ay, az (body specific force) with a bias state: auto "
              "(when the log has them and the force model is random-walk), on, off",
              CLI::IsMember({"auto", "on", "off"}));
+  AddValue(sub, "--drag", &args->drag,
+           "Rotor drag in the model: auto (the vehicle file's, else fitted by the tuning), none, "
+           "K or KH,KV (body x-y, z) [N s/m]; fx, fy, fz include it");
   AddPlausibilityLimits(sub, &args->limits);
 }
 
@@ -101,6 +99,7 @@ LogFileEstimationOptions JobOptions(const EstimateOptionArguments& args) {
   o.tune = args.tune == "auto";
   if (args.force_model != "auto") o.force_model = ParseForceModel(args.force_model);
   o.accelerometer = ParseAccelerometerUse(args.accelerometer);
+  o.drag = ParseDragChoice(args.drag);  // std::invalid_argument: a usage error
   o.limits = args.limits;
   return o;
 }

@@ -21,6 +21,7 @@ struct EstimateOptionArguments {
   std::string tune = "auto";
   std::string force_model = "auto";
   std::string accelerometer = "auto";
+  std::string drag = "auto";
   PlausibilityLimits limits;
   CLI::Option* tune_option = nullptr;
   /// The config file's `estimator:` section, once ReadEstimateConfig ran.
@@ -28,7 +29,7 @@ struct EstimateOptionArguments {
 };
 
 /// Adds --estimator, --preset, --mode, --rate, --iterations, --tune,
-/// --force-model, --accelerometer and the --max-* limits.
+/// --force-model, --accelerometer, --drag and the --max-* limits.
 void AddEstimateOptions(CLI::App* app, EstimateOptionArguments* args);
 /// The --max-* plausibility limits (estimate and calibrate).
 void AddPlausibilityLimits(CLI::App* app, PlausibilityLimits* limits);

@@ -20,8 +20,8 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
   AddChecked(sub, "--sqp-iterations", &o.nmpc.max_sqp_iterations,
              "NMPC SQP iterations per step (1 = real-time iteration)", kPositive);
   sub->add_option("--nmpc-clearance", args->nmpc_clearance,
-                  "NMPC soft bound: keep the vehicle's top at least this far below the "
-                  "ceiling (none by default) [m]")
+                  "NMPC soft bound: keep the vehicle's top at least this far below the ceiling "
+                  "(none by default) [m]")
       ->check(kNonNegative);
   sub->add_option("--estimator-config", args->estimator_config,
                   "Force-NMPC: the MHE's options from this file's estimator: section, "

@@ -5,6 +5,7 @@ proxima_add_library(offline
     src/batch_estimation.cc
     src/batch_calibration.cc
     src/batch_support.cc
+    src/drag_choice.cc
     src/estimator_config.cc
     src/log_estimation.cc
     src/log_file_calibration.cc

@@ -44,7 +44,8 @@ const NameTable<CalibrationParameter> kParameterNames = {
     {"mass", CalibrationParameter::kMass},
     {"max_thrust", CalibrationParameter::kMaxThrust},
     {"thrust_curve", CalibrationParameter::kThrustCurve},
-    {"linear_drag", CalibrationParameter::kLinearDrag},
+    {"drag_horizontal", CalibrationParameter::kDragHorizontal},
+    {"drag_vertical", CalibrationParameter::kDragVertical},
     {"ceiling_alpha", CalibrationParameter::kCeilingAlpha}};
 const NameTable<CalibrationObjective> kObjectiveNames = {
     {"output-error", CalibrationObjective::kOutputError},
@@ -586,7 +587,8 @@ std::array<ParameterSpec, kNumCalibrationParameters> CalibrationOptions::Default
   p[Index(CalibrationParameter::kMass)] = {false, 1.4, 0.05, 50.0, 0.0};
   p[Index(CalibrationParameter::kMaxThrust)] = {true, 30.0, 1.0, 1000.0, 0.0};
   p[Index(CalibrationParameter::kThrustCurve)] = {true, 0.38, 0.0, 1.0, 0.0};
-  p[Index(CalibrationParameter::kLinearDrag)] = {false, 0.0, 0.0, 10.0, 0.0};
+  p[Index(CalibrationParameter::kDragHorizontal)] = {false, 0.0, 0.0, 10.0, 0.0};
+  p[Index(CalibrationParameter::kDragVertical)] = {false, 0.0, 0.0, 10.0, 0.0};
   p[Index(CalibrationParameter::kCeilingAlpha)] = {false, 1.0, 0.0, 5.0, 0.0};
   return p;
 }

@@ -71,14 +71,15 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
   const T& mass = theta[static_cast<int>(CalibrationParameter::kMass)];
   const T& max_thrust = theta[static_cast<int>(CalibrationParameter::kMaxThrust)];
   const T& curve = theta[static_cast<int>(CalibrationParameter::kThrustCurve)];
-  const T& drag = theta[static_cast<int>(CalibrationParameter::kLinearDrag)];
+  const T& drag_horizontal = theta[static_cast<int>(CalibrationParameter::kDragHorizontal)];
+  const T& drag_vertical = theta[static_cast<int>(CalibrationParameter::kDragVertical)];
   const T& alpha = theta[static_cast<int>(CalibrationParameter::kCeilingAlpha)];
   const bool output_error = options.objective == CalibrationObjective::kOutputError;
 
   int segment = 0;
   for (std::size_t l = 0; l < logs.size(); ++l) {
     const Samples& s = logs[l];
-    const T p[parameter::kSize] = {mass + s.payload, drag};
+    const T p[parameter::kSize] = {mass + s.payload, drag_horizontal, drag_vertical};
     // The commanded thrust at sample k.
     auto command_at = [&](std::size_t k) {
       const T throttle(s.throttle[k]);

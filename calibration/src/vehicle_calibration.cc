@@ -8,7 +8,8 @@ void StartFromVehicle(const VehicleParameters& vehicle, std::optional<double> ma
                       CalibrationOptions* options) {
   CalibrationOptions& o = *options;
   if (mass) o[CalibrationParameter::kMass].value = *mass;
-  o[CalibrationParameter::kLinearDrag].value = vehicle.linear_drag;
+  o[CalibrationParameter::kDragHorizontal].value = vehicle.drag.horizontal;
+  o[CalibrationParameter::kDragVertical].value = vehicle.drag.vertical;
   if (vehicle.thrust_model.IsSet()) {
     o[CalibrationParameter::kMaxThrust].value = vehicle.thrust_model.max_thrust;
     o[CalibrationParameter::kThrustCurve].value = vehicle.thrust_model.curve;
@@ -36,7 +37,8 @@ std::optional<CalibrationResult> HoverShortcut(const FlightLog& log,
 VehicleParameters CalibratedVehicle(VehicleParameters vehicle, const CalibrationResult& result,
                                     const CalibrationOptions& options) {
   vehicle.mass = result.value(CalibrationParameter::kMass);
-  vehicle.linear_drag = result.value(CalibrationParameter::kLinearDrag);
+  vehicle.drag = {result.value(CalibrationParameter::kDragHorizontal),
+                  result.value(CalibrationParameter::kDragVertical)};
   vehicle.thrust_model.max_thrust = result.value(CalibrationParameter::kMaxThrust);
   vehicle.thrust_model.curve = result.value(CalibrationParameter::kThrustCurve);
   vehicle.thrust_model.reference_voltage = options.reference_voltage;

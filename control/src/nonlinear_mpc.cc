@@ -24,17 +24,19 @@ const char* NmpcStatusName(NmpcStatus status) {
   return "unknown";
 }
 
-NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, double linear_drag)
+NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, const RotorDrag& drag)
     : options_(options),
       mass_(mass),
       dynamics_(options.integrator, IntegratorOptions::WithSteps(options.integrator_steps)),
       qp_(std::max(options.horizon, 1), options.qp) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
-  if (!(mass > 0.0) || !std::isfinite(mass) || !(linear_drag >= 0.0)) {
-    throw std::invalid_argument("NMPC needs mass > 0 and linear_drag >= 0");
-  }
-  parameters_ << mass, linear_drag, 0.0, 0.0, 0.0;
+  if (!(mass > 0.0) || !std::isfinite(mass)) throw std::invalid_argument("NMPC needs mass > 0");
+  if (!drag.IsValid(&error)) throw std::invalid_argument(error);
+  parameters_.setZero();
+  parameters_[parameter::kMass] = mass;
+  parameters_[parameter::kDragHorizontal] = drag.horizontal;
+  parameters_[parameter::kDragVertical] = drag.vertical;
   const double weight_unit = mass * kGravity;
   input_weight_ = options_.InputWeightInInputOrder();
   input_weight_[0] /= weight_unit * weight_unit;

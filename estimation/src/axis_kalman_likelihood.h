@@ -23,7 +23,10 @@ namespace proxima::internal {
 /// discretisation of the model (its integrator, at every interval length
 /// of the log), the process noise of the estimators per interval
 /// (variance x h / dt) plus the thrust and attitude noise through the
-/// acceleration, and [p_i, v_i] measured.
+/// acceleration, and [p_i, v_i] measured. The rotor drag is a known
+/// acceleration from the measured velocity and attitude (its coupling of
+/// the axes through a tilted body kept exact, its velocity's noise
+/// neglected), so a drag costs no new discretisation.
 template <int NA>
 class AxisKalmanLikelihood {
  public:
@@ -52,7 +55,7 @@ class AxisKalmanLikelihood {
     static_assert(Model::kNumStates == 3 * NA, "one axis of the model per NA states");
     const DiscreteDynamics<Model> dynamics(
         options_.integrator, IntegratorOptions::WithSteps(options_.integrator_steps), model);
-    const auto p = MakeModelParameters(options_.mass, options_.linear_drag);
+    const auto p = MakeModelParameters(options_.mass);  // the drag is an input here
     double x[Model::kNumStates] = {}, next[Model::kNumStates];
     const double u[4] = {options_.mass * kGravity, 0.0, 0.0, 0.0};
     typename DiscreteDynamics<Model>::Jacobians d;
@@ -67,10 +70,11 @@ class AxisKalmanLikelihood {
     return true;
   }
 
-  /// Log-likelihood of the innovations of `runs` under the levels. With
-  /// `check`, also fills the innovation statistics of those runs.
-  double LogLikelihood(const NoiseLevels& levels, const std::vector<Run>& runs,
-                       NoiseTuningResult* check = nullptr) const {
+  /// Log-likelihood of the innovations of `runs` under the levels and the
+  /// rotor drag. With `check`, also fills the innovation statistics of
+  /// those runs.
+  double LogLikelihood(const NoiseLevels& levels, const RotorDrag& drag,
+                       const std::vector<Run>& runs, NoiseTuningResult* check = nullptr) const {
     using L = NoiseLevels;
     using Vector = Eigen::Matrix<double, NA, 1>;
     using Matrix = Eigen::Matrix<double, NA, NA>;
@@ -80,6 +84,7 @@ class AxisKalmanLikelihood {
     const double attitude_variance = square(levels[L::kAttitude]);
     // A diffuse start for the force (and its rate, per second).
     const double force_variance = square(options_.mass * kGravity);
+    const double drag_h = drag.horizontal / options_.mass, drag_v = drag.vertical / options_.mass;
     struct Axis {
       double position, velocity;
       Vector process;  // per nominal interval
@@ -125,7 +130,10 @@ class AxisKalmanLikelihood {
             const double ratio = (s.time - previous.time) / options_.dt;
             const double input_variance = previous.thrust_gain[i] * thrust_variance +
                                           previous.attitude_gain[i] * attitude_variance;
-            x[i] = t.phi * x[i] + t.response * previous.acceleration[i];
+            const double acceleration = previous.acceleration[i] -
+                                        drag_h * previous.rotor_plane_velocity[i] -
+                                        drag_v * previous.axial_velocity[i];
+            x[i] = t.phi * x[i] + t.response * acceleration;
             p[i] = t.phi * p[i] * t.phi.transpose() +
                    input_variance * t.response * t.response.transpose();
             p[i].diagonal() += ratio * axis.process;

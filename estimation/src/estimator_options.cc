@@ -343,8 +343,8 @@ EstimatorOptions EstimatorPreset(const std::string& name, double mass) {
   return DefaultEstimatorOptions(mass);
 }
 
-Eigen::VectorXd EstimatorParameters(double mass, double linear_drag) {
-  const auto p = MakeModelParameters(mass, linear_drag);
+Eigen::VectorXd EstimatorParameters(double mass, const RotorDrag& drag) {
+  const auto p = MakeModelParameters(mass, drag);
   return Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size()));
 }
 

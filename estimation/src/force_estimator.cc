@@ -56,8 +56,10 @@ std::vector<std::string> EstimatorKindNames() { return NamesOf(kEstimatorKindNam
 
 std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
                                                    const EstimatorOptions& options, double mass,
-                                                   double linear_drag) {
-  const Eigen::VectorXd parameters = EstimatorParameters(mass, linear_drag);
+                                                   const RotorDrag& drag) {
+  std::string error;
+  if (!drag.IsValid(&error)) throw std::invalid_argument(error);
+  const Eigen::VectorXd parameters = EstimatorParameters(mass, drag);
   return VisitForceModel(options, [&](auto model) -> std::unique_ptr<ForceEstimator> {
     using Model = decltype(model);
     if (kind == EstimatorKind::kEkf) {

@@ -8,6 +8,7 @@
 #include <future>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -15,6 +16,7 @@
 
 #include "axis_kalman_likelihood.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/string_printf.h"
 #include "tuning_samples.h"
 
 namespace proxima {
@@ -49,17 +51,35 @@ std::string Printed(const char* format, double a) {
 const char* const kChannelNames[6] = {"position x", "position y", "position z",
                                       "velocity x", "velocity y", "velocity z"};
 
-// A parameter vector: ln of the fitted levels, then ln(tau) for Gauss-Markov.
+// The fitted drag per unit mass is searched in [0, this] [1/s]: real
+// multirotors have 0.1 to 0.5.
+constexpr double kMaxDragPerMass = 3.0;
+// A fitted drag coefficient is kept where it is more than this many
+// standard deviations from zero.
+constexpr double kDragSignificance = 2.0;
+
+// A parameter vector: ln of the fitted levels, then ln(tau) for
+// Gauss-Markov, then the fitted rotor drag components per unit mass
+// (0 horizontal, 1 vertical) [1/s].
 struct Parameterisation {
   std::vector<int> levels;
   bool time_constant = false;
+  std::vector<int> drag_components;
+  double mass = 1.0;
 
   NoiseLevels LevelsOf(const std::vector<double>& v, NoiseLevels base) const {
     for (size_t j = 0; j < levels.size(); ++j) base[levels[j]] = std::exp(v[j]);
     return base;
   }
   double TimeConstantOf(const std::vector<double>& v) const {
-    return time_constant ? std::exp(v.back()) : kStartTimeConstant;
+    return time_constant ? std::exp(v[levels.size()]) : kStartTimeConstant;
+  }
+  size_t FirstDrag() const { return levels.size() + (time_constant ? 1 : 0); }
+  RotorDrag DragOf(const std::vector<double>& v, RotorDrag base) const {
+    for (size_t j = 0; j < drag_components.size(); ++j) {
+      (drag_components[j] == 0 ? base.horizontal : base.vertical) = mass * v[FirstDrag() + j];
+    }
+    return base;
   }
 };
 
@@ -76,12 +96,15 @@ struct Candidate : Parameterisation {
 };
 
 // The likelihood of a model with NA states per axis; `make(tau)` builds it.
+// The drag components listed are fitted from `start_drag`.
 template <int NA, class MakeModel>
 Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples,
                         const NoiseTuningOptions& options, const NoiseLevels& start,
+                        const std::vector<int>& drag_components, const RotorDrag& start_drag,
                         MakeModel make) {
   Candidate c;
   c.model = model;
+  c.mass = options.mass;
   for (int i = 0; i < kN; ++i) {
     const bool rate = i == L::kForceRateProcessXy || i == L::kForceRateProcessZ;
     const bool held = std::find(options.held_levels.begin(), options.held_levels.end(), i) !=
@@ -100,11 +123,18 @@ Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples
     c.upper.push_back(std::log(bounds.max_time_constant));
     c.x.push_back(std::log(kStartTimeConstant));
   }
+  c.drag_components = drag_components;
+  for (int component : drag_components) {
+    c.lower.push_back(0.0);
+    c.upper.push_back(kMaxDragPerMass);
+    const double k = component == 0 ? start_drag.horizontal : start_drag.vertical;
+    c.x.push_back(std::clamp(k / options.mass, 0.0, kMaxDragPerMass));
+  }
   auto likelihood = std::make_shared<internal::AxisKalmanLikelihood<NA>>(samples, options);
   // The discretisation is redone only when tau changes.
   auto discretised = std::make_shared<double>(std::nan(""));
   const Parameterisation parameters = c;
-  c.cost = [likelihood, discretised, parameters, make, start, &samples](
+  c.cost = [likelihood, discretised, parameters, make, start, drag = options.drag, &samples](
                const std::vector<double>& v, NoiseTuningResult* check) {
     const double tau = parameters.TimeConstantOf(v);
     if (tau != *discretised) {
@@ -112,11 +142,30 @@ Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples
       *discretised = tau;
     }
     const double ll =
-        likelihood->LogLikelihood(parameters.LevelsOf(v, start),
+        likelihood->LogLikelihood(parameters.LevelsOf(v, start), parameters.DragOf(v, drag),
                                   check ? samples.segments() : samples.likelihood_runs(), check);
     return std::isfinite(ll) ? -ll : std::numeric_limits<double>::max();
   };
   return c;
+}
+
+// The candidate of a force model (its functor and states per axis).
+Candidate MakeModelCandidate(ForceModel model, const internal::TuningSamples& samples,
+                             const NoiseTuningOptions& options, const NoiseLevels& start,
+                             const std::vector<int>& drag_components = {},
+                             const RotorDrag& start_drag = {}) {
+  switch (model) {
+    case ForceModel::kForceRate:
+      return MakeCandidate<4>(model, samples, options, start, drag_components, start_drag,
+                              [](double) { return ForceRateModel(); });
+    case ForceModel::kGaussMarkov:
+      return MakeCandidate<3>(model, samples, options, start, drag_components, start_drag,
+                              [](double tau) { return GaussMarkovForceModel{tau}; });
+    case ForceModel::kRandomWalk:
+      break;
+  }
+  return MakeCandidate<3>(model, samples, options, start, drag_components, start_drag,
+                          [](double) { return TranslationalModel(); });
 }
 
 // Maximises a candidate's likelihood from its start (NLopt BOBYQA), then
@@ -208,10 +257,16 @@ void Uncertainty(Candidate& c, NoiseTuningResult* result) {
     }
     for (int a = 0; a < nf; ++a) flat[a] = flat[a] || std::abs(direction[a]) > 0.1;
   }
-  // Parameter j of the candidate is level c.levels[j], or tau (index kN here).
-  auto level_of = [&c](int j) { return j < static_cast<int>(c.levels.size()) ? c.levels[j] : kN; };
+  // Parameter j of the candidate is level c.levels[j], tau (index kN here)
+  // or a drag component (kN + 1 + component).
+  const int first_drag = static_cast<int>(c.FirstDrag());
+  auto level_of = [&c, first_drag](int j) {
+    if (j < static_cast<int>(c.levels.size())) return c.levels[j];
+    return j < first_drag ? kN : kN + 1 + c.drag_components[j - first_drag];
+  };
   result->correlation = Eigen::MatrixXd::Constant(kN, kN, std::nan(""));
   result->log_sigma.fill(std::nan(""));
+  result->drag_sigma.fill(std::nan(""));
   result->on_bound.fill(0);
   for (int j = 0; j < n; ++j) {
     if (level_of(j) < kN) result->on_bound[level_of(j)] = on_bound[j];
@@ -224,13 +279,84 @@ void Uncertainty(Candidate& c, NoiseTuningResult* result) {
       result->time_constant_log_sigma = sigma;
       continue;
     }
+    if (i > kN) {
+      result->drag_sigma[i - kN - 1] = c.mass * sigma;
+      continue;
+    }
     result->log_sigma[i] = sigma;
     for (int b = 0; b < nf; ++b) {
       const int k = level_of(free[b]);
-      if (flat[a] || flat[b] || k == kN) continue;
+      if (flat[a] || flat[b] || k >= kN) continue;
       result->correlation(i, k) = covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
     }
   }
+}
+
+// Fits the rotor drag with the chosen model's levels, from its maximum:
+// both coefficients, then again without those the log does not identify
+// (within kDragSignificance sigmas of zero). Returns the fit where the
+// drag lowers the BIC below `chosen`'s (its uncertainty then in `result`),
+// else nullopt; either way `result` gets a note of what was found.
+std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::TuningSamples& samples,
+                                 const NoiseTuningOptions& options, const NoiseLevels& first,
+                                 double log_n, NoiseTuningResult* result) {
+  const char* const names[2] = {"horizontal", "vertical"};
+  auto bic = [log_n](const Candidate& c) {
+    return -2.0 * c.log_likelihood + static_cast<double>(c.x.size()) * log_n;
+  };
+  std::vector<int> components = {0, 1};
+  NoiseLevels levels = chosen.LevelsOf(chosen.x, first);
+  std::string unidentified;
+  while (!components.empty()) {
+    Candidate c =
+        MakeModelCandidate(chosen.model, samples, options, levels, components, options.drag);
+    if (c.time_constant) c.x[c.levels.size()] = chosen.x[chosen.levels.size()];
+    Maximise(options.max_evaluations, &c);
+    if (!c.failure.empty()) {
+      result->evaluations += c.evaluations;
+      result->notes.push_back("rotor drag not fitted (" + c.failure + ")");
+      return std::nullopt;
+    }
+    NoiseTuningResult with = *result;
+    Uncertainty(c, &with);
+    result->evaluations += c.evaluations;
+    std::vector<int> identified;
+    std::string found;
+    for (size_t j = 0; j < components.size(); ++j) {
+      const int component = components[j];
+      const double k = c.mass * c.x[c.FirstDrag() + j], sigma = with.drag_sigma[component];
+      if (std::isfinite(sigma) && k > kDragSignificance * sigma) {
+        identified.push_back(component);
+        found += StringPrintf("%s%s %.3g N s/m (+- %.2g, 1 sigma)", found.empty() ? "" : ", ",
+                              names[component], k, sigma);
+      } else {
+        unidentified += StringPrintf("%s%s", unidentified.empty() ? "" : " and ", names[component]);
+      }
+    }
+    if (identified.size() < components.size()) {
+      components = identified;
+      levels = c.LevelsOf(c.x, first);
+      continue;
+    }
+    const RotorDrag held = options.drag;
+    const std::string rest =
+        unidentified.empty()
+            ? ""
+            : StringPrintf("; %s not identifiable on this log (held at %.3g N s/m)",
+                           unidentified.c_str(),
+                           unidentified == "vertical" ? held.vertical : held.horizontal);
+    if (bic(c) >= bic(chosen)) {
+      result->notes.push_back("rotor drag " + found + " does not lower the BIC: not in the model");
+      return std::nullopt;
+    }
+    with.evaluations = result->evaluations;
+    with.notes.push_back("rotor drag fitted: " + found + rest);
+    *result = std::move(with);
+    return c;
+  }
+  result->notes.push_back("rotor drag not identifiable on this log (" + unidentified +
+                          "): held at the vehicle's");
+  return std::nullopt;
 }
 
 // The findings of a fit as messages and notes; returns the worst status.
@@ -302,9 +428,7 @@ bool NoiseTuningOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(mass > 0.0) || !std::isfinite(mass)) return fail("tuning needs a mass > 0 kg");
-  if (!(linear_drag >= 0.0) || !std::isfinite(linear_drag)) {
-    return fail("tuning needs a linear drag >= 0 N s/m");
-  }
+  if (!drag.IsValid(error)) return false;
   if (!(dt > 0.0) || !(max_gap > 0.0)) return fail("tuning needs dt > 0 and max_gap > 0 s");
   if (max_samples < 100) return fail("tuning max_samples must be >= 100");
   if (!(chunk_duration > 0.0) || !(burn_in >= 0.0)) {
@@ -377,7 +501,9 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   NoiseTuningResult result;
   result.samples = static_cast<int>(times.size());
   result.levels = start;
+  result.drag = options.drag;
   result.log_sigma.fill(std::nan(""));
+  result.drag_sigma.fill(std::nan(""));
   const internal::TuningSamples samples(times, measurements, options);
   result.segments = static_cast<int>(samples.segments().size());
   result.samples_used = internal::TuningSamples::CountedSamples(samples.likelihood_runs());
@@ -403,16 +529,7 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   }
   std::vector<Candidate> candidates;
   for (const ForceModel model : options.force_models) {
-    if (model == ForceModel::kForceRate) {
-      candidates.push_back(MakeCandidate<4>(model, samples, options, first,
-                                            [](double) { return ForceRateModel(); }));
-    } else if (model == ForceModel::kGaussMarkov) {
-      candidates.push_back(MakeCandidate<3>(model, samples, options, first,
-                                            [](double tau) { return GaussMarkovForceModel{tau}; }));
-    } else {
-      candidates.push_back(MakeCandidate<3>(model, samples, options, first,
-                                            [](double) { return TranslationalModel(); }));
-    }
+    candidates.push_back(MakeModelCandidate(model, samples, options, first));
   }
   result.initial_log_likelihood = -candidates.front().cost(candidates.front().x, nullptr);
   if (options.parallel && candidates.size() > 1) {
@@ -448,13 +565,19 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     result.messages.push_back(candidates.front().failure);
     return finish();
   }
-  result.force_model = chosen->model;
-  result.force_time_constant = chosen->TimeConstantOf(chosen->x);
-  result.levels = chosen->LevelsOf(chosen->x, first);
-  result.log_likelihood = chosen->log_likelihood;
   const int evaluations_before = chosen->evaluations;
   Uncertainty(*chosen, &result);
   result.evaluations += chosen->evaluations - evaluations_before;
+  std::optional<Candidate> with_drag;
+  if (options.fit_drag) {
+    with_drag = FitDrag(*chosen, samples, options, first, log_n, &result);
+    if (with_drag) chosen = &*with_drag;
+  }
+  result.force_model = chosen->model;
+  result.force_time_constant = chosen->TimeConstantOf(chosen->x);
+  result.levels = chosen->LevelsOf(chosen->x, first);
+  result.drag = chosen->DragOf(chosen->x, options.drag);
+  result.log_likelihood = chosen->log_likelihood;
   chosen->cost(chosen->x, &result);  // the innovation check over every sample
   result.status = Findings(*chosen, options, &result);
   return finish();

@@ -10,7 +10,8 @@ namespace proxima::internal {
 
 /// What the tuner's likelihood needs of a log, computed once: per sample the
 /// measured position and velocity, the known acceleration of the measured
-/// thrust and attitude, and how the thrust and attitude noise reach each
+/// thrust and attitude, the velocity the rotor drag acts on, and how the
+/// thrust and attitude noise reach each
 /// axis's acceleration (the EKF's G Sigma_u G^T per axis, the cross-axis
 /// terms dropped); the gap-free segments and the runs the likelihood uses.
 class TuningSamples {
@@ -21,6 +22,9 @@ class TuningSamples {
     std::array<double, 3> acceleration;  // thrust and gravity [m/s^2]
     // Variance of the acceleration per unit thrust and attitude variance.
     std::array<double, 3> thrust_gain, attitude_gain;
+    // The measured velocity split along the rotor plane and the body z
+    // axis: the rotor drag's force is -(k_h rotor_plane + k_v axial).
+    std::array<double, 3> rotor_plane_velocity, axial_velocity;
   };
   /// A run the filter goes through from a diffuse start; its innovations
   /// count from `first_counted` on.

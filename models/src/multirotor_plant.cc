@@ -107,7 +107,9 @@ MultirotorPlant::Vector17 MultirotorPlant::Derivative(const Vector17& v,
   }
 
   const Eigen::Vector3d body_z = rotation.col(2);
-  Eigen::Vector3d force = body_z * thrust.sum() - vp.linear_drag * velocity;
+  Eigen::Vector3d drag;
+  RotorDragForce(body_z.data(), velocity.data(), vp.drag.horizontal, vp.drag.vertical, drag.data());
+  Eigen::Vector3d force = body_z * thrust.sum() + drag;
   if (options_.disturbance) force += options_.disturbance(t);
   // Inelastic contact: a plane being touched cancels the net force into it.
   const double net_up = force.z() - vp.mass * kGravity;

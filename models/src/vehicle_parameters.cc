@@ -34,10 +34,11 @@ bool VehicleParameters::IsValid(std::string* error) const {
       !RequirePositive("motor_time_constant", motor_time_constant, error)) {
     return false;
   }
-  if (!(top_offset >= 0.0) || !(linear_drag >= 0.0)) {
-    *error = "vehicle parameters top_offset and linear_drag must be >= 0";
+  if (!(top_offset >= 0.0)) {
+    *error = "vehicle parameter top_offset must be >= 0";
     return false;
   }
+  if (!drag.IsValid(error)) return false;
   if (thrust_model.IsSet() && !thrust_model.IsValid(error)) return false;
   if (4.0 * max_rotor_thrust <= mass * kGravity) {
     std::ostringstream message;

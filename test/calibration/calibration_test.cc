@@ -197,7 +197,7 @@ TEST(Calibration, HoverThrottleShortcut) {
 TEST(Calibration, VehicleInAndOut) {
   VehicleParameters v;
   v.mass = 2.0;
-  v.linear_drag = 0.1;
+  v.drag = {0.1, 0.05};
   v.thrust_model = {40.0, 0.3, 0.0};
   v.rotor_radius = 0.1;
   v.arm_length = 0.3;
@@ -205,19 +205,21 @@ TEST(Calibration, VehicleInAndOut) {
   CalibrationOptions o;
   StartFromVehicle(v, 2.1, &o);
   EXPECT_EQ(o[CalibrationParameter::kMass].value, 2.1);
-  EXPECT_EQ(o[CalibrationParameter::kLinearDrag].value, 0.1);
+  EXPECT_EQ(o[CalibrationParameter::kDragHorizontal].value, 0.1);
+  EXPECT_EQ(o[CalibrationParameter::kDragVertical].value, 0.05);
   EXPECT_EQ(o[CalibrationParameter::kMaxThrust].value, 40.0);
   EXPECT_EQ(o[CalibrationParameter::kThrustCurve].value, 0.3);
   EXPECT_EQ(o.rotor_radius, 0.1);
   EXPECT_EQ(o.arm_length, 0.3);
   EXPECT_EQ(o.top_offset, 0.05);
   CalibrationResult r;
-  r.values = {2.1, 38.0, 0.35, 0.12, 1.0};
-  r.sigmas = {0.0, 0.2, 0.01, 0.0, 0.0};
+  r.values = {2.1, 38.0, 0.35, 0.12, 0.07, 1.0};
+  r.sigmas = {0.0, 0.2, 0.01, 0.0, 0.0, 0.0};
   o.reference_voltage = 15.0;
   const VehicleParameters out = CalibratedVehicle(v, r, o);
   EXPECT_EQ(out.mass, 2.1);
-  EXPECT_EQ(out.linear_drag, 0.12);
+  EXPECT_EQ(out.drag.horizontal, 0.12);
+  EXPECT_EQ(out.drag.vertical, 0.07);
   EXPECT_EQ(out.thrust_model.max_thrust, 38.0);
   EXPECT_EQ(out.thrust_model.curve, 0.35);
   EXPECT_EQ(out.thrust_model.reference_voltage, 15.0);
@@ -480,20 +482,23 @@ TEST(Calibration, GlobalStartFindsTheMapFromAnywhereInTheBounds) {
   EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.01 * kCurve);
 }
 
-TEST(Calibration, LinearDragWithTheThrottleMap) {
+// Climbs level: the body z axis is vertical, so they excite the vertical
+// rotor drag (the horizontal one held at the plant's).
+TEST(Calibration, VerticalRotorDragWithTheThrottleMap) {
   std::vector<FlightLog> flights;
   for (std::uint64_t seed : {1, 2, 3}) {
     SimulationOptions o = Climb(1.4, 0.5 + 0.5 * seed, 1.0 + 0.5 * seed, seed);
-    o.plant.vehicle.linear_drag = 0.3;
+    o.plant.vehicle.drag = {0.2, 0.3};
     o.duration = 6.0;
     flights.push_back(ThrottleLog(o));
   }
   CalibrationOptions c = MassKnown(1.4);
-  c[CalibrationParameter::kLinearDrag] = {true, 0.0, 0.0, 5.0, 0.0};
+  c[CalibrationParameter::kDragHorizontal] = {false, 0.2, 0.0, 5.0, 0.0};
+  c[CalibrationParameter::kDragVertical] = {true, 0.0, 0.0, 5.0, 0.0};
   const CalibrationResult r =
       Calibrate({{&flights[0], "a"}, {&flights[1], "b"}, {&flights[2], "c"}}, c);
   ASSERT_TRUE(r.IsUsable()) << r.message;
-  EXPECT_NEAR(r.value(CalibrationParameter::kLinearDrag), 0.3, 0.03);
+  EXPECT_NEAR(r.value(CalibrationParameter::kDragVertical), 0.3, 0.03);
   EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
   EXPECT_EQ(r.fitted.size(), 3u);
 }
@@ -507,7 +512,7 @@ TEST(CalibrationObjective, JetGradientsMatchFiniteDifferences) {
   using Jet = ceres::Jet<double, kNumCalibrationParameters>;
   SimulationOptions o;
   o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 15.0};
-  o.plant.vehicle.linear_drag = 0.2;
+  o.plant.vehicle.drag = {0.25, 0.2};
   o.log_throttle = true;
   o.approach.target_distance = 0.05;
   o.duration = 5.0;
@@ -516,7 +521,7 @@ TEST(CalibrationObjective, JetGradientsMatchFiniteDifferences) {
   c.reference_voltage = 15.0;
   const std::vector<calibration_internal::Samples> samples = {
       calibration_internal::PrepareSamples({&flight, "flight"}, c, true, true, true)};
-  const std::array<double, kNumCalibrationParameters> theta = {1.45, 31.0, 0.35, 0.15, 0.9};
+  const std::array<double, kNumCalibrationParameters> theta = {1.45, 31.0, 0.35, 0.15, 0.1, 0.9};
   for (CalibrationObjective objective :
        {CalibrationObjective::kOutputError, CalibrationObjective::kEquationError,
         CalibrationObjective::kPredictionError}) {

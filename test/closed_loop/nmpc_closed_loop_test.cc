@@ -78,7 +78,7 @@ TEST(NmpcClosedLoop, TracksALateralSetPointStep) {
   };
   o.approach.start_distance = 0.5;
   o.approach.target_distance = 0.49;  // (unused by this reference)
-  NmpcOuterLoop nmpc(o.nmpc, 1.4, 0.0, /*use_force=*/false, 0.0);
+  NmpcOuterLoop nmpc(o.nmpc, 1.4, RotorDrag(), /*use_force=*/false, 0.0);
   const SimulationResult r = Simulate(o, FlightStages{&nmpc, nullptr, reference});
   const auto& t = r.log.Column("t");
   const auto& x = r.log.Column("x_true");

@@ -24,7 +24,7 @@ TYPED_TEST(ForceParameterizedDiscretisation, JacobiansMatchFiniteDifferences) {
 TEST(ForceParameterizedModel, EvaluatesTheTranslationalModel) {
   const double x6[6] = {0.1, 0.2, 1.0, 0.3, -0.1, 0.2};
   const double u[4] = {13.0, 0.1, -0.05, 0.3};
-  const double p[5] = {1.4, 0.2, 0.5, -0.3, 0.8};
+  const double p[6] = {1.4, 0.2, 0.1, 0.5, -0.3, 0.8};
   double xdot6[6], x9[9] = {0.1, 0.2, 1.0, 0.3, -0.1, 0.2, 0.5, -0.3, 0.8}, xdot9[9];
   ASSERT_TRUE(ForceParameterizedModel()(x6, u, p, xdot6));
   ASSERT_TRUE(TranslationalModel()(x9, u, p, xdot9));

@@ -40,7 +40,7 @@ struct ShootingProblem {
   State x0, reference;
   Eigen::Vector3d force;
   DiscreteDynamics<ForceParameterizedModel> dynamics;
-  Eigen::Matrix<double, 5, 1> p;
+  Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
   Eigen::Vector4d r_weight, nominal;
 
   double Evaluate(const double* u, double* gradient) const {
@@ -96,7 +96,7 @@ TEST(NonlinearMpc, ConvergedSqpEqualsAnIndependentNlpSolve) {
 
   ShootingProblem nlp{o,  x0, reference, force, DiscreteDynamics<ForceParameterizedModel>(),
                       {}, {}, {}};
-  nlp.p << kMass, 0.0, force;
+  nlp.p << kMass, 0.0, 0.0, force;
   nlp.r_weight = o.InputWeightInInputOrder();
   nlp.r_weight[0] /= std::pow(kMass * kGravity, 2);
   nlp.nominal << kMass * kGravity, 0.0, 0.0, 0.2;
@@ -168,8 +168,8 @@ TEST(NonlinearMpc, SoftStateBoundHoldsTheVehicleBelowIt) {
     NonlinearMpc mpc(options, kMass);
     mpc.SetSetpoint(StateOf(0.3, 0, 2.0), 0.0);
     DiscreteDynamics<ForceParameterizedModel> plant;
-    Eigen::Matrix<double, 5, 1> p;
-    p << kMass, 0.0, 0.0, 0.0, 0.0;
+    Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
+    p << kMass, 0.0, 0.0, 0.0, 0.0, 0.0;
     State x = StateOf(0, 0, 1);
     double highest = 0.0;
     for (int k = 0; k < 1000; ++k) {

@@ -40,7 +40,7 @@ TEST(EstimatorOptions, BadOptionsNameTheRuleBroken) {
   o = DefaultEstimatorOptions();
   o.window = 1;
   EXPECT_THROW(MovingHorizonEstimator(o, EstimatorParameters(1.4)), std::invalid_argument);
-  EXPECT_THROW(MovingHorizonEstimator(DefaultEstimatorOptions(), Eigen::Vector3d(1, 2, 3)),
+  EXPECT_THROW(MovingHorizonEstimator(DefaultEstimatorOptions(), Eigen::Vector2d(1, 2)),
                std::invalid_argument);
 }
 

@@ -41,9 +41,9 @@ TYPED_TEST(IntegratorTest, StateInputJacobiansEqualTheJetPath) {
   Eigen::Matrix<double, 9, 1> x;
   x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
   Eigen::Vector4d u(14.0, 0.3, -0.2, 0.7);
-  Eigen::Vector2d p(1.3, 0.4);
+  Eigen::Vector3d p(1.3, 0.4, 0.25);
   double with_p[9], without_p[9];
-  DiscreteJacobians<9, 4, 2> full, state_input;
+  DiscreteJacobians<9, 4, 3> full, state_input;
   ASSERT_TRUE(Linearize<true>(integrator, x.data(), u.data(), p.data(), 0.02, with_p, &full));
   ASSERT_TRUE(
       Linearize<false>(integrator, x.data(), u.data(), p.data(), 0.02, without_p, &state_input));
@@ -103,7 +103,7 @@ void ExpectOrderFour() {
   Eigen::Matrix<double, 9, 1> y0 = Eigen::Matrix<double, 9, 1>::Zero();
   y0[state::kVx] = 2.0;
   const double uu[4] = {0.0, 0.0, 0.0, 0.0};
-  const auto pp = MakeModelParameters(1.0, 3.0);  // v' = -3 v - g e_z
+  const auto pp = MakeModelParameters(1.0, RotorDrag::Isotropic(3.0));  // v' = -3 v - g e_z
   const double t = 1.0;
   Eigen::Matrix<double, 9, 1> exact = y0;
   exact[state::kVx] = 2.0 * std::exp(-3.0 * t);
@@ -138,7 +138,7 @@ TEST(GaussLegendre4, OneNewtonIterationIsExactForThePaperModel) {
   Eigen::Matrix<double, 9, 1> x = Eigen::Matrix<double, 9, 1>::Zero();
   x[state::kVx] = 1.0;
   const Eigen::Vector4d u(15.0, 0.1, 0.2, 0.3);
-  const auto p = MakeModelParameters(1.4, 0.5);
+  const auto p = MakeModelParameters(1.4, {0.5, 0.3});
   double x_next[9];
   EXPECT_TRUE(integrator.Step(x.data(), u.data(), p.data(), 0.01, x_next));
 }

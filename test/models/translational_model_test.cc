@@ -1,6 +1,7 @@
 #include "proxima/models/translational_model.h"
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "finite_difference.h"
 #include "proxima/models/autodiff.h"
@@ -48,6 +49,31 @@ TEST(TranslationalModel, PositivePitchTiltsThrustForwardPositiveRollRight) {
   EXPECT_NEAR(xdot[state::kVy], -10.0 * std::sin(0.2), 1e-12);  // FLU: -y is right
 }
 
+// The rotor drag is diagonal in the body frame: -k_h on body x and y, -k_v
+// on body z, whatever the attitude; equal coefficients are -k v.
+TEST(TranslationalModel, RotorDragIsDiagonalInTheBodyFrame) {
+  const double roll = 0.4, pitch = -0.3, yaw = 1.1, kh = 0.3, kv = 0.1, mass = 1.2;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  const Eigen::Vector3d v(1.5, -0.7, 0.4);
+  const Eigen::Vector3d expected =
+      -r * Eigen::Vector3d(kh, kh, kv).asDiagonal() * r.transpose() * v;
+  Vector9 x = Vector9::Zero();
+  x.segment<3>(state::kVelocity) = v;
+  const double u[4] = {0.0, roll, pitch, yaw};
+  for (const RotorDrag& drag : {RotorDrag{kh, kv}, RotorDrag::Isotropic(kh)}) {
+    const auto p = MakeModelParameters(mass, drag);
+    double xdot[9];
+    ASSERT_TRUE(TranslationalModel()(x.data(), u, p.data(), xdot));
+    Eigen::Vector3d force(xdot[state::kVx], xdot[state::kVy], xdot[state::kVz] + kGravity);
+    force *= mass;
+    const Eigen::Vector3d want = drag.vertical == kv ? expected : Eigen::Vector3d(-kh * v);
+    EXPECT_LE((force - want).cwiseAbs().maxCoeff(), 1e-12) << force.transpose();
+  }
+}
+
 TEST(TranslationalModel, RejectsNonPositiveMass) {
   const TranslationalModel model;
   const auto p = MakeModelParameters(0.0);
@@ -67,7 +93,7 @@ TYPED_TEST_SUITE(ForceModels, ForceModelTypes);
 TYPED_TEST(ForceModels, StateJacobianMatchesFiniteDifferences) {
   constexpr int nx = TypeParam::kNumStates;
   const TypeParam model{};
-  const auto p = MakeModelParameters(1.3, 0.2);
+  const auto p = MakeModelParameters(1.3, {0.2, 0.35});
   const double u[4] = {14.0, 0.1, -0.2, 0.7};
   Eigen::Matrix<double, nx, 1> x;
   for (int i = 0; i < nx; ++i) x[i] = 0.3 * std::sin(1.7 * i + 0.4);

@@ -16,13 +16,20 @@
 
 #include "proxima/datasets/flight_log.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/rotor_drag.h"
 
 namespace proxima::testing {
 
 inline constexpr double kAggressiveFlightMass = 0.77;  // [kg]
 
 /// The log at `rate` [Hz] over `duration` [s], with fx_true, fy_true, fz_true.
-inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsigned seed = 1) {
+/// With `rotor_drag`, the drag is that body-frame one (RotorDragForce)
+/// instead of the world-frame velocity drag, and the log has the body
+/// specific force ax, ay, az (noise 0.05 m/s^2) too. The figure-8's phase
+/// rate grows to `top_phase_rate` [rad/s] (5: 7.5 m/s and 78 deg).
+inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsigned seed = 1,
+                                       const RotorDrag* rotor_drag = nullptr,
+                                       double top_phase_rate = 5.0) {
   constexpr double kAmplitudeX = 1.5, kAmplitudeY = 0.35;  // [m]
   const double m = kAggressiveFlightMass;
   std::mt19937 rng(seed);
@@ -32,14 +39,17 @@ inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsi
                         "fx_true", "fy_true", "fz_true"}) {
     log.AddColumn(c);
   }
+  if (rotor_drag) {
+    for (const char* c : {"ax", "ay", "az"}) log.AddColumn(c);
+  }
   log.SetMetadata("mass_kg", std::to_string(m));
   for (int k = 0; k < static_cast<int>(duration * rate); ++k) {
     const double t = k / rate;
-    // Phase of the figure-8: its rate grows from 1 to 5 rad/s.
+    // Phase of the figure-8: its rate grows from a fifth of the top rate to it.
     const double decay = std::exp(-t / 3.0);
-    const double phase = 5.0 * (t + 2.4 * (decay - 1.0));
-    const double phase_rate = 5.0 * (1.0 - 0.8 * decay);
-    const double phase_acceleration = 4.0 / 3.0 * decay;
+    const double phase = top_phase_rate * (t + 2.4 * (decay - 1.0));
+    const double phase_rate = top_phase_rate * (1.0 - 0.8 * decay);
+    const double phase_acceleration = top_phase_rate * 0.8 / 3.0 * decay;
     auto axis = [&](double amplitude, double n, double* p, double* v, double* a) {
       const double s = std::sin(n * phase), c = std::cos(n * phase);
       *p = amplitude * s;
@@ -52,10 +62,20 @@ inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsi
     p.z() = 1.0 + 0.2 * std::sin(0.7 * t);
     v.z() = 0.14 * std::cos(0.7 * t);
     a.z() = -0.098 * std::sin(0.7 * t);
-    const Eigen::Vector3d force(-0.25 * v.x() + 0.5 * std::sin(0.9 * t),
-                                -0.25 * v.y() + 0.3 * std::cos(1.3 * t),
-                                -0.1 * v.z() + 0.4 * std::sin(0.5 * t));
-    const Eigen::Vector3d thrust_vector = m * (a + Eigen::Vector3d(0, 0, kGravity)) - force;
+    const Eigen::Vector3d slow(0.5 * std::sin(0.9 * t), 0.3 * std::cos(1.3 * t),
+                               0.4 * std::sin(0.5 * t));
+    Eigen::Vector3d force = slow - Eigen::Vector3d(0.25, 0.25, 0.1).cwiseProduct(v);
+    Eigen::Vector3d thrust_vector = m * (a + Eigen::Vector3d(0, 0, kGravity)) - force;
+    // A body-frame drag depends on the attitude the thrust sets: a few
+    // fixed-point steps (the drag is small next to the thrust).
+    for (int i = 0; rotor_drag && i < 20; ++i) {
+      const Eigen::Vector3d axis = thrust_vector.normalized();
+      Eigen::Vector3d drag;
+      RotorDragForce(axis.data(), v.data(), rotor_drag->horizontal, rotor_drag->vertical,
+                     drag.data());
+      force = slow + drag;
+      thrust_vector = m * (a + Eigen::Vector3d(0, 0, kGravity)) - force;
+    }
     const double thrust = thrust_vector.norm();
     const Eigen::Vector3d body_z = thrust_vector / thrust;
     // ZYX Euler angles with zero yaw: body z = (sin p cos r, -sin r, cos p cos r).
@@ -68,6 +88,17 @@ inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsi
     for (double angle : {roll, pitch, 0.0}) row.push_back(noisy(angle, 3e-3));
     row.push_back(noisy(thrust, 0.02 * m * kGravity));
     for (int i = 0; i < 3; ++i) row.push_back(force[i]);
+    if (rotor_drag) {
+      // The body frame's axes (columns of R, zero yaw) and the specific
+      // force (thrust + external force) / m in them.
+      const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch),
+                   sp = std::sin(pitch);
+      const Eigen::Vector3d body_x(cp, 0.0, -sp), body_y(sp * sr, cr, cp * sr);
+      const Eigen::Vector3d specific = (thrust_vector + force) / m;
+      for (const Eigen::Vector3d& axis : {body_x, body_y, body_z}) {
+        row.push_back(noisy(axis.dot(specific), 0.05));
+      }
+    }
     log.AppendRow(row);
   }
   return log;

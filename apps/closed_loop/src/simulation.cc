@@ -154,7 +154,7 @@ SimulationResult Simulate(const SimulationOptions& options) {
   if (options.controller == ControllerKind::kPid) {
     controller = std::make_unique<PidOuterLoop>(options.pid, mass, options.force_switch_time);
   } else {
-    controller = std::make_unique<NmpcOuterLoop>(options.nmpc, mass, vehicle.linear_drag,
+    controller = std::make_unique<NmpcOuterLoop>(options.nmpc, mass, vehicle.drag,
                                                  options.controller == ControllerKind::kForceNmpc,
                                                  options.force_switch_time);
   }
@@ -167,7 +167,7 @@ SimulationResult Simulate(const SimulationOptions& options) {
   if (kind != FlightEstimator::kNone) {
     estimator = MakeForceEstimator(
         kind == FlightEstimator::kEkf ? EstimatorKind::kEkf : EstimatorKind::kMhe,
-        options.estimator, mass, vehicle.linear_drag);
+        options.estimator, mass, vehicle.drag);
   }
   return Simulate(options, FlightStages{controller.get(), estimator.get(), {}});
 }

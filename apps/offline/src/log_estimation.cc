@@ -19,11 +19,13 @@ const char* const kTruthColumns[] = {"fx_true", "fy_true", "fz_true"};
 
 int StatusCode(EstimatorStatus status) { return static_cast<int>(status); }
 
-// The estimate's columns, a row per emitted sample.
+// The estimate's columns, a row per emitted sample. With a rotor drag in
+// the model, fx, fy, fz (and fbx, fby, fbz) are the whole external force,
+// the state's force plus the drag's share, which fx_drag, ... hold.
 class OutputTable {
  public:
-  OutputTable(const FlightLog& input, bool has_truth, bool accelerometer)
-      : has_truth_(has_truth), accelerometer_(accelerometer) {
+  OutputTable(const FlightLog& input, bool has_truth, bool accelerometer, const RotorDrag& drag)
+      : has_truth_(has_truth), accelerometer_(accelerometer), drag_(drag) {
     // A table, several names a line.
     // clang-format off
     for (const char* c : {"t", "fx", "fy", "fz", "sigma_fx", "sigma_fy", "sigma_fz", "status",
@@ -42,13 +44,23 @@ class OutputTable {
     if (has_truth) {
       for (const char* c : kTruthColumns) log_.AddColumn(c);
     }
+    if (!drag.IsZero()) {
+      for (const char* c : {"fx_drag", "fy_drag", "fz_drag"}) log_.AddColumn(c);
+    }
     for (const auto& [key, value] : input.metadata()) log_.SetMetadata(key, value);
   }
   // x: the state; u: the inputs used (estimated); row: the log's row.
   void Add(double t, const Eigen::VectorXd& x, const Eigen::Vector4d& u,
            const Eigen::MatrixXd& covariance, EstimatorStatus status, bool on_bound,
            const FlightSample& sample, std::size_t row, const double* truth) {
-    std::vector<double> out = {t, x[state::kFx], x[state::kFy], x[state::kFz]};
+    const Eigen::Quaterniond attitude =
+        QuaternionFromEulerZyx(u[input::kRoll], u[input::kPitch], u[input::kYaw]);
+    const Eigen::Vector3d body_z = attitude * Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d drag;
+    RotorDragForce(body_z.data(), x.data() + state::kVelocity, drag_.horizontal, drag_.vertical,
+                   drag.data());
+    const Eigen::Vector3d force = x.segment<3>(state::kForce) + drag;
+    std::vector<double> out = {t, force.x(), force.y(), force.z()};
     for (int i = 0; i < 3; ++i) {
       out.push_back(covariance.size() ? std::sqrt(std::max(0.0, covariance(6 + i, 6 + i)))
                                       : std::nan(""));
@@ -58,15 +70,14 @@ class OutputTable {
     for (int i = 0; i < 6; ++i) out.push_back(x[i]);
     out.push_back(u[input::kThrust]);
     out.push_back(sample.thrust_reliable ? 1.0 : 0.0);
-    const Eigen::Vector3d body =
-        QuaternionFromEulerZyx(u[input::kRoll], u[input::kPitch], u[input::kYaw]).conjugate() *
-        Eigen::Vector3d(x.segment<3>(state::kForce));
+    const Eigen::Vector3d body = attitude.conjugate() * force;
     out.insert(out.end(), body.data(), body.data() + 3);
     if (accelerometer_) {
       for (int i = 0; i < 3; ++i) out.push_back(x[AccelerometerModel::kBias + i]);
     }
     if (airborne_) out.push_back((*airborne_)[row]);
     if (has_truth_) out.insert(out.end(), truth, truth + 3);
+    if (!drag_.IsZero()) out.insert(out.end(), drag.data(), drag.data() + 3);
     log_.AppendRow(out);
   }
   FlightLog& log() { return log_; }
@@ -74,6 +85,7 @@ class OutputTable {
  private:
   bool has_truth_;
   bool accelerometer_;
+  RotorDrag drag_;
   const std::vector<double>* airborne_ = nullptr;
   FlightLog log_;
 };
@@ -143,11 +155,11 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
   auto truth = [&](size_t r, double* out) {
     for (int i = 0; i < 3; ++i) out[i] = has_truth ? (*true_force[i])[r] : 0.0;
   };
-  const Eigen::VectorXd parameters = EstimatorParameters(options.mass, options.linear_drag);
+  const Eigen::VectorXd parameters = EstimatorParameters(options.mass, options.drag);
 
   LogEstimationResult result;
   LogEstimationSummary& s = result.summary;
-  OutputTable table(log, has_truth, options.estimator_options.accelerometer);
+  OutputTable table(log, has_truth, options.estimator_options.accelerometer, options.drag);
   std::vector<double> solve_times;
   EstimatorOptions estimator_options = options.estimator_options;
   auto report = [&](size_t done) {
@@ -168,7 +180,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
   // Runs a causal estimator over the samples, handing on every update.
   auto run_filter = [&](EstimatorKind kind, const auto& use) {
     const std::unique_ptr<ForceEstimator> estimator =
-        MakeForceEstimator(kind, estimator_options, options.mass, options.linear_drag);
+        MakeForceEstimator(kind, estimator_options, options.mass, options.drag);
     for (size_t i = 0; i < rows.size(); ++i) {
       const FlightSample sample = samples.At(rows[i]);
       use(i, sample, estimator->Update(t[rows[i]], sample));

@@ -108,13 +108,31 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
   result.preset = PlanEstimator(prepared.log, path, result.mass, options);
   result.estimator_options = result.preset;
 
-  const double linear_drag = prepared.vehicle.linear_drag;
+  // The rotor drag: given, the vehicle's, or fitted by the tuning.
+  bool fit_drag = false;
+  switch (options.drag.source) {
+    case DragChoice::Source::kNone:
+      break;
+    case DragChoice::Source::kGiven:
+      result.drag = options.drag.given;
+      result.drag_origin = "--drag";
+      break;
+    case DragChoice::Source::kAuto:
+      if (prepared.vehicle_given && !prepared.vehicle.drag.IsZero()) {
+        result.drag = prepared.vehicle.drag;
+        result.drag_origin = prepared.vehicle_origin;
+      } else {
+        fit_drag = options.tune;
+      }
+      break;
+  }
   auto tune = [&](const EstimatorOptions& base) {
     LogTuningOptions t;
     t.base = base;
     if (options.force_model) t.tuning.force_models = {base.force_model};
     t.mass = result.mass;
-    t.linear_drag = linear_drag;
+    t.drag = result.drag;
+    t.tuning.fit_drag = fit_drag;
     t.rate = options.rate;
     t.limits = options.limits;
     t.tuning.parallel = options.parallel_tuning;
@@ -150,13 +168,18 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
       }
     }
   }
+  const RotorDrag untuned_drag = result.drag;
+  if (tuned && fit_drag && !result.tuning->tuning.drag.IsZero()) {
+    result.drag = result.tuning->tuning.drag;
+    result.drag_origin = "the tuning";
+  }
   if (!options.tune_only) {
     LogEstimationOptions o;
     o.estimator = options.estimator;
     o.mode = options.mode;
     o.rate = options.rate;
     o.limits = options.limits;
-    o.linear_drag = linear_drag;
+    o.drag = result.drag;
     o.mass = result.mass;
     auto estimate = [&](const EstimatorOptions& estimator_options) {
       o.estimator_options = estimator_options;
@@ -170,6 +193,7 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
     const LogEstimationSummary& s = result.estimation->summary;
     if (tuned && s.solver_failures > std::max(5, s.steps / 100)) {
       o.progress = nullptr;
+      o.drag = untuned_drag;
       LogEstimationResult with_preset = estimate(result.preset);
       const int preset_failures = with_preset.summary.solver_failures;
       if (preset_failures < s.solver_failures) {
@@ -179,6 +203,8 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
             s.solver_failures, s.steps, options.preset.c_str(), preset_failures));
         result.estimator_options = result.preset;
         result.estimation = std::move(with_preset);
+        result.drag = untuned_drag;
+        if (untuned_drag.IsZero()) result.drag_origin.clear();
       }
     }
   }

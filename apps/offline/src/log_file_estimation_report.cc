@@ -30,6 +30,18 @@ void AppendAccelerometer(const LogFileEstimate& e, std::string* text) {
   }
 }
 
+void AppendDrag(const LogFileEstimate& e, std::string* text) {
+  if (e.drag.IsZero()) {
+    StringAppendF(text, "  rotor drag       none in the model (--drag %s)\n",
+                  DragChoiceName(e.options.drag).c_str());
+    return;
+  }
+  StringAppendF(text,
+                "  rotor drag       horizontal %.3g, vertical %.3g N s/m from %s, in the model; "
+                "fx, fy, fz include it (its share in fx_drag, fy_drag, fz_drag)\n",
+                e.drag.horizontal, e.drag.vertical, e.drag_origin.c_str());
+}
+
 void AppendRun(const LogFileEstimate& e, std::string* text) {
   const LogEstimationSummary& s = e.estimation->summary;
   const std::string grid =
@@ -143,6 +155,7 @@ std::string LogFileEstimate::FullReport() const {
   for (const std::string& line : guard)
     StringAppendF(&text, "  guard            %s\n", line.c_str());
   AppendAccelerometer(*this, &text);
+  AppendDrag(*this, &text);
   if (estimation) AppendRun(*this, &text);
   return text;
 }

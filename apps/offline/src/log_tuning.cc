@@ -15,7 +15,7 @@ namespace proxima {
 LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& options) {
   NoiseTuningOptions tuning = options.tuning;
   tuning.mass = options.mass;
-  tuning.linear_drag = options.linear_drag;
+  tuning.drag = options.drag;
   tuning.dt = options.base.dt;
   tuning.max_gap = options.base.max_gap;
   tuning.integrator = options.base.integrator;

@@ -34,7 +34,8 @@ std::vector<std::pair<std::string, double*>> VehicleScalars(VehicleParameters* v
           {"max_rotor_thrust", &v->max_rotor_thrust},
           {"motor_time_constant", &v->motor_time_constant},
           {"top_offset", &v->top_offset},
-          {"linear_drag", &v->linear_drag},
+          {"drag_horizontal", &v->drag.horizontal},
+          {"drag_vertical", &v->drag.vertical},
           {"throttle_max_thrust", &v->thrust_model.max_thrust},
           {"throttle_curve", &v->thrust_model.curve},
           {"throttle_reference_voltage", &v->thrust_model.reference_voltage}};
@@ -70,6 +71,8 @@ VehicleParameters ParseVehicleYaml(std::istream& input, const std::string& path,
     const std::string key = entry.first.as<std::string>();
     if (const auto it = scalars.find(key); it != scalars.end()) {
       *it->second = ReadNumber(path, entry.second, key);
+    } else if (key == "linear_drag") {  // older files: one isotropic coefficient
+      v.drag = RotorDrag::Isotropic(ReadNumber(path, entry.second, key));
     } else if (key == "inertia") {
       if (!entry.second.IsSequence() || entry.second.size() != 3) {
         throw InputError(path, mark.line + 1, mark.column + 1,

@@ -33,7 +33,8 @@ py::dict PerParameter(const std::array<double, kNumCalibrationParameters>& value
 py::dict VehicleDict(const VehicleParameters& v) {
   py::dict d;
   d["mass"] = v.mass;
-  d["linear_drag"] = v.linear_drag;
+  d["drag_horizontal"] = v.drag.horizontal;
+  d["drag_vertical"] = v.drag.vertical;
   d["throttle_max_thrust"] = v.thrust_model.max_thrust;
   d["throttle_curve"] = v.thrust_model.curve;
   d["arm_length"] = v.arm_length;

@@ -7,6 +7,7 @@
 
 #include "bindings.h"
 #include "proxima/estimation/noise_levels.h"
+#include "proxima/models/string_printf.h"
 #include "proxima/offline/estimator_config.h"
 #include "proxima/offline/log_file_estimation.h"
 #include "proxima/offline/vehicle_file.h"
@@ -24,7 +25,6 @@ struct EstimateOptions {
   std::string config;          ///< a config file whose `estimator:` section applies to the preset
   std::string vehicle;         ///< a vehicle YAML file (mass, drag, thrust model)
   std::optional<double> mass;  ///< overrides the vehicle's [kg]
-  std::optional<double> linear_drag;  ///< overrides the vehicle's [N s/m]
 };
 
 // A job's result; its table moved into a Log that Python can view.
@@ -37,13 +37,6 @@ struct Estimate {
 LogFileEstimationOptions JobOptions(const EstimateOptions& o) {
   LogFileEstimationOptions job = o.job;
   job.vehicle = ReadVehicleSource(o.vehicle, o.mass, "the mass argument");
-  if (o.linear_drag) {
-    if (!job.vehicle.vehicle) {
-      job.vehicle.vehicle = VehicleParameters{};
-      job.vehicle.vehicle_origin = "the linear_drag argument";
-    }
-    job.vehicle.vehicle->linear_drag = *o.linear_drag;
-  }
   if (o.estimator_options) {
     job.configure = [given = *o.estimator_options](EstimatorOptions* options) { *options = given; };
   } else if (!o.config.empty()) {
@@ -87,8 +80,21 @@ void BindOptions(py::module_& m) {
                               "Options of estimate() and tune(); see proxima.estimate.")
       .def(py::init<>())
       .def_readwrite("mass", &EstimateOptions::mass, "[kg]; None: the vehicle's or the log's")
-      .def_readwrite("linear_drag", &EstimateOptions::linear_drag,
-                     "[N s/m]; None: the vehicle's (0 without one)")
+      .def_property(
+          "drag", [](const EstimateOptions& o) { return DragChoiceName(o.job.drag); },
+          [](EstimateOptions& o, const py::object& drag) {
+            // A number or a pair (horizontal, vertical) as the CLI's K or KH,KV.
+            if (py::isinstance<py::str>(drag)) {
+              o.job.drag = ParseDragChoice(drag.cast<std::string>());
+            } else if (py::isinstance<py::sequence>(drag)) {
+              const auto pair = drag.cast<std::pair<double, double>>();
+              o.job.drag = ParseDragChoice(StringPrintf("%.17g,%.17g", pair.first, pair.second));
+            } else {
+              o.job.drag = ParseDragChoice(StringPrintf("%.17g", drag.cast<double>()));
+            }
+          },
+          "Rotor drag: 'auto' (the vehicle's, else fitted by the tuning), 'none', K or "
+          "(KH, KV) [N s/m]")
       .def_property(
           "preset", [](const EstimateOptions& o) { return o.job.preset; },
           [](EstimateOptions& o, const std::string& p) { o.job.preset = p; })
@@ -191,6 +197,18 @@ void BindTuning(py::module_& m) {
       .def_property_readonly("notes", [](const LogTuningResult& t) { return t.tuning.notes; })
       .def_property_readonly("correlation",
                              [](const LogTuningResult& t) { return t.tuning.correlation; })
+      .def_property_readonly(
+          "drag",
+          [](const LogTuningResult& t) {
+            return py::make_tuple(t.tuning.drag.horizontal, t.tuning.drag.vertical);
+          },
+          "(horizontal, vertical) rotor drag the levels go with [N s/m].")
+      .def_property_readonly(
+          "drag_sigma",
+          [](const LogTuningResult& t) {
+            return py::make_tuple(t.tuning.drag_sigma[0], t.tuning.drag_sigma[1]);
+          },
+          "1-sigma of the fitted drag [N s/m]; NaN where not fitted.")
       .def_readonly("options", &LogTuningResult::options, "The tuned EstimatorOptions.")
       .def_readonly("specific_force_noise", &LogTuningResult::specific_force_noise);
 }
@@ -256,6 +274,13 @@ void BindEstimate(py::module_& m) {
                              [](const Estimate& e) { return e.job.estimator_options; })
       .def_property_readonly("preset_options", [](const Estimate& e) { return e.job.preset; })
       .def_property_readonly("guard", [](const Estimate& e) { return e.job.guard; })
+      .def_property_readonly(
+          "drag",
+          [](const Estimate& e) {
+            return py::make_tuple(e.job.drag.horizontal, e.job.drag.vertical);
+          },
+          "(horizontal, vertical) rotor drag in the estimate's model [N s/m].")
+      .def_property_readonly("drag_origin", [](const Estimate& e) { return e.job.drag_origin; })
       .def_property_readonly("path", [](const Estimate& e) { return e.job.path; })
       .def_property_readonly("mass", [](const Estimate& e) { return e.job.mass; })
       .def_property_readonly("mass_origin",

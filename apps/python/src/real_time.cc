@@ -17,8 +17,10 @@ namespace {
 // One estimator of a kind chosen at construction, as ForceEstimator holds it.
 template <EstimatorKind kKind>
 struct Estimator {
-  Estimator(double mass, const EstimatorOptions& given, double linear_drag)
-      : options(given), estimator(MakeForceEstimator(kKind, given, mass, linear_drag)) {}
+  Estimator(double mass, const EstimatorOptions& given, double drag_horizontal,
+            double drag_vertical)
+      : options(given),
+        estimator(MakeForceEstimator(kKind, given, mass, {drag_horizontal, drag_vertical})) {}
   EstimatorOptions options;
   std::unique_ptr<ForceEstimator> estimator;
 };
@@ -27,10 +29,11 @@ template <EstimatorKind kKind>
 void BindEstimator(py::module_& m, const char* name, const char* doc) {
   using E = Estimator<kKind>;
   py::class_<E>(m, name, doc)
-      .def(py::init<double, const EstimatorOptions&, double>(), py::arg("mass"), py::arg("options"),
-           py::arg("linear_drag") = 0.0,
-           "For a vehicle of `mass` [kg] and `linear_drag` [N s/m]; ValueError for options that "
-           "do not fit the model.")
+      .def(py::init<double, const EstimatorOptions&, double, double>(), py::arg("mass"),
+           py::arg("options"), py::arg("drag_horizontal") = 0.0, py::arg("drag_vertical") = 0.0,
+           "For a vehicle of `mass` [kg] and rotor drag along body x, y and along body z "
+           "[N s/m] (in the model: the estimated force is the rest); ValueError for options "
+           "that do not fit the model.")
       .def(
           "update",
           [](E& e, double time, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
@@ -149,8 +152,14 @@ thrust in units of m g). Checked by NonlinearMpc's constructor (ValueError with 
   py::class_<NonlinearMpc>(m, "NonlinearMpc", R"(The Gauss-Newton real-time-iteration NMPC.
 
 Call preparation() between samples and feedback(x) when the state [p, v] arrives.)")
-      .def(py::init<const NmpcOptions&, double, double>(), py::arg("options"), py::arg("mass"),
-           py::arg("linear_drag") = 0.0)
+      .def(
+          py::init([](const NmpcOptions& options, double mass, double horizontal, double vertical) {
+            return NonlinearMpc(options, mass, {horizontal, vertical});
+          }),
+          py::arg("options"), py::arg("mass"), py::arg("drag_horizontal") = 0.0,
+          py::arg("drag_vertical") = 0.0,
+          "For a vehicle of `mass` [kg] and rotor drag [N s/m], which it predicts; ValueError "
+          "for invalid options.")
       .def("set_setpoint", &NonlinearMpc::SetSetpoint, py::arg("state"), py::arg("yaw") = 0.0,
            "The same reference [p, v] and yaw at every node.")
       .def(

@@ -16,15 +16,17 @@ namespace proxima {
 /// The vehicle parameters calibration can fit (docs/design.md, "Throttle to
 /// thrust"): F = T_max [(1 - f) u + f u^2] (V / V_ref)^2 k_c(d / R; alpha).
 enum class CalibrationParameter {
-  kMass,          ///< m [kg]
-  kMaxThrust,     ///< T_max, collective thrust at full throttle [N]
-  kThrustCurve,   ///< f, PX4's THR_MDL_FAC [-]
-  kLinearDrag,    ///< d, body drag force per speed [N s/m]
-  kCeilingAlpha,  ///< alpha of the momentum ceiling model [-] (needs ceiling_distance)
+  kMass,            ///< m [kg]
+  kMaxThrust,       ///< T_max, collective thrust at full throttle [N]
+  kThrustCurve,     ///< f, PX4's THR_MDL_FAC [-]
+  kDragHorizontal,  ///< k_h, rotor drag along body x and y [N s/m] (RotorDrag)
+  kDragVertical,    ///< k_v, rotor drag along body z [N s/m]
+  kCeilingAlpha,    ///< alpha of the momentum ceiling model [-] (needs ceiling_distance)
 };
-inline constexpr int kNumCalibrationParameters = 5;
+inline constexpr int kNumCalibrationParameters = 6;
 
-/// "mass", "max_thrust", "thrust_curve", "linear_drag", "ceiling_alpha".
+/// "mass", "max_thrust", "thrust_curve", "drag_horizontal", "drag_vertical",
+/// "ceiling_alpha".
 std::string CalibrationParameterName(CalibrationParameter parameter);
 /// Parses a name as above; throws std::invalid_argument naming the choices.
 CalibrationParameter ParseCalibrationParameter(const std::string& name);

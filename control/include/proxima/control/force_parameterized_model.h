@@ -8,13 +8,14 @@ namespace proxima {
 /// The controller's prediction model: the paper's translational model with
 /// the external force held as a parameter over the horizon (Force-NMPC; zero
 /// for the nominal NMPC). x = [p, v], u = [thrust, roll, pitch, yaw],
-/// p = [mass, linear drag, Fx, Fy, Fz]. Evaluates TranslationalModel.
+/// p = [the model parameters (mass, rotor drag), Fx, Fy, Fz]. Evaluates
+/// TranslationalModel, so the drag is predicted with the velocity.
 struct ForceParameterizedModel {
   static constexpr int kNumStates = 6;
   static constexpr int kNumInputs = input::kSize;
-  static constexpr int kNumParameters = 5;
+  static constexpr int kForceParameter = parameter::kSize;  ///< index of Fx in p
+  static constexpr int kNumParameters = kForceParameter + 3;
   static constexpr bool kLinearInState = true;
-  static constexpr int kForceParameter = 2;  ///< index of Fx in p
 
   template <typename T>
   bool operator()(const T* x, const T* u, const T* p, T* xdot) const {

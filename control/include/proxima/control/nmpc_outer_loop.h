@@ -17,7 +17,7 @@ namespace proxima {
 class NmpcOuterLoop : public OuterLoopController {
  public:
   /// Throws std::invalid_argument for invalid options.
-  NmpcOuterLoop(const NmpcOptions& options, double mass, double linear_drag, bool use_force,
+  NmpcOuterLoop(const NmpcOptions& options, double mass, const RotorDrag& drag, bool use_force,
                 double force_from);
 
   Eigen::Vector4d Feedback(double time, const MotionCaptureSample& frame,

@@ -9,6 +9,7 @@
 #include "proxima/control/nmpc_options.h"
 #include "proxima/control/structured_qp.h"
 #include "proxima/models/integrators.h"
+#include "proxima/models/rotor_drag.h"
 
 namespace proxima {
 
@@ -51,8 +52,9 @@ class NonlinearMpc {
  public:
   using State = Eigen::Matrix<double, 6, 1>;
 
-  /// Throws std::invalid_argument for invalid options or mass.
-  NonlinearMpc(const NmpcOptions& options, double mass, double linear_drag = 0.0);
+  /// Throws std::invalid_argument for invalid options, mass or drag. The
+  /// prediction model has the vehicle's rotor drag (zero: none).
+  NonlinearMpc(const NmpcOptions& options, double mass, const RotorDrag& drag = {});
 
   /// Reference of node k (0..N): state [p, v] and yaw.
   void SetReference(int k, const State& state, double yaw);
@@ -99,7 +101,8 @@ class NonlinearMpc {
 
   NmpcOptions options_;
   double mass_;
-  Eigen::Matrix<double, 5, 1> parameters_;  // [mass, drag, F]
+  // [mass, drag (horizontal, vertical), F]
+  Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> parameters_;
   DiscreteDynamics<ForceParameterizedModel> dynamics_;
   StructuredQpSolver<6, 4> qp_;
   Eigen::Vector4d input_weight_;  // R on [thrust N, roll, pitch, yaw]

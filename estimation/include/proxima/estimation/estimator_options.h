@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "proxima/models/integrator_options.h"
+#include "proxima/models/rotor_drag.h"
 
 namespace proxima {
 
@@ -199,9 +200,9 @@ EstimatorOptions FastEstimatorOptions(double mass = kReferenceMass);
 /// (the paper presets are in newtons and ignore it); throws
 /// std::invalid_argument.
 EstimatorOptions EstimatorPreset(const std::string& name, double mass = kReferenceMass);
-/// The translational models' parameters (MakeModelParameters: mass, linear
+/// The translational models' parameters (MakeModelParameters: mass, rotor
 /// drag) as the estimators' constructors take them.
-Eigen::VectorXd EstimatorParameters(double mass, double linear_drag = 0.0);
+Eigen::VectorXd EstimatorParameters(double mass, const RotorDrag& drag = {});
 
 /// The presets' names, in EstimatorPreset's order of preference.
 std::vector<std::string> EstimatorPresetNames();

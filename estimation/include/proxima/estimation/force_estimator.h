@@ -82,11 +82,12 @@ class ForceEstimator {
 };
 
 /// The MHE or the EKF with the options' force model, for a vehicle of
-/// `mass` [kg] and `linear_drag` [N s/m]. Throws std::invalid_argument for
-/// options that do not fit that model.
+/// `mass` [kg] and rotor `drag` (in the model: the estimated force is the
+/// rest). Throws std::invalid_argument for options that do not fit that
+/// model or an invalid drag.
 std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
                                                    const EstimatorOptions& options, double mass,
-                                                   double linear_drag = 0.0);
+                                                   const RotorDrag& drag = {});
 
 /// Calls visit(model) with the model functor of the options' force model
 /// (TranslationalModel, ForceRateModel, GaussMarkovForceModel, or

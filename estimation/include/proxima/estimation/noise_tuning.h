@@ -9,6 +9,7 @@
 
 #include "proxima/estimation/noise_levels.h"
 #include "proxima/models/integrator_options.h"
+#include "proxima/models/rotor_drag.h"
 
 namespace proxima {
 
@@ -18,9 +19,14 @@ using TuningMeasurement = Eigen::Matrix<double, 10, 1>;
 
 /// How TuneNoiseLevels fits the noise model.
 struct NoiseTuningOptions {
-  double mass = 0.0;         ///< vehicle mass [kg], required
-  double linear_drag = 0.0;  ///< [N s/m]
-  double dt = 0.01;          ///< nominal interval of the process levels [s]
+  double mass = 0.0;  ///< vehicle mass [kg], required
+  /// The vehicle's rotor drag, in the model; with fit_drag the start.
+  RotorDrag drag;
+  /// Fit the rotor drag too, after the force model is chosen: kept where
+  /// it lowers the BIC, each coefficient only where the log identifies it
+  /// (more than twice its 1-sigma uncertainty), else held at `drag`.
+  bool fit_drag = false;
+  double dt = 0.01;  ///< nominal interval of the process levels [s]
   /// The estimators' discretisation, which the likelihood's filter shares.
   IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
   int integrator_steps = 2;
@@ -111,6 +117,12 @@ struct NoiseTuningResult {
   /// Every model tried, in the order of NoiseTuningOptions::force_models.
   std::vector<ForceModelFit> fits;
   NoiseLevels levels;  ///< the maximum-likelihood levels of the chosen model
+  /// The rotor drag the levels go with: the options' or, with fit_drag,
+  /// the fitted one.
+  RotorDrag drag;
+  /// 1-sigma uncertainty of the fitted drag (horizontal, vertical) [N s/m];
+  /// NaN where not fitted or on its floor (zero).
+  std::array<double, 2> drag_sigma{};
   /// Standard deviation of ln(level) from the inverse Hessian of the
   /// negative log-likelihood (a 1-sigma factor exp(.)); NaN on a bound or
   /// not fitted (the force-rate levels of a model without a force rate).

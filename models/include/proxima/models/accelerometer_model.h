@@ -53,11 +53,11 @@ struct AccelerometerModel {
     const T r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
                        {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
                        {-sp, cp * sr, cp * cr}};
-    const T& drag = p[parameter::kLinearDrag];
+    const T body_z[3] = {r[0][2], r[1][2], r[2][2]};
     T world[3];
-    for (int i = 0; i < 3; ++i) {
-      world[i] = x[state::kForce + i] - drag * x[state::kVelocity + i];
-    }
+    RotorDragForce(body_z, x + state::kVelocity, p[parameter::kDragHorizontal],
+                   p[parameter::kDragVertical], world);
+    for (int i = 0; i < 3; ++i) world[i] += x[state::kForce + i];
     for (int j = 0; j < 3; ++j) {
       T body = r[0][j] * world[0] + r[1][j] * world[1] + r[2][j] * world[2];
       if (j == 2) body += u[input::kThrust];

@@ -31,9 +31,10 @@ inline constexpr int kSize = 4;
 
 /// Indices into the model parameters p.
 namespace parameter {
-inline constexpr int kMass = 0;        ///< vehicle mass [kg]
-inline constexpr int kLinearDrag = 1;  ///< linear drag coefficient [N s/m]
-inline constexpr int kSize = 2;
+inline constexpr int kMass = 0;            ///< vehicle mass [kg]
+inline constexpr int kDragHorizontal = 1;  ///< rotor drag along body x and y [N s/m]
+inline constexpr int kDragVertical = 2;    ///< rotor drag along body z [N s/m]
+inline constexpr int kSize = 3;
 }  // namespace parameter
 
 }  // namespace proxima

@@ -5,14 +5,16 @@
 #include <cmath>
 
 #include "proxima/models/constants.h"
+#include "proxima/models/rotor_drag.h"
 #include "proxima/models/state_layout.h"
 
 namespace proxima {
 
 /// The translational part every force model shares (the paper's Section
 /// III): p' = v and m v' = R(roll, pitch, yaw) [0, 0, thrust]^T - m g e_z
-/// - d v + F, with R the ZYX (yaw, pitch, roll) body-to-world rotation and
-/// world z up. Fills xdot[0..5]; false if the mass is not positive.
+/// + F_drag + F, with R the ZYX (yaw, pitch, roll) body-to-world rotation,
+/// world z up and F_drag the rotor drag of p (RotorDragForce). Fills
+/// xdot[0..5]; false if the mass is not positive.
 template <typename T>
 bool TranslationalDerivative(const T* x, const T* u, const T* p, T* xdot) {
   using std::cos;
@@ -24,12 +26,13 @@ bool TranslationalDerivative(const T* x, const T* u, const T* p, T* xdot) {
   const T cy = cos(u[input::kYaw]), sy = sin(u[input::kYaw]);
   // Third column of R = Rz(yaw) Ry(pitch) Rx(roll): the body z axis.
   const T body_z[3] = {cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr};
-  const T& drag = p[parameter::kLinearDrag];
+  T drag[3];
+  RotorDragForce(body_z, x + state::kVelocity, p[parameter::kDragHorizontal],
+                 p[parameter::kDragVertical], drag);
   for (int i = 0; i < 3; ++i) {
     xdot[state::kPosition + i] = x[state::kVelocity + i];
     xdot[state::kVelocity + i] =
-        (u[input::kThrust] * body_z[i] + x[state::kForce + i] - drag * x[state::kVelocity + i]) /
-        mass;
+        (u[input::kThrust] * body_z[i] + x[state::kForce + i] + drag[i]) / mass;
   }
   xdot[state::kVz] -= T(kGravity);
   return true;
@@ -99,12 +102,13 @@ struct GaussMarkovForceModel {
   }
 };
 
-/// Model parameters p for a vehicle of the given mass and drag.
+/// Model parameters p for a vehicle of the given mass and rotor drag.
 inline std::array<double, parameter::kSize> MakeModelParameters(double mass,
-                                                                double linear_drag = 0.0) {
+                                                                const RotorDrag& drag = {}) {
   std::array<double, parameter::kSize> p{};
   p[parameter::kMass] = mass;
-  p[parameter::kLinearDrag] = linear_drag;
+  p[parameter::kDragHorizontal] = drag.horizontal;
+  p[parameter::kDragVertical] = drag.vertical;
   return p;
 }
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "proxima/models/rotor_drag.h"
 #include "proxima/models/thrust_model.h"
 
 namespace proxima {
@@ -22,7 +23,7 @@ struct VehicleParameters {
   double max_rotor_thrust = 10.0;                ///< free-air thrust at full speed [N]
   double motor_time_constant = 0.02;             ///< first-order motor lag [s]
   double top_offset = 0.06;                      ///< vehicle top above the rotor plane [m]
-  double linear_drag = 0.0;                      ///< body drag force per speed [N s/m]
+  RotorDrag drag;                                ///< body-frame rotor drag
   /// Throttle-to-thrust map, for logs that have throttle but no thrust
   /// (unset until calibrated).
   ThrustModel thrust_model;

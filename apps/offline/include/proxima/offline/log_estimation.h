@@ -34,8 +34,9 @@ struct LogEstimationOptions {
   /// The estimator's options, e.g. DefaultEstimatorOptions(mass) or a
   /// tuning's (TuneEstimator); its force_model picks the model.
   EstimatorOptions estimator_options = DefaultEstimatorOptions();
-  double mass = 0.0;         ///< vehicle mass [kg], required
-  double linear_drag = 0.0;  ///< [N s/m]
+  double mass = 0.0;  ///< vehicle mass [kg], required
+  /// The rotor drag in the model; the output's force includes its share.
+  RotorDrag drag;
   /// Estimator rate: 0 (the default) uses every sample, which offline is
   /// the most accurate; else the log is decimated to the first sample at or
   /// after each tick of this grid, and each interval keeps its own dt; a
@@ -97,9 +98,11 @@ struct LogEstimationResult {
   /// where the log's was unreliable), thrust_reliable (0 where the throttle
   /// was saturated), fbx, fby, fbz (the force in the body frame, forward-
   /// left-up), with the accelerometer bx, by, bz (its bias [m/s^2]), the
-  /// log's airborne column if it has one, and fx_true... when the log has
-  /// them. sigma is NaN where no covariance was computed (smoothing). The
-  /// log's metadata are kept.
+  /// log's airborne column if it has one, fx_true... when the log has
+  /// them, and with a rotor drag its share fx_drag, fy_drag, fz_drag (fx...
+  /// and fbx... are the whole external force, drag included; sigma is the
+  /// rest's). sigma is NaN where no covariance was computed (smoothing).
+  /// The log's metadata are kept.
   FlightLog estimate;
   LogEstimationSummary summary;
 };

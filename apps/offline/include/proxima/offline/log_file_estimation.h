@@ -40,6 +40,22 @@ enum class AccelerometerUse {
 AccelerometerUse ParseAccelerometerUse(const std::string& name);
 std::string AccelerometerUseName(AccelerometerUse use);
 
+/// Where the estimate's rotor drag comes from (`--drag`).
+struct DragChoice {
+  enum class Source {
+    kAuto,   ///< the vehicle's where it has one, else fitted by the tuning (none untuned)
+    kNone,   ///< no rotor drag in the model
+    kGiven,  ///< `given`
+  };
+  Source source = Source::kAuto;
+  RotorDrag given;
+};
+/// "auto", "none", "K" (both coefficients) or "KH,KV" (horizontal,
+/// vertical) [N s/m]; throws std::invalid_argument with the rule.
+DragChoice ParseDragChoice(const std::string& text);
+/// The text ParseDragChoice reads back.
+std::string DragChoiceName(const DragChoice& choice);
+
 /// Everything `proxima estimate` does to a log, from one set of options.
 struct LogFileEstimationOptions {
   /// The vehicle and its mass; the one mass of the job (a log's
@@ -63,6 +79,7 @@ struct LogFileEstimationOptions {
   /// the preset's).
   std::optional<ForceModel> force_model;
   AccelerometerUse accelerometer = AccelerometerUse::kAuto;
+  DragChoice drag;
   PlausibilityLimits limits;
   /// Stop after the tuning (LogFileEstimate::estimation stays empty).
   bool tune_only = false;
@@ -90,6 +107,10 @@ struct LogFileEstimate {
   /// accelerometer applied: what the tuning started from.
   EstimatorOptions preset;
   std::optional<LogTuningResult> tuning;  ///< with `tune`
+  /// The rotor drag in the estimate's model, and where it came from ("the
+  /// vehicle file PATH", "--drag", "the tuning", or empty for none).
+  RotorDrag drag;
+  std::string drag_origin;
   /// What protected the estimate from the tuning: a level the data pushed
   /// to its ceiling (the model does not fit: tuned again without the
   /// accelerometer's model when it was chosen for the log, else the

@@ -13,8 +13,8 @@ struct LogTuningOptions {
   /// The estimator to tune: its window, bounds, solver and arrival weights
   /// are kept, its noise levels are the starting point.
   EstimatorOptions base = DefaultEstimatorOptions();
-  double mass = 0.0;         ///< vehicle mass [kg], required
-  double linear_drag = 0.0;  ///< [N s/m]
+  double mass = 0.0;  ///< vehicle mass [kg], required
+  RotorDrag drag;     ///< the vehicle's, in the model
   /// The estimator's rate: the samples tuned on are those the estimator
   /// will see (LogEstimationOptions::rate) [Hz].
   double rate = 0.0;

@@ -14,7 +14,8 @@ namespace proxima {
 /// Reads a vehicle YAML: a flat map whose keys are VehicleParameters fields
 /// (mass, arm_length, rotor_radius, inertia: [x, y, z], thrust_coefficient,
 /// torque_to_thrust, max_rotor_thrust, motor_time_constant, top_offset,
-/// linear_drag, and the throttle map throttle_max_thrust, throttle_curve,
+/// drag_horizontal, drag_vertical (RotorDrag; an older file's linear_drag
+/// sets both), and the throttle map throttle_max_thrust, throttle_curve,
 /// throttle_reference_voltage); absent keys keep their defaults. Throws InputError
 /// naming the file, line and column of an unknown key, a non-number, or a
 /// value that breaks VehicleParameters::IsValid.

@@ -1,0 +1,113 @@
+// The rotor drag in the model, as `proxima estimate --drag` sets it: on a
+// figure-8 under a body-frame drag (aggressive_flight.h) the tuner finds
+// the plant's coefficients and the estimate of the whole external force
+// is better with the drag in the model than without it; where the
+// position is slow (10 Hz) and the accelerometer carries the motion
+// between fixes, the known drag cuts the error; on flights without drag,
+// fitting it changes nothing.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "aggressive_flight.h"
+#include "estimation_family.h"
+#include "proxima/offline/log_file_estimation.h"
+
+namespace proxima {
+namespace {
+
+constexpr RotorDrag kPlantDrag = {0.25, 0.1};  // [N s/m], a 0.77 kg quadrotor's
+
+// `proxima estimate` on the log with the drag choice; the estimate's
+// vector RMS error from 1 s on.
+struct DragRun {
+  LogFileEstimate job;
+  double rmse = 0.0;
+};
+DragRun Estimate(const FlightLog& log, double mass, const std::string& drag) {
+  PreparedLog prepared;
+  prepared.log = log;
+  prepared.mass = mass;
+  LogFileEstimationOptions o;
+  o.drag = ParseDragChoice(drag);
+  DragRun run{EstimatePreparedLog(prepared, "flight", o), 0.0};
+  run.rmse = testing::ForceRmse(run.job.estimation->estimate);
+  return run;
+}
+
+// The log with position and velocity only on every `keep`-th row (a GPS
+// or a slow motion capture), with `position_noise` and `velocity_noise`
+// added there.
+FlightLog SlowPosition(FlightLog log, int keep, double position_noise, double velocity_noise) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const char* c : {"x", "y", "z", "vx", "vy", "vz"}) {
+    std::vector<double> column = log.Column(c);
+    const double sigma = c[0] == 'v' ? velocity_noise : position_noise;
+    for (size_t k = 0; k < column.size(); ++k) {
+      column[k] = k % keep == 0 ? column[k] + sigma * normal(rng) : nan;
+    }
+    log.SetColumn(c, column);
+  }
+  return log;
+}
+
+// A figure-8 up to 3.7 m/s and 2.5 rad/s of phase rate, at 400 Hz.
+TEST(RotorDrag, TheTunerFindsThePlantsCoefficientsOnAnAggressiveFlight) {
+  const FlightLog log = testing::AggressiveFigureEight(400.0, 12.0, 1, &kPlantDrag, 2.5);
+  const DragRun with = Estimate(log, testing::kAggressiveFlightMass, "auto");
+  const DragRun without = Estimate(log, testing::kAggressiveFlightMass, "none");
+  ASSERT_TRUE(with.job.tuning && with.job.tuning->tuning.usable());
+  const NoiseTuningResult& tuning = with.job.tuning->tuning;
+  std::printf("fitted drag %.4f +- %.4f, %.4f +- %.4f N s/m; RMSE with %.4f N, without %.4f N\n",
+              tuning.drag.horizontal, tuning.drag_sigma[0], tuning.drag.vertical,
+              tuning.drag_sigma[1], with.rmse, without.rmse);
+  for (const std::string& n : tuning.notes) std::printf("  note: %s\n", n.c_str());
+  EXPECT_EQ(with.job.drag_origin, "the tuning");
+  EXPECT_NEAR(with.job.drag.horizontal, kPlantDrag.horizontal, 0.1 * kPlantDrag.horizontal);
+  // The vertical reads 14 % high (0.114 +- 0.007 at 1 sigma, as printed):
+  // the model holds the thrust over each interval, and on a periodic
+  // motion that lag acts as a drag of m w^2 h / 2 (docs/estimator.md).
+  EXPECT_NEAR(with.job.drag.vertical, kPlantDrag.vertical, 0.2 * kPlantDrag.vertical);
+  EXPECT_LE(with.rmse, without.rmse);
+  // The output is the whole force: its drag share is the model's.
+  const FlightLog& e = with.job.estimation->estimate;
+  ASSERT_TRUE(e.HasColumn("fx_drag"));
+  EXPECT_FALSE(without.job.estimation->estimate.HasColumn("fx_drag"));
+}
+
+// The vehicle's drag known (a vehicle file, a calibration): the tuner
+// cannot fit it from ten position fixes a second.
+TEST(RotorDrag, WithSlowPositionTheDragCarriesTheForceBetweenFixes) {
+  const FlightLog log =
+      SlowPosition(testing::AggressiveFigureEight(100.0, 20.0, 1, &kPlantDrag), 10, 0.01, 0.05);
+  const DragRun with = Estimate(log, testing::kAggressiveFlightMass, "0.25,0.1");
+  const DragRun without = Estimate(log, testing::kAggressiveFlightMass, "none");
+  std::printf(
+      "10 Hz position, accelerometer %s: drag %.4f, %.4f N s/m; RMSE with %.4f N, "
+      "without %.4f N (%.3f)\n",
+      with.job.estimator_options.accelerometer ? "on" : "off", with.job.drag.horizontal,
+      with.job.drag.vertical, with.rmse, without.rmse, with.rmse / without.rmse);
+  EXPECT_TRUE(with.job.estimator_options.accelerometer);
+  EXPECT_LE(with.rmse, 0.8 * without.rmse);
+}
+
+// Closed-loop family flights, whose plant has no rotor drag.
+TEST(RotorDrag, FittingItWhereThereIsNoneChangesNothing) {
+  for (const testing::FamilyFlight& f : testing::EstimationFamily()) {
+    if (f.name != "f450_step" && f.name != "mid_turbulence") continue;
+    const FlightLog log = Simulate(testing::FlightOptions(f)).log;
+    const DragRun with = Estimate(log, f.mass, "auto");
+    const DragRun without = Estimate(log, f.mass, "none");
+    std::printf("%-16s drag %.4f, %.4f N s/m; RMSE with %.4f N, without %.4f N\n", f.name.c_str(),
+                with.job.drag.horizontal, with.job.drag.vertical, with.rmse, without.rmse);
+    EXPECT_LE(with.rmse, 1.02 * without.rmse) << f.name;
+  }
+}
+
+}  // namespace
+}  // namespace proxima
