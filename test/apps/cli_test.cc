@@ -280,7 +280,8 @@ TEST(CliEstimate, TunesTheNoiseModelAndWritesItForReuse) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::ifstream file(config);
   const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("tune: none\nestimator:\n  force_model: "), std::string::npos) << text;
+  EXPECT_NE(text.find("tune: none\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nestimator:\n  force_model: "), std::string::npos) << text;
   run = Proxima("estimate " + log + " --config " + config + " -o " + reused_out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(run.output.find("tuning           "), std::string::npos) << run.output;

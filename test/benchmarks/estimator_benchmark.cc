@@ -47,11 +47,12 @@ std::vector<std::pair<double, typename Estimator::Measurement>> Samples() {
 
 // Times each update after the window has filled; reports percentiles. With
 // `position_every` > 1, position and velocity are present on one sample in
-// that many (a multi-rate log).
+// that many (a multi-rate log). `drag`: the rotor drag in the model.
 template <class Estimator>
-void RunUpdates(benchmark::State& state, const EstimatorOptions& options, int position_every = 1) {
+void RunUpdates(benchmark::State& state, const EstimatorOptions& options, int position_every = 1,
+                const RotorDrag& drag = {}) {
   const auto samples = Samples<Estimator>();
-  const Eigen::VectorXd p = EstimatorParameters(1.4);
+  const Eigen::VectorXd p = EstimatorParameters(1.4, drag);
   std::vector<double> times;
   for (auto _ : state) {
     Estimator estimator(options, p);
@@ -100,6 +101,19 @@ BENCHMARK(BM_MheRealTime)
     ->Args({10, 0, 0})
     ->Args({1, 0, 1})
     ->Args({2, 0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// The real-time MHE without (0) and with (1) a rotor drag in its model.
+void BM_MheRotorDrag(benchmark::State& state) {
+  const RotorDrag drag = state.range(0) ? RotorDrag{0.25, 0.1} : RotorDrag{};
+  RunUpdates<MovingHorizonEstimator>(state, Options(1, false, IntegratorKind::kGaussLegendre4), 1,
+                                     drag);
+}
+BENCHMARK(BM_MheRotorDrag)
+    ->ArgNames({"drag"})
+    ->Args({0})
+    ->Args({1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -33,8 +33,9 @@ def assert_table_equals_cli(table, csv_path):
         (["--estimator", "ekf", "--rate", "0"], {"estimator": "ekf", "rate": 0}),
         (["--force-model", "force-rate", "--mass", "1.5"],
          {"force_model": "force-rate", "mass": 1.5}),
+        (["--drag", "0.2,0.05", "--tune", "none"], {"drag": (0.2, 0.05), "tune": False}),
     ],
-    ids=["default", "smooth", "ekf-every-sample", "force-rate-mass"],
+    ids=["default", "smooth", "ekf-every-sample", "force-rate-mass", "given-drag"],
 )
 def test_estimate_equals_the_command_line(log, tmp_path, cli_options, python_options):
     out = tmp_path / "estimate.csv"
@@ -81,7 +82,9 @@ def test_tune_returns_the_options_estimate_then_runs_with(log, tmp_path):
     cli = run_cli("estimate", log, "--tune-only", "-o", config)
     assert without_timings(str(tuned)) == without_timings(cli.stdout)[:-1]
     # Estimating with the tuned options and no tuning equals the tuned estimate.
-    again = proxima.estimate(log, tune=False, estimator_options=tuned.estimator_options)
+    # (with the rotor drag fitted with them)
+    again = proxima.estimate(log, tune=False, estimator_options=tuned.estimator_options,
+                             drag=tuned.drag)
     direct = proxima.estimate(log)
     np.testing.assert_array_equal(again.table["fx"], direct.table["fx"])
     # ... and the command line reading the config it wrote (its weights as printed
@@ -95,6 +98,21 @@ def test_tune_returns_the_options_estimate_then_runs_with(log, tmp_path):
     assert_table_equals_cli(from_config.table, out)
     with pytest.raises(ValueError, match="not both"):
         proxima.estimate(log, config=str(config), estimator_options=tuned.estimator_options)
+
+
+def test_a_given_drag_is_in_the_model_and_its_share_in_the_table(log):
+    result = proxima.estimate(log, drag=0.3, tune=False)
+    assert result.drag == (0.3, 0.3) and result.drag_origin == "--drag"
+    table = result.table
+    # An isotropic drag's share is -k v at any attitude, from the estimated velocity.
+    for axis in "xyz":
+        share = np.array(table[f"f{axis}_drag"])
+        np.testing.assert_allclose(share, -0.3 * np.array(table[f"v{axis}"]), atol=1e-12)
+    assert np.abs(np.array(table["fx_drag"])).max() > 1e-4  # the log hovers: slow
+    with pytest.raises(ValueError, match="drag: 'fast' is not auto, none"):
+        proxima.estimate(log, drag="fast")
+    with pytest.raises(ValueError, match="drag: '-1' is not"):
+        proxima.estimate(log, drag=-1.0)
 
 
 def test_errors_carry_the_cpp_message(log, tmp_path):

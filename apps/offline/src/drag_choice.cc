@@ -50,7 +50,7 @@ std::string DragChoiceName(const DragChoice& choice) {
     case DragChoice::Source::kGiven:
       break;
   }
-  return StringPrintf("%.9g,%.9g", choice.given.horizontal, choice.given.vertical);
+  return StringPrintf("%.17g,%.17g", choice.given.horizontal, choice.given.vertical);
 }
 
 }  // namespace proxima

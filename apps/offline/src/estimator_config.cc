@@ -222,6 +222,20 @@ void ParseEstimatorConfig(std::istream& input, const std::string& path, Estimato
   ApplyEstimatorConfig(section, path, options);
 }
 
+std::optional<std::string> ReadConfigKey(const std::string& path, const std::string& key) {
+  std::ifstream input(path);
+  if (!input) throw InputError(path, 0, 0, "cannot open the config");
+  YAML::Node root;
+  try {
+    root = YAML::Load(input);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+  const YAML::Node value = root.IsMap() ? root[key] : YAML::Node();
+  if (!value || !value.IsScalar()) return std::nullopt;
+  return value.as<std::string>();
+}
+
 void WriteEstimatorConfig(const std::string& path, const EstimatorOptions& o,
                           const std::vector<std::pair<std::string, std::string>>& flat,
                           const std::vector<std::string>& comments) {

@@ -227,7 +227,12 @@ void WriteTunedConfig(const LogFileEstimate& estimate, const std::string& path) 
   if (!estimate.tuning || !estimate.tuning->tuning.usable()) {
     throw std::runtime_error("the tuning failed: nothing written");
   }
-  WriteEstimatorConfig(path, estimate.tuning->options, {{"tune", "none"}},
+  // A fitted drag goes with the levels fitted with it.
+  std::vector<std::pair<std::string, std::string>> flat = {{"tune", "none"}};
+  if (estimate.drag_origin == "the tuning") {
+    flat.emplace_back("drag", DragChoiceName({DragChoice::Source::kGiven, estimate.drag}));
+  }
+  WriteEstimatorConfig(path, estimate.tuning->options, flat,
                        {"proxima estimate --tune-only: the noise model fitted to " + estimate.path +
                             " (" + NoiseTuningStatusName(estimate.tuning->tuning.status) + ")",
                         "reuse with: proxima estimate LOG --config " + path});

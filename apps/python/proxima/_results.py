@@ -6,7 +6,7 @@ a Dask worker returns exactly what proxima.estimate returns.
 
 _TUNING_FIELDS = ("status", "usable", "force_model", "levels", "on_bound", "log_likelihood",
                   "initial_log_likelihood", "samples_used", "evaluations", "messages", "notes",
-                  "correlation", "options", "specific_force_noise")
+                  "correlation", "options", "specific_force_noise", "drag", "drag_sigma")
 _SUMMARY_FIELDS = ("steps", "rates", "multi_rate", "accelerometer", "thrust_unreliable",
                    "skipped", "resets", "solver_failures", "iteration_limits", "windows",
                    "on_bound", "solve_time", "has_truth", "rms_error")
@@ -33,7 +33,8 @@ class Tuning(_Record):
     by BIC), levels (standard deviations by name), on_bound (-1 floor, +1 ceiling),
     log_likelihood, initial_log_likelihood (at the preset), samples_used, evaluations,
     messages, notes, correlation (of the log-levels), options (the tuned EstimatorOptions),
-    specific_force_noise (the accelerometer's white noise in the log).
+    specific_force_noise (the accelerometer's white noise in the log), drag ((horizontal,
+    vertical) rotor drag the levels go with [N s/m]) and drag_sigma (its 1-sigma, NaN unfitted).
     """
 
     _fields = _TUNING_FIELDS
@@ -58,7 +59,8 @@ class Estimate:
     table: the estimate as a Log (the columns of ``proxima estimate -o``; None after tune),
     tuning (Tuning or None), summary (EstimateSummary or None), estimator_options (what ran),
     preset_options (what the tuning started from), guard (why a tuned model was not used, one
-    line each), path, mass, mass_origin, notes, rows,
+    line each), drag ((horizontal, vertical) rotor drag in the model [N s/m]) and drag_origin
+    ("the tuning", "--drag", a vehicle file, or "" for none), path, mass, mass_origin, notes, rows,
     wall_time [s]. str() is the report ``proxima estimate`` prints; brief_report() one line.
     """
 
@@ -69,6 +71,8 @@ class Estimate:
         self.estimator_options = job.estimator_options
         self.preset_options = job.preset_options
         self.guard = job.guard
+        self.drag = job.drag
+        self.drag_origin = job.drag_origin
         self.path = job.path
         self.mass = job.mass
         self.mass_origin = job.mass_origin

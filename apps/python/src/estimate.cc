@@ -40,6 +40,9 @@ LogFileEstimationOptions JobOptions(const EstimateOptions& o) {
   if (o.estimator_options) {
     job.configure = [given = *o.estimator_options](EstimatorOptions* options) { *options = given; };
   } else if (!o.config.empty()) {
+    // The drag a tuning fitted, as the command line reads it from the config.
+    const std::optional<std::string> drag = ReadConfigKey(o.config, "drag");
+    if (drag && job.drag.source == DragChoice::Source::kAuto) job.drag = ParseDragChoice(*drag);
     job.configure = [path = o.config](EstimatorOptions* options) {
       ReadEstimatorConfigFile(path, options);
     };

@@ -2,6 +2,7 @@
 #define PROXIMA_OFFLINE_ESTIMATOR_CONFIG_H_
 
 #include <istream>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,11 @@ void ReadEstimatorConfigFile(const std::string& path, EstimatorOptions* options)
 /// The same from a stream; `source` names it in errors.
 void ParseEstimatorConfig(std::istream& input, const std::string& source,
                           EstimatorOptions* options);
+
+/// A top-level (flat) key of a config file as its text, e.g. the `drag:`
+/// that WriteTunedConfig writes with a fitted drag; none when absent.
+/// Throws InputError naming the file for an unreadable one.
+std::optional<std::string> ReadConfigKey(const std::string& path, const std::string& key);
 
 /// Writes a config file that `--config` reads back: `comments` as # lines,
 /// the flat `options` (e.g. tune: none), then every key of ApplyEstimatorConfig
