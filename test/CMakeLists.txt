@@ -156,8 +156,10 @@ if(PROXIMA_BUILD_APPS)
       offline/log_estimation_test.cc
       offline/log_file_estimation_test.cc
       offline/log_preparation_test.cc
+      offline/log_samples_test.cc
       offline/plausibility_test.cc
     DEPENDS proxima::offline proxima::closed_loop
+    INCLUDES ${PROJECT_SOURCE_DIR}/apps/offline/src
     STUDIES AccelerometerEstimation.*
     SANITIZER_SKIPS LogFileEstimation.*
                     EstimatorSimulation.MheTracksAForceStepQuicklyAndWithoutBias
@@ -170,8 +172,9 @@ if(PROXIMA_BUILD_APPS)
   proxima_add_test(tuning_family_test
     SOURCES estimation/noise_tuning_family_test.cc estimation/setpoint_thrust_test.cc
             estimation/smoother_family_test.cc estimation/rotor_drag_test.cc
+            estimation/interval_input_test.cc
     DEPENDS proxima::offline proxima::closed_loop
-    STUDIES *TunerFamily* *SmootherFamily* SmootherAggressiveFlight.* RotorDrag.*)
+    STUDIES *TunerFamily* *SmootherFamily* SmootherAggressiveFlight.* RotorDrag.* IntervalInput.*)
 
   # The objective's gradient test reads the library's private residuals.
   proxima_add_test(calibration_test

@@ -29,25 +29,25 @@ void AddEstimateOptions(CLI::App* sub, EstimateOptionArguments* args) {
              "filter (causal, as on the vehicle) or smooth (offline, uses the whole log)",
              CLI::IsMember(EstimationModeNames()));
   AddChecked(sub, "--rate", &args->rate,
-             "Estimator rate: 0 = every sample (the most accurate offline), else decimate the log "
-             "to this rate [Hz]",
+             "Estimator rate: 0 = every sample (best offline), else decimate to it [Hz]",
              kNonNegative);
   AddChecked(sub, "--iterations", &args->iterations, "Solver iterations per step (0: the preset's)",
              kNonNegative);
-  args->tune_option =
-      AddChecked(sub, "--tune", &args->tune,
-                 "auto: fit the noise model to the log (maximum likelihood), starting "
-                 "from the preset; none: the preset as it is (default auto, none when "
-                 "the config sets weights)",
-                 CLI::IsMember({"auto", "none"}));
+  args->tune_option = AddChecked(sub, "--tune", &args->tune,
+                                 "auto: fit the noise model to the log from the preset; none: the "
+                                 "preset as it is (none when the config sets weights)",
+                                 CLI::IsMember({"auto", "none"}));
   AddChecked(sub, "--force-model", &args->force_model,
              "The force's dynamics: random-walk, force-rate (integrated random walk), gauss-markov "
              "(first order), or auto: chosen by the tuning (BIC), else the preset's",
              CLI::IsMember(WithAuto(ForceModelNames())));
   AddChecked(sub, "--accelerometer", &args->accelerometer,
-             "Use the log's ax, ay, az (body specific force) with a bias state: auto "
-             "(when the log has them and the force model is random-walk), on, off",
+             "Use ax, ay, az with a bias state: auto (present, random-walk force), on, off",
              CLI::IsMember({"auto", "on", "off"}));
+  AddChecked(sub, "--interval-input", &args->interval_input,
+             "Inputs over an interval: mean (of its two samples, offline) or held (the first's, "
+             "as on the vehicle: tune for a real-time estimator with it)",
+             CLI::IsMember({"mean", "held"}));
   AddValue(sub, "--drag", &args->drag,
            "Rotor drag in the model: auto (the vehicle file's, else fitted by the tuning), none, "
            "K or KH,KV (body x-y, z) [N s/m]; fx, fy, fz include it");
@@ -61,8 +61,7 @@ void AddPlausibilityLimits(CLI::App* sub, PlausibilityLimits* limits) {
              "Plausible velocity component: beyond it a sample's velocity is skipped [m/s]",
              kPositive);
   AddChecked(sub, "--max-thrust", &limits->thrust_in_weights,
-             "Plausible thrust in vehicle weights: beyond it (or < 0) the thrust is left "
-             "to the model [-]",
+             "Plausible thrust in vehicle weights: beyond it (or < 0) left to the model [-]",
              kPositive);
   AddChecked(sub, "--max-angle", &limits->angle,
              "Plausible |roll|, |pitch|, |yaw|: beyond it the sample is dropped [rad]", kPositive);
@@ -95,6 +94,7 @@ LogFileEstimationOptions JobOptions(const EstimateOptionArguments& args) {
   o.estimator = ParseEstimatorKind(args.estimator);
   o.mode = ParseEstimationMode(args.mode);
   o.rate = args.rate;
+  o.interval_input = ParseIntervalInput(args.interval_input);
   o.iterations = args.iterations;
   o.tune = args.tune == "auto";
   if (args.force_model != "auto") o.force_model = ParseForceModel(args.force_model);

@@ -22,6 +22,7 @@ struct EstimateOptionArguments {
   std::string force_model = "auto";
   std::string accelerometer = "auto";
   std::string drag = "auto";
+  std::string interval_input = "mean";
   PlausibilityLimits limits;
   CLI::Option* tune_option = nullptr;
   /// The config file's `estimator:` section, once ReadEstimateConfig ran.
@@ -29,7 +30,7 @@ struct EstimateOptionArguments {
 };
 
 /// Adds --estimator, --preset, --mode, --rate, --iterations, --tune,
-/// --force-model, --accelerometer, --drag and the --max-* limits.
+/// --force-model, --accelerometer, --drag, --interval-input, --max-*.
 void AddEstimateOptions(CLI::App* app, EstimateOptionArguments* args);
 /// The --max-* plausibility limits (estimate and calibrate).
 void AddPlausibilityLimits(CLI::App* app, PlausibilityLimits* limits);

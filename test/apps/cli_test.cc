@@ -280,7 +280,7 @@ TEST(CliEstimate, TunesTheNoiseModelAndWritesItForReuse) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::ifstream file(config);
   const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("tune: none\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("tune: none\ninterval-input: mean\n"), std::string::npos) << text;
   EXPECT_NE(text.find("\nestimator:\n  force_model: "), std::string::npos) << text;
   run = Proxima("estimate " + log + " --config " + config + " -o " + reused_out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
@@ -304,14 +304,16 @@ TEST(CliEstimate, TunesTheNoiseModelAndWritesItForReuse) {
   EXPECT_NE(run.output.find("--tune-only: needs --tune auto"), std::string::npos) << run.output;
 }
 
-// A force-rate model tuned on a Force-NMPC flight, flown by the Force-NMPC
-// at 1 cm: it holds without touching.
+// A force-rate model tuned on a Force-NMPC flight for a real-time estimator
+// (each sample's input held over the next interval, as the closed loop's
+// MHE holds it), flown by the Force-NMPC at 1 cm: it holds without touching.
 TEST(CliSimulate, ForceNmpcFliesATunedEstimatorConfig) {
   const std::string first = TempPath("first.csv"), config = TempPath("tuned.yaml");
   ASSERT_EQ(
       Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 -o " + first).exit_code, 0);
   CommandResult run =
-      Proxima("estimate " + first + " --force-model force-rate --tune-only -o " + config);
+      Proxima("estimate " + first +
+              " --force-model force-rate --interval-input held --tune-only -o " + config);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   run = Proxima(
       "simulate --controller force-nmpc -d 0.01 --switch-time 1 --seed 2 "

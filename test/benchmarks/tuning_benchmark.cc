@@ -1,7 +1,8 @@
 // Tuning the noise model of a 10-minute 100 Hz log (60 000 samples; the
 // likelihood uses 15 000 of them in chunks spread over the log, the
 // innovation check all): every force model fitted (in parallel threads) and
-// the chosen one's uncertainty, or the random walk alone. Google Benchmark's
+// the chosen one's uncertainty, or the random walk alone; and with the rotor
+// drag fitted after the model (as `estimate --drag auto`). Google Benchmark's
 // repetitions give the median and spread.
 #include <cmath>
 
@@ -35,6 +36,7 @@ void BM_TuneTenMinuteLog(benchmark::State& state) {
   LogTuningOptions o;
   o.mass = 1.4;
   if (state.range(0) == 0) o.tuning.force_models = {ForceModel::kRandomWalk};
+  o.tuning.fit_drag = state.range(1) != 0;
   int evaluations = 0;
   for (auto _ : state) {
     const LogTuningResult r = TuneEstimator(log, o);
@@ -45,9 +47,10 @@ void BM_TuneTenMinuteLog(benchmark::State& state) {
   state.counters["evaluations"] = evaluations;
 }
 BENCHMARK(BM_TuneTenMinuteLog)
-    ->ArgNames({"all_models"})
-    ->Arg(1)
-    ->Arg(0)
+    ->ArgNames({"all_models", "fit_drag"})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->Repetitions(5)

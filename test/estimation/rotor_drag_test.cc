@@ -27,12 +27,14 @@ struct DragRun {
   LogFileEstimate job;
   double rmse = 0.0;
 };
-DragRun Estimate(const FlightLog& log, double mass, const std::string& drag) {
+DragRun Estimate(const FlightLog& log, double mass, const std::string& drag,
+                 AccelerometerUse accelerometer = AccelerometerUse::kAuto) {
   PreparedLog prepared;
   prepared.log = log;
   prepared.mass = mass;
   LogFileEstimationOptions o;
   o.drag = ParseDragChoice(drag);
+  o.accelerometer = accelerometer;
   DragRun run{EstimatePreparedLog(prepared, "flight", o), 0.0};
   run.rmse = testing::ForceRmse(run.job.estimation->estimate);
   return run;
@@ -56,11 +58,14 @@ FlightLog SlowPosition(FlightLog log, int keep, double position_noise, double ve
   return log;
 }
 
-// A figure-8 up to 3.7 m/s and 2.5 rad/s of phase rate, at 400 Hz.
+// The figure-8 up to 7.5 m/s and 78 deg of tilt, at 100 Hz, without its
+// accelerometer (whose model holds each sample's input: IntervalInput).
 TEST(RotorDrag, TheTunerFindsThePlantsCoefficientsOnAnAggressiveFlight) {
-  const FlightLog log = testing::AggressiveFigureEight(400.0, 12.0, 1, &kPlantDrag, 2.5);
-  const DragRun with = Estimate(log, testing::kAggressiveFlightMass, "auto");
-  const DragRun without = Estimate(log, testing::kAggressiveFlightMass, "none");
+  const FlightLog log = testing::AggressiveFigureEight(100.0, 20.0, 1, &kPlantDrag);
+  const DragRun with =
+      Estimate(log, testing::kAggressiveFlightMass, "auto", AccelerometerUse::kOff);
+  const DragRun without =
+      Estimate(log, testing::kAggressiveFlightMass, "none", AccelerometerUse::kOff);
   ASSERT_TRUE(with.job.tuning && with.job.tuning->tuning.usable());
   const NoiseTuningResult& tuning = with.job.tuning->tuning;
   std::printf("fitted drag %.4f +- %.4f, %.4f +- %.4f N s/m; RMSE with %.4f N, without %.4f N\n",
@@ -69,10 +74,7 @@ TEST(RotorDrag, TheTunerFindsThePlantsCoefficientsOnAnAggressiveFlight) {
   for (const std::string& n : tuning.notes) std::printf("  note: %s\n", n.c_str());
   EXPECT_EQ(with.job.drag_origin, "the tuning");
   EXPECT_NEAR(with.job.drag.horizontal, kPlantDrag.horizontal, 0.1 * kPlantDrag.horizontal);
-  // The vertical reads 14 % high (0.114 +- 0.007 at 1 sigma, as printed):
-  // the model holds the thrust over each interval, and on a periodic
-  // motion that lag acts as a drag of m w^2 h / 2 (docs/estimator.md).
-  EXPECT_NEAR(with.job.drag.vertical, kPlantDrag.vertical, 0.2 * kPlantDrag.vertical);
+  EXPECT_NEAR(with.job.drag.vertical, kPlantDrag.vertical, 0.1 * kPlantDrag.vertical);
   EXPECT_LE(with.rmse, without.rmse);
   // The output is the whole force: its drag share is the model's.
   const FlightLog& e = with.job.estimation->estimate;

@@ -25,7 +25,8 @@ def feed(estimator, log):
 
 @pytest.mark.parametrize("kind", ["mhe", "ekf"])
 def test_sample_by_sample_equals_the_offline_estimate(log, kind):
-    offline = proxima.estimate(log, estimator=kind, tune=False, rate=0)
+    # A real-time estimator holds each sample's input over the next interval.
+    offline = proxima.estimate(log, estimator=kind, tune=False, rate=0, interval_input="held")
     options = copy.copy(offline.estimator_options)
     options.compute_covariance = True  # as the offline job sets it
     make = proxima.MovingHorizonEstimator if kind == "mhe" else proxima.EkfForceObserver

@@ -96,8 +96,16 @@ namespace {
 
 const NameTable<EstimationMode> kModeNames = {{"filter", EstimationMode::kFilter},
                                               {"smooth", EstimationMode::kSmooth}};
+const NameTable<IntervalInput> kIntervalInputNames = {{"mean", IntervalInput::kMean},
+                                                      {"held", IntervalInput::kHeld}};
 
 }  // namespace
+
+IntervalInput ParseIntervalInput(const std::string& name) {
+  return ParseName(name, kIntervalInputNames, "interval input");
+}
+
+std::string IntervalInputName(IntervalInput input) { return NameOf(input, kIntervalInputNames); }
 
 EstimationMode ParseEstimationMode(const std::string& name) {
   return ParseName(name, kModeNames, "mode");
@@ -142,7 +150,10 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
     throw std::invalid_argument(
         "the accelerometer model needs the log's ax, ay, az columns (body specific force)");
   }
-  const internal::LogSamples samples(log, options.rate, options.limits, options.mass);
+  const internal::LogSamples samples(
+      log, options.rate, options.limits, options.mass,
+      options.estimator_options.accelerometer ? IntervalInput::kHeld : options.interval_input,
+      options.estimator_options.max_gap);
   const std::vector<double>& t = log.Column("t");
   bool has_truth = true;
   for (const char* c : kTruthColumns) has_truth = has_truth && log.HasColumn(c);

@@ -134,6 +134,7 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
     t.drag = result.drag;
     t.tuning.fit_drag = fit_drag;
     t.rate = options.rate;
+    t.interval_input = options.interval_input;
     t.limits = options.limits;
     t.tuning.parallel = options.parallel_tuning;
     return TuneEstimator(prepared.log, t);
@@ -178,6 +179,7 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
     o.estimator = options.estimator;
     o.mode = options.mode;
     o.rate = options.rate;
+    o.interval_input = options.interval_input;
     o.limits = options.limits;
     o.drag = result.drag;
     o.mass = result.mass;
@@ -228,7 +230,9 @@ void WriteTunedConfig(const LogFileEstimate& estimate, const std::string& path) 
     throw std::runtime_error("the tuning failed: nothing written");
   }
   // A fitted drag goes with the levels fitted with it.
-  std::vector<std::pair<std::string, std::string>> flat = {{"tune", "none"}};
+  // So are the inputs it was tuned with (held: for a real-time estimator).
+  std::vector<std::pair<std::string, std::string>> flat = {
+      {"tune", "none"}, {"interval-input", IntervalInputName(estimate.options.interval_input)}};
   if (estimate.drag_origin == "the tuning") {
     flat.emplace_back("drag", DragChoiceName({DragChoice::Source::kGiven, estimate.drag}));
   }

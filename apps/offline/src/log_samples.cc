@@ -22,7 +22,7 @@ void Bind(const FlightLog& log, const char* const (&names)[3],
 }  // namespace
 
 LogSamples::LogSamples(const FlightLog& log, double rate, const PlausibilityLimits& limits,
-                       double mass)
+                       double mass, IntervalInput interval_input, double max_gap)
     : time_(&log.Column("t")), limits_(limits) {
   Bind(log, {"x", "y", "z"}, position_);
   Bind(log, {"vx", "vy", "vz"}, velocity_);
@@ -54,6 +54,15 @@ LogSamples::LogSamples(const FlightLog& log, double rate, const PlausibilityLimi
     if (implausible_[r] & kAngle) continue;  // counted in skipped()
     rows_.push_back(r);
     if (rate > 0.0 && on_grid) next = std::max(next + 1.0 / rate, t + 0.5 / rate);
+  }
+  next_.resize(time_->size());
+  for (std::size_t r = 0; r < next_.size(); ++r) next_[r] = r;
+  if (interval_input != IntervalInput::kMean) return;
+  for (std::size_t i = 0; i + 1 < rows_.size(); ++i) {
+    const std::size_t r = rows_[i], n = rows_[i + 1];
+    const double dt = (*time_)[n] - (*time_)[r];
+    const bool saturated = throttle_ && (*throttle_)[n] >= kSaturatedThrottle;
+    if (dt > 0.0 && dt <= max_gap && !(implausible_[n] & kThrust) && !saturated) next_[r] = n;
   }
 }
 
@@ -140,13 +149,16 @@ FlightSample LogSamples::At(std::size_t row) const {
   s.has_position = Fresh(position_, row) && !(implausible & kPosition);
   s.has_velocity = Fresh(velocity_, row) && !(implausible & kVelocity);
   s.has_specific_force = Fresh(specific_force_, row) && !(implausible & kSpecificForce);
+  const std::size_t next = next_[row];
   for (int i = 0; i < 3; ++i) {
     if (s.has_position) s.position[i] = (*position_[i])[row];
     if (s.has_velocity) s.velocity[i] = (*velocity_[i])[row];
     if (s.has_specific_force) s.specific_force[i] = (*specific_force_[i])[row];
-    s.attitude[i] = (*inputs_[1 + i])[row];
+    // The interval's mean along the shortest difference (a yaw crossing pi).
+    const double angle = (*inputs_[1 + i])[row];
+    s.attitude[i] = angle + 0.5 * std::remainder((*inputs_[1 + i])[next] - angle, 2.0 * M_PI);
   }
-  s.thrust = (*inputs_[0])[row];
+  s.thrust = 0.5 * ((*inputs_[0])[row] + (*inputs_[0])[next]);
   s.thrust_reliable =
       !(implausible & kThrust) && (!throttle_ || !((*throttle_)[row] >= kSaturatedThrottle));
   return s;

@@ -42,9 +42,12 @@ class LogSamples {
  public:
   /// Rows: the first at or after each tick of a grid at `rate` (every row
   /// for 0), and every row with a fresh position or velocity (multi-rate
-  /// logs keep all of those). `mass` scales the thrust limit. Throws
-  /// std::invalid_argument if an input is missing on a row.
-  LogSamples(const FlightLog& log, double rate, const PlausibilityLimits& limits, double mass);
+  /// logs keep all of those). `mass` scales the thrust limit. With
+  /// IntervalInput::kMean a sample's inputs are the mean of its own and the
+  /// next kept row's (no further than `max_gap` [s], both plausible).
+  /// Throws std::invalid_argument if an input is missing on a row.
+  LogSamples(const FlightLog& log, double rate, const PlausibilityLimits& limits, double mass,
+             IntervalInput interval_input = IntervalInput::kHeld, double max_gap = 0.0);
 
   const std::vector<std::size_t>& rows() const { return rows_; }
   FlightSample At(std::size_t row) const;
@@ -69,6 +72,7 @@ class LogSamples {
   bool multi_rate_ = false;
   std::vector<unsigned char> implausible_;  // per log row
   std::vector<std::size_t> rows_;
+  std::vector<std::size_t> next_;  // per log row: the next kept row to average with, or itself
 };
 
 }  // namespace proxima::internal

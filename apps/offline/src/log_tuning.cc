@@ -30,7 +30,10 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   const EstimatorOptions plain = WithoutAccelerometer(options.base);
   if (options.base.accelerometer) tuning.force_models = {kAccelerometerForceModel};
   if (!options.limits.IsValid(&error)) throw std::invalid_argument(error);
-  const internal::LogSamples samples(log, options.rate, options.limits, options.mass);
+  const internal::LogSamples samples(
+      log, options.rate, options.limits, options.mass,
+      options.base.accelerometer ? IntervalInput::kHeld : options.interval_input,
+      options.base.max_gap);
   const std::vector<double>& t = log.Column("t");
   std::vector<double> times;
   std::vector<TuningMeasurement> measurements;

@@ -56,9 +56,10 @@ def estimate(log, **options):
     same names): mass [kg] (else the vehicle's, else the log's ``# mass_kg``), vehicle (a
     vehicle YAML, e.g. from calibrate), config (a config file whose ``estimator:`` section
     applies to the preset, e.g. from ``proxima estimate --tune-only``; its weights are then
-    kept: tune defaults to False), linear_drag [N s/m],
+    kept: tune defaults to False), drag ("auto", "none", K or (KH, KV) [N s/m]),
     preset ("default", "fast", "paper", "paper-inverse"), estimator ("mhe", "ekf"),
-    mode ("filter", "smooth"), rate [Hz] (0, the default: every sample), iterations, tune (True: fit
+    mode ("filter", "smooth"), rate [Hz] (0, the default: every sample), interval_input
+    ("mean" of each interval's two samples, "held" as on the vehicle), iterations, tune (True: fit
     the noise model to the log first), force_model ("auto", "random-walk", "force-rate",
     "gauss-markov"), accelerometer ("auto", "on", "off"), max_position, max_velocity,
     max_thrust, max_angle, max_specific_force, estimator_options (an EstimatorOptions that
@@ -162,9 +163,9 @@ def calibrate(logs, fit=("max_thrust", "thrust_curve"), mass=None, vehicle="", f
     """Fits mass and thrust parameters to logged flights, as ``proxima calibrate`` does.
 
     `logs`: paths (v1 CSV or PX4 ULog, with throttle). fit: parameter names (mass,
-    max_thrust, thrust_curve, linear_drag, ceiling_alpha); fixed {name: value}; priors
-    {name: (mean, sigma)}; bounds {name: (low, high)}; payloads: one per log [kg];
-    objective "output-error", "equation-error" or "prediction-error"; algorithm "slsqp",
+    max_thrust, thrust_curve, drag_horizontal, drag_vertical, ceiling_alpha); fixed
+    {name: value}; priors {name: (mean, sigma)}; bounds {name: (low, high)}; payloads: one per
+    log [kg]; objective "output-error", "equation-error" or "prediction-error"; algorithm "slsqp",
     "lbfgs" or "bobyqa". With output, a usable fit is written there as a vehicle YAML.
     Returns a Calibration (a failed fit is its status, not an exception).
     """

@@ -81,7 +81,8 @@ class EstimateOptions:
     mass: Optional[float]
     vehicle: str
     config: str
-    linear_drag: Optional[float]
+    drag: Union[str, float, Tuple[float, float]]
+    interval_input: str
     preset: str
     estimator: str
     mode: str
@@ -118,6 +119,8 @@ class Tuning:
     correlation: npt.NDArray[np.float64]
     options: EstimatorOptions
     specific_force_noise: float
+    drag: Tuple[float, float]
+    drag_sigma: Tuple[float, float]
 
 class EstimateSummary:
     steps: int
@@ -142,6 +145,8 @@ class Estimate:
     estimator_options: EstimatorOptions
     preset_options: EstimatorOptions
     guard: List[str]
+    drag: Tuple[float, float]
+    drag_origin: str
     path: str
     mass: float
     mass_origin: str
@@ -157,7 +162,8 @@ class EstimateFailure:
 
 def estimate(log: Union[PathLike, Log], *, mass: Optional[float] = ..., vehicle: str = ...,
              config: str = ...,
-             linear_drag: float = ..., preset: str = ..., estimator: str = ...,
+             drag: Union[str, float, Tuple[float, float]] = ..., interval_input: str = ...,
+             preset: str = ..., estimator: str = ...,
              mode: str = ..., rate: float = ..., iterations: int = ..., tune: bool = ...,
              force_model: str = ..., accelerometer: str = ..., max_position: float = ...,
              max_velocity: float = ..., max_thrust: float = ..., max_angle: float = ...,
@@ -186,7 +192,7 @@ class EstimatorUpdate:
 
 class _ForceEstimator:
     def __init__(self, mass: float, options: EstimatorOptions,
-                 linear_drag: float = 0.0) -> None: ...
+                 drag_horizontal: float = 0.0, drag_vertical: float = 0.0) -> None: ...
     def update(self, time: float, position: npt.ArrayLike, velocity: npt.ArrayLike,
                thrust: float, attitude: npt.ArrayLike,
                specific_force: Optional[npt.ArrayLike] = None, has_position: bool = True,
@@ -234,7 +240,8 @@ class NmpcStep:
     step_norm: float
 
 class NonlinearMpc:
-    def __init__(self, options: NmpcOptions, mass: float, linear_drag: float = 0.0) -> None: ...
+    def __init__(self, options: NmpcOptions, mass: float, drag_horizontal: float = 0.0,
+                 drag_vertical: float = 0.0) -> None: ...
     def set_setpoint(self, state: npt.ArrayLike, yaw: float = 0.0) -> None: ...
     def set_reference(self, k: int, state: npt.ArrayLike, yaw: float) -> None: ...
     def set_force(self, force: npt.ArrayLike) -> None: ...

@@ -43,6 +43,8 @@ LogFileEstimationOptions JobOptions(const EstimateOptions& o) {
     // The drag a tuning fitted, as the command line reads it from the config.
     const std::optional<std::string> drag = ReadConfigKey(o.config, "drag");
     if (drag && job.drag.source == DragChoice::Source::kAuto) job.drag = ParseDragChoice(*drag);
+    const std::optional<std::string> input = ReadConfigKey(o.config, "interval-input");
+    if (input) job.interval_input = ParseIntervalInput(*input);
     job.configure = [path = o.config](EstimatorOptions* options) {
       ReadEstimatorConfigFile(path, options);
     };
@@ -110,6 +112,14 @@ void BindOptions(py::module_& m) {
       .def_property(
           "rate", [](const EstimateOptions& o) { return o.job.rate; },
           [](EstimateOptions& o, double r) { o.job.rate = r; })
+      .def_property(
+          "interval_input",
+          [](const EstimateOptions& o) { return IntervalInputName(o.job.interval_input); },
+          [](EstimateOptions& o, const std::string& n) {
+            o.job.interval_input = ParseIntervalInput(n);
+          },
+          "What each interval between samples holds: 'mean' of its two samples (the "
+          "default) or 'held' (the first's, as a real-time estimator)")
       .def_property(
           "iterations", [](const EstimateOptions& o) { return o.job.iterations; },
           [](EstimateOptions& o, int i) { o.job.iterations = i; })

@@ -28,6 +28,25 @@ EstimationMode ParseEstimationMode(const std::string& name);
 std::string EstimationModeName(EstimationMode mode);
 std::vector<std::string> EstimationModeNames();
 
+/// The inputs (thrust, attitude) an offline estimate holds over each
+/// interval between two samples.
+enum class IntervalInput {
+  /// The mean of the interval's two samples (angles along their shortest
+  /// difference): second order in the interval. Holding the first sample's
+  /// lags the thrust by half an interval, which on an aggressive flight
+  /// reads as a force (m h / 2 times the acceleration's rate: at 100 Hz a
+  /// figure-8's error falls from 0.95 to 0.24 N, docs/estimator.md). Each
+  /// sample's input then includes the next sample's, which a filter's
+  /// newest state does not depend on; not used with the accelerometer
+  /// model, whose specific force is rotated by each sample's own attitude.
+  kMean,
+  /// The first sample's, as a real-time estimator holds it.
+  kHeld,
+};
+/// "mean", "held"; throws std::invalid_argument.
+IntervalInput ParseIntervalInput(const std::string& name);
+std::string IntervalInputName(IntervalInput input);
+
 struct LogEstimationOptions {
   EstimatorKind estimator = EstimatorKind::kMhe;
   EstimationMode mode = EstimationMode::kFilter;
@@ -43,6 +62,9 @@ struct LogEstimationOptions {
   /// multi-rate log (rows without position or velocity) also keeps every
   /// row that has them [Hz].
   double rate = 0.0;
+  /// What each interval holds (the sample's own input with the
+  /// accelerometer model, whatever this says).
+  IntervalInput interval_input = IntervalInput::kMean;
   /// Values beyond physics: flagged as outliers and skipped (counted in
   /// LogEstimationSummary::skipped).
   PlausibilityLimits limits;

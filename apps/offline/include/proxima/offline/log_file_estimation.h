@@ -71,6 +71,8 @@ struct LogFileEstimationOptions {
   /// Estimator rate; 0 (the default) uses every sample
   /// (LogEstimationOptions::rate) [Hz].
   double rate = 0.0;
+  /// What each interval holds, in the tuning and the estimate.
+  IntervalInput interval_input = IntervalInput::kMean;
   /// Solver iterations per step; 0 keeps the preset's (or the tuning's).
   int iterations = 0;
   /// Fit the noise model to the log first (TuneEstimator).

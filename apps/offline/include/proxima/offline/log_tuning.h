@@ -4,6 +4,7 @@
 #include "proxima/datasets/flight_log.h"
 #include "proxima/estimation/estimator_options.h"
 #include "proxima/estimation/noise_tuning.h"
+#include "proxima/offline/log_estimation.h"
 #include "proxima/offline/plausibility.h"
 
 namespace proxima {
@@ -18,6 +19,8 @@ struct LogTuningOptions {
   /// The estimator's rate: the samples tuned on are those the estimator
   /// will see (LogEstimationOptions::rate) [Hz].
   double rate = 0.0;
+  /// As the estimator holds them (LogEstimationOptions::interval_input).
+  IntervalInput interval_input = IntervalInput::kMean;
   /// Samples beyond these are left out of the fit, as the estimator leaves
   /// them out (LogEstimationOptions::limits).
   PlausibilityLimits limits;
