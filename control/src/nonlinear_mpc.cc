@@ -27,6 +27,7 @@ const char* NmpcStatusName(NmpcStatus status) {
 NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, const RotorDrag& drag)
     : options_(options),
       mass_(mass),
+      drag_(drag),
       dynamics_(options.integrator, IntegratorOptions::WithSteps(options.integrator_steps)),
       qp_(std::max(options.horizon, 1), options.qp) {
   std::string error;
@@ -75,7 +76,17 @@ Eigen::Vector4d NonlinearMpc::NominalInputAt(int k) const {
   if (options_.nominal_input == NominalInput::kHover) {
     return {mass_ * kGravity, 0.0, 0.0, yaw};
   }
-  const Eigen::Vector3d thrust = Eigen::Vector3d(0, 0, mass_ * kGravity) - parameters_.tail<3>();
+  const Eigen::Vector3d balance = Eigen::Vector3d(0, 0, mass_ * kGravity) - parameters_.tail<3>();
+  Eigen::Vector3d thrust = balance;
+  // With a rotor drag, also the drag at the node's reference velocity; it
+  // depends on the tilt that the thrust sets (a few fixed-point steps).
+  const Eigen::Vector3d velocity = reference_[k].tail<3>();
+  for (int i = 0; i < 3 && !(drag_.IsZero() || velocity.isZero()); ++i) {
+    const Eigen::Vector3d body_z = thrust.normalized();
+    Eigen::Vector3d drag;
+    RotorDragForce(body_z.data(), velocity.data(), drag_.horizontal, drag_.vertical, drag.data());
+    thrust = balance - drag;
+  }
   const Eigen::Vector2d tilt = TiltForThrustDirection(thrust, yaw);
   return {thrust.norm(), tilt[0], tilt[1], yaw};
 }

@@ -1,6 +1,8 @@
 // The NMPCs flying the simulated vehicle: the paper's Section VI outcome
 // for the nominal and the force-based NMPC, and set-point tracking.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -96,6 +98,51 @@ TEST(NmpcClosedLoop, TracksALateralSetPointStep) {
   EXPECT_LT(overshoot, 0.1);
   EXPECT_EQ(nmpc.statistics().fallbacks, 0);
   EXPECT_EQ(r.summary.mhe_time.count, 0);  // no estimator was given
+}
+
+// A pass at 3 m/s along x under a rotor drag of 0.3 and 0.15 N s/m (0.9 N
+// at that speed), reached over the first second: the RMS position error
+// from 3 s on, of the nominal NMPC with `model_drag` in its prediction.
+double FastPassTrackingError(const RotorDrag& model_drag) {
+  SimulationOptions o = Flight(ControllerKind::kNmpc, 0.3, 1);
+  o.plant.proximity.ceiling_model = CeilingModel::kNone;
+  o.plant.proximity.ground_effect = false;
+  o.plant.vehicle.drag = {0.3, 0.15};
+  o.duration = 8.0;
+  const double hover_z = o.plant.ceiling_height - o.plant.vehicle.top_offset - 0.5;
+  constexpr double kSpeed = 3.0;
+  auto reference = [hover_z](double t) {
+    PositionReference r;
+    r.position = {kSpeed * (t < 1.0 ? 0.5 * t * t : t - 0.5), 0.0, hover_z};
+    r.velocity = {kSpeed * std::min(t, 1.0), 0.0, 0.0};
+    r.acceleration = {t < 1.0 ? kSpeed : 0.0, 0.0, 0.0};
+    return r;
+  };
+  NmpcOuterLoop nmpc(o.nmpc, o.plant.vehicle.mass, model_drag, /*use_force=*/false, 0.0);
+  const SimulationResult r = Simulate(o, FlightStages{&nmpc, nullptr, reference});
+  EXPECT_EQ(nmpc.statistics().fallbacks, 0);
+  const auto& t = r.log.Column("t");
+  double sum = 0.0;
+  int n = 0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < 3.0) continue;
+    const PositionReference want = reference(t[k]);
+    sum += std::pow(r.log.Column("x_true")[k] - want.position.x(), 2) +
+           std::pow(r.log.Column("y_true")[k] - want.position.y(), 2) +
+           std::pow(r.log.Column("z_true")[k] - want.position.z(), 2);
+    ++n;
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(NmpcClosedLoop, PredictingTheRotorDragTracksAFastPassBetter) {
+  const double with = FastPassTrackingError({0.3, 0.15});
+  const double without = FastPassTrackingError({});
+  std::printf(
+      "a 3 m/s pass under rotor drag: RMS error %.4f m with it in the model, %.4f m "
+      "without\n",
+      with, without);
+  EXPECT_LE(with, without);
 }
 
 // Any estimator with any controller. A force step during a PID hold: with

@@ -13,7 +13,7 @@ namespace proxima {
 /// The input about which the input cost is centred.
 enum class NominalInput {
   kHover,        ///< [m g, 0, 0, yaw_ref]: the paper's plain hover
-  kEquilibrium,  ///< the input that balances gravity and the force estimate
+  kEquilibrium,  ///< the input that balances gravity, the force estimate and the rotor drag
 };
 
 /// How Table II's R = diag(30, 30, 80, 0.04) maps to the inputs.

@@ -101,6 +101,7 @@ class NonlinearMpc {
 
   NmpcOptions options_;
   double mass_;
+  RotorDrag drag_;
   // [mass, drag (horizontal, vertical), F]
   Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> parameters_;
   DiscreteDynamics<ForceParameterizedModel> dynamics_;
