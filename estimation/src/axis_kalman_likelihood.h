@@ -13,6 +13,7 @@
 #include "proxima/estimation/noise_tuning.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/integrators.h"
+#include "proxima/models/rotor_drag.h"
 #include "proxima/models/translational_model.h"
 #include "tuning_samples.h"
 
@@ -23,10 +24,12 @@ namespace proxima::internal {
 /// discretisation of the model (its integrator, at every interval length
 /// of the log), the process noise of the estimators per interval
 /// (variance x h / dt) plus the thrust and attitude noise through the
-/// acceleration, and [p_i, v_i] measured. The rotor drag is a known
-/// acceleration from the measured velocity and attitude (its coupling of
-/// the axes through a tilted body kept exact, its velocity's noise
-/// neglected), so a drag costs no new discretisation.
+/// acceleration, and [p_i, v_i] measured where the sample has them. The
+/// rotor drag is a known acceleration from the velocity at the interval's
+/// start (measured, else the filter's between a multi-rate log's fixes) and
+/// the attitude (the axes' coupling through a tilted body exact in the
+/// mean, neglected in the covariance), so a drag costs no new
+/// discretisation.
 template <int NA>
 class AxisKalmanLikelihood {
  public:
@@ -85,10 +88,6 @@ class AxisKalmanLikelihood {
     // A diffuse start for the force (and its rate, per second).
     const double force_variance = square(options_.mass * kGravity);
     const double drag_h = drag.horizontal / options_.mass, drag_v = drag.vertical / options_.mass;
-    struct Axis {
-      double position, velocity;
-      Vector process;  // per nominal interval
-    };
     Axis axes[2];
     for (int z = 0; z < 2; ++z) {
       axes[z].position = square(levels[z ? L::kPositionZ : L::kPositionXy]);
@@ -105,38 +104,58 @@ class AxisKalmanLikelihood {
     long outliers = 0, checked = 0;
     double log_likelihood = 0.0;
     for (const Run& run : runs) {
+      // From the run's first sample with both position and velocity.
+      int begin = run.begin;
+      while (begin < run.end && !(samples[begin].has_position && samples[begin].has_velocity)) {
+        ++begin;
+      }
+      if (begin == run.end) continue;
       Vector x[3];
       Matrix p[3];
       for (int i = 0; i < 3; ++i) {
         const Axis& axis = axes[i == 2];
         x[i].setZero();
-        x[i][0] = samples[run.begin].position[i];
-        x[i][1] = samples[run.begin].velocity[i];
+        x[i][0] = samples[begin].position[i];
+        x[i][1] = samples[begin].velocity[i];
         p[i].setZero();
         p[i].diagonal().setConstant(force_variance);
         p[i](0, 0) = axis.position;
         p[i](1, 1) = axis.velocity;
       }
       for (auto& c : channels) c.has_previous = false;
-      for (int k = run.begin; k < run.end; ++k) {
+      for (int k = begin; k < run.end; ++k) {
         const TuningSamples::Sample& s = samples[k];
         const bool counted = k >= run.first_counted;
+        const bool joint = s.has_position && s.has_velocity;
         double sample_nis = 0.0;
+        double drag[3] = {0.0, 0.0, 0.0};  // over the interval to k, per mass
+        if (k > begin && (drag_h != 0.0 || drag_v != 0.0)) {
+          const TuningSamples::Sample& start = samples[k - 1];
+          const double filtered[3] = {x[0][1], x[1][1], x[2][1]};
+          RotorDragForce(start.body_z.data(), start.has_velocity ? start.velocity.data() : filtered,
+                         drag_h, drag_v, drag);
+        }
         for (int i = 0; i < 3; ++i) {
           const Axis& axis = axes[i == 2];
-          if (k > run.begin) {
+          if (k > begin) {
             const TuningSamples::Sample& previous = samples[k - 1];
             const Transition& t = transitions_[interval_[k]];
             const double ratio = (s.time - previous.time) / options_.dt;
             const double input_variance = previous.thrust_gain[i] * thrust_variance +
                                           previous.attitude_gain[i] * attitude_variance;
-            const double acceleration = previous.acceleration[i] -
-                                        drag_h * previous.rotor_plane_velocity[i] -
-                                        drag_v * previous.axial_velocity[i];
-            x[i] = t.phi * x[i] + t.response * acceleration;
+            x[i] = t.phi * x[i] + t.response * (previous.acceleration[i] + drag[i]);
             p[i] = t.phi * p[i] * t.phi.transpose() +
                    input_variance * t.response * t.response.transpose();
             p[i].diagonal() += ratio * axis.process;
+          }
+          if (!joint) {
+            if (s.has_position || s.has_velocity) {
+              if (!ScalarUpdate(s, i, axis, counted, &x[i], &p[i], &log_likelihood,
+                                check ? &channels : nullptr)) {
+                return -std::numeric_limits<double>::infinity();
+              }
+            }
+            continue;
           }
           // Joint update with [p_i, v_i].
           const double e0 = s.position[i] - x[i][0], e1 = s.velocity[i] - x[i][1];
@@ -166,7 +185,7 @@ class AxisKalmanLikelihood {
           p[i] -= gain * hp;
           p[i] = 0.5 * (p[i] + p[i].transpose()).eval();
         }
-        if (check && counted) {
+        if (check && counted && joint) {
           ++checked;
           outliers += sample_nis > kChiSquare6Quantile999;
         }
@@ -193,6 +212,10 @@ class AxisKalmanLikelihood {
     Eigen::Matrix<double, NA, NA> phi = Eigen::Matrix<double, NA, NA>::Identity();
     Eigen::Matrix<double, NA, 1> response = Eigen::Matrix<double, NA, 1>::Zero();
   };
+  struct Axis {
+    double position, velocity;
+    Eigen::Matrix<double, NA, 1> process;  // per nominal interval
+  };
   // Running sums of the normalised innovations of one channel.
   struct ChannelSums {
     double squares = 0.0, lagged = 0.0, previous = 0.0;
@@ -206,6 +229,29 @@ class AxisKalmanLikelihood {
       ++count;
     }
   };
+
+  // The update of one axis with the one of position and velocity that the
+  // sample has: the log-likelihood's term when counted and, with
+  // `channels`, its normalised innovation. False if its variance is not
+  // positive.
+  static bool ScalarUpdate(const TuningSamples::Sample& s, int i, const Axis& axis, bool counted,
+                           Eigen::Matrix<double, NA, 1>* x, Eigen::Matrix<double, NA, NA>* p,
+                           double* log_likelihood, std::array<ChannelSums, 6>* channels) {
+    const int m = s.has_position ? 0 : 1;
+    const double e = (m == 0 ? s.position[i] : s.velocity[i]) - (*x)[m];
+    const double variance = (*p)(m, m) + (m == 0 ? axis.position : axis.velocity);
+    if (!(variance > 0.0)) return false;
+    if (counted) {
+      *log_likelihood -= 0.5 * (std::log(variance) + e * e / variance + kLog2Pi);
+      if (channels) (*channels)[3 * m + i].Add(e / std::sqrt(variance));
+    }
+    const Eigen::Matrix<double, NA, 1> gain = p->col(m) / variance;
+    *x += gain * e;
+    const Eigen::Matrix<double, 1, NA> hp = p->row(m);
+    *p -= gain * hp;
+    *p = 0.5 * (*p + p->transpose()).eval();
+    return true;
+  }
 
   const TuningSamples& samples_;
   NoiseTuningOptions options_;

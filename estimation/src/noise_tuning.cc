@@ -325,7 +325,9 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
     for (size_t j = 0; j < components.size(); ++j) {
       const int component = components[j];
       const double k = c.mass * c.x[c.FirstDrag() + j], sigma = with.drag_sigma[component];
-      if (std::isfinite(sigma) && k > kDragSignificance * sigma) {
+      // On the search's ceiling the drag explains something else.
+      const bool on_ceiling = c.x[c.FirstDrag() + j] >= kMaxDragPerMass - kOnBound;
+      if (std::isfinite(sigma) && k > kDragSignificance * sigma && !on_ceiling) {
         identified.push_back(component);
         found += StringPrintf("%s%s %.3g N s/m (+- %.2g, 1 sigma)", found.empty() ? "" : ", ",
                               names[component], k, sigma);
@@ -494,8 +496,16 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     throw std::invalid_argument("tuning needs one time per measurement");
   }
   for (size_t k = 0; k < times.size(); ++k) {
-    if (!std::isfinite(times[k]) || !measurements[k].allFinite()) {
-      throw std::invalid_argument("tuning sample " + std::to_string(k) + " is not finite");
+    // Position or velocity may be absent (all three NaN) between a
+    // multi-rate log's fixes; anything else must be finite.
+    const TuningMeasurement& y = measurements[k];
+    auto block = [&y](int first) {
+      const auto b = y.segment<3>(first);
+      return b.allFinite() || b.array().isNaN().all();
+    };
+    if (!std::isfinite(times[k]) || !y.tail<4>().allFinite() || !block(0) || !block(3)) {
+      throw std::invalid_argument("tuning sample " + std::to_string(k) +
+                                  " is not finite (an absent position or velocity is all NaN)");
     }
   }
   NoiseTuningResult result;
@@ -506,7 +516,7 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   result.drag_sigma.fill(std::nan(""));
   const internal::TuningSamples samples(times, measurements, options);
   result.segments = static_cast<int>(samples.segments().size());
-  result.samples_used = internal::TuningSamples::CountedSamples(samples.likelihood_runs());
+  result.samples_used = samples.CountedSamples(samples.likelihood_runs());
   auto finish = [&]() {
     result.solve_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();

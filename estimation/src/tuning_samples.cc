@@ -25,7 +25,8 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
     const double d_yaw[3] = {-sy * sp * cr + cy * sr, cy * sp * cr + sy * sr, 0.0};
     Sample s;
     s.time = times[k];
-    const double axial = body_z[0] * y[3] + body_z[1] * y[4] + body_z[2] * y[5];
+    s.has_position = y.head<3>().allFinite();
+    s.has_velocity = y.segment<3>(3).allFinite();
     for (int i = 0; i < 3; ++i) {
       s.position[i] = y[i];
       s.velocity[i] = y[3 + i];
@@ -33,8 +34,7 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
       s.thrust_gain[i] = body_z[i] * body_z[i] * per_mass * per_mass;
       s.attitude_gain[i] = thrust * thrust * per_mass * per_mass *
                            (d_roll[i] * d_roll[i] + d_pitch[i] * d_pitch[i] + d_yaw[i] * d_yaw[i]);
-      s.axial_velocity[i] = axial * body_z[i];
-      s.rotor_plane_velocity[i] = y[3 + i] - s.axial_velocity[i];
+      s.body_z[i] = body_z[i];
     }
     samples_.push_back(s);
   }
@@ -79,9 +79,13 @@ void TuningSamples::SetFirstCounted(Run* run) const {
   }
 }
 
-int TuningSamples::CountedSamples(const std::vector<Run>& runs) {
+int TuningSamples::CountedSamples(const std::vector<Run>& runs) const {
   int counted = 0;
-  for (const Run& run : runs) counted += run.end - run.first_counted;
+  for (const Run& run : runs) {
+    for (int k = run.first_counted; k < run.end; ++k) {
+      counted += samples_[k].has_position || samples_[k].has_velocity;
+    }
+  }
   return counted;
 }
 

@@ -10,21 +10,23 @@ namespace proxima::internal {
 
 /// What the tuner's likelihood needs of a log, computed once: per sample the
 /// measured position and velocity, the known acceleration of the measured
-/// thrust and attitude, the velocity the rotor drag acts on, and how the
-/// thrust and attitude noise reach each
+/// thrust and attitude, the body axis the rotor drag depends on, and how
+/// the thrust and attitude noise reach each
 /// axis's acceleration (the EKF's G Sigma_u G^T per axis, the cross-axis
 /// terms dropped); the gap-free segments and the runs the likelihood uses.
 class TuningSamples {
  public:
   struct Sample {
     double time;
+    // Measured where has_*: a multi-rate log's rows between fixes carry
+    // the inputs only.
+    bool has_position, has_velocity;
     std::array<double, 3> position, velocity;
     std::array<double, 3> acceleration;  // thrust and gravity [m/s^2]
     // Variance of the acceleration per unit thrust and attitude variance.
     std::array<double, 3> thrust_gain, attitude_gain;
-    // The measured velocity split along the rotor plane and the body z
-    // axis: the rotor drag's force is -(k_h rotor_plane + k_v axial).
-    std::array<double, 3> rotor_plane_velocity, axial_velocity;
+    // The body z axis, along which the rotor drag differs (RotorDragForce).
+    std::array<double, 3> body_z;
   };
   /// A run the filter goes through from a diffuse start; its innovations
   /// count from `first_counted` on.
@@ -42,7 +44,9 @@ class TuningSamples {
   /// The segments cut to chunks spread over the log when it has more than
   /// max_samples samples.
   const std::vector<Run>& likelihood_runs() const { return likelihood_runs_; }
-  static int CountedSamples(const std::vector<Run>& runs);
+  /// The samples of `runs` whose innovations count (measured, past the
+  /// burn-in).
+  int CountedSamples(const std::vector<Run>& runs) const;
 
  private:
   void SetFirstCounted(Run* run) const;

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include <gtest/gtest.h>
 
 #include "proxima/closed_loop/simulation.h"
 #include "proxima/control/nmpc_outer_loop.h"
+#include "proxima/estimation/force_estimator.h"
 #include "proxima/models/constants.h"
 
 namespace proxima {
@@ -102,8 +104,10 @@ TEST(NmpcClosedLoop, TracksALateralSetPointStep) {
 
 // A pass at 3 m/s along x under a rotor drag of 0.3 and 0.15 N s/m (0.9 N
 // at that speed), reached over the first second: the RMS position error
-// from 3 s on, of the nominal NMPC with `model_drag` in its prediction.
-double FastPassTrackingError(const RotorDrag& model_drag) {
+// from 3 s on, of the NMPC with `model_drag` in its prediction; with
+// `force`, the Force-NMPC fed by an MHE (from 1 s) with that drag in its
+// model too, which estimates the rest.
+double FastPassTrackingError(const RotorDrag& model_drag, bool force) {
   SimulationOptions o = Flight(ControllerKind::kNmpc, 0.3, 1);
   o.plant.proximity.ceiling_model = CeilingModel::kNone;
   o.plant.proximity.ground_effect = false;
@@ -118,8 +122,13 @@ double FastPassTrackingError(const RotorDrag& model_drag) {
     r.acceleration = {t < 1.0 ? kSpeed : 0.0, 0.0, 0.0};
     return r;
   };
-  NmpcOuterLoop nmpc(o.nmpc, o.plant.vehicle.mass, model_drag, /*use_force=*/false, 0.0);
-  const SimulationResult r = Simulate(o, FlightStages{&nmpc, nullptr, reference});
+  const double mass = o.plant.vehicle.mass;
+  NmpcOuterLoop nmpc(o.nmpc, mass, model_drag, force, 1.0);
+  const std::unique_ptr<ForceEstimator> mhe =
+      force
+          ? MakeForceEstimator(EstimatorKind::kMhe, EstimatorPreset("fast", mass), mass, model_drag)
+          : nullptr;
+  const SimulationResult r = Simulate(o, FlightStages{&nmpc, mhe.get(), reference});
   EXPECT_EQ(nmpc.statistics().fallbacks, 0);
   const auto& t = r.log.Column("t");
   double sum = 0.0;
@@ -136,13 +145,15 @@ double FastPassTrackingError(const RotorDrag& model_drag) {
 }
 
 TEST(NmpcClosedLoop, PredictingTheRotorDragTracksAFastPassBetter) {
-  const double with = FastPassTrackingError({0.3, 0.15});
-  const double without = FastPassTrackingError({});
-  std::printf(
-      "a 3 m/s pass under rotor drag: RMS error %.4f m with it in the model, %.4f m "
-      "without\n",
-      with, without);
-  EXPECT_LE(with, without);
+  for (bool force : {false, true}) {
+    const double with = FastPassTrackingError({0.3, 0.15}, force);
+    const double without = FastPassTrackingError({}, force);
+    std::printf(
+        "%s, a 3 m/s pass under rotor drag: RMS error %.4f m with it in the model, "
+        "%.4f m without\n",
+        force ? "Force-NMPC" : "NMPC", with, without);
+    EXPECT_LE(with, without) << force;
+  }
 }
 
 // Any estimator with any controller. A force step during a PID hold: with

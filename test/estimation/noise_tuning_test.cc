@@ -266,7 +266,11 @@ TEST(NoiseTuning, BadInputIsRefused) {
   o.mass = 0.0;
   EXPECT_THROW(TuneNoiseLevels(d.t, d.y, TrueLevels(), o), std::invalid_argument);
   Data bad = d;
-  bad.y[10][3] = std::nan("");
+  bad.y[10][3] = std::nan("");  // half a velocity
+  EXPECT_THROW(TuneNoiseLevels(bad.t, bad.y, TrueLevels(), Options()), std::invalid_argument);
+  bad.y[10].segment<3>(3).setConstant(std::nan(""));  // none: a row between fixes
+  EXPECT_NO_THROW(TuneNoiseLevels(bad.t, bad.y, TrueLevels(), Options()));
+  bad.y[10][6] = std::nan("");  // an input never is
   EXPECT_THROW(TuneNoiseLevels(bad.t, bad.y, TrueLevels(), Options()), std::invalid_argument);
   bad = d;
   bad.t.pop_back();

@@ -3,7 +3,7 @@
 // the plant's coefficients and the estimate of the whole external force
 // is better with the drag in the model than without it; where the
 // position is slow (10 Hz) and the accelerometer carries the motion
-// between fixes, the known drag cuts the error; on flights without drag,
+// between fixes, the fitted drag cuts the error; on flights without drag,
 // fitting it changes nothing.
 #include <cmath>
 #include <cstdio>
@@ -82,20 +82,23 @@ TEST(RotorDrag, TheTunerFindsThePlantsCoefficientsOnAnAggressiveFlight) {
   EXPECT_FALSE(without.job.estimation->estimate.HasColumn("fx_drag"));
 }
 
-// The vehicle's drag known (a vehicle file, a calibration): the tuner
-// cannot fit it from ten position fixes a second.
+// Ten fixes a second (1 cm, 0.05 m/s) and the accelerometer at 100 Hz over
+// 40 s: the tuner fits the drag between the fixes too, and with it the
+// estimate improves; the plant's drag known does better still.
 TEST(RotorDrag, WithSlowPositionTheDragCarriesTheForceBetweenFixes) {
   const FlightLog log =
-      SlowPosition(testing::AggressiveFigureEight(100.0, 20.0, 1, &kPlantDrag), 10, 0.01, 0.05);
-  const DragRun with = Estimate(log, testing::kAggressiveFlightMass, "0.25,0.1");
+      SlowPosition(testing::AggressiveFigureEight(100.0, 40.0, 1, &kPlantDrag), 10, 0.01, 0.05);
+  const DragRun with = Estimate(log, testing::kAggressiveFlightMass, "auto");
+  const DragRun known = Estimate(log, testing::kAggressiveFlightMass, "0.25,0.1");
   const DragRun without = Estimate(log, testing::kAggressiveFlightMass, "none");
   std::printf(
-      "10 Hz position, accelerometer %s: drag %.4f, %.4f N s/m; RMSE with %.4f N, "
-      "without %.4f N (%.3f)\n",
+      "10 Hz position, accelerometer %s: tuned drag %.4f, %.4f N s/m; RMSE with it "
+      "%.4f N, with the plant's %.4f N, without %.4f N (%.3f)\n",
       with.job.estimator_options.accelerometer ? "on" : "off", with.job.drag.horizontal,
-      with.job.drag.vertical, with.rmse, without.rmse, with.rmse / without.rmse);
+      with.job.drag.vertical, with.rmse, known.rmse, without.rmse, with.rmse / without.rmse);
   EXPECT_TRUE(with.job.estimator_options.accelerometer);
   EXPECT_LE(with.rmse, 0.8 * without.rmse);
+  EXPECT_LE(known.rmse, with.rmse);
 }
 
 // Closed-loop family flights, whose plant has no rotor drag.

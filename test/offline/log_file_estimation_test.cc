@@ -105,7 +105,7 @@ TEST(LogFileEstimation, ALogFlownAtFullThrottleSaysWhyItCannotBeTunedAndUsesTheP
   ASSERT_TRUE(e.tuning.has_value());
   EXPECT_FALSE(e.tuning->tuning.usable());
   const std::string report = e.FullReport();
-  EXPECT_NE(report.find("samples with position and velocity left out: their throttle was "
+  EXPECT_NE(report.find("samples with position or velocity left out: their throttle was "
                         "saturated"),
             std::string::npos)
       << report;

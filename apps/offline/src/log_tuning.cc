@@ -39,17 +39,26 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   std::vector<TuningMeasurement> measurements;
   times.reserve(samples.rows().size());
   measurements.reserve(samples.rows().size());
-  int saturated = 0;  // samples with position and velocity but no thrust to trust
+  int saturated = 0;  // samples with position or velocity but no thrust to trust
+  int kept = 0;       // and those kept
+  const Eigen::Vector3d absent = Eigen::Vector3d::Constant(std::nan(""));
   for (const std::size_t r : samples.rows()) {
     const FlightSample s = samples.At(r);
-    if (!s.has_position || !s.has_velocity) continue;
+    const bool measured = s.has_position || s.has_velocity;
     if (!s.thrust_reliable) {
-      ++saturated;
+      saturated += measured;
       continue;
     }
+    // A multi-rate log's rows between fixes carry the inputs the filter
+    // predicts with; their position or velocity is absent (NaN).
     TuningMeasurement y;
-    y << s.position, s.velocity, s.thrust, s.attitude;
-    if (!std::isfinite(y.squaredNorm())) continue;  // would overflow: the estimator skips it too
+    y << (s.has_position ? s.position : absent), (s.has_velocity ? s.velocity : absent), s.thrust,
+        s.attitude;
+    if (!std::isfinite(
+            y.unaryExpr([](double v) { return std::isnan(v) ? 0.0 : v; }).squaredNorm())) {
+      continue;  // would overflow: the estimator skips it too
+    }
+    kept += measured;
     times.push_back(t[r]);
     measurements.push_back(y);
   }
@@ -69,10 +78,9 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
     // Where the throttle saturated, the thrust is unknown: too many such
     // samples is why a tuning fails on a log flown at full throttle.
     (result.tuning.usable() ? result.tuning.notes : result.tuning.messages)
-        .push_back(StringPrintf("%d of %d samples with position and velocity left out: their "
+        .push_back(StringPrintf("%d of %d samples with position or velocity left out: their "
                                 "throttle was saturated (>= %.2f), so their thrust is unknown",
-                                saturated, saturated + static_cast<int>(times.size()),
-                                kSaturatedThrottle));
+                                saturated, saturated + kept, kSaturatedThrottle));
   }
   if (setpoint) {
     result.tuning.notes.push_back(StringPrintf(

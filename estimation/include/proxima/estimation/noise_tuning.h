@@ -14,7 +14,8 @@
 namespace proxima {
 
 /// One sample for tuning: y = [p (3), v (3), thrust, roll, pitch, yaw], the
-/// measurement vector of the translational estimators.
+/// measurement vector of the translational estimators; p or v all NaN
+/// where the sample has none (a multi-rate log's rows between fixes).
 using TuningMeasurement = Eigen::Matrix<double, 10, 1>;
 
 /// How TuneNoiseLevels fits the noise model.
