@@ -52,8 +52,10 @@ const char* const kChannelNames[6] = {"position x", "position y", "position z",
                                       "velocity x", "velocity y", "velocity z"};
 
 // The fitted drag per unit mass is searched in [0, this] [1/s]: real
-// multirotors have 0.1 to 0.5.
-constexpr double kMaxDragPerMass = 3.0;
+// multirotors have 0.1 to 0.5 along the rotor plane and less across it; a
+// fit on this ceiling explains something else (a set-point thrust's lag,
+// a force the model lacks) and is not kept.
+constexpr double kMaxDragPerMass = 1.0;
 // A fitted drag coefficient is kept where it is more than this many
 // standard deviations from zero.
 constexpr double kDragSignificance = 2.0;
@@ -301,38 +303,48 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
                                  const NoiseTuningOptions& options, const NoiseLevels& first,
                                  double log_n, NoiseTuningResult* result) {
   const char* const names[2] = {"horizontal", "vertical"};
+  const double held[2] = {options.drag.horizontal, options.drag.vertical};
   auto bic = [log_n](const Candidate& c) {
     return -2.0 * c.log_likelihood + static_cast<double>(c.x.size()) * log_n;
   };
+  auto add = [](std::string* list, const std::string& item) {
+    *list += (list->empty() ? "" : ", ") + item;
+  };
   std::vector<int> components = {0, 1};
   NoiseLevels levels = chosen.LevelsOf(chosen.x, first);
-  std::string unidentified;
+  // The components left out: within 2 sigma of zero, or on the search's
+  // ceiling (which explains something else: a set-point thrust's lag, a
+  // force the model lacks).
+  std::string unidentified, implausible, found;
+  std::optional<Candidate> accepted;
+  NoiseTuningResult with_drag;
   while (!components.empty()) {
     Candidate c =
         MakeModelCandidate(chosen.model, samples, options, levels, components, options.drag);
     if (c.time_constant) c.x[c.levels.size()] = chosen.x[chosen.levels.size()];
     Maximise(options.max_evaluations, &c);
+    result->evaluations += c.evaluations;
     if (!c.failure.empty()) {
-      result->evaluations += c.evaluations;
       result->notes.push_back("rotor drag not fitted (" + c.failure + ")");
       return std::nullopt;
     }
-    NoiseTuningResult with = *result;
-    Uncertainty(c, &with);
-    result->evaluations += c.evaluations;
+    with_drag = *result;
+    const int evaluations_before = c.evaluations;
+    Uncertainty(c, &with_drag);
+    result->evaluations += c.evaluations - evaluations_before;
     std::vector<int> identified;
-    std::string found;
+    found.clear();
     for (size_t j = 0; j < components.size(); ++j) {
       const int component = components[j];
-      const double k = c.mass * c.x[c.FirstDrag() + j], sigma = with.drag_sigma[component];
-      // On the search's ceiling the drag explains something else.
-      const bool on_ceiling = c.x[c.FirstDrag() + j] >= kMaxDragPerMass - kOnBound;
-      if (std::isfinite(sigma) && k > kDragSignificance * sigma && !on_ceiling) {
+      const double k = c.mass * c.x[c.FirstDrag() + j], sigma = with_drag.drag_sigma[component];
+      if (c.x[c.FirstDrag() + j] >= kMaxDragPerMass - kOnBound) {
+        add(&implausible, names[component]);
+      } else if (std::isfinite(sigma) && k > kDragSignificance * sigma) {
         identified.push_back(component);
-        found += StringPrintf("%s%s %.3g N s/m (+- %.2g, 1 sigma)", found.empty() ? "" : ", ",
-                              names[component], k, sigma);
+        add(&found, StringPrintf("%s %.3g N s/m (+- %.2g, 1 sigma)", names[component], k, sigma));
       } else {
-        unidentified += StringPrintf("%s%s", unidentified.empty() ? "" : " and ", names[component]);
+        add(&unidentified,
+            StringPrintf("%s (held at %.3g N s/m)", names[component], held[component]));
       }
     }
     if (identified.size() < components.size()) {
@@ -340,25 +352,29 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
       levels = c.LevelsOf(c.x, first);
       continue;
     }
-    const RotorDrag held = options.drag;
-    const std::string rest =
-        unidentified.empty()
-            ? ""
-            : StringPrintf("; %s not identifiable on this log (held at %.3g N s/m)",
-                           unidentified.c_str(),
-                           unidentified == "vertical" ? held.vertical : held.horizontal);
-    if (bic(c) >= bic(chosen)) {
+    if (bic(c) < bic(chosen)) {
+      accepted = std::move(c);
+    } else {
       result->notes.push_back("rotor drag " + found + " does not lower the BIC: not in the model");
-      return std::nullopt;
     }
-    with.evaluations = result->evaluations;
-    with.notes.push_back("rotor drag fitted: " + found + rest);
-    *result = std::move(with);
-    return c;
+    break;
   }
-  result->notes.push_back("rotor drag not identifiable on this log (" + unidentified +
-                          "): held at the vehicle's");
-  return std::nullopt;
+  if (accepted) {
+    with_drag.evaluations = result->evaluations;
+    with_drag.notes = result->notes;
+    *result = std::move(with_drag);
+    result->notes.push_back("rotor drag fitted: " + found);
+  }
+  if (!implausible.empty()) {
+    result->notes.push_back(StringPrintf(
+        "rotor drag %s on the search's ceiling (%.3g N s/m, 1/s times the mass): not a rotor "
+        "drag, left out",
+        implausible.c_str(), kMaxDragPerMass * options.mass));
+  }
+  if (!unidentified.empty()) {
+    result->notes.push_back("rotor drag " + unidentified + " not identifiable on this log");
+  }
+  return accepted;
 }
 
 // The findings of a fit as messages and notes; returns the worst status.

@@ -101,6 +101,22 @@ TEST(RotorDrag, WithSlowPositionTheDragCarriesTheForceBetweenFixes) {
   EXPECT_LE(known.rmse, with.rmse);
 }
 
+// A drag of 1.6 / s per kg along the rotor plane is beyond any rotor's:
+// the fit meets its search's ceiling (1 / s) and is not kept, with a note.
+TEST(RotorDrag, ACoefficientBeyondAnyRotorsIsLeftOut) {
+  const RotorDrag implausible = {1.2, 0.1};
+  const FlightLog log = testing::AggressiveFigureEight(100.0, 20.0, 1, &implausible);
+  const DragRun run = Estimate(log, testing::kAggressiveFlightMass, "auto", AccelerometerUse::kOff);
+  ASSERT_TRUE(run.job.tuning && run.job.tuning->tuning.usable());
+  EXPECT_EQ(run.job.drag.horizontal, 0.0);
+  bool noted = false;
+  for (const std::string& n : run.job.tuning->tuning.notes) {
+    noted = noted || n.find("horizontal, vertical on the search's ceiling") != std::string::npos ||
+            n.find("horizontal on the search's ceiling") != std::string::npos;
+  }
+  EXPECT_TRUE(noted);
+}
+
 // Closed-loop family flights, whose plant has no rotor drag.
 TEST(RotorDrag, FittingItWhereThereIsNoneChangesNothing) {
   for (const testing::FamilyFlight& f : testing::EstimationFamily()) {
