@@ -56,7 +56,7 @@ TEST(Residuals, MeasurementJacobians) {
   Eigen::Matrix<double, 10, 1> w;
   w << 10, 10, 10, 3, 3, 3, 2, 5, 5, 5;
   const Model model;
-  const Eigen::Vector2d p(1.3, 0.2);
+  const auto p = MakeModelParameters(1.3, {0.2, 0.1});
   const MeasurementResidual<Model> cost(&node, &model, p.data(), w);
   ExpectJacobiansMatch(cost, {State(), Eigen::Vector4d(14.0, 0.1, -0.2, 0.7)});
 }
@@ -70,7 +70,7 @@ TEST(Residuals, AccelerometerMeasurementJacobians) {
   Eigen::Matrix<double, 13, 1> w;
   w << 10, 10, 10, 3, 3, 3, 4, 4, 4, 2, 5, 5, 5;
   const AccelerometerModel model;
-  const Eigen::Vector2d p(1.3, 0.2);
+  const auto p = MakeModelParameters(1.3, {0.2, 0.1});
   const MeasurementResidual<AccelerometerModel> cost(&node, &model, p.data(), w);
   Eigen::VectorXd x(12);
   x << State(), 0.05, -0.1, 0.2;
@@ -93,7 +93,7 @@ TEST(Residuals, AccelerometerMeasurementJacobians) {
 TEST(Residuals, ProcessJacobiansForBothIntegrators) {
   NodeData<10> node;
   node.dt_next = 0.013;
-  const Eigen::Vector2d p(1.3, 0.2);
+  const auto p = MakeModelParameters(1.3, {0.2, 0.1});
   Eigen::Matrix<double, 9, 1> w;
   w << 100, 100, 100, 20, 20, 20, 3, 3, 3;
   for (IntegratorKind kind : {IntegratorKind::kGaussLegendre4, IntegratorKind::kRk4}) {
@@ -107,7 +107,7 @@ TEST(Residuals, ProcessJacobiansForBothIntegrators) {
 
 TEST(Residuals, ProcessWeightScalesAsARandomWalk) {
   NodeData<10> node;
-  const Eigen::Vector2d p(1.3, 0.0);
+  const auto p = MakeModelParameters(1.3);
   const Eigen::Matrix<double, 9, 1> w = Eigen::Matrix<double, 9, 1>::Constant(2.0);
   const DiscreteDynamics<Model> dynamics;
   const ProcessResidual<Model> cost(&node, &dynamics, p.data(), w, 0.01);
