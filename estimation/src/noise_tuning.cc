@@ -59,6 +59,30 @@ constexpr double kMaxDragPerMass = 1.0;
 // A fitted drag coefficient is kept where it is more than this many
 // standard deviations from zero.
 constexpr double kDragSignificance = 2.0;
+// A drag coefficient is fitted only where the flight's RMS speed along it
+// is this many times the velocity's noise: on a hover the measured
+// velocity is mostly noise, and a drag on it fits the noise.
+constexpr double kDragExcitation = 10.0;
+
+// The RMS speed of the samples' measured velocity along the rotor plane
+// (0) and the body z axis (1) [m/s].
+std::array<double, 2> DragSpeeds(const internal::TuningSamples& samples) {
+  double sums[2] = {0.0, 0.0};
+  int n = 0;
+  for (const internal::TuningSamples::Sample& s : samples.samples()) {
+    if (!s.has_velocity) continue;
+    double axial = 0.0, squared = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      axial += s.body_z[i] * s.velocity[i];
+      squared += s.velocity[i] * s.velocity[i];
+    }
+    sums[0] += std::max(0.0, squared - axial * axial);
+    sums[1] += axial * axial;
+    ++n;
+  }
+  if (n == 0) return {0.0, 0.0};
+  return {std::sqrt(sums[0] / n), std::sqrt(sums[1] / n)};
+}
 
 // A parameter vector: ln of the fitted levels, then ln(tau) for
 // Gauss-Markov, then the fitted rotor drag components per unit mass
@@ -310,12 +334,22 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
   auto add = [](std::string* list, const std::string& item) {
     *list += (list->empty() ? "" : ", ") + item;
   };
-  std::vector<int> components = {0, 1};
   NoiseLevels levels = chosen.LevelsOf(chosen.x, first);
-  // The components left out: within 2 sigma of zero, or on the search's
-  // ceiling (which explains something else: a set-point thrust's lag, a
-  // force the model lacks).
-  std::string unidentified, implausible, found;
+  // The components left out: not excited by the flight, within 2 sigma of
+  // zero, or on the search's ceiling (which explains something else: a
+  // set-point thrust's lag, a force the model lacks).
+  std::string unexcited, unidentified, implausible, found;
+  std::vector<int> components;
+  const std::array<double, 2> speeds = DragSpeeds(samples);
+  const double velocity_noise = std::max(levels[L::kVelocityXy], levels[L::kVelocityZ]);
+  for (int component : {0, 1}) {
+    if (speeds[component] >= kDragExcitation * velocity_noise) {
+      components.push_back(component);
+    } else {
+      add(&unexcited,
+          StringPrintf("%s (RMS speed along it %.2g m/s)", names[component], speeds[component]));
+    }
+  }
   std::optional<Candidate> accepted;
   NoiseTuningResult with_drag;
   while (!components.empty()) {
@@ -373,6 +407,12 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
   }
   if (!unidentified.empty()) {
     result->notes.push_back("rotor drag " + unidentified + " not identifiable on this log");
+  }
+  if (!unexcited.empty()) {
+    result->notes.push_back(StringPrintf(
+        "rotor drag %s not excited by this flight (under %.0f times the velocity's noise, %.2g "
+        "m/s): held at the vehicle's",
+        unexcited.c_str(), kDragExcitation, velocity_noise));
   }
   return accepted;
 }

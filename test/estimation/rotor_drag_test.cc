@@ -120,13 +120,16 @@ TEST(RotorDrag, ACoefficientBeyondAnyRotorsIsLeftOut) {
 // Closed-loop family flights, whose plant has no rotor drag.
 TEST(RotorDrag, FittingItWhereThereIsNoneChangesNothing) {
   for (const testing::FamilyFlight& f : testing::EstimationFamily()) {
-    if (f.name != "f450_step" && f.name != "mid_turbulence") continue;
+    // A climb, turbulence, and a hold stuck under a ceiling (whose measured
+    // velocity is mostly noise, which a drag would fit).
+    if (f.name != "f450_step" && f.name != "mid_turbulence" && f.name != "ceiling_6cm") continue;
     const FlightLog log = Simulate(testing::FlightOptions(f)).log;
     const DragRun with = Estimate(log, f.mass, "auto");
     const DragRun without = Estimate(log, f.mass, "none");
     std::printf("%-16s drag %.4f, %.4f N s/m; RMSE with %.4f N, without %.4f N\n", f.name.c_str(),
                 with.job.drag.horizontal, with.job.drag.vertical, with.rmse, without.rmse);
     EXPECT_LE(with.rmse, 1.02 * without.rmse) << f.name;
+    EXPECT_TRUE(with.job.drag.IsZero()) << f.name;
   }
 }
 
