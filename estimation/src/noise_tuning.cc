@@ -319,10 +319,11 @@ void Uncertainty(Candidate& c, NoiseTuningResult* result) {
 }
 
 // Fits the rotor drag with the chosen model's levels, from its maximum:
-// both coefficients, then again without those the log does not identify
-// (within kDragSignificance sigmas of zero). Returns the fit where the
-// drag lowers the BIC below `chosen`'s (its uncertainty then in `result`),
-// else nullopt; either way `result` gets a note of what was found.
+// the coefficients the flight excites (kDragExcitation), then again
+// without those within kDragSignificance sigmas of zero or on the search's
+// ceiling. Returns the fit where the drag lowers the BIC below `chosen`'s
+// (its uncertainty then in `result`), else nullopt; either way `result`
+// gets a note of what was left out and why.
 std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::TuningSamples& samples,
                                  const NoiseTuningOptions& options, const NoiseLevels& first,
                                  double log_n, NoiseTuningResult* result) {
