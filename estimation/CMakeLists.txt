@@ -11,6 +11,7 @@ proxima_add_library(estimation
     src/moving_horizon_estimator_gauss_markov.cc
     src/noise_levels.cc
     src/noise_tuning.cc
+    src/tuning_findings.cc
     src/tuning_samples.cc
   DEPENDS proxima::models Ceres::ceres)
 target_link_libraries(proxima_estimation PRIVATE NLopt::nlopt)

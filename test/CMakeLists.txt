@@ -101,7 +101,9 @@ proxima_add_test(estimation_test
     estimation/linear_test_ekf.cc
     estimation/linear_test_mhe.cc
     estimation/noise_tuning_test.cc
+    estimation/tuning_findings_test.cc
   DEPENDS proxima::estimation
+  INCLUDES ${PROJECT_SOURCE_DIR}/estimation/src
   STUDIES NoiseTuningOracle.*)
 
 # Its own binary: it reads the heap's size in use (mallinfo2) over a long log.

@@ -14,6 +14,7 @@
 
 #include "calibration_objective.h"
 #include "prediction_error.h"
+#include "proxima/datasets/hover_throttle.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/name_table.h"
 #include "proxima/models/thrust_model.h"
@@ -676,28 +677,13 @@ CalibrationResult Calibrate(const std::vector<CalibrationLog>& logs,
   return result;
 }
 
-std::optional<double> HoverThrottle(const FlightLog& log) {
-  if (!log.HasColumn("throttle")) return std::nullopt;
-  const std::vector<double>& t = log.Column("t");
-  const std::vector<double>& vz = log.Column("vz");
-  const std::vector<double>& roll = log.Column("roll");
-  const std::vector<double>& pitch = log.Column("pitch");
-  const std::vector<double>& u = log.Column("throttle");
-  const std::vector<double>* ceiling =
-      log.HasColumn("ceiling_distance") ? &log.Column("ceiling_distance") : nullptr;
-  std::vector<double> hovering;
-  for (std::size_t k = 1; k + 1 < t.size(); ++k) {
-    const double az = (vz[k + 1] - vz[k - 1]) / (t[k + 1] - t[k - 1]);
-    // Close under a ceiling the same thrust takes less throttle.
-    if (ceiling && !((*ceiling)[k] >= kHoverMinCeilingDistance)) continue;
-    if (std::abs(vz[k]) < 0.1 && std::abs(az) < 0.2 && std::abs(roll[k]) < 0.05 &&
-        std::abs(pitch[k]) < 0.05 && std::isfinite(u[k]) && u[k] > 0.0) {
-      hovering.push_back(u[k]);
-    }
-  }
-  if (hovering.size() < 10) return std::nullopt;
-  std::nth_element(hovering.begin(), hovering.begin() + hovering.size() / 2, hovering.end());
-  return hovering[hovering.size() / 2];
+std::optional<double> HoverThrottle(const FlightLog& log, double curve) {
+  HoverThrottleOptions options;
+  options.curve = curve;
+  options.min_ceiling_distance = kHoverMinCeilingDistance;
+  const std::optional<HoverThrottleEstimate> hover = EstimateHoverThrottle(log, options);
+  if (!hover) return std::nullopt;
+  return hover->throttle;
 }
 
 double MaxThrustFromHover(double hover_throttle, double mass, double curve) {

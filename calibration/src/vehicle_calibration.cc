@@ -21,7 +21,8 @@ void StartFromVehicle(const VehicleParameters& vehicle, std::optional<double> ma
 
 std::optional<CalibrationResult> HoverShortcut(const FlightLog& log,
                                                const CalibrationOptions& options) {
-  const std::optional<double> hover = HoverThrottle(log);
+  const double curve = options[CalibrationParameter::kThrustCurve].value;
+  const std::optional<double> hover = HoverThrottle(log, curve);
   const double mass = options[CalibrationParameter::kMass].value;
   if (!hover || !(mass > 0.0)) return std::nullopt;
   CalibrationResult result;
@@ -30,7 +31,7 @@ std::optional<CalibrationResult> HoverShortcut(const FlightLog& log,
   for (int i = 0; i < kNumCalibrationParameters; ++i)
     result.values[i] = options.parameters[i].value;
   result.values[static_cast<int>(CalibrationParameter::kMaxThrust)] =
-      MaxThrustFromHover(*hover, mass, options[CalibrationParameter::kThrustCurve].value);
+      MaxThrustFromHover(*hover, mass, curve);
   return result;
 }
 

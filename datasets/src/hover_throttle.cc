@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "proxima/models/constants.h"
+#include "proxima/models/thrust_model.h"
 
 namespace proxima {
 namespace {
@@ -27,7 +28,7 @@ std::optional<double> AirborneThrottle(const std::vector<double>& throttle) {
 }
 
 std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
-                                                           double min_airborne_time) {
+                                                           const HoverThrottleOptions& options) {
   for (const char* c : {"t", "throttle", "vz", "roll", "pitch"}) {
     if (!log.HasColumn(c)) return std::nullopt;
   }
@@ -37,14 +38,17 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
   const auto& roll = log.Column("roll");
   const auto& pitch = log.Column("pitch");
   const std::vector<double>* specific_force = log.HasColumn("az") ? &log.Column("az") : nullptr;
+  const std::vector<double>* ceiling =
+      log.HasColumn("ceiling_distance") ? &log.Column("ceiling_distance") : nullptr;
+  const ThrustModel map{1.0, options.curve, 0.0};  // thrust over T_max
   const std::optional<double> airborne = AirborneThrottle(u);
   if (!airborne) return std::nullopt;
   const double threshold = *airborne;
 
-  // Sums over the airborne stretches: sum u c dt, sum dt, and the vz change.
+  // Sums over the airborne stretches: sum N(u) c dt, sum dt, and the vz change.
   double thrust_integral = 0.0, time = 0.0, velocity_change = 0.0;
-  // Over the rows with the accelerometer: sum u dt, sum az dt, sum dt.
-  double throttle_integral = 0.0, specific_force_integral = 0.0, specific_force_time = 0.0;
+  // Over the rows with the accelerometer: sum N(u) dt, sum az dt, sum dt.
+  double map_thrust_integral = 0.0, specific_force_integral = 0.0, specific_force_time = 0.0;
   const std::size_t n = t.size();
   std::size_t begin = 0;
   while (begin < n) {
@@ -52,7 +56,8 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
     // vz may be empty on a multi-rate log's accelerometer rows.
     auto usable = [&](std::size_t k) {
       return std::isfinite(u[k]) && u[k] > threshold && std::isfinite(roll[k]) &&
-             std::isfinite(pitch[k]);
+             std::isfinite(pitch[k]) &&
+             (!ceiling || !((*ceiling)[k] < options.min_ceiling_distance));
     };
     if (!usable(begin)) {
       ++begin;
@@ -66,10 +71,11 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
     if (t[last] - t[first] >= kMinStretch && std::isfinite(vz[first])) {
       for (std::size_t k = first; k < last; ++k) {
         const double dt = t[k + 1] - t[k];
-        thrust_integral += u[k] * std::cos(roll[k]) * std::cos(pitch[k]) * dt;
+        const double thrust = NormalizedThrust(options.curve, u[k]);
+        thrust_integral += thrust * std::cos(roll[k]) * std::cos(pitch[k]) * dt;
         time += dt;
         if (specific_force && std::isfinite((*specific_force)[k])) {
-          throttle_integral += u[k] * dt;
+          map_thrust_integral += thrust * dt;
           specific_force_integral += (*specific_force)[k] * dt;
           specific_force_time += dt;
         }
@@ -78,12 +84,14 @@ std::optional<HoverThrottleEstimate> EstimateHoverThrottle(const FlightLog& log,
     }
     begin = end + 1;
   }
-  if (time < min_airborne_time) return std::nullopt;
+  if (time < options.min_airborne_time) return std::nullopt;
   // The accelerometer where it covers most of the flight.
   const bool accelerometer = specific_force_time > 0.5 * time;
-  const double hover = accelerometer
-                           ? kGravity * throttle_integral / specific_force_integral
-                           : kGravity * thrust_integral / (velocity_change + kGravity * time);
+  // N(u_hover), the hover's thrust over T_max, then its throttle.
+  const double hover_thrust =
+      accelerometer ? kGravity * map_thrust_integral / specific_force_integral
+                    : kGravity * thrust_integral / (velocity_change + kGravity * time);
+  const double hover = map.Throttle(hover_thrust, 0.0);
   if (!(hover > 0.0 && hover < 1.0)) return std::nullopt;
   return HoverThrottleEstimate{hover, time, accelerometer};
 }

@@ -128,12 +128,12 @@ class AxisKalmanLikelihood {
         const bool counted = k >= run.first_counted;
         const bool joint = s.has_position && s.has_velocity;
         double sample_nis = 0.0;
-        double drag[3] = {0.0, 0.0, 0.0};  // over the interval to k, per mass
+        double drag_acceleration[3] = {0.0, 0.0, 0.0};  // over the interval to k
         if (k > begin && (drag_h != 0.0 || drag_v != 0.0)) {
           const TuningSamples::Sample& start = samples[k - 1];
           const double filtered[3] = {x[0][1], x[1][1], x[2][1]};
           RotorDragForce(start.body_z.data(), start.has_velocity ? start.velocity.data() : filtered,
-                         drag_h, drag_v, drag);
+                         drag_h, drag_v, drag_acceleration);
         }
         for (int i = 0; i < 3; ++i) {
           const Axis& axis = axes[i == 2];
@@ -143,7 +143,7 @@ class AxisKalmanLikelihood {
             const double ratio = (s.time - previous.time) / options_.dt;
             const double input_variance = previous.thrust_gain[i] * thrust_variance +
                                           previous.attitude_gain[i] * attitude_variance;
-            x[i] = t.phi * x[i] + t.response * (previous.acceleration[i] + drag[i]);
+            x[i] = t.phi * x[i] + t.response * (previous.acceleration[i] + drag_acceleration[i]);
             p[i] = t.phi * p[i] * t.phi.transpose() +
                    input_variance * t.response * t.response.transpose();
             p[i].diagonal() += ratio * axis.process;

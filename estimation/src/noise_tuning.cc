@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <functional>
 #include <future>
 #include <limits>
@@ -17,6 +16,7 @@
 #include "axis_kalman_likelihood.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/string_printf.h"
+#include "tuning_findings.h"
 #include "tuning_samples.h"
 
 namespace proxima {
@@ -35,21 +35,7 @@ constexpr double kHessianStep = 0.1;
 // Curvature of the negative log-likelihood in ln below which a direction
 // is flat: a 1-sigma factor beyond exp(1 / sqrt(0.01)) = e^10.
 constexpr double kFlatCurvature = 0.01;
-// Innovation check: the mean NIS of a channel outside [1/kNisFactor,
-// kNisFactor], or a lag-1 autocorrelation beyond kMaxAutocorrelation, is
-// inconsistent with the model.
-constexpr double kNisFactor = 2.0;
-constexpr double kMaxAutocorrelation = 0.5;
 constexpr double kStartTimeConstant = 1.0;  // [s]
-
-std::string Printed(const char* format, double a) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, a);
-  return buffer;
-}
-
-const char* const kChannelNames[6] = {"position x", "position y", "position z",
-                                      "velocity x", "velocity y", "velocity z"};
 
 // The fitted drag per unit mass is searched in [0, this] [1/s]: real
 // multirotors have 0.1 to 0.5 along the rotor plane and less across it; a
@@ -120,6 +106,25 @@ struct Candidate : Parameterisation {
   int evaluations = 0;
   std::string failure;
 };
+
+// Where a candidate's levels sit: -1 on the floor, +1 on the ceiling.
+internal::LevelBounds LevelBoundsOf(const Candidate& c) {
+  internal::LevelBounds bounds{};
+  for (size_t j = 0; j < c.levels.size(); ++j) {
+    if (c.x[j] <= c.lower[j] + kOnBound) bounds[c.levels[j]] = -1;
+    if (c.x[j] >= c.upper[j] - kOnBound) bounds[c.levels[j]] = 1;
+  }
+  return bounds;
+}
+
+std::vector<int> LevelsOnCeiling(const Candidate& c) {
+  const internal::LevelBounds bounds = LevelBoundsOf(c);
+  std::vector<int> levels;
+  for (int i = 0; i < kN; ++i) {
+    if (bounds[i] > 0) levels.push_back(i);
+  }
+  return levels;
+}
 
 // The likelihood of a model with NA states per axis; `make(tau)` builds it.
 // The drag components listed are fitted from `start_drag`.
@@ -293,10 +298,7 @@ void Uncertainty(Candidate& c, NoiseTuningResult* result) {
   result->correlation = Eigen::MatrixXd::Constant(kN, kN, std::nan(""));
   result->log_sigma.fill(std::nan(""));
   result->drag_sigma.fill(std::nan(""));
-  result->on_bound.fill(0);
-  for (int j = 0; j < n; ++j) {
-    if (level_of(j) < kN) result->on_bound[level_of(j)] = on_bound[j];
-  }
+  result->on_bound = LevelBoundsOf(c);
   for (int a = 0; a < nf; ++a) {
     const int i = level_of(free[a]);
     const double sigma = flat[a] ? std::numeric_limits<double>::infinity()
@@ -387,7 +389,11 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
       levels = c.LevelsOf(c.x, first);
       continue;
     }
-    if (bic(c) < bic(chosen)) {
+    if (const std::vector<int> ceiling = LevelsOnCeiling(c); !ceiling.empty()) {
+      result->notes.push_back("rotor drag " + found + " puts " +
+                              internal::DescribeLevels(ceiling, c.LevelsOf(c.x, first)) +
+                              " on the ceiling: not in the model");
+    } else if (bic(c) < bic(chosen)) {
       accepted = std::move(c);
     } else {
       result->notes.push_back("rotor drag " + found + " does not lower the BIC: not in the model");
@@ -416,67 +422,6 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
         unexcited.c_str(), kDragExcitation, velocity_noise));
   }
   return accepted;
-}
-
-// The findings of a fit as messages and notes; returns the worst status.
-NoiseTuningStatus Findings(const Candidate& c, const NoiseTuningOptions& options,
-                           NoiseTuningResult* r) {
-  NoiseTuningStatus status = NoiseTuningStatus::kOk;
-  auto raise = [&status](NoiseTuningStatus s) { status = std::max(status, s); };
-  const NoiseTuningBounds bounds = DefaultNoiseTuningBounds(options.mass);
-  const double max_log_sigma = std::log(options.identifiability_factor);
-  for (int i : c.levels) {
-    if (r->on_bound[i] != 0 || !(r->log_sigma[i] > max_log_sigma)) continue;
-    int partner = -1;
-    for (int k : c.levels) {
-      if (k == i || !std::isfinite(r->correlation(i, k))) continue;
-      if (partner < 0 || std::abs(r->correlation(i, k)) > std::abs(r->correlation(i, partner))) {
-        partner = k;
-      }
-    }
-    std::string message = std::string(L::Name(i)) +
-                          (std::isinf(r->log_sigma[i])
-                               ? " not identifiable (the likelihood is flat along it)"
-                               : " poorly identified (a factor " +
-                                     Printed("%.2g", std::exp(r->log_sigma[i])) + " at 1 sigma)");
-    if (partner >= 0) {
-      message += "; correlated " + Printed("%+.2f", r->correlation(i, partner)) + " with " +
-                 L::Name(partner);
-    }
-    r->messages.push_back(message);
-    raise(NoiseTuningStatus::kPoorlyIdentified);
-  }
-  for (int i : c.levels) {
-    if (r->on_bound[i] == 0) continue;
-    const bool floor = r->on_bound[i] < 0;
-    const std::string message =
-        std::string(L::Name(i)) + " on its " + (floor ? "floor " : "ceiling ") +
-        Printed("%.3g ", floor ? bounds.lower[i] : bounds.upper[i]) + L::Unit(i) +
-        (floor ? ": the data say it is smaller; the floor keeps the estimator well posed"
-               : ": the data ask for more noise than is physical (units, outliers?)");
-    if (floor) {
-      r->notes.push_back(message);
-    } else {
-      r->messages.push_back(message);
-      raise(NoiseTuningStatus::kPoorlyIdentified);
-    }
-  }
-  for (int ch = 0; ch < 6; ++ch) {
-    const InnovationCheck& check = r->innovations[ch];
-    if (check.nis > kNisFactor || check.nis < 1.0 / kNisFactor) {
-      r->messages.push_back(std::string(kChannelNames[ch]) +
-                            " innovations have a normalised variance of " +
-                            Printed("%.2f", check.nis) + " (1 expected)");
-      raise(NoiseTuningStatus::kInconsistent);
-    }
-    if (std::abs(check.autocorrelation) > kMaxAutocorrelation) {
-      r->messages.push_back(std::string(kChannelNames[ch]) + " innovations are correlated (lag-1 " +
-                            Printed("%+.2f", check.autocorrelation) +
-                            "): the noise is not white, the levels are approximate");
-      raise(NoiseTuningStatus::kInconsistent);
-    }
-  }
-  return status;
 }
 
 }  // namespace
@@ -580,10 +525,9 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     return result;
   };
   if (result.samples_used < options.min_samples) {
-    result.messages.push_back("only " + std::to_string(result.samples_used) +
-                              " samples to tune on (after the first " +
-                              Printed("%.1f", options.burn_in) + " s of each segment); needs " +
-                              std::to_string(options.min_samples));
+    result.messages.push_back(StringPrintf(
+        "only %d samples to tune on (after the first %.1f s of each segment); needs %d",
+        result.samples_used, options.burn_in, options.min_samples));
     return finish();
   }
 
@@ -610,10 +554,8 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     for (Candidate& c : candidates) Maximise(options.max_evaluations, &c);
   }
 
-  // The lowest BIC wins.
+  // The lowest BIC of the models that fit: none with a level on its ceiling.
   const double log_n = std::log(static_cast<double>(result.samples_used));
-  Candidate* chosen = nullptr;
-  double chosen_bic = std::numeric_limits<double>::infinity();
   for (Candidate& c : candidates) {
     ForceModelFit fit;
     fit.model = c.model;
@@ -621,17 +563,28 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     fit.log_likelihood = c.log_likelihood;
     fit.parameters = static_cast<int>(c.x.size());
     fit.bic = -2.0 * c.log_likelihood + fit.parameters * log_n;
+    if (fit.fitted) {
+      fit.levels_on_ceiling = LevelsOnCeiling(c);
+      NoiseTuningResult check;
+      c.cost(c.x, &check);
+      ++c.evaluations;
+      fit.innovations = check.innovations;
+      fit.consistent = internal::JudgeInnovations(check.innovations, LevelBoundsOf(c)).consistent;
+    }
     result.fits.push_back(fit);
     result.evaluations += c.evaluations;
-    if (fit.fitted && fit.bic < chosen_bic) {
-      chosen = &c;
-      chosen_bic = fit.bic;
-    }
   }
-  if (!chosen) {
-    result.messages.push_back(candidates.front().failure);
+  const internal::ForceModelChoice choice =
+      internal::ChooseForceModel(result.fits, DefaultNoiseTuningBounds(options.mass));
+  if (choice.index < 0) {
+    // Every optimisation failed (the first one's reason), or no fit fits.
+    const bool any_fitted = std::any_of(result.fits.begin(), result.fits.end(),
+                                        [](const ForceModelFit& f) { return f.fitted; });
+    result.messages.push_back(any_fitted ? choice.failure : candidates.front().failure);
     return finish();
   }
+  Candidate* chosen = &candidates[choice.index];
+  result.notes.insert(result.notes.end(), choice.notes.begin(), choice.notes.end());
   const int evaluations_before = chosen->evaluations;
   Uncertainty(*chosen, &result);
   result.evaluations += chosen->evaluations - evaluations_before;
@@ -646,7 +599,7 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   result.drag = chosen->DragOf(chosen->x, options.drag);
   result.log_likelihood = chosen->log_likelihood;
   chosen->cost(chosen->x, &result);  // the innovation check over every sample
-  result.status = Findings(*chosen, options, &result);
+  result.status = internal::Findings(chosen->levels, options, &result);
   return finish();
 }
 

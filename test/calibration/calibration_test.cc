@@ -175,7 +175,7 @@ TEST(Calibration, StatusesAndBadInput) {
 
 TEST(Calibration, HoverThrottleShortcut) {
   const FlightLog up = ThrottleLog(1.4, 1.5, 1.5, 8);
-  const std::optional<double> hover = HoverThrottle(up);
+  const std::optional<double> hover = HoverThrottle(up, kCurve);
   ASSERT_TRUE(hover.has_value());
   EXPECT_NEAR(MaxThrustFromHover(*hover, 1.4, kCurve), kMaxThrust, 0.02 * kMaxThrust);
   // As a result: T_max from the hover, the rest as the options hold it.
@@ -186,11 +186,16 @@ TEST(Calibration, HoverThrottleShortcut) {
   EXPECT_TRUE(r->IsUsable());
   EXPECT_EQ(r->value(CalibrationParameter::kMaxThrust), MaxThrustFromHover(*hover, 1.4, kCurve));
   EXPECT_EQ(r->value(CalibrationParameter::kThrustCurve), kCurve);
-  // A log that never hovers has none.
-  FlightLog climbing = KinematicsAndThrottle(up);
-  std::vector<double> vz(climbing.num_rows(), 1.0);
-  climbing.SetColumn("vz", vz);
-  EXPECT_FALSE(HoverShortcut(climbing, o).has_value());
+  // A log with under 3 s of flight has none.
+  const FlightLog whole = KinematicsAndThrottle(up);
+  FlightLog brief;
+  for (const std::string& c : whole.column_names()) brief.AddColumn(c);
+  for (std::size_t r = 0; r < whole.num_rows() && whole.Column("t")[r] < 2.0; ++r) {
+    std::vector<double> row;
+    for (const std::string& c : whole.column_names()) row.push_back(whole.Column(c)[r]);
+    brief.AppendRow(row);
+  }
+  EXPECT_FALSE(HoverShortcut(brief, o).has_value());
 }
 
 // From a vehicle to the fit's options and back, with the fitted values.
@@ -347,7 +352,7 @@ TEST(Calibration, CeilingFormFromTheLogs) {
     const bool says = r.message.find("prefer the inverted Cheeseman-Bennett") != std::string::npos;
     EXPECT_EQ(says, truth == CeilingModel::kInvertedCheesemanBennett) << r.message;
     // The hover shortcut reads the hover away from the ceiling, not the hold.
-    const std::optional<double> hover = HoverThrottle(flight);
+    const std::optional<double> hover = HoverThrottle(flight, kCurve);
     ASSERT_TRUE(hover.has_value());
     EXPECT_NEAR(MaxThrustFromHover(*hover, 1.4, kCurve), kMaxThrust, 0.01 * kMaxThrust);
   }

@@ -1,11 +1,13 @@
 #include "proxima/datasets/hover_throttle.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "proxima/models/constants.h"
+#include "proxima/models/thrust_model.h"
 
 namespace proxima {
 namespace {
@@ -66,6 +68,51 @@ TEST(HoverThrottle, RecoveredFromTheFlightNotTheGround) {
     EXPECT_NEAR(estimate->throttle, hover, 0.01 * hover) << hover;
     EXPECT_NEAR(estimate->airborne_time, 60.0, 1.0);
   }
+}
+
+// A curved throttle map (PX4's THR_MDL_FAC): the log's throttles give the
+// thrust N(u) = (1 - f) u + f u^2 the flight needs; read with that curve
+// the hover is recovered, read as linear it is not.
+TEST(HoverThrottle, RecoveredOnACurvedThrottleMap) {
+  const double curve = 0.5, hover = 0.4;
+  const ThrustModel map{1.0, curve, 0.0};
+  const double hover_thrust = NormalizedThrust(curve, hover);
+  FlightLog log = Flight(hover_thrust, 60.0, 4);  // linear in the thrust
+  std::vector<double> u = log.Column("throttle");
+  for (double& v : u) v = map.Throttle(v, 0.0);
+  log.SetColumn("throttle", u);
+  HoverThrottleOptions o;
+  o.curve = curve;
+  const auto estimate = EstimateHoverThrottle(log, o);
+  ASSERT_TRUE(estimate.has_value());
+  const double curved_error = std::abs(estimate->throttle - hover);
+  const double linear_error = std::abs(EstimateHoverThrottle(log)->throttle - hover);
+  std::printf("hover throttle %.4f: %.4f on the curve, %.4f read as linear\n", hover,
+              estimate->throttle, EstimateHoverThrottle(log)->throttle);
+  EXPECT_LT(curved_error, 0.002 * hover);
+  EXPECT_GT(linear_error, 3.0 * curved_error);
+}
+
+// Rows close under a ceiling, where the same thrust takes less throttle,
+// are left out when asked.
+TEST(HoverThrottle, LeavesOutTheRowsCloseUnderACeiling) {
+  const double hover = 0.36;
+  FlightLog log = Flight(hover, 60.0, 5);
+  const std::vector<double>& t = log.Column("t");
+  std::vector<double> u = log.Column("throttle"), distance(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    distance[k] = t[k] > 40.0 && t[k] < 60.0 ? 0.05 : 2.0;
+    if (distance[k] < 0.4) u[k] *= 0.8;  // the ceiling carries a fifth
+  }
+  log.SetColumn("throttle", u);
+  log.SetColumn("ceiling_distance", distance);
+  HoverThrottleOptions o;
+  o.min_ceiling_distance = 0.4;
+  const auto estimate = EstimateHoverThrottle(log, o);
+  ASSERT_TRUE(estimate.has_value());
+  EXPECT_NEAR(estimate->throttle, hover, 0.01 * hover);
+  EXPECT_NEAR(estimate->airborne_time, 40.0, 1.0);
+  EXPECT_GT(std::abs(EstimateHoverThrottle(log)->throttle - hover), 0.03 * hover);
 }
 
 TEST(HoverThrottle, TooLittleFlightOrNoThrottleGivesNothing) {

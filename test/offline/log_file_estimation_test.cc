@@ -56,7 +56,7 @@ TEST(LogFileEstimation, UsesEverySampleByDefaultAndSaysWhatDecimationLoses) {
   EXPECT_LT(MeanRms(every), MeanRms(decimated));
 }
 
-TEST(LogFileEstimation, ALevelTunedToItsCeilingIsNotUsed) {
+TEST(LogFileEstimation, ATuningWithALevelOnItsCeilingUnderEveryModelIsNotUsed) {
   // Vertical velocity drowned in 3 m/s of white noise, beyond what any
   // sensor the tuner allows for reads: its level ends on the ceiling.
   FlightLog log = Flight(/*rate=*/100.0, /*duration=*/8.0);
@@ -67,9 +67,18 @@ TEST(LogFileEstimation, ALevelTunedToItsCeilingIsNotUsed) {
   log.SetColumn("vz", vz);
   const LogFileEstimate e = Estimate(log, LogFileEstimationOptions{});
   ASSERT_TRUE(e.tuning);
-  ASSERT_EQ(e.guard.size(), 1u) << e.FullReport();
-  EXPECT_NE(e.guard[0].find("velocity_z on its ceiling"), std::string::npos) << e.guard[0];
-  EXPECT_NE(e.FullReport().find("  guard            velocity_z on its ceiling"), std::string::npos);
+  // Under every force model: no tuning, and the report says why.
+  EXPECT_FALSE(e.tuning->tuning.usable());
+  ASSERT_EQ(e.tuning->tuning.fits.size(), 3u);
+  for (const ForceModelFit& f : e.tuning->tuning.fits) {
+    EXPECT_EQ(f.levels_on_ceiling, std::vector<int>{NoiseLevels::kVelocityZ});
+  }
+  const std::string report = e.FullReport();
+  EXPECT_NE(report.find("no force model fits this log: random-walk puts velocity_z (2 m/s) on the "
+                        "ceiling"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("the estimate uses the preset default unchanged"), std::string::npos);
   // The estimate ran with the preset, not with the misfit.
   EXPECT_EQ(e.estimator_options.measurement_weight, e.preset.measurement_weight);
   EXPECT_EQ(e.estimator_options.process_weight, e.preset.process_weight);

@@ -69,9 +69,9 @@ inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsi
     // A body-frame drag depends on the attitude the thrust sets: a few
     // fixed-point steps (the drag is small next to the thrust).
     for (int i = 0; rotor_drag && i < 20; ++i) {
-      const Eigen::Vector3d axis = thrust_vector.normalized();
+      const Eigen::Vector3d thrust_axis = thrust_vector.normalized();
       Eigen::Vector3d drag;
-      RotorDragForce(axis.data(), v.data(), rotor_drag->horizontal, rotor_drag->vertical,
+      RotorDragForce(thrust_axis.data(), v.data(), rotor_drag->horizontal, rotor_drag->vertical,
                      drag.data());
       force = slow + drag;
       thrust_vector = m * (a + Eigen::Vector3d(0, 0, kGravity)) - force;
@@ -95,8 +95,8 @@ inline FlightLog AggressiveFigureEight(double rate, double duration = 12.0, unsi
                    sp = std::sin(pitch);
       const Eigen::Vector3d body_x(cp, 0.0, -sp), body_y(sp * sr, cr, cp * sr);
       const Eigen::Vector3d specific = (thrust_vector + force) / m;
-      for (const Eigen::Vector3d& axis : {body_x, body_y, body_z}) {
-        row.push_back(noisy(axis.dot(specific), 0.05));
+      for (const Eigen::Vector3d& body_axis : {body_x, body_y, body_z}) {
+        row.push_back(noisy(body_axis.dot(specific), 0.05));
       }
     }
     log.AppendRow(row);

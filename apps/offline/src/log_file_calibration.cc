@@ -54,7 +54,7 @@ LogFileCalibration CalibratePreparedLogs(const std::vector<PreparedLog>& logs,
   // guess of the fit unless the vehicle gave one.
   c.shortcut = HoverShortcut(first.log, o);
   if (c.shortcut) {
-    c.hover_throttle = HoverThrottle(first.log);
+    c.hover_throttle = HoverThrottle(first.log, o[CalibrationParameter::kThrustCurve].value);
     if (!first.vehicle.thrust_model.IsSet()) {
       o[CalibrationParameter::kMaxThrust].value =
           c.shortcut->value(CalibrationParameter::kMaxThrust);
@@ -62,7 +62,9 @@ LogFileCalibration CalibratePreparedLogs(const std::vector<PreparedLog>& logs,
   }
   if (options.hover_shortcut) {
     if (!c.shortcut) {
-      throw InputError(paths.front(), 0, 0, "no hover in the log for the hover shortcut");
+      throw InputError(paths.front(), 0, 0,
+                       "too little flight in the log for the hover shortcut (at least 3 s "
+                       "airborne, 0.4 m or more below any ceiling)");
     }
     c.result = *c.shortcut;
     c.used_shortcut = true;

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <utility>
 
-#include "proxima/estimation/noise_levels.h"
 #include "proxima/models/name_table.h"
 #include "proxima/models/string_printf.h"
 #include "proxima/offline/estimator_config.h"
@@ -38,16 +37,13 @@ EstimatorOptions PlanEstimator(const FlightLog& log, const std::string& path, do
   return preset.accelerometer ? preset : WithAccelerometer(preset);
 }
 
-// The first noise level the tuning left on its ceiling, described.
-std::optional<std::string> LevelOnCeiling(const LogTuningResult& tuned) {
-  if (!tuned.tuning.usable()) return std::nullopt;
-  for (int i = 0; i < NoiseLevels::kCount; ++i) {
-    if (tuned.tuning.on_bound[i] > 0) {
-      return StringPrintf("%s on its ceiling (%.3g %s)", NoiseLevels::Name(i),
-                          tuned.tuning.levels[i], NoiseLevels::Unit(i));
-    }
-  }
-  return std::nullopt;
+// Whether the tuning failed because every force model it fitted put a
+// level on its ceiling.
+bool NoForceModelFits(const LogTuningResult& tuned) {
+  const std::vector<ForceModelFit>& fits = tuned.tuning.fits;
+  return !tuned.tuning.usable() && std::any_of(fits.begin(), fits.end(), [](const auto& f) {
+    return f.fitted && !f.levels_on_ceiling.empty();
+  });
 }
 
 }  // namespace
@@ -142,32 +138,24 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
   bool tuned = false;  // the estimate runs with a tuned noise model
   if (options.tune) {
     result.tuning = tune(result.preset);
-    result.estimator_options = result.tuning->options;
-    tuned = result.tuning->tuning.usable();
-    // A level the data pushed to its ceiling: the model does not fit this
-    // log, and its estimate can fail. Without the accelerometer's model (if
-    // it was chosen for the log), else with the preset.
-    if (const std::optional<std::string> ceiling = LevelOnCeiling(*result.tuning)) {
-      const bool retry =
-          result.preset.accelerometer && options.accelerometer == AccelerometerUse::kAuto;
-      std::optional<LogTuningResult> without;
-      if (retry) without = tune(WithoutAccelerometer(result.preset));
-      if (without && without->tuning.usable() && !LevelOnCeiling(*without)) {
-        result.guard.push_back(*ceiling +
-                               " with the accelerometer's model: tuned and estimated "
-                               "without it");
+    // With the accelerometer the tuner fits the force's random walk only
+    // (the model the accelerometer needs); where that does not fit the log,
+    // the other force models, without the accelerometer. Where nothing fits,
+    // the tuning says why and the estimate uses the preset.
+    if (NoForceModelFits(*result.tuning) && result.preset.accelerometer &&
+        options.accelerometer == AccelerometerUse::kAuto) {
+      LogTuningResult without = tune(WithoutAccelerometer(result.preset));
+      if (without.tuning.usable()) {
+        result.guard.push_back(
+            result.tuning->tuning.messages.front() +
+            "; with the accelerometer's model: tuned and estimated without it, the " +
+            ForceModelName(without.tuning.force_model) + " model by BIC");
         result.preset = WithoutAccelerometer(result.preset);
         result.tuning = std::move(without);
-        result.estimator_options = result.tuning->options;
-      } else {
-        result.guard.push_back(*ceiling +
-                               ": the tuned model does not fit this log; the "
-                               "estimate uses the preset " +
-                               options.preset);
-        result.estimator_options = result.preset;
-        tuned = false;
       }
     }
+    result.estimator_options = result.tuning->options;
+    tuned = result.tuning->tuning.usable();
   }
   const RotorDrag untuned_drag = result.drag;
   if (tuned && fit_drag && !result.tuning->tuning.drag.IsZero()) {

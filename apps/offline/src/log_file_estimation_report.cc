@@ -111,6 +111,12 @@ std::string TuningReport(const LogTuningResult& tuned, const EstimatorOptions& p
   for (const ForceModelFit& f : r.fits) {
     StringAppendF(&text, " %s %s", ForceModelName(f.model).c_str(),
                   f.fitted ? StringPrintf("%.1f", f.bic).c_str() : "failed");
+    if (!f.fitted) continue;
+    if (!f.levels_on_ceiling.empty()) {
+      text += " (a level on its ceiling)";
+    } else if (!f.consistent) {
+      text += " (inconsistent)";
+    }
   }
   text += "\n";
   const NoiseLevels before = NoiseLevelsOf(WithoutAccelerometer(preset));

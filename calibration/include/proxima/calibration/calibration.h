@@ -223,12 +223,12 @@ struct CalibrationResult {
 CalibrationResult Calibrate(const std::vector<CalibrationLog>& logs,
                             const CalibrationOptions& options);
 
-/// The hover-throttle shortcut: the median throttle over the samples of a
-/// log where the vehicle hovers (vertical speed and acceleration small,
-/// nearly level, and, where the log has `ceiling_distance`, at least 0.4 m
-/// below the ceiling), and T_max = m g / ((1 - f) u + f u^2) from it. nullopt if
-/// the log never hovers.
-std::optional<double> HoverThrottle(const FlightLog& log);
+/// The hover-throttle shortcut's hover throttle: EstimateHoverThrottle
+/// (proxima/datasets/hover_throttle.h) of the log at the throttle map's
+/// curve f, leaving out where the log's `ceiling_distance` is under 0.4 m;
+/// T_max = m g / ((1 - f) u + f u^2) from it. nullopt if the log has too
+/// little flight.
+std::optional<double> HoverThrottle(const FlightLog& log, double curve);
 double MaxThrustFromHover(double hover_throttle, double mass, double curve);
 
 }  // namespace proxima

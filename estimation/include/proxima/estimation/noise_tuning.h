@@ -79,7 +79,9 @@ enum class NoiseTuningStatus {
   kOk,                ///< every level identified, innovations consistent
   kPoorlyIdentified,  ///< some level uncertain or on its floor / ceiling (message)
   kInconsistent,      ///< the innovations do not fit the model (message)
-  kFailed,            ///< no fit (too few samples, optimiser failure): levels not usable
+  /// No fit (too few samples, optimiser failure, every force model with a
+  /// level on its ceiling): levels not usable.
+  kFailed,
 };
 
 /// "ok", "poorly_identified", "inconsistent" or "failed".
@@ -103,6 +105,14 @@ struct ForceModelFit {
   int parameters = 0;  ///< levels (and tau) fitted
   /// Bayesian information criterion -2 ln L + k ln(samples used): lower is better.
   double bic = 0.0;
+  /// The levels (NoiseLevels::Level) its maximum put on their ceilings: the
+  /// model asks for more noise than is physical, so it does not fit the log
+  /// and is passed over for the next by BIC.
+  std::vector<int> levels_on_ceiling;
+  /// Its innovation check over every sample, and whether it passes (as the
+  /// result's status judges it).
+  std::array<InnovationCheck, 6> innovations{};
+  bool consistent = false;
 };
 
 struct NoiseTuningResult {
@@ -112,7 +122,8 @@ struct NoiseTuningResult {
   std::vector<std::string> messages;
   /// Information that does not lower the status (a level on its floor).
   std::vector<std::string> notes;
-  /// The chosen force model (lowest BIC) and, for Gauss-Markov, its tau [s].
+  /// The chosen force model (the lowest BIC of those with no level on its
+  /// ceiling) and, for Gauss-Markov, its tau [s].
   ForceModel force_model = ForceModel::kRandomWalk;
   double force_time_constant = 1.0;
   /// Every model tried, in the order of NoiseTuningOptions::force_models.
@@ -153,8 +164,9 @@ struct NoiseTuningResult {
 /// Fits the noise levels of the translational model, and its force model,
 /// to a log by maximum likelihood of a Kalman filter's innovations, over
 /// log-levels within the bounds (NLopt BOBYQA), one fit per force model,
-/// the lowest BIC chosen. The filter is the EKF of the estimators with the
-/// same discretisation, its thrust and attitude noise projected onto the
+/// the lowest BIC of those with no level on its ceiling chosen (none: the
+/// status is kFailed, with each model's misfit in the messages). The filter is the EKF of the
+/// estimators with the same discretisation, its thrust and attitude noise projected onto the
 /// velocity per axis (the small cross-axis terms of a tilted vehicle
 /// neglected), so one likelihood costs a few tenths of a microsecond per
 /// sample. `start` is the first guess (e.g. a preset's levels). Times must
