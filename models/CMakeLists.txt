@@ -5,6 +5,7 @@ proxima_add_library(models
     src/discrete_dynamics_force_rate.cc
     src/discrete_dynamics_gauss_markov.cc
     src/discrete_dynamics_translational.cc
+    src/information.cc
     src/integrator_options.cc
     src/motion_capture.cc
     src/multirotor_plant.cc

@@ -77,6 +77,7 @@ proxima_add_test(models_test
   SOURCES
     models/battery_test.cc
     models/discretisation_test.cc
+    models/information_test.cc
     models/integrators_test.cc
     models/motion_capture_test.cc
     models/multirotor_plant_test.cc

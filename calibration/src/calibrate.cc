@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include <ceres/jet.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <nlopt.hpp>
 
@@ -16,6 +15,7 @@
 #include "prediction_error.h"
 #include "proxima/datasets/hover_throttle.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/information.h"
 #include "proxima/models/name_table.h"
 #include "proxima/models/thrust_model.h"
 
@@ -389,15 +389,15 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
   // Identifiability on the information of relative changes.
   Eigen::VectorXd relative(n);
   for (int j = 0; j < n; ++j) relative[j] = std::max(std::abs(result.values[free[j]]), 1e-3);
-  const Eigen::MatrixXd scaled = relative.asDiagonal() * information * relative.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
-  const Eigen::VectorXd lambda = eigen.eigenvalues();
-  if (n > 0 && !(lambda[0] > kIdentifiabilityRatio * lambda[n - 1])) {
+  FlatDirectionRule rule;
+  rule.min_relative_curvature = kIdentifiabilityRatio;
+  rule.involvement = 0.2;
+  const InformationAnalysis analysis =
+      AnalyseInformation(relative.asDiagonal() * information * relative.asDiagonal(), rule);
+  if (!analysis.flattest.empty()) {
     std::string involved;
-    for (int j = 0; j < n; ++j) {
-      if (std::abs(eigen.eigenvectors()(j, 0)) > 0.2) {
-        involved += (involved.empty() ? "" : " and ") + NameOfParameter(free[j]);
-      }
+    for (int j : analysis.flattest) {
+      involved += (involved.empty() ? "" : " and ") + NameOfParameter(free[j]);
     }
     result.status = CalibrationStatus::kNotIdentifiable;
     result.message = "the logs cannot separate " + involved +
@@ -407,7 +407,8 @@ CalibrationResult Fit(const std::vector<Samples>& samples, const CalibrationOpti
     // Residuals within a segment are correlated (one integration), so the
     // plain Gauss-Newton covariance is overconfident; segments are
     // independent: the cluster-robust (sandwich) covariance over them.
-    const Eigen::MatrixXd inverse = information.inverse();
+    const Eigen::MatrixXd inverse =
+        relative.asDiagonal() * analysis.covariance * relative.asDiagonal();
     const Eigen::MatrixXd covariance = inverse * score_spread * inverse;
     result.correlation.resize(n, n);
     for (int a = 0; a < n; ++a) {

@@ -10,11 +10,11 @@
 #include <optional>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <nlopt.hpp>
 
 #include "axis_kalman_likelihood.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/information.h"
 #include "proxima/models/string_printf.h"
 #include "tuning_findings.h"
 #include "tuning_samples.h"
@@ -276,18 +276,11 @@ void Uncertainty(Candidate& c, NoiseTuningResult* result) {
           (pp + mm - plus[a] - minus[a] - plus[b] - minus[b] + 2.0 * best) / (2.0 * h * h);
     }
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(hessian);
-  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(nf, nf);
-  std::vector<bool> flat(nf, false);
-  for (int e = 0; e < nf; ++e) {
-    const double curvature = eigen.eigenvalues()[e];
-    const Eigen::VectorXd direction = eigen.eigenvectors().col(e);
-    if (curvature > kFlatCurvature) {
-      covariance += direction * direction.transpose() / curvature;
-      continue;
-    }
-    for (int a = 0; a < nf; ++a) flat[a] = flat[a] || std::abs(direction[a]) > 0.1;
-  }
+  FlatDirectionRule rule;
+  rule.min_curvature = kFlatCurvature;
+  const InformationAnalysis analysis = AnalyseInformation(hessian, rule);
+  const Eigen::MatrixXd& covariance = analysis.covariance;
+  const std::vector<bool>& flat = analysis.flat;
   // Parameter j of the candidate is level c.levels[j], tau (index kN here)
   // or a drag component (kN + 1 + component).
   const int first_drag = static_cast<int>(c.FirstDrag());
