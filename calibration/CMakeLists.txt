@@ -5,4 +5,4 @@ proxima_add_library(calibration
     src/calibration_data.cc
     src/prediction_error.cc
     src/vehicle_calibration.cc
-  DEPENDS proxima::models proxima::datasets NLopt::nlopt)
+  DEPENDS proxima::models proxima::datasets proxima::estimation NLopt::nlopt)

@@ -1,6 +1,7 @@
 find_package(NLopt REQUIRED)
 proxima_add_library(estimation
   SOURCES
+    src/box_search.cc
     src/ekf_observer.cc
     src/estimator_options.cc
     src/estimator_summary.cc

@@ -5,8 +5,9 @@
 #include <limits>
 
 #include <Eigen/Core>
-#include <nlopt.hpp>
 
+#include "proxima/estimation/axis_kalman_update.h"
+#include "proxima/estimation/box_search.h"
 #include "proxima/models/constants.h"
 
 namespace proxima::calibration_internal {
@@ -83,24 +84,19 @@ class AxisRiccati {
         h[5] / (30.0 * m), h[4] / (8.0 * m), h[3] / 3.0, h[2] / 2.0, h[4] / (24.0 * m),
         h[3] / (6.0 * m), h[2] / 2.0, dt;
     p_ = phi * p_ * phi.transpose() + white_ * white + walk_ * walk + rate_walk_ * rate;
-    const double s00 = p_(0, 0) + r0_, s01 = p_(0, 1), s11 = p_(1, 1) + r1_;
-    const double conditional = s11 - s01 * s01 / s00;
+    PositionVelocityUpdate<4> update;
     AxisUpdate u;
-    u.w00 = 1.0 / std::sqrt(s00);
-    u.w11 = 1.0 / std::sqrt(conditional);
-    u.w10 = -s01 / s00 * u.w11;
-    u.log_det = std::log(s00) + std::log(conditional);
-    // K = P H^T S^-1, P -= K H P.
-    const double det = s00 * s11 - s01 * s01;
-    const double i00 = s11 / det, i01 = -s01 / det, i11 = s00 / det;
-    Eigen::Matrix<double, 4, 2> gain;
-    gain.col(0) = p_.col(0) * i00 + p_.col(1) * i01;
-    gain.col(1) = p_.col(0) * i01 + p_.col(1) * i11;
-    const Eigen::Matrix<double, 2, 4> hp = p_.topRows<2>();
-    p_ -= gain * hp;
-    p_ = 0.5 * (p_ + p_.transpose()).eval();
+    // Not positive definite: NaN gains, which fail the model's evaluation.
+    if (!UpdateWithPositionAndVelocity(r0_, r1_, &p_, &update)) {
+      update.gain.setConstant(std::nan(""));
+      update.w00 = update.w10 = update.w11 = update.log_det = std::nan("");
+    }
+    u.w00 = update.w00;
+    u.w10 = update.w10;
+    u.w11 = update.w11;
+    u.log_det = update.log_det;
     for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 2; ++c) u.gain[r][c] = gain(r, c);
+      for (int c = 0; c < 2; ++c) u.gain[r][c] = update.gain(r, c);
     }
     return u;
   }
@@ -227,14 +223,10 @@ std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs
                                                 CeilingModel ceiling, const Parameters& theta,
                                                 const NuisanceNoiseLevels& start, bool explore,
                                                 std::string* message) {
-  struct Problem {
-    const std::vector<Samples>& logs;
-    const CalibrationOptions& options;
-    bool use_voltage;
-    CeilingModel ceiling;
-    const Parameters& theta;
-    FilterGains workspace;
-  } problem{logs, options, use_voltage, ceiling, theta, {}};
+  FilterGains workspace;
+  auto cost = [&](const std::vector<double>& v) {
+    return NegativeLogLikelihood(logs, options, use_voltage, ceiling, theta, Levels(v), &workspace);
+  };
   const double weight = theta[static_cast<int>(CalibrationParameter::kMass)] * kGravity;
   // Floors and ceilings far outside any motion capture, GPS or vehicle.
   const double force_floor = std::log(1e-5 * weight), force_ceiling = std::log(10.0 * weight);
@@ -244,8 +236,7 @@ std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs
   upper.resize(kNumLevels, force_ceiling);
   std::vector<double> from = LogLevels(start);
   for (int i = 0; i < kNumLevels; ++i) from[i] = std::clamp(from[i], lower[i], upper[i]);
-  const double before = NegativeLogLikelihood(logs, options, use_voltage, ceiling, theta,
-                                              Levels(from), &problem.workspace);
+  const double before = cost(from);
   // A force that wanders and one that drifts smoothly explain a gust
   // about equally well: the likelihood has a mode for each, so `explore`
   // also starts from either extreme of the two levels and keeps the best.
@@ -262,36 +253,20 @@ std::optional<FittedNoiseLevels> FitNoiseLevels(const std::vector<Samples>& logs
   }
   std::vector<double> best = from;
   double best_value = before;
+  BoxSearchOptions search;
+  // Levels to 1 % and the log-likelihood to a thousandth: finer does not
+  // move the parameters.
+  search.xtol = 1e-2;
+  search.ftol = 1e-3;
+  search.max_evaluations = 600;
   for (std::vector<double>& x : starts) {
-    nlopt::opt opt(nlopt::LN_BOBYQA, kNumLevels);
-    opt.set_lower_bounds(lower);
-    opt.set_upper_bounds(upper);
-    opt.set_initial_step(0.5);
-    opt.set_min_objective(
-        [](const std::vector<double>& v, std::vector<double>&, void* data) {
-          auto& p = *static_cast<Problem*>(data);
-          const double cost = NegativeLogLikelihood(p.logs, p.options, p.use_voltage, p.ceiling,
-                                                    p.theta, Levels(v), &p.workspace);
-          return std::isfinite(cost) ? cost : 1e300;
-        },
-        &problem);
-    // Levels to 1 % and the log-likelihood to a thousandth: finer does not
-    // move the parameters.
-    opt.set_xtol_abs(1e-2);
-    opt.set_ftol_abs(1e-3);
-    opt.set_maxeval(600);
-    double value = 1e300;
-    try {
-      opt.optimize(x, value);
-    } catch (const nlopt::roundoff_limited&) {
-      // At the noise floor of the likelihood: the last point stands.
-      value = opt.last_optimum_value();
-    } catch (const std::exception& e) {
-      *message = std::string("NLopt failed on the noise levels: ") + e.what();
+    const BoxSearchResult found = MinimiseInBox(cost, lower, upper, search, &x);
+    if (!found.failure.empty()) {
+      *message = "the noise levels: " + found.failure;
       return std::nullopt;
     }
-    if (value < best_value) {
-      best_value = value;
+    if (found.value < best_value) {
+      best_value = found.value;
       best = x;
     }
   }

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "proxima/estimation/axis_kalman_update.h"
 #include "proxima/estimation/noise_levels.h"
 #include "proxima/estimation/noise_tuning.h"
 #include "proxima/models/constants.h"
@@ -29,7 +30,9 @@ namespace proxima::internal {
 /// start (measured, else the filter's between a multi-rate log's fixes) and
 /// the attitude (the axes' coupling through a tilted body exact in the
 /// mean, neglected in the covariance), so a drag costs no new
-/// discretisation.
+/// discretisation. With options.specific_force_noise > 0, a sample's
+/// specific force measures each axis' force too (less the drag, its bias
+/// neglected), as the accelerometer's estimator measures it.
 template <int NA>
 class AxisKalmanLikelihood {
  public:
@@ -88,6 +91,8 @@ class AxisKalmanLikelihood {
     // A diffuse start for the force (and its rate, per second).
     const double force_variance = square(options_.mass * kGravity);
     const double drag_h = drag.horizontal / options_.mass, drag_v = drag.vertical / options_.mass;
+    const double specific_force_variance = square(options_.specific_force_noise);
+    const double mass_squared = square(options_.mass);
     Axis axes[2];
     for (int z = 0; z < 2; ++z) {
       axes[z].position = square(levels[z ? L::kPositionZ : L::kPositionXy]);
@@ -128,6 +133,13 @@ class AxisKalmanLikelihood {
         const bool counted = k >= run.first_counted;
         const bool joint = s.has_position && s.has_velocity;
         double sample_nis = 0.0;
+        const bool accelerometer = specific_force_variance > 0.0 && s.has_specific_force;
+        double sample_drag[3] = {0.0, 0.0, 0.0};  // at k, per mass, for the accelerometer
+        if (accelerometer && (drag_h != 0.0 || drag_v != 0.0)) {
+          const double filtered[3] = {x[0][1], x[1][1], x[2][1]};
+          RotorDragForce(s.body_z.data(), s.has_velocity ? s.velocity.data() : filtered, drag_h,
+                         drag_v, sample_drag);
+        }
         double drag_acceleration[3] = {0.0, 0.0, 0.0};  // over the interval to k
         if (k > begin && (drag_h != 0.0 || drag_v != 0.0)) {
           const TuningSamples::Sample& start = samples[k - 1];
@@ -148,10 +160,22 @@ class AxisKalmanLikelihood {
                    input_variance * t.response * t.response.transpose();
             p[i].diagonal() += ratio * axis.process;
           }
+          if (accelerometer) {
+            // The force the specific force measures: m (R a - thrust R e3 / m) less the drag.
+            const double measured = options_.mass * (s.specific_force[i] - sample_drag[i]);
+            const double variance = mass_squared * specific_force_variance +
+                                    s.body_z[i] * s.body_z[i] * thrust_variance;
+            if (!ScalarUpdate(2, measured, variance, counted, &x[i], &p[i], &log_likelihood,
+                              nullptr)) {
+              return -std::numeric_limits<double>::infinity();
+            }
+          }
           if (!joint) {
             if (s.has_position || s.has_velocity) {
-              if (!ScalarUpdate(s, i, axis, counted, &x[i], &p[i], &log_likelihood,
-                                check ? &channels : nullptr)) {
+              const int m = s.has_position ? 0 : 1;
+              const double measured = m == 0 ? s.position[i] : s.velocity[i];
+              if (!ScalarUpdate(m, measured, m == 0 ? axis.position : axis.velocity, counted, &x[i],
+                                &p[i], &log_likelihood, check ? &channels[3 * m + i] : nullptr)) {
                 return -std::numeric_limits<double>::infinity();
               }
             }
@@ -159,31 +183,20 @@ class AxisKalmanLikelihood {
           }
           // Joint update with [p_i, v_i].
           const double e0 = s.position[i] - x[i][0], e1 = s.velocity[i] - x[i][1];
-          const double s00 = p[i](0, 0) + axis.position, s01 = p[i](0, 1),
-                       s11 = p[i](1, 1) + axis.velocity;
-          const double det = s00 * s11 - s01 * s01;
-          if (!(det > 0.0)) return -std::numeric_limits<double>::infinity();
-          const double i00 = s11 / det, i01 = -s01 / det, i11 = s00 / det;
+          PositionVelocityUpdate<NA> update;
+          if (!UpdateWithPositionAndVelocity(axis.position, axis.velocity, &p[i], &update)) {
+            return -std::numeric_limits<double>::infinity();
+          }
           if (counted) {
-            const double quadratic = e0 * (i00 * e0 + i01 * e1) + e1 * (i01 * e0 + i11 * e1);
-            log_likelihood -= 0.5 * (std::log(det) + quadratic + 2.0 * kLog2Pi);
+            const double n0 = update.w00 * e0, n1 = update.w10 * e0 + update.w11 * e1;
+            log_likelihood -= 0.5 * (update.log_det + n0 * n0 + n1 * n1 + 2.0 * kLog2Pi);
             if (check) {
-              // Sequentially whitened: position, then velocity given position.
-              const double n0 = e0 / std::sqrt(s00);
-              const double n1 = (e1 - s01 / s00 * e0) / std::sqrt(s11 - s01 * s01 / s00);
               channels[i].Add(n0);
               channels[3 + i].Add(n1);
               sample_nis += n0 * n0 + n1 * n1;
             }
           }
-          // K = P H^T S^-1; x += K e; P -= K H P.
-          Eigen::Matrix<double, NA, 2> gain;
-          gain.col(0) = p[i].col(0) * i00 + p[i].col(1) * i01;
-          gain.col(1) = p[i].col(0) * i01 + p[i].col(1) * i11;
-          x[i] += gain * Eigen::Vector2d(e0, e1);
-          const Eigen::Matrix<double, 2, NA> hp = p[i].template topRows<2>();
-          p[i] -= gain * hp;
-          p[i] = 0.5 * (p[i] + p[i].transpose()).eval();
+          x[i] += update.gain * Eigen::Vector2d(e0, e1);
         }
         if (check && counted && joint) {
           ++checked;
@@ -230,24 +243,23 @@ class AxisKalmanLikelihood {
     }
   };
 
-  // The update of one axis with the one of position and velocity that the
-  // sample has: the log-likelihood's term when counted and, with
-  // `channels`, its normalised innovation. False if its variance is not
-  // positive.
-  static bool ScalarUpdate(const TuningSamples::Sample& s, int i, const Axis& axis, bool counted,
+  // The update of one axis with one measured state (position 0, velocity
+  // 1, force 2) at the noise's variance: the log-likelihood's term when
+  // counted and, with `channel`, its normalised innovation. False if its
+  // variance is not positive.
+  static bool ScalarUpdate(int state, double measured, double noise_variance, bool counted,
                            Eigen::Matrix<double, NA, 1>* x, Eigen::Matrix<double, NA, NA>* p,
-                           double* log_likelihood, std::array<ChannelSums, 6>* channels) {
-    const int m = s.has_position ? 0 : 1;
-    const double e = (m == 0 ? s.position[i] : s.velocity[i]) - (*x)[m];
-    const double variance = (*p)(m, m) + (m == 0 ? axis.position : axis.velocity);
+                           double* log_likelihood, ChannelSums* channel) {
+    const double e = measured - (*x)[state];
+    const double variance = (*p)(state, state) + noise_variance;
     if (!(variance > 0.0)) return false;
     if (counted) {
       *log_likelihood -= 0.5 * (std::log(variance) + e * e / variance + kLog2Pi);
-      if (channels) (*channels)[3 * m + i].Add(e / std::sqrt(variance));
+      if (channel) channel->Add(e / std::sqrt(variance));
     }
-    const Eigen::Matrix<double, NA, 1> gain = p->col(m) / variance;
+    const Eigen::Matrix<double, NA, 1> gain = p->col(state) / variance;
     *x += gain * e;
-    const Eigen::Matrix<double, 1, NA> hp = p->row(m);
+    const Eigen::Matrix<double, 1, NA> hp = p->row(state);
     *p -= gain * hp;
     *p = 0.5 * (*p + p->transpose()).eval();
     return true;

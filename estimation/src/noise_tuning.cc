@@ -10,9 +10,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include <nlopt.hpp>
-
 #include "axis_kalman_likelihood.h"
+#include "proxima/estimation/box_search.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/information.h"
 #include "proxima/models/string_printf.h"
@@ -199,36 +198,20 @@ Candidate MakeModelCandidate(ForceModel model, const internal::TuningSamples& sa
                           [](double) { return TranslationalModel(); });
 }
 
-// Maximises a candidate's likelihood from its start (NLopt BOBYQA), then
-// once more from there with a small trust region: BOBYQA's first run can
-// stop early in the flat valleys of weakly identified levels.
+// Maximises a candidate's likelihood from its start, then once more from
+// there with a small trust region: BOBYQA's first run can stop early in
+// the flat valleys of weakly identified levels.
 void Maximise(int max_evaluations, Candidate* c) {
-  for (const double initial_step : {0.5, 0.05}) {
-    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(c->x.size()));
-    opt.set_lower_bounds(c->lower);
-    opt.set_upper_bounds(c->upper);
-    opt.set_min_objective(
-        [](const std::vector<double>& v, std::vector<double>&, void* data) {
-          Candidate* candidate = static_cast<Candidate*>(data);
-          ++candidate->evaluations;
-          return candidate->cost(v, nullptr);
-        },
-        c);
-    opt.set_xtol_abs(1e-3);  // 0.1 % of a level
-    opt.set_ftol_abs(1e-3);  // of the log-likelihood: far below its statistical spread
-    opt.set_initial_step(initial_step);
-    opt.set_maxeval(std::max(1, max_evaluations - c->evaluations));
-    double value = 0.0;
-    try {
-      const nlopt::result result = opt.optimize(c->x, value);
-      if (result < 0) c->failure = "NLopt failed (result " + std::to_string(result) + ")";
-    } catch (const nlopt::roundoff_limited&) {
-      // At the noise floor of the likelihood: keep the last point.
-    } catch (const std::exception& e) {
-      c->failure = std::string("NLopt: ") + e.what();
-    }
-    if (!c->failure.empty()) break;
-  }
+  BoxSearchOptions search;
+  search.initial_steps = {0.5, 0.05};
+  search.xtol = 1e-3;  // 0.1 % of a level
+  search.ftol = 1e-3;  // of the log-likelihood: far below its statistical spread
+  search.max_evaluations = std::max(1, max_evaluations - c->evaluations);
+  const BoxSearchResult found =
+      MinimiseInBox([c](const std::vector<double>& v) { return c->cost(v, nullptr); }, c->lower,
+                    c->upper, search, &c->x);
+  c->evaluations += found.evaluations;
+  c->failure = found.failure;
   const double best = c->cost(c->x, nullptr);
   ++c->evaluations;
   if (best == std::numeric_limits<double>::max()) {
@@ -425,6 +408,9 @@ bool NoiseTuningOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(mass > 0.0) || !std::isfinite(mass)) return fail("tuning needs a mass > 0 kg");
+  if (!(specific_force_noise >= 0.0) || !std::isfinite(specific_force_noise)) {
+    return fail("tuning needs a specific_force_noise >= 0 m/s^2 (0: no accelerometer)");
+  }
   if (!drag.IsValid(error)) return false;
   if (!(dt > 0.0) || !(max_gap > 0.0)) return fail("tuning needs dt > 0 and max_gap > 0 s");
   if (max_samples < 100) return fail("tuning max_samples must be >= 100");
@@ -491,16 +477,19 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     throw std::invalid_argument("tuning needs one time per measurement");
   }
   for (size_t k = 0; k < times.size(); ++k) {
-    // Position or velocity may be absent (all three NaN) between a
-    // multi-rate log's fixes; anything else must be finite.
+    // Position, velocity or specific force may be absent (all three NaN):
+    // between a multi-rate log's fixes, without an accelerometer. The
+    // inputs must be finite.
     const TuningMeasurement& y = measurements[k];
     auto block = [&y](int first) {
       const auto b = y.segment<3>(first);
       return b.allFinite() || b.array().isNaN().all();
     };
-    if (!std::isfinite(times[k]) || !y.tail<4>().allFinite() || !block(0) || !block(3)) {
-      throw std::invalid_argument("tuning sample " + std::to_string(k) +
-                                  " is not finite (an absent position or velocity is all NaN)");
+    if (!std::isfinite(times[k]) || !y.segment<4>(6).allFinite() || !block(0) || !block(3) ||
+        !block(10)) {
+      throw std::invalid_argument(
+          "tuning sample " + std::to_string(k) +
+          " is not finite (an absent position, velocity or specific force is all NaN)");
     }
   }
   NoiseTuningResult result;

@@ -18,8 +18,12 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
     const double thrust = y[6], roll = y[7], pitch = y[8], yaw = y[9];
     const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch),
                  sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
-    // The body z axis (third column of Rz Ry Rx) and its angle derivatives.
-    const double body_z[3] = {cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr};
+    // R = Rz(yaw) Ry(pitch) Rx(roll); the body z axis (its third column)
+    // and that axis' angle derivatives.
+    const double r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                            {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                            {-sp, cp * sr, cp * cr}};
+    const double body_z[3] = {r[0][2], r[1][2], r[2][2]};
     const double d_roll[3] = {-cy * sp * sr + sy * cr, -sy * sp * sr - cy * cr, -cp * sr};
     const double d_pitch[3] = {cy * cp * cr, sy * cp * cr, -sp * cr};
     const double d_yaw[3] = {-sy * sp * cr + cy * sr, cy * sp * cr + sy * sr, 0.0};
@@ -27,6 +31,7 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
     s.time = times[k];
     s.has_position = y.head<3>().allFinite();
     s.has_velocity = y.segment<3>(3).allFinite();
+    s.has_specific_force = y.tail<3>().allFinite();
     for (int i = 0; i < 3; ++i) {
       s.position[i] = y[i];
       s.velocity[i] = y[3 + i];
@@ -35,6 +40,8 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
       s.attitude_gain[i] = thrust * thrust * per_mass * per_mass *
                            (d_roll[i] * d_roll[i] + d_pitch[i] * d_pitch[i] + d_yaw[i] * d_yaw[i]);
       s.body_z[i] = body_z[i];
+      s.specific_force[i] =
+          r[i][0] * y[10] + r[i][1] * y[11] + r[i][2] * y[12] - thrust * body_z[i] * per_mass;
     }
     samples_.push_back(s);
   }

@@ -27,6 +27,10 @@ class TuningSamples {
     std::array<double, 3> thrust_gain, attitude_gain;
     // The body z axis, along which the rotor drag differs (RotorDragForce).
     std::array<double, 3> body_z;
+    // With the accelerometer: the world-frame specific force less the
+    // thrust's, R a - thrust R e3 / m = (F + drag) / m + R b [m/s^2].
+    bool has_specific_force;
+    std::array<double, 3> specific_force;
   };
   /// A run the filter goes through from a diffuse start; its innovations
   /// count from `first_counted` on.

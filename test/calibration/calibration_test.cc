@@ -190,9 +190,9 @@ TEST(Calibration, HoverThrottleShortcut) {
   const FlightLog whole = KinematicsAndThrottle(up);
   FlightLog brief;
   for (const std::string& c : whole.column_names()) brief.AddColumn(c);
-  for (std::size_t r = 0; r < whole.num_rows() && whole.Column("t")[r] < 2.0; ++r) {
+  for (std::size_t k = 0; k < whole.num_rows() && whole.Column("t")[k] < 2.0; ++k) {
     std::vector<double> row;
-    for (const std::string& c : whole.column_names()) row.push_back(whole.Column(c)[r]);
+    for (const std::string& c : whole.column_names()) row.push_back(whole.Column(c)[k]);
     brief.AppendRow(row);
   }
   EXPECT_FALSE(HoverShortcut(brief, o).has_value());

@@ -78,6 +78,7 @@ Data DrawWith(const Model& model, const NoiseLevels& l, double duration, double 
                          0.3 * std::sin(0.9 * t), 0.3 * std::sin(0.5 * t + 1.0),
                          0.5 * std::sin(0.2 * t)};
     TuningMeasurement y;
+    y.tail<3>().setConstant(std::nan(""));  // no accelerometer
     for (int i = 0; i < 3; ++i) {
       y[i] = x[i] + l[i == 2 ? L::kPositionZ : L::kPositionXy] * n(rng);
       y[3 + i] = x[3 + i] + l[i == 2 ? L::kVelocityZ : L::kVelocityXy] * n(rng);
@@ -312,7 +313,7 @@ TEST(NoiseTuning, TheMheStaysWellPosedWithEveryLevelOnItsFloor) {
   MovingHorizonEstimator mhe(o, EstimatorParameters(kMass));
   int failures = 0;
   for (size_t k = 0; k < d.t.size(); ++k) {
-    const EstimatorSummary s = mhe.Update(d.t[k], d.y[k]);
+    const EstimatorSummary s = mhe.Update(d.t[k], d.y[k].head<10>());
     failures += s.status == EstimatorStatus::kSolverFailure;
     ASSERT_TRUE(s.state.allFinite());
   }

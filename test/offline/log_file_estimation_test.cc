@@ -70,14 +70,18 @@ TEST(LogFileEstimation, ATuningWithALevelOnItsCeilingUnderEveryModelIsNotUsed) {
   // Under every force model: no tuning, and the report says why.
   EXPECT_FALSE(e.tuning->tuning.usable());
   ASSERT_EQ(e.tuning->tuning.fits.size(), 3u);
+  // Each puts a vertical velocity level (measurement or process: white
+  // noise this large reads as either) on its ceiling.
   for (const ForceModelFit& f : e.tuning->tuning.fits) {
-    EXPECT_EQ(f.levels_on_ceiling, std::vector<int>{NoiseLevels::kVelocityZ});
+    ASSERT_EQ(f.levels_on_ceiling.size(), 1u) << ForceModelName(f.model);
+    EXPECT_TRUE(f.levels_on_ceiling[0] == NoiseLevels::kVelocityZ ||
+                f.levels_on_ceiling[0] == NoiseLevels::kVelocityProcessZ);
   }
   const std::string report = e.FullReport();
-  EXPECT_NE(report.find("no force model fits this log: random-walk puts velocity_z (2 m/s) on the "
-                        "ceiling"),
+  EXPECT_NE(report.find("no force model fits this log: random-walk puts velocity_"),
             std::string::npos)
       << report;
+  EXPECT_NE(report.find("gauss-markov puts velocity_"), std::string::npos) << report;
   EXPECT_NE(report.find("the estimate uses the preset default unchanged"), std::string::npos);
   // The estimate ran with the preset, not with the misfit.
   EXPECT_EQ(e.estimator_options.measurement_weight, e.preset.measurement_weight);

@@ -72,6 +72,11 @@ def test_the_summary_and_the_tuning_carry_the_numbers_of_the_report(log):
     assert t.usable and t.status in str(result)
     assert t.force_model == result.estimator_options.force_model
     assert f"{t.levels['position_xy']:.3g}" in str(result)
+    # Every force model tried, the chosen one the lowest BIC of those that fit.
+    fitting = [f for f in t.fits if f["fitted"] and not f["levels_on_ceiling"]]
+    assert min(fitting, key=lambda f: f["bic"])["model"] == t.force_model
+    for f in t.fits:
+        assert f"{f['model']} {f['bic']:.1f}" in str(result)
     assert s.solve_time["median"] > 0 and s.solve_time["p99"] >= s.solve_time["median"]
 
 

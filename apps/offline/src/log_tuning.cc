@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -28,7 +29,21 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
     throw std::invalid_argument(error);
   }
   const EstimatorOptions plain = WithoutAccelerometer(options.base);
-  if (options.base.accelerometer) tuning.force_models = {kAccelerometerForceModel};
+  // With the accelerometer, its noise as the estimator will have it; the
+  // likelihood's filter measures the force with it too.
+  const bool accelerometer = options.base.accelerometer;
+  std::optional<AccelerometerNoise> accelerometer_noise;
+  double log_specific_force_noise = 0.0;
+  if (accelerometer) {
+    tuning.force_models = {kAccelerometerForceModel};
+    accelerometer_noise = AccelerometerNoiseOf(options.base);
+    log_specific_force_noise = SpecificForceNoise(log);
+    if (log_specific_force_noise > 0.0) {
+      accelerometer_noise->specific_force =
+          std::max(log_specific_force_noise, kMinSpecificForceNoise);
+    }
+    tuning.specific_force_noise = accelerometer_noise->specific_force;
+  }
   if (!options.limits.IsValid(&error)) throw std::invalid_argument(error);
   const internal::LogSamples samples(
       log, options.rate, options.limits, options.mass,
@@ -53,7 +68,7 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
     // predicts with; their position or velocity is absent (NaN).
     TuningMeasurement y;
     y << (s.has_position ? s.position : absent), (s.has_velocity ? s.velocity : absent), s.thrust,
-        s.attitude;
+        s.attitude, (accelerometer && s.has_specific_force ? s.specific_force : absent);
     if (!std::isfinite(
             y.unaryExpr([](double v) { return std::isnan(v) ? 0.0 : v; }).squaredNorm())) {
       continue;  // would overflow: the estimator skips it too
@@ -89,13 +104,9 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
         thrust_floor));
   }
   result.options = result.tuning.usable() ? TunedEstimatorOptions(plain, result.tuning) : plain;
-  if (options.base.accelerometer) {
-    AccelerometerNoise noise = AccelerometerNoiseOf(options.base);
-    result.specific_force_noise = SpecificForceNoise(log);
-    if (result.specific_force_noise > 0.0) {
-      noise.specific_force = std::max(result.specific_force_noise, kMinSpecificForceNoise);
-    }
-    result.options = WithAccelerometer(result.options, noise);
+  if (accelerometer) {
+    result.specific_force_noise = log_specific_force_noise;
+    result.options = WithAccelerometer(result.options, *accelerometer_noise);
   }
   return result;
 }

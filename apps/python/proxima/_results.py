@@ -6,7 +6,7 @@ a Dask worker returns exactly what proxima.estimate returns.
 
 _TUNING_FIELDS = ("status", "usable", "force_model", "levels", "on_bound", "log_likelihood",
                   "initial_log_likelihood", "samples_used", "evaluations", "messages", "notes",
-                  "correlation", "options", "specific_force_noise", "drag", "drag_sigma")
+                  "correlation", "options", "specific_force_noise", "drag", "drag_sigma", "fits")
 _SUMMARY_FIELDS = ("steps", "rates", "multi_rate", "accelerometer", "thrust_unreliable",
                    "skipped", "resets", "solver_failures", "iteration_limits", "windows",
                    "on_bound", "solve_time", "has_truth", "rms_error")
@@ -34,7 +34,9 @@ class Tuning(_Record):
     log_likelihood, initial_log_likelihood (at the preset), samples_used, evaluations,
     messages, notes, correlation (of the log-levels), options (the tuned EstimatorOptions),
     specific_force_noise (the accelerometer's white noise in the log), drag ((horizontal,
-    vertical) rotor drag the levels go with [N s/m]) and drag_sigma (its 1-sigma, NaN unfitted).
+    vertical) rotor drag the levels go with [N s/m]), drag_sigma (its 1-sigma, NaN unfitted) and
+    fits (every force model tried: model, fitted, bic, levels_on_ceiling, consistent; the chosen
+    one has the lowest BIC of those with no level on its ceiling).
     """
 
     _fields = _TUNING_FIELDS

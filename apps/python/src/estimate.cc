@@ -222,6 +222,25 @@ void BindTuning(py::module_& m) {
             return py::make_tuple(t.tuning.drag_sigma[0], t.tuning.drag_sigma[1]);
           },
           "1-sigma of the fitted drag [N s/m]; NaN where not fitted.")
+      .def_property_readonly(
+          "fits",
+          [](const LogTuningResult& t) {
+            py::list fits;
+            for (const ForceModelFit& f : t.tuning.fits) {
+              py::dict d;
+              d["model"] = ForceModelName(f.model);
+              d["fitted"] = f.fitted;
+              d["bic"] = f.bic;
+              py::list ceiling;
+              for (int level : f.levels_on_ceiling) ceiling.append(NoiseLevels::Name(level));
+              d["levels_on_ceiling"] = ceiling;
+              d["consistent"] = f.consistent;
+              fits.append(d);
+            }
+            return fits;
+          },
+          "Every force model tried: model, fitted, bic, levels_on_ceiling (names: a model with "
+          "any is passed over), consistent (its innovation check).")
       .def_readonly("options", &LogTuningResult::options, "The tuned EstimatorOptions.")
       .def_readonly("specific_force_noise", &LogTuningResult::specific_force_noise);
 }

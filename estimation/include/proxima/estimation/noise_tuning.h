@@ -13,10 +13,12 @@
 
 namespace proxima {
 
-/// One sample for tuning: y = [p (3), v (3), thrust, roll, pitch, yaw], the
-/// measurement vector of the translational estimators; p or v all NaN
-/// where the sample has none (a multi-rate log's rows between fixes).
-using TuningMeasurement = Eigen::Matrix<double, 10, 1>;
+/// One sample for tuning: y = [p (3), v (3), thrust, roll, pitch, yaw, a
+/// (3)], the measurement vector of the translational estimators and the
+/// body specific force a of the accelerometer (AccelerometerModel); p, v or
+/// a all NaN where the sample has none (a multi-rate log's rows between
+/// fixes, a log without an accelerometer).
+using TuningMeasurement = Eigen::Matrix<double, 13, 1>;
 
 /// How TuneNoiseLevels fits the noise model.
 struct NoiseTuningOptions {
@@ -27,6 +29,12 @@ struct NoiseTuningOptions {
   /// it lowers the BIC, each coefficient only where the log identifies it
   /// (more than twice its 1-sigma uncertainty), else held at `drag`.
   bool fit_drag = false;
+  /// The accelerometer's white noise per sample [m/s^2]: where > 0, the
+  /// likelihood's filter measures the force with each sample's specific
+  /// force too, as the accelerometer's estimator does (its bias, a slow
+  /// walk from zero, neglected), so the levels fit the estimator that runs
+  /// with it. Held, not fitted (TuneEstimator reads it from the log).
+  double specific_force_noise = 0.0;
   double dt = 0.01;  ///< nominal interval of the process levels [s]
   /// The estimators' discretisation, which the likelihood's filter shares.
   IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
@@ -168,7 +176,8 @@ struct NoiseTuningResult {
 /// status is kFailed, with each model's misfit in the messages). The filter is the EKF of the
 /// estimators with the same discretisation, its thrust and attitude noise projected onto the
 /// velocity per axis (the small cross-axis terms of a tilted vehicle
-/// neglected), so one likelihood costs a few tenths of a microsecond per
+/// neglected), and with specific_force_noise the accelerometer's force
+/// measurement, so one likelihood costs a few tenths of a microsecond per
 /// sample. `start` is the first guess (e.g. a preset's levels). Times must
 /// increase; the caller picks the samples (the estimator's rate).
 NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
