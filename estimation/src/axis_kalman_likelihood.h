@@ -30,11 +30,14 @@ namespace proxima::internal {
 /// start (measured, else the filter's between a multi-rate log's fixes) and
 /// the attitude (the axes' coupling through a tilted body exact in the
 /// mean, neglected in the covariance), so a drag costs no new
-/// discretisation. With options.specific_force_noise > 0, a sample's
-/// specific force measures each axis' force too (less the drag, its bias
-/// neglected), as the accelerometer's estimator measures it.
-template <int NA>
+/// discretisation. With the accelerometer (NB = 1: options.accelerometer),
+/// a sample's specific force measures each axis' force plus a bias state
+/// (a random walk at the accelerometer's levels), less the drag, as the
+/// accelerometer's estimator measures it.
+template <int NA, int NB = 0>
 class AxisKalmanLikelihood {
+  static constexpr int N = NA + NB;  // per axis: the model's states, then the bias
+
  public:
   using Run = TuningSamples::Run;
 
@@ -82,8 +85,8 @@ class AxisKalmanLikelihood {
   double LogLikelihood(const NoiseLevels& levels, const RotorDrag& drag,
                        const std::vector<Run>& runs, NoiseTuningResult* check = nullptr) const {
     using L = NoiseLevels;
-    using Vector = Eigen::Matrix<double, NA, 1>;
-    using Matrix = Eigen::Matrix<double, NA, NA>;
+    using Vector = Eigen::Matrix<double, N, 1>;
+    using Matrix = Eigen::Matrix<double, N, N>;
     const auto& samples = samples_.samples();
     auto square = [](double v) { return v * v; };
     const double thrust_variance = square(levels[L::kThrust]);
@@ -91,8 +94,13 @@ class AxisKalmanLikelihood {
     // A diffuse start for the force (and its rate, per second).
     const double force_variance = square(options_.mass * kGravity);
     const double drag_h = drag.horizontal / options_.mass, drag_v = drag.vertical / options_.mass;
-    const double specific_force_variance = square(options_.specific_force_noise);
+    const AccelerometerNoise noise = options_.accelerometer.value_or(AccelerometerNoise{});
+    const double specific_force_variance = NB ? square(noise.specific_force) : 0.0;
     const double mass_squared = square(options_.mass);
+    // The accelerometer measures F + m b [N].
+    Vector force_row = Vector::Zero();
+    force_row[2] = 1.0;
+    if constexpr (NB == 1) force_row[NA] = options_.mass;
     Axis axes[2];
     for (int z = 0; z < 2; ++z) {
       axes[z].position = square(levels[z ? L::kPositionZ : L::kPositionXy]);
@@ -103,6 +111,7 @@ class AxisKalmanLikelihood {
       if constexpr (NA == 4) {
         axes[z].process[3] = square(levels[z ? L::kForceRateProcessZ : L::kForceRateProcessXy]);
       }
+      if constexpr (NB == 1) axes[z].process[NA] = square(noise.bias_walk) * options_.dt;
     }
 
     std::array<ChannelSums, 6> channels;
@@ -126,6 +135,7 @@ class AxisKalmanLikelihood {
         p[i].diagonal().setConstant(force_variance);
         p[i](0, 0) = axis.position;
         p[i](1, 1) = axis.velocity;
+        if constexpr (NB == 1) p[i](NA, NA) = square(noise.initial_bias);
       }
       for (auto& c : channels) c.has_previous = false;
       for (int k = begin; k < run.end; ++k) {
@@ -133,7 +143,7 @@ class AxisKalmanLikelihood {
         const bool counted = k >= run.first_counted;
         const bool joint = s.has_position && s.has_velocity;
         double sample_nis = 0.0;
-        const bool accelerometer = specific_force_variance > 0.0 && s.has_specific_force;
+        const bool accelerometer = NB == 1 && s.has_specific_force;
         double sample_drag[3] = {0.0, 0.0, 0.0};  // at k, per mass, for the accelerometer
         if (accelerometer && (drag_h != 0.0 || drag_v != 0.0)) {
           const double filtered[3] = {x[0][1], x[1][1], x[2][1]};
@@ -161,11 +171,12 @@ class AxisKalmanLikelihood {
             p[i].diagonal() += ratio * axis.process;
           }
           if (accelerometer) {
-            // The force the specific force measures: m (R a - thrust R e3 / m) less the drag.
+            // F + m b, which the specific force measures: m (R a - thrust
+            // R e3 / m) less the drag.
             const double measured = options_.mass * (s.specific_force[i] - sample_drag[i]);
             const double variance = mass_squared * specific_force_variance +
                                     s.body_z[i] * s.body_z[i] * thrust_variance;
-            if (!ScalarUpdate(2, measured, variance, counted, &x[i], &p[i], &log_likelihood,
+            if (!ScalarUpdate(force_row, measured, variance, counted, &x[i], &p[i], &log_likelihood,
                               nullptr)) {
               return -std::numeric_limits<double>::infinity();
             }
@@ -174,8 +185,9 @@ class AxisKalmanLikelihood {
             if (s.has_position || s.has_velocity) {
               const int m = s.has_position ? 0 : 1;
               const double measured = m == 0 ? s.position[i] : s.velocity[i];
-              if (!ScalarUpdate(m, measured, m == 0 ? axis.position : axis.velocity, counted, &x[i],
-                                &p[i], &log_likelihood, check ? &channels[3 * m + i] : nullptr)) {
+              if (!ScalarUpdate(Vector::Unit(m), measured, m == 0 ? axis.position : axis.velocity,
+                                counted, &x[i], &p[i], &log_likelihood,
+                                check ? &channels[3 * m + i] : nullptr)) {
                 return -std::numeric_limits<double>::infinity();
               }
             }
@@ -183,7 +195,7 @@ class AxisKalmanLikelihood {
           }
           // Joint update with [p_i, v_i].
           const double e0 = s.position[i] - x[i][0], e1 = s.velocity[i] - x[i][1];
-          PositionVelocityUpdate<NA> update;
+          PositionVelocityUpdate<N> update;
           if (!UpdateWithPositionAndVelocity(axis.position, axis.velocity, &p[i], &update)) {
             return -std::numeric_limits<double>::infinity();
           }
@@ -221,13 +233,14 @@ class AxisKalmanLikelihood {
   // 99.9 % quantile of the chi-square with 6 degrees of freedom.
   static constexpr double kChiSquare6Quantile999 = 22.458;
 
+  // The bias rows: identity, no response, as initialised.
   struct Transition {
-    Eigen::Matrix<double, NA, NA> phi = Eigen::Matrix<double, NA, NA>::Identity();
-    Eigen::Matrix<double, NA, 1> response = Eigen::Matrix<double, NA, 1>::Zero();
+    Eigen::Matrix<double, N, N> phi = Eigen::Matrix<double, N, N>::Identity();
+    Eigen::Matrix<double, N, 1> response = Eigen::Matrix<double, N, 1>::Zero();
   };
   struct Axis {
     double position, velocity;
-    Eigen::Matrix<double, NA, 1> process;  // per nominal interval
+    Eigen::Matrix<double, N, 1> process;  // per nominal interval
   };
   // Running sums of the normalised innovations of one channel.
   struct ChannelSums {
@@ -243,24 +256,25 @@ class AxisKalmanLikelihood {
     }
   };
 
-  // The update of one axis with one measured state (position 0, velocity
-  // 1, force 2) at the noise's variance: the log-likelihood's term when
+  // The update of one axis with one measurement h x (a position, a
+  // velocity, the accelerometer's F + m b) at the noise's variance: the log-likelihood's term when
   // counted and, with `channel`, its normalised innovation. False if its
   // variance is not positive.
-  static bool ScalarUpdate(int state, double measured, double noise_variance, bool counted,
-                           Eigen::Matrix<double, NA, 1>* x, Eigen::Matrix<double, NA, NA>* p,
-                           double* log_likelihood, ChannelSums* channel) {
-    const double e = measured - (*x)[state];
-    const double variance = (*p)(state, state) + noise_variance;
+  static bool ScalarUpdate(const Eigen::Matrix<double, N, 1>& h, double measured,
+                           double noise_variance, bool counted, Eigen::Matrix<double, N, 1>* x,
+                           Eigen::Matrix<double, N, N>* p, double* log_likelihood,
+                           ChannelSums* channel) {
+    const double e = measured - h.dot(*x);
+    const Eigen::Matrix<double, N, 1> ph = *p * h;
+    const double variance = h.dot(ph) + noise_variance;
     if (!(variance > 0.0)) return false;
     if (counted) {
       *log_likelihood -= 0.5 * (std::log(variance) + e * e / variance + kLog2Pi);
       if (channel) channel->Add(e / std::sqrt(variance));
     }
-    const Eigen::Matrix<double, NA, 1> gain = p->col(state) / variance;
+    const Eigen::Matrix<double, N, 1> gain = ph / variance;
     *x += gain * e;
-    const Eigen::Matrix<double, 1, NA> hp = p->row(state);
-    *p -= gain * hp;
+    *p -= gain * ph.transpose();
     *p = 0.5 * (*p + p->transpose()).eval();
     return true;
   }

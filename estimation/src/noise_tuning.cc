@@ -127,7 +127,7 @@ std::vector<int> LevelsOnCeiling(const Candidate& c) {
 
 // The likelihood of a model with NA states per axis; `make(tau)` builds it.
 // The drag components listed are fitted from `start_drag`.
-template <int NA, class MakeModel>
+template <int NA, int NB, class MakeModel>
 Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples,
                         const NoiseTuningOptions& options, const NoiseLevels& start,
                         const std::vector<int>& drag_components, const RotorDrag& start_drag,
@@ -160,7 +160,7 @@ Candidate MakeCandidate(ForceModel model, const internal::TuningSamples& samples
     const double k = component == 0 ? start_drag.horizontal : start_drag.vertical;
     c.x.push_back(std::clamp(k / options.mass, 0.0, kMaxDragPerMass));
   }
-  auto likelihood = std::make_shared<internal::AxisKalmanLikelihood<NA>>(samples, options);
+  auto likelihood = std::make_shared<internal::AxisKalmanLikelihood<NA, NB>>(samples, options);
   // The discretisation is redone only when tau changes.
   auto discretised = std::make_shared<double>(std::nan(""));
   const Parameterisation parameters = c;
@@ -186,16 +186,21 @@ Candidate MakeModelCandidate(ForceModel model, const internal::TuningSamples& sa
                              const RotorDrag& start_drag = {}) {
   switch (model) {
     case ForceModel::kForceRate:
-      return MakeCandidate<4>(model, samples, options, start, drag_components, start_drag,
-                              [](double) { return ForceRateModel(); });
+      return MakeCandidate<4, 0>(model, samples, options, start, drag_components, start_drag,
+                                 [](double) { return ForceRateModel(); });
     case ForceModel::kGaussMarkov:
-      return MakeCandidate<3>(model, samples, options, start, drag_components, start_drag,
-                              [](double tau) { return GaussMarkovForceModel{tau}; });
+      return MakeCandidate<3, 0>(model, samples, options, start, drag_components, start_drag,
+                                 [](double tau) { return GaussMarkovForceModel{tau}; });
     case ForceModel::kRandomWalk:
       break;
   }
-  return MakeCandidate<3>(model, samples, options, start, drag_components, start_drag,
-                          [](double) { return TranslationalModel(); });
+  // The accelerometer's model has the random walk only (IsValid).
+  if (options.accelerometer) {
+    return MakeCandidate<3, 1>(model, samples, options, start, drag_components, start_drag,
+                               [](double) { return TranslationalModel(); });
+  }
+  return MakeCandidate<3, 0>(model, samples, options, start, drag_components, start_drag,
+                             [](double) { return TranslationalModel(); });
 }
 
 // Maximises a candidate's likelihood from its start, then once more from
@@ -408,8 +413,18 @@ bool NoiseTuningOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(mass > 0.0) || !std::isfinite(mass)) return fail("tuning needs a mass > 0 kg");
-  if (!(specific_force_noise >= 0.0) || !std::isfinite(specific_force_noise)) {
-    return fail("tuning needs a specific_force_noise >= 0 m/s^2 (0: no accelerometer)");
+  if (accelerometer) {
+    for (double level :
+         {accelerometer->specific_force, accelerometer->bias_walk, accelerometer->initial_bias}) {
+      if (!(level > 0.0) || !std::isfinite(level)) {
+        return fail("tuning needs accelerometer noise levels > 0");
+      }
+    }
+    for (ForceModel model : force_models) {
+      if (const std::string conflict = AccelerometerModelConflict(model); !conflict.empty()) {
+        return fail(conflict);
+      }
+    }
   }
   if (!drag.IsValid(error)) return false;
   if (!(dt > 0.0) || !(max_gap > 0.0)) return fail("tuning needs dt > 0 and max_gap > 0 s");

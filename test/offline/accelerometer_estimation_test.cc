@@ -13,6 +13,7 @@
 #include "proxima/models/constants.h"
 #include "proxima/models/rotation.h"
 #include "proxima/offline/log_estimation.h"
+#include "proxima/offline/log_file_estimation.h"
 
 namespace proxima {
 namespace {
@@ -136,6 +137,33 @@ TEST(AccelerometerEstimation, RecoversTheBias) {
     }
     std::printf("bias %s: %.4f m/s^2 (true %.4f)\n", names[i], sum / n, kBias[i]);
     EXPECT_NEAR(sum / n, kBias[i], 0.05) << names[i];
+  }
+}
+
+// `proxima estimate` with its defaults (tuned, the accelerometer on) on the
+// PX4-like log (40 s, 400 fixes to tune on; the estimate at 100 Hz to keep
+// the study short): the tuner's filter measures the
+// force with the accelerometer and has its bias, as the MHE that runs with
+// the levels does, so the tuned estimate beats the preset's. (Tuned on the
+// fixes alone, the levels let the velocity wander to explain the bias, and
+// the estimate was 2.6 times the preset's error.)
+TEST(AccelerometerEstimation, TheTunedEstimateBeatsThePresetOnAPX4LikeLog) {
+  for (unsigned seed : {1u, 2u}) {
+    PreparedLog prepared;
+    prepared.log = PX4LikeLog(seed, 40.0);
+    prepared.mass = kMass;
+    LogFileEstimationOptions o;
+    o.rate = 100.0;
+    const LogFileEstimate tuned = EstimatePreparedLog(prepared, "px4like.csv", o);
+    o.tune = false;
+    const LogFileEstimate preset = EstimatePreparedLog(prepared, "px4like.csv", o);
+    ASSERT_TRUE(tuned.tuning && tuned.tuning->tuning.usable()) << tuned.FullReport();
+    ASSERT_TRUE(tuned.estimator_options.accelerometer);
+    EXPECT_EQ(tuned.estimation->summary.solver_failures, 0);
+    const double rms_tuned = Rms(tuned.estimation->summary.rms_error);
+    const double rms_preset = Rms(preset.estimation->summary.rms_error);
+    std::printf("seed %u: force RMSE tuned %.4f N, preset %.4f N\n", seed, rms_tuned, rms_preset);
+    EXPECT_LT(rms_tuned, rms_preset) << tuned.FullReport();
   }
 }
 

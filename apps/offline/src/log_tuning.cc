@@ -42,7 +42,7 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
       accelerometer_noise->specific_force =
           std::max(log_specific_force_noise, kMinSpecificForceNoise);
     }
-    tuning.specific_force_noise = accelerometer_noise->specific_force;
+    tuning.accelerometer = accelerometer_noise;
   }
   if (!options.limits.IsValid(&error)) throw std::invalid_argument(error);
   const internal::LogSamples samples(

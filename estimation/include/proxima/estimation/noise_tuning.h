@@ -2,6 +2,7 @@
 #define PROXIMA_ESTIMATION_NOISE_TUNING_H_
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,12 +30,13 @@ struct NoiseTuningOptions {
   /// it lowers the BIC, each coefficient only where the log identifies it
   /// (more than twice its 1-sigma uncertainty), else held at `drag`.
   bool fit_drag = false;
-  /// The accelerometer's white noise per sample [m/s^2]: where > 0, the
-  /// likelihood's filter measures the force with each sample's specific
-  /// force too, as the accelerometer's estimator does (its bias, a slow
-  /// walk from zero, neglected), so the levels fit the estimator that runs
-  /// with it. Held, not fitted (TuneEstimator reads it from the log).
-  double specific_force_noise = 0.0;
+  /// The accelerometer's noise model, where the estimate will use it: the
+  /// likelihood's filter then measures each axis' force with the samples'
+  /// specific force too, with a bias state per axis (world-frame: a body
+  /// bias that the attitude turns is approximated), as the accelerometer's
+  /// estimator does, so the levels fit the estimator that runs with it.
+  /// Held, not fitted (TuneEstimator reads the white noise from the log).
+  std::optional<AccelerometerNoise> accelerometer;
   double dt = 0.01;  ///< nominal interval of the process levels [s]
   /// The estimators' discretisation, which the likelihood's filter shares.
   IntegratorKind integrator = IntegratorKind::kGaussLegendre4;
@@ -176,10 +178,9 @@ struct NoiseTuningResult {
 /// status is kFailed, with each model's misfit in the messages). The filter is the EKF of the
 /// estimators with the same discretisation, its thrust and attitude noise projected onto the
 /// velocity per axis (the small cross-axis terms of a tilted vehicle
-/// neglected), and with specific_force_noise the accelerometer's force
-/// measurement, so one likelihood costs a few tenths of a microsecond per
-/// sample. `start` is the first guess (e.g. a preset's levels). Times must
-/// increase; the caller picks the samples (the estimator's rate).
+/// neglected), and with the accelerometer its force measurement, so one likelihood costs a few
+/// tenths of a microsecond per sample. `start` is the first guess (e.g. a preset's levels). Times
+/// must increase; the caller picks the samples (the estimator's rate).
 NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
                                   const std::vector<TuningMeasurement>& measurements,
                                   const NoiseLevels& start, const NoiseTuningOptions& options);
