@@ -37,6 +37,9 @@ EstimatorOptions PlanEstimator(const FlightLog& log, const std::string& path, do
   return preset.accelerometer ? preset : WithAccelerometer(preset);
 }
 
+// The drag's origin when the tuning fitted it (what WriteTunedConfig keeps).
+constexpr char kTunedDragOrigin[] = "the tuning";
+
 // Whether the tuning failed because every force model it fitted put a
 // level on its ceiling.
 bool NoForceModelFits(const LogTuningResult& tuned) {
@@ -160,7 +163,7 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
   const RotorDrag untuned_drag = result.drag;
   if (tuned && fit_drag && !result.tuning->tuning.drag.IsZero()) {
     result.drag = result.tuning->tuning.drag;
-    result.drag_origin = "the tuning";
+    result.drag_origin = kTunedDragOrigin;
   }
   if (!options.tune_only) {
     LogEstimationOptions o;
@@ -221,7 +224,7 @@ void WriteTunedConfig(const LogFileEstimate& estimate, const std::string& path) 
   // So are the inputs it was tuned with (held: for a real-time estimator).
   std::vector<std::pair<std::string, std::string>> flat = {
       {"tune", "none"}, {"interval-input", IntervalInputName(estimate.options.interval_input)}};
-  if (estimate.drag_origin == "the tuning") {
+  if (estimate.drag_origin == kTunedDragOrigin) {
     flat.emplace_back("drag", DragChoiceName({DragChoice::Source::kGiven, estimate.drag}));
   }
   WriteEstimatorConfig(path, estimate.tuning->options, flat,
