@@ -61,15 +61,18 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   Samples s;
   s.payload = log.payload;
   s.thrust_in_newtons = newtons;
+  // Segments over the measurements; a hole (a row that cannot be used)
+  // ends one, as does a gap between rows or a segment's full duration.
   std::size_t segment_start = 0;
   auto close_segment = [&] {
-    if (s.t.size() >= segment_start + 2) s.segments.emplace_back(segment_start, s.t.size() - 1);
-    segment_start = s.t.size();
+    if (s.pv.size() >= segment_start + 2) s.segments.emplace_back(segment_start, s.pv.size() - 1);
+    segment_start = s.pv.size();
   };
   for (std::size_t r = 0; r < t.size(); ++r) {
     bool usable =
         std::isfinite(throttle[r]) && throttle[r] >= 0.0 && (newtons || throttle[r] <= 1.0);
-    for (const auto* c : states) usable = usable && std::isfinite((*c)[r]);
+    int finite_states = 0;
+    for (const auto* c : states) finite_states += std::isfinite((*c)[r]);
     for (const auto* c : angles) usable = usable && std::isfinite((*c)[r]);
     if (voltage) usable = usable && std::isfinite((*voltage)[r]) && (*voltage)[r] > 0.0;
     if (ceiling) {
@@ -79,36 +82,41 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
       }
       usable = usable && std::isfinite((*ceiling)[r]);
     }
+    // A row with the whole state is a measurement; one with none (between
+    // a multi-rate log's fixes) a command only; a partial state (a dropped
+    // value, a row beyond the limits) a hole.
+    const bool fix = finite_states == 6;
+    usable = usable && (fix || finite_states == 0);
+    const bool open = s.pv.size() > segment_start;  // the segment has a measurement
     // Measurement times must increase too (a dropped frame repeats one).
-    if (!s.t.empty() && s.t.size() > segment_start && captured &&
-        !((*captured)[r] > s.measured_t.back())) {
-      usable = false;
-    }
+    if (fix && open && captured && !((*captured)[r] > s.measured_t.back())) usable = false;
     if (!usable) {  // a hole: the integration cannot cross it
       close_segment();
       continue;
     }
-    if (!s.t.empty() && s.t.size() > segment_start &&
-        (t[r] - s.t.back() > options.max_gap ||
-         t[r] - s.t[segment_start] > options.segment_duration + 1e-9)) {
+    if (open && (t[r] - s.t.back() > options.max_gap ||
+                 (fix && t[r] - s.t[s.command[segment_start]] > options.segment_duration + 1e-9))) {
+      const bool gap = t[r] - s.t.back() > options.max_gap;
       close_segment();
-      // Consecutive segments share their boundary sample.
-      if (t[r] - s.t.back() <= options.max_gap) segment_start = s.t.size() - 1;
+      // Consecutive segments share their boundary measurement.
+      if (!gap) segment_start = s.pv.size() - 1;
     }
     s.t.push_back(t[r]);
-    const double measured = captured && std::isfinite((*captured)[r])
-                                ? (*captured)[r]
-                                : t[r] - options.measurement_latency;
-    s.measured_t.push_back(measured);
+    s.throttle.push_back(throttle[r]);
+    s.voltage.push_back(voltage ? (*voltage)[r] : std::nan(""));
+    const std::array<double, 3> attitude = {(*angles[0])[r], (*angles[1])[r], (*angles[2])[r]};
+    s.rotor_distances.push_back(
+        ceiling ? RotorDistances((*ceiling)[r], attitude, rotors, options.top_offset)
+                : std::array<double, 4>{NAN, NAN, NAN, NAN});
+    if (!fix) continue;
+    s.measured_t.push_back(captured && std::isfinite((*captured)[r])
+                               ? (*captured)[r]
+                               : t[r] - options.measurement_latency);
     std::array<double, 6> pv;
     for (int i = 0; i < 6; ++i) pv[i] = (*states[i])[r];
     s.pv.push_back(pv);
-    s.attitude.push_back({(*angles[0])[r], (*angles[1])[r], (*angles[2])[r]});
-    s.throttle.push_back(throttle[r]);
-    s.voltage.push_back(voltage ? (*voltage)[r] : std::nan(""));
-    s.rotor_distances.push_back(
-        ceiling ? RotorDistances((*ceiling)[r], s.attitude.back(), rotors, options.top_offset)
-                : std::array<double, 4>{NAN, NAN, NAN, NAN});
+    s.attitude.push_back(attitude);
+    s.command.push_back(s.t.size() - 1);
   }
   close_segment();
   s.min_rotor_distance = std::numeric_limits<double>::infinity();
@@ -120,7 +128,7 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
   if (s.segments.empty()) {
     throw LogFormatError(log.name, 0, 0,
                          "no two consecutive usable samples (finite state, attitude and "
-                         "throttle in [0, 1])");
+                         "throttle in [0, 1], rows at most max_gap apart)");
   }
   return s;
 }

@@ -16,22 +16,28 @@
 
 namespace proxima::calibration_internal {
 
-// One log's samples, in the model's layout.
+// One log's samples, in the model's layout: the commands (every usable
+// row, each held until the next) and the measurements (the rows with a
+// position and velocity fix: all of them, or on a multi-rate log, such as
+// PX4's 10 Hz position beside 250 Hz attitude and throttle, the fixes).
 struct Samples {
-  std::vector<double> t;                        // when each row's command was issued
-  std::vector<double> measured_t;               // when its state was measured (t_capture)
-  std::vector<std::array<double, 6>> pv;        // p, v
-  std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw
+  // Per command row.
+  std::vector<double> t;  // when each row's command was issued
   // The command: throttle in [0, 1] through the thrust map, or (where the
   // fit does not involve the map and the log has no throttle) thrust [N].
   std::vector<double> throttle, voltage;  // NaN where unknown
   // Each rotor's plane to the ceiling (a quad-X at the sample's attitude),
   // NaN where unknown [m].
   std::vector<std::array<double, 4>> rotor_distances;
+  // Per measurement.
+  std::vector<double> measured_t;               // when its state was measured (t_capture)
+  std::vector<std::array<double, 6>> pv;        // p, v
+  std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw of its row
+  std::vector<std::size_t> command;             // its row's command
   bool thrust_in_newtons = false;
   double payload = 0.0;
   double min_rotor_distance = 0.0;  // rotor plane to ceiling, closest used [m]
-  // [first, last] sample index of each segment.
+  // [first, last] measurement index of each segment.
   std::vector<std::pair<std::size_t, std::size_t>> segments;
 };
 
@@ -113,7 +119,7 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
         for (T& r : rate) r = T(0.0);
         // The command in force when the first state was measured (it may
         // have been measured before its row's command was issued).
-        j = first;
+        j = s.command[first];
         while (j > 0 && s.t[j] > s.measured_t[first]) --j;
         // The rotors' state (sqrt of thrust) at the first measurement: run
         // the motor model over the commands of the 5 time constants before it.

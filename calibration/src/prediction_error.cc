@@ -138,7 +138,7 @@ void ComputeFilterGains(const std::vector<Samples>& logs, const NuisanceNoiseLev
     const double m = mass + s.payload;
     AxisRiccati axes[2] = {{levels, 0, m}, {levels, 1, m}};
     auto& updates = (*gains)[l];
-    updates.resize(s.t.size());
+    updates.resize(s.pv.size());
     // Once the covariance has settled at a repeated interval, the update
     // repeats too: reuse it until the interval changes.
     double settled_dt[2] = {-1.0, -1.0};

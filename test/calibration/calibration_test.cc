@@ -95,6 +95,43 @@ TEST(Calibration, RecoversTheThrottleMapWithTheMassKnown) {
   EXPECT_TRUE(r.at_bounds.empty());
 }
 
+// A multi-rate log, as PX4 writes one: position and velocity on every
+// tenth row only (10 Hz beside 100 Hz throttle and attitude; the capture
+// time with them). The fit integrates through every row's command and
+// compares at the fixes: the map comes back as from the full log.
+FlightLog EveryTenthFix(FlightLog log) {
+  for (const char* c : {"x", "y", "z", "vx", "vy", "vz", "t_capture"}) {
+    std::vector<double> column = log.Column(c);
+    for (std::size_t r = 0; r < column.size(); ++r) {
+      if (r % 10 != 0) column[r] = std::nan("");
+    }
+    log.SetColumn(c, std::move(column));
+  }
+  return log;
+}
+
+TEST(Calibration, RecoversTheThrottleMapFromAMultiRateLog) {
+  const FlightLog up = EveryTenthFix(ThrottleLog(1.4, 1.5, 1.5, 1)),
+                  slow = EveryTenthFix(ThrottleLog(1.4, 1.0, 3.0, 2)),
+                  fast = EveryTenthFix(ThrottleLog(1.4, 2.0, 1.2, 3));
+  const CalibrationResult r =
+      Calibrate({{&up, "up"}, {&slow, "slow"}, {&fast, "fast"}}, MassKnown(1.4));
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_EQ(r.status, CalibrationStatus::kConverged) << r.message;
+  EXPECT_NEAR(r.value(CalibrationParameter::kMaxThrust), kMaxThrust, 0.01 * kMaxThrust);
+  EXPECT_NEAR(r.value(CalibrationParameter::kThrustCurve), kCurve, 0.02 * kCurve);
+  EXPECT_LT(std::abs(r.value(CalibrationParameter::kMaxThrust) - kMaxThrust),
+            3.0 * r.sigma(CalibrationParameter::kMaxThrust));
+  // One residual pair per fix, not per row.
+  EXPECT_LT(r.residuals, (up.num_rows() + slow.num_rows() + fast.num_rows()) * 6 / 10 + 30);
+  // A row with part of the state (a value dropped) is still a hole.
+  FlightLog partial = up;
+  std::vector<double> x = partial.Column("x");
+  for (std::size_t row = 0; row < x.size(); row += 10) x[row] = std::nan("");
+  partial.SetColumn("x", std::move(x));
+  EXPECT_THROW(Calibrate({{&partial, "partial"}}, MassKnown(1.4)), LogFormatError);
+}
+
 TEST(Calibration, MassFromTwoLogsWithAKnownPayloadChange) {
   const FlightLog bare = ThrottleLog(1.4, 1.5, 1.5, 3), loaded = ThrottleLog(1.8, 1.5, 1.5, 4);
   CalibrationOptions o = MassKnown(1.0);  // the mass guess is far off

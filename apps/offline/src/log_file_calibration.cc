@@ -72,7 +72,8 @@ LogFileCalibration CalibratePreparedLogs(const std::vector<PreparedLog>& logs,
   }
   std::string error;
   if (!o.IsValid(&error) || !options.limits.IsValid(&error)) throw std::invalid_argument(error);
-  // Rows beyond the limits become holes (a NaN position), which cut the
+  // Rows beyond the limits become holes (a NaN roll: every fit needs the
+  // attitude, on a multi-rate log's rows between fixes too), which cut the
   // fit's segments as a dropped frame does; only such logs are copied.
   std::vector<FlightLog> with_holes;
   with_holes.reserve(logs.size());  // `fitted` points into it
@@ -85,12 +86,12 @@ LogFileCalibration CalibratePreparedLogs(const std::vector<PreparedLog>& logs,
         internal::DescribeImplausible(flags, options.limits, "left out of the fit");
     const FlightLog* log = &logs[i].log;
     if (!skipped.empty()) {
-      std::vector<double> x = log->Column("x");
+      std::vector<double> roll = log->Column("roll");
       for (std::size_t r = 0; r < flags.size(); ++r) {
-        if (flags[r]) x[r] = std::nan("");
+        if (flags[r]) roll[r] = std::nan("");
       }
       with_holes.push_back(*log);
-      with_holes.back().SetColumn("x", std::move(x));
+      with_holes.back().SetColumn("roll", std::move(roll));
       log = &with_holes.back();
     }
     for (const SkippedSamples& kind : skipped) {
