@@ -597,6 +597,21 @@ TEST(CliULog, TheTunedConfigKeepsTheAccelerometer) {
       << run.output;
 }
 
+// A PX4 log's 10 Hz fixes beside its 250 Hz throttle and attitude: the fit
+// runs through the commands between the fixes and reports its verdict
+// (this short ground test flight is a poor fit, and says so, writing no
+// vehicle file), instead of finding no two consecutive usable rows.
+TEST(CliULog, CalibrateFitsAMultiRateLog) {
+  const std::string vehicle = TempPath("px4_vehicle.yaml");
+  const CommandResult run =
+      Proxima("calibrate " + RealULog("sample_px4_events.ulg") + " --mass 1.5 -o " + vehicle);
+  EXPECT_EQ(run.output.find("no two consecutive usable samples"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("proxima calibrate: 1 log"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(" segments, "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("no vehicle file written"), std::string::npos) << run.output;
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+}
+
 // A throttle with nothing to scale it (no hover throttle, no thrust model):
 // the message says the log cannot yield thrust, not to give the mass again.
 TEST(CliULog, ALogWithoutAHoverThrottleSaysItCannotYieldThrust) {
