@@ -80,20 +80,14 @@ NoiseTuningStatus Findings(const std::vector<int>& fitted_levels, const NoiseTun
     r->messages.push_back(message);
     raise(NoiseTuningStatus::kPoorlyIdentified);
   }
+  // Levels on their floors (one on its ceiling is never chosen:
+  // ChooseForceModel).
   for (int i : fitted_levels) {
-    if (r->on_bound[i] == 0) continue;
-    const bool floor = r->on_bound[i] < 0;
-    const std::string message =
-        StringPrintf("%s on its %s %.3g %s", L::Name(i), floor ? "floor" : "ceiling",
-                     floor ? bounds.lower[i] : bounds.upper[i], L::Unit(i)) +
-        (floor ? ": the data say it is smaller; the floor keeps the estimator well posed"
-               : ": the data ask for more noise than is physical (units, outliers?)");
-    if (floor) {
-      r->notes.push_back(message);
-    } else {
-      r->messages.push_back(message);
-      raise(NoiseTuningStatus::kPoorlyIdentified);
-    }
+    if (r->on_bound[i] >= 0) continue;
+    r->notes.push_back(StringPrintf(
+        "%s on its floor %.3g %s: the data say it is smaller; the floor keeps the estimator well "
+        "posed",
+        L::Name(i), bounds.lower[i], L::Unit(i)));
   }
   InnovationVerdict innovations = JudgeInnovations(r->innovations, r->on_bound);
   r->messages.insert(r->messages.end(), innovations.messages.begin(), innovations.messages.end());
