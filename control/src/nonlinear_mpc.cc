@@ -34,10 +34,9 @@ NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, const RotorD
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
   if (!(mass > 0.0) || !std::isfinite(mass)) throw std::invalid_argument("NMPC needs mass > 0");
   if (!drag.IsValid(&error)) throw std::invalid_argument(error);
-  parameters_.setZero();
-  parameters_[parameter::kMass] = mass;
-  parameters_[parameter::kDragHorizontal] = drag.horizontal;
-  parameters_[parameter::kDragVertical] = drag.vertical;
+  parameters_.setZero();  // the force, after the model's parameters
+  const auto model = MakeModelParameters(mass, drag);
+  for (int i = 0; i < parameter::kSize; ++i) parameters_[i] = model[i];
   const double weight_unit = mass * kGravity;
   input_weight_ = options_.InputWeightInInputOrder();
   input_weight_[0] /= weight_unit * weight_unit;

@@ -47,7 +47,7 @@ class LogSamples {
   /// next kept row's (no further than `max_gap` [s], both plausible).
   /// Throws std::invalid_argument if an input is missing on a row.
   LogSamples(const FlightLog& log, double rate, const PlausibilityLimits& limits, double mass,
-             IntervalInput interval_input = IntervalInput::kHeld, double max_gap = 0.0);
+             IntervalInput interval_input, double max_gap);
 
   const std::vector<std::size_t>& rows() const { return rows_; }
   FlightSample At(std::size_t row) const;
