@@ -108,6 +108,7 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
     s.rotor_distances.push_back(
         ceiling ? RotorDistances((*ceiling)[r], attitude, rotors, options.top_offset)
                 : std::array<double, 4>{NAN, NAN, NAN, NAN});
+    s.attitude.push_back(attitude);
     if (!fix) continue;
     s.measured_t.push_back(captured && std::isfinite((*captured)[r])
                                ? (*captured)[r]
@@ -115,7 +116,6 @@ Samples PrepareSamples(const CalibrationLog& log, const CalibrationOptions& opti
     std::array<double, 6> pv;
     for (int i = 0; i < 6; ++i) pv[i] = (*states[i])[r];
     s.pv.push_back(pv);
-    s.attitude.push_back(attitude);
     s.command.push_back(s.t.size() - 1);
   }
   close_segment();

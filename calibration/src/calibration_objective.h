@@ -22,7 +22,8 @@ namespace proxima::calibration_internal {
 // PX4's 10 Hz position beside 250 Hz attitude and throttle, the fixes).
 struct Samples {
   // Per command row.
-  std::vector<double> t;  // when each row's command was issued
+  std::vector<double> t;                        // when each row's command was issued
+  std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw of the row
   // The command: throttle in [0, 1] through the thrust map, or (where the
   // fit does not involve the map and the log has no throttle) thrust [N].
   std::vector<double> throttle, voltage;  // NaN where unknown
@@ -30,10 +31,9 @@ struct Samples {
   // NaN where unknown [m].
   std::vector<std::array<double, 4>> rotor_distances;
   // Per measurement.
-  std::vector<double> measured_t;               // when its state was measured (t_capture)
-  std::vector<std::array<double, 6>> pv;        // p, v
-  std::vector<std::array<double, 3>> attitude;  // roll, pitch, yaw of its row
-  std::vector<std::size_t> command;             // its row's command
+  std::vector<double> measured_t;         // when its state was measured (t_capture)
+  std::vector<std::array<double, 6>> pv;  // p, v
+  std::vector<std::size_t> command;       // its row's command
   bool thrust_in_newtons = false;
   double payload = 0.0;
   double min_rotor_distance = 0.0;  // rotor plane to ceiling, closest used [m]
@@ -143,7 +143,6 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
         if (!output_error && !filter) {
           for (int i = 0; i < 6; ++i) x[i] = T(s.pv[k][i]);
         }
-        for (int i = 0; i < 3; ++i) u[input::kRoll + i] = T(s.attitude[k][i]);
         // From one measurement to the next, in pieces split where a new
         // command was issued.
         double from = s.measured_t[k];
@@ -157,6 +156,7 @@ bool ForEachResidual(const std::vector<Samples>& logs, const CalibrationOptions&
           // square root of thrust, the exact mean of w^2 over the piece
           // drives the step and the end value of w carries on.
           const T command = command_at(j);
+          for (int i = 0; i < 3; ++i) u[input::kRoll + i] = T(s.attitude[j][i]);
           if (options.motor_time_constant > 0.0) {
             using std::sqrt;
             const double tau = options.motor_time_constant;
