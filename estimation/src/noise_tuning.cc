@@ -566,7 +566,7 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
       c.cost(c.x, &check);
       ++c.evaluations;
       fit.innovations = check.innovations;
-      fit.consistent = internal::JudgeInnovations(check.innovations, LevelBoundsOf(c)).consistent;
+      fit.consistent = internal::JudgeInnovations(check.innovations, LevelBoundsOf(c)).consistent();
     }
     result.fits.push_back(fit);
     result.evaluations += c.evaluations;

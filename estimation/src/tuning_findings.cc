@@ -37,17 +37,14 @@ InnovationVerdict JudgeInnovations(const std::array<InnovationCheck, 6>& checks,
     }
     if (c.nis > kNisFactor || c.nis < 1.0 / kNisFactor) {
       v.messages.push_back(
-          StringPrintf("%s innovations have a normalised variance of %.2f (1 "
-                       "expected)",
+          StringPrintf("%s innovations have a normalised variance of %.2f (1 expected)",
                        kChannelNames[ch], c.nis));
-      v.consistent = false;
     }
     if (std::abs(c.autocorrelation) > kMaxAutocorrelation) {
       v.messages.push_back(StringPrintf(
           "%s innovations are correlated (lag-1 %+.2f): the noise is not white, the levels are "
           "approximate",
           kChannelNames[ch], c.autocorrelation));
-      v.consistent = false;
     }
   }
   return v;
@@ -92,7 +89,7 @@ NoiseTuningStatus Findings(const std::vector<int>& fitted_levels, const NoiseTun
   InnovationVerdict innovations = JudgeInnovations(r->innovations, r->on_bound);
   r->messages.insert(r->messages.end(), innovations.messages.begin(), innovations.messages.end());
   r->notes.insert(r->notes.end(), innovations.notes.begin(), innovations.notes.end());
-  if (!innovations.consistent) raise(NoiseTuningStatus::kInconsistent);
+  if (!innovations.consistent()) raise(NoiseTuningStatus::kInconsistent);
   return status;
 }
 

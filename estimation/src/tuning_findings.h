@@ -15,9 +15,9 @@ using LevelBounds = std::array<int, NoiseLevels::kCount>;
 
 /// What the innovation check says of a fit.
 struct InnovationVerdict {
-  bool consistent = true;
   std::vector<std::string> messages;  ///< each inconsistency
   std::vector<std::string> notes;     ///< channels explained by a level's floor
+  bool consistent() const { return messages.empty(); }
 };
 
 /// Judges the innovations of the six channels (position x, y, z, velocity

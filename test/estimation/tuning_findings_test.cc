@@ -65,7 +65,7 @@ std::array<InnovationCheck, 6> White() {
 
 TEST(InnovationVerdict, WhiteUnitInnovationsAreConsistent) {
   const InnovationVerdict v = JudgeInnovations(White(), LevelBounds{});
-  EXPECT_TRUE(v.consistent);
+  EXPECT_TRUE(v.consistent());
   EXPECT_TRUE(v.messages.empty());
 }
 
@@ -74,7 +74,7 @@ TEST(InnovationVerdict, ACorrelatedOrMisscaledChannelIsInconsistent) {
   checks[5].autocorrelation = 0.9;  // velocity z
   checks[2].nis = 3.0;              // position z
   const InnovationVerdict v = JudgeInnovations(checks, LevelBounds{});
-  EXPECT_FALSE(v.consistent);
+  EXPECT_FALSE(v.consistent());
   ASSERT_EQ(v.messages.size(), 2u);
   EXPECT_EQ(v.messages[0].rfind("position z innovations have a normalised variance of 3.00", 0),
             0u);
@@ -88,13 +88,13 @@ TEST(InnovationVerdict, AChannelBelowItsLevelsFloorIsANoteNotAMisfit) {
   LevelBounds bounds{};
   bounds[L::kPositionXy] = -1;
   const InnovationVerdict v = JudgeInnovations(checks, bounds);
-  EXPECT_TRUE(v.consistent);
+  EXPECT_TRUE(v.consistent());
   EXPECT_EQ(v.notes.size(), 2u);
   // Not on its floor, the same channel is a misfit.
-  EXPECT_FALSE(JudgeInnovations(checks, LevelBounds{}).consistent);
+  EXPECT_FALSE(JudgeInnovations(checks, LevelBounds{}).consistent());
   // On its floor but with more than the floor's noise: a misfit too.
   checks[0].nis = 3.0;
-  EXPECT_FALSE(JudgeInnovations(checks, bounds).consistent);
+  EXPECT_FALSE(JudgeInnovations(checks, bounds).consistent());
 }
 
 }  // namespace
