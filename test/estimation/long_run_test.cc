@@ -2,9 +2,9 @@
 // step time steady. PROXIMA_LONG_RUN_MINUTES sets the log's length (3, the
 // least, in the suite; ./bench.sh runs 60).
 #include <malloc.h>
+#include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +34,14 @@ std::size_t HeapInUse() {
   return info.uordblks + info.hblkhd;
 }
 
+// The thread's CPU time [s]: what a step costs, whatever else the shared
+// machine runs meanwhile (wall time on a busy machine rises with the load).
+double ThreadCpuTime() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double Median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
@@ -50,7 +58,7 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
   // A hover with a slow sinusoidal force; every 50 s a 1 s gap (a reset),
   // every 130 s the clock steps back (a reset), 2 % of samples dropped.
   const long steps = static_cast<long>(minutes * 60.0 * kRate);
-  std::vector<double> minute_times;  // step times of the current minute
+  std::vector<double> minute_times;  // step CPU times of the current minute
   double first_minute_median = 0.0, last_minute_median = 0.0;
   std::size_t memory_after_first_minute = 0;
   int resets = 0, failures = 0;
@@ -65,10 +73,9 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
     s.position = Eigen::Vector3d(0.002 * noise(rng), 0.002 * noise(rng), 1.0 + 0.002 * noise(rng));
     s.velocity = Eigen::Vector3d(0.02 * noise(rng), 0.02 * noise(rng), 0.02 * noise(rng));
     s.thrust = kMass * kGravity - force;
-    const auto start = std::chrono::steady_clock::now();
+    const double start = ThreadCpuTime();
     const EstimatorSummary e = mhe->Update(time, s);
-    minute_times.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    minute_times.push_back(ThreadCpuTime() - start);
     resets += e.status == EstimatorStatus::kReset;
     failures += e.status == EstimatorStatus::kSolverFailure;
     ASSERT_TRUE(e.state.allFinite()) << "t = " << time;
@@ -86,7 +93,7 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
   const double growth = static_cast<double>(memory_at_end) - memory_after_first_minute;
   std::printf(
       "%.0f min at %.0f Hz: %d resets, %d solver failures; heap in use %+.1f kB after "
-      "the first minute; median step %.3f ms in the first minute, %.3f ms in the last\n",
+      "the first minute; median step %.3f ms of CPU in the first minute, %.3f ms in the last\n",
       minutes, kRate, resets, failures, growth / 1024.0, 1e3 * first_minute_median,
       1e3 * last_minute_median);
   EXPECT_GE(resets, static_cast<int>(minutes * 60.0 / 50.0));
