@@ -90,6 +90,7 @@ proxima_add_test(models_test
 # equations and the options that configure them.
 proxima_add_test(estimation_update_test SANITIZE
   SOURCES
+    estimation/estimator_model_test.cc
     estimation/estimator_options_test.cc
     estimation/masked_measurement_test.cc
     estimation/residuals_test.cc

@@ -1,12 +1,12 @@
 #include "proxima/estimation/estimator_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
-#include "proxima/models/accelerometer_model.h"
 #include "proxima/models/constants.h"
 #include "proxima/models/name_table.h"
 #include "proxima/models/state_layout.h"
@@ -145,10 +145,8 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
     *error = "max_gap must be > 0 s, got " + std::to_string(max_gap);
     return false;
   }
-  if (accelerometer) {
-    *error = AccelerometerModelConflict(force_model);
-    if (!error->empty()) return false;
-  }
+  *error = model.Conflict();
+  if (!error->empty()) return false;
   if (!(force_time_constant > 0.0) || !std::isfinite(force_time_constant)) {
     *error = "force_time_constant must be > 0 s, got " + std::to_string(force_time_constant);
     return false;
@@ -156,60 +154,166 @@ bool EstimatorOptions::IsValid(int nx, int ny, std::string* error) const {
   return true;
 }
 
-int EstimatorStateCount(const EstimatorOptions& options) {
-  if (options.accelerometer) return AccelerometerModel::kNumStates;
-  return options.force_model == ForceModel::kForceRate ? ForceRateModel::kNumStates
-                                                       : TranslationalModel::kNumStates;
+std::string EstimatorModel::Conflict() const {
+  if (!accelerometer || force_model == ForceModel::kRandomWalk) return "";
+  return "the accelerometer model has a random-walk force (its bias takes the place of a force "
+         "rate); force model " +
+         ForceModelName(force_model) + " is not available with it";
 }
 
-int EstimatorMeasurementCount(const EstimatorOptions& options) {
-  return options.accelerometer ? AccelerometerModel::kNumOutputs + input::kSize
-                               : TranslationalModel::kNumMeasuredStates + input::kSize;
+std::vector<EstimatorModel::Block> EstimatorModel::StateBlocks() const {
+  std::vector<Block> blocks = {Block::kPosition, Block::kVelocity, Block::kForce};
+  if (accelerometer) {
+    blocks.push_back(Block::kBias);
+  } else if (force_model == ForceModel::kForceRate) {
+    blocks.push_back(Block::kForceRate);
+  }
+  return blocks;
 }
 
-std::string AccelerometerModelConflict(ForceModel model) {
-  if (model == kAccelerometerForceModel) return "";
-  return "the accelerometer model has a " + ForceModelName(kAccelerometerForceModel) +
-         " force; force model " + ForceModelName(model) + " is not available with it";
+std::vector<EstimatorModel::Block> EstimatorModel::MeasurementBlocks() const {
+  std::vector<Block> blocks = {Block::kPosition, Block::kVelocity};
+  if (accelerometer) blocks.push_back(Block::kSpecificForce);
+  blocks.push_back(Block::kInputs);
+  return blocks;
 }
 
-EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
-                                   const AccelerometerNoise& noise) {
-  if (const std::string conflict = AccelerometerModelConflict(options.force_model);
-      !conflict.empty()) {
+int EstimatorModel::BlockSize(Block block) { return block == Block::kInputs ? input::kSize : 3; }
+
+namespace {
+
+int IndexIn(const std::vector<EstimatorModel::Block>& blocks, EstimatorModel::Block block) {
+  int index = 0;
+  for (EstimatorModel::Block b : blocks) {
+    if (b == block) return index;
+    index += EstimatorModel::BlockSize(b);
+  }
+  return -1;
+}
+
+int SizeOf(const std::vector<EstimatorModel::Block>& blocks) {
+  int size = 0;
+  for (EstimatorModel::Block b : blocks) size += EstimatorModel::BlockSize(b);
+  return size;
+}
+
+// A vector laid out in `to`'s blocks: each block from `from` where it has
+// it, else from fill(block) (its entries' value).
+template <class Fill>
+Eigen::VectorXd Relayout(const Eigen::VectorXd& v, const std::vector<EstimatorModel::Block>& from,
+                         const std::vector<EstimatorModel::Block>& to, Fill fill) {
+  Eigen::VectorXd out(SizeOf(to));
+  int at = 0;
+  for (EstimatorModel::Block b : to) {
+    const int n = EstimatorModel::BlockSize(b), source = IndexIn(from, b);
+    if (source >= 0) {
+      out.segment(at, n) = v.segment(source, n);
+    } else {
+      out.segment(at, n) = fill(b);
+    }
+    at += n;
+  }
+  return out;
+}
+
+}  // namespace
+
+int EstimatorModel::StateIndex(Block block) const { return IndexIn(StateBlocks(), block); }
+int EstimatorModel::MeasurementIndex(Block block) const {
+  return IndexIn(MeasurementBlocks(), block);
+}
+int EstimatorModel::StateCount() const { return SizeOf(StateBlocks()); }
+int EstimatorModel::MeasurementCount() const { return SizeOf(MeasurementBlocks()); }
+
+EstimatorOptions WithModel(const EstimatorOptions& options, const EstimatorModel& model,
+                           const std::optional<AccelerometerNoise>& accelerometer_noise) {
+  if (const std::string conflict = model.Conflict(); !conflict.empty()) {
     throw std::invalid_argument(conflict);
   }
+  auto check_size = [](const char* name, const Eigen::VectorXd& v, int size) {
+    if (v.size() != size) {
+      throw std::invalid_argument(std::string(name) + " has " + std::to_string(v.size()) +
+                                  " entries, the options' model needs " + std::to_string(size));
+    }
+  };
+  const int nx = options.model.StateCount();
+  check_size("measurement_weight", options.measurement_weight, options.model.MeasurementCount());
+  check_size("process_weight", options.process_weight, nx);
+  check_size("arrival_weight", options.arrival_weight, nx);
+  check_size("state_lower", options.state_lower, nx);
+  check_size("state_upper", options.state_upper, nx);
+  const AccelerometerNoise noise = accelerometer_noise.value_or(AccelerometerNoise{});
   for (double level :
        {noise.specific_force, noise.bias_walk, noise.initial_bias, noise.bias_bound}) {
     if (!(level > 0.0) || !std::isfinite(level)) {
       throw std::invalid_argument("accelerometer noise levels and bound must be > 0");
     }
   }
-  constexpr int nx = AccelerometerModel::kNumStates, no = AccelerometerModel::kNumOutputs;
-  constexpr int m = TranslationalModel::kNumMeasuredStates;
-  EstimatorOptions o = options;
-  o.accelerometer = true;
-  const Eigen::VectorXd inputs = options.measurement_weight.tail(input::kSize);
-  o.measurement_weight.resize(no + input::kSize);
-  o.measurement_weight << options.measurement_weight.head(m),
-      Eigen::VectorXd::Constant(3, 1.0 / (noise.specific_force * noise.specific_force)), inputs;
-  auto extend = [](const Eigen::VectorXd& v, double fill) {
-    Eigen::VectorXd out = Eigen::VectorXd::Constant(nx, fill);
-    out.head(state::kSize) = v.head(state::kSize);
-    return out;
+  using Block = EstimatorModel::Block;
+  std::vector<Block> from_states = options.model.StateBlocks();
+  std::vector<Block> from_measurements = options.model.MeasurementBlocks();
+  if (accelerometer_noise) {  // new levels replace the options' own
+    from_states.erase(std::remove(from_states.begin(), from_states.end(), Block::kBias),
+                      from_states.end());
+    from_measurements.erase(
+        std::remove(from_measurements.begin(), from_measurements.end(), Block::kSpecificForce),
+        from_measurements.end());
+  }
+  const std::vector<Block> to_states = model.StateBlocks();
+  const int force = options.model.StateIndex(Block::kForce);
+  auto state_vector = [&](const Eigen::VectorXd& v, auto fill) {
+    return Relayout(v, from_states, to_states,
+                    [&](Block b) -> Eigen::Vector3d { return Eigen::Vector3d::Constant(fill(b)); });
   };
+  // Weights are inverse variances: a force rate's sigma is the force's
+  // sigma per time, per kForceRateNoiseTime for the process and per second
+  // for the initial uncertainty.
   const double walk = noise.bias_walk * std::sqrt(options.dt);  // per nominal interval
-  o.process_weight = extend(options.process_weight, 1.0 / (walk * walk));
+  EstimatorOptions o = options;
+  o.model = model;
+  o.measurement_weight = Relayout(
+      options.measurement_weight, from_measurements, model.MeasurementBlocks(),
+      [&](Block) -> Eigen::VectorXd {
+        return Eigen::Vector3d::Constant(1.0 / (noise.specific_force * noise.specific_force));
+      });
+  o.process_weight =
+      Relayout(options.process_weight, from_states, to_states, [&](Block b) -> Eigen::VectorXd {
+        if (b == Block::kBias) return Eigen::Vector3d::Constant(1.0 / (walk * walk));
+        return options.process_weight.segment<3>(force) *
+               (kForceRateNoiseTime * kForceRateNoiseTime);
+      });
   o.arrival_weight =
-      extend(options.arrival_weight, 1.0 / (noise.initial_bias * noise.initial_bias));
-  o.state_lower = extend(options.state_lower, -noise.bias_bound);
-  o.state_upper = extend(options.state_upper, noise.bias_bound);
+      Relayout(options.arrival_weight, from_states, to_states, [&](Block b) -> Eigen::VectorXd {
+        if (b == Block::kBias) {
+          return Eigen::Vector3d::Constant(1.0 / (noise.initial_bias * noise.initial_bias));
+        }
+        return options.arrival_weight.segment<3>(force);
+      });
+  o.state_lower = state_vector(
+      options.state_lower, [&](Block b) { return b == Block::kBias ? -noise.bias_bound : -kInf; });
+  o.state_upper = state_vector(
+      options.state_upper, [&](Block b) { return b == Block::kBias ? noise.bias_bound : kInf; });
   return o;
 }
 
+EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
+                                   const AccelerometerNoise& noise) {
+  return WithModel(options, {options.model.force_model, true}, noise);
+}
+
+EstimatorOptions WithoutAccelerometer(const EstimatorOptions& options) {
+  return WithModel(options, {options.model.force_model, false});
+}
+
+EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel force_model) {
+  return WithModel(options, {force_model, options.model.accelerometer});
+}
+
 AccelerometerNoise AccelerometerNoiseOf(const EstimatorOptions& options) {
-  constexpr int a = AccelerometerModel::kSpecificForce, b = AccelerometerModel::kBias;
-  if (!options.accelerometer || options.measurement_weight.size() <= a ||
+  using Block = EstimatorModel::Block;
+  const int a = options.model.MeasurementIndex(Block::kSpecificForce);
+  const int b = options.model.StateIndex(Block::kBias);
+  if (a < 0 || b < 0 || options.measurement_weight.size() <= a ||
       options.process_weight.size() <= b || options.arrival_weight.size() <= b ||
       options.state_upper.size() <= b) {
     throw std::invalid_argument("the options have no accelerometer channel");
@@ -220,46 +324,6 @@ AccelerometerNoise AccelerometerNoiseOf(const EstimatorOptions& options) {
   noise.initial_bias = 1.0 / std::sqrt(options.arrival_weight[b]);
   noise.bias_bound = options.state_upper[b];
   return noise;
-}
-
-EstimatorOptions WithoutAccelerometer(const EstimatorOptions& options) {
-  if (!options.accelerometer) return options;
-  constexpr int m = TranslationalModel::kNumMeasuredStates;
-  EstimatorOptions o = options;
-  o.accelerometer = false;
-  o.measurement_weight.resize(m + input::kSize);
-  o.measurement_weight << options.measurement_weight.head(m),
-      options.measurement_weight.tail(input::kSize);
-  o.process_weight = options.process_weight.head(state::kSize);
-  o.arrival_weight = options.arrival_weight.head(state::kSize);
-  o.state_lower = options.state_lower.head(state::kSize);
-  o.state_upper = options.state_upper.head(state::kSize);
-  return o;
-}
-
-EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model) {
-  if (options.force_model == model) return options;  // keep its own rate weights
-  if (options.accelerometer) throw std::invalid_argument(AccelerometerModelConflict(model));
-  EstimatorOptions o = options;
-  o.force_model = model;
-  const int nx = EstimatorStateCount(o);
-  auto resize = [nx](Eigen::VectorXd* v, double fill) {
-    const Eigen::Index old = std::min<Eigen::Index>(v->size(), state::kSize);
-    Eigen::VectorXd resized = Eigen::VectorXd::Constant(nx, fill);
-    resized.head(old) = v->head(old);
-    *v = resized;
-  };
-  resize(&o.process_weight, 0.0);
-  resize(&o.arrival_weight, 0.0);
-  if (model == ForceModel::kForceRate) {
-    // Weights are inverse variances: a rate's sigma of force sigma / time.
-    o.process_weight.tail<3>() = options.process_weight.segment<3>(state::kForce) *
-                                 (kForceRateNoiseTime * kForceRateNoiseTime);
-    o.arrival_weight.tail<3>() = options.arrival_weight.segment<3>(state::kForce);
-  }
-  resize(&o.state_lower, -kInf);
-  resize(&o.state_upper, kInf);
-  return o;
 }
 
 IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options) {

@@ -2,23 +2,66 @@
 
 #include <cmath>
 #include <stdexcept>
-
-#include "proxima/models/state_layout.h"
+#include <vector>
 
 namespace proxima {
 namespace {
 
 using L = NoiseLevels;
+using Block = EstimatorModel::Block;
+constexpr int kNone = -1;
 
-// Measurement vector y = [p, v, thrust, roll, pitch, yaw] and process
-// vector [p, v, F]: which level each entry takes.
-constexpr int kMeasurementLevel[10] = {
-    L::kPositionXy, L::kPositionXy, L::kPositionZ, L::kVelocityXy, L::kVelocityXy,
-    L::kVelocityZ,  L::kThrust,     L::kAttitude,  L::kAttitude,   L::kAttitude};
-constexpr int kProcessLevel[state::kSize + 3] = {
-    L::kPositionProcess,   L::kPositionProcess,    L::kPositionProcess,    L::kVelocityProcessXy,
-    L::kVelocityProcessXy, L::kVelocityProcessZ,   L::kForceProcessXy,     L::kForceProcessXy,
-    L::kForceProcessZ,     L::kForceRateProcessXy, L::kForceRateProcessXy, L::kForceRateProcessZ};
+// The level of each entry of a block (x, y, z; thrust, roll, pitch, yaw),
+// kNone where NoiseLevels has none (the accelerometer's, AccelerometerNoise).
+std::array<int, 4> MeasurementLevels(Block b) {
+  switch (b) {
+    case Block::kPosition:
+      return {L::kPositionXy, L::kPositionXy, L::kPositionZ, kNone};
+    case Block::kVelocity:
+      return {L::kVelocityXy, L::kVelocityXy, L::kVelocityZ, kNone};
+    case Block::kInputs:
+      return {L::kThrust, L::kAttitude, L::kAttitude, L::kAttitude};
+    default:
+      return {kNone, kNone, kNone, kNone};
+  }
+}
+
+std::array<int, 4> ProcessLevels(Block b) {
+  switch (b) {
+    case Block::kPosition:
+      return {L::kPositionProcess, L::kPositionProcess, L::kPositionProcess, kNone};
+    case Block::kVelocity:
+      return {L::kVelocityProcessXy, L::kVelocityProcessXy, L::kVelocityProcessZ, kNone};
+    case Block::kForce:
+      return {L::kForceProcessXy, L::kForceProcessXy, L::kForceProcessZ, kNone};
+    case Block::kForceRate:
+      return {L::kForceRateProcessXy, L::kForceRateProcessXy, L::kForceRateProcessZ, kNone};
+    default:
+      return {kNone, kNone, kNone, kNone};
+  }
+}
+
+// Calls visit(entry, level) for each entry of a vector in `blocks` that has a level.
+template <class Levels, class Visit>
+void ForEachLevel(const std::vector<Block>& blocks, Levels levels_of, Visit visit) {
+  int entry = 0;
+  for (Block b : blocks) {
+    const std::array<int, 4> levels = levels_of(b);
+    for (int k = 0; k < EstimatorModel::BlockSize(b); ++k, ++entry) {
+      if (levels[k] != kNone) visit(entry, levels[k]);
+    }
+  }
+}
+
+void CheckWeightSizes(const EstimatorOptions& options) {
+  const int nx = options.model.StateCount(), ny = options.model.MeasurementCount();
+  if (options.measurement_weight.size() != ny || options.process_weight.size() != nx) {
+    throw std::invalid_argument("noise levels need the model's weights (" + std::to_string(ny) +
+                                " measurement, " + std::to_string(nx) + " process), got " +
+                                std::to_string(options.measurement_weight.size()) + " and " +
+                                std::to_string(options.process_weight.size()));
+  }
+}
 
 }  // namespace
 
@@ -56,36 +99,34 @@ const char* NoiseLevels::Unit(int level) {
 }
 
 NoiseLevels NoiseLevelsOf(const EstimatorOptions& options) {
-  const int nx = EstimatorStateCount(options);
-  if (options.measurement_weight.size() != 10 || options.process_weight.size() != nx) {
-    throw std::invalid_argument(
-        "noise levels need the translational model's weights (10 "
-        "measurement, " +
-        std::to_string(nx) + " process)");
-  }
+  CheckWeightSizes(options);
   NoiseLevels levels;
   // The first entry of each level sets it (x for the horizontal ones).
-  for (int i = 9; i >= 0; --i) {
-    levels[kMeasurementLevel[i]] = 1.0 / std::sqrt(options.measurement_weight[i]);
-  }
-  for (int i = nx - 1; i >= 0; --i) {
-    levels[kProcessLevel[i]] = 1.0 / std::sqrt(options.process_weight[i]);
-  }
+  std::array<bool, L::kCount> set{};
+  auto take = [&levels, &set](const Eigen::VectorXd& weights) {
+    return [&levels, &set, &weights](int entry, int level) {
+      if (set[level]) return;
+      levels[level] = 1.0 / std::sqrt(weights[entry]);
+      set[level] = true;
+    };
+  };
+  ForEachLevel(options.model.MeasurementBlocks(), MeasurementLevels,
+               take(options.measurement_weight));
+  ForEachLevel(options.model.StateBlocks(), ProcessLevels, take(options.process_weight));
   return levels;
 }
 
 EstimatorOptions WithNoiseLevels(const EstimatorOptions& options, const NoiseLevels& levels) {
+  CheckWeightSizes(options);
   EstimatorOptions tuned = options;
-  tuned.measurement_weight.resize(10);
-  for (int i = 0; i < 10; ++i) {
-    tuned.measurement_weight[i] =
-        1.0 / (levels[kMeasurementLevel[i]] * levels[kMeasurementLevel[i]]);
-  }
-  const int nx = EstimatorStateCount(options);
-  tuned.process_weight.resize(nx);
-  for (int i = 0; i < nx; ++i) {
-    tuned.process_weight[i] = 1.0 / (levels[kProcessLevel[i]] * levels[kProcessLevel[i]]);
-  }
+  auto put = [&levels](Eigen::VectorXd* weights) {
+    return [&levels, weights](int entry, int level) {
+      (*weights)[entry] = 1.0 / (levels[level] * levels[level]);
+    };
+  };
+  ForEachLevel(options.model.MeasurementBlocks(), MeasurementLevels,
+               put(&tuned.measurement_weight));
+  ForEachLevel(options.model.StateBlocks(), ProcessLevels, put(&tuned.process_weight));
   return tuned;
 }
 

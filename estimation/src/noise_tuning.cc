@@ -421,7 +421,7 @@ bool NoiseTuningOptions::IsValid(std::string* error) const {
       }
     }
     for (ForceModel model : force_models) {
-      if (const std::string conflict = AccelerometerModelConflict(model); !conflict.empty()) {
+      if (const std::string conflict = EstimatorModel{model, true}.Conflict(); !conflict.empty()) {
         return fail(conflict);
       }
     }

@@ -95,21 +95,37 @@ NoiseTuningStatus Findings(const std::vector<int>& fitted_levels, const NoiseTun
 
 ForceModelChoice ChooseForceModel(const std::vector<ForceModelFit>& fits,
                                   const NoiseTuningBounds& bounds) {
+  // Fits that fit rank by consistency first, then BIC: a likelihood is a
+  // product of innovation densities that presumes them white, so a lower
+  // BIC from correlated innovations is not evidence for the model.
+  auto fits_log = [](const ForceModelFit& f) { return f.fitted && f.levels_on_ceiling.empty(); };
+  auto better = [](const ForceModelFit& a, const ForceModelFit& b) {
+    if (a.consistent != b.consistent) return a.consistent;
+    return a.bic < b.bic;
+  };
   ForceModelChoice choice;
   for (int j = 0; j < static_cast<int>(fits.size()); ++j) {
-    const ForceModelFit& f = fits[j];
-    if (f.fitted && f.levels_on_ceiling.empty() &&
-        (choice.index < 0 || f.bic < fits[choice.index].bic)) {
+    if (fits_log(fits[j]) && (choice.index < 0 || better(fits[j], fits[choice.index]))) {
       choice.index = j;
     }
   }
   std::string misfits;
   for (const ForceModelFit& f : fits) {
-    if (!f.fitted || f.levels_on_ceiling.empty()) continue;
+    if (!f.fitted) continue;
+    const bool passed_over = choice.index >= 0 && f.bic < fits[choice.index].bic;
+    if (f.levels_on_ceiling.empty()) {
+      if (passed_over) {
+        choice.notes.push_back(StringPrintf(
+            "%s (BIC %.1f) passed over: its innovations are not white, %s's are (BIC %.1f)",
+            ForceModelName(f.model).c_str(), f.bic,
+            ForceModelName(fits[choice.index].model).c_str(), fits[choice.index].bic));
+      }
+      continue;
+    }
     const std::string which = ForceModelName(f.model) + " puts " +
                               DescribeLevels(f.levels_on_ceiling, bounds.upper) + " on the ceiling";
     misfits += (misfits.empty() ? "" : "; ") + which;
-    if (choice.index >= 0 && f.bic < fits[choice.index].bic) {
+    if (passed_over) {
       choice.notes.push_back(StringPrintf("%s (BIC %.1f) passed over: it does not fit this log, %s",
                                           ForceModelName(f.model).c_str(), f.bic, which.c_str()));
     }

@@ -42,9 +42,12 @@ struct ForceModelChoice {
   std::string failure;             ///< why none fits (when index is -1)
 };
 
-/// The fit of lowest BIC with no level on its ceiling: a model that needs
+/// The fit of lowest BIC with no level on its ceiling (a model that needs
 /// more noise than is physical does not describe the log, and an estimator
-/// weighted by it can fail. None when every fit failed or has one.
+/// weighted by it can fail) and, where some have white innovations
+/// (ForceModelFit::consistent), of those. None when every fit failed or has
+/// a level on its ceiling; where none is consistent, the lowest BIC (the
+/// result's status then says kInconsistent, with the channels).
 ForceModelChoice ChooseForceModel(const std::vector<ForceModelFit>& fits,
                                   const NoiseTuningBounds& bounds);
 

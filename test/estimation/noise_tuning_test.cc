@@ -174,7 +174,7 @@ TEST(NoiseTuningOracle, ChoosesTheForceRateForASmoothForce) {
   }
   // The tuned options carry the model's 12 states.
   const EstimatorOptions o = TunedEstimatorOptions(DefaultEstimatorOptions(kMass), r);
-  EXPECT_EQ(o.force_model, ForceModel::kForceRate);
+  EXPECT_EQ(o.model.force_model, ForceModel::kForceRate);
   EXPECT_EQ(o.process_weight.size(), 12);
 }
 

@@ -94,9 +94,9 @@ TEST(RotorDrag, WithSlowPositionTheDragCarriesTheForceBetweenFixes) {
   std::printf(
       "10 Hz position, accelerometer %s: tuned drag %.4f, %.4f N s/m; RMSE with it "
       "%.4f N, with the plant's %.4f N, without %.4f N (%.3f)\n",
-      with.job.estimator_options.accelerometer ? "on" : "off", with.job.drag.horizontal,
+      with.job.estimator_options.model.accelerometer ? "on" : "off", with.job.drag.horizontal,
       with.job.drag.vertical, with.rmse, known.rmse, without.rmse, with.rmse / without.rmse);
-  EXPECT_TRUE(with.job.estimator_options.accelerometer);
+  EXPECT_TRUE(with.job.estimator_options.model.accelerometer);
   EXPECT_LE(with.rmse, 0.8 * without.rmse);
   EXPECT_LE(known.rmse, with.rmse);
 }

@@ -9,12 +9,14 @@ namespace {
 
 using L = NoiseLevels;
 
-ForceModelFit Fit(ForceModel model, double bic, std::vector<int> on_ceiling = {}) {
+ForceModelFit Fit(ForceModel model, double bic, std::vector<int> on_ceiling = {},
+                  bool consistent = false) {
   ForceModelFit f;
   f.model = model;
   f.fitted = true;
   f.bic = bic;
   f.levels_on_ceiling = std::move(on_ceiling);
+  f.consistent = consistent;
   return f;
 }
 
@@ -42,6 +44,25 @@ TEST(ForceModelChoice, AModelWithALevelOnItsCeilingIsPassedOverForTheNextByBic) 
   EXPECT_EQ(c.notes[0],
             "random-walk (BIC -130.0) passed over: it does not fit this log, random-walk puts "
             "velocity_z (2 m/s), position_z (1 m) on the ceiling");
+}
+
+TEST(ForceModelChoice, WhiteInnovationsBeatALowerBicFromCorrelatedOnes) {
+  const NoiseTuningBounds bounds = DefaultNoiseTuningBounds(1.5);
+  const ForceModelChoice c = ChooseForceModel({Fit(ForceModel::kRandomWalk, -100.0, {}, true),
+                                               Fit(ForceModel::kForceRate, -120.0, {}, false),
+                                               Fit(ForceModel::kGaussMarkov, -90.0, {}, true)},
+                                              bounds);
+  EXPECT_EQ(c.index, 0);  // the lowest BIC of the consistent fits
+  ASSERT_EQ(c.notes.size(), 1u);
+  EXPECT_EQ(c.notes[0],
+            "force-rate (BIC -120.0) passed over: its innovations are not white, random-walk's "
+            "are (BIC -100.0)");
+  // A consistent fit with a level on its ceiling is still passed over.
+  const ForceModelChoice d =
+      ChooseForceModel({Fit(ForceModel::kRandomWalk, -100.0, {L::kVelocityZ}, true),
+                        Fit(ForceModel::kForceRate, -90.0, {}, false)},
+                       bounds);
+  EXPECT_EQ(d.index, 1);
 }
 
 TEST(ForceModelChoice, NoneFitsWhenEveryModelHasALevelOnItsCeiling) {

@@ -158,7 +158,7 @@ TEST(AccelerometerEstimation, TheTunedEstimateBeatsThePresetOnAPX4LikeLog) {
     o.tune = false;
     const LogFileEstimate preset = EstimatePreparedLog(prepared, "px4like.csv", o);
     ASSERT_TRUE(tuned.tuning && tuned.tuning->tuning.usable()) << tuned.FullReport();
-    ASSERT_TRUE(tuned.estimator_options.accelerometer);
+    ASSERT_TRUE(tuned.estimator_options.model.accelerometer);
     EXPECT_EQ(tuned.estimation->summary.solver_failures, 0);
     const double rms_tuned = Rms(tuned.estimation->summary.rms_error);
     const double rms_preset = Rms(preset.estimation->summary.rms_error);

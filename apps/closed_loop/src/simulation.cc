@@ -81,7 +81,11 @@ std::vector<std::string> FlightEstimatorNames() { return NamesOf(kEstimatorNames
 bool SimulationOptions::IsValid(std::string* error) const {
   if (!plant.IsValid(error) || !mocap.IsValid(error) || !attitude.IsValid(error) ||
       !pid.IsValid(error) || !approach.IsValid(error) || !nmpc.IsValid(error) ||
-      !estimator.IsValid(EstimatorStateCount(estimator), 10, error)) {
+      !estimator.IsValid(error)) {
+    return false;
+  }
+  if (estimator.model.accelerometer) {
+    *error = "the simulated flight's estimator has no accelerometer to measure";
     return false;
   }
   if (controller != ControllerKind::kPid && std::abs(nmpc.dt * controller_rate - 1.0) > 1e-9) {

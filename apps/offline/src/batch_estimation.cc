@@ -74,7 +74,7 @@ BatchLogResult Estimate(const std::string& log, const LogFileEstimationOptions& 
   r.rate = s.rates.samples;
   r.position_rate = s.rates.position;
   r.tuning = e.tuning ? NoiseTuningStatusName(e.tuning->tuning.status) : "none";
-  r.force_model = ForceModelName(e.estimator_options.force_model);
+  r.force_model = ForceModelName(e.estimator_options.model.force_model);
   r.solver_failures = s.solver_failures;
   r.resets = s.resets;
   r.has_truth = s.has_truth;

@@ -117,7 +117,7 @@ EstimatorKey VectorKey(const char* name, Eigen::VectorXd EstimatorOptions::*fiel
                        bool measurements = false) {
   return {name,
           [=](const Reader& read, const YAML::Node& node, EstimatorOptions* o) {
-            const int size = measurements ? EstimatorMeasurementCount(*o) : EstimatorStateCount(*o);
+            const int size = measurements ? o->model.MeasurementCount() : o->model.StateCount();
             o->*field = read.Vector(node, name, size);
           },
           [=](const EstimatorOptions& o) { return FormatVector(o.*field); }};
@@ -144,19 +144,21 @@ const std::vector<EstimatorKey>& EstimatorKeys() {
            read.Fail(node, e.what());
          }
        },
-       [](const EstimatorOptions& o) { return ForceModelName(o.force_model); }},
+       [](const EstimatorOptions& o) { return ForceModelName(o.model.force_model); }},
       // Then the accelerometer: it adds a channel and the bias states.
       {"accelerometer",
        [](const Reader& read, const YAML::Node& node, EstimatorOptions* o) {
          try {
            *o = read.Boolean(node, "accelerometer")
-                    ? (o->accelerometer ? *o : WithAccelerometer(*o))
+                    ? (o->model.accelerometer ? *o : WithAccelerometer(*o))
                     : WithoutAccelerometer(*o);
          } catch (const std::invalid_argument& e) {
            read.Fail(node, e.what());
          }
        },
-       [](const EstimatorOptions& o) { return std::string(o.accelerometer ? "true" : "false"); }},
+       [](const EstimatorOptions& o) {
+         return std::string(o.model.accelerometer ? "true" : "false");
+       }},
       NumberKey("force_time_constant", &EstimatorOptions::force_time_constant),
       NumberKey("window", &EstimatorOptions::window),
       NumberKey("dt", &EstimatorOptions::dt),
@@ -196,7 +198,7 @@ void ApplyEstimatorConfig(const YAML::Node& root, const std::string& path, Estim
     if (const YAML::Node node = root[key.name]) key.read(read, node, o);
   }
   std::string error;
-  if (!o->IsValid(EstimatorStateCount(*o), EstimatorMeasurementCount(*o), &error)) {
+  if (!o->IsValid(&error)) {
     read.Fail(root, error);
   }
 }

@@ -135,8 +135,7 @@ bool LogEstimationOptions::IsValid(std::string* error) const {
     *error = "smoothing window must be >= 8 nodes";
     return false;
   }
-  return estimator_options.IsValid(EstimatorStateCount(estimator_options),
-                                   EstimatorMeasurementCount(estimator_options), error);
+  return estimator_options.IsValid(error);
 }
 
 bool LogHasSpecificForce(const FlightLog& log) {
@@ -146,13 +145,13 @@ bool LogHasSpecificForce(const FlightLog& log) {
 LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  if (options.estimator_options.accelerometer && !LogHasSpecificForce(log)) {
+  if (options.estimator_options.model.accelerometer && !LogHasSpecificForce(log)) {
     throw std::invalid_argument(
         "the accelerometer model needs the log's ax, ay, az columns (body specific force)");
   }
   const internal::LogSamples samples(
       log, options.rate, options.limits, options.mass,
-      options.estimator_options.accelerometer ? IntervalInput::kHeld : options.interval_input,
+      options.estimator_options.model.accelerometer ? IntervalInput::kHeld : options.interval_input,
       options.estimator_options.max_gap);
   const std::vector<double>& t = log.Column("t");
   bool has_truth = true;
@@ -170,7 +169,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
 
   LogEstimationResult result;
   LogEstimationSummary& s = result.summary;
-  OutputTable table(log, has_truth, options.estimator_options.accelerometer, options.drag);
+  OutputTable table(log, has_truth, options.estimator_options.model.accelerometer, options.drag);
   std::vector<double> solve_times;
   EstimatorOptions estimator_options = options.estimator_options;
   auto report = [&](size_t done) {
@@ -275,7 +274,7 @@ LogEstimationResult EstimateLog(const FlightLog& log, const LogEstimationOptions
   s.steps = static_cast<int>(rows.size());
   s.rates = samples.rates();
   s.multi_rate = samples.multi_rate();
-  s.accelerometer = options.estimator_options.accelerometer;
+  s.accelerometer = options.estimator_options.model.accelerometer;
   for (size_t r : rows) s.thrust_unreliable += !samples.At(r).thrust_reliable;
   s.skipped = samples.skipped();
   if (!non_finite.rows.empty()) s.skipped.push_back(std::move(non_finite));

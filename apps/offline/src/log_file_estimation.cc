@@ -22,19 +22,16 @@ EstimatorOptions PlanEstimator(const FlightLog& log, const std::string& path, do
   if (options.configure) options.configure(&preset);
   if (options.force_model) preset = WithForceModel(preset, *options.force_model);
   const bool has_accelerometer = LogHasSpecificForce(log);
+  const std::string conflict = EstimatorModel{preset.model.force_model, true}.Conflict();
   const bool use_accelerometer =
       options.accelerometer == AccelerometerUse::kOn ||
-      (options.accelerometer == AccelerometerUse::kAuto && has_accelerometer &&
-       preset.force_model == kAccelerometerForceModel);
+      (options.accelerometer == AccelerometerUse::kAuto && has_accelerometer && conflict.empty());
   if (use_accelerometer && !has_accelerometer) {
     throw OptionError("accelerometer", "on, but " + path + " has no ax, ay, az columns");
   }
-  if (const std::string conflict = AccelerometerModelConflict(preset.force_model);
-      use_accelerometer && !conflict.empty()) {
-    throw OptionError("accelerometer", conflict);
-  }
+  if (use_accelerometer && !conflict.empty()) throw OptionError("accelerometer", conflict);
   if (!use_accelerometer) return WithoutAccelerometer(preset);
-  return preset.accelerometer ? preset : WithAccelerometer(preset);
+  return preset.model.accelerometer ? preset : WithAccelerometer(preset);
 }
 
 // The drag's origin when the tuning fitted it (what WriteTunedConfig keeps).
@@ -128,7 +125,7 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
   auto tune = [&](const EstimatorOptions& base) {
     LogTuningOptions t;
     t.base = base;
-    if (options.force_model) t.tuning.force_models = {base.force_model};
+    if (options.force_model) t.tuning.force_models = {base.model.force_model};
     t.mass = result.mass;
     t.drag = result.drag;
     t.tuning.fit_drag = fit_drag;
@@ -145,7 +142,7 @@ LogFileEstimate EstimatePreparedLog(PreparedLog prepared, const std::string& pat
     // (the model the accelerometer needs); where that does not fit the log,
     // the other force models, without the accelerometer. Where nothing fits,
     // the tuning says why and the estimate uses the preset.
-    if (NoForceModelFits(*result.tuning) && result.preset.accelerometer &&
+    if (NoForceModelFits(*result.tuning) && result.preset.model.accelerometer &&
         options.accelerometer == AccelerometerUse::kAuto) {
       LogTuningResult without = tune(WithoutAccelerometer(result.preset));
       if (without.tuning.usable()) {

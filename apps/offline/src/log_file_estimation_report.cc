@@ -11,7 +11,7 @@ namespace {
 
 void AppendAccelerometer(const LogFileEstimate& e, std::string* text) {
   const EstimatorOptions& o = e.estimator_options;
-  if (o.accelerometer) {
+  if (o.model.accelerometer) {
     const double measured = e.tuning ? e.tuning->specific_force_noise : 0.0;
     const std::string source =
         measured >= kMinSpecificForceNoise ? "from the log"
@@ -26,7 +26,7 @@ void AppendAccelerometer(const LogFileEstimate& e, std::string* text) {
     StringAppendF(text,
                   "  accelerometer    in the log, not used (--accelerometer %s, force model %s)\n",
                   AccelerometerUseName(e.options.accelerometer).c_str(),
-                  ForceModelName(e.preset.force_model).c_str());
+                  ForceModelName(e.preset.model.force_model).c_str());
   }
 }
 
@@ -119,7 +119,7 @@ std::string TuningReport(const LogTuningResult& tuned, const EstimatorOptions& p
     }
   }
   text += "\n";
-  const NoiseLevels before = NoiseLevelsOf(WithoutAccelerometer(preset));
+  const NoiseLevels before = NoiseLevelsOf(preset);
   text += "  level                       tuned   1-sigma     preset\n";
   const bool rate = r.force_model == ForceModel::kForceRate;
   for (int i = 0; i < NoiseLevels::kCount; ++i) {
@@ -170,7 +170,7 @@ std::string LogFileEstimate::BriefReport() const {
   std::string text =
       StringPrintf("%s: %s %s, %s", path.c_str(), EstimatorKindName(options.estimator).c_str(),
                    EstimationModeName(options.mode).c_str(),
-                   ForceModelName(estimator_options.force_model).c_str());
+                   ForceModelName(estimator_options.model.force_model).c_str());
   if (tuning) {
     StringAppendF(&text, " (tuning %s)", NoiseTuningStatusName(tuning->tuning.status).c_str());
   }

@@ -23,19 +23,21 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   tuning.integrator_steps = options.base.integrator_steps;
   std::string error;
   if (!(options.rate >= 0.0)) throw std::invalid_argument("tuning rate must be >= 0 Hz");
-  if (!options.base.IsValid(EstimatorStateCount(options.base),
-                            EstimatorMeasurementCount(options.base), &error) ||
-      !tuning.IsValid(&error)) {
+  if (!options.base.IsValid(&error) || !tuning.IsValid(&error)) {
     throw std::invalid_argument(error);
   }
   const EstimatorOptions plain = WithoutAccelerometer(options.base);
   // With the accelerometer, its noise as the estimator will have it; the
   // likelihood's filter measures the force with it too.
-  const bool accelerometer = options.base.accelerometer;
+  const bool accelerometer = options.base.model.accelerometer;
   std::optional<AccelerometerNoise> accelerometer_noise;
   double log_specific_force_noise = 0.0;
   if (accelerometer) {
-    tuning.force_models = {kAccelerometerForceModel};
+    tuning.force_models.erase(std::remove_if(tuning.force_models.begin(), tuning.force_models.end(),
+                                             [](ForceModel m) {
+                                               return !EstimatorModel{m, true}.Conflict().empty();
+                                             }),
+                              tuning.force_models.end());
     accelerometer_noise = AccelerometerNoiseOf(options.base);
     log_specific_force_noise = SpecificForceNoise(log);
     if (log_specific_force_noise > 0.0) {
@@ -47,7 +49,7 @@ LogTuningResult TuneEstimator(const FlightLog& log, const LogTuningOptions& opti
   if (!options.limits.IsValid(&error)) throw std::invalid_argument(error);
   const internal::LogSamples samples(
       log, options.rate, options.limits, options.mass,
-      options.base.accelerometer ? IntervalInput::kHeld : options.interval_input,
+      options.base.model.accelerometer ? IntervalInput::kHeld : options.interval_input,
       options.base.max_gap);
   const std::vector<double>& t = log.Column("t");
   std::vector<double> times;

@@ -35,15 +35,17 @@ the model by the estimators' constructors (ValueError with the rule).)");
         py::arg("preset") = "default", py::arg("mass") = kReferenceMass,
         "The preset (default, fast, paper, paper-inverse) for a vehicle of `mass` [kg].")
       .def_property(
-          "force_model", [](const EstimatorOptions& o) { return ForceModelName(o.force_model); },
+          "force_model",
+          [](const EstimatorOptions& o) { return ForceModelName(o.model.force_model); },
           [](EstimatorOptions& o, const std::string& name) {
             o = WithForceModel(o, ParseForceModel(name));
           },
           "random-walk, force-rate or gauss-markov (resizes the state vectors).")
       .def_property(
-          "accelerometer", [](const EstimatorOptions& o) { return o.accelerometer; },
+          "accelerometer", [](const EstimatorOptions& o) { return o.model.accelerometer; },
           [](EstimatorOptions& o, bool on) {
-            if (on != o.accelerometer) o = on ? WithAccelerometer(o) : WithoutAccelerometer(o);
+            if (on != o.model.accelerometer)
+              o = on ? WithAccelerometer(o) : WithoutAccelerometer(o);
           },
           "Measure the body specific force, with a bias state (random-walk force only).")
       .def_readwrite("force_time_constant", &EstimatorOptions::force_time_constant,
@@ -62,23 +64,25 @@ the model by the estimators' constructors (ValueError with the rule).)");
       .def_readwrite("compute_covariance", &EstimatorOptions::compute_covariance)
       .def_readwrite("max_gap", &EstimatorOptions::max_gap,
                      "a longer gap between samples restarts the estimator [s]")
-      .def_property_readonly("states", &EstimatorStateCount)
-      .def_property_readonly("measurements", &EstimatorMeasurementCount)
+      .def_property_readonly("states",
+                             [](const EstimatorOptions& o) { return o.model.StateCount(); })
+      .def_property_readonly("measurements",
+                             [](const EstimatorOptions& o) { return o.model.MeasurementCount(); })
       // Every field, in declaration order: a new field must be added here too.
       .def(py::pickle(
           [](const EstimatorOptions& o) {
             return py::make_tuple(
-                ForceModelName(o.force_model), o.accelerometer, o.force_time_constant, o.window,
-                o.dt, IntegratorKindName(o.integrator), o.integrator_steps, o.measurement_weight,
-                o.process_weight, o.arrival_weight, o.state_lower, o.state_upper,
-                ArrivalCostUpdateName(o.arrival_update), WindowSolverName(o.solver),
+                ForceModelName(o.model.force_model), o.model.accelerometer, o.force_time_constant,
+                o.window, o.dt, IntegratorKindName(o.integrator), o.integrator_steps,
+                o.measurement_weight, o.process_weight, o.arrival_weight, o.state_lower,
+                o.state_upper, ArrivalCostUpdateName(o.arrival_update), WindowSolverName(o.solver),
                 o.max_iterations, RobustLossName(o.loss), o.loss_scale, o.compute_covariance,
                 o.max_gap);
           },
           [](const py::tuple& s) {
             EstimatorOptions o;
-            o.force_model = ParseForceModel(s[0].cast<std::string>());
-            o.accelerometer = s[1].cast<bool>();
+            o.model.force_model = ParseForceModel(s[0].cast<std::string>());
+            o.model.accelerometer = s[1].cast<bool>();
             o.force_time_constant = s[2].cast<double>();
             o.window = s[3].cast<int>();
             o.dt = s[4].cast<double>();

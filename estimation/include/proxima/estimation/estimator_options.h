@@ -1,6 +1,7 @@
 #ifndef PROXIMA_ESTIMATION_ESTIMATOR_OPTIONS_H_
 #define PROXIMA_ESTIMATION_ESTIMATOR_OPTIONS_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,41 @@ enum class ForceModel {
   kGaussMarkov,  ///< F' = -F / tau plus noise (GaussMarkovForceModel)
 };
 
+/// The structure of the estimators' model: how the force evolves and
+/// whether the accelerometer is measured. Every vector sized by the model
+/// follows from it, in blocks: the state is [p, v, F] and a force rate dF
+/// (kForceRate) or the accelerometer's bias b in world axes; the
+/// measurement is [p, v], the body specific force a with the accelerometer,
+/// then the inputs [thrust, roll, pitch, yaw]. The rotor drag is not part of
+/// it: a vehicle parameter beside the mass (RotorDrag), it adds no state
+/// and no weight.
+struct EstimatorModel {
+  /// A block of the state or measurement vector: three entries (x, y, z),
+  /// four for kInputs.
+  enum class Block { kPosition, kVelocity, kForce, kForceRate, kBias, kSpecificForce, kInputs };
+
+  ForceModel force_model = ForceModel::kRandomWalk;
+  /// Measure the body specific force too (AccelerometerModel: the random-
+  /// walk force plus a bias, whose three states take a force rate's place).
+  bool accelerometer = false;
+
+  /// Empty if the model exists, else the rule it breaks, in words.
+  std::string Conflict() const;
+  std::vector<Block> StateBlocks() const;
+  std::vector<Block> MeasurementBlocks() const;
+  /// The first entry of `block` in the state or measurement vector; -1 if absent.
+  int StateIndex(Block block) const;
+  int MeasurementIndex(Block block) const;
+  int StateCount() const;        ///< 9 or 12
+  int MeasurementCount() const;  ///< 10, or 13 with the accelerometer
+  static int BlockSize(Block block);
+
+  bool operator==(const EstimatorModel& other) const {
+    return force_model == other.force_model && accelerometer == other.accelerometer;
+  }
+  bool operator!=(const EstimatorModel& other) const { return !(*this == other); }
+};
+
 /// Throw std::invalid_argument naming the accepted values.
 ForceModel ParseForceModel(const std::string& name);
 ArrivalCostUpdate ParseArrivalCostUpdate(const std::string& name);
@@ -65,17 +101,12 @@ std::string WindowSolverName(WindowSolver solver);
 /// Weights are cost weights on squared residuals, ||r||^2_W = r^T W r
 /// (diagonal). A weight is the inverse variance of the noise it models, so
 /// the EKF uses their inverses as covariances. The measurement vector is
-/// y = [measured states (p, v), inputs (thrust, roll, pitch, yaw)], or
-/// with the accelerometer [p, v, a (body specific force), inputs] (13).
-/// State vectors (process and arrival weights, bounds) follow the force
-/// model's state: [p, v, F] (9), [p, v, F, dF] (12) for kForceRate, or
-/// [p, v, F, b] (12, b the accelerometer bias) with the accelerometer.
+/// y and the state vectors (process and arrival weights, bounds) are laid
+/// out as `model` says (EstimatorModel); WithModel moves options from one
+/// model to another.
 struct EstimatorOptions {
-  /// The force's dynamics; which model the estimator factories build.
-  ForceModel force_model = ForceModel::kRandomWalk;
-  /// Measure the body specific force too (AccelerometerModel: the random-
-  /// walk force plus an accelerometer bias); see WithAccelerometer.
-  bool accelerometer = false;
+  /// Which model the estimator factories build.
+  EstimatorModel model;
   double force_time_constant = 1.0;  ///< tau of kGaussMarkov [s]
   int window = 40;                   ///< MHE nodes N [-]
   double dt = 0.01;                  ///< nominal interval, for which process_weight is given [s]
@@ -109,21 +140,14 @@ struct EstimatorOptions {
   /// A longer time between samples than this restarts the estimator [s].
   double max_gap = 0.25;
 
-  /// Checks sizes against the model (nx states, ny measurements) and values.
+  /// Checks sizes against a model functor's (nx states, ny measurements),
+  /// which must be `model`'s, and values.
   bool IsValid(int nx, int ny, std::string* error) const;
+  /// Checks sizes against `model` and values.
+  bool IsValid(std::string* error) const {
+    return IsValid(model.StateCount(), model.MeasurementCount(), error);
+  }
 };
-
-/// States of the translational model with the options' force model: 9 or 12.
-int EstimatorStateCount(const EstimatorOptions& options);
-/// Entries of its measurement vector: 10, or 13 with the accelerometer.
-int EstimatorMeasurementCount(const EstimatorOptions& options);
-
-/// The one force model the accelerometer model has (AccelerometerModel: the
-/// random walk, with a bias state per axis where a force rate would be).
-inline constexpr ForceModel kAccelerometerForceModel = ForceModel::kRandomWalk;
-/// Empty if the accelerometer model can run with the force model `model`,
-/// else the rule broken, in words.
-std::string AccelerometerModelConflict(ForceModel model);
 
 /// The accelerometer's noise model (AccelerometerModel), per axis.
 struct AccelerometerNoise {
@@ -137,27 +161,29 @@ struct AccelerometerNoise {
   double bias_bound = 5.0;    ///< |b| bound, far beyond a working sensor [m/s^2]
 };
 
-/// The options with the accelerometer's channel and bias states added (the
-/// random-walk force model's options; throws std::invalid_argument for
-/// another force model, as the accelerometer model has no force rate).
-/// Options that already have it get the new noise levels.
-EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
-                                   const AccelerometerNoise& noise = {});
-/// The accelerometer's levels that options with it encode.
-AccelerometerNoise AccelerometerNoiseOf(const EstimatorOptions& options);
-/// The options without the accelerometer's channel and bias (the paper's
-/// model with the same levels); the options themselves without it.
-EstimatorOptions WithoutAccelerometer(const EstimatorOptions& options);
-
 /// Where a force rate's noise level is not given, it is the force's noise
 /// per this time (a rate that changes the force by one noise level in it) [s].
 inline constexpr double kForceRateNoiseTime = 0.1;
 
-/// The options with another force model: state vectors resized (a force
-/// rate's noise per interval is the force's per kForceRateNoiseTime, its
-/// initial uncertainty the force's per second, and it is unbounded); the
-/// options themselves when they already have that model.
-EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel model);
+/// The options for another model: the blocks both models have are kept;
+/// a new force rate's noise per interval is the force's per
+/// kForceRateNoiseTime, its initial uncertainty the force's per second, and
+/// it is unbounded; a new accelerometer channel and bias take
+/// `accelerometer_noise` (the defaults where not given), which also
+/// replaces the levels of one the options already have. Throws
+/// std::invalid_argument for a model that does not exist
+/// (EstimatorModel::Conflict) or invalid accelerometer levels.
+EstimatorOptions WithModel(const EstimatorOptions& options, const EstimatorModel& model,
+                           const std::optional<AccelerometerNoise>& accelerometer_noise = {});
+/// WithModel with the accelerometer measured (with `noise`).
+EstimatorOptions WithAccelerometer(const EstimatorOptions& options,
+                                   const AccelerometerNoise& noise = {});
+/// WithModel without the accelerometer: the same force model and levels.
+EstimatorOptions WithoutAccelerometer(const EstimatorOptions& options);
+/// WithModel with another force model.
+EstimatorOptions WithForceModel(const EstimatorOptions& options, ForceModel force_model);
+/// The accelerometer's levels that options with it encode.
+AccelerometerNoise AccelerometerNoiseOf(const EstimatorOptions& options);
 
 /// The integrator options of an estimator (its steps per interval).
 IntegratorOptions EstimatorIntegratorOptions(const EstimatorOptions& options);

@@ -94,8 +94,8 @@ std::unique_ptr<ForceEstimator> MakeForceEstimator(EstimatorKind kind,
 /// AccelerometerModel with the accelerometer), for code templated on the model.
 template <class Visitor>
 decltype(auto) VisitForceModel(const EstimatorOptions& options, Visitor&& visit) {
-  if (options.accelerometer) return visit(AccelerometerModel());
-  switch (options.force_model) {
+  if (options.model.accelerometer) return visit(AccelerometerModel());
+  switch (options.model.force_model) {
     case ForceModel::kForceRate:
       return visit(ForceRateModel());
     case ForceModel::kGaussMarkov:

@@ -41,14 +41,15 @@ struct NoiseLevels {
   static const char* Unit(int level);
 };
 
-/// The levels that the options' measurement and process weights of the
-/// translational model encode (horizontal levels from the x entries; the
-/// force-rate levels 0 unless the force model has them).
+/// The levels that the options' measurement and process weights encode
+/// (horizontal levels from the x entries; the force-rate levels 0 unless
+/// the model has them; the accelerometer's are AccelerometerNoiseOf's).
+/// Throws std::invalid_argument for weights that do not fit the options' model.
 NoiseLevels NoiseLevelsOf(const EstimatorOptions& options);
 
 /// The options with their measurement and process weights set from the
-/// levels (weight = 1 / sigma^2; the force-rate levels where the force
-/// model has a force rate); everything else is kept.
+/// levels (weight = 1 / sigma^2; the force-rate levels where the model has
+/// a force rate); everything else, the accelerometer's weights too, is kept.
 EstimatorOptions WithNoiseLevels(const EstimatorOptions& options, const NoiseLevels& levels);
 
 }  // namespace proxima

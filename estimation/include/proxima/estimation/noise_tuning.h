@@ -120,7 +120,8 @@ struct ForceModelFit {
   /// and is passed over for the next by BIC.
   std::vector<int> levels_on_ceiling;
   /// Its innovation check over every sample, and whether it passes (as the
-  /// result's status judges it).
+  /// result's status judges it); a model that passes is preferred to one
+  /// of lower BIC that does not.
   std::array<InnovationCheck, 6> innovations{};
   bool consistent = false;
 };
@@ -133,7 +134,8 @@ struct NoiseTuningResult {
   /// Information that does not lower the status (a level on its floor).
   std::vector<std::string> notes;
   /// The chosen force model (the lowest BIC of those with no level on its
-  /// ceiling) and, for Gauss-Markov, its tau [s].
+  /// ceiling, and of those with white innovations where some have them)
+  /// and, for Gauss-Markov, its tau [s].
   ForceModel force_model = ForceModel::kRandomWalk;
   double force_time_constant = 1.0;
   /// Every model tried, in the order of NoiseTuningOptions::force_models.
