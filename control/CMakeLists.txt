@@ -2,6 +2,7 @@ proxima_add_library(control
   SOURCES
     src/attitude_controller.cc
     src/control_allocator.cc
+    src/delay_compensation.cc
     src/force_parameterized_dynamics.cc
     src/nmpc_options.cc
     src/nmpc_outer_loop.cc

@@ -125,6 +125,7 @@ proxima_add_test(control_test
   SOURCES
     control/attitude_controller_test.cc
     control/control_allocator_test.cc
+    control/delay_compensation_test.cc
     control/force_parameterized_model_test.cc
     control/position_pid_test.cc
   DEPENDS proxima::control)

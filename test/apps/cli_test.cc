@@ -715,6 +715,17 @@ TEST(CliSimulate, AFailedValidationLeavesNoOutput) {
   EXPECT_FALSE(std::ifstream(log).good());
 }
 
+TEST(CliSimulate, DelayCompensationNeedsAForceEstimator) {
+  const CommandResult run =
+      Proxima("simulate --delay-compensation -T 1 -o " + TempPath("never_compensated.csv"));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("the pid flight has no force estimator"), std::string::npos)
+      << run.output;
+  const CommandResult with_mhe = Proxima("simulate --delay-compensation --estimator mhe -T 1 -o " +
+                                         TempPath("compensated.csv"));
+  EXPECT_EQ(with_mhe.exit_code, 0) << with_mhe.output;
+}
+
 TEST(CliCalibrate, FitsTheThrottleMapThenEstimateUsesIt) {
   const std::vector<std::string> logs = ThrottleFlights();
   const std::string fitted = TempPath("fitted.yaml");

@@ -159,6 +159,43 @@ TEST(NmpcClosedLoop, PredictingTheRotorDragTracksAFastPassBetter) {
 // Any estimator with any controller. A force step during a PID hold: with
 // the MHE (or the EKF) fed forward the PID holds its place; without an
 // estimator its integrator lags. The estimate follows the truth.
+// 30 ms of motion-capture latency, at 12 cm (where the ceiling barely
+// pulls): predicting each frame to the tick and estimating at the capture
+// times brings the hold back to what 7 ms gives; the frame as it arrives
+// lets the vehicle sway by centimetres.
+TEST(DelayCompensation, ForceNmpcHoldsUnderThirtyMillisecondsOfLatencyAsUnderSeven) {
+  auto flight = [](double latency, bool compensate) {
+    SimulationOptions o = Flight(ControllerKind::kForceNmpc, 0.12, 1);
+    o.force_switch_time = 1.0;
+    o.mocap.latency = latency;
+    o.delay_compensation = compensate;
+    return Simulate(o).summary;
+  };
+  const SimulationSummary reference = flight(0.007, false);
+  const SimulationSummary late = flight(0.03, false);
+  const SimulationSummary compensated = flight(0.03, true);
+  std::printf(
+      "position error mean / std: 7 ms %.4f / %.4f m, 30 ms %.4f / %.4f m, 30 ms "
+      "compensated %.4f / %.4f m\n",
+      reference.mean_position_error, reference.std_position_error, late.mean_position_error,
+      late.std_position_error, compensated.mean_position_error, compensated.std_position_error);
+  EXPECT_GT(late.mean_position_error, 4.0 * reference.mean_position_error);
+  EXPECT_LT(compensated.mean_position_error, 1.5 * reference.mean_position_error);
+  EXPECT_LT(compensated.std_position_error, 2.0 * reference.std_position_error + 2e-4);
+  EXPECT_EQ(compensated.contact_time, 0.0);
+  EXPECT_EQ(compensated.estimator_failures, 0);
+}
+
+TEST(DelayCompensation, NeedsAForceEstimateToPredictWith) {
+  SimulationOptions o = Flight(ControllerKind::kPid, 0.12, 1);
+  o.delay_compensation = true;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("the pid flight has no force estimator"), std::string::npos) << error;
+  o.force_estimator = FlightEstimator::kMhe;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+}
+
 TEST(FlightStages, PidWithAnEstimatorRejectsAForceStep) {
   SimulationOptions o = Flight(ControllerKind::kPid, 0.16, 1);
   o.force_step = {0.8, 0.0, -1.5};

@@ -78,7 +78,13 @@ bool MonteCarloOptions::IsValid(std::string* error) const {
         "time constant > 0, distances >= 0)";
     return false;
   }
-  return base.IsValid(error);
+  // The base as each controller flies it (its own controller is not flown).
+  for (ControllerKind controller : controllers) {
+    SimulationOptions flight = base;
+    flight.controller = controller;
+    if (!flight.IsValid(error)) return false;
+  }
+  return true;
 }
 
 std::vector<MonteCarloDraw> DrawMonteCarlo(const MonteCarloOptions& options) {

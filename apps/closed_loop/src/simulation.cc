@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "proxima/control/control_allocator.h"
+#include "proxima/control/delay_compensation.h"
 #include "proxima/control/nmpc_outer_loop.h"
 #include "proxima/datasets/flight_log_schema.h"
 #include "proxima/models/constants.h"
@@ -78,6 +80,17 @@ std::string FlightEstimatorName(FlightEstimator estimator) {
 }
 std::vector<std::string> FlightEstimatorNames() { return NamesOf(kEstimatorNames); }
 
+namespace {
+
+// The estimator a flight runs: kDefault is none for the PID, the MHE for the NMPCs.
+FlightEstimator ResolvedEstimator(const SimulationOptions& options) {
+  if (options.force_estimator != FlightEstimator::kDefault) return options.force_estimator;
+  return options.controller == ControllerKind::kPid ? FlightEstimator::kNone
+                                                    : FlightEstimator::kMhe;
+}
+
+}  // namespace
+
 bool SimulationOptions::IsValid(std::string* error) const {
   if (!plant.IsValid(error) || !mocap.IsValid(error) || !attitude.IsValid(error) ||
       !pid.IsValid(error) || !approach.IsValid(error) || !nmpc.IsValid(error) ||
@@ -86,6 +99,15 @@ bool SimulationOptions::IsValid(std::string* error) const {
   }
   if (estimator.model.accelerometer) {
     *error = "the simulated flight's estimator has no accelerometer to measure";
+    return false;
+  }
+  // Predicting with no force (a PID without an estimator, whose integrator
+  // holds the force) biases the prediction by the force the loop cancels.
+  if (delay_compensation && ResolvedEstimator(*this) == FlightEstimator::kNone) {
+    *error = "delay compensation predicts with the force estimate: the " +
+             ControllerKindName(controller) +
+             " flight has no force estimator (give it one, simulate --estimator mhe, or fly it "
+             "uncompensated)";
     return false;
   }
   if (controller != ControllerKind::kPid && std::abs(nmpc.dt * controller_rate - 1.0) > 1e-9) {
@@ -162,11 +184,11 @@ SimulationResult Simulate(const SimulationOptions& options) {
                                                  options.controller == ControllerKind::kForceNmpc,
                                                  options.force_switch_time);
   }
-  FlightEstimator kind = options.force_estimator;
-  if (kind == FlightEstimator::kDefault) {
-    kind =
-        options.controller == ControllerKind::kPid ? FlightEstimator::kNone : FlightEstimator::kMhe;
+  if (options.delay_compensation) {
+    controller =
+        std::make_unique<DelayCompensatedOuterLoop>(std::move(controller), mass, vehicle.drag);
   }
+  const FlightEstimator kind = ResolvedEstimator(options);
   std::unique_ptr<ForceEstimator> estimator;
   if (kind != FlightEstimator::kNone) {
     estimator = MakeForceEstimator(
@@ -252,6 +274,8 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   summary.hold_start = approach.HoldStart();
 
   std::optional<Eigen::Vector3d> force;  // the newest good estimate
+  CommandHistory commands;               // u as applied, for delay compensation
+  double last_estimate_time = -std::numeric_limits<double>::infinity();
   std::vector<double> estimator_times;
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
@@ -263,11 +287,24 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
         // just computed, as a log holds them) -> the outer loop's
         // preparation of the next tick.
         u = controller.Feedback(t, *frame, reference_at, controller_dt);
-        if (stages.estimator) {
+        // With delay compensation the estimator gets the frame at its
+        // capture, with the thrust that drove the vehicle then; none before
+        // the first command, and a frame already seen (after dropped ones)
+        // tells it nothing new.
+        double estimate_time = t, thrust = u[0];
+        if (options.delay_compensation) {
+          commands.Add(t, u);
+          commands.DropBefore(frame->capture_time);
+          const std::optional<Eigen::Vector4d> then = commands.At(frame->capture_time);
+          estimate_time = then ? frame->capture_time : last_estimate_time;
+          if (then) thrust = (*then)[0];
+        }
+        if (stages.estimator && estimate_time > last_estimate_time) {
+          last_estimate_time = estimate_time;
           ForceEstimator::Measurement y;
-          y << frame->position, frame->velocity, u[0], frame->euler;
+          y << frame->position, frame->velocity, thrust, frame->euler;
           const auto update_start = std::chrono::steady_clock::now();
-          const EstimatorSummary estimate = stages.estimator->Update(t, y);
+          const EstimatorSummary estimate = stages.estimator->Update(estimate_time, y);
           estimator_times.push_back(Seconds(update_start));
           if (estimate.status == EstimatorStatus::kSolverFailure) {
             ++summary.estimator_failures;

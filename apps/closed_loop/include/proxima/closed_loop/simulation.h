@@ -80,6 +80,12 @@ struct SimulationOptions {
   /// the rotors deliver per newton commanded (a thrust-map error) [-].
   double model_mass = 0.0;
   double delivered_thrust_scale = 1.0;
+  /// Compensate the motion capture's latency, known from its time stamps:
+  /// the outer loop sees each frame predicted to the tick
+  /// (DelayCompensatedOuterLoop), and the force estimator gets it at its
+  /// capture time with the thrust then commanded. Off: the paper's loop,
+  /// which uses the frame as it arrives.
+  bool delay_compensation = false;
   /// The flight ended stuck if the top stayed within this of the ceiling
   /// for 90 % of the last second: a vehicle pressed against it bounces by
   /// micrometres, so contact alone is too strict [m].
