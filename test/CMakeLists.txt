@@ -197,7 +197,8 @@ if(PROXIMA_BUILD_APPS)
     DEPENDS proxima::closed_loop
     STUDIES MonteCarlo.TwoHundredFlightsUnderFaults
             CeilingExperiment.ReducedSweepReproducesThePapersOutcome
-            NmpcClosedLoop.ForceNmpcHoldsAtEveryPaperDistanceAndInputsStayInBounds)
+            NmpcClosedLoop.ForceNmpcHoldsAtEveryPaperDistanceAndInputsStayInBounds
+            Seeds/ProximityPrediction.*)
 
   proxima_add_test(cli_test SANITIZE DATA
     SOURCES apps/cli_test.cc apps/cli_batch_test.cc

@@ -23,6 +23,13 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
                   "NMPC soft bound: keep the vehicle's top at least this far below the ceiling "
                   "(none by default) [m]")
       ->check(kNonNegative);
+  AddChecked(sub, "--nmpc-force", &args->nmpc_force,
+             "What the NMPC predicts of the force: constant (the estimate held, the paper's) or "
+             "proximity (the ceiling's pull at each node's predicted height, plus the estimate "
+             "of the rest)",
+             CLI::IsMember(NmpcForcePredictionNames()));
+  AddChecked(sub, "--nmpc-alpha", &o.nmpc_alpha,
+             "The ceiling alpha the proximity NMPC believes (0: the plant's) [-]", kNonNegative);
   sub->add_option("--estimator-config", args->estimator_config,
                   "Force-NMPC: the MHE's options from this file's estimator: section, "
                   "e.g. from proxima estimate --tune-only (else the fast preset)")
@@ -82,6 +89,7 @@ SimulationOptions ResolveFlightOptions(const FlightArguments& args) {
   o.nmpc.nominal_input = ParseNominalInput(args.nominal_input);
   o.nmpc.input_weight_order = ParseInputWeightOrder(args.r_order);
   o.plant.proximity.ceiling_model = ParseCeilingModel(args.ceiling_model);
+  o.nmpc_force = ParseNmpcForcePrediction(args.nmpc_force);
   o.plant.proximity.ground_effect = !args.no_ground_effect;
   if (args.nmpc_clearance >= 0.0) SetNmpcClearance(&o, args.nmpc_clearance);
   return o;

@@ -22,6 +22,7 @@ struct FlightArguments {
   std::string nominal_input = "equilibrium";
   std::string r_order = "paper";
   double nmpc_clearance = -1.0;  // < 0: no soft height bound
+  std::string nmpc_force = "constant";
   std::string estimator_config;  // the Force-NMPC's MHE, e.g. a tuned config
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "proxima/control/force_parameterized_model.h"
 #include "proxima/models/integrators.h"
 #include "proxima/models/state_layout.h"
 #include "proxima/models/translational_model.h"
@@ -35,17 +36,23 @@ void CommandHistory::DropBefore(double time) {
   while (entries_.size() > 1 && entries_[1].time <= time) entries_.pop_front();
 }
 
-MotionCaptureSample PredictFrame(const MotionCaptureSample& frame, double time,
-                                 const CommandHistory& history, const Eigen::Vector3d& force,
-                                 double mass, const RotorDrag& drag) {
-  const double start = frame.capture_time;
-  if (!(time > start) || !history.At(start)) return frame;
-  const ExplicitRk4<TranslationalModel> rk4;
-  const std::array<double, parameter::kSize> p = MakeModelParameters(mass, drag);
-  Eigen::Matrix<double, state::kSize, 1> x;
-  x << frame.position, frame.velocity, force;
+namespace {
+
+// PredictFrame with the NMPC's prediction model `Model` (x = [p, v]; its
+// parameters the model's and the force).
+template <class Model>
+MotionCaptureSample Predict(const Model& model, const MotionCaptureSample& frame, double time,
+                            const CommandHistory& history, const Eigen::Vector3d& force,
+                            double mass, const RotorDrag& drag) {
+  const ExplicitRk4<Model> rk4(model);
+  std::array<double, Model::kNumParameters> p{};
+  const std::array<double, parameter::kSize> vehicle = MakeModelParameters(mass, drag);
+  std::copy(vehicle.begin(), vehicle.end(), p.begin());
+  for (int i = 0; i < 3; ++i) p[ForceParameterizedModel::kForceParameter + i] = force[i];
+  Eigen::Matrix<double, 6, 1> x;
+  x << frame.position, frame.velocity;
   const auto& entries = history.entries();
-  double t = start;
+  double t = frame.capture_time;
   while (t < time) {
     // The command in force at t and when the next one takes over.
     auto next =
@@ -57,7 +64,7 @@ MotionCaptureSample PredictFrame(const MotionCaptureSample& frame, double time,
         std::max(1, static_cast<int>(std::ceil((piece_end - t) / kMaxPredictionStep)));
     const double h = (piece_end - t) / steps;
     for (int s = 0; s < steps; ++s) {
-      Eigen::Matrix<double, state::kSize, 1> x_next;
+      Eigen::Matrix<double, 6, 1> x_next;
       if (!rk4.Step(x.data(), u.data(), p.data(), h, x_next.data())) return frame;
       x = x_next;
     }
@@ -65,14 +72,28 @@ MotionCaptureSample PredictFrame(const MotionCaptureSample& frame, double time,
   }
   MotionCaptureSample predicted = frame;
   predicted.capture_time = time;
-  predicted.position = x.segment<3>(state::kPosition);
-  predicted.velocity = x.segment<3>(state::kVelocity);
+  predicted.position = x.head<3>();
+  predicted.velocity = x.tail<3>();
   return predicted;
 }
 
+}  // namespace
+
+MotionCaptureSample PredictFrame(const MotionCaptureSample& frame, double time,
+                                 const CommandHistory& history, const Eigen::Vector3d& force,
+                                 double mass, const RotorDrag& drag,
+                                 const std::optional<CeilingKnowledge>& ceiling) {
+  if (!(time > frame.capture_time) || !history.At(frame.capture_time)) return frame;
+  if (ceiling) {
+    return Predict(ProximityAwareModel{*ceiling}, frame, time, history, force, mass, drag);
+  }
+  return Predict(ForceParameterizedModel(), frame, time, history, force, mass, drag);
+}
+
 DelayCompensatedOuterLoop::DelayCompensatedOuterLoop(std::unique_ptr<OuterLoopController> loop,
-                                                     double mass, const RotorDrag& drag)
-    : loop_(std::move(loop)), mass_(mass), drag_(drag) {
+                                                     double mass, const RotorDrag& drag,
+                                                     const std::optional<CeilingKnowledge>& ceiling)
+    : loop_(std::move(loop)), mass_(mass), drag_(drag), ceiling_(ceiling) {
   if (!loop_) throw std::invalid_argument("delay compensation needs an outer loop to feed");
   if (!(mass > 0.0) || !std::isfinite(mass)) {
     throw std::invalid_argument("delay compensation needs a mass > 0 kg");

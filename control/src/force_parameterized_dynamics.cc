@@ -6,5 +6,6 @@
 namespace proxima {
 
 PROXIMA_DISCRETE_DYNAMICS_INSTANCE(, ForceParameterizedModel);
+PROXIMA_DISCRETE_DYNAMICS_INSTANCE(, ProximityAwareModel);
 
 }  // namespace proxima

@@ -12,8 +12,11 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 NmpcOuterLoop::NmpcOuterLoop(const NmpcOptions& options, double mass, const RotorDrag& drag,
-                             bool use_force, double force_from)
-    : nmpc_(options, mass, drag), dt_(options.dt), use_force_(use_force), force_from_(force_from) {}
+                             bool use_force, double force_from,
+                             const std::optional<CeilingKnowledge>& ceiling)
+    : nmpc_(options, mass, drag), dt_(options.dt), use_force_(use_force), force_from_(force_from) {
+  nmpc_.SetCeiling(ceiling);
+}
 
 Eigen::Vector4d NmpcOuterLoop::Feedback(double time, const MotionCaptureSample& frame,
                                         const ReferenceTrajectory& reference, double /*dt*/) {

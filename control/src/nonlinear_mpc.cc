@@ -70,6 +70,26 @@ void NonlinearMpc::SetForce(const Eigen::Vector3d& force) {
   prepared_ = false;
 }
 
+void NonlinearMpc::SetCeiling(const std::optional<CeilingKnowledge>& ceiling) {
+  std::string error;
+  if (ceiling && !ceiling->IsValid(&error)) throw std::invalid_argument(error);
+  if (ceiling) {
+    proximity_dynamics_.emplace(options_.integrator,
+                                IntegratorOptions::WithSteps(options_.integrator_steps),
+                                ProximityAwareModel{*ceiling});
+  } else {
+    proximity_dynamics_.reset();
+  }
+  prepared_ = false;
+}
+
+bool NonlinearMpc::Step(const State& x, const Eigen::Vector4d& u, State* next) const {
+  return proximity_dynamics_
+             ? proximity_dynamics_->Step(x.data(), u.data(), parameters_.data(), options_.dt,
+                                         next->data())
+             : dynamics_.Step(x.data(), u.data(), parameters_.data(), options_.dt, next->data());
+}
+
 Eigen::Vector4d NonlinearMpc::NominalInputAt(int k) const {
   const double yaw = reference_yaw_[k];
   if (options_.nominal_input == NominalInput::kHover) {
@@ -87,7 +107,12 @@ Eigen::Vector4d NonlinearMpc::NominalInputAt(int k) const {
     thrust = balance - drag;
   }
   const Eigen::Vector2d tilt = TiltForThrustDirection(thrust, yaw);
-  return {thrust.norm(), tilt[0], tilt[1], yaw};
+  // Under a known ceiling the rotors give more than commanded there.
+  const double gain = proximity_dynamics_
+                          ? CeilingThrustGain(proximity_dynamics_->model().ceiling,
+                                              reference_[k][state::kPz], tilt[0], tilt[1])
+                          : 1.0;
+  return {thrust.norm() / gain, tilt[0], tilt[1], yaw};
 }
 
 void NonlinearMpc::InitializeGuess(const State& x0) {
@@ -99,12 +124,15 @@ void NonlinearMpc::InitializeGuess(const State& x0) {
 bool NonlinearMpc::Linearize() {
   auto& stages = qp_.stages();
   const double unit = mass_ * kGravity;
-  typename DiscreteDynamics<ForceParameterizedModel>::Jacobians jac;
+  DiscreteDynamics<ForceParameterizedModel>::Jacobians jac;  // the proximity model's too
   for (int k = 0; k < options_.horizon; ++k) {
     QpStage<6, 4>& s = stages[k];
     State next;
-    if (!dynamics_.LinearizeStateInput(x_[k].data(), u_[k].data(), parameters_.data(), options_.dt,
-                                       next.data(), &jac)) {
+    if (!(proximity_dynamics_
+              ? proximity_dynamics_->LinearizeStateInput(
+                    x_[k].data(), u_[k].data(), parameters_.data(), options_.dt, next.data(), &jac)
+              : dynamics_.LinearizeStateInput(x_[k].data(), u_[k].data(), parameters_.data(),
+                                              options_.dt, next.data(), &jac))) {
       return false;
     }
     s.A = jac.state;
@@ -138,8 +166,7 @@ void NonlinearMpc::Preparation() {
   for (int k = 0; k < n; ++k) x_[k] = x_[k + 1];
   for (int k = 0; k + 1 < n; ++k) u_[k] = u_[k + 1];
   State last;
-  if (!dynamics_.Step(x_[n - 1].data(), u_[n - 1].data(), parameters_.data(), options_.dt,
-                      last.data())) {
+  if (!Step(x_[n - 1], u_[n - 1], &last)) {
     last = x_[n - 1];
   }
   x_[n] = last;
@@ -160,8 +187,7 @@ double NonlinearMpc::Merit(double alpha, double rho) {
     merit += 0.5 * (e.dot(options_.state_weight.cwiseProduct(e)) +
                     de.dot(input_weight_.cwiseProduct(de)));
     State next;
-    if (!dynamics_.Step(x_trial_[k].data(), u_trial_[k].data(), parameters_.data(), options_.dt,
-                        next.data())) {
+    if (!Step(x_trial_[k], u_trial_[k], &next)) {
       return std::numeric_limits<double>::infinity();
     }
     merit += rho * (next - x_trial_[k + 1]).lpNorm<1>() + StateBoundPenalty(x_trial_[k + 1]);

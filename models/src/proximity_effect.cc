@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "proxima/models/ceiling_thrust_gain.h"
 #include "proxima/models/name_table.h"
 
 namespace proxima {
@@ -45,6 +46,18 @@ bool ProximityEffectOptions::IsValid(std::string* error) const {
     return false;
   }
   return true;
+}
+
+bool CeilingKnowledge::IsValid(std::string* error) const {
+  if (!std::isfinite(height)) {
+    *error = "the ceiling's height must be finite";
+    return false;
+  }
+  if (!(rotor_radius > 0.0) || !(arm_length > 0.0)) {
+    *error = "the ceiling prediction needs a rotor radius and an arm length > 0 m";
+    return false;
+  }
+  return proximity.IsValid(error);
 }
 
 double CeilingThrustFactor(double distance, double rotor_radius,

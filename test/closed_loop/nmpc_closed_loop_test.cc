@@ -163,6 +163,57 @@ TEST(NmpcClosedLoop, PredictingTheRotorDragTracksAFastPassBetter) {
 // pulls): predicting each frame to the tick and estimating at the capture
 // times brings the hold back to what 7 ms gives; the frame as it arrives
 // lets the vehicle sway by centimetres.
+// The proximity-aware Force-NMPC: the ceiling's pull predicted at each
+// node's height, the estimator on the rest. Closer than the paper, under a
+// stronger ceiling, and with the controller's alpha off by 1.5 either way,
+// it holds without touching where the constant prediction touches.
+class ProximityPrediction : public ::testing::TestWithParam<std::uint64_t> {};
+
+SimulationSummary ProximityFlight(double distance, double alpha, double nmpc_alpha,
+                                  NmpcForcePrediction prediction, std::uint64_t seed) {
+  SimulationOptions o = Flight(ControllerKind::kForceNmpc, distance, seed);
+  o.force_switch_time = 1.0;
+  o.plant.proximity.alpha = alpha;
+  o.nmpc_force = prediction;
+  o.nmpc_alpha = nmpc_alpha;
+  return Simulate(o).summary;
+}
+
+TEST_P(ProximityPrediction, HoldsFiveMillimetresBelowTheCeilingWithoutContact) {
+  const SimulationSummary s =
+      ProximityFlight(0.005, 1.0, 0.0, NmpcForcePrediction::kProximity, GetParam());
+  EXPECT_EQ(s.contact_time, 0.0);
+  EXPECT_LT(std::abs(s.mean_distance_error), 0.001);
+  EXPECT_LT(s.std_distance_error, 0.001);
+  EXPECT_EQ(s.controller_fallbacks, 0);
+  EXPECT_EQ(s.estimator_failures, 0);
+  const SimulationSummary constant =
+      ProximityFlight(0.005, 1.0, 0.0, NmpcForcePrediction::kConstant, GetParam());
+  EXPECT_GT(constant.contact_time, 0.1);
+}
+
+TEST_P(ProximityPrediction, HoldsOneCentimetreUnderAStrongCeilingAndAWrongAlpha) {
+  EXPECT_EQ(
+      ProximityFlight(0.01, 1.6, 0.0, NmpcForcePrediction::kProximity, GetParam()).contact_time,
+      0.0);
+  for (double believed : {1.5, 1.0 / 1.5}) {
+    const SimulationSummary s =
+        ProximityFlight(0.01, 1.0, believed, NmpcForcePrediction::kProximity, GetParam());
+    EXPECT_EQ(s.contact_time, 0.0) << "alpha believed " << believed;
+    EXPECT_LT(std::abs(s.mean_distance_error), 0.001) << believed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, ProximityPrediction, ::testing::Values(1, 2, 3));
+
+TEST(ProximityPrediction, IsTheNmpcsOnly) {
+  SimulationOptions o = Flight(ControllerKind::kPid, 0.01, 1);
+  o.nmpc_force = NmpcForcePrediction::kProximity;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("the pid flight has none"), std::string::npos) << error;
+}
+
 TEST(DelayCompensation, ForceNmpcHoldsUnderThirtyMillisecondsOfLatencyAsUnderSeven) {
   auto flight = [](double latency, bool compensate) {
     SimulationOptions o = Flight(ControllerKind::kForceNmpc, 0.12, 1);

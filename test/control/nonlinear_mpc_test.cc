@@ -206,6 +206,37 @@ TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {
   EXPECT_NEAR(s.input[2], -std::atan2(0.5, kMass * kGravity - 1.2), 1e-6);  // pitch back
 }
 
+// Under a known ceiling the rotors' gain carries part of the weight: the
+// NMPC hovers at the thrust that, times the gain there, balances it, and
+// its real-time steps still allocate nothing.
+TEST(NonlinearMpc, UnderAKnownCeilingHoversAtTheThrustItsPullLeaves) {
+  NonlinearMpc mpc(NmpcOptions(), kMass);
+  CeilingKnowledge ceiling;
+  ceiling.height = 1.08;  // the rotors 8 cm below it
+  mpc.SetCeiling(ceiling);
+  EXPECT_TRUE(mpc.HasCeiling());
+  const Eigen::Vector3d force(0.0, 0.0, 0.3);
+  mpc.SetSetpoint(StateOf(0, 0, 1), 0.0);
+  mpc.SetForce(force);
+  mpc.Feedback(StateOf(0, 0, 1));
+  mpc.Preparation();
+  const long before = g_allocations.load();
+  NmpcSummary s;
+  for (int k = 0; k < 20; ++k) {
+    s = mpc.Feedback(StateOf(0, 0, 1));
+    mpc.Preparation();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  const double gain = CeilingThrustGain(ceiling, 1.0, 0.0, 0.0);
+  EXPECT_GT(gain, 1.02);
+  EXPECT_NEAR(s.input[0], (kMass * kGravity - force.z()) / gain, 1e-6);
+  EXPECT_NEAR(mpc.PredictedState(mpc.horizon())[2], 1.0, 1e-6);
+  ceiling.rotor_radius = -1.0;
+  EXPECT_THROW(mpc.SetCeiling(ceiling), std::invalid_argument);
+  mpc.SetCeiling(std::nullopt);
+  EXPECT_FALSE(mpc.HasCeiling());
+}
+
 TEST(NonlinearMpc, RealTimeStepsAllocateNothing) {
   NmpcOptions options;
   options.state_upper[2] = 1.3;  // a soft height bound, binding at the end

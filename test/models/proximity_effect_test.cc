@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "proxima/models/ceiling_thrust_gain.h"
+#include "proxima/models/rotation.h"
+#include "proxima/models/vehicle_parameters.h"
+
 namespace proxima {
 namespace {
 
@@ -47,6 +51,32 @@ TEST(CeilingThrustFactor, StressModelIsStrongerAndClampedBeforeItsPole) {
   ProximityEffectOptions none;
   none.ceiling_model = CeilingModel::kNone;
   EXPECT_EQ(CeilingThrustFactor(0.01, kRadius, none), 1.0);
+}
+
+// The collective gain is the mean of the plant's per-rotor factors at the
+// rotors' heights (X layout, tilted), for both forms.
+TEST(CeilingThrustGain, IsTheMeanOfThePlantsRotorFactors) {
+  for (CeilingModel form :
+       {CeilingModel::kMomentumTheory, CeilingModel::kInvertedCheesemanBennett}) {
+    CeilingKnowledge c;
+    c.height = 2.0;
+    c.proximity.ceiling_model = form;
+    c.proximity.alpha = 1.4;
+    const double z = 1.93, roll = 0.08, pitch = -0.12, yaw = 0.4;
+    const Eigen::Matrix3d r = QuaternionFromEulerZyx(roll, pitch, yaw).toRotationMatrix();
+    const RotorGeometry geometry = RotorGeometry::QuadX(c.arm_length);
+    double mean = 0.0;
+    for (const Eigen::Vector3d& rotor : geometry.positions) {
+      const double rotor_z = z + r.row(2).dot(rotor);
+      mean += 0.25 * CeilingThrustFactor(c.height - rotor_z, c.rotor_radius, c.proximity);
+    }
+    EXPECT_NEAR(CeilingThrustGain(c, z, roll, pitch), mean, 1e-14) << CeilingModelName(form);
+    EXPECT_GT(mean, 1.0);
+  }
+  CeilingKnowledge bad;
+  bad.rotor_radius = 0.0;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
 }
 
 TEST(GroundThrustFactor, CheesemanBennettWithClamp) {

@@ -60,6 +60,9 @@ const NameTable<FlightEstimator> kEstimatorNames = {{"default", FlightEstimator:
                                                     {"mhe", FlightEstimator::kMhe},
                                                     {"ekf", FlightEstimator::kEkf}};
 
+const NameTable<NmpcForcePrediction> kNmpcForceNames = {
+    {"constant", NmpcForcePrediction::kConstant}, {"proximity", NmpcForcePrediction::kProximity}};
+
 double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -80,7 +83,30 @@ std::string FlightEstimatorName(FlightEstimator estimator) {
 }
 std::vector<std::string> FlightEstimatorNames() { return NamesOf(kEstimatorNames); }
 
+NmpcForcePrediction ParseNmpcForcePrediction(const std::string& name) {
+  return ParseName(name, kNmpcForceNames, "NMPC force prediction");
+}
+std::string NmpcForcePredictionName(NmpcForcePrediction prediction) {
+  return NameOf(prediction, kNmpcForceNames);
+}
+std::vector<std::string> NmpcForcePredictionNames() { return NamesOf(kNmpcForceNames); }
+
 namespace {
+
+// What the NMPC knows of the ceiling (kProximity with an NMPC), else none.
+std::optional<CeilingKnowledge> NmpcCeiling(const SimulationOptions& options) {
+  if (options.nmpc_force != NmpcForcePrediction::kProximity ||
+      options.controller == ControllerKind::kPid) {
+    return std::nullopt;
+  }
+  CeilingKnowledge c;
+  c.height = options.plant.ceiling_height;
+  c.proximity = options.plant.proximity;
+  if (options.nmpc_alpha > 0.0) c.proximity.alpha = options.nmpc_alpha;
+  c.rotor_radius = options.plant.vehicle.rotor_radius;
+  c.arm_length = options.plant.vehicle.arm_length;
+  return c;
+}
 
 // The estimator a flight runs: kDefault is none for the PID, the MHE for the NMPCs.
 FlightEstimator ResolvedEstimator(const SimulationOptions& options) {
@@ -103,6 +129,14 @@ bool SimulationOptions::IsValid(std::string* error) const {
   }
   // Predicting with no force (a PID without an estimator, whose integrator
   // holds the force) biases the prediction by the force the loop cancels.
+  if (nmpc_force == NmpcForcePrediction::kProximity && controller == ControllerKind::kPid) {
+    *error = "the proximity force prediction is the NMPC's: the pid flight has none";
+    return false;
+  }
+  if (!(nmpc_alpha >= 0.0) || !std::isfinite(nmpc_alpha)) {
+    *error = "nmpc_alpha must be >= 0 (0: the plant's)";
+    return false;
+  }
   if (delay_compensation && ResolvedEstimator(*this) == FlightEstimator::kNone) {
     *error = "delay compensation predicts with the force estimate: the " +
              ControllerKindName(controller) +
@@ -182,11 +216,11 @@ SimulationResult Simulate(const SimulationOptions& options) {
   } else {
     controller = std::make_unique<NmpcOuterLoop>(options.nmpc, mass, vehicle.drag,
                                                  options.controller == ControllerKind::kForceNmpc,
-                                                 options.force_switch_time);
+                                                 options.force_switch_time, NmpcCeiling(options));
   }
   if (options.delay_compensation) {
-    controller =
-        std::make_unique<DelayCompensatedOuterLoop>(std::move(controller), mass, vehicle.drag);
+    controller = std::make_unique<DelayCompensatedOuterLoop>(std::move(controller), mass,
+                                                             vehicle.drag, NmpcCeiling(options));
   }
   const FlightEstimator kind = ResolvedEstimator(options);
   std::unique_ptr<ForceEstimator> estimator;
@@ -275,6 +309,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
 
   std::optional<Eigen::Vector3d> force;  // the newest good estimate
   CommandHistory commands;               // u as applied, for delay compensation
+  const std::optional<CeilingKnowledge> nmpc_ceiling = NmpcCeiling(options);
   double last_estimate_time = -std::numeric_limits<double>::infinity();
   std::vector<double> estimator_times;
   for (long k = 0; k < steps; ++k) {
@@ -301,6 +336,12 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
         }
         if (stages.estimator && estimate_time > last_estimate_time) {
           last_estimate_time = estimate_time;
+          // Under a known ceiling, the thrust the rotors give there: the
+          // estimate is the rest.
+          if (nmpc_ceiling) {
+            thrust *= CeilingThrustGain(*nmpc_ceiling, frame->position.z(), frame->euler.x(),
+                                        frame->euler.y());
+          }
           ForceEstimator::Measurement y;
           y << frame->position, frame->velocity, thrust, frame->euler;
           const auto update_start = std::chrono::steady_clock::now();

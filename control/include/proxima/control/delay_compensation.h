@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "proxima/control/outer_loop.h"
+#include "proxima/models/ceiling_thrust_gain.h"
 #include "proxima/models/rotor_drag.h"
 
 namespace proxima {
@@ -35,15 +36,17 @@ class CommandHistory {
 };
 
 /// Predicts the state of `frame` (captured at frame.capture_time) forward
-/// to `time` under the commands of `history` (thrust along body z at the
-/// commanded attitude, as the NMPC's model has it), the external force
-/// `force` [N] and the rotor drag, with the translational model and RK4 in
-/// steps of at most 1 ms. Returns the frame as it is when no command
-/// covers its capture time (the first ticks) or it is not older than
-/// `time`; the prediction's capture_time is `time`.
+/// to `time` under the commands of `history` with the NMPC's prediction
+/// model (thrust along body z at the commanded attitude, the external force
+/// `force` [N], the rotor drag, and under a known ceiling its pull:
+/// ProximityAwareModel, where `force` is the rest), RK4 in steps of at most
+/// 1 ms. Returns the frame as it is when no command covers its capture
+/// time (the first ticks) or it is not older than `time`; the
+/// prediction's capture_time is `time`.
 MotionCaptureSample PredictFrame(const MotionCaptureSample& frame, double time,
                                  const CommandHistory& history, const Eigen::Vector3d& force,
-                                 double mass, const RotorDrag& drag);
+                                 double mass, const RotorDrag& drag,
+                                 const std::optional<CeilingKnowledge>& ceiling = std::nullopt);
 
 /// An outer loop that sees each motion-capture frame as predicted from its
 /// capture to the tick (PredictFrame, with the newest force estimate the
@@ -52,9 +55,11 @@ MotionCaptureSample PredictFrame(const MotionCaptureSample& frame, double time,
 /// wrapped loop's.
 class DelayCompensatedOuterLoop : public OuterLoopController {
  public:
-  /// Throws std::invalid_argument without a loop or with a mass <= 0.
+  /// Throws std::invalid_argument without a loop or with a mass <= 0. With
+  /// a ceiling, the prediction has its pull (as the loop's NMPC does).
   DelayCompensatedOuterLoop(std::unique_ptr<OuterLoopController> loop, double mass,
-                            const RotorDrag& drag);
+                            const RotorDrag& drag,
+                            const std::optional<CeilingKnowledge>& ceiling = std::nullopt);
 
   Eigen::Vector4d Feedback(double time, const MotionCaptureSample& frame,
                            const ReferenceTrajectory& reference, double dt) override;
@@ -70,6 +75,7 @@ class DelayCompensatedOuterLoop : public OuterLoopController {
   std::unique_ptr<OuterLoopController> loop_;
   double mass_;
   RotorDrag drag_;
+  std::optional<CeilingKnowledge> ceiling_;
   CommandHistory history_;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
 };

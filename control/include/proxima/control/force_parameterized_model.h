@@ -1,6 +1,7 @@
 #ifndef PROXIMA_CONTROL_FORCE_PARAMETERIZED_MODEL_H_
 #define PROXIMA_CONTROL_FORCE_PARAMETERIZED_MODEL_H_
 
+#include "proxima/models/ceiling_thrust_gain.h"
 #include "proxima/models/translational_model.h"
 
 namespace proxima {
@@ -25,6 +26,27 @@ struct ForceParameterizedModel {
     if (!TranslationalModel()(full, u, p, full_dot)) return false;
     for (int i = 0; i < kNumStates; ++i) xdot[i] = full_dot[i];
     return true;
+  }
+};
+
+/// ForceParameterizedModel under a known ceiling: the thrust along body z
+/// is the commanded (free-air) thrust times CeilingThrustGain at the
+/// state's height and the commanded tilt, so the ceiling's pull grows with
+/// each node's predicted approach, and the force parameter is what the
+/// ceiling does not explain. Nonlinear in the height.
+struct ProximityAwareModel {
+  static constexpr int kNumStates = ForceParameterizedModel::kNumStates;
+  static constexpr int kNumInputs = ForceParameterizedModel::kNumInputs;
+  static constexpr int kNumParameters = ForceParameterizedModel::kNumParameters;
+
+  CeilingKnowledge ceiling;
+
+  template <typename T>
+  bool operator()(const T* x, const T* u, const T* p, T* xdot) const {
+    const T gain = CeilingThrustGain(ceiling, x[state::kPz], u[input::kRoll], u[input::kPitch]);
+    const T thrust_under_ceiling[input::kSize] = {u[input::kThrust] * gain, u[input::kRoll],
+                                                  u[input::kPitch], u[input::kYaw]};
+    return ForceParameterizedModel()(x, thrust_under_ceiling, p, xdot);
   }
 };
 

@@ -16,9 +16,11 @@ namespace proxima {
 /// force parameter is zero.
 class NmpcOuterLoop : public OuterLoopController {
  public:
-  /// Throws std::invalid_argument for invalid options.
+  /// Throws std::invalid_argument for invalid options. With a ceiling the
+  /// NMPC predicts its pull (NonlinearMpc::SetCeiling) and the force it is
+  /// prepared with is the rest.
   NmpcOuterLoop(const NmpcOptions& options, double mass, const RotorDrag& drag, bool use_force,
-                double force_from);
+                double force_from, const std::optional<CeilingKnowledge>& ceiling = std::nullopt);
 
   Eigen::Vector4d Feedback(double time, const MotionCaptureSample& frame,
                            const ReferenceTrajectory& reference, double dt) override;

@@ -1,6 +1,7 @@
 #ifndef PROXIMA_CONTROL_NONLINEAR_MPC_H_
 #define PROXIMA_CONTROL_NONLINEAR_MPC_H_
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -61,8 +62,16 @@ class NonlinearMpc {
   /// The same set-point at every node.
   void SetSetpoint(const State& state, double yaw);
   /// External force held over the horizon (world frame) [N]; zero for the
-  /// nominal NMPC.
+  /// nominal NMPC. With a ceiling (SetCeiling) the force the ceiling does
+  /// not explain.
   void SetForce(const Eigen::Vector3d& force);
+  /// Predicts under a known ceiling (ProximityAwareModel): its pull over the
+  /// horizon follows each node's predicted height and tilt, exact in the
+  /// Jacobians, and the equilibrium input has it; nullopt (the default) for
+  /// the force alone, as the paper's. Throws std::invalid_argument for an
+  /// invalid ceiling. Not for the real-time loop: it rebuilds the model.
+  void SetCeiling(const std::optional<CeilingKnowledge>& ceiling);
+  bool HasCeiling() const { return proximity_dynamics_.has_value(); }
 
   /// Shifts the last solution by one interval and linearises along it.
   /// Called after Feedback() (or before the first one, which starts from
@@ -98,6 +107,8 @@ class NonlinearMpc {
   // The soft state bounds' penalty at x.
   double StateBoundPenalty(const State& x) const;
   NmpcSummary Fallback(NmpcSummary summary, const State& x0);
+  // One interval of the prediction model (with the ceiling where known).
+  bool Step(const State& x, const Eigen::Vector4d& u, State* next) const;
 
   NmpcOptions options_;
   double mass_;
@@ -105,6 +116,7 @@ class NonlinearMpc {
   // [mass, drag (horizontal, vertical), F]
   Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> parameters_;
   DiscreteDynamics<ForceParameterizedModel> dynamics_;
+  std::optional<DiscreteDynamics<ProximityAwareModel>> proximity_dynamics_;
   StructuredQpSolver<6, 4> qp_;
   Eigen::Vector4d input_weight_;  // R on [thrust N, roll, pitch, yaw]
   std::vector<State> x_, reference_;
@@ -118,6 +130,7 @@ class NonlinearMpc {
 
 // The controller's discretisation, compiled once in control/src.
 PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, ForceParameterizedModel);
+PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, ProximityAwareModel);
 
 }  // namespace proxima
 

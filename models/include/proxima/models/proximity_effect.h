@@ -40,31 +40,34 @@ struct ProximityEffectOptions {
 };
 
 /// The momentum-theory factor k_c(s) = 1/2 + 1/2 sqrt(1 + alpha / (8 s^2))
-/// at s = d / R (already clamped); templated so calibration can fit alpha.
-template <typename T>
-T MomentumCeilingFactor(double s, const T& alpha) {
+/// at s = d / R (already clamped); templated on both so that calibration
+/// can fit alpha and the controller differentiate through the distance.
+template <typename S, typename T>
+auto MomentumCeilingFactor(const S& s, const T& alpha) -> decltype(S() + T()) {
+  using R = decltype(S() + T());
   using std::sqrt;
-  return T(0.5) + T(0.5) * sqrt(T(1.0) + alpha / (8.0 * s * s));
+  return R(0.5) + R(0.5) * sqrt(R(1.0) + alpha / (8.0 * s * s));
 }
 
 /// k_c(s) of `model` at s = d / R, clamped as `options` say, with the
-/// momentum model's alpha given apart (templated so calibration can fit it).
-template <typename T>
-T CeilingFactor(CeilingModel model, double s, const T& alpha,
-                const ProximityEffectOptions& options) {
+/// momentum model's alpha given apart (templated as MomentumCeilingFactor).
+template <typename S, typename T>
+auto CeilingFactor(CeilingModel model, const S& s, const T& alpha,
+                   const ProximityEffectOptions& options) -> decltype(S() + T()) {
+  using R = decltype(S() + T());
   switch (model) {
     case CeilingModel::kNone:
-      return T(1.0);
+      return R(1.0);
     case CeilingModel::kMomentumTheory:
-      return MomentumCeilingFactor(s > options.min_ceiling_ratio ? s : options.min_ceiling_ratio,
+      return MomentumCeilingFactor(s > options.min_ceiling_ratio ? s : S(options.min_ceiling_ratio),
                                    alpha);
     case CeilingModel::kInvertedCheesemanBennett: {
-      const double c = s > options.min_stress_ratio ? s : options.min_stress_ratio;
-      const double q = 1.0 / (4.0 * c);
-      return T(1.0 / (1.0 - q * q));
+      const S c = s > options.min_stress_ratio ? s : S(options.min_stress_ratio);
+      const S q = 1.0 / (4.0 * c);
+      return R(1.0) / (R(1.0) - q * q);
     }
   }
-  return T(1.0);
+  return R(1.0);
 }
 
 /// Thrust factor k_c >= 1 of a rotor whose plane is `distance` [m] below the

@@ -31,6 +31,18 @@ ControllerKind ParseControllerKind(const std::string& name);
 std::string ControllerKindName(ControllerKind kind);
 std::vector<std::string> ControllerKindNames();
 
+/// What the NMPCs predict of the external force over their horizon.
+enum class NmpcForcePrediction {
+  kConstant,   ///< the force estimate held (the paper's)
+  kProximity,  ///< the ceiling's pull at each node's predicted height, plus the estimate of the
+               ///< rest
+};
+
+/// Parses "constant" or "proximity"; throws std::invalid_argument.
+NmpcForcePrediction ParseNmpcForcePrediction(const std::string& name);
+std::string NmpcForcePredictionName(NmpcForcePrediction prediction);
+std::vector<std::string> NmpcForcePredictionNames();
+
 /// Which force estimator runs on the motion-capture stream and the
 /// commands: the controller's default (none for the PID, the MHE for the
 /// NMPCs, as in the paper), none, the MHE or the EKF.
@@ -86,6 +98,15 @@ struct SimulationOptions {
   /// capture time with the thrust then commanded. Off: the paper's loop,
   /// which uses the frame as it arrives.
   bool delay_compensation = false;
+  /// What the NMPCs predict of the force. kProximity: they know the ceiling
+  /// (its height, the plant's model form, alpha nmpc_alpha, the vehicle's
+  /// rotors: NonlinearMpc::SetCeiling), and the force estimator estimates
+  /// what the ceiling does not explain, its thrust measurement the command
+  /// times CeilingThrustGain at the measured height and attitude (the log's
+  /// fx_est, fy_est, fz_est are then that rest).
+  NmpcForcePrediction nmpc_force = NmpcForcePrediction::kConstant;
+  /// The alpha the NMPC believes (kProximity): 0 for the plant's [-].
+  double nmpc_alpha = 0.0;
   /// The flight ended stuck if the top stayed within this of the ceiling
   /// for 90 % of the last second: a vehicle pressed against it bounces by
   /// micrometres, so contact alone is too strict [m].

@@ -1,0 +1,52 @@
+#ifndef PROXIMA_MODELS_CEILING_THRUST_GAIN_H_
+#define PROXIMA_MODELS_CEILING_THRUST_GAIN_H_
+
+#include <cmath>
+#include <string>
+
+#include "proxima/models/proximity_effect.h"
+
+namespace proxima {
+
+/// What a controller or an estimator knows of a ceiling above the vehicle:
+/// where it is, its model (form, alpha, clamps; ProximityEffectOptions, of
+/// which the ground effect is not used) and the rotors' layout, an X
+/// quadrotor's (VehicleParameters' arm and rotor radius).
+struct CeilingKnowledge {
+  double height = 0.0;  ///< world z of the ceiling [m]
+  ProximityEffectOptions proximity;
+  double rotor_radius = 0.12;  ///< [m]
+  double arm_length = 0.225;   ///< centre to rotor axis [m]
+
+  bool IsValid(std::string* error) const;
+};
+
+/// The collective thrust's gain under the ceiling at fixed rotor speeds,
+/// the mean of the rotors' k_c at the centre height z and the roll and
+/// pitch (ZYX Euler) [rad]: the thrust along body z is the free-air thrust
+/// times it (equal rotor thrusts: the attitude loop's differences are
+/// small). Each rotor's distance to the ceiling is the plant's (its plane
+/// at its arm's end). Templated so that the NMPC's Jacobians run through
+/// the predicted height and tilt.
+template <typename T>
+T CeilingThrustGain(const CeilingKnowledge& ceiling, const T& z, const T& roll, const T& pitch) {
+  using std::cos;
+  using std::sin;
+  // Rotor positions of the X layout: (+-a, +-a, 0) / sqrt(2).
+  const double a = ceiling.arm_length / std::sqrt(2.0);
+  const T down = sin(pitch), side = cos(pitch) * sin(roll);  // rotor z per body x, y
+  T sum = T(0.0);
+  for (const double x : {a, -a}) {
+    for (const double y : {a, -a}) {
+      const T rotor_z = z - down * x + side * y;
+      const T s = (ceiling.height - rotor_z) / ceiling.rotor_radius;
+      sum += CeilingFactor(ceiling.proximity.ceiling_model, s, T(ceiling.proximity.alpha),
+                           ceiling.proximity);
+    }
+  }
+  return 0.25 * sum;
+}
+
+}  // namespace proxima
+
+#endif  // PROXIMA_MODELS_CEILING_THRUST_GAIN_H_
