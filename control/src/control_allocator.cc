@@ -64,4 +64,17 @@ Allocation ControlAllocator::Allocate(double collective_thrust,
   return out;
 }
 
+Allocation ControlAllocator::Allocate(double collective_thrust, const Eigen::Vector3d& torque,
+                                      const Eigen::Vector4d& relative_gains) const {
+  Allocation out = Allocate(collective_thrust, torque);
+  const double max_speed = vehicle_.MaxRotorSpeed();
+  for (int i = 0; i < 4; ++i) {
+    const double speed =
+        std::sqrt(out.rotor_thrusts[i] / (vehicle_.thrust_coefficient * relative_gains[i]));
+    out.saturated = out.saturated || speed > max_speed;
+    out.rotor_speeds[i] = std::min(speed, max_speed);
+  }
+  return out;
+}
+
 }  // namespace proxima

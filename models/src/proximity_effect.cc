@@ -6,6 +6,7 @@
 
 #include "proxima/models/ceiling_thrust_gain.h"
 #include "proxima/models/name_table.h"
+#include "proxima/models/vehicle_parameters.h"
 
 namespace proxima {
 
@@ -58,6 +59,19 @@ bool CeilingKnowledge::IsValid(std::string* error) const {
     return false;
   }
   return proximity.IsValid(error);
+}
+
+Eigen::Vector4d CeilingRelativeRotorGains(const CeilingKnowledge& ceiling, double z,
+                                          const Eigen::Quaterniond& attitude) {
+  const RotorGeometry geometry = RotorGeometry::QuadX(ceiling.arm_length);
+  const Eigen::Matrix3d rotation = attitude.normalized().toRotationMatrix();
+  Eigen::Vector4d factors;
+  for (int i = 0; i < RotorGeometry::kNumRotors; ++i) {
+    const double rotor_z = z + rotation.row(2).dot(geometry.positions[i]);
+    factors[i] =
+        CeilingThrustFactor(ceiling.height - rotor_z, ceiling.rotor_radius, ceiling.proximity);
+  }
+  return factors / factors.mean();
 }
 
 double CeilingThrustFactor(double distance, double rotor_radius,

@@ -204,6 +204,22 @@ TEST_P(ProximityPrediction, HoldsOneCentimetreUnderAStrongCeilingAndAWrongAlpha)
   }
 }
 
+// The stress model's pull steepens towards its pole: a rotor that rises
+// gains thrust, a torque that would tip the vehicle (the constant
+// prediction loses control, and before the mixer evened the rotors out,
+// so did this one).
+TEST_P(ProximityPrediction, HoldsOneCentimetreUnderTheStressModelInControl) {
+  SimulationOptions o = Flight(ControllerKind::kForceNmpc, 0.01, GetParam());
+  o.force_switch_time = 1.0;
+  o.plant.proximity.ceiling_model = CeilingModel::kInvertedCheesemanBennett;
+  o.nmpc_force = NmpcForcePrediction::kProximity;
+  const SimulationSummary s = Simulate(o).summary;
+  EXPECT_EQ(s.contact_time, 0.0);
+  EXPECT_FALSE(s.lost_control);
+  EXPECT_LT(s.max_tilt, 0.05);
+  EXPECT_LT(std::abs(s.mean_distance_error), 0.001);
+}
+
 INSTANTIATE_TEST_SUITE_P(Seeds, ProximityPrediction, ::testing::Values(1, 2, 3));
 
 TEST(ProximityPrediction, IsTheNmpcsOnly) {

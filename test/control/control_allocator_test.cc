@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include "proxima/models/ceiling_thrust_gain.h"
+#include "proxima/models/rotation.h"
+
 namespace proxima {
 namespace {
 
@@ -20,6 +23,37 @@ TEST(ControlAllocator, ReproducesAFeasibleWrench) {
     EXPECT_NEAR(v.thrust_coefficient * a.rotor_speeds[i] * a.rotor_speeds[i], a.rotor_thrusts[i],
                 1e-12);
   }
+}
+
+// Near a ceiling each rotor gains by its own factor: with those gains
+// divided out, the rotors' thrusts there (speed^2 k_f times each factor)
+// make the demanded torque (times the mean factor), not the plant's tilt.
+TEST(ControlAllocator, DividesOutTheRotorsRelativeGains) {
+  const VehicleParameters v;
+  const ControlAllocator allocator(v);
+  CeilingKnowledge ceiling;
+  ceiling.height = 1.1;
+  ceiling.proximity.ceiling_model = CeilingModel::kInvertedCheesemanBennett;
+  const Eigen::Quaterniond attitude = QuaternionFromEulerZyx(0.05, -0.03, 0.2);
+  const Eigen::Vector4d gains = CeilingRelativeRotorGains(ceiling, 1.0, attitude);
+  EXPECT_NEAR(gains.mean(), 1.0, 1e-12);
+  EXPECT_GT(gains.maxCoeff() - gains.minCoeff(), 0.02);  // the tilt matters there
+  const Eigen::Vector3d torque(0.05, -0.04, 0.01);
+  const Allocation a = allocator.Allocate(13.0, torque, gains);
+  EXPECT_FALSE(a.saturated);
+  Eigen::Vector4d delivered;  // relative to the mean factor
+  for (int i = 0; i < 4; ++i) {
+    delivered[i] = gains[i] * v.thrust_coefficient * a.rotor_speeds[i] * a.rotor_speeds[i];
+  }
+  const Eigen::Vector4d wrench = allocator.Wrench(delivered);
+  EXPECT_NEAR(wrench[0], 13.0, 1e-9);
+  EXPECT_LT((wrench.tail<3>() - torque).norm(), 1e-9);
+  // The free-air mixer's speeds there would make another torque.
+  const Allocation plain = allocator.Allocate(13.0, torque);
+  for (int i = 0; i < 4; ++i) {
+    delivered[i] = gains[i] * v.thrust_coefficient * plain.rotor_speeds[i] * plain.rotor_speeds[i];
+  }
+  EXPECT_GT((allocator.Wrench(delivered).tail<3>() - torque).norm(), 0.01);
 }
 
 TEST(ControlAllocator, GivesUpYawBeforeRollAndPitch) {

@@ -310,6 +310,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
   std::optional<Eigen::Vector3d> force;  // the newest good estimate
   CommandHistory commands;               // u as applied, for delay compensation
   const std::optional<CeilingKnowledge> nmpc_ceiling = NmpcCeiling(options);
+  std::optional<double> last_height;  // of the newest frame [m]
   double last_estimate_time = -std::numeric_limits<double>::infinity();
   std::vector<double> estimator_times;
   for (long k = 0; k < steps; ++k) {
@@ -318,6 +319,7 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
     if (k % controller_every == 0) {
       const std::optional<MotionCaptureSample> frame = mocap.Latest(t);
       if (frame) {
+        last_height = frame->position.z();
         // Sensor -> outer loop -> force estimator (the frame and the command
         // just computed, as a log holds them) -> the outer loop's
         // preparation of the next tick.
@@ -394,7 +396,15 @@ SimulationResult Simulate(const SimulationOptions& options, const FlightStages& 
     const Eigen::Quaterniond desired = QuaternionFromEulerZyx(u[1], u[2], u[3]);
     const Eigen::Vector3d torque =
         attitude.Update(desired, plant.state().attitude, plant.state().body_rates, dt);
-    const Allocation allocation = allocator.Allocate(options.delivered_thrust_scale * u[0], torque);
+    // Under a known ceiling the mixer evens out the rotors' gains there (at
+    // the newest frame's height and the attitude the attitude loop has).
+    const double thrust = options.delivered_thrust_scale * u[0];
+    const Allocation allocation =
+        nmpc_ceiling && last_height
+            ? allocator.Allocate(
+                  thrust, torque,
+                  CeilingRelativeRotorGains(*nmpc_ceiling, *last_height, plant.state().attitude))
+            : allocator.Allocate(thrust, torque);
     if (allocation.saturated) ++summary.saturated_steps;
     plant.Step(allocation.rotor_speeds, dt);
 

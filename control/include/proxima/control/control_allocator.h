@@ -26,6 +26,13 @@ class ControlAllocator {
 
   /// Rotor thrusts and speeds for collective thrust [N] and body torque [N m].
   Allocation Allocate(double collective_thrust, const Eigen::Vector3d& torque) const;
+  /// The same where each rotor gives `relative_gains[i]` times the thrust
+  /// of the rotors' mean at its speed (near a ceiling, a rotor closer to it
+  /// more): the speeds are set for thrust / gain, so the differences do not
+  /// become a torque that tilts the vehicle further towards the ceiling.
+  /// Speeds are clamped to the rotors' maximum (then `saturated`).
+  Allocation Allocate(double collective_thrust, const Eigen::Vector3d& torque,
+                      const Eigen::Vector4d& relative_gains) const;
 
   /// [F; tau] produced by the given rotor thrusts.
   Eigen::Vector4d Wrench(const Eigen::Vector4d& rotor_thrusts) const;

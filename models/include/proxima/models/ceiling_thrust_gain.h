@@ -4,6 +4,9 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include "proxima/models/proximity_effect.h"
 
 namespace proxima {
@@ -46,6 +49,12 @@ T CeilingThrustGain(const CeilingKnowledge& ceiling, const T& z, const T& roll, 
   }
   return 0.25 * sum;
 }
+
+/// Each rotor's k_c over their mean, in RotorGeometry's order, at the
+/// centre height z [m] and the attitude: what a mixer divides by so that the
+/// ceiling's differences between the rotors do not become a torque.
+Eigen::Vector4d CeilingRelativeRotorGains(const CeilingKnowledge& ceiling, double z,
+                                          const Eigen::Quaterniond& attitude);
 
 }  // namespace proxima
 
