@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # README command 1: installs what is missing, builds, and runs the paper's
 # Section VI experiment: PID, nominal NMPC and Force-NMPC held 16, 11, 6 and
-# 1 cm below a ceiling over 5 seeds, with tables, logs and figures in
+# 1 cm below a ceiling, then 5 and 3 mm, with the proximity-aware Force-NMPC
+# beside them, over 5 seeds, with tables, logs and figures in
 # out/ceiling-experiment/. Then estimates the external force offline on the
 # PID flight at 1 cm and draws it (out/estimate_pid_1cm.png).
 set -euo pipefail

@@ -25,6 +25,7 @@ struct ExperimentArguments {
   std::string config;
   bool no_figures = false;
   bool quiet = false;
+  bool paper_only = false;
   std::string python;
 };
 
@@ -32,6 +33,7 @@ void RunExperiment(const ExperimentArguments& args) {
   CeilingExperimentOptions o = args.options;
   o.base = ResolveFlightOptions(args.flight);
   o.controllers = ParseControllers(args.controllers);
+  if (args.paper_only) o.variants = {BaselineVariant()};
   if (!args.sensitivity.empty()) {
     for (ExperimentVariant& v : SensitivityVariants(args.sensitivity, o.base)) {
       o.variants.push_back(std::move(v));
@@ -72,7 +74,8 @@ std::vector<Command> AddExperimentCommands(CLI::App* app) {
   CLI::App* sub = experiment->add_subcommand(
       "ceiling",
       "The paper's Section VI: PID, nominal NMPC and Force-NMPC held at 16, 11, 6 "
-      "and 1 cm below a ceiling, over seeds; tables, logs and figures");
+      "and 1 cm below a ceiling, then 5 and 3 mm, over seeds, with the proximity-aware "
+      "Force-NMPC beside the paper's controllers; tables, logs and figures");
   auto args = std::make_shared<ExperimentArguments>();
   args->flight.options.force_switch_time = 1.0;  // on the hover, before the climb
   AddConfigOption(sub, &args->config);
@@ -95,6 +98,8 @@ std::vector<Command> AddExperimentCommands(CLI::App* app) {
   AddExperimentRunOptions(sub, &args->options.threads, &args->no_figures, &args->python);
   AddFlightOptions(sub, &args->flight);
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
+  sub->add_flag("--paper-only", args->paper_only,
+                "The paper's setting only: no proximity variant (the distances stay as given)");
   return {{sub,
            [sub, args] {
              ApplyYamlConfig(sub, args->config);

@@ -24,9 +24,16 @@ from plot_flight import read_log  # noqa: E402
 
 CONTROLLERS = ["pid", "nmpc", "force-nmpc"]
 LABELS = {"pid": "PID", "nmpc": "NMPC", "force-nmpc": "Force-NMPC",
-          "reference": "free air"}
+          "force-nmpc proximity": "Force-NMPC, proximity", "reference": "free air"}
 COLORS = {"pid": "tab:blue", "nmpc": "tab:orange", "force-nmpc": "tab:green",
-          "reference": "tab:gray"}
+          "force-nmpc proximity": "tab:red", "reference": "tab:gray"}
+# The variants whose flights the per-distance panels draw.
+SERIES_VARIANTS = ("baseline", "proximity")
+
+
+def series_key(variant, controller):
+    """A curve of the panels: the controller, or it with its variant."""
+    return controller if variant == "baseline" else f"{controller} {variant}"
 
 
 def read_table(path):
@@ -35,7 +42,13 @@ def read_table(path):
 
 
 def distance_label(d):
-    return f"{100 * d:.0f} cm"
+    """As the tables give it: centimetres from 1 cm up, millimetres below."""
+    return f"{1000 * d:.0f} mm" if d < 0.0095 else f"{100 * d:.0f} cm"
+
+
+def distance_stem(d):
+    """As the file names give it (DistanceStem): 01cm, 05mm."""
+    return f"{1000 * d:02.0f}mm" if d < 0.0095 else f"{100 * d:02.0f}cm"
 
 
 def save(fig, directory, name):
@@ -48,10 +61,11 @@ def save(fig, directory, name):
 
 def flight_panels(out, runs, distance, figures):
     """The paper's Figs. 3-5 panels for one distance, every controller."""
+    # The first seed of each paper controller, then the proximity variant's.
     first = {}
     for r in runs:
-        if r["variant"] == "baseline" and float(r["distance_m"]) == distance:
-            first.setdefault(r["controller"], r)
+        if r["variant"] in SERIES_VARIANTS and float(r["distance_m"]) == distance:
+            first.setdefault(series_key(r["variant"], r["controller"]), r)
     if not first:
         return
     fig, axes = plt.subplots(2, 2, figsize=(12, 7.5), sharex=True)
@@ -60,11 +74,11 @@ def flight_panels(out, runs, distance, figures):
     # The hold, zoomed: the climb spans tens of centimetres, the hold millimetres.
     zoom = axes[0][0].inset_axes([0.45, 0.35, 0.52, 0.5])
     switch = None
-    for controller in CONTROLLERS:
-        if controller not in first:
+    for key in CONTROLLERS + ["force-nmpc proximity"]:
+        if key not in first:
             continue
-        meta, c = read_log(os.path.join(out, first[controller]["log"]))
-        t, color, label = c["t"], COLORS[controller], LABELS[controller]
+        meta, c = read_log(os.path.join(out, first[key]["log"]))
+        t, color, label = c["t"], COLORS[key], LABELS[key]
         for ax in (axes[0][0], zoom):
             ax.plot(t, [100 * d for d in c["ceiling_distance"]], color=color,
                     label=label, lw=1.2)
@@ -72,8 +86,9 @@ def flight_panels(out, runs, distance, figures):
         axes[1][0].plot(t, c["fz_true"], color=color, lw=1, ls=":",
                         label=f"{label} true")
         if not all(math.isnan(v) for v in c["fz_est"]):
-            axes[1][0].plot(t, c["fz_est"], color=color, lw=1.2,
-                            label=f"{label} MHE estimate")
+            # The proximity variant's estimator estimates what the ceiling leaves.
+            what = "MHE estimate of the rest" if key.endswith("proximity") else "MHE estimate"
+            axes[1][0].plot(t, c["fz_est"], color=color, lw=1.2, label=f"{label} {what}")
         axes[1][1].plot(t, c["current"], color=color, lw=1, label=label)
         if "force_switch_time_s" in meta:
             switch = float(meta["force_switch_time_s"])
@@ -104,7 +119,7 @@ def flight_panels(out, runs, distance, figures):
         ax.legend(loc="best", fontsize=7)
     for ax in axes[1]:
         ax.set_xlabel("time [s]")
-    save(fig, figures, f"ceiling_{100 * distance:02.0f}cm.png")
+    save(fig, figures, f"ceiling_{distance_stem(distance)}.png")
 
 
 def grouped_bars(ax, groups, series, value, error=None):

@@ -388,17 +388,33 @@ int CountLines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
+TEST(CliExperiment, PaperOnlyLeavesTheProximityVariantOut) {
+  const std::string flags =
+      "experiment ceiling --distances 0.16 --controllers force-nmpc --seeds 1 --no-figures -q "
+      "-T 3 --hover-time 1 --climb-time 1 --settle-time 0.5 -o " +
+      TempPath("paper_only");
+  const CommandResult both = Proxima(flags);
+  ASSERT_EQ(both.exit_code, 0) << both.output;
+  EXPECT_NE(both.output.find("3 flights (2 variants"), std::string::npos) << both.output;
+  const CommandResult paper = Proxima(flags + " --paper-only");
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  EXPECT_NE(paper.output.find("2 flights (1 variants"), std::string::npos) << paper.output;
+  EXPECT_EQ(paper.output.find("| proximity |"), std::string::npos) << paper.output;
+}
+
 TEST(CliExperiment, WritesTablesLogsAndFigures) {
   const std::string dir = TempPath("experiment");
   const CommandResult run = Proxima(
       "experiment ceiling --distances 0.01 --controllers pid,force-nmpc --seeds 1 -o " + dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("3 flights"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("4 flights"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("| baseline | force-nmpc | 1 cm | 0.58 |"), std::string::npos)
       << run.output;
-  // Header plus the two flights and the free-air reference.
-  EXPECT_EQ(CountLines(ReadFile(dir + "/runs.csv")), 4);
-  EXPECT_EQ(CountLines(ReadFile(dir + "/aggregates.csv")), 3);
+  EXPECT_NE(run.output.find("| proximity | force-nmpc | 1 cm | 0.58 |"), std::string::npos)
+      << run.output;
+  // Header plus the three flights and the free-air reference.
+  EXPECT_EQ(CountLines(ReadFile(dir + "/runs.csv")), 5);
+  EXPECT_EQ(CountLines(ReadFile(dir + "/aggregates.csv")), 4);
   EXPECT_NE(ReadFile(dir + "/summary.md").find("## The paper's claims at 1 cm"), std::string::npos);
   const FlightLog log = ReadCsvLog(dir + "/logs/baseline_force-nmpc_01cm_seed1.csv");
   EXPECT_EQ(log.Metadata("controller"), "force-nmpc");

@@ -3,6 +3,7 @@
 #include "proxima/closed_loop/ceiling_experiment.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -10,9 +11,9 @@ namespace proxima {
 namespace {
 
 const ExperimentAggregate& Find(const CeilingExperimentResult& result, ControllerKind controller,
-                                double distance) {
+                                double distance, const std::string& variant = "baseline") {
   for (const ExperimentAggregate& a : result.aggregates) {
-    if (a.controller == controller && a.distance == distance) return a;
+    if (a.variant == variant && a.controller == controller && a.distance == distance) return a;
   }
   ADD_FAILURE() << "no aggregate for " << ControllerKindName(controller) << " at " << distance;
   static const ExperimentAggregate none;
@@ -21,20 +22,29 @@ const ExperimentAggregate& Find(const CeilingExperimentResult& result, Controlle
 
 TEST(CeilingExperiment, ReducedSweepReproducesThePapersOutcome) {
   CeilingExperimentOptions options;
-  options.distances = {0.16, 0.01};
+  options.distances = {0.16, 0.01, 0.005};
   options.seeds = 1;
   options.base.force_switch_time = 1.0;
   int callbacks = 0;
+  // The paper's three controllers and the proximity Force-NMPC at each
+  // distance, and the free-air references.
   const CeilingExperimentResult result = RunCeilingExperiment(
       options, [&](const ExperimentRun& run, const SimulationResult& flight, int done, int total) {
         ++callbacks;
-        EXPECT_EQ(total, 8);
+        EXPECT_EQ(total, 15);
         EXPECT_LE(done, total);
         EXPECT_GT(flight.log.num_rows(), 1000u) << run.key.Stem();
       });
-  EXPECT_EQ(callbacks, 8);
-  ASSERT_EQ(result.runs.size(), 8u);
-  ASSERT_EQ(result.aggregates.size(), 6u);
+  EXPECT_EQ(callbacks, 15);
+  ASSERT_EQ(result.runs.size(), 15u);
+  ASSERT_EQ(result.aggregates.size(), 12u);
+  // Closer than the paper: the Force-NMPC touches at 5 mm, its proximity
+  // variant holds there.
+  EXPECT_GT(Find(result, ControllerKind::kForceNmpc, 0.005).mean_contact_time, 0.1);
+  const ExperimentAggregate& closer =
+      Find(result, ControllerKind::kForceNmpc, 0.005, ProximityVariant().name);
+  EXPECT_EQ(closer.mean_contact_time, 0.0);
+  EXPECT_LT(std::abs(closer.mean_distance_error), 0.001);
 
   // 1 cm: Force-NMPC holds without touching; PID and the nominal NMPC stick.
   const ExperimentAggregate& force = Find(result, ControllerKind::kForceNmpc, 0.01);
@@ -61,8 +71,8 @@ TEST(CeilingExperiment, PlanCoversEverySettingOncePlusReferences) {
   options.seeds = 2;
   options.variants.push_back(SensitivityVariants({"r-order"}, options.base).front());  // NMPC only
   const std::vector<ExperimentRunKey> plan = PlanCeilingExperiment(options);
-  // baseline 4 x 3 x 2, r-order 4 x 2 x 2, references 4 x 2.
-  EXPECT_EQ(plan.size(), 24u + 16u + 8u);
+  // baseline 6 x 3 x 2, proximity 6 x 1 x 2, r-order 6 x 2 x 2, references 6 x 2.
+  EXPECT_EQ(plan.size(), 36u + 12u + 24u + 12u);
   for (std::size_t i = 0; i < plan.size(); ++i) {
     for (std::size_t j = i + 1; j < plan.size(); ++j) {
       EXPECT_NE(plan[i].Stem(), plan[j].Stem());
@@ -84,7 +94,10 @@ TEST(CeilingExperiment, SensitivityStudiesNameWhatTheyChange) {
   EXPECT_EQ(changed.plant.proximity.alpha, 0.43);
   all[2].apply(&changed);
   EXPECT_EQ(changed.plant.proximity.ceiling_model, CeilingModel::kInvertedCheesemanBennett);
-  EXPECT_TRUE(all[3].nmpc_only);
+  EXPECT_FALSE(all[3].Flies(ControllerKind::kPid));
+  EXPECT_TRUE(all[3].Flies(ControllerKind::kForceNmpc));
+  EXPECT_TRUE(all[2].Flies(ControllerKind::kPid));
+  EXPECT_FALSE(ProximityVariant().Flies(ControllerKind::kNmpc));
   // Relative to the base: a base on the hover input gets the equilibrium.
   base.nmpc.nominal_input = NominalInput::kHover;
   EXPECT_EQ(SensitivityVariants({"nominal-input"}, base).front().name, "equilibrium-input");

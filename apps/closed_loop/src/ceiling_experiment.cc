@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "proxima/models/parallel_for.h"
+#include "proxima/models/string_printf.h"
 
 namespace proxima {
 namespace {
@@ -24,12 +25,13 @@ std::string FormatValue(double value) {
 }
 
 ExperimentVariant AlphaVariant(double alpha) {
-  return {"alpha-" + FormatValue(alpha), "momentum ceiling model with alpha " + FormatValue(alpha),
+  return {"alpha-" + FormatValue(alpha),
+          "momentum ceiling model with alpha " + FormatValue(alpha),
           [alpha](SimulationOptions* o) {
             o->plant.proximity.ceiling_model = CeilingModel::kMomentumTheory;
             o->plant.proximity.alpha = alpha;
           },
-          false};
+          {}};
 }
 
 // The options of one flight.
@@ -50,7 +52,38 @@ SimulationOptions RunOptions(const CeilingExperimentOptions& options, const Expe
 
 }  // namespace
 
-ExperimentVariant BaselineVariant() { return {"baseline", "the paper's setting", {}, false}; }
+ExperimentVariant BaselineVariant() { return {"baseline", "the paper's setting", {}, {}}; }
+
+ExperimentVariant ProximityVariant() {
+  return {"proximity",
+          "Force-NMPC predicting the ceiling's pull at each node's height",
+          [](SimulationOptions* o) { o->nmpc_force = NmpcForcePrediction::kProximity; },
+          {ControllerKind::kForceNmpc}};
+}
+
+bool ExperimentVariant::Flies(ControllerKind controller) const {
+  return controllers.empty() ||
+         std::find(controllers.begin(), controllers.end(), controller) != controllers.end();
+}
+
+namespace {
+
+const std::vector<ControllerKind> kNmpcs = {ControllerKind::kNmpc, ControllerKind::kForceNmpc};
+
+// Below a centimetre the tables and names count millimetres.
+bool InMillimetres(double distance) { return distance < 0.0095; }
+
+}  // namespace
+
+std::string DistanceName(double distance) {
+  return InMillimetres(distance) ? StringPrintf("%.0f mm", 1e3 * distance)
+                                 : StringPrintf("%.0f cm", 1e2 * distance);
+}
+
+std::string DistanceStem(double distance) {
+  return InMillimetres(distance) ? StringPrintf("%02.0fmm", 1e3 * distance)
+                                 : StringPrintf("%02.0fcm", 1e2 * distance);
+}
 
 std::vector<ExperimentVariant> SensitivityVariants(const std::vector<std::string>& studies,
                                                    const SimulationOptions& base) {
@@ -67,12 +100,13 @@ std::vector<ExperimentVariant> SensitivityVariants(const std::vector<std::string
       variants.push_back(AlphaVariant(1.6));
     }
     if (all || study == "stress") {
-      variants.push_back({"stress", "inverted Cheeseman-Bennett (stress) model",
+      variants.push_back({"stress",
+                          "inverted Cheeseman-Bennett (stress) model",
                           [](SimulationOptions* o) {
                             o->plant.proximity.ceiling_model =
                                 CeilingModel::kInvertedCheesemanBennett;
                           },
-                          false});
+                          {}});
     }
     if (all || study == "r-order") {
       const InputWeightOrder other = base.nmpc.input_weight_order == InputWeightOrder::kPaper
@@ -83,7 +117,7 @@ std::vector<ExperimentVariant> SensitivityVariants(const std::vector<std::string
                           symmetric ? "R read as [roll, pitch, thrust, yaw]"
                                     : "R read as [thrust, roll, pitch, yaw]",
                           [other](SimulationOptions* o) { o->nmpc.input_weight_order = other; },
-                          true});
+                          kNmpcs});
     }
     if (all || study == "nominal-input") {
       const NominalInput other = base.nmpc.nominal_input == NominalInput::kHover
@@ -93,7 +127,8 @@ std::vector<ExperimentVariant> SensitivityVariants(const std::vector<std::string
       variants.push_back({hover ? "hover-input" : "equilibrium-input",
                           hover ? "NMPC input cost centred on the plain hover"
                                 : "NMPC input cost centred on the force equilibrium",
-                          [other](SimulationOptions* o) { o->nmpc.nominal_input = other; }, true});
+                          [other](SimulationOptions* o) { o->nmpc.nominal_input = other; },
+                          kNmpcs});
     }
   }
   // "all" next to a named study would repeat variants.
@@ -135,9 +170,7 @@ bool CeilingExperimentOptions::IsValid(std::string* error) const {
 }
 
 std::string ExperimentRunKey::Stem() const {
-  char distance_cm[16];
-  std::snprintf(distance_cm, sizeof(distance_cm), "%02.0fcm", 100.0 * distance);
-  return variant + "_" + ControllerKindName(controller) + "_" + distance_cm + "_seed" +
+  return variant + "_" + ControllerKindName(controller) + "_" + DistanceStem(distance) + "_seed" +
          std::to_string(seed);
 }
 
@@ -146,7 +179,7 @@ std::vector<ExperimentRunKey> PlanCeilingExperiment(const CeilingExperimentOptio
   for (const ExperimentVariant& variant : options.variants) {
     for (double distance : options.distances) {
       for (ControllerKind controller : options.controllers) {
-        if (variant.nmpc_only && controller == ControllerKind::kPid) continue;
+        if (!variant.Flies(controller)) continue;
         for (int i = 0; i < options.seeds; ++i) {
           keys.push_back({variant.name, controller, distance, options.first_seed + i});
         }

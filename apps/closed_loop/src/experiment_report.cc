@@ -9,6 +9,7 @@
 
 #include "proxima/datasets/csv_log.h"
 #include "proxima/models/string_printf.h"
+
 namespace proxima {
 namespace {
 
@@ -129,7 +130,7 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ExperimentAggregate& a : result.aggregates) {
     md << "| " << a.variant << " | " << ControllerKindName(a.controller) << " | "
-       << StringPrintf("%.0f cm", 100.0 * a.distance) << " | "
+       << DistanceName(a.distance) << " | "
        << StringPrintf("%.2f", DistanceRatio(vehicle, a.distance)) << " | "
        << StringPrintf("%.1f", 1e3 * a.mean_position_error) << " ± "
        << StringPrintf("%.1f", 1e3 * a.std_position_error) << " | "
@@ -149,9 +150,13 @@ std::string ExperimentSummaryMarkdown(const CeilingExperimentOptions& options,
         "current: while holding, against the same flight with the ceiling effect "
         "switched off (the vehicle far from any ceiling).\n";
 
-  const double closest = *std::min_element(options.distances.begin(), options.distances.end());
-  md << "\n## The paper's claims at " << StringPrintf("%.0f cm", 100.0 * closest)
-     << " (baseline)\n\n";
+  // The paper's claims are of its closest distance, 1 cm: the closest one
+  // flown from there up (or the closest of all below it).
+  double closest = *std::min_element(options.distances.begin(), options.distances.end());
+  for (double d : options.distances) {
+    if (d >= kPaperClosestDistance && (closest < kPaperClosestDistance || d < closest)) closest = d;
+  }
+  md << "\n## The paper's claims at " << DistanceName(closest) << " (baseline)\n\n";
   md << "- PID sticks to the ceiling: " << StuckText(Find(result, ControllerKind::kPid, closest))
      << ".\n";
   md << "- Nominal NMPC sticks: " << StuckText(Find(result, ControllerKind::kNmpc, closest))

@@ -15,13 +15,19 @@ struct ExperimentVariant {
   std::string description;  ///< one line for tables
   /// Changes the base options; empty for the baseline.
   std::function<void(SimulationOptions*)> apply;
-  /// True when it only changes the NMPC (R order, nominal input): the PID
-  /// runs of the baseline stand for it and are not repeated.
-  bool nmpc_only = false;
+  /// The controllers it changes (the NMPCs for the R order or the nominal
+  /// input); empty for all. The baseline's runs of the others stand for it
+  /// and are not repeated.
+  std::vector<ControllerKind> controllers;
+
+  bool Flies(ControllerKind controller) const;
 };
 
 /// The paper's setting, unchanged.
 ExperimentVariant BaselineVariant();
+/// The Force-NMPC predicting the ceiling's pull at each node's height
+/// (NmpcForcePrediction::kProximity).
+ExperimentVariant ProximityVariant();
 
 /// The sensitivity studies by name: "alpha" (the momentum model's alpha at
 /// 0.43 and 1.6), "stress" (the inverted Cheeseman-Bennett model),
@@ -40,17 +46,26 @@ std::vector<ExperimentVariant> SensitivityVariants(const std::vector<std::string
 /// power and current are compared.
 struct CeilingExperimentOptions {
   SimulationOptions base;  ///< controller, distance and seed are overridden
-  /// Vehicle top to ceiling [m]; the paper's d/R = 1.83, 1.42, 1.00, 0.58.
-  std::vector<double> distances = {0.16, 0.11, 0.06, 0.01};
+  /// Vehicle top to ceiling [m]; the paper's d/R = 1.83, 1.42, 1.00, 0.58,
+  /// then closer than the paper: 5 and 3 mm.
+  std::vector<double> distances = {0.16, 0.11, 0.06, 0.01, 0.005, 0.003};
   std::vector<ControllerKind> controllers = {ControllerKind::kPid, ControllerKind::kNmpc,
                                              ControllerKind::kForceNmpc};
   int seeds = 5;  ///< runs per setting, seeds first_seed, first_seed+1, ...
   int first_seed = 1;
-  std::vector<ExperimentVariant> variants = {BaselineVariant()};
+  std::vector<ExperimentVariant> variants = {BaselineVariant(), ProximityVariant()};
   int threads = 0;  ///< worker threads; 0 = one per hardware thread
 
   bool IsValid(std::string* error) const;
 };
+
+/// The paper's closest distance, of which its claims are [m].
+inline constexpr double kPaperClosestDistance = 0.01;
+
+/// A distance as the tables and file names give it: "16 cm" / "16cm" from
+/// 1 cm up (two digits in file names: "01cm"), "5 mm" / "05mm" below.
+std::string DistanceName(double distance);
+std::string DistanceStem(double distance);
 
 /// Which flight a run is.
 struct ExperimentRunKey {
