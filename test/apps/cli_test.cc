@@ -396,6 +396,8 @@ TEST(CliExperiment, PaperOnlyLeavesTheProximityVariantOut) {
   const CommandResult both = Proxima(flags);
   ASSERT_EQ(both.exit_code, 0) << both.output;
   EXPECT_NE(both.output.find("3 flights (2 variants"), std::string::npos) << both.output;
+  EXPECT_NE(both.output.find("| proximity | force-nmpc | 16 cm |"), std::string::npos)
+      << both.output;
   const CommandResult paper = Proxima(flags + " --paper-only");
   ASSERT_EQ(paper.exit_code, 0) << paper.output;
   EXPECT_NE(paper.output.find("2 flights (1 variants"), std::string::npos) << paper.output;
@@ -404,17 +406,18 @@ TEST(CliExperiment, PaperOnlyLeavesTheProximityVariantOut) {
 
 TEST(CliExperiment, WritesTablesLogsAndFigures) {
   const std::string dir = TempPath("experiment");
+  // The paper's setting (PaperOnlyLeavesTheProximityVariantOut flies the variant).
   const CommandResult run = Proxima(
-      "experiment ceiling --distances 0.01 --controllers pid,force-nmpc --seeds 1 -o " + dir);
+      "experiment ceiling --distances 0.01 --controllers pid,force-nmpc --seeds 1 --paper-only "
+      "-o " +
+      dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("4 flights"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("3 flights"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("| baseline | force-nmpc | 1 cm | 0.58 |"), std::string::npos)
       << run.output;
-  EXPECT_NE(run.output.find("| proximity | force-nmpc | 1 cm | 0.58 |"), std::string::npos)
-      << run.output;
-  // Header plus the three flights and the free-air reference.
-  EXPECT_EQ(CountLines(ReadFile(dir + "/runs.csv")), 5);
-  EXPECT_EQ(CountLines(ReadFile(dir + "/aggregates.csv")), 4);
+  // Header plus the two flights and the free-air reference.
+  EXPECT_EQ(CountLines(ReadFile(dir + "/runs.csv")), 4);
+  EXPECT_EQ(CountLines(ReadFile(dir + "/aggregates.csv")), 3);
   EXPECT_NE(ReadFile(dir + "/summary.md").find("## The paper's claims at 1 cm"), std::string::npos);
   const FlightLog log = ReadCsvLog(dir + "/logs/baseline_force-nmpc_01cm_seed1.csv");
   EXPECT_EQ(log.Metadata("controller"), "force-nmpc");

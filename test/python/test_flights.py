@@ -28,8 +28,12 @@ def report_lines(text):
         (["--ceiling-model", "stress", "--force-step", 0, 0, -1, "--force-step-time", 2,
           "--mass", 1.6], {"ceiling_model": "stress", "force_step": [0, 0, -1],
                            "force_step_time": 2, "mass": 1.6}),
+        (["--controller", "force-nmpc", "--switch-time", 1, "-d", 0.005, "--nmpc-force",
+          "proximity", "--nmpc-alpha", 1.2, "--delay-compensation"],
+         {"controller": "force-nmpc", "switch_time": 1, "ceiling_distance": 0.005,
+          "nmpc_force": "proximity", "nmpc_alpha": 1.2, "delay_compensation": True}),
     ],
-    ids=["pid", "force-nmpc-latency", "stress-step-mass"],
+    ids=["pid", "force-nmpc-latency", "stress-step-mass", "proximity-compensated"],
 )
 def test_simulate_flies_the_command_lines_flight(tmp_path, flags, options):
     out = tmp_path / "flight.csv"
@@ -52,6 +56,10 @@ def test_flight_options_are_checked():
         proxima.simulate(duration=-1)
     with pytest.raises(TypeError, match="unknown option 'speed'"):
         proxima.simulate(speed=1)
+    with pytest.raises(ValueError, match="unknown NMPC force prediction 'linear'"):
+        proxima.simulate(nmpc_force="linear")
+    with pytest.raises(ValueError, match="the pid flight has no force estimator"):
+        proxima.simulate(delay_compensation=True)
 
 
 def read_table(path):

@@ -150,7 +150,8 @@ def simulate(**options):
     switch_time, start_distance, hover_time, climb_time, settle_time [s], ceiling_model
     ("momentum", "stress", "none"), alpha, ceiling_height, ground_effect, vehicle (YAML),
     mass, mocap_rate, mocap_noise, mocap_latency, mocap_drop, mocap_outliers, plant_rate,
-    controller_rate, nominal_input, sqp_iterations, nmpc_clearance [m], estimator_options,
+    controller_rate, nominal_input, sqp_iterations, nmpc_clearance [m], nmpc_force
+    ("constant", "proximity"), nmpc_alpha, delay_compensation, estimator_options,
     force_step (3 values [N]) with force_step_time, force_sine with force_sine_frequency,
     log_throttle. Returns a Flight: .log, .summary, str() the report.
     """

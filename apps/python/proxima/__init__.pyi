@@ -283,6 +283,9 @@ class FlightOptions:
     nominal_input: str
     sqp_iterations: int
     nmpc_clearance: Optional[float]
+    nmpc_force: str
+    nmpc_alpha: float
+    delay_compensation: bool
     estimator_options: Optional[EstimatorOptions]
     force_step: npt.NDArray[np.float64]
     force_step_time: float

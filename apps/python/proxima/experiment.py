@@ -28,9 +28,11 @@ class Study:
         return self.summary
 
 
-def ceiling(distances=(0.16, 0.11, 0.06, 0.01), controllers=("pid", "nmpc", "force-nmpc"),
-            seeds=5, first_seed=1, sensitivity=(), threads=0, output_dir=None, **flight):
-    """The paper's Section VI: every controller held at every distance, over seeds.
+def ceiling(distances=(0.16, 0.11, 0.06, 0.01, 0.005, 0.003),
+            controllers=("pid", "nmpc", "force-nmpc"), seeds=5, first_seed=1, sensitivity=(),
+            paper_only=False, threads=0, output_dir=None, **flight):
+    """The paper's Section VI: every controller held at every distance, over seeds, with the
+    proximity-aware Force-NMPC beside them (the "proximity" variant; paper_only leaves it out).
 
     Returns a Study: runs (one row per flight, references included), aggregates (per
     variant, controller and distance), summary (markdown). With output_dir, the logs and
@@ -39,7 +41,7 @@ def ceiling(distances=(0.16, 0.11, 0.06, 0.01), controllers=("pid", "nmpc", "for
     flight.setdefault("switch_time", 1.0)
     options = proxima.flight_options(**flight)
     result = _proxima._ceiling_experiment(options, list(distances), list(controllers), seeds,
-                                          first_seed, list(sensitivity), threads,
+                                          first_seed, list(sensitivity), paper_only, threads,
                                           output_dir or "")
     return Study(result, ("runs", "aggregates"))
 

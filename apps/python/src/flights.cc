@@ -78,6 +78,10 @@ void BindFlightOptions(py::module_& m) {
           "log_throttle", [](const FlightOptions& f) { return f.options.log_throttle; },
           [](FlightOptions& f, bool on) { f.options.log_throttle = on; })
       .def_property(
+          "delay_compensation", [](const FlightOptions& f) { return f.options.delay_compensation; },
+          [](FlightOptions& f, bool on) { f.options.delay_compensation = on; },
+          "predict each frame over the motion capture's latency; estimate at the capture times")
+      .def_property(
           "force_step", [](const FlightOptions& f) { return f.options.force_step; },
           [](FlightOptions& f, const Eigen::Vector3d& v) { f.options.force_step = v; },
           "world-frame step of external force from force_step_time [N]")
@@ -142,6 +146,16 @@ void BindFlightOptions(py::module_& m) {
         o.plant.proximity.ceiling_model = ParseCeilingModel(n);
       },
       "momentum, stress or none");
+  Number(
+      c, "nmpc_alpha", [](auto& o) -> auto& { return o.nmpc_alpha; },
+      "the alpha the proximity NMPC believes (0: the plant's) [-]");
+  Named(
+      c, "nmpc_force",
+      [](const SimulationOptions& o) { return NmpcForcePredictionName(o.nmpc_force); },
+      [](SimulationOptions& o, const std::string& n) {
+        o.nmpc_force = ParseNmpcForcePrediction(n);
+      },
+      "constant (the estimate held) or proximity (the ceiling's pull at each node's height)");
   Named(
       c, "nominal_input",
       [](const SimulationOptions& o) {
@@ -199,10 +213,11 @@ std::vector<ControllerKind> Controllers(const std::vector<std::string>& names) {
 
 py::dict Ceiling(const FlightOptions& f, const std::vector<double>& distances,
                  const std::vector<std::string>& controllers, int seeds, int first_seed,
-                 const std::vector<std::string>& sensitivity, int threads,
+                 const std::vector<std::string>& sensitivity, bool paper_only, int threads,
                  const std::string& output_dir) {
   CeilingExperimentOptions o;
   o.base = Resolve(f);
+  if (paper_only) o.variants = {BaselineVariant()};
   o.distances = distances;
   o.controllers = Controllers(controllers);
   o.seeds = seeds;
@@ -328,7 +343,7 @@ void BindFlights(py::module_& m) {
   m.def("_simulate", &Simulate, py::arg("options"));
   m.def("_ceiling_experiment", &Ceiling, py::arg("options"), py::arg("distances"),
         py::arg("controllers"), py::arg("seeds"), py::arg("first_seed"), py::arg("sensitivity"),
-        py::arg("threads"), py::arg("output_dir"));
+        py::arg("paper_only"), py::arg("threads"), py::arg("output_dir"));
   m.def("_monte_carlo", &MonteCarlo, py::arg("options"), py::arg("draws"), py::arg("seed"),
         py::arg("controllers"), py::arg("threads"), py::arg("output_dir"));
 }
