@@ -27,7 +27,10 @@ struct MonteCarloArguments {
 void RunMonteCarloCommand(const MonteCarloArguments& args) {
   MonteCarloOptions o = args.options;
   o.base = ResolveFlightOptions(args.flight);
-  o.controllers = ParseControllers(args.controllers);
+  o.controllers.clear();
+  for (const std::string& name : args.controllers) {
+    o.controllers.push_back(ParseMonteCarloController(name));
+  }
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("experiment monte-carlo", error);
   std::printf("proxima experiment monte-carlo: %d draws x %zu controllers -> %s\n", o.draws,
@@ -56,8 +59,10 @@ Command AddMonteCarloCommand(CLI::App* experiment) {
   AddChecked(sub, "--draws", &args->options.draws,
              "Draws of the factors (each flown by every controller)", kPositive);
   AddChecked(sub, "--seed", &args->options.seed, "Seed of the draws", kNonNegative);
-  AddChecked(sub, "--controllers", &args->controllers, "Controllers to fly",
-             CLI::IsMember(ControllerKindNames()))
+  AddChecked(sub, "--controllers", &args->controllers,
+             "Controllers to fly (an NMPC with -proximity: predicting the ceiling's pull, its "
+             "alpha off by the drawn nmpc_alpha_ratio)",
+             CLI::IsMember(MonteCarloControllerNames()))
       ->delimiter(',');
   AddExperimentRunOptions(sub, &args->options.threads, &args->no_figures, &args->python);
   AddFlightOptions(sub, &args->flight);

@@ -454,14 +454,17 @@ TEST(CliExperiment, MonteCarloWritesFlightsBinsSummaryAndFigure) {
   const std::string dir = TempPath("mc");
   const CommandResult run = Proxima(
       "experiment monte-carlo --draws 2 -j 2 -T 8 --hover-time 1 "
-      "--climb-time 3 --settle-time 1 -o " +
+      "--climb-time 3 --settle-time 1 --controllers pid,force-nmpc,force-nmpc-proximity -o " +
       dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_EQ(CountLines(ReadFile(dir + "/flights.csv")), 5);  // header + 2 draws x 2
+  EXPECT_EQ(CountLines(ReadFile(dir + "/flights.csv")), 7);  // header + 2 draws x 3
   EXPECT_NE(ReadFile(dir + "/flights.csv").find("mass_error,thrust_scale_error,alpha"),
             std::string::npos);
-  EXPECT_EQ(CountLines(ReadFile(dir + "/bins.csv")), 1 + 8 * 4 * 2);
+  EXPECT_NE(ReadFile(dir + "/flights.csv").find(",force-nmpc-proximity,"), std::string::npos);
+  EXPECT_EQ(CountLines(ReadFile(dir + "/bins.csv")),
+            1 + 9 * 4 * 3);  // factors x bins x controllers
   EXPECT_NE(ReadFile(dir + "/summary.md").find("| force-nmpc |"), std::string::npos);
+  EXPECT_NE(ReadFile(dir + "/summary.md").find("| force-nmpc-proximity |"), std::string::npos);
   if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
     EXPECT_GT(ReadFile(dir + "/outcomes.png").size(), 1000u);
   }

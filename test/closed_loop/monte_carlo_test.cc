@@ -5,6 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,7 +43,18 @@ TEST(MonteCarlo, DrawsSpanTheRangesAndApplyToTheFlight) {
     EXPECT_LT(low, o.ranges[f][0] + 0.05 * span) << MonteCarloFactorName(f);
     EXPECT_GT(high, o.ranges[f][1] - 0.05 * span) << MonteCarloFactorName(f);
   }
-  const SimulationOptions s = ApplyDraw(o.base, draws[0], 7);
+  // The ratio has a stream of its own: the other factors are the seed's
+  // first uniform numbers in order, as before it was drawn.
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int d = 0; d < 3; ++d) {
+    for (int f = 0; f < kNmpcAlphaRatio; ++f) {
+      EXPECT_DOUBLE_EQ(draws[d][f], o.ranges[f][0] + (o.ranges[f][1] - o.ranges[f][0]) * unit(rng));
+    }
+  }
+  const SimulationOptions s = ApplyDraw(o.base, draws[0], 7, ControllerKind::kPid);
+  EXPECT_EQ(s.controller, ControllerKind::kPid);
+  EXPECT_EQ(s.nmpc_force, NmpcForcePrediction::kConstant);
   EXPECT_DOUBLE_EQ(s.model_mass, o.base.plant.vehicle.mass * (1.0 + draws[0][kMassError]));
   EXPECT_DOUBLE_EQ(s.delivered_thrust_scale, 1.0 + draws[0][kThrustScaleError]);
   EXPECT_DOUBLE_EQ(s.plant.proximity.alpha, draws[0][kCeilingAlpha]);
@@ -49,10 +64,33 @@ TEST(MonteCarlo, DrawsSpanTheRangesAndApplyToTheFlight) {
   EXPECT_DOUBLE_EQ(s.plant.vehicle.motor_time_constant, draws[0][kMotorTimeConstant]);
   EXPECT_DOUBLE_EQ(s.approach.target_distance, draws[0][kTargetDistance]);
   EXPECT_EQ(s.mocap.seed, 7u);
+  const SimulationOptions proximity =
+      ApplyDraw(o.base, draws[0], 7, {ControllerKind::kForceNmpc, NmpcForcePrediction::kProximity});
+  EXPECT_EQ(proximity.nmpc_force, NmpcForcePrediction::kProximity);
+  EXPECT_DOUBLE_EQ(proximity.nmpc_alpha, draws[0][kCeilingAlpha] * draws[0][kNmpcAlphaRatio]);
   std::string error;
   MonteCarloOptions bad = o;
   bad.ranges[kMocapDrop] = {0.0, 1.0};
   EXPECT_FALSE(bad.IsValid(&error));
+}
+
+TEST(MonteCarloController, NamesTheNmpcsWithTheirPrediction) {
+  const MonteCarloController c = ParseMonteCarloController("force-nmpc-proximity");
+  EXPECT_EQ(c.kind, ControllerKind::kForceNmpc);
+  EXPECT_EQ(c.force, NmpcForcePrediction::kProximity);
+  EXPECT_EQ(MonteCarloControllerName(c), "force-nmpc-proximity");
+  EXPECT_EQ(ParseMonteCarloController("pid"), MonteCarloController(ControllerKind::kPid));
+  EXPECT_EQ(MonteCarloControllerNames(),
+            (std::vector<std::string>{"pid", "nmpc", "nmpc-proximity", "force-nmpc",
+                                      "force-nmpc-proximity"}));
+  try {
+    ParseMonteCarloController("pid-proximity");
+    ADD_FAILURE() << "the PID has no NMPC to predict with";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown controller 'pid-proximity' (expected pid, nmpc,"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // A few flights on two threads (what the sanitizer build runs; the study
@@ -60,8 +98,9 @@ TEST(MonteCarlo, DrawsSpanTheRangesAndApplyToTheFlight) {
 TEST(MonteCarlo, AFewFlightsOnTwoThreads) {
   MonteCarloOptions o = Study(2);
   o.threads = 2;
+  o.controllers.push_back({ControllerKind::kForceNmpc, NmpcForcePrediction::kProximity});
   const MonteCarloResult result = RunMonteCarlo(o);
-  ASSERT_EQ(result.flights.size(), 4u);
+  ASSERT_EQ(result.flights.size(), 6u);
   for (const MonteCarloFlight& f : result.flights) {
     EXPECT_TRUE(f.error.empty()) << f.error;
     EXPECT_EQ(f.nan_count, 0);
@@ -69,7 +108,8 @@ TEST(MonteCarlo, AFewFlightsOnTwoThreads) {
   }
   EXPECT_EQ(result.flights[0].controller, ControllerKind::kPid);
   EXPECT_EQ(result.flights[1].controller, ControllerKind::kForceNmpc);
-  EXPECT_EQ(result.flights[0].factors, result.flights[1].factors);
+  EXPECT_EQ(result.flights[2].controller.force, NmpcForcePrediction::kProximity);
+  EXPECT_EQ(result.flights[0].factors, result.flights[2].factors);
 }
 
 TEST(MonteCarlo, TwoHundredFlightsUnderFaults) {

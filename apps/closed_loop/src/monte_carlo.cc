@@ -29,13 +29,50 @@ int CountNonFinite(const FlightLog& log) {
   return count;
 }
 
+// Each outer loop, and the NMPCs with each force prediction.
+std::vector<MonteCarloController> EveryMonteCarloController() {
+  std::vector<MonteCarloController> every;
+  for (const std::string& name : ControllerKindNames()) {
+    const ControllerKind kind = ParseControllerKind(name);
+    every.emplace_back(kind);
+    if (kind != ControllerKind::kPid) every.emplace_back(kind, NmpcForcePrediction::kProximity);
+  }
+  return every;
+}
+
 }  // namespace
 
 const char* MonteCarloFactorName(int factor) {
   static const char* const kNames[kMonteCarloFactors] = {
-      "mass_error", "thrust_scale_error", "alpha",       "latency_s",
-      "drop",       "outliers",           "motor_tau_s", "distance_m"};
+      "mass_error", "thrust_scale_error", "alpha",      "latency_s",       "drop",
+      "outliers",   "motor_tau_s",        "distance_m", "nmpc_alpha_ratio"};
   return factor >= 0 && factor < kMonteCarloFactors ? kNames[factor] : "?";
+}
+
+std::string MonteCarloControllerName(const MonteCarloController& controller) {
+  const std::string kind = ControllerKindName(controller.kind);
+  return controller.force == NmpcForcePrediction::kConstant
+             ? kind
+             : kind + "-" + NmpcForcePredictionName(controller.force);
+}
+
+MonteCarloController ParseMonteCarloController(const std::string& name) {
+  for (const MonteCarloController& c : EveryMonteCarloController()) {
+    if (MonteCarloControllerName(c) == name) return c;
+  }
+  std::string choices;
+  for (const std::string& known : MonteCarloControllerNames()) {
+    choices += (choices.empty() ? "" : ", ") + known;
+  }
+  throw std::invalid_argument("unknown controller '" + name + "' (expected " + choices + ")");
+}
+
+std::vector<std::string> MonteCarloControllerNames() {
+  std::vector<std::string> names;
+  for (const MonteCarloController& c : EveryMonteCarloController()) {
+    names.push_back(MonteCarloControllerName(c));
+  }
+  return names;
 }
 
 std::string FlightOutcomeName(FlightOutcome outcome) {
@@ -79,9 +116,14 @@ bool MonteCarloOptions::IsValid(std::string* error) const {
     return false;
   }
   // The base as each controller flies it (its own controller is not flown).
-  for (ControllerKind controller : controllers) {
+  if (!(ranges[kNmpcAlphaRatio][0] > 0.0)) {
+    *error = "the range of nmpc_alpha_ratio needs low > 0";
+    return false;
+  }
+  for (const MonteCarloController& controller : controllers) {
     SimulationOptions flight = base;
-    flight.controller = controller;
+    flight.controller = controller.kind;
+    flight.nmpc_force = controller.force;
     if (!flight.IsValid(error)) return false;
   }
   return true;
@@ -89,20 +131,30 @@ bool MonteCarloOptions::IsValid(std::string* error) const {
 
 std::vector<MonteCarloDraw> DrawMonteCarlo(const MonteCarloOptions& options) {
   std::mt19937_64 rng(options.seed);
+  // The ratio from a stream of its own: the factors before it are drawn as
+  // they were before it existed.
+  std::mt19937_64 ratio_rng(options.seed ^ 0x616c706861ULL);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<MonteCarloDraw> draws(options.draws);
   for (MonteCarloDraw& draw : draws) {
-    for (int f = 0; f < kMonteCarloFactors; ++f) {
+    for (int f = 0; f < kNmpcAlphaRatio; ++f) {
       const auto& [low, high] = options.ranges[f];
       draw[f] = low + (high - low) * unit(rng);
     }
+    const auto& [low, high] = options.ranges[kNmpcAlphaRatio];
+    draw[kNmpcAlphaRatio] = low * std::pow(high / low, unit(ratio_rng));  // log-uniform
   }
   return draws;
 }
 
 SimulationOptions ApplyDraw(const SimulationOptions& base, const MonteCarloDraw& draw,
-                            std::uint64_t sensor_seed) {
+                            std::uint64_t sensor_seed, const MonteCarloController& controller) {
   SimulationOptions o = base;
+  o.controller = controller.kind;
+  o.nmpc_force = controller.force;
+  if (controller.force == NmpcForcePrediction::kProximity) {
+    o.nmpc_alpha = draw[kCeilingAlpha] * draw[kNmpcAlphaRatio];
+  }
   o.model_mass = base.plant.vehicle.mass * (1.0 + draw[kMassError]);
   o.delivered_thrust_scale = 1.0 + draw[kThrustScaleError];
   o.plant.proximity.alpha = draw[kCeilingAlpha];
@@ -128,7 +180,7 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
   const std::vector<MonteCarloDraw> draws = DrawMonteCarlo(options);
   MonteCarloResult result;
   for (int d = 0; d < options.draws; ++d) {
-    for (ControllerKind controller : options.controllers) {
+    for (const MonteCarloController& controller : options.controllers) {
       MonteCarloFlight flight;
       flight.draw = d;
       flight.factors = draws[d];
@@ -138,9 +190,9 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
   }
   ParallelFor(result.flights.size(), options.threads, [&](std::size_t i) {
     MonteCarloFlight& flight = result.flights[i];
-    SimulationOptions o = ApplyDraw(options.base, flight.factors,
-                                    options.seed * 1000003u + static_cast<unsigned>(flight.draw));
-    o.controller = flight.controller;
+    const SimulationOptions o =
+        ApplyDraw(options.base, flight.factors,
+                  options.seed * 1000003u + static_cast<unsigned>(flight.draw), flight.controller);
     try {
       const SimulationResult flown = Simulate(o);
       flight.summary = flown.summary;
@@ -160,7 +212,7 @@ std::vector<MonteCarloBin> BinMonteCarlo(const MonteCarloOptions& options,
   for (int f = 0; f < kMonteCarloFactors; ++f) {
     const auto& [low, high] = options.ranges[f];
     for (int b = 0; b < bins; ++b) {
-      for (ControllerKind controller : options.controllers) {
+      for (const MonteCarloController& controller : options.controllers) {
         MonteCarloBin bin;
         bin.factor = f;
         bin.bin = b;

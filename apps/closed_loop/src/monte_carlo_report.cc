@@ -18,7 +18,7 @@ void WriteMonteCarloFlightsCsv(const MonteCarloResult& result, const std::string
   out << ",outcome,mean_position_error_m,mean_distance_error_m,contact_time_s,max_tilt_rad,"
          "controller_fallbacks,estimator_failures,nan_count,error\n";
   for (const MonteCarloFlight& f : result.flights) {
-    out << f.draw << "," << ControllerKindName(f.controller);
+    out << f.draw << "," << MonteCarloControllerName(f.controller);
     for (double v : f.factors) out << "," << StringPrintf("%.6g", v);
     const SimulationSummary& s = f.summary;
     out << "," << FlightOutcomeName(f.outcome) << "," << StringPrintf("%.6g", s.mean_position_error)
@@ -35,8 +35,8 @@ void WriteMonteCarloBinsCsv(const std::vector<MonteCarloBin>& bins, const std::s
   out << "factor,bin,low,high,controller,flights,holds\n";
   for (const MonteCarloBin& b : bins) {
     out << MonteCarloFactorName(b.factor) << "," << b.bin << "," << StringPrintf("%.6g", b.low)
-        << "," << StringPrintf("%.6g", b.high) << "," << ControllerKindName(b.controller) << ","
-        << b.flights << "," << b.holds << "\n";
+        << "," << StringPrintf("%.6g", b.high) << "," << MonteCarloControllerName(b.controller)
+        << "," << b.flights << "," << b.holds << "\n";
   }
   if (!out) throw std::runtime_error("cannot write " + path);
 }
@@ -44,7 +44,7 @@ void WriteMonteCarloBinsCsv(const std::vector<MonteCarloBin>& bins, const std::s
 std::vector<MonteCarloRates> MonteCarloRatesOf(const MonteCarloOptions& options,
                                                const MonteCarloResult& result) {
   std::vector<MonteCarloRates> rates;
-  for (const ControllerKind c : options.controllers) {
+  for (const MonteCarloController& c : options.controllers) {
     MonteCarloRates r;
     r.controller = c;
     for (const MonteCarloFlight& f : result.flights) {
@@ -90,12 +90,13 @@ std::string MonteCarloSummaryMarkdown(const MonteCarloOptions& o, const MonteCar
     // Percentages of every flight (crashed ones too), as counted before.
     auto rate = [&r](int k) { return StringPrintf("%.0f %%", 100.0 * k / std::max(r.flights, 1)); };
     StringAppendF(&md, "| %s | %s | %s | %s | %s | %d | %d | %d | %d |\n",
-                  ControllerKindName(r.controller).c_str(), rate(r.holds).c_str(),
+                  MonteCarloControllerName(r.controller).c_str(), rate(r.holds).c_str(),
                   rate(r.touches).c_str(), rate(r.stuck).c_str(), rate(r.lost_control).c_str(),
                   r.crashed, r.nan_values, r.controller_fallbacks, r.estimator_failures);
   }
   md += "\nHold rate per factor bin (holds / flights):\n\n| factor | bin |";
-  for (ControllerKind c : o.controllers) md += " " + ControllerKindName(c) + " |";
+  for (const MonteCarloController& c : o.controllers)
+    md += " " + MonteCarloControllerName(c) + " |";
   md += "\n|---|---|";
   for (std::size_t i = 0; i < o.controllers.size(); ++i) md += "---|";
   md += "\n";

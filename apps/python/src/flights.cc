@@ -281,7 +281,8 @@ py::dict MonteCarlo(const FlightOptions& f, int draws, std::uint64_t seed,
   o.base = Resolve(f);
   o.draws = draws;
   o.seed = seed;
-  o.controllers = Controllers(controllers);
+  o.controllers.clear();
+  for (const std::string& n : controllers) o.controllers.push_back(ParseMonteCarloController(n));
   o.threads = threads;
   MonteCarloStudy study;
   {
@@ -292,7 +293,7 @@ py::dict MonteCarlo(const FlightOptions& f, int draws, std::uint64_t seed,
   for (const MonteCarloFlight& fl : study.result.flights) {
     py::dict d;
     d["draw"] = fl.draw;
-    d["controller"] = ControllerKindName(fl.controller);
+    d["controller"] = MonteCarloControllerName(fl.controller);
     for (int i = 0; i < kMonteCarloFactors; ++i) d[MonteCarloFactorName(i)] = fl.factors[i];
     d["outcome"] = FlightOutcomeName(fl.outcome);
     d["mean_position_error"] = fl.summary.mean_position_error;
@@ -308,14 +309,14 @@ py::dict MonteCarlo(const FlightOptions& f, int draws, std::uint64_t seed,
     d["bin"] = b.bin;
     d["low"] = b.low;
     d["high"] = b.high;
-    d["controller"] = ControllerKindName(b.controller);
+    d["controller"] = MonteCarloControllerName(b.controller);
     d["flights"] = b.flights;
     d["holds"] = b.holds;
     bins.append(d);
   }
   for (const MonteCarloRates& r : study.rates) {
     py::dict d;
-    d["controller"] = ControllerKindName(r.controller);
+    d["controller"] = MonteCarloControllerName(r.controller);
     d["flights"] = r.flights;
     d["holds"] = r.Rate(r.holds);
     d["touches"] = r.Rate(r.touches);

@@ -10,7 +10,8 @@
 
 namespace proxima {
 
-/// The factors a Monte Carlo flight draws, each uniform over its range.
+/// The factors a Monte Carlo flight draws, each uniform over its range
+/// (kNmpcAlphaRatio uniform in its logarithm).
 enum MonteCarloFactor {
   kMassError,          ///< the controller's and estimator's mass / the true one - 1 [-]
   kThrustScaleError,   ///< delivered / commanded thrust - 1 [-]
@@ -20,12 +21,37 @@ enum MonteCarloFactor {
   kMocapOutliers,      ///< chance a frame is an outlier (5 cm) [-]
   kMotorTimeConstant,  ///< [s]
   kTargetDistance,     ///< vehicle top to ceiling to hold [m]
+  /// The alpha a proximity NMPC believes / the plant's [-] (drawn from a
+  /// stream of its own, so the other factors' draws are as without it).
+  kNmpcAlphaRatio,
   kMonteCarloFactors,
 };
 
 /// "mass_error", "thrust_scale_error", "alpha", "latency_s", "drop",
-/// "outliers", "motor_tau_s", "distance_m".
+/// "outliers", "motor_tau_s", "distance_m", "nmpc_alpha_ratio".
 const char* MonteCarloFactorName(int factor);
+
+/// A controller the Monte Carlo flies: an outer loop and, for the NMPCs,
+/// what it predicts of the force (a ControllerKind alone: the constant
+/// prediction, the paper's).
+struct MonteCarloController {
+  MonteCarloController(ControllerKind outer_loop = ControllerKind::kPid,  // NOLINT: a kind is one
+                       NmpcForcePrediction prediction = NmpcForcePrediction::kConstant)
+      : kind(outer_loop), force(prediction) {}
+  ControllerKind kind;
+  NmpcForcePrediction force;
+
+  bool operator==(const MonteCarloController& o) const {
+    return kind == o.kind && force == o.force;
+  }
+  bool operator!=(const MonteCarloController& o) const { return !(*this == o); }
+};
+/// "pid", "nmpc", "force-nmpc", or an NMPC's name with "-proximity"
+/// ("force-nmpc-proximity"); the parser throws std::invalid_argument naming
+/// the choices, which the list gives.
+std::string MonteCarloControllerName(const MonteCarloController& controller);
+MonteCarloController ParseMonteCarloController(const std::string& name);
+std::vector<std::string> MonteCarloControllerNames();
 
 /// One draw: a value per factor.
 using MonteCarloDraw = std::array<double, kMonteCarloFactors>;
@@ -44,10 +70,12 @@ struct MonteCarloOptions {
   SimulationOptions base;  ///< the flight; each draw changes its factors
   int draws = 100;
   std::uint64_t seed = 1;  ///< of the draws (and, per draw, of the sensors)
-  std::vector<ControllerKind> controllers = {ControllerKind::kPid, ControllerKind::kForceNmpc};
-  /// The ranges [low, high] per factor (the defaults: mass +-30 %,
-  /// thrust +-10 %, alpha 0.4-1.6, latency 0-30 ms, drop 0-10 %, outliers
-  /// 0-2 %, motor time constant 10-50 ms, distance 1-16 cm).
+  std::vector<MonteCarloController> controllers = {ControllerKind::kPid,
+                                                   ControllerKind::kForceNmpc};
+  /// The ranges [low, high] per factor (the defaults: mass +-30 %, thrust
+  /// +-10 %, alpha 0.4-1.6, latency 0-30 ms, drop 0-10 %, outliers 0-2 %,
+  /// motor time constant 10-50 ms, distance 1-16 cm, the proximity NMPC's
+  /// alpha 1/1.5 to 1.5 times the plant's, uniform in its logarithm).
   std::array<std::array<double, 2>, kMonteCarloFactors> ranges = {{{-0.3, 0.3},
                                                                    {-0.1, 0.1},
                                                                    {0.4, 1.6},
@@ -55,7 +83,8 @@ struct MonteCarloOptions {
                                                                    {0.0, 0.1},
                                                                    {0.0, 0.02},
                                                                    {0.01, 0.05},
-                                                                   {0.01, 0.16}}};
+                                                                   {0.01, 0.16},
+                                                                   {1.0 / 1.5, 1.5}}};
   int threads = 0;  ///< 0: one per hardware thread
   bool IsValid(std::string* error) const;
 };
@@ -63,15 +92,16 @@ struct MonteCarloOptions {
 /// The draws of the options (deterministic in the seed).
 std::vector<MonteCarloDraw> DrawMonteCarlo(const MonteCarloOptions& options);
 
-/// The base options with a draw applied (and the draw's sensor seed).
+/// The base options with a draw applied (and the draw's sensor seed) for
+/// a controller.
 SimulationOptions ApplyDraw(const SimulationOptions& base, const MonteCarloDraw& draw,
-                            std::uint64_t sensor_seed);
+                            std::uint64_t sensor_seed, const MonteCarloController& controller);
 
 /// One flight of the study.
 struct MonteCarloFlight {
   int draw = 0;
   MonteCarloDraw factors{};
-  ControllerKind controller = ControllerKind::kPid;
+  MonteCarloController controller;
   FlightOutcome outcome = FlightOutcome::kHolds;
   SimulationSummary summary;
   /// Non-finite values in the flight's log (state, commands, estimates
@@ -98,7 +128,7 @@ struct MonteCarloBin {
   int factor = 0;
   int bin = 0;
   double low = 0.0, high = 0.0;
-  ControllerKind controller = ControllerKind::kPid;
+  MonteCarloController controller;
   int flights = 0;
   int holds = 0;
 };

@@ -10,7 +10,7 @@ namespace proxima {
 
 /// How one controller's flights of a Monte Carlo ended.
 struct MonteCarloRates {
-  ControllerKind controller = ControllerKind::kPid;
+  MonteCarloController controller;
   int flights = 0;
   /// Of the flights that ran: holds, touches, stuck, lost control (the
   /// FlightOutcome order, reversed); crashed: the flight threw.
