@@ -7,7 +7,6 @@
 #include "proxima/control/force_parameterized_model.h"
 #include "proxima/models/integrators.h"
 #include "proxima/models/state_layout.h"
-#include "proxima/models/translational_model.h"
 
 namespace proxima {
 namespace {
@@ -104,7 +103,8 @@ Eigen::Vector4d DelayCompensatedOuterLoop::Feedback(double time, const MotionCap
                                                     const ReferenceTrajectory& reference,
                                                     double dt) {
   history_.DropBefore(frame.capture_time);
-  const MotionCaptureSample predicted = PredictFrame(frame, time, history_, force_, mass_, drag_);
+  const MotionCaptureSample predicted =
+      PredictFrame(frame, time, history_, force_, mass_, drag_, ceiling_);
   const Eigen::Vector4d u = loop_->Feedback(time, predicted, reference, dt);
   history_.Add(time, u);
   return u;

@@ -90,6 +90,15 @@ bool NonlinearMpc::Step(const State& x, const Eigen::Vector4d& u, State* next) c
              : dynamics_.Step(x.data(), u.data(), parameters_.data(), options_.dt, next->data());
 }
 
+bool NonlinearMpc::LinearizeInterval(const State& x, const Eigen::Vector4d& u, State* next,
+                                     Jacobians* jacobians) const {
+  return proximity_dynamics_
+             ? proximity_dynamics_->LinearizeStateInput(x.data(), u.data(), parameters_.data(),
+                                                        options_.dt, next->data(), jacobians)
+             : dynamics_.LinearizeStateInput(x.data(), u.data(), parameters_.data(), options_.dt,
+                                             next->data(), jacobians);
+}
+
 Eigen::Vector4d NonlinearMpc::NominalInputAt(int k) const {
   const double yaw = reference_yaw_[k];
   if (options_.nominal_input == NominalInput::kHover) {
@@ -124,17 +133,11 @@ void NonlinearMpc::InitializeGuess(const State& x0) {
 bool NonlinearMpc::Linearize() {
   auto& stages = qp_.stages();
   const double unit = mass_ * kGravity;
-  DiscreteDynamics<ForceParameterizedModel>::Jacobians jac;  // the proximity model's too
+  Jacobians jac;
   for (int k = 0; k < options_.horizon; ++k) {
     QpStage<6, 4>& s = stages[k];
     State next;
-    if (!(proximity_dynamics_
-              ? proximity_dynamics_->LinearizeStateInput(
-                    x_[k].data(), u_[k].data(), parameters_.data(), options_.dt, next.data(), &jac)
-              : dynamics_.LinearizeStateInput(x_[k].data(), u_[k].data(), parameters_.data(),
-                                              options_.dt, next.data(), &jac))) {
-      return false;
-    }
+    if (!LinearizeInterval(x_[k], u_[k], &next, &jac)) return false;
     s.A = jac.state;
     s.B = jac.input;
     s.b = next - x_[k + 1];

@@ -6,7 +6,7 @@
 
 #include "proxima/models/ceiling_thrust_gain.h"
 #include "proxima/models/name_table.h"
-#include "proxima/models/vehicle_parameters.h"
+#include "proxima/models/rotation.h"
 
 namespace proxima {
 
@@ -63,15 +63,10 @@ bool CeilingKnowledge::IsValid(std::string* error) const {
 
 Eigen::Vector4d CeilingRelativeRotorGains(const CeilingKnowledge& ceiling, double z,
                                           const Eigen::Quaterniond& attitude) {
-  const RotorGeometry geometry = RotorGeometry::QuadX(ceiling.arm_length);
-  const Eigen::Matrix3d rotation = attitude.normalized().toRotationMatrix();
-  Eigen::Vector4d factors;
-  for (int i = 0; i < RotorGeometry::kNumRotors; ++i) {
-    const double rotor_z = z + rotation.row(2).dot(geometry.positions[i]);
-    factors[i] =
-        CeilingThrustFactor(ceiling.height - rotor_z, ceiling.rotor_radius, ceiling.proximity);
-  }
-  return factors / factors.mean();
+  const Eigen::Vector3d euler = EulerZyxFromQuaternion(attitude.normalized());
+  const auto factors = CeilingRotorFactors(ceiling, z, euler.x(), euler.y());
+  const Eigen::Vector4d gains(factors[0], factors[1], factors[2], factors[3]);
+  return gains / gains.mean();
 }
 
 double CeilingThrustFactor(double distance, double rotor_radius,

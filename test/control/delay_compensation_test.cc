@@ -2,6 +2,10 @@
 // force over it, the translational model integrated exactly enough.
 #include "proxima/control/delay_compensation.h"
 
+#include <memory>
+#include <optional>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "proxima/models/constants.h"
@@ -61,6 +65,55 @@ TEST(PredictFrame, FollowsTheCommandsOverTheLatency) {
   early.capture_time = -0.01;
   EXPECT_EQ(PredictFrame(early, time, h, force, mass, {}).position, early.position);
   EXPECT_EQ(PredictFrame(frame, frame.capture_time, h, force, mass, {}).position, frame.position);
+}
+
+// An outer loop that commands a fixed input and keeps the frames it sees.
+class FixedLoop : public OuterLoopController {
+ public:
+  explicit FixedLoop(const Eigen::Vector4d& u, std::vector<MotionCaptureSample>* seen)
+      : u_(u), seen_(seen) {}
+  Eigen::Vector4d Feedback(double, const MotionCaptureSample& frame, const ReferenceTrajectory&,
+                           double) override {
+    seen_->push_back(frame);
+    return u_;
+  }
+  void Prepare(double, const std::optional<Eigen::Vector3d>&, const ReferenceTrajectory&) override {
+  }
+  const OuterLoopStatistics& statistics() const override { return statistics_; }
+
+ private:
+  Eigen::Vector4d u_;
+  std::vector<MotionCaptureSample>* seen_;
+  OuterLoopStatistics statistics_;
+};
+
+// Under a known ceiling the loop predicts with its pull: the thrust that
+// hovers there (the weight over the rotors' gain) keeps the predicted
+// vehicle still, where the free-air model would let it fall.
+TEST(DelayCompensatedOuterLoop, PredictsWithTheCeilingItKnows) {
+  const double mass = 1.4;
+  CeilingKnowledge ceiling;
+  ceiling.height = 1.1;
+  const double hover = mass * kGravity / CeilingThrustGain(ceiling, 1.0, 0.0, 0.0);
+  std::vector<MotionCaptureSample> seen;
+  DelayCompensatedOuterLoop loop(
+      std::make_unique<FixedLoop>(Eigen::Vector4d(hover, 0.0, 0.0, 0.0), &seen), mass, {}, ceiling);
+  const ReferenceTrajectory reference = [](double) { return PositionReference{}; };
+  MotionCaptureSample frame;
+  frame.position = Eigen::Vector3d(0.0, 0.0, 1.0);
+  loop.Prepare(0.0, Eigen::Vector3d::Zero(), reference);
+  loop.Feedback(0.0, frame, reference, 0.01);  // the command from t = 0 on
+  frame.capture_time = 0.005;
+  loop.Feedback(0.03, frame, reference, 0.01);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_DOUBLE_EQ(seen[1].capture_time, 0.03);
+  EXPECT_LT(seen[1].velocity.norm(), 1e-9);
+  EXPECT_LT((seen[1].position - frame.position).norm(), 1e-9);
+  // The free-air model falls by the ceiling's share of the weight.
+  CommandHistory history;
+  history.Add(0.0, Eigen::Vector4d(hover, 0.0, 0.0, 0.0));
+  EXPECT_LT(PredictFrame(frame, 0.03, history, Eigen::Vector3d::Zero(), mass, {}).velocity.z(),
+            -1e-3);
 }
 
 }  // namespace

@@ -115,11 +115,11 @@ bool MonteCarloOptions::IsValid(std::string* error) const {
         "time constant > 0, distances >= 0)";
     return false;
   }
-  // The base as each controller flies it (its own controller is not flown).
   if (!(ranges[kNmpcAlphaRatio][0] > 0.0)) {
     *error = "the range of nmpc_alpha_ratio needs low > 0";
     return false;
   }
+  // The base as each controller flies it (its own controller is not flown).
   for (const MonteCarloController& controller : controllers) {
     SimulationOptions flight = base;
     flight.controller = controller.kind;

@@ -127,8 +127,6 @@ bool SimulationOptions::IsValid(std::string* error) const {
     *error = "the simulated flight's estimator has no accelerometer to measure";
     return false;
   }
-  // Predicting with no force (a PID without an estimator, whose integrator
-  // holds the force) biases the prediction by the force the loop cancels.
   if (nmpc_force == NmpcForcePrediction::kProximity && controller == ControllerKind::kPid) {
     *error = "the proximity force prediction is the NMPC's: the pid flight has none";
     return false;
@@ -137,6 +135,8 @@ bool SimulationOptions::IsValid(std::string* error) const {
     *error = "nmpc_alpha must be >= 0 (0: the plant's)";
     return false;
   }
+  // Predicting with no force (a PID without an estimator, whose integrator
+  // holds the force) biases the prediction by the force the loop cancels.
   if (delay_compensation && ResolvedEstimator(*this) == FlightEstimator::kNone) {
     *error = "delay compensation predicts with the force estimate: the " +
              ControllerKindName(controller) +

@@ -67,10 +67,6 @@ class DelayCompensatedOuterLoop : public OuterLoopController {
                const ReferenceTrajectory& reference) override;
   const OuterLoopStatistics& statistics() const override { return loop_->statistics(); }
 
-  /// The commands sent, for pairing a frame with the command that drove
-  /// the vehicle at its capture.
-  const CommandHistory& history() const { return history_; }
-
  private:
   std::unique_ptr<OuterLoopController> loop_;
   double mass_;

@@ -2,6 +2,7 @@
 #define PROXIMA_CONTROL_NONLINEAR_MPC_H_
 
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -107,8 +108,13 @@ class NonlinearMpc {
   // The soft state bounds' penalty at x.
   double StateBoundPenalty(const State& x) const;
   NmpcSummary Fallback(NmpcSummary summary, const State& x0);
-  // One interval of the prediction model (with the ceiling where known).
+  // One interval of the prediction model (with the ceiling where known),
+  // and with its Jacobians (the two models' have the same type).
+  using Jacobians = DiscreteDynamics<ForceParameterizedModel>::Jacobians;
+  static_assert(std::is_same_v<Jacobians, DiscreteDynamics<ProximityAwareModel>::Jacobians>);
   bool Step(const State& x, const Eigen::Vector4d& u, State* next) const;
+  bool LinearizeInterval(const State& x, const Eigen::Vector4d& u, State* next,
+                         Jacobians* jacobians) const;
 
   NmpcOptions options_;
   double mass_;

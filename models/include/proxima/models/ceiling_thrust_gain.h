@@ -1,6 +1,7 @@
 #ifndef PROXIMA_MODELS_CEILING_THRUST_GAIN_H_
 #define PROXIMA_MODELS_CEILING_THRUST_GAIN_H_
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -8,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "proxima/models/proximity_effect.h"
+#include "proxima/models/vehicle_parameters.h"
 
 namespace proxima {
 
@@ -24,35 +26,43 @@ struct CeilingKnowledge {
   bool IsValid(std::string* error) const;
 };
 
-/// The collective thrust's gain under the ceiling at fixed rotor speeds,
-/// the mean of the rotors' k_c at the centre height z and the roll and
-/// pitch (ZYX Euler) [rad]: the thrust along body z is the free-air thrust
-/// times it (equal rotor thrusts: the attitude loop's differences are
-/// small). Each rotor's distance to the ceiling is the plant's (its plane
-/// at its arm's end). Templated so that the NMPC's Jacobians run through
-/// the predicted height and tilt.
+/// Each rotor's k_c under the ceiling, in RotorGeometry's order, at the
+/// centre height z [m] and the roll and pitch (ZYX Euler) [rad]: each
+/// rotor's distance to the ceiling is the plant's (its plane at its arm's
+/// end). Templated so that the NMPC's Jacobians run through the predicted
+/// height and tilt.
 template <typename T>
-T CeilingThrustGain(const CeilingKnowledge& ceiling, const T& z, const T& roll, const T& pitch) {
+std::array<T, RotorGeometry::kNumRotors> CeilingRotorFactors(const CeilingKnowledge& ceiling,
+                                                             const T& z, const T& roll,
+                                                             const T& pitch) {
   using std::cos;
   using std::sin;
-  // Rotor positions of the X layout: (+-a, +-a, 0) / sqrt(2).
-  const double a = ceiling.arm_length / std::sqrt(2.0);
+  const RotorGeometry geometry = RotorGeometry::QuadX(ceiling.arm_length);
   const T down = sin(pitch), side = cos(pitch) * sin(roll);  // rotor z per body x, y
-  T sum = T(0.0);
-  for (const double x : {a, -a}) {
-    for (const double y : {a, -a}) {
-      const T rotor_z = z - down * x + side * y;
-      const T s = (ceiling.height - rotor_z) / ceiling.rotor_radius;
-      sum += CeilingFactor(ceiling.proximity.ceiling_model, s, T(ceiling.proximity.alpha),
-                           ceiling.proximity);
-    }
+  std::array<T, RotorGeometry::kNumRotors> factors;
+  for (int i = 0; i < RotorGeometry::kNumRotors; ++i) {
+    const T rotor_z = z - down * geometry.positions[i].x() + side * geometry.positions[i].y();
+    const T s = (ceiling.height - rotor_z) / ceiling.rotor_radius;
+    factors[i] = CeilingFactor(ceiling.proximity.ceiling_model, s, T(ceiling.proximity.alpha),
+                               ceiling.proximity);
   }
-  return 0.25 * sum;
+  return factors;
 }
 
-/// Each rotor's k_c over their mean, in RotorGeometry's order, at the
-/// centre height z [m] and the attitude: what a mixer divides by so that the
-/// ceiling's differences between the rotors do not become a torque.
+/// The collective thrust's gain under the ceiling at fixed rotor speeds,
+/// the mean of CeilingRotorFactors: the thrust along body z is the
+/// free-air thrust times it (equal rotor thrusts: the attitude loop's
+/// differences are small).
+template <typename T>
+T CeilingThrustGain(const CeilingKnowledge& ceiling, const T& z, const T& roll, const T& pitch) {
+  T sum = T(0.0);
+  for (const T& factor : CeilingRotorFactors(ceiling, z, roll, pitch)) sum += factor;
+  return sum / double(RotorGeometry::kNumRotors);
+}
+
+/// CeilingRotorFactors over their mean at the centre height z [m] and the
+/// attitude: what a mixer divides by so that the ceiling's differences
+/// between the rotors do not become a torque.
 Eigen::Vector4d CeilingRelativeRotorGains(const CeilingKnowledge& ceiling, double z,
                                           const Eigen::Quaterniond& attitude);
 
