@@ -1,6 +1,7 @@
 proxima_add_library(control
   SOURCES
     src/attitude_controller.cc
+    src/ceiling_prediction.cc
     src/control_allocator.cc
     src/delay_compensation.cc
     src/force_parameterized_dynamics.cc

@@ -124,6 +124,7 @@ proxima_add_test(estimator_allocation_test
 proxima_add_test(control_test
   SOURCES
     control/attitude_controller_test.cc
+    control/ceiling_prediction_test.cc
     control/control_allocator_test.cc
     control/delay_compensation_test.cc
     control/force_parameterized_model_test.cc

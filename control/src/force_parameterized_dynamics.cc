@@ -6,6 +6,5 @@
 namespace proxima {
 
 PROXIMA_DISCRETE_DYNAMICS_INSTANCE(, ForceParameterizedModel);
-PROXIMA_DISCRETE_DYNAMICS_INSTANCE(, ProximityAwareModel);
 
 }  // namespace proxima

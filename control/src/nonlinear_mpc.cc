@@ -74,27 +74,25 @@ void NonlinearMpc::SetCeiling(const std::optional<CeilingKnowledge>& ceiling) {
   std::string error;
   if (ceiling && !ceiling->IsValid(&error)) throw std::invalid_argument(error);
   if (ceiling) {
-    proximity_dynamics_.emplace(options_.integrator,
-                                IntegratorOptions::WithSteps(options_.integrator_steps),
-                                ProximityAwareModel{*ceiling});
+    ceiling_dynamics_.emplace(dynamics_, *ceiling);
   } else {
-    proximity_dynamics_.reset();
+    ceiling_dynamics_.reset();
   }
   prepared_ = false;
 }
 
 bool NonlinearMpc::Step(const State& x, const Eigen::Vector4d& u, State* next) const {
-  return proximity_dynamics_
-             ? proximity_dynamics_->Step(x.data(), u.data(), parameters_.data(), options_.dt,
-                                         next->data())
+  return ceiling_dynamics_
+             ? ceiling_dynamics_->Step(x.data(), u.data(), parameters_.data(), options_.dt,
+                                       next->data())
              : dynamics_.Step(x.data(), u.data(), parameters_.data(), options_.dt, next->data());
 }
 
 bool NonlinearMpc::LinearizeInterval(const State& x, const Eigen::Vector4d& u, State* next,
                                      Jacobians* jacobians) const {
-  return proximity_dynamics_
-             ? proximity_dynamics_->LinearizeStateInput(x.data(), u.data(), parameters_.data(),
-                                                        options_.dt, next->data(), jacobians)
+  return ceiling_dynamics_
+             ? ceiling_dynamics_->LinearizeStateInput(x.data(), u.data(), parameters_.data(),
+                                                      options_.dt, next->data(), jacobians)
              : dynamics_.LinearizeStateInput(x.data(), u.data(), parameters_.data(), options_.dt,
                                              next->data(), jacobians);
 }
@@ -117,8 +115,8 @@ Eigen::Vector4d NonlinearMpc::NominalInputAt(int k) const {
   }
   const Eigen::Vector2d tilt = TiltForThrustDirection(thrust, yaw);
   // Under a known ceiling the rotors give more than commanded there.
-  const double gain = proximity_dynamics_
-                          ? CeilingThrustGain(proximity_dynamics_->model().ceiling,
+  const double gain = ceiling_dynamics_
+                          ? CeilingThrustGain(ceiling_dynamics_->ceiling(),
                                               reference_[k][state::kPz], tilt[0], tilt[1])
                           : 1.0;
   return {thrust.norm() / gain, tilt[0], tilt[1], yaw};

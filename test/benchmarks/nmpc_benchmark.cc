@@ -3,9 +3,11 @@
 // feedback phase alone, and its parts. Manual timing per step; Google
 // Benchmark's repetitions give the median and spread.
 #include <chrono>
+#include <optional>
 
 #include <benchmark/benchmark.h>
 
+#include "proxima/control/ceiling_prediction.h"
 #include "proxima/control/nonlinear_mpc.h"
 #include "proxima/control/structured_qp.h"
 #include "proxima/models/constants.h"
@@ -21,7 +23,10 @@ struct Scenario {
   NonlinearMpc mpc;
   State x = State::Zero();
   int k = 0;
-  explicit Scenario(const NmpcOptions& options = NmpcOptions()) : mpc(options, 1.4) {
+  explicit Scenario(const NmpcOptions& options = NmpcOptions(),
+                    const std::optional<CeilingKnowledge>& ceiling = std::nullopt)
+      : mpc(options, 1.4) {
+    mpc.SetCeiling(ceiling);
     State reference = State::Zero();
     reference[2] = 2.37;
     x[2] = 2.37;
@@ -64,6 +69,30 @@ void BM_NmpcRtiStep(benchmark::State& state) {
       });
 }
 BENCHMARK(BM_NmpcRtiStep)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// The ceiling the proximity-aware scenarios know: the plant's default
+// momentum model 1 cm above the hover.
+CeilingKnowledge CeilingAboveHover() {
+  CeilingKnowledge ceiling;
+  ceiling.height = 2.38;
+  return ceiling;
+}
+
+// The same step with the proximity-aware prediction (ProximityAwareModel).
+void BM_NmpcRtiStepProximity(benchmark::State& state) {
+  Scenario s(NmpcOptions(), CeilingAboveHover());
+  TimePhase(
+      state, [&] { s.Perturb(); },
+      [&] {
+        s.mpc.Preparation();
+        benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data());
+      });
+}
+BENCHMARK(BM_NmpcRtiStepProximity)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
@@ -160,6 +189,24 @@ void BM_Gl4Sensitivities(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Gl4Sensitivities)->Unit(benchmark::kMicrosecond);
+
+// The same under the ceiling (CeilingIntervalDynamics), 1 cm below it.
+void BM_Gl4SensitivitiesProximity(benchmark::State& state) {
+  const DiscreteDynamics<ForceParameterizedModel> free_air;
+  const CeilingIntervalDynamics dynamics(free_air, CeilingAboveHover());
+  State x = State::Zero();
+  x[2] = 2.37;
+  const Eigen::Vector4d u(14.0, 0.01, -0.02, 0.0);
+  Eigen::Matrix<double, 5, 1> p;
+  p << 1.4, 0.0, 0.0, 0.0, 1.2;
+  CeilingIntervalDynamics::Jacobians jac;
+  State next;
+  for (auto _ : state) {
+    dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.01, next.data(), &jac);
+    benchmark::DoNotOptimize(jac.state.data());
+  }
+}
+BENCHMARK(BM_Gl4SensitivitiesProximity)->Unit(benchmark::kMicrosecond);
 
 void BM_RiccatiFactorization(benchmark::State& state) {
   Scenario s;

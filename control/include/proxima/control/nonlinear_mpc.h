@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "proxima/control/ceiling_prediction.h"
 #include "proxima/control/force_parameterized_model.h"
 #include "proxima/control/nmpc_options.h"
 #include "proxima/control/structured_qp.h"
@@ -66,13 +67,13 @@ class NonlinearMpc {
   /// nominal NMPC. With a ceiling (SetCeiling) the force the ceiling does
   /// not explain.
   void SetForce(const Eigen::Vector3d& force);
-  /// Predicts under a known ceiling (ProximityAwareModel): its pull over the
-  /// horizon follows each node's predicted height and tilt, exact in the
+  /// Predicts under a known ceiling (CeilingIntervalDynamics): its pull over
+  /// the horizon follows each node's predicted height and tilt, exact in the
   /// Jacobians, and the equilibrium input has it; nullopt (the default) for
   /// the force alone, as the paper's. Throws std::invalid_argument for an
-  /// invalid ceiling. Not for the real-time loop: it rebuilds the model.
+  /// invalid ceiling.
   void SetCeiling(const std::optional<CeilingKnowledge>& ceiling);
-  bool HasCeiling() const { return proximity_dynamics_.has_value(); }
+  bool HasCeiling() const { return ceiling_dynamics_.has_value(); }
 
   /// Shifts the last solution by one interval and linearises along it.
   /// Called after Feedback() (or before the first one, which starts from
@@ -111,7 +112,6 @@ class NonlinearMpc {
   // One interval of the prediction model (with the ceiling where known),
   // and with its Jacobians (the two models' have the same type).
   using Jacobians = DiscreteDynamics<ForceParameterizedModel>::Jacobians;
-  static_assert(std::is_same_v<Jacobians, DiscreteDynamics<ProximityAwareModel>::Jacobians>);
   bool Step(const State& x, const Eigen::Vector4d& u, State* next) const;
   bool LinearizeInterval(const State& x, const Eigen::Vector4d& u, State* next,
                          Jacobians* jacobians) const;
@@ -122,7 +122,7 @@ class NonlinearMpc {
   // [mass, drag (horizontal, vertical), F]
   Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> parameters_;
   DiscreteDynamics<ForceParameterizedModel> dynamics_;
-  std::optional<DiscreteDynamics<ProximityAwareModel>> proximity_dynamics_;
+  std::optional<CeilingIntervalDynamics> ceiling_dynamics_;  // over dynamics_
   StructuredQpSolver<6, 4> qp_;
   Eigen::Vector4d input_weight_;  // R on [thrust N, roll, pitch, yaw]
   std::vector<State> x_, reference_;
@@ -136,7 +136,6 @@ class NonlinearMpc {
 
 // The controller's discretisation, compiled once in control/src.
 PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, ForceParameterizedModel);
-PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, ProximityAwareModel);
 
 }  // namespace proxima
 
