@@ -59,7 +59,9 @@ void AddFlightOptions(CLI::App* sub, FlightArguments* args) {
   AddChecked(sub, "--mocap-latency", &o.mocap.latency, "Motion-capture latency [s]", kNonNegative);
   sub->add_flag("--delay-compensation", o.delay_compensation,
                 "Predict each frame over the motion capture's latency before the outer loop "
-                "uses it, and estimate the force at the capture times (off: the paper's loop)");
+                "uses it, and estimate the force at the capture times (off: the paper's loop; "
+                "experiments and the Monte Carlo apply it to the flights with a force "
+                "estimator)");
   AddChecked(sub, "--mocap-drop", &o.mocap.drop_probability,
              "Probability that a frame is dropped [0, 1)", CLI::Range(0.0, 0.99));
   AddChecked(sub, "--mocap-outliers", &o.mocap.outlier_probability,

@@ -64,10 +64,21 @@ TEST(MonteCarlo, DrawsSpanTheRangesAndApplyToTheFlight) {
   EXPECT_DOUBLE_EQ(s.plant.vehicle.motor_time_constant, draws[0][kMotorTimeConstant]);
   EXPECT_DOUBLE_EQ(s.approach.target_distance, draws[0][kTargetDistance]);
   EXPECT_EQ(s.mocap.seed, 7u);
-  const SimulationOptions proximity =
-      ApplyDraw(o.base, draws[0], 7, {ControllerKind::kForceNmpc, NmpcForcePrediction::kProximity});
+  const MonteCarloController proximity_controller{ControllerKind::kForceNmpc,
+                                                  NmpcForcePrediction::kProximity};
+  const SimulationOptions proximity = ApplyDraw(o.base, draws[0], 7, proximity_controller);
   EXPECT_EQ(proximity.nmpc_force, NmpcForcePrediction::kProximity);
   EXPECT_DOUBLE_EQ(proximity.nmpc_alpha, draws[0][kCeilingAlpha] * draws[0][kNmpcAlphaRatio]);
+  // Delay compensation where a force estimate is: the NMPCs, a PID given
+  // an estimator, not the PID alone.
+  MonteCarloOptions compensated = o;
+  compensated.base.delay_compensation = true;
+  EXPECT_TRUE(ApplyDraw(compensated.base, draws[0], 7, proximity_controller).delay_compensation);
+  EXPECT_FALSE(ApplyDraw(compensated.base, draws[0], 7, ControllerKind::kPid).delay_compensation);
+  compensated.base.force_estimator = FlightEstimator::kMhe;
+  EXPECT_TRUE(ApplyDraw(compensated.base, draws[0], 7, ControllerKind::kPid).delay_compensation);
+  std::string why;
+  EXPECT_TRUE(ApplyDraw(compensated.base, draws[0], 7, ControllerKind::kPid).IsValid(&why)) << why;
   std::string error;
   MonteCarloOptions bad = o;
   bad.ranges[kMocapDrop] = {0.0, 1.0};

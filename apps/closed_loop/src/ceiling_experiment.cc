@@ -45,6 +45,7 @@ SimulationOptions RunOptions(const CeilingExperimentOptions& options, const Expe
     }
   }
   o.controller = key.controller;
+  KeepDelayCompensationWhereEstimated(&o);
   o.approach.target_distance = key.distance;
   o.mocap.seed = static_cast<std::uint64_t>(key.seed);
   return o;

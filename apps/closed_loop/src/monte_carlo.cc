@@ -151,6 +151,7 @@ SimulationOptions ApplyDraw(const SimulationOptions& base, const MonteCarloDraw&
                             std::uint64_t sensor_seed, const MonteCarloController& controller) {
   SimulationOptions o = base;
   o.controller = controller.kind;
+  KeepDelayCompensationWhereEstimated(&o);
   o.nmpc_force = controller.force;
   if (controller.force == NmpcForcePrediction::kProximity) {
     o.nmpc_alpha = draw[kCeilingAlpha] * draw[kNmpcAlphaRatio];

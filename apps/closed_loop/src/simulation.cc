@@ -117,6 +117,14 @@ FlightEstimator ResolvedEstimator(const SimulationOptions& options) {
 
 }  // namespace
 
+bool HasForceEstimator(const SimulationOptions& options) {
+  return ResolvedEstimator(options) != FlightEstimator::kNone;
+}
+
+void KeepDelayCompensationWhereEstimated(SimulationOptions* options) {
+  options->delay_compensation = options->delay_compensation && HasForceEstimator(*options);
+}
+
 bool SimulationOptions::IsValid(std::string* error) const {
   if (!plant.IsValid(error) || !mocap.IsValid(error) || !attitude.IsValid(error) ||
       !pid.IsValid(error) || !approach.IsValid(error) || !nmpc.IsValid(error) ||
@@ -137,7 +145,7 @@ bool SimulationOptions::IsValid(std::string* error) const {
   }
   // Predicting with no force (a PID without an estimator, whose integrator
   // holds the force) biases the prediction by the force the loop cancels.
-  if (delay_compensation && ResolvedEstimator(*this) == FlightEstimator::kNone) {
+  if (delay_compensation && !HasForceEstimator(*this)) {
     *error = "delay compensation predicts with the force estimate: the " +
              ControllerKindName(controller) +
              " flight has no force estimator (give it one, simulate --estimator mhe, or fly it "

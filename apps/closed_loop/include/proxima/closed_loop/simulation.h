@@ -169,6 +169,17 @@ struct SimulationResult {
   std::string FullReport() const;
 };
 
+/// Whether the flight runs a force estimator (force_estimator, or by
+/// default the NMPCs' MHE; a PID has none by default).
+bool HasForceEstimator(const SimulationOptions& options);
+
+/// For studies that fly several controllers under one set of options (the
+/// experiments, the Monte Carlo): delay compensation, which predicts with
+/// the force estimate, stays on for the flights that have one; a flight
+/// without one (the PID by default) flies the paper's loop, where
+/// Simulate would refuse it.
+void KeepDelayCompensationWhereEstimated(SimulationOptions* options);
+
 /// Runs one flight. Throws std::invalid_argument for invalid options.
 SimulationResult Simulate(const SimulationOptions& options);
 
