@@ -220,6 +220,23 @@ TEST_P(ProximityPrediction, HoldsOneCentimetreUnderTheStressModelInControl) {
   EXPECT_LT(std::abs(s.mean_distance_error), 0.001);
 }
 
+// The soft height clearance composes with it: asked for 5 mm with a 1 cm
+// clearance, it keeps the clearance (the bound is soft: a few millimetres
+// beyond it) and touches nothing.
+TEST_P(ProximityPrediction, KeepsTheSoftClearanceAboveItsTarget) {
+  SimulationOptions o = Flight(ControllerKind::kForceNmpc, 0.005, GetParam());
+  o.force_switch_time = 1.0;
+  o.nmpc_force = NmpcForcePrediction::kProximity;
+  const double clearance = 0.01;
+  SetNmpcClearance(&o, clearance);
+  const SimulationSummary s = Simulate(o).summary;
+  EXPECT_EQ(s.contact_time, 0.0);
+  const double mean_distance = 0.005 + s.mean_distance_error;
+  EXPECT_GE(mean_distance, clearance);
+  EXPECT_LE(mean_distance, clearance + 0.003);
+  EXPECT_EQ(s.controller_fallbacks, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Seeds, ProximityPrediction, ::testing::Values(1, 2, 3));
 
 TEST(ProximityPrediction, IsTheNmpcsOnly) {
