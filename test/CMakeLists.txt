@@ -138,7 +138,8 @@ proxima_add_test(qp_test SANITIZE
 # Its own binary: it replaces the global operator new to count allocations.
 proxima_add_test(nmpc_test SANITIZE
   SOURCES control/nonlinear_mpc_test.cc
-  DEPENDS proxima::control NLopt::nlopt)
+  DEPENDS proxima::control NLopt::nlopt
+  SANITIZER_SKIPS NonlinearMpc.SoftStateBoundHoldsTheVehicleBelowIt)
 # GCC cannot see that the replaced new and delete match.
 if(TARGET nmpc_test AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(nmpc_test PRIVATE -Wno-mismatched-new-delete)

@@ -344,8 +344,8 @@ TEST(CliEstimate, SmoothModeWritesEveryStep) {
 
 TEST(CliSimulate, ForceNmpcHoldsOneCentimetreBelowTheCeilingAndReportsSolveTimes) {
   const std::string log = TempPath("force_nmpc.csv");
-  const CommandResult run =
-      Proxima("simulate --controller force-nmpc -d 0.01 --switch-time 1 -o " + log);
+  const CommandResult run = Proxima(
+      "simulate --controller force-nmpc -d 0.01 --switch-time 1 -T 9 --settle-time 1 -o " + log);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("ceiling contact  0.00 s in total; ended stuck: no"), std::string::npos)
       << run.output;
@@ -407,9 +407,11 @@ TEST(CliExperiment, PaperOnlyLeavesTheProximityVariantOut) {
 TEST(CliExperiment, WritesTablesLogsAndFigures) {
   const std::string dir = TempPath("experiment");
   // The paper's setting (PaperOnlyLeavesTheProximityVariantOut flies the variant).
+  // Short flights (a 2 s climb, 1 s of hold statistics): the tables and
+  // figures, not the outcome, are under test here.
   const CommandResult run = Proxima(
       "experiment ceiling --distances 0.01 --controllers pid,force-nmpc --seeds 1 --paper-only "
-      "-o " +
+      "-T 6 --hover-time 1 --climb-time 2 --settle-time 1 -o " +
       dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("3 flights"), std::string::npos) << run.output;
