@@ -3,11 +3,13 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlopt.hpp>
 
 #include "proxima/models/constants.h"
+#include "qp_checks.h"
 
 // Counts heap allocations in this test binary (for the no-allocation test).
 namespace {
@@ -189,6 +191,46 @@ TEST(NonlinearMpc, SoftStateBoundHoldsTheVehicleBelowIt) {
       EXPECT_NEAR(x[2], 2.0, 1e-3);
     }
   }
+}
+
+// A climb of 2.5 m saturates the thrust, which the approach then releases:
+// at every step whose QP has a bound active the solution meets its KKT
+// conditions to 1e-8 (primal and dual) and its first control equals the
+// exact active-set solution of the same QP to 1e-6 N.
+TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
+  const NmpcOptions options;
+  NonlinearMpc mpc(options, kMass);
+  mpc.SetSetpoint(StateOf(0, 0, 3.5), 0.0);
+  DiscreteDynamics<ForceParameterizedModel> plant;
+  Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
+  p << kMass, 0.0, 0.0, 0.0, 0.0, 0.0;
+  State x = StateOf(0, 0, 1);
+  int constrained = 0, releases = 0;
+  bool was_active = false;
+  for (int k = 0; k < 300; ++k) {
+    const NmpcSummary s = mpc.Feedback(x);
+    ASSERT_EQ(s.status, NmpcStatus::kSolved) << k;
+    if (s.constraints_active) {
+      ++constrained;
+      const StructuredQpSolver<6, 4>& qp = mpc.qp();
+      SCOPED_TRACE("step " + std::to_string(k));
+      testing::ExpectKkt(qp, qp.x(0), 1e-8);
+      const testing::DenseQp dense = testing::Condense(qp, qp.x(0));
+      Eigen::VectorXd exact(4 * qp.horizon());
+      for (int j = 0; j < qp.horizon(); ++j) exact.segment<4>(4 * j) = qp.u(j);
+      EXPECT_TRUE(qp.polished());
+      ASSERT_TRUE(testing::SolveInputBoxExactly(dense, &exact));
+      EXPECT_LE((qp.u(0) - exact.head<4>()).cwiseAbs().maxCoeff(), 1e-6);
+    }
+    releases += was_active && !s.constraints_active;
+    was_active = s.constraints_active;
+    State next;
+    ASSERT_TRUE(plant.Step(x.data(), s.input.data(), p.data(), options.dt, next.data()));
+    x = next;
+    mpc.Preparation();
+  }
+  EXPECT_GT(constrained, 10);
+  EXPECT_GT(releases, 0);
 }
 
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {

@@ -3,14 +3,18 @@
 #include <random>
 
 #include <gtest/gtest.h>
-#include <nlopt.hpp>
 
 #include "proxima/control/internal/structured_qp_impl.h"
+#include "qp_checks.h"
 
 namespace proxima {
 namespace {
 
 using Qp = StructuredQpSolver<6, 4>;
+using testing::Condense;
+using testing::DenseQp;
+using testing::ExpectKkt;
+using testing::SolveWithSlsqp;
 
 // A hovering vehicle's linearisation: double integrators in x, y, z with
 // tilt-to-acceleration gains.
@@ -72,210 +76,6 @@ TEST(StructuredQp, UnconstrainedLqEqualsTheInfiniteHorizonLqr) {
   EXPECT_LE((qp.u(0) - u0).norm(), 1e-12);
 }
 
-// KKT of the state box of x_k (hard or soft) at the solver's solution: the
-// multipliers' term is added to the state's stationarity residual.
-void ExpectStateBoxKkt(const Qp& qp, int k, double tolerance, Eigen::Matrix<double, 6, 1>* rx) {
-  const Box<6>& box = qp.state_box(k);
-  const Eigen::Matrix<double, 6, 1> x = qp.x(k);
-  *rx += -qp.state_lower_multiplier(k) + qp.state_upper_multiplier(k);
-  for (int side = 0; side < 2; ++side) {
-    const double sign = side == 0 ? 1.0 : -1.0;
-    const auto& bound = side == 0 ? box.lower : box.upper;
-    const auto& lambda = side == 0 ? qp.state_lower_multiplier(k) : qp.state_upper_multiplier(k);
-    const auto& violation = side == 0 ? qp.state_lower_violation(k) : qp.state_upper_violation(k);
-    for (int i = 0; i < 6; ++i) {
-      if (!std::isfinite(bound[i])) continue;
-      const double slack = sign * (x[i] - bound[i]) + violation[i];
-      EXPECT_GE(slack, -tolerance) << "x_" << k << "[" << i << "]";
-      EXPECT_GE(lambda[i], -tolerance);
-      EXPECT_LE(std::abs(lambda[i] * slack), tolerance);
-      EXPECT_GE(violation[i], -tolerance);
-      if (box.soft_l1[i] > 0 || box.soft_l2[i] > 0) {
-        // The violation's own stationarity: l1 + l2 s - lambda = kappa >= 0,
-        // kappa s = 0.
-        const double kappa = box.soft_l1[i] + box.soft_l2[i] * violation[i] - lambda[i];
-        EXPECT_GE(kappa, -tolerance);
-        EXPECT_LE(std::abs(kappa * violation[i]), tolerance);
-      } else {
-        EXPECT_EQ(violation[i], 0.0);
-      }
-    }
-  }
-}
-
-// KKT of the box-constrained QP at the solver's solution.
-void ExpectKkt(const Qp& qp, const Eigen::Matrix<double, 6, 1>& x0, double tolerance) {
-  const int n = qp.horizon();
-  EXPECT_LE((qp.x(0) - x0).norm(), 1e-14);
-  for (int k = 0; k < n; ++k) {
-    const auto& s = qp.stages()[k];
-    EXPECT_LE((s.A * qp.x(k) + s.B * qp.u(k) + s.b - qp.x(k + 1)).norm(), tolerance);
-    const Eigen::Vector4d stationarity = s.R * qp.u(k) + s.r + s.B.transpose() * qp.costate(k + 1) -
-                                         qp.lower_multiplier(k) + qp.upper_multiplier(k);
-    EXPECT_LE(stationarity.norm(), tolerance) << k;
-    if (k > 0) {
-      Eigen::Matrix<double, 6, 1> rx =
-          s.Q * qp.x(k) + s.q + s.A.transpose() * qp.costate(k + 1) - qp.costate(k);
-      ExpectStateBoxKkt(qp, k, tolerance, &rx);
-      EXPECT_LE(rx.norm(), tolerance) << k;
-    }
-    for (int i = 0; i < 4; ++i) {
-      EXPECT_GE(qp.u(k)[i], s.lower[i] - tolerance);
-      EXPECT_LE(qp.u(k)[i], s.upper[i] + tolerance);
-      EXPECT_GE(qp.lower_multiplier(k)[i], -tolerance);
-      EXPECT_GE(qp.upper_multiplier(k)[i], -tolerance);
-      if (std::isfinite(s.lower[i])) {
-        EXPECT_LE(qp.lower_multiplier(k)[i] * (qp.u(k)[i] - s.lower[i]), tolerance);
-      }
-      if (std::isfinite(s.upper[i])) {
-        EXPECT_LE(qp.upper_multiplier(k)[i] * (s.upper[i] - qp.u(k)[i]), tolerance);
-      }
-    }
-  }
-  Eigen::Matrix<double, 6, 1> rn = qp.terminal_Q() * qp.x(n) + qp.terminal_q() - qp.costate(n);
-  ExpectStateBoxKkt(qp, n, tolerance, &rn);
-  EXPECT_LE(rn.norm(), tolerance);
-}
-
-// The same QP condensed to the inputs U (x_k = c_k + G_k U): an independent
-// dense formulation, 1/2 U'H U + g'U over the box.
-struct DenseQp {
-  Eigen::MatrixXd h;
-  Eigen::VectorXd g, lower, upper;
-  // State bounds as rows a'U + c >= 0, each with its soft penalty (l1, l2;
-  // zero for a hard row), whose violation is an extra variable.
-  Eigen::MatrixXd rows;
-  Eigen::VectorXd offsets, l1, l2;
-  double Cost(const Eigen::VectorXd& u) const { return 0.5 * u.dot(h * u) + g.dot(u); }
-  // The cost of U with each soft row's least violation.
-  double CostWithPenalties(const Eigen::VectorXd& u) const {
-    double cost = Cost(u);
-    for (int j = 0; j < offsets.size(); ++j) {
-      const double s = std::max(0.0, -(rows.row(j).dot(u) + offsets[j]));
-      cost += l1[j] * s + 0.5 * l2[j] * s * s;
-    }
-    return cost;
-  }
-};
-
-// Solves the dense QP with NLopt's SLSQP over [U, violations]; returns U.
-Eigen::VectorXd SolveWithSlsqp(const DenseQp& dense) {
-  const int m = static_cast<int>(dense.g.size());
-  const int rows = static_cast<int>(dense.offsets.size());
-  const int dim = m + rows;
-  nlopt::opt opt(nlopt::LD_SLSQP, dim);
-  std::vector<double> lb(dim, 0.0), ub(dim, 0.0);
-  for (int i = 0; i < m; ++i) {
-    lb[i] = dense.lower[i];
-    ub[i] = dense.upper[i];
-  }
-  for (int j = 0; j < rows; ++j) {
-    const bool soft = dense.l1[j] > 0 || dense.l2[j] > 0;
-    ub[m + j] = soft ? HUGE_VAL : 0.0;
-  }
-  std::vector<double> z(dim, 0.0);
-  for (int i = 0; i < m; ++i) z[i] = std::clamp(0.0, lb[i], ub[i]);
-  opt.set_lower_bounds(lb);
-  opt.set_upper_bounds(ub);
-  opt.set_min_objective(
-      [](unsigned n, const double* x, double* grad, void* d) {
-        const auto* qp = static_cast<const DenseQp*>(d);
-        const int inputs = static_cast<int>(qp->g.size());
-        const Eigen::Map<const Eigen::VectorXd> v(x, inputs), s(x + inputs, n - inputs);
-        if (grad) {
-          Eigen::Map<Eigen::VectorXd>(grad, inputs) = qp->h * v + qp->g;
-          Eigen::Map<Eigen::VectorXd>(grad + inputs, n - inputs) = qp->l1 + qp->l2.cwiseProduct(s);
-        }
-        return qp->Cost(v) + qp->l1.dot(s) + 0.5 * s.dot(qp->l2.cwiseProduct(s));
-      },
-      const_cast<DenseQp*>(&dense));
-  if (rows > 0) {
-    // -(a'U + c) - s <= 0 for each row.
-    opt.add_inequality_mconstraint(
-        [](unsigned count, double* result, unsigned n, const double* x, double* grad, void* d) {
-          const auto* qp = static_cast<const DenseQp*>(d);
-          const int inputs = static_cast<int>(qp->g.size());
-          const Eigen::Map<const Eigen::VectorXd> v(x, inputs);
-          for (unsigned j = 0; j < count; ++j) {
-            result[j] = -(qp->rows.row(j).dot(v) + qp->offsets[j]) - x[inputs + j];
-            if (grad) {
-              for (unsigned i = 0; i < n; ++i) grad[j * n + i] = 0.0;
-              for (int i = 0; i < inputs; ++i) grad[j * n + i] = -qp->rows(j, i);
-              grad[j * n + inputs + j] = -1.0;
-            }
-          }
-        },
-        const_cast<DenseQp*>(&dense), std::vector<double>(rows, 1e-12));
-  }
-  opt.set_ftol_rel(1e-16);
-  opt.set_xtol_rel(1e-13);
-  opt.set_maxeval(5000);
-  double value = 0.0;
-  opt.optimize(z, value);
-  return Eigen::Map<Eigen::VectorXd>(z.data(), m);
-}
-
-DenseQp Condense(Qp& qp, const Eigen::Matrix<double, 6, 1>& x0) {
-  const Eigen::MatrixXd terminal_Q = qp.terminal_Q();
-  const Eigen::VectorXd terminal_q = qp.terminal_q();
-  const int n = qp.horizon(), m = 4 * n;
-  // x_k = c_k + G_k U, cost 1/2 U'H U + g'U.
-  std::vector<Eigen::MatrixXd> gk(n + 1, Eigen::MatrixXd::Zero(6, m));
-  std::vector<Eigen::VectorXd> ck(n + 1);
-  ck[0] = x0;
-  for (int k = 0; k < n; ++k) {
-    const auto& s = qp.stages()[k];
-    ck[k + 1] = s.A * ck[k] + s.b;
-    gk[k + 1] = s.A * gk[k];
-    gk[k + 1].middleCols(4 * k, 4) += s.B;
-  }
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m, m);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(m);
-  for (int k = 0; k <= n; ++k) {
-    const Eigen::MatrixXd q = k < n ? Eigen::MatrixXd(qp.stages()[k].Q) : terminal_Q;
-    const Eigen::VectorXd lin = k < n ? Eigen::VectorXd(qp.stages()[k].q) : terminal_q;
-    h += gk[k].transpose() * q * gk[k];
-    g += gk[k].transpose() * (q * ck[k] + lin);
-    if (k < n) {
-      h.block(4 * k, 4 * k, 4, 4) += qp.stages()[k].R;
-      g.segment(4 * k, 4) += qp.stages()[k].r;
-    }
-  }
-  DenseQp dense;
-  dense.h = h;
-  dense.g = g;
-  dense.lower.resize(m);
-  dense.upper.resize(m);
-  for (int k = 0; k < n; ++k) {
-    dense.lower.segment(4 * k, 4) = qp.stages()[k].lower;
-    dense.upper.segment(4 * k, 4) = qp.stages()[k].upper;
-  }
-  // sign (x_k,i - bound) >= 0 with x_k = c_k + G_k U.
-  std::vector<Eigen::RowVectorXd> rows;
-  std::vector<double> offsets, l1, l2;
-  for (int k = 1; k <= n; ++k) {
-    const Box<6>& box = qp.state_box(k);
-    for (int i = 0; i < 6; ++i) {
-      for (int side = 0; side < 2; ++side) {
-        const double bound = side == 0 ? box.lower[i] : box.upper[i];
-        if (!std::isfinite(bound)) continue;
-        const double sign = side == 0 ? 1.0 : -1.0;
-        rows.push_back(sign * gk[k].row(i));
-        offsets.push_back(sign * (ck[k][i] - bound));
-        l1.push_back(box.soft_l1[i]);
-        l2.push_back(box.soft_l2[i]);
-      }
-    }
-  }
-  const int count = static_cast<int>(rows.size());
-  dense.rows.resize(count, m);
-  for (int j = 0; j < count; ++j) dense.rows.row(j) = rows[j];
-  dense.offsets = Eigen::Map<Eigen::VectorXd>(offsets.data(), count);
-  dense.l1 = Eigen::Map<Eigen::VectorXd>(l1.data(), count);
-  dense.l2 = Eigen::Map<Eigen::VectorXd>(l2.data(), count);
-  return dense;
-}
-
 TEST(StructuredQp, ConstrainedSolutionMeetsKktAndMatchesADenseSolver) {
   std::mt19937 rng(11);
   QpOptions tight;
@@ -290,7 +90,9 @@ TEST(StructuredQp, ConstrainedSolutionMeetsKktAndMatchesADenseSolver) {
   Eigen::Matrix<double, 6, 1> x0;
   x0 << 1.0, -1.0, 0.5, 0.5, -0.5, 0.2;
   ASSERT_EQ(qp.Solve(x0), QpStatus::kSolved) << qp.iterations();
-  ExpectKkt(qp, x0, 1e-7);
+  // Polished: the exact solution of its active set, KKT to roundoff.
+  EXPECT_TRUE(qp.polished());
+  ExpectKkt(qp, x0, 1e-10);
   int active = 0;
   for (int k = 0; k < 12; ++k) {
     for (int i = 0; i < 4; ++i) {
@@ -353,6 +155,8 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
     box.soft_l2[4] = 1.0;
   }
   ASSERT_EQ(qp.Solve(x0), QpStatus::kSolved) << qp.iterations();
+  // A state bound binds: the polish (input bounds only) does not apply.
+  EXPECT_FALSE(qp.polished());
   ExpectKkt(qp, x0, 1e-7);
   int height_active = 0, soft_violated = 0;
   for (int k = 1; k <= n; ++k) {

@@ -98,6 +98,9 @@ class NonlinearMpc {
   Eigen::Vector4d InputUpper(int k) const { return upper_[k]; }
   /// The nominal input of node k (hover or equilibrium).
   Eigen::Vector4d NominalInputAt(int k) const;
+  /// The last feedback's QP (in deviations from the linearisation: its
+  /// data, solution and multipliers), for inspection.
+  const StructuredQpSolver<6, 4>& qp() const { return qp_; }
 
  private:
   void InitializeGuess(const State& x0);

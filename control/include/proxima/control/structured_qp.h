@@ -48,6 +48,13 @@ struct QpOptions {
   /// On the KKT residuals and the duality measure, relative to 1 + the
   /// largest linear term (q, r, b) of the problem.
   double tolerance = 1e-9;
+  /// Once the interior point meets the tolerance, solve the equality QP of
+  /// its active input bounds (those inputs fixed on them) by one more
+  /// Riccati recursion and keep that solution where it is feasible with
+  /// multipliers of the right sign: it is then the QP's exact solution (KKT
+  /// to roundoff), where the interior point's sits a little inside the
+  /// bounds it should touch. polished() says whether it was kept.
+  bool polish = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -117,12 +124,15 @@ class StructuredQpSolver {
   const Eigen::Matrix<double, NU, NX>& gain(int k) const { return gain_[k]; }
   const InputVector& feedforward(int k) const { return feedforward_[k]; }
   int iterations() const { return iterations_; }
+  /// Whether the last Solve() ended on the exact solution of its active
+  /// set (QpOptions::polish).
+  bool polished() const { return polished_; }
   int horizon() const { return horizon_; }
 
  private:
   // Factorises the Riccati recursion, with the barriers' diagonals added to
-  // the stage Hessians or not.
-  bool Factorize(bool with_barrier);
+  // the stage Hessians or not, or with the inputs of fixed_ held (Polish).
+  bool Factorize(bool with_barrier, bool with_fixed = false);
   // Solves the LQ problem with linear terms (lin_x, lin_u), dynamics offsets
   // and initial state on the current factorisation.
   void RiccatiSolve(const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
@@ -131,6 +141,10 @@ class StructuredQpSolver {
                     std::vector<StateVector>* costates);
   void BackwardPass(const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
                     const std::vector<StateVector>& offset);
+  // The backward pass with the inputs of fixed_ held at their values.
+  void BackwardPassFixed(const std::vector<StateVector>& offset);
+  // QpOptions::polish on the interior point's converged iterate.
+  bool Polish();
   void ForwardSweep(const std::vector<StateVector>& offset, const StateVector& x_init,
                     std::vector<StateVector>* xs, std::vector<InputVector>* us,
                     std::vector<StateVector>* costates);
@@ -168,7 +182,13 @@ class StructuredQpSolver {
   std::vector<Eigen::Matrix<double, NU, NX>> gain_;
   std::vector<InputVector> feedforward_;
   std::vector<Eigen::LLT<Eigen::Matrix<double, NU, NU>>> input_hessian_;
+  // Polish: each input's value where its bound binds (NaN where free), and
+  // the fixed factorisation's R + B'PB and B'PA.
+  std::vector<InputVector> fixed_;
+  std::vector<Eigen::Matrix<double, NU, NU>> fixed_hessian_;
+  std::vector<Eigen::Matrix<double, NU, NX>> fixed_cross_;
   int iterations_ = 0;
+  bool polished_ = false;
   int num_inequalities_ = 0;
 };
 

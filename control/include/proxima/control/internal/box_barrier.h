@@ -225,6 +225,36 @@ class BoxBarrier {
     }
   }
 
+  /// The side of component i that the iterate treats as binding: -1 the
+  /// lower, +1 the upper, 0 neither. A side binds when its multiplier
+  /// exceeds its slack: towards a strictly complementary solution the one
+  /// tends to a positive limit and the other to zero.
+  int BindingSide(int i) const {
+    for (int side = 0; side < 2; ++side) {
+      const Side& s = sides_[side];
+      if (s.active[i] > 0 && s.lambda[i] > s.t[i]) return side == 0 ? -1 : 1;
+    }
+    return 0;
+  }
+
+  /// Takes an exact solution v with its bounds' multipliers and no soft
+  /// violation (the slacks follow from v).
+  void SetSolution(const Vector& v, const Vector& lower_multiplier,
+                   const Vector& upper_multiplier) {
+    if (count_ == 0) return;
+    for (int side = 0; side < 2; ++side) {
+      Side& s = sides_[side];
+      const Vector& lambda = side == 0 ? lower_multiplier : upper_multiplier;
+      for (int i = 0; i < N; ++i) {
+        if (s.active[i] == 0) continue;
+        s.t[i] = Sign(side) * (v[i] - s.bound[i]);
+        s.lambda[i] = lambda[i];
+        s.s[i] = 0.0;
+        s.kappa[i] = s.soft[i] > 0 ? s.l1[i] - lambda[i] : 0.0;
+      }
+    }
+  }
+
   /// Multiplier of the lower (side 0) or upper (side 1) bound.
   const Vector& multiplier(int side) const { return sides_[side].lambda; }
   /// Violation of a soft lower (0) or upper (1) bound, zero for hard ones.

@@ -31,10 +31,13 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   P_.assign(n + 1, StateMatrix::Zero());
   gain_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
   input_hessian_.resize(n);
+  fixed_.assign(n, InputVector::Zero());
+  fixed_hessian_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
+  fixed_cross_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
 }
 
 template <int NX, int NU>
-bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier) {
+bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier, bool with_fixed) {
   P_[horizon_] = terminal_Q_;
   if (with_barrier) P_[horizon_].diagonal() += state_diagonal_[horizon_];
   for (int k = horizon_ - 1; k >= 0; --k) {
@@ -42,10 +45,29 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier) {
     const StateMatrix& P = P_[k + 1];
     Eigen::Matrix<double, NU, NU> h = s.R + s.B.transpose() * P * s.B;
     if (with_barrier) h.diagonal() += input_diagonal_[k];
-    input_hessian_[k].compute(h);
-    if (input_hessian_[k].info() != Eigen::Success) return false;
     const Eigen::Matrix<double, NU, NX> g = s.B.transpose() * P * s.A;
-    gain_[k] = -input_hessian_[k].solve(g);
+    if (with_fixed) {
+      // A held input leaves the Hessian and the gain (its row of the
+      // system becomes u_i = value); the cost-to-go below is unchanged in
+      // form, since the gain's held rows are zero.
+      fixed_hessian_[k] = h;
+      fixed_cross_[k] = g;
+      Eigen::Matrix<double, NU, NX> free_g = g;
+      for (int i = 0; i < NU; ++i) {
+        if (std::isnan(fixed_[k][i])) continue;
+        h.row(i).setZero();
+        h.col(i).setZero();
+        h(i, i) = 1.0;
+        free_g.row(i).setZero();
+      }
+      input_hessian_[k].compute(h);
+      if (input_hessian_[k].info() != Eigen::Success) return false;
+      gain_[k] = -input_hessian_[k].solve(free_g);
+    } else {
+      input_hessian_[k].compute(h);
+      if (input_hessian_[k].info() != Eigen::Success) return false;
+      gain_[k] = -input_hessian_[k].solve(g);
+    }
     StateMatrix next = s.Q + s.A.transpose() * P * s.A + g.transpose() * gain_[k];
     if (with_barrier && k > 0) next.diagonal() += state_diagonal_[k];
     P_[k] = 0.5 * (next + next.transpose());
@@ -74,6 +96,90 @@ void StructuredQpSolver<NX, NU>::BackwardPass(const std::vector<StateVector>& li
     feedforward_[k] = -input_hessian_[k].solve(g);
     p_[k] = lin_x[k] + s.A.transpose() * carried + gain_[k].transpose() * g;
   }
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::BackwardPassFixed(const std::vector<StateVector>& offset) {
+  p_[horizon_] = terminal_q_;
+  for (int k = horizon_ - 1; k >= 0; --k) {
+    const QpStage<NX, NU>& s = stages_[k];
+    const StateVector carried = P_[k + 1] * offset[k] + p_[k + 1];
+    const InputVector g = s.r + s.B.transpose() * carried;
+    // Free inputs: H_ff k_f = -(g_f + H_fc value_c); held ones: k_c = value_c.
+    InputVector rhs = g, held = InputVector::Zero();
+    for (int i = 0; i < NU; ++i) {
+      if (!std::isnan(fixed_[k][i])) held[i] = fixed_[k][i];
+    }
+    rhs += fixed_hessian_[k] * held;
+    for (int i = 0; i < NU; ++i) {
+      if (!std::isnan(fixed_[k][i])) rhs[i] = -held[i];
+    }
+    feedforward_[k] = -input_hessian_[k].solve(rhs);
+    // With some inputs held the feed-forward no longer cancels the gain's
+    // term: p = q + A' carried + (B'PA)' k in general.
+    const StateVector q = k > 0 ? s.q : StateVector::Zero();
+    p_[k] = q + s.A.transpose() * carried + fixed_cross_[k].transpose() * feedforward_[k];
+  }
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::Polish() {
+  // Input bounds only: with a state bound binding the equality QP of the
+  // inputs' would not be the QP's.
+  for (int k = 1; k <= horizon_; ++k) {
+    for (int i = 0; i < NX; ++i) {
+      if (state_barriers_[k].BindingSide(i) != 0) return false;
+    }
+  }
+  for (int k = 0; k < horizon_; ++k) {
+    for (int i = 0; i < NU; ++i) {
+      const int side = input_barriers_[k].BindingSide(i);
+      fixed_[k][i] = side < 0   ? stages_[k].lower[i]
+                     : side > 0 ? stages_[k].upper[i]
+                                : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  if (!Factorize(false, true)) return false;
+  std::vector<StateVector>& offset = res_dyn_;
+  for (int k = 0; k < horizon_; ++k) offset[k] = stages_[k].b;
+  BackwardPassFixed(offset);
+  // Into the Newton-step storage, so that a rejected polish leaves the
+  // interior point's iterate as it was.
+  ForwardSweep(offset, x_[0], &dx_, &du_, &dnu_);
+  // Feasible, and the held inputs' multipliers (from stationarity) >= 0?
+  const double slack = 1e-12;
+  for (int k = 0; k < horizon_; ++k) {
+    const QpStage<NX, NU>& s = stages_[k];
+    const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
+    InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
+    for (int i = 0; i < NU; ++i) {
+      const double scale = slack * (1.0 + std::abs(du_[k][i]));
+      if (std::isnan(fixed_[k][i])) {
+        if (du_[k][i] < s.lower[i] - scale || du_[k][i] > s.upper[i] + scale) return false;
+      } else if (fixed_[k][i] == s.lower[i]) {
+        lower[i] = gradient[i];
+      } else {
+        upper[i] = -gradient[i];
+      }
+      if (lower[i] < 0.0 || upper[i] < 0.0 || !std::isfinite(du_[k][i])) return false;
+    }
+    res_u_mod_[k] = lower;  // the interior point's scratch, free now
+    res_u_[k] = upper;
+    const Box<NX>& box = state_boxes_[k + 1];
+    const StateVector& x = dx_[k + 1];
+    if (!x.allFinite() || (x.array() < box.lower.array() - slack).any() ||
+        (x.array() > box.upper.array() + slack).any()) {
+      return false;
+    }
+  }
+  for (int k = 0; k < horizon_; ++k) {
+    x_[k + 1] = dx_[k + 1];
+    u_[k] = du_[k];
+    nu_[k + 1] = dnu_[k + 1];
+    input_barriers_[k].SetSolution(u_[k], res_u_mod_[k], res_u_[k]);
+    state_barriers_[k + 1].SetSolution(x_[k + 1], StateVector::Zero(), StateVector::Zero());
+  }
+  return true;
 }
 
 template <int NX, int NU>
@@ -226,6 +332,7 @@ void StructuredQpSolver<NX, NU>::NewtonDirection(double sigma_mu, bool corrector
 
 template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
+  polished_ = false;
   if (!SetupBarriers()) return QpStatus::kInfeasible;
   if (num_inequalities_ == 0) return SolveUnconstrained(x0);
   Initialize(x0);
@@ -252,7 +359,10 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
                            res_x_[k + 1].template lpNorm<Eigen::Infinity>()});
     }
     if (!std::isfinite(residual) || !std::isfinite(mu)) return QpStatus::kNumericalFailure;
-    if (residual <= tolerance && mu <= tolerance) return QpStatus::kSolved;
+    if (residual <= tolerance && mu <= tolerance) {
+      polished_ = options_.polish && Polish();
+      return QpStatus::kSolved;
+    }
     for (int k = 0; k < horizon_; ++k) {
       input_diagonal_[k].setZero();
       input_barriers_[k].AddHessianDiagonal(&input_diagonal_[k]);
