@@ -59,14 +59,19 @@ void TimePhase(benchmark::State& state, Untimed untimed, Timed timed) {
   }
 }
 
+// Times the whole step (preparation + feedback) of a scenario.
+void TimeRtiStep(benchmark::State& state, Scenario* s) {
+  TimePhase(
+      state, [&] { s->Perturb(); },
+      [&] {
+        s->mpc.Preparation();
+        benchmark::DoNotOptimize(s->mpc.Feedback(s->x).input.data());
+      });
+}
+
 void BM_NmpcRtiStep(benchmark::State& state) {
   Scenario s;
-  TimePhase(
-      state, [&] { s.Perturb(); },
-      [&] {
-        s.mpc.Preparation();
-        benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data());
-      });
+  TimeRtiStep(state, &s);
 }
 BENCHMARK(BM_NmpcRtiStep)
     ->UseManualTime()
@@ -82,15 +87,10 @@ CeilingKnowledge CeilingAboveHover() {
   return ceiling;
 }
 
-// The same step with the proximity-aware prediction (ProximityAwareModel).
+// The same step with the proximity-aware prediction (CeilingIntervalDynamics).
 void BM_NmpcRtiStepProximity(benchmark::State& state) {
   Scenario s(NmpcOptions(), CeilingAboveHover());
-  TimePhase(
-      state, [&] { s.Perturb(); },
-      [&] {
-        s.mpc.Preparation();
-        benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data());
-      });
+  TimeRtiStep(state, &s);
 }
 BENCHMARK(BM_NmpcRtiStepProximity)
     ->UseManualTime()

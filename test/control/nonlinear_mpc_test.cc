@@ -163,23 +163,28 @@ TEST(NonlinearMpc, RespectsInputBoundsFarFromTheReference) {
 // A set-point above a soft height bound: on its own model the vehicle climbs
 // to the bound and holds there, not at the set-point; the horizontal
 // set-point is still reached. Without the bound it reaches the set-point.
+// The NMPC's own model without a force, as the plant of a closed loop.
+State StepOwnModel(const State& x, const Eigen::Vector4d& u, double dt) {
+  const DiscreteDynamics<ForceParameterizedModel> plant;
+  Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
+  p << kMass, 0.0, 0.0, 0.0, 0.0, 0.0;
+  State next;
+  EXPECT_TRUE(plant.Step(x.data(), u.data(), p.data(), dt, next.data()));
+  return next;
+}
+
 TEST(NonlinearMpc, SoftStateBoundHoldsTheVehicleBelowIt) {
   for (bool bounded : {true, false}) {
     NmpcOptions options;
     if (bounded) options.state_upper[2] = 1.5;
     NonlinearMpc mpc(options, kMass);
     mpc.SetSetpoint(StateOf(0.3, 0, 2.0), 0.0);
-    DiscreteDynamics<ForceParameterizedModel> plant;
-    Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
-    p << kMass, 0.0, 0.0, 0.0, 0.0, 0.0;
     State x = StateOf(0, 0, 1);
     double highest = 0.0;
     for (int k = 0; k < 1000; ++k) {
       const NmpcSummary s = mpc.Feedback(x);
       ASSERT_EQ(s.status, NmpcStatus::kSolved) << k;
-      State next;
-      ASSERT_TRUE(plant.Step(x.data(), s.input.data(), p.data(), options.dt, next.data()));
-      x = next;
+      x = StepOwnModel(x, s.input, options.dt);
       highest = std::max(highest, x[2]);
       mpc.Preparation();
     }
@@ -201,9 +206,6 @@ TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
   const NmpcOptions options;
   NonlinearMpc mpc(options, kMass);
   mpc.SetSetpoint(StateOf(0, 0, 3.5), 0.0);
-  DiscreteDynamics<ForceParameterizedModel> plant;
-  Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
-  p << kMass, 0.0, 0.0, 0.0, 0.0, 0.0;
   State x = StateOf(0, 0, 1);
   int constrained = 0, releases = 0;
   bool was_active = false;
@@ -224,9 +226,7 @@ TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
     }
     releases += was_active && !s.constraints_active;
     was_active = s.constraints_active;
-    State next;
-    ASSERT_TRUE(plant.Step(x.data(), s.input.data(), p.data(), options.dt, next.data()));
-    x = next;
+    x = StepOwnModel(x, s.input, options.dt);
     mpc.Preparation();
   }
   EXPECT_GT(constrained, 10);
