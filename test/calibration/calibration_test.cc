@@ -360,6 +360,42 @@ TEST_P(CeilingAlpha, RecoveredFromAForceNmpcHold) {
 
 INSTANTIATE_TEST_SUITE_P(Distances, CeilingAlpha, ::testing::Values(0.01, 0.03, 0.06));
 
+// A PID that sticks leaves only its fast approach to read alpha from, and
+// alpha reads high from its logged (commanded) thrust: over six seeds +11 %
+// at 1 cm and +7 % at 6 cm. Logged as the rotors deliver it (free-air
+// k_f sum w^2, after the four motors' lags and clamps) the same flights
+// read within 5 %: the bias is in the command's path to the rotors, which
+// the fit's single collective motor stands for, not in the ceiling model.
+TEST(Calibration, PidStuckAlphaBiasIsInTheCommandsPathToTheRotors) {
+  for (auto [alpha, distance] : {std::pair{0.43, 0.01}, std::pair{1.6, 0.06}}) {
+    double commanded = 0.0, delivered = 0.0;
+    const int seeds = 6;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      for (bool rotor_thrust : {false, true}) {
+        SimulationOptions o;
+        o.controller = ControllerKind::kPid;
+        o.plant.vehicle.thrust_model = {kMaxThrust, kCurve, 0.0};
+        o.log_throttle = !rotor_thrust;
+        o.log_rotor_thrust = rotor_thrust;
+        o.plant.proximity.alpha = alpha;
+        o.approach.target_distance = distance;
+        o.mocap.seed = static_cast<std::uint64_t>(seed);
+        const SimulationResult flown = Simulate(o);
+        ASSERT_TRUE(flown.summary.ended_stuck) << seed;
+        CalibrationOptions c = CeilingOnly();
+        if (rotor_thrust) c.motor_time_constant = 0.0;  // already the rotors' thrust
+        const CalibrationResult r = Calibrate({{&flown.log, "pid"}}, c);
+        ASSERT_TRUE(r.IsUsable()) << r.message;
+        (rotor_thrust ? delivered : commanded) +=
+            r.value(CalibrationParameter::kCeilingAlpha) / seeds;
+      }
+    }
+    SCOPED_TRACE("alpha " + std::to_string(alpha));
+    EXPECT_GT(commanded / alpha - 1.0, 0.04) << commanded;
+    EXPECT_LT(std::abs(delivered / alpha - 1.0), 0.05) << delivered;
+  }
+}
+
 // The ceiling's form, where the logs can tell: a hold under a momentum
 // ceiling prefers the momentum form; one under the inverted
 // Cheeseman-Bennett (stress) ceiling prefers that, and says alpha is only
