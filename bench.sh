@@ -5,7 +5,9 @@
 # calibration fit of three 2-minute logs, tuning the noise model of a
 # 10-minute log, the MHE over a 1-hour log (memory and step time), and the
 # front ends over many logs (batch on 1 and 2 workers, two Python threads,
-# the Python call's overhead: test/benchmarks/python_benchmark.py).
+# the Python call's overhead: test/benchmarks/python_benchmark.py), then
+# one table of the Google Benchmark figures (median and p99 per call, the
+# core count, the commit: test/benchmarks/bench_table.py).
 # `./bench.sh --fuzz` instead runs every fuzz target for five minutes in the
 # sanitizer build (after ./test.sh has built it).
 set -euo pipefail
@@ -20,10 +22,14 @@ if [ "${1:-}" = "--fuzz" ]; then
   exit 0
 fi
 ./build.sh --all
-./build/test/benchmarks/nmpc_benchmark "$@"
-./build/test/benchmarks/estimator_benchmark "$@"
-./build/test/benchmarks/calibration_benchmark "$@"
-./build/test/benchmarks/tuning_benchmark "$@"
+reports=build/benchmark-reports
+mkdir -p "$reports"
+for bench in nmpc estimator calibration tuning; do
+  ./build/test/benchmarks/${bench}_benchmark --benchmark_out="$reports/$bench.json" \
+    --benchmark_out_format=json "$@"
+done
 PROXIMA_LONG_RUN_MINUTES=60 ./build/test/long_run_test
 PYTHONPATH=build/python /usr/bin/python3 test/benchmarks/python_benchmark.py \
   --cli build/apps/cli/proxima --repeats 2
+# Every figure above in one table, with the core count and the commit.
+python3 test/benchmarks/bench_table.py "$reports"/*.json

@@ -2,12 +2,13 @@
 // + 4 inputs per node, GL4 with 2 steps) over a simulated ceiling flight.
 // Reports median, p99 and max per update (Google Benchmark's repetitions
 // and percentile counters).
-#include <algorithm>
 #include <chrono>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "percentiles.h"
 #include "proxima/closed_loop/simulation.h"
 #include "proxima/estimation/ekf_observer.h"
 #include "proxima/estimation/moving_horizon_estimator.h"
@@ -67,11 +68,7 @@ void RunUpdates(benchmark::State& state, const EstimatorOptions& options, int po
       if (k >= static_cast<size_t>(options.window)) times.push_back(dt);
     }
   }
-  std::sort(times.begin(), times.end());
-  auto at = [&](double q) { return 1e3 * times[static_cast<size_t>(q * (times.size() - 1))]; };
-  state.counters["median_ms"] = at(0.5);
-  state.counters["p99_ms"] = at(0.99);
-  state.counters["max_ms"] = 1e3 * times.back();
+  ReportPercentiles(state, std::move(times), 1e3, "ms");
 }
 
 EstimatorOptions Options(int iterations, bool covariance, IntegratorKind integrator,

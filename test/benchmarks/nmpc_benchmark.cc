@@ -4,9 +4,12 @@
 // Benchmark's repetitions give the median and spread.
 #include <chrono>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "percentiles.h"
 #include "proxima/control/ceiling_prediction.h"
 #include "proxima/control/nonlinear_mpc.h"
 #include "proxima/control/structured_qp.h"
@@ -48,15 +51,19 @@ double Since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Times `timed` after `untimed` once per benchmark iteration.
+// Times `timed` after `untimed` once per benchmark iteration; the
+// iterations' percentiles become counters (median_us, p99_us, max_us).
 template <class Untimed, class Timed>
 void TimePhase(benchmark::State& state, Untimed untimed, Timed timed) {
+  std::vector<double> times;
   for (auto _ : state) {
     untimed();
     const auto start = std::chrono::steady_clock::now();
     timed();
-    state.SetIterationTime(Since(start));
+    times.push_back(Since(start));
+    state.SetIterationTime(times.back());
   }
+  ReportPercentiles(state, std::move(times), 1e6, "us");
 }
 
 // Times the whole step (preparation + feedback) of a scenario.
