@@ -171,6 +171,7 @@ void NonlinearMpc::Preparation() {
     last = x_[n - 1];
   }
   x_[n] = last;
+  qp_.ShiftActiveSet(1);  // the last solution's active bounds, one node on
   prepared_ = Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved;
 }
 
@@ -259,7 +260,9 @@ NmpcSummary NonlinearMpc::Feedback(const State& x0) {
     // Feedback: the unconstrained solution is the QP's when no bound binds.
     qp_.FeedbackUnconstrained(dx0);
     QpStatus qp_status = QpStatus::kSolved;
-    if (!qp_.WithinBounds()) {
+    if (qp_.WithinBounds()) {
+      qp_.ForgetActiveSet();
+    } else {
       summary.constraints_active = true;
       qp_status = qp_.Solve(dx0);
     }

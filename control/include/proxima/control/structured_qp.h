@@ -55,6 +55,14 @@ struct QpOptions {
   /// to roundoff), where the interior point's sits a little inside the
   /// bounds it should touch. polished() says whether it was kept.
   bool polish = true;
+  /// Solve() first tries the active input bounds of the last solution
+  /// (ShiftActiveSet moves them with a receding horizon): if the equality
+  /// QP of that set is feasible with multipliers of the right sign, it is
+  /// the exact solution, found by one Riccati recursion and no interior
+  /// point iteration (iterations() 0); where it is not, the set changes
+  /// (a violated bound held, a negative multiplier's released) up to three
+  /// times, each one more recursion, before the interior point runs.
+  bool warm_start = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -102,6 +110,14 @@ class StructuredQpSolver {
   /// bounds (soft ones included): the unconstrained solution is then the QP's.
   bool WithinBounds() const;
 
+  /// For a receding horizon: stage k's remembered active set becomes stage
+  /// k + stages' (the last stages repeat the last one), the guess the next
+  /// Solve() tries first (QpOptions::warm_start).
+  void ShiftActiveSet(int stages);
+  /// No guess for the next Solve() (after a step whose unconstrained
+  /// solution was the QP's).
+  void ForgetActiveSet() { has_active_set_ = false; }
+
   const StateVector& x(int k) const { return x_[k]; }
   const InputVector& u(int k) const { return u_[k]; }
   /// Multiplier of the dynamics x_k = A x_{k-1} + ... (k >= 1).
@@ -145,6 +161,15 @@ class StructuredQpSolver {
   void BackwardPassFixed(const std::vector<StateVector>& offset);
   // QpOptions::polish on the interior point's converged iterate.
   bool Polish();
+  // Solves the equality QP of the inputs held in fixed_ and keeps it if it
+  // is feasible with multipliers of the right sign (the QP's solution),
+  // changing the set up to max_changes times where it is not.
+  bool SolveActiveSet(int max_changes);
+  // Active-set changes tried before the interior point takes over (each
+  // one Riccati recursion).
+  static constexpr int kMaxActiveSetChanges = 3;
+  // Remembers the solution's active input bounds (active_set_).
+  void RecordActiveSet();
   void ForwardSweep(const std::vector<StateVector>& offset, const StateVector& x_init,
                     std::vector<StateVector>* xs, std::vector<InputVector>* us,
                     std::vector<StateVector>* costates);
@@ -187,6 +212,9 @@ class StructuredQpSolver {
   std::vector<InputVector> fixed_;
   std::vector<Eigen::Matrix<double, NU, NU>> fixed_hessian_;
   std::vector<Eigen::Matrix<double, NU, NX>> fixed_cross_;
+  // Per stage and input: -1 on its lower bound, +1 on its upper, 0 free.
+  std::vector<Eigen::Matrix<int, NU, 1>> active_set_;
+  bool has_active_set_ = false;
   int iterations_ = 0;
   bool polished_ = false;
   int num_inequalities_ = 0;

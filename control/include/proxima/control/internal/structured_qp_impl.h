@@ -32,6 +32,7 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   gain_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
   input_hessian_.resize(n);
   fixed_.assign(n, InputVector::Zero());
+  active_set_.assign(n, Eigen::Matrix<int, NU, 1>::Zero());
   fixed_hessian_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
   fixed_cross_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
 }
@@ -139,38 +140,83 @@ bool StructuredQpSolver<NX, NU>::Polish() {
                                 : std::numeric_limits<double>::quiet_NaN();
     }
   }
-  if (!Factorize(false, true)) return false;
+  return SolveActiveSet(kMaxActiveSetChanges);
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::RecordActiveSet() {
+  for (int k = 0; k < horizon_; ++k) {
+    for (int i = 0; i < NU; ++i) {
+      if (polished_) {
+        active_set_[k][i] = std::isnan(fixed_[k][i])              ? 0
+                            : fixed_[k][i] == stages_[k].lower[i] ? -1
+                                                                  : 1;
+      } else {
+        active_set_[k][i] = input_barriers_[k].BindingSide(i);
+      }
+    }
+  }
+  has_active_set_ = true;
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::ShiftActiveSet(int stages) {
+  if (stages <= 0) return;
+  for (int k = 0; k < horizon_; ++k) {
+    active_set_[k] = active_set_[std::min(k + stages, horizon_ - 1)];
+  }
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::SolveActiveSet(int max_changes) {
   std::vector<StateVector>& offset = res_dyn_;
   for (int k = 0; k < horizon_; ++k) offset[k] = stages_[k].b;
-  BackwardPassFixed(offset);
-  // Into the Newton-step storage, so that a rejected polish leaves the
-  // interior point's iterate as it was.
-  ForwardSweep(offset, x_[0], &dx_, &du_, &dnu_);
-  // Feasible, and the held inputs' multipliers (from stationarity) >= 0?
   const double slack = 1e-12;
-  for (int k = 0; k < horizon_; ++k) {
-    const QpStage<NX, NU>& s = stages_[k];
-    const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
-    InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
-    for (int i = 0; i < NU; ++i) {
-      const double scale = slack * (1.0 + std::abs(du_[k][i]));
-      if (std::isnan(fixed_[k][i])) {
-        if (du_[k][i] < s.lower[i] - scale || du_[k][i] > s.upper[i] + scale) return false;
-      } else if (fixed_[k][i] == s.lower[i]) {
-        lower[i] = gradient[i];
-      } else {
-        upper[i] = -gradient[i];
+  for (int change = 0;; ++change) {
+    if (!Factorize(false, true)) return false;
+    BackwardPassFixed(offset);
+    // Into the Newton-step storage, so that a rejected set leaves the
+    // interior point's iterate as it was.
+    ForwardSweep(offset, x_[0], &dx_, &du_, &dnu_);
+    // Feasible, and the held inputs' multipliers (from stationarity) >= 0?
+    // Where not, the set changes as a primal-dual active-set method's
+    // does: a free input beyond a bound is held on it, a held one with a
+    // negative multiplier is freed.
+    bool optimal = true;
+    for (int k = 0; k < horizon_; ++k) {
+      const QpStage<NX, NU>& s = stages_[k];
+      const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
+      InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
+      for (int i = 0; i < NU; ++i) {
+        if (!std::isfinite(du_[k][i])) return false;
+        const double scale = slack * (1.0 + std::abs(du_[k][i]));
+        double& held = fixed_[k][i];
+        if (std::isnan(held)) {
+          if (du_[k][i] < s.lower[i] - scale) held = s.lower[i];
+          if (du_[k][i] > s.upper[i] + scale) held = s.upper[i];
+          optimal = optimal && std::isnan(held);
+        } else if (held == s.lower[i]) {
+          lower[i] = gradient[i];
+        } else {
+          upper[i] = -gradient[i];
+        }
+        if (lower[i] < 0.0 || upper[i] < 0.0) {
+          held = std::numeric_limits<double>::quiet_NaN();
+          optimal = false;
+        }
       }
-      if (lower[i] < 0.0 || upper[i] < 0.0 || !std::isfinite(du_[k][i])) return false;
+      res_u_mod_[k] = lower;  // the interior point's scratch, free now
+      res_u_[k] = upper;
+      // A state bound that binds is beyond what holding inputs can meet.
+      const Box<NX>& box = state_boxes_[k + 1];
+      const StateVector& x = dx_[k + 1];
+      if (!x.allFinite() || (x.array() < box.lower.array() - slack).any() ||
+          (x.array() > box.upper.array() + slack).any()) {
+        return false;
+      }
     }
-    res_u_mod_[k] = lower;  // the interior point's scratch, free now
-    res_u_[k] = upper;
-    const Box<NX>& box = state_boxes_[k + 1];
-    const StateVector& x = dx_[k + 1];
-    if (!x.allFinite() || (x.array() < box.lower.array() - slack).any() ||
-        (x.array() > box.upper.array() + slack).any()) {
-      return false;
-    }
+    if (optimal) break;
+    if (change == max_changes) return false;
   }
   for (int k = 0; k < horizon_; ++k) {
     x_[k + 1] = dx_[k + 1];
@@ -335,6 +381,23 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
   polished_ = false;
   if (!SetupBarriers()) return QpStatus::kInfeasible;
   if (num_inequalities_ == 0) return SolveUnconstrained(x0);
+  if (options_.warm_start && has_active_set_) {
+    x_[0] = x0;
+    for (int k = 0; k < horizon_; ++k) {
+      for (int i = 0; i < NU; ++i) {
+        const int side = active_set_[k][i];
+        const double bound = side < 0 ? stages_[k].lower[i] : stages_[k].upper[i];
+        fixed_[k][i] =
+            side != 0 && std::isfinite(bound) ? bound : std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+    if (SolveActiveSet(kMaxActiveSetChanges)) {
+      iterations_ = 0;
+      polished_ = true;
+      RecordActiveSet();
+      return QpStatus::kSolved;
+    }
+  }
   Initialize(x0);
   // The tolerance is relative to the size of the problem's linear terms.
   double scale = terminal_q_.template lpNorm<Eigen::Infinity>();
@@ -361,6 +424,7 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
     if (!std::isfinite(residual) || !std::isfinite(mu)) return QpStatus::kNumericalFailure;
     if (residual <= tolerance && mu <= tolerance) {
       polished_ = options_.polish && Polish();
+      RecordActiveSet();
       return QpStatus::kSolved;
     }
     for (int k = 0; k < horizon_; ++k) {
