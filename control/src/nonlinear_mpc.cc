@@ -172,7 +172,7 @@ void NonlinearMpc::Preparation() {
   }
   x_[n] = last;
   qp_.ShiftActiveSet(1);  // the last solution's active bounds, one node on
-  prepared_ = Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved;
+  prepared_ = Linearize() && qp_.Prepare() == QpStatus::kSolved;
 }
 
 double NonlinearMpc::Merit(double alpha, double rho) {
@@ -245,7 +245,7 @@ NmpcSummary NonlinearMpc::Feedback(const State& x0) {
   }
   if (!initialized_) InitializeGuess(x0);
   if (!prepared_) {
-    prepared_ = Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved;
+    prepared_ = Linearize() && qp_.Prepare() == QpStatus::kSolved;
     if (!prepared_) {
       summary.status = NmpcStatus::kModelFailure;
       return Fallback(summary, x0);
@@ -253,19 +253,14 @@ NmpcSummary NonlinearMpc::Feedback(const State& x0) {
   }
   for (int iteration = 0; iteration < options_.max_sqp_iterations; ++iteration) {
     const State dx0 = iteration == 0 ? State(x0 - x_[0]) : State::Zero();
-    if (iteration > 0 && !(Linearize() && qp_.PrepareUnconstrained() == QpStatus::kSolved)) {
+    if (iteration > 0 && !(Linearize() && qp_.Prepare() == QpStatus::kSolved)) {
       summary.status = NmpcStatus::kModelFailure;
       return Fallback(summary, x0);
     }
-    // Feedback: the unconstrained solution is the QP's when no bound binds.
-    qp_.FeedbackUnconstrained(dx0);
-    QpStatus qp_status = QpStatus::kSolved;
-    if (qp_.WithinBounds()) {
-      qp_.ForgetActiveSet();
-    } else {
-      summary.constraints_active = true;
-      qp_status = qp_.Solve(dx0);
-    }
+    // Feedback: the remembered active set's solution where it still holds,
+    // the unconstrained one where no bound binds, else the interior point.
+    const QpStatus qp_status = qp_.Feedback(dx0);
+    summary.constraints_active = summary.constraints_active || qp_.constraints_active();
     summary.qp_status = qp_status;
     summary.qp_iterations += qp_.iterations();
     ++summary.sqp_iterations;

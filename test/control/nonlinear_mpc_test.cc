@@ -201,13 +201,14 @@ TEST(NonlinearMpc, SoftStateBoundHoldsTheVehicleBelowIt) {
 // A climb of 2.5 m saturates the thrust, which the approach then releases:
 // at every step whose QP has a bound active the solution meets its KKT
 // conditions to 1e-8 (primal and dual) and its first control equals the
-// exact active-set solution of the same QP to 1e-6 N.
+// exact active-set solution of the same QP to 1e-6 N, whether the warm
+// start or the interior point found it.
 TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
   const NmpcOptions options;
   NonlinearMpc mpc(options, kMass);
   mpc.SetSetpoint(StateOf(0, 0, 3.5), 0.0);
   State x = StateOf(0, 0, 1);
-  int constrained = 0, releases = 0;
+  int constrained = 0, releases = 0, warm = 0;
   bool was_active = false;
   for (int k = 0; k < 300; ++k) {
     const NmpcSummary s = mpc.Feedback(x);
@@ -221,6 +222,7 @@ TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
       Eigen::VectorXd exact(4 * qp.horizon());
       for (int j = 0; j < qp.horizon(); ++j) exact.segment<4>(4 * j) = qp.u(j);
       EXPECT_TRUE(qp.polished());
+      warm += qp.iterations() == 0;
       ASSERT_TRUE(testing::SolveInputBoxExactly(dense, &exact));
       EXPECT_LE((qp.u(0) - exact.head<4>()).cwiseAbs().maxCoeff(), 1e-6);
     }
@@ -231,6 +233,9 @@ TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
   }
   EXPECT_GT(constrained, 10);
   EXPECT_GT(releases, 0);
+  // From the second constrained step on, the remembered active set (or a
+  // few changes of it) solves them without the interior point.
+  EXPECT_GE(warm, constrained - 2);
 }
 
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {

@@ -110,13 +110,21 @@ class StructuredQpSolver {
   /// bounds (soft ones included): the unconstrained solution is then the QP's.
   bool WithinBounds() const;
 
+  /// The real-time iteration's two phases, for a sequence of related QPs
+  /// (QpOptions::warm_start): Prepare() does what does not depend on x0,
+  /// the equality QP of the remembered active set where there is one
+  /// (ShiftActiveSet), else the unconstrained recursion; Feedback(x0) then
+  /// needs a forward sweep where the set still holds (checked: KKT exact),
+  /// else the unconstrained solution where no bound binds, else Solve().
+  QpStatus Prepare();
+  QpStatus Feedback(const StateVector& x0);
+  /// Whether the last Feedback() met a binding bound.
+  bool constraints_active() const { return constraints_active_; }
+
   /// For a receding horizon: stage k's remembered active set becomes stage
   /// k + stages' (the last stages repeat the last one), the guess the next
   /// Solve() tries first (QpOptions::warm_start).
   void ShiftActiveSet(int stages);
-  /// No guess for the next Solve() (after a step whose unconstrained
-  /// solution was the QP's).
-  void ForgetActiveSet() { has_active_set_ = false; }
 
   const StateVector& x(int k) const { return x_[k]; }
   const InputVector& u(int k) const { return u_[k]; }
@@ -161,13 +169,24 @@ class StructuredQpSolver {
   void BackwardPassFixed(const std::vector<StateVector>& offset);
   // QpOptions::polish on the interior point's converged iterate.
   bool Polish();
-  // Solves the equality QP of the inputs held in fixed_ and keeps it if it
-  // is feasible with multipliers of the right sign (the QP's solution),
-  // changing the set up to max_changes times where it is not.
-  bool SolveActiveSet(int max_changes);
-  // Active-set changes tried before the interior point takes over (each
-  // one Riccati recursion).
+  // The equality QP of the inputs held in fixed_: its factorisation and
+  // backward pass (independent of x0), then from x_[0] the forward sweep
+  // and the check, which keeps the solution where it is feasible with
+  // multipliers of the right sign (the QP's solution, kOptimal) and else
+  // changes the set (kChanged) or gives up (kFailed: a state bound binds).
+  enum class HeldOutcome { kOptimal, kChanged, kFailed };
+  bool PrepareHeld();
+  HeldOutcome SweepHeld();
+  // Changes the set up to kMaxActiveSetChanges times (each one Riccati
+  // recursion) while the outcome is kChanged; true on kOptimal.
+  bool ContinueActiveSet(HeldOutcome outcome);
+  bool SolveActiveSet();
   static constexpr int kMaxActiveSetChanges = 3;
+  // fixed_ from the remembered active set (QpOptions::warm_start); false
+  // if there is none or it holds nothing.
+  bool HoldRememberedActiveSet();
+  // Solve() without the warm start.
+  QpStatus SolveInteriorPoint(const StateVector& x0);
   // Remembers the solution's active input bounds (active_set_).
   void RecordActiveSet();
   void ForwardSweep(const std::vector<StateVector>& offset, const StateVector& x_init,
@@ -215,6 +234,8 @@ class StructuredQpSolver {
   // Per stage and input: -1 on its lower bound, +1 on its upper, 0 free.
   std::vector<Eigen::Matrix<int, NU, 1>> active_set_;
   bool has_active_set_ = false;
+  bool held_prepared_ = false;  // Prepare() factorised the remembered set
+  bool constraints_active_ = false;
   int iterations_ = 0;
   bool polished_ = false;
   int num_inequalities_ = 0;

@@ -140,7 +140,7 @@ bool StructuredQpSolver<NX, NU>::Polish() {
                                 : std::numeric_limits<double>::quiet_NaN();
     }
   }
-  return SolveActiveSet(kMaxActiveSetChanges);
+  return SolveActiveSet();
 }
 
 template <int NX, int NU>
@@ -168,56 +168,57 @@ void StructuredQpSolver<NX, NU>::ShiftActiveSet(int stages) {
 }
 
 template <int NX, int NU>
-bool StructuredQpSolver<NX, NU>::SolveActiveSet(int max_changes) {
-  std::vector<StateVector>& offset = res_dyn_;
-  for (int k = 0; k < horizon_; ++k) offset[k] = stages_[k].b;
+bool StructuredQpSolver<NX, NU>::PrepareHeld() {
+  if (!Factorize(false, true)) return false;
+  for (int k = 0; k < horizon_; ++k) res_dyn_[k] = stages_[k].b;
+  BackwardPassFixed(res_dyn_);
+  return p_[0].allFinite();
+}
+
+template <int NX, int NU>
+typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::SweepHeld() {
+  // Into the Newton-step storage, so that a rejected set leaves the
+  // interior point's iterate as it was.
+  ForwardSweep(res_dyn_, x_[0], &dx_, &du_, &dnu_);
+  // Feasible, and the held inputs' multipliers (from stationarity) >= 0?
+  // Where not, the set changes as a primal-dual active-set method's does:
+  // a free input beyond a bound is held on it, a held one with a negative
+  // multiplier is freed.
   const double slack = 1e-12;
-  for (int change = 0;; ++change) {
-    if (!Factorize(false, true)) return false;
-    BackwardPassFixed(offset);
-    // Into the Newton-step storage, so that a rejected set leaves the
-    // interior point's iterate as it was.
-    ForwardSweep(offset, x_[0], &dx_, &du_, &dnu_);
-    // Feasible, and the held inputs' multipliers (from stationarity) >= 0?
-    // Where not, the set changes as a primal-dual active-set method's
-    // does: a free input beyond a bound is held on it, a held one with a
-    // negative multiplier is freed.
-    bool optimal = true;
-    for (int k = 0; k < horizon_; ++k) {
-      const QpStage<NX, NU>& s = stages_[k];
-      const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
-      InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
-      for (int i = 0; i < NU; ++i) {
-        if (!std::isfinite(du_[k][i])) return false;
-        const double scale = slack * (1.0 + std::abs(du_[k][i]));
-        double& held = fixed_[k][i];
-        if (std::isnan(held)) {
-          if (du_[k][i] < s.lower[i] - scale) held = s.lower[i];
-          if (du_[k][i] > s.upper[i] + scale) held = s.upper[i];
-          optimal = optimal && std::isnan(held);
-        } else if (held == s.lower[i]) {
-          lower[i] = gradient[i];
-        } else {
-          upper[i] = -gradient[i];
-        }
-        if (lower[i] < 0.0 || upper[i] < 0.0) {
-          held = std::numeric_limits<double>::quiet_NaN();
-          optimal = false;
-        }
+  bool optimal = true;
+  for (int k = 0; k < horizon_; ++k) {
+    const QpStage<NX, NU>& s = stages_[k];
+    const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
+    InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
+    for (int i = 0; i < NU; ++i) {
+      if (!std::isfinite(du_[k][i])) return HeldOutcome::kFailed;
+      const double scale = slack * (1.0 + std::abs(du_[k][i]));
+      double& held = fixed_[k][i];
+      if (std::isnan(held)) {
+        if (du_[k][i] < s.lower[i] - scale) held = s.lower[i];
+        if (du_[k][i] > s.upper[i] + scale) held = s.upper[i];
+        optimal = optimal && std::isnan(held);
+      } else if (held == s.lower[i]) {
+        lower[i] = gradient[i];
+      } else {
+        upper[i] = -gradient[i];
       }
-      res_u_mod_[k] = lower;  // the interior point's scratch, free now
-      res_u_[k] = upper;
-      // A state bound that binds is beyond what holding inputs can meet.
-      const Box<NX>& box = state_boxes_[k + 1];
-      const StateVector& x = dx_[k + 1];
-      if (!x.allFinite() || (x.array() < box.lower.array() - slack).any() ||
-          (x.array() > box.upper.array() + slack).any()) {
-        return false;
+      if (lower[i] < 0.0 || upper[i] < 0.0) {
+        held = std::numeric_limits<double>::quiet_NaN();
+        optimal = false;
       }
     }
-    if (optimal) break;
-    if (change == max_changes) return false;
+    res_u_mod_[k] = lower;  // the interior point's scratch, free now
+    res_u_[k] = upper;
+    // A state bound that binds is beyond what holding inputs can meet.
+    const Box<NX>& box = state_boxes_[k + 1];
+    const StateVector& x = dx_[k + 1];
+    if (!x.allFinite() || (x.array() < box.lower.array() - slack).any() ||
+        (x.array() > box.upper.array() + slack).any()) {
+      return HeldOutcome::kFailed;
+    }
   }
+  if (!optimal) return HeldOutcome::kChanged;
   for (int k = 0; k < horizon_; ++k) {
     x_[k + 1] = dx_[k + 1];
     u_[k] = du_[k];
@@ -225,7 +226,75 @@ bool StructuredQpSolver<NX, NU>::SolveActiveSet(int max_changes) {
     input_barriers_[k].SetSolution(u_[k], res_u_mod_[k], res_u_[k]);
     state_barriers_[k + 1].SetSolution(x_[k + 1], StateVector::Zero(), StateVector::Zero());
   }
-  return true;
+  return HeldOutcome::kOptimal;
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::ContinueActiveSet(HeldOutcome outcome) {
+  for (int change = 0; outcome == HeldOutcome::kChanged && change < kMaxActiveSetChanges;
+       ++change) {
+    outcome = PrepareHeld() ? SweepHeld() : HeldOutcome::kFailed;
+  }
+  return outcome == HeldOutcome::kOptimal;
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::SolveActiveSet() {
+  return PrepareHeld() && ContinueActiveSet(SweepHeld());
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::HoldRememberedActiveSet() {
+  if (!options_.warm_start || !has_active_set_) return false;
+  bool any = false;
+  for (int k = 0; k < horizon_; ++k) {
+    for (int i = 0; i < NU; ++i) {
+      const int side = active_set_[k][i];
+      const double bound = side < 0 ? stages_[k].lower[i] : stages_[k].upper[i];
+      const bool held = side != 0 && std::isfinite(bound);
+      fixed_[k][i] = held ? bound : std::numeric_limits<double>::quiet_NaN();
+      any = any || held;
+    }
+  }
+  return any;
+}
+
+template <int NX, int NU>
+QpStatus StructuredQpSolver<NX, NU>::Prepare() {
+  held_prepared_ =
+      SetupBarriers() && num_inequalities_ > 0 && HoldRememberedActiveSet() && PrepareHeld();
+  if (held_prepared_) {
+    iterations_ = 0;
+    return QpStatus::kSolved;
+  }
+  return PrepareUnconstrained();
+}
+
+template <int NX, int NU>
+QpStatus StructuredQpSolver<NX, NU>::Feedback(const StateVector& x0) {
+  constraints_active_ = false;
+  polished_ = false;
+  if (held_prepared_) {
+    held_prepared_ = false;
+    x_[0] = x0;
+    if (ContinueActiveSet(SweepHeld())) {
+      constraints_active_ = true;
+      polished_ = true;
+      RecordActiveSet();
+      return QpStatus::kSolved;
+    }
+    // The remembered set no longer holds: as without one.
+    const QpStatus prepared = PrepareUnconstrained();
+    if (prepared != QpStatus::kSolved) return prepared;
+  }
+  FeedbackUnconstrained(x0);
+  if (!x_[horizon_].allFinite()) return QpStatus::kNumericalFailure;
+  if (WithinBounds()) {
+    has_active_set_ = false;
+    return QpStatus::kSolved;
+  }
+  constraints_active_ = true;
+  return SolveInteriorPoint(x0);
 }
 
 template <int NX, int NU>
@@ -381,23 +450,22 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
   polished_ = false;
   if (!SetupBarriers()) return QpStatus::kInfeasible;
   if (num_inequalities_ == 0) return SolveUnconstrained(x0);
-  if (options_.warm_start && has_active_set_) {
+  if (HoldRememberedActiveSet()) {
     x_[0] = x0;
-    for (int k = 0; k < horizon_; ++k) {
-      for (int i = 0; i < NU; ++i) {
-        const int side = active_set_[k][i];
-        const double bound = side < 0 ? stages_[k].lower[i] : stages_[k].upper[i];
-        fixed_[k][i] =
-            side != 0 && std::isfinite(bound) ? bound : std::numeric_limits<double>::quiet_NaN();
-      }
-    }
-    if (SolveActiveSet(kMaxActiveSetChanges)) {
+    if (SolveActiveSet()) {
       iterations_ = 0;
       polished_ = true;
       RecordActiveSet();
       return QpStatus::kSolved;
     }
   }
+  return SolveInteriorPoint(x0);
+}
+
+template <int NX, int NU>
+QpStatus StructuredQpSolver<NX, NU>::SolveInteriorPoint(const StateVector& x0) {
+  polished_ = false;
+  if (!SetupBarriers()) return QpStatus::kInfeasible;
   Initialize(x0);
   // The tolerance is relative to the size of the problem's linear terms.
   double scale = terminal_q_.template lpNorm<Eigen::Infinity>();
