@@ -27,10 +27,7 @@ struct MonteCarloArguments {
 void RunMonteCarloCommand(const MonteCarloArguments& args) {
   MonteCarloOptions o = args.options;
   o.base = ResolveFlightOptions(args.flight);
-  o.controllers.clear();
-  for (const std::string& name : args.controllers) {
-    o.controllers.push_back(ParseMonteCarloController(name));
-  }
+  o.controllers = ParseMonteCarloControllers(args.controllers);
   std::string error;
   if (!o.IsValid(&error)) throw CLI::ValidationError("experiment monte-carlo", error);
   std::printf("proxima experiment monte-carlo: %d draws x %zu controllers -> %s\n", o.draws,

@@ -14,7 +14,7 @@ Eigen::Vector4d CeilingIntervalDynamics::DeliveredInput(const double* x, const d
 bool CeilingIntervalDynamics::Step(const double* x, const double* u, const double* p, double dt,
                                    double* x_next) const {
   const Eigen::Vector4d delivered = DeliveredInput(x, u);
-  return dynamics_->Step(x, delivered.data(), p, dt, x_next);
+  return dynamics_.Step(x, delivered.data(), p, dt, x_next);
 }
 
 bool CeilingIntervalDynamics::LinearizeStateInput(const double* x, const double* u, const double* p,
@@ -25,7 +25,7 @@ bool CeilingIntervalDynamics::LinearizeStateInput(const double* x, const double*
                                      Jet(u[input::kPitch], 2));
   const double delivered[input::kSize] = {u[input::kThrust] * gain.a, u[input::kRoll],
                                           u[input::kPitch], u[input::kYaw]};
-  if (!dynamics_->LinearizeStateInput(x, delivered, p, dt, x_next, jacobians)) return false;
+  if (!dynamics_.LinearizeStateInput(x, delivered, p, dt, x_next, jacobians)) return false;
   const Eigen::Matrix<double, ForceParameterizedModel::kNumStates, 1> per_thrust =
       jacobians->input.col(input::kThrust);
   const double thrust = u[input::kThrust];

@@ -67,6 +67,13 @@ MonteCarloController ParseMonteCarloController(const std::string& name) {
   throw std::invalid_argument("unknown controller '" + name + "' (expected " + choices + ")");
 }
 
+std::vector<MonteCarloController> ParseMonteCarloControllers(
+    const std::vector<std::string>& names) {
+  std::vector<MonteCarloController> controllers;
+  for (const std::string& name : names) controllers.push_back(ParseMonteCarloController(name));
+  return controllers;
+}
+
 std::vector<std::string> MonteCarloControllerNames() {
   std::vector<std::string> names;
   for (const MonteCarloController& c : EveryMonteCarloController()) {

@@ -281,8 +281,7 @@ py::dict MonteCarlo(const FlightOptions& f, int draws, std::uint64_t seed,
   o.base = Resolve(f);
   o.draws = draws;
   o.seed = seed;
-  o.controllers.clear();
-  for (const std::string& n : controllers) o.controllers.push_back(ParseMonteCarloController(n));
+  o.controllers = ParseMonteCarloControllers(controllers);
   o.threads = threads;
   MonteCarloStudy study;
   {

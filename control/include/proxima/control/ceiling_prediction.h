@@ -23,9 +23,9 @@ class CeilingIntervalDynamics {
   using Dynamics = DiscreteDynamics<ForceParameterizedModel>;
   using Jacobians = Dynamics::Jacobians;
 
-  /// `dynamics` must outlive this object.
+  /// The free-air discretisation (copied: it is a few options).
   CeilingIntervalDynamics(const Dynamics& dynamics, const CeilingKnowledge& ceiling)
-      : dynamics_(&dynamics), ceiling_(ceiling) {}
+      : dynamics_(dynamics), ceiling_(ceiling) {}
 
   /// u with its thrust scaled by the ceiling's gain at x's height and u's tilt.
   Eigen::Vector4d DeliveredInput(const double* x, const double* u) const;
@@ -42,7 +42,7 @@ class CeilingIntervalDynamics {
   const CeilingKnowledge& ceiling() const { return ceiling_; }
 
  private:
-  const Dynamics* dynamics_;
+  Dynamics dynamics_;
   CeilingKnowledge ceiling_;
 };
 

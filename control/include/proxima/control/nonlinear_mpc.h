@@ -2,7 +2,6 @@
 #define PROXIMA_CONTROL_NONLINEAR_MPC_H_
 
 #include <optional>
-#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -113,7 +112,7 @@ class NonlinearMpc {
   double StateBoundPenalty(const State& x) const;
   NmpcSummary Fallback(NmpcSummary summary, const State& x0);
   // One interval of the prediction model (with the ceiling where known),
-  // and with its Jacobians (the two models' have the same type).
+  // and with its Jacobians.
   using Jacobians = DiscreteDynamics<ForceParameterizedModel>::Jacobians;
   bool Step(const State& x, const Eigen::Vector4d& u, State* next) const;
   bool LinearizeInterval(const State& x, const Eigen::Vector4d& u, State* next,
@@ -125,7 +124,7 @@ class NonlinearMpc {
   // [mass, drag (horizontal, vertical), F]
   Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> parameters_;
   DiscreteDynamics<ForceParameterizedModel> dynamics_;
-  std::optional<CeilingIntervalDynamics> ceiling_dynamics_;  // over dynamics_
+  std::optional<CeilingIntervalDynamics> ceiling_dynamics_;
   StructuredQpSolver<6, 4> qp_;
   Eigen::Vector4d input_weight_;  // R on [thrust N, roll, pitch, yaw]
   std::vector<State> x_, reference_;

@@ -148,8 +148,8 @@ class StructuredQpSolver {
   const Eigen::Matrix<double, NU, NX>& gain(int k) const { return gain_[k]; }
   const InputVector& feedforward(int k) const { return feedforward_[k]; }
   int iterations() const { return iterations_; }
-  /// Whether the last Solve() ended on the exact solution of its active
-  /// set (QpOptions::polish).
+  /// Whether the last Solve() or Feedback() ended on the exact solution of
+  /// its active set (the polish or the warm start).
   bool polished() const { return polished_; }
   int horizon() const { return horizon_; }
 
@@ -185,7 +185,12 @@ class StructuredQpSolver {
   // fixed_ from the remembered active set (QpOptions::warm_start); false
   // if there is none or it holds nothing.
   bool HoldRememberedActiveSet();
-  // Solve() without the warm start.
+  // Input i of stage k held on its bound `side` (-1 lower, +1 upper): the
+  // bound, or NaN (free) for side 0 or an infinite bound.
+  double HeldBound(int k, int i, int side) const;
+  // Takes an optimal held set as the solution (no interior-point iteration).
+  QpStatus AcceptActiveSet();
+  // Solve() without the warm start, on barriers already set up.
   QpStatus SolveInteriorPoint(const StateVector& x0);
   // Remembers the solution's active input bounds (active_set_).
   void RecordActiveSet();

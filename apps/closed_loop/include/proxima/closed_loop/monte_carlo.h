@@ -51,6 +51,8 @@ struct MonteCarloController {
 /// the choices, which the list gives.
 std::string MonteCarloControllerName(const MonteCarloController& controller);
 MonteCarloController ParseMonteCarloController(const std::string& name);
+/// ParseMonteCarloController of each name.
+std::vector<MonteCarloController> ParseMonteCarloControllers(const std::vector<std::string>& names);
 std::vector<std::string> MonteCarloControllerNames();
 
 /// One draw: a value per factor.

@@ -47,28 +47,24 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier, bool with_fixed) {
     Eigen::Matrix<double, NU, NU> h = s.R + s.B.transpose() * P * s.B;
     if (with_barrier) h.diagonal() += input_diagonal_[k];
     const Eigen::Matrix<double, NU, NX> g = s.B.transpose() * P * s.A;
+    Eigen::Matrix<double, NU, NX> gain_rhs = g;
     if (with_fixed) {
       // A held input leaves the Hessian and the gain (its row of the
       // system becomes u_i = value); the cost-to-go below is unchanged in
       // form, since the gain's held rows are zero.
       fixed_hessian_[k] = h;
       fixed_cross_[k] = g;
-      Eigen::Matrix<double, NU, NX> free_g = g;
       for (int i = 0; i < NU; ++i) {
         if (std::isnan(fixed_[k][i])) continue;
         h.row(i).setZero();
         h.col(i).setZero();
         h(i, i) = 1.0;
-        free_g.row(i).setZero();
+        gain_rhs.row(i).setZero();
       }
-      input_hessian_[k].compute(h);
-      if (input_hessian_[k].info() != Eigen::Success) return false;
-      gain_[k] = -input_hessian_[k].solve(free_g);
-    } else {
-      input_hessian_[k].compute(h);
-      if (input_hessian_[k].info() != Eigen::Success) return false;
-      gain_[k] = -input_hessian_[k].solve(g);
     }
+    input_hessian_[k].compute(h);
+    if (input_hessian_[k].info() != Eigen::Success) return false;
+    gain_[k] = -input_hessian_[k].solve(gain_rhs);
     StateMatrix next = s.Q + s.A.transpose() * P * s.A + g.transpose() * gain_[k];
     if (with_barrier && k > 0) next.diagonal() += state_diagonal_[k];
     P_[k] = 0.5 * (next + next.transpose());
@@ -133,14 +129,23 @@ bool StructuredQpSolver<NX, NU>::Polish() {
     }
   }
   for (int k = 0; k < horizon_; ++k) {
-    for (int i = 0; i < NU; ++i) {
-      const int side = input_barriers_[k].BindingSide(i);
-      fixed_[k][i] = side < 0   ? stages_[k].lower[i]
-                     : side > 0 ? stages_[k].upper[i]
-                                : std::numeric_limits<double>::quiet_NaN();
-    }
+    for (int i = 0; i < NU; ++i) fixed_[k][i] = HeldBound(k, i, input_barriers_[k].BindingSide(i));
   }
   return SolveActiveSet();
+}
+
+template <int NX, int NU>
+double StructuredQpSolver<NX, NU>::HeldBound(int k, int i, int side) const {
+  const double bound = side < 0 ? stages_[k].lower[i] : stages_[k].upper[i];
+  return side != 0 && std::isfinite(bound) ? bound : std::numeric_limits<double>::quiet_NaN();
+}
+
+template <int NX, int NU>
+QpStatus StructuredQpSolver<NX, NU>::AcceptActiveSet() {
+  iterations_ = 0;
+  polished_ = true;
+  RecordActiveSet();
+  return QpStatus::kSolved;
 }
 
 template <int NX, int NU>
@@ -249,11 +254,8 @@ bool StructuredQpSolver<NX, NU>::HoldRememberedActiveSet() {
   bool any = false;
   for (int k = 0; k < horizon_; ++k) {
     for (int i = 0; i < NU; ++i) {
-      const int side = active_set_[k][i];
-      const double bound = side < 0 ? stages_[k].lower[i] : stages_[k].upper[i];
-      const bool held = side != 0 && std::isfinite(bound);
-      fixed_[k][i] = held ? bound : std::numeric_limits<double>::quiet_NaN();
-      any = any || held;
+      fixed_[k][i] = HeldBound(k, i, active_set_[k][i]);
+      any = any || !std::isnan(fixed_[k][i]);
     }
   }
   return any;
@@ -279,9 +281,7 @@ QpStatus StructuredQpSolver<NX, NU>::Feedback(const StateVector& x0) {
     x_[0] = x0;
     if (ContinueActiveSet(SweepHeld())) {
       constraints_active_ = true;
-      polished_ = true;
-      RecordActiveSet();
-      return QpStatus::kSolved;
+      return AcceptActiveSet();
     }
     // The remembered set no longer holds: as without one.
     const QpStatus prepared = PrepareUnconstrained();
@@ -294,7 +294,7 @@ QpStatus StructuredQpSolver<NX, NU>::Feedback(const StateVector& x0) {
     return QpStatus::kSolved;
   }
   constraints_active_ = true;
-  return SolveInteriorPoint(x0);
+  return SetupBarriers() ? SolveInteriorPoint(x0) : QpStatus::kInfeasible;
 }
 
 template <int NX, int NU>
@@ -452,20 +452,13 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
   if (num_inequalities_ == 0) return SolveUnconstrained(x0);
   if (HoldRememberedActiveSet()) {
     x_[0] = x0;
-    if (SolveActiveSet()) {
-      iterations_ = 0;
-      polished_ = true;
-      RecordActiveSet();
-      return QpStatus::kSolved;
-    }
+    if (SolveActiveSet()) return AcceptActiveSet();
   }
   return SolveInteriorPoint(x0);
 }
 
 template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::SolveInteriorPoint(const StateVector& x0) {
-  polished_ = false;
-  if (!SetupBarriers()) return QpStatus::kInfeasible;
   Initialize(x0);
   // The tolerance is relative to the size of the problem's linear terms.
   double scale = terminal_q_.template lpNorm<Eigen::Infinity>();
