@@ -61,6 +61,9 @@ Command AddMonteCarloCommand(CLI::App* experiment) {
              "alpha off by the drawn nmpc_alpha_ratio)",
              CLI::IsMember(MonteCarloControllerNames()))
       ->delimiter(',');
+  sub->add_flag("--failure-logs", args->options.keep_failure_logs,
+                "Write the log of every flight that does not hold to logs/draw-NNN-CONTROLLER.csv "
+                "in the output directory");
   AddExperimentRunOptions(sub, &args->options.threads, &args->no_figures, &args->python);
   AddFlightOptions(sub, &args->flight);
   return {sub, [sub, args] {

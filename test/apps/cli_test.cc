@@ -456,10 +456,25 @@ TEST(CliExperiment, MonteCarloWritesFlightsBinsSummaryAndFigure) {
   const std::string dir = TempPath("mc");
   const CommandResult run = Proxima(
       "experiment monte-carlo --draws 2 -j 2 -T 8 --hover-time 1 "
-      "--climb-time 3 --settle-time 1 --controllers pid,force-nmpc,force-nmpc-proximity -o " +
+      "--climb-time 3 --settle-time 1 --controllers pid,force-nmpc,force-nmpc-proximity "
+      "--failure-logs -o " +
       dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(CountLines(ReadFile(dir + "/flights.csv")), 7);  // header + 2 draws x 3
+  // One log per flight that does not hold, named by its draw and controller.
+  std::istringstream flights(ReadFile(dir + "/flights.csv"));
+  std::string row;
+  std::getline(flights, row);
+  while (std::getline(flights, row)) {
+    std::istringstream fields(row);
+    std::string draw, controller;
+    std::getline(fields, draw, ',');
+    std::getline(fields, controller, ',');
+    char name[64];
+    std::snprintf(name, sizeof(name), "/logs/draw-%03d-%s.csv", std::stoi(draw),
+                  controller.c_str());
+    EXPECT_EQ(std::ifstream(dir + name).good(), row.find(",holds,") == std::string::npos) << row;
+  }
   EXPECT_NE(ReadFile(dir + "/flights.csv").find("mass_error,thrust_scale_error,alpha"),
             std::string::npos);
   EXPECT_NE(ReadFile(dir + "/flights.csv").find(",force-nmpc-proximity,"), std::string::npos);

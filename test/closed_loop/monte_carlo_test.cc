@@ -3,6 +3,9 @@
 // least as often as the PID in every factor bin.
 #include "proxima/closed_loop/monte_carlo.h"
 
+#include <filesystem>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -11,6 +14,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "proxima/closed_loop/monte_carlo_report.h"
+#include "proxima/datasets/csv_log.h"
 
 namespace proxima {
 namespace {
@@ -83,6 +89,10 @@ TEST(MonteCarlo, DrawsSpanTheRangesAndApplyToTheFlight) {
   MonteCarloOptions bad = o;
   bad.ranges[kMocapDrop] = {0.0, 1.0};
   EXPECT_FALSE(bad.IsValid(&error));
+  // The study is valid as its draws fly: the PID without an estimator flies
+  // uncompensated, it is not an error.
+  compensated.base.force_estimator = o.base.force_estimator;
+  EXPECT_TRUE(compensated.IsValid(&error)) << error;
 }
 
 TEST(MonteCarloController, NamesTheNmpcsWithTheirPrediction) {
@@ -121,6 +131,39 @@ TEST(MonteCarlo, AFewFlightsOnTwoThreads) {
   EXPECT_EQ(result.flights[1].controller, ControllerKind::kForceNmpc);
   EXPECT_EQ(result.flights[2].controller.force, NmpcForcePrediction::kProximity);
   EXPECT_EQ(result.flights[0].factors, result.flights[2].factors);
+}
+
+// The log of a flight that fails is kept and written for inspection; a
+// flight that holds leaves none.
+TEST(MonteCarlo, KeepsTheLogsOfTheFlightsThatFail) {
+  MonteCarloOptions o = Study(1);
+  o.controllers = {ControllerKind::kPid};
+  o.keep_failure_logs = true;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "KeepsTheLogsOfTheFlightsThatFail";
+  std::filesystem::remove_all(dir);
+  for (const double distance : {0.16, 0.003}) {  // far enough to hold; close enough to stick
+    o.ranges[kTargetDistance] = {distance, distance};
+    const std::filesystem::path out = dir / std::to_string(distance);
+    const MonteCarloStudy study = RunMonteCarloStudy(o, out.string());
+    ASSERT_EQ(study.result.flights.size(), 1u);
+    const MonteCarloFlight& flight = study.result.flights[0];
+    const std::filesystem::path log = out / "logs" / "draw-000-pid.csv";
+    if (distance > 0.1) {
+      EXPECT_EQ(flight.outcome, FlightOutcome::kHolds);
+      EXPECT_EQ(flight.log.num_rows(), 0u);
+      EXPECT_FALSE(std::filesystem::exists(out / "logs"));
+    } else {
+      ASSERT_NE(flight.outcome, FlightOutcome::kHolds);
+      ASSERT_GT(flight.log.num_rows(), 100u);
+      const FlightLog written = ReadCsvLog(log.string());
+      EXPECT_EQ(written.num_rows(), flight.log.num_rows());
+      double contact = 0.0;
+      for (double c : written.Column("contact")) contact = std::max(contact, c);
+      EXPECT_GT(contact, 0.0);  // the failure is in the log
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(MonteCarlo, TwoHundredFlightsUnderFaults) {

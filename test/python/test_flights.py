@@ -97,8 +97,14 @@ def test_the_ceiling_experiment_writes_what_the_command_line_writes(tmp_path):
 def test_the_monte_carlo_counts_as_the_command_line(tmp_path):
     run_cli("experiment", "monte-carlo", "--draws", 3, "--seed", 4, "--no-figures",
             *PROFILE_FLAGS[:-2], "-T", 6, "-o", tmp_path / "cli")
-    study = proxima.experiment.monte_carlo(draws=3, seed=4, **dict(PROFILE, duration=6))
+    study = proxima.experiment.monte_carlo(draws=3, seed=4, failure_logs=True,
+                                           **dict(PROFILE, duration=6))
     flights = read_table(tmp_path / "cli" / "flights.csv")
+    # The log of each flight that did not hold, with its contact in it.
+    failed = study.flights[study.flights.outcome != "holds"]
+    assert len(failed) > 0
+    assert all(log is None for log in study.flights[study.flights.outcome == "holds"].log)
+    assert all(len(log) > 100 and log["contact"].max() > 0 for log in failed.log)
     assert [f["outcome"] for f in flights] == list(study.flights.outcome)
     assert [f["controller"] for f in flights] == list(study.flights.controller)
     assert (tmp_path / "cli" / "summary.md").read_text() == study.summary

@@ -126,12 +126,11 @@ bool MonteCarloOptions::IsValid(std::string* error) const {
     *error = "the range of nmpc_alpha_ratio needs low > 0";
     return false;
   }
-  // The base as each controller flies it (its own controller is not flown).
+  // Each controller's flight as a draw applies it (at the ranges' low ends).
+  MonteCarloDraw low;
+  for (int f = 0; f < kMonteCarloFactors; ++f) low[f] = ranges[f][0];
   for (const MonteCarloController& controller : controllers) {
-    SimulationOptions flight = base;
-    flight.controller = controller.kind;
-    flight.nmpc_force = controller.force;
-    if (!flight.IsValid(error)) return false;
+    if (!ApplyDraw(base, low, base.mocap.seed, controller).IsValid(error)) return false;
   }
   return true;
 }
@@ -206,6 +205,9 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
       flight.summary = flown.summary;
       flight.outcome = ClassifyFlight(flown.summary);
       flight.nan_count = CountNonFinite(flown.log);
+      if (options.keep_failure_logs && flight.outcome != FlightOutcome::kHolds) {
+        flight.log = flown.log;
+      }
     } catch (const std::exception& e) {
       flight.error = e.what();
       flight.outcome = FlightOutcome::kLostControl;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "proxima/datasets/csv_log.h"
 #include "proxima/models/string_printf.h"
 
 namespace proxima {
@@ -128,6 +129,14 @@ MonteCarloStudy RunMonteCarloStudy(const MonteCarloOptions& options,
     WriteMonteCarloBinsCsv(study.bins, (dir / "bins.csv").string());
     std::ofstream summary(dir / "summary.md");
     if (!(summary << study.summary)) throw std::runtime_error("cannot write " + output_dir);
+    for (const MonteCarloFlight& flight : study.result.flights) {
+      if (flight.log.num_rows() == 0) continue;
+      std::filesystem::create_directories(dir / "logs");
+      WriteCsvLog(flight.log, (dir / "logs" /
+                               StringPrintf("draw-%03d-%s.csv", flight.draw,
+                                            MonteCarloControllerName(flight.controller).c_str()))
+                                  .string());
+    }
   }
   return study;
 }

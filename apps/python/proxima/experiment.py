@@ -47,15 +47,17 @@ def ceiling(distances=(0.16, 0.11, 0.06, 0.01, 0.005, 0.003),
 
 
 def monte_carlo(draws=100, seed=1, controllers=("pid", "force-nmpc"), threads=0,
-                output_dir=None, **flight):
+                output_dir=None, failure_logs=False, **flight):
     """Closed-loop flights under drawn faults (mass and thrust errors, ceiling strength,
     latency, drops, outliers, motor lag, distance).
 
     Returns a Study: flights (draw, factors, outcome), bins (hold counts per factor bin),
     rates (per controller: holds, touches, stuck, lost_control as fractions), summary.
+    With failure_logs, flights has a log column: the Log of each flight that did not hold
+    (None for those that did), also written to output_dir/logs.
     """
     flight.setdefault("switch_time", 1.0)
     options = proxima.flight_options(**flight)
     result = _proxima._monte_carlo(options, draws, seed, list(controllers), threads,
-                                   output_dir or "")
+                                   output_dir or "", failure_logs)
     return Study(result, ("flights", "bins", "rates"))

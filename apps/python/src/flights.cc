@@ -276,20 +276,21 @@ py::dict Ceiling(const FlightOptions& f, const std::vector<double>& distances,
 
 py::dict MonteCarlo(const FlightOptions& f, int draws, std::uint64_t seed,
                     const std::vector<std::string>& controllers, int threads,
-                    const std::string& output_dir) {
+                    const std::string& output_dir, bool failure_logs) {
   MonteCarloOptions o;
   o.base = Resolve(f);
   o.draws = draws;
   o.seed = seed;
   o.controllers = ParseMonteCarloControllers(controllers);
   o.threads = threads;
+  o.keep_failure_logs = failure_logs;
   MonteCarloStudy study;
   {
     py::gil_scoped_release release;
     study = RunMonteCarloStudy(o, output_dir);
   }
   py::list flights, bins, rates;
-  for (const MonteCarloFlight& fl : study.result.flights) {
+  for (MonteCarloFlight& fl : study.result.flights) {
     py::dict d;
     d["draw"] = fl.draw;
     d["controller"] = MonteCarloControllerName(fl.controller);
@@ -300,6 +301,9 @@ py::dict MonteCarlo(const FlightOptions& f, int draws, std::uint64_t seed,
     d["max_tilt"] = fl.summary.max_tilt;
     d["nan_count"] = fl.nan_count;
     d["error"] = fl.error;
+    if (failure_logs) {
+      d["log"] = fl.log.num_rows() > 0 ? py::cast(MakeLog(std::move(fl.log))) : py::none();
+    }
     flights.append(d);
   }
   for (const MonteCarloBin& b : study.bins) {
@@ -345,7 +349,8 @@ void BindFlights(py::module_& m) {
         py::arg("controllers"), py::arg("seeds"), py::arg("first_seed"), py::arg("sensitivity"),
         py::arg("paper_only"), py::arg("threads"), py::arg("output_dir"));
   m.def("_monte_carlo", &MonteCarlo, py::arg("options"), py::arg("draws"), py::arg("seed"),
-        py::arg("controllers"), py::arg("threads"), py::arg("output_dir"));
+        py::arg("controllers"), py::arg("threads"), py::arg("output_dir"),
+        py::arg("failure_logs"));
 }
 
 }  // namespace proxima::python

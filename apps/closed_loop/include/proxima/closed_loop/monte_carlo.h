@@ -88,6 +88,9 @@ struct MonteCarloOptions {
                                                                    {0.01, 0.16},
                                                                    {1.0 / 1.5, 1.5}}};
   int threads = 0;  ///< 0: one per hardware thread
+  /// Keep the log of every flight that does not hold (MonteCarloFlight::log),
+  /// to look into a failure; the rest are dropped as they land.
+  bool keep_failure_logs = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -110,6 +113,9 @@ struct MonteCarloFlight {
   /// once the estimator has started).
   int nan_count = 0;
   std::string error;  ///< what a flight threw (then it counts as a crash)
+  /// The flight's log, with MonteCarloOptions::keep_failure_logs and an
+  /// outcome other than kHolds; else empty.
+  FlightLog log;
 };
 
 struct MonteCarloResult {

@@ -47,7 +47,8 @@ struct MonteCarloStudy {
 };
 
 /// Flies the study (RunMonteCarlo) and, with an `output_dir`, writes
-/// flights.csv, bins.csv and summary.md there. Throws std::invalid_argument
+/// flights.csv, bins.csv and summary.md there (and logs/draw-NNN-CONTROLLER.csv of the
+/// flights MonteCarloOptions::keep_failure_logs kept). Throws std::invalid_argument
 /// for invalid options, std::runtime_error for a file it cannot write.
 MonteCarloStudy RunMonteCarloStudy(const MonteCarloOptions& options,
                                    const std::string& output_dir = "");
