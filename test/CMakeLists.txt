@@ -83,6 +83,7 @@ proxima_add_test(models_test
     models/multirotor_plant_test.cc
     models/proximity_effect_test.cc
     models/rotation_test.cc
+    models/small_solve_test.cc
     models/translational_model_test.cc
   DEPENDS proxima::models)
 

@@ -36,20 +36,64 @@ TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes, ::testing::internal::DefaultNa
 // Without parameters, GL4 on a model linear in the state composes per-step
 // transition matrices instead of pushing Jets through the step: the same
 // Jacobians as the Jet path (which Linearize<true> takes) to roundoff.
+// With rotor drag the state Jacobian turns with the attitude; without it,
+// it is free of the input and GL4 differentiates one model evaluation per
+// interval (GaussLegendre4::LinearizeStateInput): both paths are checked.
 TYPED_TEST(IntegratorTest, StateInputJacobiansEqualTheJetPath) {
   const TypeParam integrator(TranslationalModel(), IntegratorOptions::WithSteps(3));
   Eigen::Matrix<double, 9, 1> x;
   x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
   Eigen::Vector4d u(14.0, 0.3, -0.2, 0.7);
-  Eigen::Vector3d p(1.3, 0.4, 0.25);
-  double with_p[9], without_p[9];
-  DiscreteJacobians<9, 4, 3> full, state_input;
-  ASSERT_TRUE(Linearize<true>(integrator, x.data(), u.data(), p.data(), 0.02, with_p, &full));
-  ASSERT_TRUE(
-      Linearize<false>(integrator, x.data(), u.data(), p.data(), 0.02, without_p, &state_input));
-  for (int i = 0; i < 9; ++i) EXPECT_NEAR(with_p[i], without_p[i], 1e-14);
-  EXPECT_LE((full.state - state_input.state).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LE((full.input - state_input.input).cwiseAbs().maxCoeff(), 1e-12);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(1.3, 0.4, 0.25), Eigen::Vector3d(1.3, 0, 0)}) {
+    SCOPED_TRACE(p[1] > 0.0 ? "with drag" : "without drag");
+    double with_p[9], without_p[9];
+    DiscreteJacobians<9, 4, 3> full, state_input;
+    ASSERT_TRUE(Linearize<true>(integrator, x.data(), u.data(), p.data(), 0.02, with_p, &full));
+    ASSERT_TRUE(
+        Linearize<false>(integrator, x.data(), u.data(), p.data(), 0.02, without_p, &state_input));
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(with_p[i], without_p[i], 1e-14);
+    EXPECT_LE((full.state - state_input.state).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE((full.input - state_input.input).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+// The paper's model with its linearity hidden: GL4 then runs Newton on the
+// stages, the reference for the shortcuts a model linear in the state takes.
+struct NewtonOnTheStages {
+  static constexpr int kNumStates = TranslationalModel::kNumStates;
+  static constexpr int kNumInputs = TranslationalModel::kNumInputs;
+  static constexpr int kNumParameters = TranslationalModel::kNumParameters;
+  template <typename T>
+  bool operator()(const T* x, const T* u, const T* p, T* xdot) const {
+    return TranslationalModel()(x, u, p, xdot);
+  }
+};
+
+// Summed, GL4's stages of a model linear in the state make each step
+// x+ = x + h D^-1 f(x): the values and Jacobians over several steps equal
+// Newton's on the stages, with and without drag.
+TEST(GaussLegendre4, AffineStepsEqualNewtonOnTheStages) {
+  IntegratorOptions options = IntegratorOptions::WithSteps(3);
+  options.newton_tolerance = 1e-15;
+  options.max_newton_iterations = 20;
+  const GaussLegendre4<TranslationalModel> affine(TranslationalModel(), options);
+  const GaussLegendre4<NewtonOnTheStages> newton(NewtonOnTheStages(), options);
+  Eigen::Matrix<double, 9, 1> x;
+  x << 0.1, -0.2, 1.5, 0.3, -0.4, 0.2, 0.5, -0.3, 1.2;
+  const Eigen::Vector4d u(14.0, 0.3, -0.2, 0.7);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(1.3, 0.4, 0.25), Eigen::Vector3d(1.3, 0, 0)}) {
+    SCOPED_TRACE(p[1] > 0.0 ? "with drag" : "without drag");
+    Eigen::Matrix<double, 9, 1> a, b;
+    ASSERT_TRUE(affine.Step(x.data(), u.data(), p.data(), 0.05, a.data()));
+    ASSERT_TRUE(newton.Step(x.data(), u.data(), p.data(), 0.05, b.data()));
+    EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-14);
+    DiscreteJacobians<9, 4, 3> fast, reference;
+    ASSERT_TRUE(Linearize<false>(affine, x.data(), u.data(), p.data(), 0.05, a.data(), &fast));
+    ASSERT_TRUE(Linearize<false>(newton, x.data(), u.data(), p.data(), 0.05, b.data(), &reference));
+    EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LE((fast.state - reference.state).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE((fast.input - reference.input).cwiseAbs().maxCoeff(), 1e-12);
+  }
 }
 
 TYPED_TEST(IntegratorTest, ExactForConstantAccelerationWithoutDrag) {

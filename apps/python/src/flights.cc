@@ -349,8 +349,7 @@ void BindFlights(py::module_& m) {
         py::arg("controllers"), py::arg("seeds"), py::arg("first_seed"), py::arg("sensitivity"),
         py::arg("paper_only"), py::arg("threads"), py::arg("output_dir"));
   m.def("_monte_carlo", &MonteCarlo, py::arg("options"), py::arg("draws"), py::arg("seed"),
-        py::arg("controllers"), py::arg("threads"), py::arg("output_dir"),
-        py::arg("failure_logs"));
+        py::arg("controllers"), py::arg("threads"), py::arg("output_dir"), py::arg("failure_logs"));
 }
 
 }  // namespace proxima::python

@@ -17,6 +17,10 @@ struct ForceParameterizedModel {
   static constexpr int kForceParameter = parameter::kSize;  ///< index of Fx in p
   static constexpr int kNumParameters = kForceParameter + 3;
   static constexpr bool kLinearInState = true;
+  /// df/dx is free of the input without rotor drag (StateJacobianFreeOfInput).
+  bool StateJacobianFreeOfInput(const double* p) const {
+    return TranslationalJacobianFreeOfInput(p);
+  }
 
   template <typename T>
   bool operator()(const T* x, const T* u, const T* p, T* xdot) const {

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "proxima/control/internal/box_barrier.h"
@@ -230,7 +229,7 @@ class StructuredQpSolver {
   std::vector<StateVector> p_;
   std::vector<Eigen::Matrix<double, NU, NX>> gain_;
   std::vector<InputVector> feedforward_;
-  std::vector<Eigen::LLT<Eigen::Matrix<double, NU, NU>>> input_hessian_;
+  std::vector<Eigen::Matrix<double, NU, NU>> input_hessian_inverse_;  // by its Cholesky factor
   // Polish: each input's value where its bound binds (NaN where free), and
   // the fixed factorisation's R + B'PB and B'PA.
   std::vector<InputVector> fixed_;

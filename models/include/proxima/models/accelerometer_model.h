@@ -26,6 +26,10 @@ struct AccelerometerModel {
   static constexpr int kNumMeasuredStates = 6;
   static constexpr int kNumOutputs = 9;
   static constexpr bool kLinearInState = true;
+  /// df/dx is free of the input without rotor drag (StateJacobianFreeOfInput).
+  bool StateJacobianFreeOfInput(const double* p) const {
+    return TranslationalJacobianFreeOfInput(p);
+  }
   static constexpr int kBias = state::kSize;  ///< first index of b [m/s^2]
   static constexpr int kSpecificForce = 6;    ///< first output of a [m/s^2]
 

@@ -11,6 +11,7 @@
 #include "proxima/models/accelerometer_model.h"
 #include "proxima/models/autodiff.h"
 #include "proxima/models/integrator_options.h"
+#include "proxima/models/small_solve.h"
 #include "proxima/models/translational_model.h"
 
 namespace proxima {
@@ -23,6 +24,25 @@ struct IsLinearInState : std::false_type {};
 template <class Model>
 struct IsLinearInState<Model, std::void_t<decltype(Model::kLinearInState)>>
     : std::bool_constant<Model::kLinearInState> {};
+
+/// Models linear in the state may also declare `bool
+/// StateJacobianFreeOfInput(const double* p) const`: true where df/dx at the
+/// parameters p depends on neither the state nor the input. GL4's
+/// sensitivities then take one model evaluation per interval.
+template <class Model, class = void>
+struct DeclaresStateJacobianFreeOfInput : std::false_type {};
+template <class Model>
+struct DeclaresStateJacobianFreeOfInput<
+    Model, std::void_t<decltype(std::declval<const Model&>().StateJacobianFreeOfInput(
+               static_cast<const double*>(nullptr)))>> : std::true_type {};
+template <class Model>
+bool StateJacobianFreeOfInput(const Model& model, const double* p) {
+  if constexpr (DeclaresStateJacobianFreeOfInput<Model>::value) {
+    return model.StateJacobianFreeOfInput(p);
+  } else {
+    return false;
+  }
+}
 
 /// Copies a step's result out; false (and nothing copied) if it is not finite.
 template <int N, typename T>
@@ -100,6 +120,9 @@ class GaussLegendre4 {
   /// limit, or the result is not finite.
   template <typename T>
   bool Step(const T* x, const T* u, const T* p, double dt, T* x_next) const {
+    if constexpr (IsLinearInState<Model>::value && std::is_same_v<T, double>) {
+      return AffineInterval<false>(x, u, p, dt, x_next, nullptr, nullptr);
+    }
     constexpr int n = kNumStates;
     const double h = dt / options_.steps_per_interval;
     double u0[Model::kNumInputs], p0[Model::kNumParameters];
@@ -152,6 +175,9 @@ class GaussLegendre4 {
       Eigen::Matrix<double, kNumStates, kNumStates>* state_jacobian,
       Eigen::Matrix<double, kNumStates, Model::kNumInputs>* input_jacobian) const {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
+    if (StateJacobianFreeOfInput(model_, p)) {
+      return AffineInterval<true>(x, u, p, dt, x_next, state_jacobian, input_jacobian);
+    }
     constexpr int n = kNumStates, nu = Model::kNumInputs;
     using StateMatrix = Eigen::Matrix<double, n, n>;
     const double h = dt / options_.steps_per_interval;
@@ -218,6 +244,63 @@ class GaussLegendre4 {
     }
   }
 
+  // D = I - h tr(A) J + h^2 det(A) J^2 from h J, for a model linear in the
+  // state: dG/dK = I - h (A kron J) is invertible exactly when D is.
+  static Eigen::Matrix<double, n_, n_> ReducedStageMatrix(const Eigen::Matrix<double, n_, n_>& hj) {
+    const double trace = A(0, 0) + A(1, 1);
+    const double det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+    return Eigen::Matrix<double, n_, n_>::Identity() - trace * hj + det * hj.lazyProduct(hj);
+  }
+
+  // One interval of a model linear in the state, f(X) = f(x) + J (X - x)
+  // with J fixed over it: summing the stages, each step is
+  // x+ = x + h D^-1 f(x) (M^-1's blocks in InvertLinearStages add up to
+  // (h/2) [I I] M^-1 [I; I] = h D^-1), so the value needs one evaluation
+  // with Jets over x and the transition is dx+/dx = (I + h D^-1 J)^S.
+  // kWithInput, for models whose J is also free of u (then f_u is constant
+  // in x): dx+/du = sum_s Phi^(S-1-s) h D^-1 f_u from the same evaluation
+  // with Jets over u as well.
+  template <bool kWithInput>
+  bool AffineInterval(const double* x, const double* u, const double* p, double dt, double* x_next,
+                      Eigen::Matrix<double, n_, n_>* state_jacobian,
+                      Eigen::Matrix<double, n_, Model::kNumInputs>* input_jacobian) const {
+    constexpr int nu = Model::kNumInputs, cols = n_ + 1 + (kWithInput ? nu : 0);
+    using StateMatrix = Eigen::Matrix<double, n_, n_>;
+    using StateVector = Eigen::Matrix<double, n_, 1>;
+    const double h = dt / options_.steps_per_interval;
+    StateVector f;
+    StateMatrix jac;
+    Eigen::Matrix<double, n_, nu> fu;
+    if constexpr (kWithInput) {
+      if (!EvaluateWithJacobians(model_, x, u, p, f.data(), &jac, &fu)) return false;
+    } else if (!EvaluateWithStateJacobian(model_, x, u, p, f.data(), &jac)) {
+      return false;
+    }
+    const StateMatrix hj = h * jac;
+    const StateMatrix d = ReducedStageMatrix(hj);
+    Eigen::Matrix<double, n_, cols> solved;  // D^-1 [h J, h f(x), h f_u]
+    solved.template leftCols<n_>() = hj;
+    solved.col(n_) = h * f;
+    if constexpr (kWithInput) solved.template rightCols<nu>() = h * fu;
+    if (!SolveSmallInPlace(d, &solved)) return false;
+    const StateMatrix phi = StateMatrix::Identity() + solved.template leftCols<n_>();
+    StateVector moved = solved.col(n_);  // x_s - x, after the first step
+    for (int s = 1; s < options_.steps_per_interval; ++s) {
+      moved = (phi.lazyProduct(moved) + solved.col(n_)).eval();
+    }
+    if constexpr (kWithInput) {
+      *state_jacobian = phi;
+      *input_jacobian = solved.template rightCols<nu>();
+      for (int s = 1; s < options_.steps_per_interval; ++s) {
+        *input_jacobian =
+            (phi.lazyProduct(*input_jacobian) + solved.template rightCols<nu>()).eval();
+        *state_jacobian = phi.lazyProduct(*state_jacobian).eval();
+      }
+    }
+    const StateVector next = Eigen::Map<const StateVector>(x) + moved;
+    return CopyIfFinite<n_>(next.data(), x_next);
+  }
+
   // Newton on G(K) = K - f(x + h A K) = 0 (models not linear in the state).
   // On success *lu factorises dG/dK at the converged stages (needed for the
   // sensitivities).
@@ -248,8 +331,8 @@ class GaussLegendre4 {
   // inverse of dG/dK = M = I - h (A kron J), and the exact stages, from one
   // model evaluation with Jets. M's blocks are polynomials in J, so they
   // commute and M^-1 = [I - h a22 J, h a12 J; h a21 J, I - h a11 J] D^-1 with
-  // D = I - h tr(A) J + h^2 det(A) J^2: one n x n inverse instead of a
-  // 2n x 2n factorisation (D is invertible exactly when M is).
+  // D the ReducedStageMatrix: one n x n inverse instead of a 2n x 2n
+  // factorisation.
   bool InvertLinearStages(const double* x, const double* u, const double* p, double h,
                           StageVector* k, StageMatrix* inverse,
                           Eigen::Matrix<double, n_, n_>* jac) const {
@@ -257,11 +340,9 @@ class GaussLegendre4 {
     double f0[n_];
     if (!EvaluateWithStateJacobian(model_, x, u, p, f0, jac)) return false;
     const Block hj = h * *jac;
-    const double trace = A(0, 0) + A(1, 1);
-    const double det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
-    const Block d = Block::Identity() - trace * hj + det * hj.lazyProduct(hj);
-    const Eigen::PartialPivLU<Block> d_lu(d);
-    const Block d_inverse = d_lu.inverse();
+    const Block d = ReducedStageMatrix(hj);
+    Block d_inverse = Block::Identity();
+    if (!SolveSmallInPlace(d, &d_inverse)) return false;
     const Block hj_d_inverse = hj.lazyProduct(d_inverse);
     inverse->template block<n_, n_>(0, 0) = d_inverse - A(1, 1) * hj_d_inverse;
     inverse->template block<n_, n_>(0, n_) = A(0, 1) * hj_d_inverse;

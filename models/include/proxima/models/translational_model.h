@@ -38,6 +38,13 @@ bool TranslationalDerivative(const T* x, const T* u, const T* p, T* xdot) {
   return true;
 }
 
+/// Whether the state Jacobian of TranslationalDerivative is free of the
+/// input at p: without rotor drag, whose force turns with the body axis
+/// that the attitude sets (see StateJacobianFreeOfInput in integrators.h).
+inline bool TranslationalJacobianFreeOfInput(const double* p) {
+  return p[parameter::kDragHorizontal] == 0.0 && p[parameter::kDragVertical] == 0.0;
+}
+
 /// The augmented translational dynamics of the paper: x = [p, v, F] with the
 /// force a random walk, F' = 0 (its change is the process noise).
 /// Templated on the scalar so that ceres::Jet gives exact Jacobians; the one
@@ -50,6 +57,10 @@ struct TranslationalModel {
   static constexpr int kNumMeasuredStates = 6;
   /// xdot is affine in x for fixed u and p (see IsLinearInState).
   static constexpr bool kLinearInState = true;
+  /// df/dx is free of the input without rotor drag (StateJacobianFreeOfInput).
+  bool StateJacobianFreeOfInput(const double* p) const {
+    return TranslationalJacobianFreeOfInput(p);
+  }
 
   /// Evaluates xdot = f(x, u, p). Returns false if the mass is not positive.
   template <typename T>
@@ -68,6 +79,10 @@ struct ForceRateModel {
   static constexpr int kNumParameters = parameter::kSize;
   static constexpr int kNumMeasuredStates = 6;
   static constexpr bool kLinearInState = true;
+  /// df/dx is free of the input without rotor drag (StateJacobianFreeOfInput).
+  bool StateJacobianFreeOfInput(const double* p) const {
+    return TranslationalJacobianFreeOfInput(p);
+  }
   static constexpr int kForceRate = state::kSize;  ///< first index of dF [N/s]
 
   template <typename T>
@@ -89,6 +104,10 @@ struct GaussMarkovForceModel {
   static constexpr int kNumParameters = parameter::kSize;
   static constexpr int kNumMeasuredStates = 6;
   static constexpr bool kLinearInState = true;
+  /// df/dx is free of the input without rotor drag (StateJacobianFreeOfInput).
+  bool StateJacobianFreeOfInput(const double* p) const {
+    return TranslationalJacobianFreeOfInput(p);
+  }
 
   double time_constant = 1.0;  ///< tau [s], > 0
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "proxima/control/structured_qp.h"
+#include "proxima/models/small_solve.h"
 
 namespace proxima {
 
@@ -30,7 +31,7 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   state_barriers_.resize(n + 1);
   P_.assign(n + 1, StateMatrix::Zero());
   gain_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
-  input_hessian_.resize(n);
+  input_hessian_inverse_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
   fixed_.assign(n, InputVector::Zero());
   active_set_.assign(n, Eigen::Matrix<int, NU, 1>::Zero());
   fixed_hessian_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
@@ -44,9 +45,10 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier, bool with_fixed) {
   for (int k = horizon_ - 1; k >= 0; --k) {
     const QpStage<NX, NU>& s = stages_[k];
     const StateMatrix& P = P_[k + 1];
-    Eigen::Matrix<double, NU, NU> h = s.R + s.B.transpose() * P * s.B;
+    const Eigen::Matrix<double, NU, NX> bp = s.B.transpose() * P;
+    Eigen::Matrix<double, NU, NU> h = s.R + bp * s.B;
     if (with_barrier) h.diagonal() += input_diagonal_[k];
-    const Eigen::Matrix<double, NU, NX> g = s.B.transpose() * P * s.A;
+    const Eigen::Matrix<double, NU, NX> g = bp * s.A;
     Eigen::Matrix<double, NU, NX> gain_rhs = g;
     if (with_fixed) {
       // A held input leaves the Hessian and the gain (its row of the
@@ -62,10 +64,10 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier, bool with_fixed) {
         gain_rhs.row(i).setZero();
       }
     }
-    input_hessian_[k].compute(h);
-    if (input_hessian_[k].info() != Eigen::Success) return false;
-    gain_[k] = -input_hessian_[k].solve(gain_rhs);
-    StateMatrix next = s.Q + s.A.transpose() * P * s.A + g.transpose() * gain_[k];
+    if (!InvertSpdSmall(h, &input_hessian_inverse_[k])) return false;
+    gain_[k] = -input_hessian_inverse_[k] * gain_rhs;
+    const StateMatrix pa = P * s.A;
+    StateMatrix next = s.Q + s.A.transpose() * pa + g.transpose() * gain_[k];
     if (with_barrier && k > 0) next.diagonal() += state_diagonal_[k];
     P_[k] = 0.5 * (next + next.transpose());
   }
@@ -90,7 +92,7 @@ void StructuredQpSolver<NX, NU>::BackwardPass(const std::vector<StateVector>& li
     const QpStage<NX, NU>& s = stages_[k];
     const StateVector carried = P_[k + 1] * offset[k] + p_[k + 1];
     const InputVector g = lin_u[k] + s.B.transpose() * carried;
-    feedforward_[k] = -input_hessian_[k].solve(g);
+    feedforward_[k] = -input_hessian_inverse_[k] * g;
     p_[k] = lin_x[k] + s.A.transpose() * carried + gain_[k].transpose() * g;
   }
 }
@@ -111,7 +113,7 @@ void StructuredQpSolver<NX, NU>::BackwardPassFixed(const std::vector<StateVector
     for (int i = 0; i < NU; ++i) {
       if (!std::isnan(fixed_[k][i])) rhs[i] = -held[i];
     }
-    feedforward_[k] = -input_hessian_[k].solve(rhs);
+    feedforward_[k] = -input_hessian_inverse_[k] * rhs;
     // With some inputs held the feed-forward no longer cancels the gain's
     // term: p = q + A' carried + (B'PA)' k in general.
     const StateVector q = k > 0 ? s.q : StateVector::Zero();
