@@ -100,6 +100,7 @@ proxima_add_test(estimation_update_test SANITIZE
 
 proxima_add_test(estimation_test
   SOURCES
+    estimation/box_search_test.cc
     estimation/estimator_oracle_test.cc
     estimation/linear_test_ekf.cc
     estimation/linear_test_mhe.cc

@@ -18,14 +18,14 @@ bool CeilingIntervalDynamics::Step(const double* x, const double* u, const doubl
 }
 
 bool CeilingIntervalDynamics::LinearizeStateInput(const double* x, const double* u, const double* p,
-                                                  double dt, double* x_next,
-                                                  Jacobians* jacobians) const {
+                                                  double dt, double* x_next, Jacobians* jacobians,
+                                                  Dynamics::IntervalCache* cache) const {
   using Jet = ceres::Jet<double, 3>;  // d/d(height, roll, pitch)
   const Jet gain = CeilingThrustGain(ceiling_, Jet(x[state::kPz], 0), Jet(u[input::kRoll], 1),
                                      Jet(u[input::kPitch], 2));
   const double delivered[input::kSize] = {u[input::kThrust] * gain.a, u[input::kRoll],
                                           u[input::kPitch], u[input::kYaw]};
-  if (!dynamics_.LinearizeStateInput(x, delivered, p, dt, x_next, jacobians)) return false;
+  if (!dynamics_.LinearizeStateInput(x, delivered, p, dt, x_next, jacobians, cache)) return false;
   const Eigen::Matrix<double, ForceParameterizedModel::kNumStates, 1> per_thrust =
       jacobians->input.col(input::kThrust);
   const double thrust = u[input::kThrust];

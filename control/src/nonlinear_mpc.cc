@@ -89,12 +89,13 @@ bool NonlinearMpc::Step(const State& x, const Eigen::Vector4d& u, State* next) c
 }
 
 bool NonlinearMpc::LinearizeInterval(const State& x, const Eigen::Vector4d& u, State* next,
-                                     Jacobians* jacobians) const {
+                                     Jacobians* jacobians) {
   return ceiling_dynamics_
              ? ceiling_dynamics_->LinearizeStateInput(x.data(), u.data(), parameters_.data(),
-                                                      options_.dt, next->data(), jacobians)
+                                                      options_.dt, next->data(), jacobians,
+                                                      &interval_cache_)
              : dynamics_.LinearizeStateInput(x.data(), u.data(), parameters_.data(), options_.dt,
-                                             next->data(), jacobians);
+                                             next->data(), jacobians, &interval_cache_);
 }
 
 Eigen::Vector4d NonlinearMpc::NominalInputAt(int k) const {

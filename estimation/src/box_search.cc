@@ -25,7 +25,10 @@ BoxSearchResult MinimiseInBox(const std::function<double(const std::vector<doubl
   Counted counted{objective};
   BoxSearchResult result;
   result.value = 1e300;
-  for (const double initial_step : options.initial_steps) {
+  std::vector<double> steps = options.initial_steps;
+  for (std::size_t pass = 0; pass < steps.size(); ++pass) {
+    const double initial_step = steps[pass];
+    const double before = result.value;
     nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(x->size()));
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
@@ -50,6 +53,10 @@ BoxSearchResult MinimiseInBox(const std::function<double(const std::vector<doubl
       result.failure = std::string("NLopt: ") + e.what();
     }
     if (!result.failure.empty() || counted.evaluations >= options.max_evaluations) break;
+    if (pass > 0 && pass + 1 == steps.size() && pass + 1 >= options.initial_steps.size() &&
+        before - result.value > options.restart_gain) {
+      steps.push_back(initial_step);
+    }
   }
   result.evaluations = counted.evaluations;
   return result;

@@ -203,12 +203,14 @@ Candidate MakeModelCandidate(ForceModel model, const internal::TuningSamples& sa
                              [](double) { return TranslationalModel(); });
 }
 
-// Maximises a candidate's likelihood from its start, then once more from
-// there with a small trust region: BOBYQA's first run can stop early in
-// the flat valleys of weakly identified levels.
+// Maximises a candidate's likelihood from its start, then from there with
+// a small trust region, again while that gains more than a tenth of a
+// likelihood unit: BOBYQA's runs can stop early in the flat valleys of
+// weakly identified levels.
 void Maximise(int max_evaluations, Candidate* c) {
   BoxSearchOptions search;
   search.initial_steps = {0.5, 0.05};
+  search.restart_gain = 0.1;
   search.xtol = 1e-3;  // 0.1 % of a level
   search.ftol = 1e-3;  // of the log-likelihood: far below its statistical spread
   search.max_evaluations = std::max(1, max_evaluations - c->evaluations);

@@ -163,6 +163,36 @@ void ExpectOrderFour() {
 TEST(ExplicitRk4, ConvergesWithOrderFour) { ExpectOrderFour<ExplicitRk4>(); }
 TEST(GaussLegendre4, ConvergesWithOrderFour) { ExpectOrderFour<GaussLegendre4>(); }
 
+// The cache a trajectory's intervals share gives each interval what it
+// would get alone, and is recomputed when the interval or the parameters
+// change (here the mass, then dt).
+TEST(GaussLegendre4, IntervalCacheServesEveryIntervalAsAlone) {
+  const GaussLegendre4<TranslationalModel> integrator(TranslationalModel(),
+                                                      IntegratorOptions::WithSteps(2));
+  GaussLegendre4<TranslationalModel>::IntervalCache cache;
+  const double masses[] = {1.3, 1.3, 1.3, 0.9, 0.9};
+  const double intervals[] = {0.01, 0.01, 0.01, 0.01, 0.02};
+  for (int k = 0; k < 5; ++k) {
+    SCOPED_TRACE(k);
+    Eigen::Matrix<double, 9, 1> x;
+    for (int i = 0; i < 9; ++i) x[i] = 0.3 * std::sin(1.7 * i + k);
+    const Eigen::Vector4d u(12.0 + k, 0.1 * k, -0.05 * k, 0.2);
+    const Eigen::Vector3d p(masses[k], 0.0, 0.0);
+    Eigen::Matrix<double, 9, 1> shared, alone;
+    Eigen::Matrix<double, 9, 9> shared_state, alone_state;
+    Eigen::Matrix<double, 9, 4> shared_input, alone_input;
+    ASSERT_TRUE(integrator.LinearizeStateInput(x.data(), u.data(), p.data(), intervals[k],
+                                               shared.data(), &shared_state, &shared_input,
+                                               &cache));
+    ASSERT_TRUE(integrator.LinearizeStateInput(x.data(), u.data(), p.data(), intervals[k],
+                                               alone.data(), &alone_state, &alone_input));
+    EXPECT_EQ(shared, alone);
+    EXPECT_EQ(shared_state, alone_state);
+    EXPECT_EQ(shared_input, alone_input);
+    EXPECT_TRUE(cache.Holds(p.data(), intervals[k]));
+  }
+}
+
 TEST(GaussLegendre4, ReportsNewtonFailureOnNonlinearStages) {
   IntegratorOptions options;
   options.max_newton_iterations = 1;

@@ -35,9 +35,11 @@ class CeilingIntervalDynamics {
 
   /// x_next and its Jacobians with respect to x and u: the free-air
   /// interval's at the delivered input, chained through the gain's
-  /// derivatives in the height, the roll and the pitch (exact).
+  /// derivatives in the height, the roll and the pitch (exact). `cache` as
+  /// the free-air LinearizeStateInput's.
   bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
-                           double* x_next, Jacobians* jacobians) const;
+                           double* x_next, Jacobians* jacobians,
+                           Dynamics::IntervalCache* cache = nullptr) const;
 
   const CeilingKnowledge& ceiling() const { return ceiling_; }
 

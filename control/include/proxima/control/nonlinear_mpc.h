@@ -116,7 +116,7 @@ class NonlinearMpc {
   using Jacobians = DiscreteDynamics<ForceParameterizedModel>::Jacobians;
   bool Step(const State& x, const Eigen::Vector4d& u, State* next) const;
   bool LinearizeInterval(const State& x, const Eigen::Vector4d& u, State* next,
-                         Jacobians* jacobians) const;
+                         Jacobians* jacobians);
 
   NmpcOptions options_;
   double mass_;
@@ -125,6 +125,8 @@ class NonlinearMpc {
   Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> parameters_;
   DiscreteDynamics<ForceParameterizedModel> dynamics_;
   std::optional<CeilingIntervalDynamics> ceiling_dynamics_;
+  // What the horizon's intervals share (one dt, one set of parameters).
+  DiscreteDynamics<ForceParameterizedModel>::IntervalCache interval_cache_;
   StructuredQpSolver<6, 4> qp_;
   Eigen::Vector4d input_weight_;  // R on [thrust N, roll, pitch, yaw]
   std::vector<State> x_, reference_;

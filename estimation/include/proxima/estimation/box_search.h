@@ -2,6 +2,7 @@
 #define PROXIMA_ESTIMATION_BOX_SEARCH_H_
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,11 @@ struct BoxSearchOptions {
   /// last stopped: a second, smaller one goes on where the first stopped
   /// early in the flat valley of a weakly identified parameter.
   std::vector<double> initial_steps = {0.5};
+  /// After those passes, more with the last radius while a pass after the
+  /// first lowers the objective by more than this: BOBYQA's stopping tests
+  /// are on one step, and a pass can stop while a slow descent goes on
+  /// (infinity: none).
+  double restart_gain = std::numeric_limits<double>::infinity();
   double xtol = 1e-3;          ///< absolute, per parameter
   double ftol = 1e-3;          ///< absolute, of the objective
   int max_evaluations = 1000;  ///< over every pass

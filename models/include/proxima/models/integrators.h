@@ -112,6 +112,24 @@ class GaussLegendre4 {
  public:
   static constexpr int kNumStates = Model::kNumStates;
 
+  /// What the intervals of a trajectory share, for models whose state
+  /// Jacobian depends on the parameters alone (StateJacobianFreeOfInput):
+  /// over an interval x_next = x + C f(x, u) and dx_next/dx = Phi^S, where
+  /// Phi = I + h D^-1 J is one step's transition and C = h (I + Phi + ... +
+  /// Phi^(S-1)) D^-1, both fixed by dt and p. A caller that linearises many
+  /// intervals passes one to LinearizeStateInput (one per thread); it is
+  /// recomputed whenever dt or p differ from the ones it holds.
+  struct IntervalCache {
+    bool valid = false;
+    double dt = 0.0;
+    Eigen::Matrix<double, Model::kNumParameters, 1> parameters;
+    Eigen::Matrix<double, kNumStates, kNumStates> weight;      ///< C
+    Eigen::Matrix<double, kNumStates, kNumStates> transition;  ///< Phi^S
+    bool Holds(const double* p, double interval) const {
+      return valid && interval == dt && parameters == Eigen::Map<const decltype(parameters)>(p);
+    }
+  };
+
   explicit GaussLegendre4(Model model = Model(), IntegratorOptions options = {})
       : model_(model), options_(options) {}
 
@@ -121,7 +139,7 @@ class GaussLegendre4 {
   template <typename T>
   bool Step(const T* x, const T* u, const T* p, double dt, T* x_next) const {
     if constexpr (IsLinearInState<Model>::value && std::is_same_v<T, double>) {
-      return AffineInterval<false>(x, u, p, dt, x_next, nullptr, nullptr);
+      return AffineInterval(x, u, p, dt, x_next);
     }
     constexpr int n = kNumStates;
     const double h = dt / options_.steps_per_interval;
@@ -165,20 +183,35 @@ class GaussLegendre4 {
   }
 
   /// For a model linear in the state: x_next = F(x, u, p) and its
-  /// Jacobians with respect to x and u, without Jets over the state. Each
-  /// step's transition is x+ = x + (h/2) [I I] K with dK/dx = M^-1 [J; J]
-  /// and dK/du = M^-1 [f_u(X_1); f_u(X_2)], M = dG/dK, and since M and J
-  /// do not depend on x, one factorisation and one transition matrix serve
-  /// every step of the interval. What Linearize() uses for such models.
-  bool LinearizeStateInput(
-      const double* x, const double* u, const double* p, double dt, double* x_next,
-      Eigen::Matrix<double, kNumStates, kNumStates>* state_jacobian,
-      Eigen::Matrix<double, kNumStates, Model::kNumInputs>* input_jacobian) const {
+  /// Jacobians with respect to x and u, without Jets over the state. Where
+  /// the state Jacobian depends on p alone: x_next = x + C f(x, u),
+  /// dx_next/dx = Phi^S and dx_next/du = C f_u, with C and Phi^S from
+  /// `cache` (IntervalCache; without one, computed for this interval alone):
+  /// one model evaluation with Jets over u. Otherwise each step's transition
+  /// is x+ = x + (h/2) [I I] K with dK/dx = M^-1 [J; J] and dK/du =
+  /// M^-1 [f_u(X_1); f_u(X_2)], M = dG/dK, and since M and J do not depend
+  /// on x, one factorisation and one transition matrix serve every step of
+  /// the interval. What Linearize() uses for such models.
+  bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
+                           double* x_next,
+                           Eigen::Matrix<double, kNumStates, kNumStates>* state_jacobian,
+                           Eigen::Matrix<double, kNumStates, Model::kNumInputs>* input_jacobian,
+                           IntervalCache* cache = nullptr) const {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
-    if (StateJacobianFreeOfInput(model_, p)) {
-      return AffineInterval<true>(x, u, p, dt, x_next, state_jacobian, input_jacobian);
-    }
     constexpr int n = kNumStates, nu = Model::kNumInputs;
+    if (StateJacobianFreeOfInput(model_, p)) {
+      IntervalCache local;
+      IntervalCache& shared = cache != nullptr ? *cache : local;
+      if (!shared.Holds(p, dt) && !FillIntervalCache(x, u, p, dt, &shared)) return false;
+      Eigen::Matrix<double, n, 1> f;
+      Eigen::Matrix<double, n, nu> fu;
+      if (!EvaluateWithJacobian<1>(model_, x, u, p, f.data(), &fu)) return false;
+      const Eigen::Matrix<double, n, 1> next =
+          Eigen::Map<const Eigen::Matrix<double, n, 1>>(x) + shared.weight * f;
+      *state_jacobian = shared.transition;
+      *input_jacobian = shared.weight * fu;
+      return CopyIfFinite<n>(next.data(), x_next);
+    }
     using StateMatrix = Eigen::Matrix<double, n, n>;
     const double h = dt / options_.steps_per_interval;
     double xs[n];
@@ -256,49 +289,54 @@ class GaussLegendre4 {
   // with J fixed over it: summing the stages, each step is
   // x+ = x + h D^-1 f(x) (M^-1's blocks in InvertLinearStages add up to
   // (h/2) [I I] M^-1 [I; I] = h D^-1), so the value needs one evaluation
-  // with Jets over x and the transition is dx+/dx = (I + h D^-1 J)^S.
-  // kWithInput, for models whose J is also free of u (then f_u is constant
-  // in x): dx+/du = sum_s Phi^(S-1-s) h D^-1 f_u from the same evaluation
-  // with Jets over u as well.
-  template <bool kWithInput>
-  bool AffineInterval(const double* x, const double* u, const double* p, double dt, double* x_next,
-                      Eigen::Matrix<double, n_, n_>* state_jacobian,
-                      Eigen::Matrix<double, n_, Model::kNumInputs>* input_jacobian) const {
-    constexpr int nu = Model::kNumInputs, cols = n_ + 1 + (kWithInput ? nu : 0);
+  // with Jets over x: x_s - x = Phi (x_(s-1) - x) + h D^-1 f(x) with the
+  // step's transition Phi = I + h D^-1 J.
+  bool AffineInterval(const double* x, const double* u, const double* p, double dt,
+                      double* x_next) const {
     using StateMatrix = Eigen::Matrix<double, n_, n_>;
     using StateVector = Eigen::Matrix<double, n_, 1>;
     const double h = dt / options_.steps_per_interval;
     StateVector f;
     StateMatrix jac;
-    Eigen::Matrix<double, n_, nu> fu;
-    if constexpr (kWithInput) {
-      if (!EvaluateWithJacobians(model_, x, u, p, f.data(), &jac, &fu)) return false;
-    } else if (!EvaluateWithStateJacobian(model_, x, u, p, f.data(), &jac)) {
-      return false;
-    }
+    if (!EvaluateWithStateJacobian(model_, x, u, p, f.data(), &jac)) return false;
     const StateMatrix hj = h * jac;
-    const StateMatrix d = ReducedStageMatrix(hj);
-    Eigen::Matrix<double, n_, cols> solved;  // D^-1 [h J, h f(x), h f_u]
-    solved.template leftCols<n_>() = hj;
-    solved.col(n_) = h * f;
-    if constexpr (kWithInput) solved.template rightCols<nu>() = h * fu;
-    if (!SolveSmallInPlace(d, &solved)) return false;
+    Eigen::Matrix<double, n_, n_ + 1> solved;  // D^-1 [h J, h f(x)]
+    solved << hj, h * f;
+    if (!SolveSmallInPlace(ReducedStageMatrix(hj), &solved)) return false;
     const StateMatrix phi = StateMatrix::Identity() + solved.template leftCols<n_>();
     StateVector moved = solved.col(n_);  // x_s - x, after the first step
     for (int s = 1; s < options_.steps_per_interval; ++s) {
       moved = (phi.lazyProduct(moved) + solved.col(n_)).eval();
     }
-    if constexpr (kWithInput) {
-      *state_jacobian = phi;
-      *input_jacobian = solved.template rightCols<nu>();
-      for (int s = 1; s < options_.steps_per_interval; ++s) {
-        *input_jacobian =
-            (phi.lazyProduct(*input_jacobian) + solved.template rightCols<nu>()).eval();
-        *state_jacobian = phi.lazyProduct(*state_jacobian).eval();
-      }
-    }
     const StateVector next = Eigen::Map<const StateVector>(x) + moved;
     return CopyIfFinite<n_>(next.data(), x_next);
+  }
+
+  // The IntervalCache of (dt, p), from J at (x, u): C = (sum_s Phi^s) D^-1 h
+  // (the steps of AffineInterval summed) and Phi^S.
+  bool FillIntervalCache(const double* x, const double* u, const double* p, double dt,
+                         IntervalCache* cache) const {
+    using StateMatrix = Eigen::Matrix<double, n_, n_>;
+    const double h = dt / options_.steps_per_interval;
+    double f[n_];
+    StateMatrix jac;
+    if (!EvaluateWithStateJacobian(model_, x, u, p, f, &jac)) return false;
+    const StateMatrix hj = h * jac;
+    Eigen::Matrix<double, n_, 2 * n_> solved;  // D^-1 [h J, h I]
+    solved << hj, h * StateMatrix::Identity();
+    if (!SolveSmallInPlace(ReducedStageMatrix(hj), &solved)) return false;
+    const StateMatrix phi = StateMatrix::Identity() + solved.template leftCols<n_>();
+    StateMatrix power = StateMatrix::Identity(), sum = StateMatrix::Zero();
+    for (int s = 0; s < options_.steps_per_interval; ++s) {
+      sum += power;
+      power = (phi * power).eval();
+    }
+    cache->weight = sum * solved.template rightCols<n_>();
+    cache->transition = power;
+    cache->dt = dt;
+    cache->parameters = Eigen::Map<const decltype(cache->parameters)>(p);
+    cache->valid = cache->weight.allFinite() && cache->transition.allFinite();
+    return cache->valid;
   }
 
   // Newton on G(K) = K - f(x + h A K) = 0 (models not linear in the state).
@@ -479,9 +517,14 @@ class DiscreteDynamics {
   bool Linearize(const double* x, const double* u, const double* p, double dt, double* x_next,
                  Jacobians* jacobians) const;
 
-  /// x_next and its Jacobians with respect to x and u only (cheaper).
+  /// Shared by the intervals of a trajectory (GaussLegendre4::IntervalCache).
+  using IntervalCache = typename GaussLegendre4<Model>::IntervalCache;
+
+  /// x_next and its Jacobians with respect to x and u only (cheaper). A
+  /// caller linearising many intervals at one dt and p passes a cache.
   bool LinearizeStateInput(const double* x, const double* u, const double* p, double dt,
-                           double* x_next, Jacobians* jacobians) const;
+                           double* x_next, Jacobians* jacobians,
+                           IntervalCache* cache = nullptr) const;
 
   IntegratorKind kind() const { return kind_; }
   const Model& model() const { return gl4_.model(); }
@@ -511,11 +554,17 @@ bool DiscreteDynamics<Model>::Linearize(const double* x, const double* u, const 
 
 template <class Model>
 bool DiscreteDynamics<Model>::LinearizeStateInput(const double* x, const double* u, const double* p,
-                                                  double dt, double* x_next,
-                                                  Jacobians* jacobians) const {
-  return kind_ == IntegratorKind::kRk4
-             ? proxima::Linearize<false>(rk4_, x, u, p, dt, x_next, jacobians)
-             : proxima::Linearize<false>(gl4_, x, u, p, dt, x_next, jacobians);
+                                                  double dt, double* x_next, Jacobians* jacobians,
+                                                  IntervalCache* cache) const {
+  if (kind_ == IntegratorKind::kRk4) {
+    return proxima::Linearize<false>(rk4_, x, u, p, dt, x_next, jacobians);
+  }
+  if constexpr (IsLinearInState<Model>::value) {
+    return gl4_.LinearizeStateInput(x, u, p, dt, x_next, &jacobians->state, &jacobians->input,
+                                    cache);
+  } else {
+    return proxima::Linearize<false>(gl4_, x, u, p, dt, x_next, jacobians);
+  }
 }
 
 // Declares (`kind` extern) or defines (`kind` empty) the instances of the
@@ -527,7 +576,7 @@ bool DiscreteDynamics<Model>::LinearizeStateInput(const double* x, const double*
                                                    double, double*) const;                      \
   kind template bool DiscreteDynamics<Model>::LinearizeStateInput(                              \
       const double*, const double*, const double*, double, double*,                             \
-      DiscreteDynamics<Model>::Jacobians*) const
+      DiscreteDynamics<Model>::Jacobians*, DiscreteDynamics<Model>::IntervalCache*) const
 
 // The library's models are discretised once, in models/src (one unit each).
 PROXIMA_DISCRETE_DYNAMICS_INSTANCE(extern, TranslationalModel);
