@@ -182,6 +182,23 @@ class GaussLegendre4 {
     return CopyIfFinite<n>(xs, x_next);
   }
 
+  /// x_next = F(x, u, p) for a model linear in the state, with the
+  /// interval's C from `cache` where the state Jacobian depends on p alone
+  /// (then one model evaluation in doubles), else as Step.
+  bool StepShared(const double* x, const double* u, const double* p, double dt, double* x_next,
+                  IntervalCache* cache) const {
+    static_assert(IsLinearInState<Model>::value, "for models linear in the state");
+    if (cache == nullptr || !StateJacobianFreeOfInput(model_, p)) {
+      return AffineInterval(x, u, p, dt, x_next);
+    }
+    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
+    Eigen::Matrix<double, kNumStates, 1> f;
+    if (!model_(x, u, p, f.data())) return false;
+    const Eigen::Matrix<double, kNumStates, 1> next =
+        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) + cache->weight * f;
+    return CopyIfFinite<kNumStates>(next.data(), x_next);
+  }
+
   /// For a model linear in the state: x_next = F(x, u, p) and its
   /// Jacobians with respect to x and u, without Jets over the state. Where
   /// the state Jacobian depends on p alone: x_next = x + C f(x, u),
@@ -506,19 +523,20 @@ template <class Model>
 class DiscreteDynamics {
  public:
   using Jacobians = DiscreteJacobians<Model::kNumStates, Model::kNumInputs, Model::kNumParameters>;
+  /// Shared by the intervals of a trajectory (GaussLegendre4::IntervalCache).
+  using IntervalCache = typename GaussLegendre4<Model>::IntervalCache;
 
   explicit DiscreteDynamics(IntegratorKind kind = IntegratorKind::kGaussLegendre4,
                             IntegratorOptions options = {}, Model model = Model())
       : kind_(kind), rk4_(model, options), gl4_(model, options) {}
 
-  bool Step(const double* x, const double* u, const double* p, double dt, double* x_next) const;
+  /// x_next after dt; `cache` as LinearizeStateInput's.
+  bool Step(const double* x, const double* u, const double* p, double dt, double* x_next,
+            IntervalCache* cache = nullptr) const;
 
   /// x_next and its Jacobians with respect to x, u and p.
   bool Linearize(const double* x, const double* u, const double* p, double dt, double* x_next,
                  Jacobians* jacobians) const;
-
-  /// Shared by the intervals of a trajectory (GaussLegendre4::IntervalCache).
-  using IntervalCache = typename GaussLegendre4<Model>::IntervalCache;
 
   /// x_next and its Jacobians with respect to x and u only (cheaper). A
   /// caller linearising many intervals at one dt and p passes a cache.
@@ -539,9 +557,13 @@ class DiscreteDynamics {
 // that names the library's models from compiling their Jets again.
 template <class Model>
 bool DiscreteDynamics<Model>::Step(const double* x, const double* u, const double* p, double dt,
-                                   double* x_next) const {
-  return kind_ == IntegratorKind::kRk4 ? rk4_.Step(x, u, p, dt, x_next)
-                                       : gl4_.Step(x, u, p, dt, x_next);
+                                   double* x_next, IntervalCache* cache) const {
+  if (kind_ == IntegratorKind::kRk4) return rk4_.Step(x, u, p, dt, x_next);
+  if constexpr (IsLinearInState<Model>::value) {
+    return gl4_.StepShared(x, u, p, dt, x_next, cache);
+  } else {
+    return gl4_.Step(x, u, p, dt, x_next);
+  }
 }
 
 template <class Model>
@@ -571,11 +593,12 @@ bool DiscreteDynamics<Model>::LinearizeStateInput(const double* x, const double*
 // members that the estimators and the controller use: Step and
 // LinearizeStateInput. Linearize, with dF/dp, which no library unit needs,
 // is compiled where it is called.
-#define PROXIMA_DISCRETE_DYNAMICS_INSTANCE(kind, Model)                                         \
-  kind template bool DiscreteDynamics<Model>::Step(const double*, const double*, const double*, \
-                                                   double, double*) const;                      \
-  kind template bool DiscreteDynamics<Model>::LinearizeStateInput(                              \
-      const double*, const double*, const double*, double, double*,                             \
+#define PROXIMA_DISCRETE_DYNAMICS_INSTANCE(kind, Model)                                            \
+  kind template bool DiscreteDynamics<Model>::Step(const double*, const double*, const double*,    \
+                                                   double, double*,                                \
+                                                   DiscreteDynamics<Model>::IntervalCache*) const; \
+  kind template bool DiscreteDynamics<Model>::LinearizeStateInput(                                 \
+      const double*, const double*, const double*, double, double*,                                \
       DiscreteDynamics<Model>::Jacobians*, DiscreteDynamics<Model>::IntervalCache*) const
 
 // The library's models are discretised once, in models/src (one unit each).

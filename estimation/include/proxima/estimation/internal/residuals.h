@@ -134,9 +134,11 @@ class ProcessResidual : public ceres::SizedCostFunction<Model::kNumStates, Model
     double predicted[kNx];
     const bool need_jacobians = jacobians && (jacobians[0] || jacobians[1] || jacobians[2]);
     typename DiscreteDynamics<Model>::Jacobians d;
-    const bool ok = need_jacobians ? dynamics_->LinearizeStateInput(x, u, parameters_,
-                                                                    node_->dt_next, predicted, &d)
-                                   : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted);
+    const bool ok =
+        need_jacobians
+            ? dynamics_->LinearizeStateInput(x, u, parameters_, node_->dt_next, predicted, &d,
+                                             &interval_cache_)
+            : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted, &interval_cache_);
     if (!ok) return false;
     for (int i = 0; i < kNx; ++i) {
       residuals[i] = w[i] * (x_next[i] - predicted[i]);
@@ -164,6 +166,9 @@ class ProcessResidual : public ceres::SizedCostFunction<Model::kNumStates, Model
   const double* parameters_;
   Eigen::Matrix<double, kNx, 1> sqrt_weight_;
   double nominal_dt_;
+  // The interval's discretisation, kept between evaluations (Ceres evaluates
+  // a residual block on one thread at a time).
+  mutable typename DiscreteDynamics<Model>::IntervalCache interval_cache_;
 };
 
 /// Quadratic prior on the first node, ||R (x - center)||^2, with R upper
