@@ -53,6 +53,11 @@ NonlinearMpc::NonlinearMpc(const NmpcOptions& options, double mass, const RotorD
     qp_.state_box(k).soft_l1.setConstant(options_.state_bound_l1);
     qp_.state_box(k).soft_l2.setConstant(options_.state_bound_l2);
   }
+  for (QpStage<6, 4>& s : qp_.stages()) {  // the weights do not
+    s.Q = options_.state_weight.asDiagonal();
+    s.R = input_weight_.asDiagonal();
+  }
+  qp_.terminal_Q() = options_.terminal_weight.asDiagonal();
 }
 
 void NonlinearMpc::SetReference(int k, const State& state, double yaw) {
@@ -140,9 +145,7 @@ bool NonlinearMpc::Linearize() {
     s.A = jac.state;
     s.B = jac.input;
     s.b = next - x_[k + 1];
-    s.Q = options_.state_weight.asDiagonal();
     s.q = options_.state_weight.cwiseProduct(x_[k] - reference_[k]);
-    s.R = input_weight_.asDiagonal();
     s.r = input_weight_.cwiseProduct(u_[k] - NominalInputAt(k));
     const double yaw = reference_yaw_[k];
     lower_[k] << options_.min_thrust * unit, -options_.max_tilt, -options_.max_tilt,
@@ -156,7 +159,6 @@ bool NonlinearMpc::Linearize() {
     box.upper = options_.state_upper - x_[k + 1];
   }
   const int n = options_.horizon;
-  qp_.terminal_Q() = options_.terminal_weight.asDiagonal();
   qp_.terminal_q() = options_.terminal_weight.cwiseProduct(x_[n] - reference_[n]);
   return true;
 }

@@ -180,10 +180,12 @@ BENCHMARK(BM_NmpcFeedbackSoftStateBound)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
-// Parts of the preparation: one interval's GL4 sensitivities, and the
-// Riccati factorisation of the whole horizon.
+// Parts of the preparation: one interval's GL4 sensitivities (shared:1 with
+// the interval cache the horizon's intervals share, as the NMPC's; 0 alone),
+// and the Riccati factorisation of the whole horizon.
 void BM_Gl4Sensitivities(benchmark::State& state) {
   const DiscreteDynamics<ForceParameterizedModel> dynamics;
+  DiscreteDynamics<ForceParameterizedModel>::IntervalCache cache;
   State x = State::Zero();
   const Eigen::Vector4d u(14.0, 0.01, -0.02, 0.0);
   Eigen::Matrix<double, 5, 1> p;
@@ -191,13 +193,15 @@ void BM_Gl4Sensitivities(benchmark::State& state) {
   DiscreteDynamics<ForceParameterizedModel>::Jacobians jac;
   State next;
   for (auto _ : state) {
-    dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.01, next.data(), &jac);
+    dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.01, next.data(), &jac,
+                                 state.range(0) ? &cache : nullptr);
     benchmark::DoNotOptimize(jac.state.data());
   }
 }
-BENCHMARK(BM_Gl4Sensitivities)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Gl4Sensitivities)->ArgName("shared")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// The same under the ceiling (CeilingIntervalDynamics), 1 cm below it.
+// The same under the ceiling (CeilingIntervalDynamics), 1 cm below it, with
+// the shared interval cache.
 void BM_Gl4SensitivitiesProximity(benchmark::State& state) {
   const DiscreteDynamics<ForceParameterizedModel> free_air;
   const CeilingIntervalDynamics dynamics(free_air, CeilingAboveHover());
@@ -207,9 +211,10 @@ void BM_Gl4SensitivitiesProximity(benchmark::State& state) {
   Eigen::Matrix<double, 5, 1> p;
   p << 1.4, 0.0, 0.0, 0.0, 1.2;
   CeilingIntervalDynamics::Jacobians jac;
+  CeilingIntervalDynamics::Dynamics::IntervalCache cache;
   State next;
   for (auto _ : state) {
-    dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.01, next.data(), &jac);
+    dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.01, next.data(), &jac, &cache);
     benchmark::DoNotOptimize(jac.state.data());
   }
 }

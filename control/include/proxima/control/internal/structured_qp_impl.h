@@ -265,8 +265,10 @@ bool StructuredQpSolver<NX, NU>::HoldRememberedActiveSet() {
 
 template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::Prepare() {
+  // The barriers only where a remembered set is held (the unconstrained
+  // preparation needs none).
   held_prepared_ =
-      SetupBarriers() && num_inequalities_ > 0 && HoldRememberedActiveSet() && PrepareHeld();
+      HoldRememberedActiveSet() && SetupBarriers() && num_inequalities_ > 0 && PrepareHeld();
   if (held_prepared_) {
     iterations_ = 0;
     return QpStatus::kSolved;
