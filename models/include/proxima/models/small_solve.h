@@ -69,8 +69,8 @@ bool SolveSmallInPlace(const Eigen::Matrix<double, N, N>& matrix, Eigen::Matrix<
 /// The inverse of a symmetric positive definite matrix A (its lower
 /// triangle is read) by its Cholesky factor L: A^-1 = L^-T L^-1, in loops for
 /// small fixed sizes, so that each later solve is one small product.
-/// Returns false, `inverse` unchanged, if A is not positive definite to
-/// working precision (a pivot <= 0) or not finite.
+/// Returns false if A is not positive definite to working precision (a
+/// pivot <= 0), or A or its inverse is not finite.
 template <int N>
 bool InvertSpdSmall(const Eigen::Matrix<double, N, N>& matrix,
                     Eigen::Matrix<double, N, N>* inverse) {
@@ -103,7 +103,7 @@ bool InvertSpdSmall(const Eigen::Matrix<double, N, N>& matrix,
       (*inverse)(i, j) = (*inverse)(j, i) = v;
     }
   }
-  return true;
+  return inverse->allFinite();
 }
 
 }  // namespace proxima

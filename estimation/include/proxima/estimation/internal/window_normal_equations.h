@@ -3,8 +3,9 @@
 
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+
+#include "proxima/models/small_solve.h"
 
 namespace proxima {
 
@@ -85,7 +86,9 @@ class WindowNormalEquations {
   bool Solve() {
     NodeVector v = -gradient_[0];
     for (int k = 0; k < n_; ++k) {
-      if (!InvertPositiveDefinite(hessian_[k], &inverse_[k])) return false;
+      // An explicit inverse applied by products beats repeated triangular
+      // solves at 13 x 13.
+      if (!InvertSpdSmall(hessian_[k], &inverse_[k])) return false;
       forward_[k] = inverse_[k].lazyProduct(v);
       if (k + 1 == n_) break;
       gain_[k] = inverse_[k].lazyProduct(coupling_[k]);
@@ -119,27 +122,6 @@ class WindowNormalEquations {
   const NodeMatrix& NewestCovariance() const { return inverse_[n_ - 1]; }
 
  private:
-  // The inverse of a symmetric positive definite block from its Cholesky
-  // factor L, as L^-T L^-1 by fixed-size loops: at 13 x 13 an explicit
-  // inverse applied by products beats repeated triangular solves. False if
-  // the block is not positive definite.
-  static bool InvertPositiveDefinite(const NodeMatrix& a, NodeMatrix* inverse) {
-    const Eigen::LLT<NodeMatrix> llt(a);
-    if (llt.info() != Eigen::Success) return false;
-    const NodeMatrix& l = llt.matrixLLT();  // lower triangle holds L
-    NodeMatrix l_inverse = NodeMatrix::Zero();
-    for (int j = 0; j < kNz; ++j) {
-      l_inverse(j, j) = 1.0 / l(j, j);
-      for (int i = j + 1; i < kNz; ++i) {
-        double sum = 0.0;
-        for (int m = j; m < i; ++m) sum += l(i, m) * l_inverse(m, j);
-        l_inverse(i, j) = -sum / l(i, i);
-      }
-    }
-    *inverse = l_inverse.transpose().lazyProduct(l_inverse);
-    return inverse->allFinite();
-  }
-
   using Coupling = Eigen::Matrix<double, kNz, NX>;
   int n_ = 0;
   std::vector<NodeMatrix> hessian_;  // diagonal blocks, then Schur complements
