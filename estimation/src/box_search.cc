@@ -53,8 +53,8 @@ BoxSearchResult MinimiseInBox(const std::function<double(const std::vector<doubl
       result.failure = std::string("NLopt: ") + e.what();
     }
     if (!result.failure.empty() || counted.evaluations >= options.max_evaluations) break;
-    if (pass > 0 && pass + 1 == steps.size() && pass + 1 >= options.initial_steps.size() &&
-        before - result.value > options.restart_gain) {
+    // After the listed radii, once more with the last while a pass gains.
+    if (pass > 0 && pass + 1 == steps.size() && before - result.value > options.restart_gain) {
       steps.push_back(initial_step);
     }
   }

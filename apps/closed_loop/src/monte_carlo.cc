@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 #include "proxima/models/parallel_for.h"
 
@@ -201,12 +202,12 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
         ApplyDraw(options.base, flight.factors,
                   options.seed * 1000003u + static_cast<unsigned>(flight.draw), flight.controller);
     try {
-      const SimulationResult flown = Simulate(o);
+      SimulationResult flown = Simulate(o);
       flight.summary = flown.summary;
       flight.outcome = ClassifyFlight(flown.summary);
       flight.nan_count = CountNonFinite(flown.log);
       if (options.keep_failure_logs && flight.outcome != FlightOutcome::kHolds) {
-        flight.log = flown.log;
+        flight.log = std::move(flown.log);
       }
     } catch (const std::exception& e) {
       flight.error = e.what();

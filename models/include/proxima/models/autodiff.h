@@ -46,42 +46,6 @@ bool EvaluateWithStateJacobian(
   return EvaluateWithJacobian<0>(model, x, u, p, xdot, jacobian);
 }
 
-/// Evaluates y = g(x, u, p) (NY values, `evaluate(x, u, p, y)` on Jets) and
-/// its Jacobians with respect to x and u in one pass of Jets over both.
-template <int NX, int NU, int NP, int NY, class Evaluate>
-bool EvaluateWithStateInputJacobians(const Evaluate& evaluate, const double* x, const double* u,
-                                     const double* p, double* y,
-                                     Eigen::Matrix<double, NY, NX>* state_jacobian,
-                                     Eigen::Matrix<double, NY, NU>* input_jacobian) {
-  using Jet = ceres::Jet<double, NX + NU>;
-  Jet xj[NX], uj[NU], pj[NP], yj[NY];
-  for (int i = 0; i < NX; ++i) xj[i] = Jet(x[i], i);
-  for (int i = 0; i < NU; ++i) uj[i] = Jet(u[i], NX + i);
-  for (int i = 0; i < NP; ++i) pj[i] = Jet(p[i]);
-  if (!evaluate(xj, uj, pj, yj)) return false;
-  for (int i = 0; i < NY; ++i) {
-    y[i] = yj[i].a;
-    state_jacobian->row(i) = yj[i].v.template head<NX>().transpose();
-    input_jacobian->row(i) = yj[i].v.template tail<NU>().transpose();
-  }
-  return true;
-}
-
-/// xdot = f(x, u, p) and its Jacobians with respect to x and u (exact, by
-/// forward-mode automatic differentiation). Returns false if the model does.
-template <class Model>
-bool EvaluateWithJacobians(
-    const Model& model, const double* x, const double* u, const double* p, double* xdot,
-    Eigen::Matrix<double, Model::kNumStates, Model::kNumStates>* state_jacobian,
-    Eigen::Matrix<double, Model::kNumStates, Model::kNumInputs>* input_jacobian) {
-  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs;
-  return EvaluateWithStateInputJacobians<nx, nu, Model::kNumParameters, nx>(
-      [&](const auto* xj, const auto* uj, const auto* pj, auto* fj) {
-        return model(xj, uj, pj, fj);
-      },
-      x, u, p, xdot, state_jacobian, input_jacobian);
-}
-
 /// The outputs and their Jacobians with respect to x and u (exact, by
 /// forward-mode automatic differentiation). Returns false if the model does.
 template <class Model>
@@ -90,11 +54,18 @@ bool LinearizeOutputs(
     Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumStates>* state_jacobian,
     Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumInputs>* input_jacobian) {
   constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, ny = ModelOutputs<Model>::kSize;
-  return EvaluateWithStateInputJacobians<nx, nu, Model::kNumParameters, ny>(
-      [&](const auto* xj, const auto* uj, const auto* pj, auto* yj) {
-        return ModelOutputs<Model>::Evaluate(model, xj, uj, pj, yj);
-      },
-      x, u, p, y, state_jacobian, input_jacobian);
+  using Jet = ceres::Jet<double, nx + nu>;
+  Jet xj[nx], uj[nu], pj[Model::kNumParameters], yj[ny];
+  for (int i = 0; i < nx; ++i) xj[i] = Jet(x[i], i);
+  for (int i = 0; i < nu; ++i) uj[i] = Jet(u[i], nx + i);
+  for (int i = 0; i < Model::kNumParameters; ++i) pj[i] = Jet(p[i]);
+  if (!ModelOutputs<Model>::Evaluate(model, xj, uj, pj, yj)) return false;
+  for (int i = 0; i < ny; ++i) {
+    y[i] = yj[i].a;
+    state_jacobian->row(i) = yj[i].v.template head<nx>().transpose();
+    input_jacobian->row(i) = yj[i].v.template tail<nu>().transpose();
+  }
+  return true;
 }
 
 }  // namespace proxima

@@ -139,7 +139,7 @@ class GaussLegendre4 {
   template <typename T>
   bool Step(const T* x, const T* u, const T* p, double dt, T* x_next) const {
     if constexpr (IsLinearInState<Model>::value && std::is_same_v<T, double>) {
-      return AffineInterval(x, u, p, dt, x_next);
+      return StepShared(x, u, p, dt, x_next, nullptr);
     }
     constexpr int n = kNumStates;
     const double h = dt / options_.steps_per_interval;
@@ -182,20 +182,18 @@ class GaussLegendre4 {
     return CopyIfFinite<n>(xs, x_next);
   }
 
-  /// x_next = F(x, u, p) for a model linear in the state, with the
-  /// interval's C from `cache` where the state Jacobian depends on p alone
-  /// (then one model evaluation in doubles), else as Step.
+  /// x_next = x + C f(x, u) for a model linear in the state, C from
+  /// `cache` where the state Jacobian depends on p alone and the cache holds
+  /// (dt, p), else computed for this interval.
   bool StepShared(const double* x, const double* u, const double* p, double dt, double* x_next,
                   IntervalCache* cache) const {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
-    if (cache == nullptr || !StateJacobianFreeOfInput(model_, p)) {
-      return AffineInterval(x, u, p, dt, x_next);
-    }
-    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
+    IntervalCache local;
+    const IntervalCache* interval = IntervalOf(x, u, p, dt, cache, &local);
     Eigen::Matrix<double, kNumStates, 1> f;
-    if (!model_(x, u, p, f.data())) return false;
+    if (interval == nullptr || !model_(x, u, p, f.data())) return false;
     const Eigen::Matrix<double, kNumStates, 1> next =
-        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) + cache->weight * f;
+        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) + interval->weight * f;
     return CopyIfFinite<kNumStates>(next.data(), x_next);
   }
 
@@ -218,15 +216,16 @@ class GaussLegendre4 {
     constexpr int n = kNumStates, nu = Model::kNumInputs;
     if (StateJacobianFreeOfInput(model_, p)) {
       IntervalCache local;
-      IntervalCache& shared = cache != nullptr ? *cache : local;
-      if (!shared.Holds(p, dt) && !FillIntervalCache(x, u, p, dt, &shared)) return false;
+      const IntervalCache* interval = IntervalOf(x, u, p, dt, cache, &local);
       Eigen::Matrix<double, n, 1> f;
       Eigen::Matrix<double, n, nu> fu;
-      if (!EvaluateWithJacobian<1>(model_, x, u, p, f.data(), &fu)) return false;
+      if (interval == nullptr || !EvaluateWithJacobian<1>(model_, x, u, p, f.data(), &fu)) {
+        return false;
+      }
       const Eigen::Matrix<double, n, 1> next =
-          Eigen::Map<const Eigen::Matrix<double, n, 1>>(x) + shared.weight * f;
-      *state_jacobian = shared.transition;
-      *input_jacobian = shared.weight * fu;
+          Eigen::Map<const Eigen::Matrix<double, n, 1>>(x) + interval->weight * f;
+      *state_jacobian = interval->transition;
+      *input_jacobian = interval->weight * fu;
       return CopyIfFinite<n>(next.data(), x_next);
     }
     using StateMatrix = Eigen::Matrix<double, n, n>;
@@ -302,35 +301,23 @@ class GaussLegendre4 {
     return Eigen::Matrix<double, n_, n_>::Identity() - trace * hj + det * hj.lazyProduct(hj);
   }
 
-  // One interval of a model linear in the state, f(X) = f(x) + J (X - x)
-  // with J fixed over it: summing the stages, each step is
-  // x+ = x + h D^-1 f(x) (M^-1's blocks in InvertLinearStages add up to
-  // (h/2) [I I] M^-1 [I; I] = h D^-1), so the value needs one evaluation
-  // with Jets over x: x_s - x = Phi (x_(s-1) - x) + h D^-1 f(x) with the
-  // step's transition Phi = I + h D^-1 J.
-  bool AffineInterval(const double* x, const double* u, const double* p, double dt,
-                      double* x_next) const {
-    using StateMatrix = Eigen::Matrix<double, n_, n_>;
-    using StateVector = Eigen::Matrix<double, n_, 1>;
-    const double h = dt / options_.steps_per_interval;
-    StateVector f;
-    StateMatrix jac;
-    if (!EvaluateWithStateJacobian(model_, x, u, p, f.data(), &jac)) return false;
-    const StateMatrix hj = h * jac;
-    Eigen::Matrix<double, n_, n_ + 1> solved;  // D^-1 [h J, h f(x)]
-    solved << hj, h * f;
-    if (!SolveSmallInPlace(ReducedStageMatrix(hj), &solved)) return false;
-    const StateMatrix phi = StateMatrix::Identity() + solved.template leftCols<n_>();
-    StateVector moved = solved.col(n_);  // x_s - x, after the first step
-    for (int s = 1; s < options_.steps_per_interval; ++s) {
-      moved = (phi.lazyProduct(moved) + solved.col(n_)).eval();
-    }
-    const StateVector next = Eigen::Map<const StateVector>(x) + moved;
-    return CopyIfFinite<n_>(next.data(), x_next);
+  // The C and Phi^S of the interval: `cache`'s where the state Jacobian
+  // depends on p alone (filled if it holds another dt or p), else computed
+  // into `local`, since J then turns with u. Null if the model fails.
+  const IntervalCache* IntervalOf(const double* x, const double* u, const double* p, double dt,
+                                  IntervalCache* cache, IntervalCache* local) const {
+    IntervalCache* interval =
+        cache != nullptr && StateJacobianFreeOfInput(model_, p) ? cache : local;
+    if (interval->Holds(p, dt) || FillIntervalCache(x, u, p, dt, interval)) return interval;
+    return nullptr;
   }
 
-  // The IntervalCache of (dt, p), from J at (x, u): C = (sum_s Phi^s) D^-1 h
-  // (the steps of AffineInterval summed) and Phi^S.
+  // C and Phi^S from J at (x, u), for a model linear in the state, f(X) =
+  // f(x) + J (X - x) with J fixed over the interval: summing the stages,
+  // each step is x+ = x + h D^-1 f(x) (M^-1's blocks in InvertLinearStages
+  // add up to (h/2) [I I] M^-1 [I; I] = h D^-1), so x_s - x = Phi (x_(s-1)
+  // - x) + h D^-1 f(x) with Phi = I + h D^-1 J, and over S steps
+  // x_S = x + C f(x) with C = (sum_s Phi^s) D^-1 h.
   bool FillIntervalCache(const double* x, const double* u, const double* p, double dt,
                          IntervalCache* cache) const {
     using StateMatrix = Eigen::Matrix<double, n_, n_>;
