@@ -180,6 +180,35 @@ BENCHMARK(BM_NmpcFeedbackSoftStateBound)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
+// The feedback in a closed loop that holds the soft height bound (the
+// set-point 1 cm above it): the state is the plan's own next state with a
+// small disturbance (0.1 mm, 1 mm/s), as where the controller keeps its
+// clearance, instead of the scenario's state 1 cm past the bound.
+void BM_NmpcFeedbackSoftStateBoundClosedLoop(benchmark::State& state) {
+  NmpcOptions options;
+  options.state_upper[2] = 2.36;
+  Scenario s(options);
+  auto advance = [&s] {
+    ++s.k;
+    s.x = s.mpc.PredictedState(1);
+    s.x[2] += 1e-4 * std::sin(0.3 * s.k);
+    s.x[5] += 1e-3 * std::cos(0.2 * s.k);
+    s.mpc.Preparation();
+  };
+  for (int settle = 0; settle < 300; ++settle) {  // 3 s onto the bound
+    advance();
+    s.mpc.Feedback(s.x);
+  }
+  TimePhase(state, advance, [&] {
+    if (!s.mpc.Feedback(s.x).constraints_active) state.SkipWithError("bounds were not active");
+  });
+}
+BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoop)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
 // Parts of the preparation: one interval's GL4 sensitivities (shared:1 with
 // the interval cache the horizon's intervals share, as the NMPC's; 0 alone),
 // and the Riccati factorisation of the whole horizon.

@@ -155,9 +155,10 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
     box.soft_l2[4] = 1.0;
   }
   ASSERT_EQ(qp.Solve(x0), QpStatus::kSolved) << qp.iterations();
-  // A state bound binds: the polish (input bounds only) does not apply.
-  EXPECT_FALSE(qp.polished());
-  ExpectKkt(qp, x0, 1e-7);
+  // The polish holds the state bounds too (the height on its hard bound,
+  // vy beyond its soft one): KKT to roundoff.
+  EXPECT_TRUE(qp.polished());
+  ExpectKkt(qp, x0, 1e-9);
   int height_active = 0, soft_violated = 0;
   for (int k = 1; k <= n; ++k) {
     if (k >= 4) {
@@ -176,6 +177,84 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
   EXPECT_LE(cost, dense.CostWithPenalties(reference) + 1e-9 * std::abs(cost));
   EXPECT_LE((u - reference).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(qp.iterations(), 40);
+}
+
+// A receding horizon under a soft ceiling on the height: the first solve
+// runs the interior point; each later one, from the state the plan
+// predicted (disturbed by 1 mm, 1 mm/s) with the active set shifted by a
+// stage, starts from the remembered holds (heights on the bound, or beyond
+// it where l1 is too small to hold them). Every solution ends exact where
+// it is polished (KKT to roundoff, the interior point's own solution), and
+// on the interior point's accuracy where not; the remembered set serves
+// without an interior-point iteration in at least `warm_share` of the
+// steps. Heights held on the bound by the thrust alone (relative degree
+// 2) make the set change from step to step under the disturbances: the
+// equalities at consecutive nodes reverse the vertical speed at each node
+// unless it is zero, so the exact set interleaves held and free nodes.
+void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double warm_share) {
+  std::mt19937 rng(11);
+  const int n = 20;  // 1 s
+  Qp warm(n), cold(n, [] {
+    QpOptions o;
+    o.warm_start = false;
+    return o;
+  }());
+  for (Qp* qp : {&warm, &cold}) {
+    // A time-invariant problem, as a receding horizon's near a set-point:
+    // the height's target 5 cm above the ceiling.
+    std::mt19937 same(3);
+    FillCosts(qp, &same);
+    for (auto& s : qp->stages()) {
+      s.lower = Eigen::Vector4d(-5.0, -0.3, -0.3, -0.2);
+      s.upper = Eigen::Vector4d(5.0, 0.3, 0.3, 0.2);
+      s.q.setZero();
+      s.q[2] = -s.Q(2, 2) * 0.1;
+      s.r.setZero();
+      s.b.setZero();
+    }
+    qp->terminal_q()[2] = -qp->terminal_Q()(2, 2) * 0.1;
+    for (int k = 1; k <= n; ++k) {
+      qp->state_box(k).upper[2] = 0.05;
+      qp->state_box(k).soft_l1[2] = l1;
+      qp->state_box(k).soft_l2[2] = 100.0;
+    }
+  }
+  Eigen::Matrix<double, 6, 1> x0;
+  x0 << 0.1, -0.1, 0.0, 0.0, 0.0, 0.3;  // climbing to the ceiling: 10 steps
+  std::normal_distribution<double> disturbance(0.0, 1e-3);
+  const int steps = 30;
+  int without_iterations = 0, held = 0;
+  for (int step = 0; step < steps; ++step) {
+    ASSERT_EQ(warm.Solve(x0), QpStatus::kSolved) << step;
+    ASSERT_EQ(cold.Solve(x0), QpStatus::kSolved) << step;
+    const bool exact = warm.polished() && cold.polished();
+    if (warm.polished()) ExpectKkt(warm, x0, 1e-9);
+    for (int k = 0; k < n; ++k) {
+      // Unpolished, the interior point is as accurate as the square root of
+      // its tolerance at weakly active bounds.
+      EXPECT_LE((warm.u(k) - cold.u(k)).cwiseAbs().maxCoeff(), exact ? 1e-8 : 1e-4)
+          << step << " " << k;
+    }
+    for (int k = 1; k <= n; ++k) {
+      const bool on = std::abs(warm.x(k)[2] - 0.05) < 1e-9;
+      const bool beyond = warm.state_upper_violation(k)[2] > 1e-6;
+      held += expected_mode == 1 ? on && !beyond : beyond;
+    }
+    if (step > 0) without_iterations += warm.iterations() == 0;
+    x0 = warm.x(1);
+    for (int i = 0; i < 6; ++i) x0[i] += disturbance(rng);
+    warm.ShiftActiveSet(1);
+  }
+  EXPECT_GT(held, steps);  // the ceiling binds in the mode asked for
+  EXPECT_GE(without_iterations, warm_share * (steps - 1));
+}
+
+TEST(StructuredQp, WarmStartsAreExactWithHeightsHeldOnASoftBound) {
+  ExpectWarmStartsExactUnderASoftCeiling(1e3, 1, 0.2);
+}
+
+TEST(StructuredQp, WarmStartsAreExactWithHeightsBeyondASoftBound) {
+  ExpectWarmStartsExactUnderASoftCeiling(0.5, 2, 0.6);
 }
 
 TEST(StructuredQp, ReportsInfeasibleBounds) {

@@ -48,19 +48,25 @@ struct QpOptions {
   /// largest linear term (q, r, b) of the problem.
   double tolerance = 1e-9;
   /// Once the interior point meets the tolerance, solve the equality QP of
-  /// its active input bounds (those inputs fixed on them) by one more
-  /// Riccati recursion and keep that solution where it is feasible with
-  /// multipliers of the right sign: it is then the QP's exact solution (KKT
-  /// to roundoff), where the interior point's sits a little inside the
+  /// its active bounds (inputs and states held on them, see warm_start) by
+  /// one more Riccati recursion and keep that solution where it is feasible
+  /// with multipliers of the right sign: it is then the QP's exact solution
+  /// (KKT to roundoff), where the interior point's sits a little inside the
   /// bounds it should touch. polished() says whether it was kept.
   bool polish = true;
-  /// Solve() first tries the active input bounds of the last solution
-  /// (ShiftActiveSet moves them with a receding horizon): if the equality
-  /// QP of that set is feasible with multipliers of the right sign, it is
-  /// the exact solution, found by one Riccati recursion and no interior
-  /// point iteration (iterations() 0); where it is not, the set changes
-  /// (a violated bound held, a negative multiplier's released) up to three
-  /// times, each one more recursion, before the interior point runs.
+  /// Solve() first tries the active bounds of the last solution
+  /// (ShiftActiveSet moves them with a receding horizon): inputs held on
+  /// their bounds, state components held on theirs (an equality on x_{k+1}
+  /// that stage k's free inputs meet) or beyond a soft one (its penalty
+  /// then a quadratic). If the equality QP of that set is feasible with
+  /// multipliers of the right sign (a soft bound's no larger than its l1),
+  /// it is the exact solution, found by one Riccati recursion and no
+  /// interior point iteration (iterations() 0); where it is not, the set
+  /// changes (a violated bound held, a negative multiplier's released, a
+  /// soft bound whose multiplier exceeds l1 passed) up to three times, each
+  /// one more recursion, before the interior point runs. Where a state
+  /// equality is not met by its stage's free inputs (say the thrust held on
+  /// its bound and a height equality), the interior point runs.
   bool warm_start = true;
   bool IsValid(std::string* error) const;
 };
@@ -154,8 +160,19 @@ class StructuredQpSolver {
 
  private:
   // Factorises the Riccati recursion, with the barriers' diagonals added to
-  // the stage Hessians or not, or with the inputs of fixed_ held (Polish).
-  bool Factorize(bool with_barrier, bool with_fixed = false);
+  // the stage Hessians or not.
+  bool Factorize(bool with_barrier);
+  // The factorisation of the equality QP of the held set (fixed_ and
+  // held_state_): held inputs leave the stage Hessians, a soft bound passed
+  // adds its penalty's curvature, a state held on its bound is eliminated
+  // from its stage's input minimisation (EliminateHeldStates).
+  bool FactorizeHeld();
+  // Stage k's equalities on the components of x_{k+1} held on a bound, E u
+  // + F x + f = 0 (E, F those rows of B, A): with the input Hessian's
+  // inverse and the gain of the inputs alone in place, the constrained gain,
+  // and what the backward pass and sweep need for the feed-forward and the
+  // multipliers. False where the stage's free inputs cannot meet them.
+  bool EliminateHeldStates(int k);
   // Solves the LQ problem with linear terms (lin_x, lin_u), dynamics offsets
   // and initial state on the current factorisation.
   void RiccatiSolve(const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
@@ -164,8 +181,12 @@ class StructuredQpSolver {
                     std::vector<StateVector>* costates);
   void BackwardPass(const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
                     const std::vector<StateVector>& offset);
-  // The backward pass with the inputs of fixed_ held at their values.
-  void BackwardPassFixed(const std::vector<StateVector>& offset);
+  // The backward pass of the held set.
+  void BackwardPassHeld(const std::vector<StateVector>& offset);
+  // A held soft bound's penalty on x_k beyond it: its curvature and its
+  // gradient at x = 0 (zero where not passed).
+  StateVector HeldPenaltyCurvature(int k) const;
+  StateVector HeldPenaltySlope(int k) const;
   // QpOptions::polish on the interior point's converged iterate.
   bool Polish();
   // The equality QP of the inputs held in fixed_: its factorisation and
@@ -187,6 +208,16 @@ class StructuredQpSolver {
   // Input i of stage k held on its bound `side` (-1 lower, +1 upper): the
   // bound, or NaN (free) for side 0 or an infinite bound.
   double HeldBound(int k, int i, int side) const;
+  // Component i of x_k's hold as the box allows it: free where the bound is
+  // infinite, on the bound where it is hard.
+  int HeldStateMode(int k, int i, int mode) const;
+  // Component i of x_k's hold at the interior point's iterate.
+  int IterateStateMode(int k, int i) const;
+  // Sets the held state components of stage k's equalities from held_state_.
+  void CollectHeldStates(int k);
+  // SweepHeld's check of x_k's holds (changing them where not optimal);
+  // true if none changed.
+  bool CheckHeldStates(int k);
   // Takes an optimal held set as the solution (no interior-point iteration).
   QpStatus AcceptActiveSet();
   // Solve() without the warm start, on barriers already set up.
@@ -237,12 +268,35 @@ class StructuredQpSolver {
   std::vector<Eigen::Matrix<double, NU, NX>> fixed_cross_;
   // Per stage and input: -1 on its lower bound, +1 on its upper, 0 free.
   std::vector<Eigen::Matrix<int, NU, 1>> active_set_;
+  // Per component of x_k (k = 1..N), held and remembered: free, on a bound
+  // (an equality), or beyond a soft one (its penalty a quadratic there).
+  enum StateMode : int {
+    kBeyondLower = -2,
+    kOnLower = -1,
+    kFree = 0,
+    kOnUpper = 1,
+    kBeyondUpper = 2
+  };
+  std::vector<Eigen::Matrix<int, NX, 1>> held_state_, state_active_set_;
+  // Stage k's equalities on x_{k+1} (EliminateHeldStates): their count and
+  // components, W = H^-1 E' over the free inputs, (E W)^-1, and the
+  // multipliers lambda = G x_k + g (gain and offset). Sizes up to NX, on
+  // the stack.
+  std::vector<int> held_count_;
+  std::vector<Eigen::Matrix<int, NX, 1>> held_components_;
+  std::vector<Eigen::Matrix<double, NU, Eigen::Dynamic, 0, NU, NX>> held_direction_;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX>> held_inverse_;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, NX, 0, NX, NX>> held_multiplier_gain_;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, NX, 1>> held_multiplier_offset_;
   bool has_active_set_ = false;
   bool held_prepared_ = false;  // Prepare() factorised the remembered set
   bool constraints_active_ = false;
   int iterations_ = 0;
   bool polished_ = false;
   int num_inequalities_ = 0;
+  // Whether a state box bounds anything (SetupBarriers): else the
+  // active-set method skips the states.
+  bool state_bounded_ = false;
 };
 
 extern template class StructuredQpSolver<6, 4>;

@@ -237,8 +237,19 @@ class BoxBarrier {
     return 0;
   }
 
-  /// Takes an exact solution v with its bounds' multipliers and no soft
-  /// violation (the slacks follow from v).
+  /// The soft side of component i that the iterate treats as passed (its
+  /// violation exceeds the violation's multiplier): -1 the lower, +1 the
+  /// upper, 0 neither.
+  int PassedSide(int i) const {
+    for (int side = 0; side < 2; ++side) {
+      const Side& s = sides_[side];
+      if (s.soft[i] > 0 && s.s[i] > s.kappa[i]) return side == 0 ? -1 : 1;
+    }
+    return 0;
+  }
+
+  /// Takes an exact solution v with its bounds' multipliers; a soft side's
+  /// violation, the slacks and the violations' multipliers follow from v.
   void SetSolution(const Vector& v, const Vector& lower_multiplier,
                    const Vector& upper_multiplier) {
     if (count_ == 0) return;
@@ -247,10 +258,11 @@ class BoxBarrier {
       const Vector& lambda = side == 0 ? lower_multiplier : upper_multiplier;
       for (int i = 0; i < N; ++i) {
         if (s.active[i] == 0) continue;
-        s.t[i] = Sign(side) * (v[i] - s.bound[i]);
+        const double gap = Sign(side) * (v[i] - s.bound[i]);
+        s.s[i] = s.soft[i] > 0 ? std::max(0.0, -gap) : 0.0;
+        s.t[i] = gap + s.s[i];
         s.lambda[i] = lambda[i];
-        s.s[i] = 0.0;
-        s.kappa[i] = s.soft[i] > 0 ? s.l1[i] - lambda[i] : 0.0;
+        s.kappa[i] = s.soft[i] > 0 ? s.l1[i] + s.l2[i] * s.s[i] - lambda[i] : 0.0;
       }
     }
   }

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include <Eigen/Cholesky>
+
 #include "proxima/control/structured_qp.h"
 #include "proxima/models/small_solve.h"
 
@@ -36,10 +38,18 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   active_set_.assign(n, Eigen::Matrix<int, NU, 1>::Zero());
   fixed_hessian_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
   fixed_cross_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
+  held_state_.assign(n + 1, Eigen::Matrix<int, NX, 1>::Zero());
+  state_active_set_.assign(n + 1, Eigen::Matrix<int, NX, 1>::Zero());
+  held_count_.assign(n, 0);
+  held_components_.assign(n, Eigen::Matrix<int, NX, 1>::Zero());
+  held_direction_.resize(n);
+  held_inverse_.resize(n);
+  held_multiplier_gain_.resize(n);
+  held_multiplier_offset_.resize(n);
 }
 
 template <int NX, int NU>
-bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier, bool with_fixed) {
+bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier) {
   P_[horizon_] = terminal_Q_;
   if (with_barrier) P_[horizon_].diagonal() += state_diagonal_[horizon_];
   for (int k = horizon_ - 1; k >= 0; --k) {
@@ -49,29 +59,145 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier, bool with_fixed) {
     Eigen::Matrix<double, NU, NU> h = s.R + bp * s.B;
     if (with_barrier) h.diagonal() += input_diagonal_[k];
     const Eigen::Matrix<double, NU, NX> g = bp * s.A;
-    Eigen::Matrix<double, NU, NX> gain_rhs = g;
-    if (with_fixed) {
-      // A held input leaves the Hessian and the gain (its row of the
-      // system becomes u_i = value); the cost-to-go below is unchanged in
-      // form, since the gain's held rows are zero.
-      fixed_hessian_[k] = h;
-      fixed_cross_[k] = g;
-      for (int i = 0; i < NU; ++i) {
-        if (std::isnan(fixed_[k][i])) continue;
-        h.row(i).setZero();
-        h.col(i).setZero();
-        h(i, i) = 1.0;
-        gain_rhs.row(i).setZero();
-      }
-    }
     if (!InvertSpdSmall(h, &input_hessian_inverse_[k])) return false;
-    gain_[k] = -input_hessian_inverse_[k] * gain_rhs;
+    gain_[k] = -input_hessian_inverse_[k] * g;
     const StateMatrix pa = P * s.A;
     StateMatrix next = s.Q + s.A.transpose() * pa + g.transpose() * gain_[k];
     if (with_barrier && k > 0) next.diagonal() += state_diagonal_[k];
     P_[k] = 0.5 * (next + next.transpose());
   }
   return P_[0].allFinite();
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::FactorizeHeld() {
+  P_[horizon_] = terminal_Q_;
+  if (state_bounded_) P_[horizon_].diagonal() += HeldPenaltyCurvature(horizon_);
+  for (int k = horizon_ - 1; k >= 0; --k) {
+    const QpStage<NX, NU>& s = stages_[k];
+    const StateMatrix& P = P_[k + 1];
+    const Eigen::Matrix<double, NU, NX> bp = s.B.transpose() * P;
+    fixed_hessian_[k] = s.R + bp * s.B;
+    fixed_cross_[k] = bp * s.A;
+    // A held input leaves the Hessian and the gain (its row of the system
+    // becomes u_i = value).
+    Eigen::Matrix<double, NU, NU> h = fixed_hessian_[k];
+    Eigen::Matrix<double, NU, NX> gain_rhs = fixed_cross_[k];
+    for (int i = 0; i < NU; ++i) {
+      if (std::isnan(fixed_[k][i])) continue;
+      h.row(i).setZero();
+      h.col(i).setZero();
+      h(i, i) = 1.0;
+      gain_rhs.row(i).setZero();
+    }
+    if (!InvertSpdSmall(h, &input_hessian_inverse_[k])) return false;
+    gain_[k] = -input_hessian_inverse_[k] * gain_rhs;
+    CollectHeldStates(k);
+    const StateMatrix pa = P * s.A;
+    StateMatrix next = s.Q + s.A.transpose() * pa;
+    if (held_count_[k] == 0) {
+      // The gain minimises over the free inputs: the cost-to-go's form as
+      // without holds (the held rows of the gain are zero).
+      next += fixed_cross_[k].transpose() * gain_[k];
+    } else {
+      if (!EliminateHeldStates(k)) return false;
+      // The constrained gain is no minimiser of the stage alone: the
+      // cost-to-go of the policy u = K x + k in full.
+      const Eigen::Matrix<double, NU, NX> hk = fixed_hessian_[k] * gain_[k] + fixed_cross_[k];
+      next += gain_[k].transpose() * hk + fixed_cross_[k].transpose() * gain_[k];
+    }
+    if (state_bounded_ && k > 0) next.diagonal() += HeldPenaltyCurvature(k);
+    P_[k] = 0.5 * (next + next.transpose());
+  }
+  return P_[0].allFinite();
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::CollectHeldStates(int k) {
+  const QpStage<NX, NU>& s = stages_[k];
+  held_count_[k] = 0;
+  if (!state_bounded_) return;
+  int count = 0;
+  for (int i = 0; i < NX; ++i) {
+    if (std::abs(held_state_[k + 1][i]) != 1) continue;
+    // The stage's free inputs must carry the equality: where they leave
+    // its row of B almost empty (a height held with the thrust on its
+    // bound), the hold is released, and the sweep's check decides.
+    double full = 0.0, free = 0.0;
+    for (int j = 0; j < NU; ++j) {
+      full = std::max(full, std::abs(s.B(i, j)));
+      if (std::isnan(fixed_[k][j])) free = std::max(free, std::abs(s.B(i, j)));
+    }
+    if (free > 1e-6 * full) {
+      held_components_[k][count++] = i;
+    } else {
+      held_state_[k + 1][i] = kFree;
+    }
+  }
+  held_count_[k] = count;
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::EliminateHeldStates(int k) {
+  // x_{k+1,j} = d_j is E u + F x + f = 0; with the inputs' stationarity
+  // H u + G x + g + E' lambda = 0, lambda = (E W)^-1 ((F + E K0) x + f + E
+  // k0) and u = K0 x + k0 - W lambda, W = H^-1 E'_free (K0, k0 the
+  // minimiser over the free inputs alone, held inputs in k0).
+  const QpStage<NX, NU>& s = stages_[k];
+  const int m = held_count_[k];
+  Eigen::Matrix<double, Eigen::Dynamic, NU, 0, NX, NU> e(m, NU), e_free(m, NU);
+  Eigen::Matrix<double, Eigen::Dynamic, NX, 0, NX, NX> f(m, NX);
+  for (int r = 0; r < m; ++r) {
+    e.row(r) = s.B.row(held_components_[k][r]);
+    f.row(r) = s.A.row(held_components_[k][r]);
+  }
+  e_free = e;
+  for (int i = 0; i < NU; ++i) {
+    if (!std::isnan(fixed_[k][i])) e_free.col(i).setZero();
+  }
+  auto& w = held_direction_[k];
+  w = input_hessian_inverse_[k] * e_free.transpose();
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX> schur = e * w;
+  Eigen::LLT<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX>> llt(schur);
+  if (llt.info() != Eigen::Success) return false;
+  // Dependent equalities (a pivot lost to cancellation) as well.
+  for (int r = 0; r < m; ++r) {
+    const double pivot = llt.matrixLLT()(r, r);
+    if (!(pivot * pivot > 1e-12 * schur(r, r))) return false;
+  }
+  held_inverse_[k] =
+      llt.solve(Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX>::Identity(m, m));
+  held_multiplier_gain_[k] = held_inverse_[k] * (f + e * gain_[k]);
+  gain_[k] -= w * held_multiplier_gain_[k];
+  return gain_[k].allFinite();
+}
+
+template <int NX, int NU>
+typename StructuredQpSolver<NX, NU>::StateVector StructuredQpSolver<NX, NU>::HeldPenaltyCurvature(
+    int k) const {
+  StateVector curvature = StateVector::Zero();
+  for (int i = 0; i < NX; ++i) {
+    if (std::abs(held_state_[k][i]) == 2) curvature[i] = state_boxes_[k].soft_l2[i];
+  }
+  return curvature;
+}
+
+template <int NX, int NU>
+typename StructuredQpSolver<NX, NU>::StateVector StructuredQpSolver<NX, NU>::HeldPenaltySlope(
+    int k) const {
+  // Beyond the upper bound b: l1 (x - b) + 1/2 l2 (x - b)^2, gradient
+  // l2 x + l1 - l2 b; beyond the lower: l1 (b - x) + 1/2 l2 (b - x)^2,
+  // gradient l2 x - l1 - l2 b.
+  StateVector slope = StateVector::Zero();
+  const Box<NX>& box = state_boxes_[k];
+  for (int i = 0; i < NX; ++i) {
+    if (held_state_[k][i] == kBeyondUpper) {
+      slope[i] = box.soft_l1[i] - box.soft_l2[i] * box.upper[i];
+    } else if (held_state_[k][i] == kBeyondLower) {
+      slope[i] = -box.soft_l1[i] - box.soft_l2[i] * box.lower[i];
+    }
+  }
+  return slope;
 }
 
 template <int NX, int NU>
@@ -98,8 +224,9 @@ void StructuredQpSolver<NX, NU>::BackwardPass(const std::vector<StateVector>& li
 }
 
 template <int NX, int NU>
-void StructuredQpSolver<NX, NU>::BackwardPassFixed(const std::vector<StateVector>& offset) {
+void StructuredQpSolver<NX, NU>::BackwardPassHeld(const std::vector<StateVector>& offset) {
   p_[horizon_] = terminal_q_;
+  if (state_bounded_) p_[horizon_] += HeldPenaltySlope(horizon_);
   for (int k = horizon_ - 1; k >= 0; --k) {
     const QpStage<NX, NU>& s = stages_[k];
     const StateVector carried = P_[k + 1] * offset[k] + p_[k + 1];
@@ -114,26 +241,51 @@ void StructuredQpSolver<NX, NU>::BackwardPassFixed(const std::vector<StateVector
       if (!std::isnan(fixed_[k][i])) rhs[i] = -held[i];
     }
     feedforward_[k] = -input_hessian_inverse_[k] * rhs;
+    StateVector q = k > 0 ? s.q : StateVector::Zero();
+    if (state_bounded_ && k > 0) q += HeldPenaltySlope(k);
     // With some inputs held the feed-forward no longer cancels the gain's
-    // term: p = q + A' carried + (B'PA)' k in general.
-    const StateVector q = k > 0 ? s.q : StateVector::Zero();
+    // term: p = q + A' carried + (B'PA)' k + K'(H k + g) in general, the
+    // last term zero where the gain minimises over the free inputs.
     p_[k] = q + s.A.transpose() * carried + fixed_cross_[k].transpose() * feedforward_[k];
+    const int m = held_count_[k];
+    if (m == 0) continue;
+    // The held states' equalities: f + E k0, their multipliers' offset.
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, NX, 1> residual(m);
+    for (int r = 0; r < m; ++r) {
+      const int i = held_components_[k][r];
+      const double bound =
+          held_state_[k + 1][i] > 0 ? state_boxes_[k + 1].upper[i] : state_boxes_[k + 1].lower[i];
+      residual[r] = offset[k][i] - bound + s.B.row(i).dot(feedforward_[k]);
+    }
+    held_multiplier_offset_[k] = held_inverse_[k] * residual;
+    feedforward_[k] -= held_direction_[k] * held_multiplier_offset_[k];
+    p_[k] = q + s.A.transpose() * carried + fixed_cross_[k].transpose() * feedforward_[k] +
+            gain_[k].transpose() * (fixed_hessian_[k] * feedforward_[k] + g);
   }
 }
 
 template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::Polish() {
-  // Input bounds only: with a state bound binding the equality QP of the
-  // inputs' would not be the QP's.
-  for (int k = 1; k <= horizon_; ++k) {
-    for (int i = 0; i < NX; ++i) {
-      if (state_barriers_[k].BindingSide(i) != 0) return false;
-    }
-  }
   for (int k = 0; k < horizon_; ++k) {
     for (int i = 0; i < NU; ++i) fixed_[k][i] = HeldBound(k, i, input_barriers_[k].BindingSide(i));
+    if (!state_bounded_) continue;
+    for (int i = 0; i < NX; ++i) held_state_[k + 1][i] = IterateStateMode(k + 1, i);
   }
   return SolveActiveSet();
+}
+
+template <int NX, int NU>
+int StructuredQpSolver<NX, NU>::IterateStateMode(int k, int i) const {
+  const int side = state_barriers_[k].BindingSide(i);
+  return state_barriers_[k].PassedSide(i) == side && side != 0 ? 2 * side : side;
+}
+
+template <int NX, int NU>
+int StructuredQpSolver<NX, NU>::HeldStateMode(int k, int i, int mode) const {
+  const Box<NX>& box = state_boxes_[k];
+  if (mode == kFree || !std::isfinite(mode < 0 ? box.lower[i] : box.upper[i])) return kFree;
+  const bool soft = box.soft_l1[i] > 0 || box.soft_l2[i] > 0;
+  return soft ? mode : (mode > 0 ? kOnUpper : kOnLower);
 }
 
 template <int NX, int NU>
@@ -162,6 +314,10 @@ void StructuredQpSolver<NX, NU>::RecordActiveSet() {
         active_set_[k][i] = input_barriers_[k].BindingSide(i);
       }
     }
+    if (!state_bounded_) continue;
+    for (int i = 0; i < NX; ++i) {
+      state_active_set_[k + 1][i] = polished_ ? held_state_[k + 1][i] : IterateStateMode(k + 1, i);
+    }
   }
   has_active_set_ = true;
 }
@@ -171,26 +327,47 @@ void StructuredQpSolver<NX, NU>::ShiftActiveSet(int stages) {
   if (stages <= 0) return;
   for (int k = 0; k < horizon_; ++k) {
     active_set_[k] = active_set_[std::min(k + stages, horizon_ - 1)];
+    state_active_set_[k + 1] = state_active_set_[std::min(k + 1 + stages, horizon_)];
   }
 }
 
 template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::PrepareHeld() {
-  if (!Factorize(false, true)) return false;
+  if (!FactorizeHeld()) return false;
   for (int k = 0; k < horizon_; ++k) res_dyn_[k] = stages_[k].b;
-  BackwardPassFixed(res_dyn_);
+  BackwardPassHeld(res_dyn_);
   return p_[0].allFinite();
 }
 
 template <int NX, int NU>
 typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::SweepHeld() {
   // Into the Newton-step storage, so that a rejected set leaves the
-  // interior point's iterate as it was.
-  ForwardSweep(res_dyn_, x_[0], &dx_, &du_, &dnu_);
-  // Feasible, and the held inputs' multipliers (from stationarity) >= 0?
+  // interior point's iterate as it was; the held states' multipliers into
+  // the costates (nu_{k+1} = P x + p + E' lambda: the equality on x_{k+1}
+  // is stage k's, not part of the cost-to-go).
+  dx_[0] = x_[0];
+  for (int k = 0; k < horizon_; ++k) {
+    const QpStage<NX, NU>& s = stages_[k];
+    du_[k] = gain_[k] * dx_[k] + feedforward_[k];
+    dx_[k + 1] = s.A * dx_[k] + s.B * du_[k] + res_dyn_[k];
+    dnu_[k + 1] = P_[k + 1] * dx_[k + 1] + p_[k + 1];
+    if (!state_bounded_) continue;
+    res_x_mod_[k + 1].setZero();  // the interior point's scratch, free now
+    res_x_[k + 1].setZero();
+    for (int r = 0; r < held_count_[k]; ++r) {
+      const int i = held_components_[k][r];
+      const double lambda =
+          held_multiplier_gain_[k].row(r).dot(dx_[k]) + held_multiplier_offset_[k][r];
+      dnu_[k + 1][i] += lambda;
+      (held_state_[k + 1][i] > 0 ? res_x_[k + 1] : res_x_mod_[k + 1])[i] =
+          held_state_[k + 1][i] > 0 ? lambda : -lambda;
+    }
+  }
+  // Feasible, and the held bounds' multipliers (from stationarity) >= 0?
   // Where not, the set changes as a primal-dual active-set method's does:
-  // a free input beyond a bound is held on it, a held one with a negative
-  // multiplier is freed.
+  // a free variable beyond a bound is held on it, a held one with a
+  // negative multiplier is freed, a soft bound's multiplier beyond its l1
+  // passes it, a passed one the variable no longer exceeds is held on it.
   const double slack = 1e-12;
   bool optimal = true;
   for (int k = 0; k < horizon_; ++k) {
@@ -217,13 +394,8 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
     }
     res_u_mod_[k] = lower;  // the interior point's scratch, free now
     res_u_[k] = upper;
-    // A state bound that binds is beyond what holding inputs can meet.
-    const Box<NX>& box = state_boxes_[k + 1];
-    const StateVector& x = dx_[k + 1];
-    if (!x.allFinite() || (x.array() < box.lower.array() - slack).any() ||
-        (x.array() > box.upper.array() + slack).any()) {
-      return HeldOutcome::kFailed;
-    }
+    if (!dx_[k + 1].allFinite()) return HeldOutcome::kFailed;
+    if (state_bounded_) optimal = CheckHeldStates(k + 1) && optimal;
   }
   if (!optimal) return HeldOutcome::kChanged;
   for (int k = 0; k < horizon_; ++k) {
@@ -231,9 +403,51 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
     u_[k] = du_[k];
     nu_[k + 1] = dnu_[k + 1];
     input_barriers_[k].SetSolution(u_[k], res_u_mod_[k], res_u_[k]);
-    state_barriers_[k + 1].SetSolution(x_[k + 1], StateVector::Zero(), StateVector::Zero());
+    if (state_bounded_) {
+      state_barriers_[k + 1].SetSolution(x_[k + 1], res_x_mod_[k + 1], res_x_[k + 1]);
+    }
   }
   return HeldOutcome::kOptimal;
+}
+
+template <int NX, int NU>
+bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
+  // x_k in dx_, the held bounds' multipliers in res_x_mod_ (lower) and
+  // res_x_ (upper); a passed soft bound's multiplier l1 + l2 s is set here.
+  const double slack = 1e-12;
+  const Box<NX>& box = state_boxes_[k];
+  const StateVector& x = dx_[k];
+  bool optimal = true;
+  for (int i = 0; i < NX; ++i) {
+    const double scale = slack * (1.0 + std::abs(x[i]));
+    int& mode = held_state_[k][i];
+    const int before = mode;
+    const double l1 = box.soft_l1[i], l2 = box.soft_l2[i];
+    const bool soft = l1 > 0 || l2 > 0;
+    switch (mode) {
+      case kFree:
+        if (x[i] < box.lower[i] - scale) mode = kOnLower;
+        if (x[i] > box.upper[i] + scale) mode = kOnUpper;
+        break;
+      case kOnLower:
+      case kOnUpper: {
+        const double multiplier = (mode > 0 ? res_x_ : res_x_mod_)[k][i];
+        if (multiplier < 0.0) mode = kFree;
+        if (soft && multiplier > l1) mode = 2 * mode;
+        break;
+      }
+      case kBeyondLower:
+      case kBeyondUpper: {
+        const double passed = mode > 0 ? x[i] - box.upper[i] : box.lower[i] - x[i];
+        (mode > 0 ? res_x_ : res_x_mod_)[k][i] = l1 + l2 * std::max(passed, 0.0);
+        if (passed < -scale) mode = mode / 2;
+        break;
+      }
+    }
+
+    optimal = optimal && mode == before;
+  }
+  return optimal;
 }
 
 template <int NX, int NU>
@@ -259,6 +473,11 @@ bool StructuredQpSolver<NX, NU>::HoldRememberedActiveSet() {
       fixed_[k][i] = HeldBound(k, i, active_set_[k][i]);
       any = any || !std::isnan(fixed_[k][i]);
     }
+    if (!state_bounded_) continue;
+    for (int i = 0; i < NX; ++i) {
+      held_state_[k + 1][i] = HeldStateMode(k + 1, i, state_active_set_[k + 1][i]);
+      any = any || held_state_[k + 1][i] != kFree;
+    }
   }
   return any;
 }
@@ -267,8 +486,8 @@ template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::Prepare() {
   // The barriers only where a remembered set is held (the unconstrained
   // preparation needs none).
-  held_prepared_ =
-      HoldRememberedActiveSet() && SetupBarriers() && num_inequalities_ > 0 && PrepareHeld();
+  held_prepared_ = options_.warm_start && has_active_set_ && SetupBarriers() &&
+                   num_inequalities_ > 0 && HoldRememberedActiveSet() && PrepareHeld();
   if (held_prepared_) {
     iterations_ = 0;
     return QpStatus::kSolved;
@@ -398,6 +617,7 @@ double StructuredQpSolver<NX, NU>::DualityMeasure(double alpha) const {
 template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::SetupBarriers() {
   num_inequalities_ = 0;
+  state_bounded_ = false;
   for (int k = 0; k < horizon_; ++k) {
     Box<NU> input_box;
     input_box.lower = stages_[k].lower;
@@ -407,6 +627,7 @@ bool StructuredQpSolver<NX, NU>::SetupBarriers() {
       return false;
     }
     num_inequalities_ += input_barriers_[k].count() + state_barriers_[k + 1].count();
+    state_bounded_ = state_bounded_ || state_barriers_[k + 1].count() > 0;
   }
   return true;
 }
