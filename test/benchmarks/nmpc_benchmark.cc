@@ -2,6 +2,7 @@
 // 10 ms, GL4 with 2 steps): the whole step (preparation + feedback), the
 // feedback phase alone, and its parts. Manual timing per step; Google
 // Benchmark's repetitions give the median and spread.
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <utility>
@@ -182,8 +183,8 @@ BENCHMARK(BM_NmpcFeedbackSoftStateBound)
 
 // The feedback in a closed loop that holds the soft height bound (the
 // set-point 1 cm above it): the state is the plan's own next state with a
-// small disturbance (0.1 mm, 1 mm/s), as where the controller keeps its
-// clearance, instead of the scenario's state 1 cm past the bound.
+// small disturbance (0.1 mm, 1 mm/s per step), as where the controller
+// keeps its clearance, instead of the scenario's state 1 cm past the bound.
 void BM_NmpcFeedbackSoftStateBoundClosedLoop(benchmark::State& state) {
   NmpcOptions options;
   options.state_upper[2] = 2.36;
@@ -199,9 +200,14 @@ void BM_NmpcFeedbackSoftStateBoundClosedLoop(benchmark::State& state) {
     advance();
     s.mpc.Feedback(s.x);
   }
+  // The disturbance lifts the plan off the bound now and then: the share of
+  // feedbacks with it binding is reported (active_share).
+  int active = 0, feedbacks = 0;
   TimePhase(state, advance, [&] {
-    if (!s.mpc.Feedback(s.x).constraints_active) state.SkipWithError("bounds were not active");
+    active += s.mpc.Feedback(s.x).constraints_active;
+    ++feedbacks;
   });
+  state.counters["active_share"] = static_cast<double>(active) / std::max(feedbacks, 1);
 }
 BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoop)
     ->UseManualTime()

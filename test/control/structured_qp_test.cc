@@ -185,12 +185,14 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
 // stage, starts from the remembered holds (heights on the bound, or beyond
 // it where l1 is too small to hold them). Every solution ends exact where
 // it is polished (KKT to roundoff, the interior point's own solution), and
-// on the interior point's accuracy where not; the remembered set serves
+// on the interior point's tolerance where not; the remembered set serves
 // without an interior-point iteration in at least `warm_share` of the
-// steps. Heights held on the bound by the thrust alone (relative degree
-// 2) make the set change from step to step under the disturbances: the
-// equalities at consecutive nodes reverse the vertical speed at each node
-// unless it is zero, so the exact set interleaves held and free nodes.
+// steps, and where the interior point runs it takes fewer iterations from
+// the last one's iterate than from the usual start. Heights held on the
+// bound by the thrust alone (relative degree 2) make the set change from
+// step to step under the disturbances: the equalities at consecutive nodes
+// reverse the vertical speed at each node unless it is zero, so the exact
+// set interleaves held and free nodes.
 void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double warm_share) {
   std::mt19937 rng(11);
   const int n = 20;  // 1 s
@@ -223,17 +225,20 @@ void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double
   x0 << 0.1, -0.1, 0.0, 0.0, 0.0, 0.3;  // climbing to the ceiling: 10 steps
   std::normal_distribution<double> disturbance(0.0, 1e-3);
   const int steps = 30;
-  int without_iterations = 0, held = 0;
+  int without_iterations = 0, held = 0, warm_iterations = 0, cold_iterations = 0;
   for (int step = 0; step < steps; ++step) {
     ASSERT_EQ(warm.Solve(x0), QpStatus::kSolved) << step;
     ASSERT_EQ(cold.Solve(x0), QpStatus::kSolved) << step;
-    const bool exact = warm.polished() && cold.polished();
-    if (warm.polished()) ExpectKkt(warm, x0, 1e-9);
-    for (int k = 0; k < n; ++k) {
-      // Unpolished, the interior point is as accurate as the square root of
-      // its tolerance at weakly active bounds.
-      EXPECT_LE((warm.u(k) - cold.u(k)).cwiseAbs().maxCoeff(), exact ? 1e-8 : 1e-4)
-          << step << " " << k;
+    // Exact where both are polished; else the interior point's own KKT
+    // tolerance, which at weakly active bounds leaves the inputs as
+    // accurate as its square root.
+    if (warm.polished() && cold.polished()) {
+      ExpectKkt(warm, x0, 1e-9);
+      for (int k = 0; k < n; ++k) {
+        EXPECT_LE((warm.u(k) - cold.u(k)).cwiseAbs().maxCoeff(), 1e-8) << step << " " << k;
+      }
+    } else {
+      for (const Qp* qp : {&warm, &cold}) ExpectKkt(*qp, x0, qp->polished() ? 1e-9 : 1e-6);
     }
     for (int k = 1; k <= n; ++k) {
       const bool on = std::abs(warm.x(k)[2] - 0.05) < 1e-9;
@@ -241,12 +246,19 @@ void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double
       held += expected_mode == 1 ? on && !beyond : beyond;
     }
     if (step > 0) without_iterations += warm.iterations() == 0;
+    if (step > 0 && warm.iterations() > 0) {
+      warm_iterations += warm.iterations();
+      cold_iterations += cold.iterations();
+    }
     x0 = warm.x(1);
     for (int i = 0; i < 6; ++i) x0[i] += disturbance(rng);
     warm.ShiftActiveSet(1);
   }
   EXPECT_GT(held, steps);  // the ceiling binds in the mode asked for
   EXPECT_GE(without_iterations, warm_share * (steps - 1));
+  // Where the interior point runs, from the last one's multipliers and
+  // slacks: fewer iterations than from the usual start.
+  EXPECT_LT(warm_iterations, cold_iterations);
 }
 
 TEST(StructuredQp, WarmStartsAreExactWithHeightsHeldOnASoftBound) {

@@ -66,7 +66,10 @@ struct QpOptions {
   /// soft bound whose multiplier exceeds l1 passed) up to three times, each
   /// one more recursion, before the interior point runs. Where a state
   /// equality is not met by its stage's free inputs (say the thrust held on
-  /// its bound and a height equality), the interior point runs.
+  /// its bound and a height equality), the hold is released. The interior
+  /// point then starts from the last interior-point solution's multipliers
+  /// and slacks (shifted with the set), and from the usual start if that
+  /// fails to converge.
   bool warm_start = true;
   bool IsValid(std::string* error) const;
 };
@@ -126,7 +129,8 @@ class StructuredQpSolver {
   /// Whether the last Feedback() met a binding bound.
   bool constraints_active() const { return constraints_active_; }
 
-  /// For a receding horizon: stage k's remembered active set becomes stage
+  /// For a receding horizon: stage k's remembered active set (and the last
+  /// interior-point iterate's multipliers and slacks) becomes stage
   /// k + stages' (the last stages repeat the last one), the guess the next
   /// Solve() tries first (QpOptions::warm_start).
   void ShiftActiveSet(int stages);
@@ -220,8 +224,13 @@ class StructuredQpSolver {
   bool CheckHeldStates(int k);
   // Takes an optimal held set as the solution (no interior-point iteration).
   QpStatus AcceptActiveSet();
-  // Solve() without the warm start, on barriers already set up.
+  // The interior point on barriers already set up: from the last
+  // interior-point iterate where there is one (QpOptions::warm_start), and
+  // from the usual start where that does not converge.
   QpStatus SolveInteriorPoint(const StateVector& x0);
+  // The interior point from Initialize()'s start, or with the barriers from
+  // the saved iterate (`from_previous`).
+  QpStatus RunInteriorPoint(const StateVector& x0, bool from_previous);
   // Remembers the solution's active input bounds (active_set_).
   void RecordActiveSet();
   void ForwardSweep(const std::vector<StateVector>& offset, const StateVector& x_init,
@@ -297,6 +306,11 @@ class StructuredQpSolver {
   // Whether a state box bounds anything (SetupBarriers): else the
   // active-set method skips the states.
   bool state_bounded_ = false;
+  // The last interior-point solution's barrier iterates, shifted with the
+  // active set: the next interior point's start.
+  std::vector<typename BoxBarrier<NU>::Iterate> previous_input_iterate_;
+  std::vector<typename BoxBarrier<NX>::Iterate> previous_state_iterate_;  // index k = 1..N
+  bool has_previous_iterate_ = false;
 };
 
 extern template class StructuredQpSolver<6, 4>;

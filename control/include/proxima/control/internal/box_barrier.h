@@ -267,6 +267,42 @@ class BoxBarrier {
     }
   }
 
+  /// The slacks, multipliers and violations of an iterate, to start a
+  /// later solve from (InitializeFrom).
+  struct Iterate {
+    Vector t[2], lambda[2], s[2], kappa[2];
+  };
+  void SaveIterate(Iterate* iterate) const {
+    for (int side = 0; side < 2; ++side) {
+      iterate->t[side] = sides_[side].t;
+      iterate->lambda[side] = sides_[side].lambda;
+      iterate->s[side] = sides_[side].s;
+      iterate->kappa[side] = sides_[side].kappa;
+    }
+  }
+
+  /// Starts from v with an earlier iterate's multipliers and violations,
+  /// each at least `floor` (strictly inside, off the boundary the earlier
+  /// solution may sit on), and the slacks that v leaves, at least `floor`
+  /// too (the primal residual carries the rest).
+  void InitializeFrom(const Vector& v, const Iterate& previous, double floor) {
+    if (count_ == 0) return;
+    for (int side = 0; side < 2; ++side) {
+      Side& s = sides_[side];
+      for (int i = 0; i < N; ++i) {
+        if (s.active[i] == 0) {
+          s.t[i] = s.lambda[i] = s.s[i] = s.kappa[i] = 0.0;
+          continue;
+        }
+        const double g = Sign(side) * (v[i] - s.bound[i]);
+        s.s[i] = s.soft[i] > 0 ? std::max(previous.s[side][i], floor) : 0.0;
+        s.kappa[i] = s.soft[i] > 0 ? std::max(previous.kappa[side][i], floor) : 0.0;
+        s.lambda[i] = std::max(previous.lambda[side][i], floor);
+        s.t[i] = std::max(g + s.s[i], floor);
+      }
+    }
+  }
+
   /// Multiplier of the lower (side 0) or upper (side 1) bound.
   const Vector& multiplier(int side) const { return sides_[side].lambda; }
   /// Violation of a soft lower (0) or upper (1) bound, zero for hard ones.

@@ -41,6 +41,8 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   held_state_.assign(n + 1, Eigen::Matrix<int, NX, 1>::Zero());
   state_active_set_.assign(n + 1, Eigen::Matrix<int, NX, 1>::Zero());
   held_count_.assign(n, 0);
+  previous_input_iterate_.resize(n);
+  previous_state_iterate_.resize(n + 1);
   held_components_.assign(n, Eigen::Matrix<int, NX, 1>::Zero());
   held_direction_.resize(n);
   held_inverse_.resize(n);
@@ -326,6 +328,10 @@ template <int NX, int NU>
 void StructuredQpSolver<NX, NU>::ShiftActiveSet(int stages) {
   if (stages <= 0) return;
   for (int k = 0; k < horizon_; ++k) {
+    if (has_previous_iterate_) {
+      previous_input_iterate_[k] = previous_input_iterate_[std::min(k + stages, horizon_ - 1)];
+      previous_state_iterate_[k + 1] = previous_state_iterate_[std::min(k + 1 + stages, horizon_)];
+    }
     active_set_[k] = active_set_[std::min(k + stages, horizon_ - 1)];
     state_active_set_[k + 1] = state_active_set_[std::min(k + 1 + stages, horizon_)];
   }
@@ -513,7 +519,7 @@ QpStatus StructuredQpSolver<NX, NU>::Feedback(const StateVector& x0) {
   FeedbackUnconstrained(x0);
   if (!x_[horizon_].allFinite()) return QpStatus::kNumericalFailure;
   if (WithinBounds()) {
-    has_active_set_ = false;
+    has_active_set_ = has_previous_iterate_ = false;
     return QpStatus::kSolved;
   }
   constraints_active_ = true;
@@ -684,7 +690,28 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
 
 template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::SolveInteriorPoint(const StateVector& x0) {
+  if (options_.warm_start && has_previous_iterate_) {
+    const QpStatus status = RunInteriorPoint(x0, true);
+    if (status == QpStatus::kSolved) return status;
+  }
+  return RunInteriorPoint(x0, false);
+}
+
+template <int NX, int NU>
+QpStatus StructuredQpSolver<NX, NU>::RunInteriorPoint(const StateVector& x0, bool from_previous) {
   Initialize(x0);
+  if (from_previous) {
+    // The last solution's slacks and multipliers, at least 0.1 each: off
+    // the boundary where that solution held a bound (slack 0) or left one
+    // (multiplier 0). On the soft height bound's benchmark, Mehrotra's
+    // steps then take 12 iterations instead of 20; a floor of 0.01 to 1
+    // does as well.
+    constexpr double kFloor = 0.1;
+    for (int k = 0; k < horizon_; ++k) {
+      input_barriers_[k].InitializeFrom(u_[k], previous_input_iterate_[k], kFloor);
+      state_barriers_[k + 1].InitializeFrom(x_[k + 1], previous_state_iterate_[k + 1], kFloor);
+    }
+  }
   // The tolerance is relative to the size of the problem's linear terms.
   double scale = terminal_q_.template lpNorm<Eigen::Infinity>();
   for (const QpStage<NX, NU>& s : stages_) {
@@ -709,6 +736,11 @@ QpStatus StructuredQpSolver<NX, NU>::SolveInteriorPoint(const StateVector& x0) {
     }
     if (!std::isfinite(residual) || !std::isfinite(mu)) return QpStatus::kNumericalFailure;
     if (residual <= tolerance && mu <= tolerance) {
+      for (int k = 0; k < horizon_; ++k) {
+        input_barriers_[k].SaveIterate(&previous_input_iterate_[k]);
+        state_barriers_[k + 1].SaveIterate(&previous_state_iterate_[k + 1]);
+      }
+      has_previous_iterate_ = true;
       polished_ = options_.polish && Polish();
       RecordActiveSet();
       return QpStatus::kSolved;
