@@ -204,12 +204,15 @@ Candidate MakeModelCandidate(ForceModel model, const internal::TuningSamples& sa
 }
 
 // Maximises a candidate's likelihood from its start, then from there with
-// a small trust region, again while that gains more than a tenth of a
-// likelihood unit: BOBYQA's runs can stop early in the flat valleys of
-// weakly identified levels.
+// a small trust region, then once more with the large radius and the small
+// one from the point found, and again while the small one gains more than
+// a tenth of a likelihood unit: BOBYQA's runs can stop early in the flat
+// valleys of weakly identified levels (on a Force-NMPC flight's force-rate
+// fit, whose attitude level the data barely fix, the second large step
+// gained 9.7 units and kept the force-rate level off its floor).
 void Maximise(int max_evaluations, Candidate* c) {
   BoxSearchOptions search;
-  search.initial_steps = {0.5, 0.05};
+  search.initial_steps = {0.5, 0.05, 0.5, 0.05};
   search.restart_gain = 0.1;
   search.xtol = 1e-3;  // 0.1 % of a level
   search.ftol = 1e-3;  // of the log-likelihood: far below its statistical spread

@@ -15,7 +15,8 @@ constexpr int kNx = 3, kNu = 2, kNz = kNx + kNu, kNodes = 6, kVars = kNodes * kN
 using Equations = WindowNormalEquations<kNx, kNu>;
 
 // Random residuals of a window: per node a measurement of z_k (4 rows), and
-// per interval a 3-row residual on (z_k, x_{k+1}); the same rows stacked
+// per interval a 3-row residual on (z_k, x_{k+1}), diagonal in x_{k+1} as a
+// whitened process residual is; the same rows stacked
 // into a dense Jacobian.
 struct RandomWindow {
   Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(0, kVars);
@@ -42,12 +43,12 @@ struct RandomWindow {
       Append(rows, r);
       if (k + 1 == kNodes) break;
       const Eigen::Matrix<double, 3, kNz> jk = random(Eigen::Matrix<double, 3, kNz>());
-      const Eigen::Matrix<double, 3, kNx> jn = random(Eigen::Matrix<double, 3, kNx>());
+      const Eigen::Matrix<double, 3, 1> jn = random(Eigen::Matrix<double, 3, 1>());
       const Eigen::Matrix<double, 3, 1> ri = random(Eigen::Matrix<double, 3, 1>());
       equations->AddInterval(k, jk, jn, ri);
       rows = Eigen::MatrixXd::Zero(3, kVars);
       rows.middleCols(k * kNz, kNz) = jk;
-      rows.middleCols((k + 1) * kNz, kNx) = jn;
+      rows.middleCols((k + 1) * kNz, kNx) = jn.asDiagonal();
       Append(rows, ri);
     }
   }

@@ -1,5 +1,6 @@
 #include "proxima/models/small_solve.h"
 
+#include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -34,6 +35,42 @@ TEST(SolveSmallInPlace, RefusesASingularOrNonFiniteMatrixAndLeavesTheRightSide) 
   a.setIdentity();
   a(1, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(SolveSmallInPlace(a, &x));
+}
+
+// The Cholesky-based solve and inverse against Eigen's LLT on symmetric
+// positive definite matrices spread over eight orders of magnitude.
+TEST(SolveSpdSmallInPlace, EqualsEigensCholeskyAndSoDoesTheInverse) {
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix<double, 13, 13> g = Eigen::Matrix<double, 13, 13>::Random();
+    Eigen::Matrix<double, 13, 1> scale;
+    for (int i = 0; i < 13; ++i) scale[i] = std::pow(10.0, (i % 9) - 4);
+    const Eigen::Matrix<double, 13, 13> a =
+        scale.asDiagonal() * (g * g.transpose() + Eigen::Matrix<double, 13, 13>::Identity()) *
+        scale.asDiagonal();
+    const Eigen::Matrix<double, 13, 10> b = Eigen::Matrix<double, 13, 10>::Random();
+    Eigen::Matrix<double, 13, 10> x = b;
+    ASSERT_TRUE(SolveSpdSmallInPlace(a, &x));
+    const Eigen::Matrix<double, 13, 10> reference = a.llt().solve(b);
+    EXPECT_LE((x - reference).cwiseAbs().maxCoeff(), 1e-9 * reference.cwiseAbs().maxCoeff());
+    Eigen::Matrix<double, 13, 13> inverse;
+    ASSERT_TRUE(InvertSpdSmall(a, &inverse));
+    EXPECT_LE((inverse * b - reference).cwiseAbs().maxCoeff(),
+              1e-9 * reference.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(SolveSpdSmallInPlace, RefusesAnIndefiniteOrNonFiniteMatrixAndLeavesTheRightSide) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
+  a(2, 2) = -1e-12;
+  const Eigen::Vector3d b(1, 2, 3);
+  Eigen::Vector3d x = b;
+  Eigen::Matrix3d inverse;
+  EXPECT_FALSE(SolveSpdSmallInPlace(a, &x));
+  EXPECT_FALSE(InvertSpdSmall(a, &inverse));
+  EXPECT_EQ(x, b);
+  a(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(SolveSpdSmallInPlace(a, &x));
+  EXPECT_EQ(x, b);
 }
 
 }  // namespace

@@ -66,15 +66,12 @@ bool SolveSmallInPlace(const Eigen::Matrix<double, N, N>& matrix, Eigen::Matrix<
   return true;
 }
 
-/// The inverse of a symmetric positive definite matrix A (its lower
-/// triangle is read) by its Cholesky factor L: A^-1 = L^-T L^-1, in loops for
-/// small fixed sizes, so that each later solve is one small product.
-/// Returns false if A is not positive definite to working precision (a
-/// pivot <= 0), or A or its inverse is not finite.
+namespace internal {
+
+// The Cholesky factor L of A (lower triangle read) into a plain array, in
+// loops the compiler unrolls; false if a pivot is <= 0 or not finite.
 template <int N>
-bool InvertSpdSmall(const Eigen::Matrix<double, N, N>& matrix,
-                    Eigen::Matrix<double, N, N>* inverse) {
-  double l[N][N] = {};  // L
+bool CholeskyInto(const Eigen::Matrix<double, N, N>& matrix, double (&l)[N][N]) {
   for (int j = 0; j < N; ++j) {
     double pivot = matrix(j, j);
     for (int k = 0; k < j; ++k) pivot -= l[j][k] * l[j][k];
@@ -87,6 +84,55 @@ bool InvertSpdSmall(const Eigen::Matrix<double, N, N>& matrix,
       l[i][j] = v * inverse_diagonal;
     }
   }
+  return true;
+}
+
+}  // namespace internal
+
+/// Solves A X = B for X, which overwrites B, with A symmetric positive
+/// definite (its lower triangle read), by its Cholesky factor and two
+/// triangular solves in loops: where only solves are needed, this saves
+/// forming the inverse (InvertSpdSmall). Returns false, B unchanged, if A
+/// is not positive definite to working precision or not finite.
+template <int N, int M>
+bool SolveSpdSmallInPlace(const Eigen::Matrix<double, N, N>& matrix,
+                          Eigen::Matrix<double, N, M>* b) {
+  double l[N][N] = {};
+  if (!internal::CholeskyInto(matrix, l)) return false;
+  double x[N][M];
+  for (int i = 0; i < N; ++i) {
+    for (int c = 0; c < M; ++c) x[i][c] = (*b)(i, c);
+  }
+  for (int i = 0; i < N; ++i) {  // L y = b
+    for (int k = 0; k < i; ++k) {
+      for (int c = 0; c < M; ++c) x[i][c] -= l[i][k] * x[k][c];
+    }
+    const double inverse_diagonal = 1.0 / l[i][i];
+    for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
+  }
+  for (int i = N - 1; i >= 0; --i) {  // L' x = y
+    for (int k = i + 1; k < N; ++k) {
+      for (int c = 0; c < M; ++c) x[i][c] -= l[k][i] * x[k][c];
+    }
+    const double inverse_diagonal = 1.0 / l[i][i];
+    for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
+  }
+  for (int i = 0; i < N; ++i) {
+    for (int c = 0; c < M; ++c) (*b)(i, c) = x[i][c];
+  }
+  return true;
+}
+
+/// The inverse of a symmetric positive definite matrix A (its lower
+/// triangle is read) by its Cholesky factor L: A^-1 = L^-T L^-1, in loops for
+/// small fixed sizes, so that each later solve is one small product.
+/// Returns false if A is not positive definite to working precision (a
+/// pivot <= 0), or A or its inverse is not finite.
+template <int N>
+bool InvertSpdSmall(const Eigen::Matrix<double, N, N>& matrix,
+                    Eigen::Matrix<double, N, N>* inverse) {
+  double l[N][N] = {};  // L
+  if (!internal::CholeskyInto(matrix, l)) return false;
   double w[N][N] = {};  // L^-1, lower triangular
   for (int i = 0; i < N; ++i) {
     w[i][i] = 1.0 / l[i][i];

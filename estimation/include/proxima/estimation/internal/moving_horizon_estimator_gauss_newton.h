@@ -84,11 +84,13 @@ bool MovingHorizonEstimatorImpl<Model>::EvaluateWindow(bool linearize, double* c
   JacobianBlock<kNy, kNx> measurement_x;
   JacobianBlock<kNy, kNu> measurement_u;
   Eigen::Matrix<double, kNy, 1> measurement_r;
-  JacobianBlock<kNx, kNx> process_x, process_next, arrival_x;
+  JacobianBlock<kNx, kNx> process_x, arrival_x;
   JacobianBlock<kNx, kNu> process_u;
   Eigen::Matrix<double, kNx, 1> process_r, arrival_r;
   double* measurement_jacobians[] = {measurement_x.data(), measurement_u.data()};
-  double* process_jacobians[] = {process_x.data(), process_u.data(), process_next.data()};
+  // The process residual's Jacobian in x_{k+1} is its diagonal weight
+  // (ProcessResidual, no loss): not evaluated, taken from the residual.
+  double* process_jacobians[] = {process_x.data(), process_u.data(), nullptr};
   double* arrival_jacobians[] = {arrival_x.data()};
   auto evaluate = [&](ceres::ResidualBlockId block, double* r, double** jacobians) {
     const bool ok = problem_->EvaluateResidualBlock(block, true, &block_cost, r,
@@ -117,8 +119,7 @@ bool MovingHorizonEstimatorImpl<Model>::EvaluateWindow(bool linearize, double* c
     if (linearize) {
       Eigen::Matrix<double, kNx, kNz> jz;
       jz << process_x, process_u;
-      normal_equations_.AddInterval(k, jz, Eigen::Matrix<double, kNx, kNx>(process_next),
-                                    process_r);
+      normal_equations_.AddInterval(k, jz, node.process->ScaledSqrtWeight(), process_r);
     }
   }
   return true;

@@ -31,7 +31,6 @@ class WindowNormalEquations {
       : hessian_(max_nodes),
         coupling_(max_nodes),
         gradient_(max_nodes),
-        inverse_(max_nodes),
         gain_(max_nodes),
         forward_(max_nodes),
         step_(max_nodes) {}
@@ -54,15 +53,15 @@ class WindowNormalEquations {
     gradient_[k] += jz.transpose().lazyProduct(r);
   }
 
-  /// Adds a residual r(z_k, x_{k+1}) with Jacobians dr/dz_k and dr/dx_{k+1}.
-  template <int R>
-  void AddInterval(int k, const Eigen::Matrix<double, R, kNz>& jz,
-                   const Eigen::Matrix<double, R, NX>& jx_next,
-                   const Eigen::Matrix<double, R, 1>& r) {
+  /// Adds a process residual r(z_k, x_{k+1}) with Jacobians dr/dz_k and
+  /// dr/dx_{k+1} = diag(jx_next): a whitened x_{k+1} - f(z_k), NX rows.
+  void AddInterval(int k, const Eigen::Matrix<double, NX, kNz>& jz,
+                   const Eigen::Matrix<double, NX, 1>& jx_next,
+                   const Eigen::Matrix<double, NX, 1>& r) {
     AddNode(k, jz, r);
-    hessian_[k + 1].template topLeftCorner<NX, NX>() += jx_next.transpose().lazyProduct(jx_next);
-    gradient_[k + 1].template head<NX>() += jx_next.transpose().lazyProduct(r);
-    coupling_[k] += jz.transpose().lazyProduct(jx_next);
+    hessian_[k + 1].template topLeftCorner<NX, NX>().diagonal() += jx_next.cwiseAbs2();
+    gradient_[k + 1].template head<NX>() += jx_next.cwiseProduct(r);
+    for (int j = 0; j < NX; ++j) coupling_[k].col(j) += jx_next[j] * jz.row(j).transpose();
   }
 
   /// The gradient J'r of node k's variables, before Solve().
@@ -86,12 +85,20 @@ class WindowNormalEquations {
   bool Solve() {
     NodeVector v = -gradient_[0];
     for (int k = 0; k < n_; ++k) {
-      // An explicit inverse applied by products beats repeated triangular
-      // solves at 13 x 13.
-      if (!InvertSpdSmall(hessian_[k], &inverse_[k])) return false;
-      forward_[k] = inverse_[k].lazyProduct(v);
-      if (k + 1 == n_) break;
-      gain_[k] = inverse_[k].lazyProduct(coupling_[k]);
+      forward_[k] = v;
+      if (k + 1 == n_) {
+        // The newest node's inverse is its covariance.
+        if (!InvertSpdSmall(hessian_[k], &newest_inverse_)) return false;
+        forward_[k] = newest_inverse_.lazyProduct(v);
+        break;
+      }
+      // The others need solves only: one Cholesky factorisation for the
+      // gain's and the forward step's right-hand sides together.
+      Eigen::Matrix<double, kNz, NX + 1> rhs;
+      rhs << coupling_[k], v;
+      if (!SolveSpdSmallInPlace(hessian_[k], &rhs)) return false;
+      gain_[k] = rhs.template leftCols<NX>();
+      forward_[k] = rhs.col(NX);
       hessian_[k + 1].template topLeftCorner<NX, NX>() -=
           coupling_[k].transpose().lazyProduct(gain_[k]);
       v = -gradient_[k + 1];
@@ -119,7 +126,7 @@ class WindowNormalEquations {
   }
 
   /// Marginal covariance of the newest node's z, after Solve().
-  const NodeMatrix& NewestCovariance() const { return inverse_[n_ - 1]; }
+  const NodeMatrix& NewestCovariance() const { return newest_inverse_; }
 
  private:
   using Coupling = Eigen::Matrix<double, kNz, NX>;
@@ -127,9 +134,9 @@ class WindowNormalEquations {
   std::vector<NodeMatrix> hessian_;  // diagonal blocks, then Schur complements
   std::vector<Coupling> coupling_;   // the x_{k+1} columns of block (k, k+1)
   std::vector<NodeVector> gradient_;
-  std::vector<NodeMatrix> inverse_;  // S_k^-1
-  std::vector<Coupling> gain_;       // S_k^-1 C_k
-  std::vector<NodeVector> forward_;  // S_k^-1 v_k
+  NodeMatrix newest_inverse_ = NodeMatrix::Zero();  // S_{n-1}^-1
+  std::vector<Coupling> gain_;                      // S_k^-1 C_k
+  std::vector<NodeVector> forward_;                 // S_k^-1 v_k
   std::vector<NodeVector> step_;
 };
 
