@@ -75,6 +75,43 @@ void MovingHorizonEstimatorImpl<Model>::SolveWithGaussNewton(EstimatorSummary* s
   summary->final_cost = cost;
 }
 
+// Half the robustified squared norm of a block's residual r (rows), with r
+// and the Jacobians (row-major, block b columns[b] wide; null ones
+// skipped) scaled
+// so that the Gauss-Newton normal equations are the robustified problem's,
+// as Ceres's Corrector does (Triggs et al., "Bundle adjustment: a modern
+// synthesis", sec. 4.3): with s = |r|^2 and rho's derivatives, J becomes
+// sqrt(rho') (I - a r r' / s) J and r becomes sqrt(rho') / (1 - a) r,
+// a = 1 - sqrt(1 + 2 s rho'' / rho') where rho'' > 0 (else a = 0).
+inline double RobustifyBlock(const ceres::LossFunction* loss, int rows, double* r, int blocks,
+                             double** jacobians, const int* columns) {
+  double s = 0.0;
+  for (int i = 0; i < rows; ++i) s += r[i] * r[i];
+  if (loss == nullptr) return 0.5 * s;
+  double rho[3];
+  loss->Evaluate(s, rho);
+  const double sqrt_rho1 = std::sqrt(rho[1]);
+  double alpha = 0.0;
+  if (s > 0.0 && rho[2] > 0.0) alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho[2] / rho[1]);
+  if (jacobians != nullptr) {
+    for (int b = 0; b < blocks; ++b) {
+      double* j = jacobians[b];
+      if (j == nullptr) continue;
+      const int n = columns[b];
+      for (int c = 0; c < n; ++c) {
+        double rj = 0.0;  // r' J's column c
+        for (int i = 0; i < rows; ++i) rj += r[i] * j[i * n + c];
+        const double projection = alpha == 0.0 ? 0.0 : alpha / s * rj;
+        for (int i = 0; i < rows; ++i)
+          j[i * n + c] = sqrt_rho1 * (j[i * n + c] - projection * r[i]);
+      }
+    }
+  }
+  const double scaling = sqrt_rho1 / (1.0 - alpha);
+  for (int i = 0; i < rows; ++i) r[i] *= scaling;
+  return 0.5 * rho[0];
+}
+
 template <class Model>
 bool MovingHorizonEstimatorImpl<Model>::EvaluateWindow(bool linearize, double* cost) {
   const int n = window_size();
@@ -92,13 +129,27 @@ bool MovingHorizonEstimatorImpl<Model>::EvaluateWindow(bool linearize, double* c
   // (ProcessResidual, no loss): not evaluated, taken from the residual.
   double* process_jacobians[] = {process_x.data(), process_u.data(), nullptr};
   double* arrival_jacobians[] = {arrival_x.data()};
-  auto evaluate = [&](ceres::ResidualBlockId block, double* r, double** jacobians) {
-    const bool ok = problem_->EvaluateResidualBlock(block, true, &block_cost, r,
-                                                    linearize ? jacobians : nullptr);
+  // Each block's cost function directly, on the node variables it was
+  // added with (Problem::EvaluateResidualBlock would add a validity scan of
+  // every output and its own dispatch, a tenth of the step); a robust loss
+  // is applied as Ceres applies it (RobustifyBlock).
+  auto evaluate = [&](ceres::ResidualBlockId block, const double* const* parameters, int rows,
+                      double* r, int blocks, double** jacobians, const int* columns) {
+    const ceres::CostFunction* function = problem_->GetCostFunctionForResidualBlock(block);
+    if (!function->Evaluate(parameters, r, linearize ? jacobians : nullptr)) return false;
+    block_cost = RobustifyBlock(problem_->GetLossFunctionForResidualBlock(block), rows, r, blocks,
+                                linearize ? jacobians : nullptr, columns);
     *cost += block_cost;
-    return ok && std::isfinite(block_cost);
+    return std::isfinite(block_cost);
   };
-  if (!evaluate(arrival_block_, arrival_r.data(), arrival_jacobians)) return false;
+  const int arrival_columns[] = {kNx};
+  const int measurement_columns[] = {kNx, kNu};
+  const int process_columns[] = {kNx, kNu, kNx};
+  const double* arrival_parameters[] = {nodes_[0].x};
+  if (!evaluate(arrival_block_, arrival_parameters, kNx, arrival_r.data(), 1, arrival_jacobians,
+                arrival_columns)) {
+    return false;
+  }
   if (linearize) {
     Eigen::Matrix<double, kNx, kNz> jz;
     jz << arrival_x, Eigen::Matrix<double, kNx, kNu>::Zero();
@@ -106,7 +157,9 @@ bool MovingHorizonEstimatorImpl<Model>::EvaluateWindow(bool linearize, double* c
   }
   for (int k = 0; k < n; ++k) {
     const Node& node = nodes_[k];
-    if (!evaluate(node.measurement_block, measurement_r.data(), measurement_jacobians)) {
+    const double* measurement_parameters[] = {node.x, node.u};
+    if (!evaluate(node.measurement_block, measurement_parameters, kNy, measurement_r.data(), 2,
+                  measurement_jacobians, measurement_columns)) {
       return false;
     }
     if (linearize) {
@@ -115,7 +168,11 @@ bool MovingHorizonEstimatorImpl<Model>::EvaluateWindow(bool linearize, double* c
       normal_equations_.AddNode(k, jz, measurement_r);
     }
     if (k + 1 == n) break;
-    if (!evaluate(node.process_block, process_r.data(), process_jacobians)) return false;
+    const double* process_parameters[] = {node.x, node.u, nodes_[k + 1].x};
+    if (!evaluate(node.process_block, process_parameters, kNx, process_r.data(), 3,
+                  process_jacobians, process_columns)) {
+      return false;
+    }
     if (linearize) {
       Eigen::Matrix<double, kNx, kNz> jz;
       jz << process_x, process_u;
