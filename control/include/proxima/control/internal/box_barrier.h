@@ -68,21 +68,10 @@ class BoxBarrier {
   /// Starts from v with unit slacks at least, unit multipliers, and soft
   /// violations that make the soft sides feasible.
   void Initialize(const Vector& v) {
-    if (count_ == 0) return;
-    for (int side = 0; side < 2; ++side) {
-      Side& s = sides_[side];
-      for (int i = 0; i < N; ++i) {
-        if (s.active[i] == 0) {
-          s.t[i] = s.lambda[i] = s.s[i] = s.kappa[i] = 0.0;
-          continue;
-        }
-        const double g = Sign(side) * (v[i] - s.bound[i]);
-        s.s[i] = s.soft[i] > 0 ? std::max(1.0, 1.0 - g) : 0.0;
-        s.kappa[i] = s.soft[i];
-        s.t[i] = std::max(1.0, g + s.s[i]);
-        s.lambda[i] = 1.0;
-      }
-    }
+    StartFrom(v, 1.0, [](int, int, double gap, double* s, double* kappa, double* lambda) {
+      *s = std::max(1.0, 1.0 - gap);
+      *kappa = *lambda = 1.0;
+    });
   }
 
   /// Adds the multipliers' term -sign lambda to the stationarity residual
@@ -286,21 +275,13 @@ class BoxBarrier {
   /// solution may sit on), and the slacks that v leaves, at least `floor`
   /// too (the primal residual carries the rest).
   void InitializeFrom(const Vector& v, const Iterate& previous, double floor) {
-    if (count_ == 0) return;
-    for (int side = 0; side < 2; ++side) {
-      Side& s = sides_[side];
-      for (int i = 0; i < N; ++i) {
-        if (s.active[i] == 0) {
-          s.t[i] = s.lambda[i] = s.s[i] = s.kappa[i] = 0.0;
-          continue;
-        }
-        const double g = Sign(side) * (v[i] - s.bound[i]);
-        s.s[i] = s.soft[i] > 0 ? std::max(previous.s[side][i], floor) : 0.0;
-        s.kappa[i] = s.soft[i] > 0 ? std::max(previous.kappa[side][i], floor) : 0.0;
-        s.lambda[i] = std::max(previous.lambda[side][i], floor);
-        s.t[i] = std::max(g + s.s[i], floor);
-      }
-    }
+    StartFrom(
+        v, floor,
+        [&previous, floor](int side, int i, double, double* s, double* kappa, double* lambda) {
+          *s = std::max(previous.s[side][i], floor);
+          *kappa = std::max(previous.kappa[side][i], floor);
+          *lambda = std::max(previous.lambda[side][i], floor);
+        });
   }
 
   /// Multiplier of the lower (side 0) or upper (side 1) bound.
@@ -310,6 +291,27 @@ class BoxBarrier {
 
  private:
   static double Sign(int side) { return side == 0 ? 1.0 : -1.0; }
+
+  // A start: per bounded component, start(side, i, gap, &s, &kappa,
+  // &lambda) gives the violation, its multiplier (both zero on a hard side)
+  // and the bound's multiplier; the slack is gap + s, at least `floor`.
+  template <class Start>
+  void StartFrom(const Vector& v, double floor, Start start) {
+    if (count_ == 0) return;
+    for (int side = 0; side < 2; ++side) {
+      Side& s = sides_[side];
+      for (int i = 0; i < N; ++i) {
+        if (s.active[i] == 0) {
+          s.t[i] = s.lambda[i] = s.s[i] = s.kappa[i] = 0.0;
+          continue;
+        }
+        const double gap = Sign(side) * (v[i] - s.bound[i]);
+        start(side, i, gap, &s.s[i], &s.kappa[i], &s.lambda[i]);
+        if (s.soft[i] == 0) s.s[i] = s.kappa[i] = 0.0;
+        s.t[i] = std::max(gap + s.s[i], floor);
+      }
+    }
+  }
 
   struct Side {
     Vector bound = Vector::Zero(), active = Vector::Zero(), soft = Vector::Zero();
