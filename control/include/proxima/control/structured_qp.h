@@ -289,14 +289,13 @@ class StructuredQpSolver {
   std::vector<Eigen::Matrix<int, NX, 1>> held_state_, state_active_set_;
   // Stage k's equalities on x_{k+1} (EliminateHeldStates): their count and
   // components, W = H^-1 E' over the free inputs, (E W)^-1, and the
-  // multipliers lambda = G x_k + g (gain and offset). Sizes up to NX, on
-  // the stack.
+  // multipliers lambda = G x_k + g (gain and offset); the first count rows
+  // (columns of W) are the equalities', the rest zero.
   std::vector<int> held_count_;
   std::vector<Eigen::Matrix<int, NX, 1>> held_components_;
-  std::vector<Eigen::Matrix<double, NU, Eigen::Dynamic, 0, NU, NX>> held_direction_;
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX>> held_inverse_;
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, NX, 0, NX, NX>> held_multiplier_gain_;
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, NX, 1>> held_multiplier_offset_;
+  std::vector<Eigen::Matrix<double, NU, NX>> held_direction_;
+  std::vector<StateMatrix> held_inverse_, held_multiplier_gain_;
+  std::vector<StateVector> held_multiplier_offset_;
   bool has_active_set_ = false;
   bool held_prepared_ = false;  // Prepare() factorised the remembered set
   bool constraints_active_ = false;

@@ -6,8 +6,6 @@
 
 #include <algorithm>
 
-#include <Eigen/Cholesky>
-
 #include "proxima/control/structured_qp.h"
 #include "proxima/models/small_solve.h"
 
@@ -44,10 +42,10 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   previous_input_iterate_.resize(n);
   previous_state_iterate_.resize(n + 1);
   held_components_.assign(n, Eigen::Matrix<int, NX, 1>::Zero());
-  held_direction_.resize(n);
-  held_inverse_.resize(n);
-  held_multiplier_gain_.resize(n);
-  held_multiplier_offset_.resize(n);
+  held_direction_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
+  held_inverse_.assign(n, StateMatrix::Zero());
+  held_multiplier_gain_.assign(n, StateMatrix::Zero());
+  held_multiplier_offset_.assign(n, StateVector::Zero());
 }
 
 template <int NX, int NU>
@@ -145,30 +143,30 @@ bool StructuredQpSolver<NX, NU>::EliminateHeldStates(int k) {
   // H u + G x + g + E' lambda = 0, lambda = (E W)^-1 ((F + E K0) x + f + E
   // k0) and u = K0 x + k0 - W lambda, W = H^-1 E'_free (K0, k0 the
   // minimiser over the free inputs alone, held inputs in k0).
+  // In fixed sizes: the equalities' rows first, the rest zero, and the
+  // Schur complement E W padded with a unit diagonal.
   const QpStage<NX, NU>& s = stages_[k];
   const int m = held_count_[k];
-  Eigen::Matrix<double, Eigen::Dynamic, NU, 0, NX, NU> e(m, NU), e_free(m, NU);
-  Eigen::Matrix<double, Eigen::Dynamic, NX, 0, NX, NX> f(m, NX);
+  Eigen::Matrix<double, NX, NU> e = Eigen::Matrix<double, NX, NU>::Zero();
+  StateMatrix f = StateMatrix::Zero();
   for (int r = 0; r < m; ++r) {
     e.row(r) = s.B.row(held_components_[k][r]);
     f.row(r) = s.A.row(held_components_[k][r]);
   }
-  e_free = e;
+  Eigen::Matrix<double, NX, NU> e_free = e;
   for (int i = 0; i < NU; ++i) {
     if (!std::isnan(fixed_[k][i])) e_free.col(i).setZero();
   }
-  auto& w = held_direction_[k];
+  Eigen::Matrix<double, NU, NX>& w = held_direction_[k];
   w = input_hessian_inverse_[k] * e_free.transpose();
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX> schur = e * w;
-  Eigen::LLT<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX>> llt(schur);
-  if (llt.info() != Eigen::Success) return false;
-  // Dependent equalities (a pivot lost to cancellation) as well.
+  StateMatrix schur = e * w;
+  for (int r = m; r < NX; ++r) schur(r, r) = 1.0;
+  if (!InvertSpdSmall(schur, &held_inverse_[k])) return false;
+  // Dependent equalities as well: S_rr (S^-1)_rr >= 1 grows without bound
+  // as a pivot cancels.
   for (int r = 0; r < m; ++r) {
-    const double pivot = llt.matrixLLT()(r, r);
-    if (!(pivot * pivot > 1e-12 * schur(r, r))) return false;
+    if (!(schur(r, r) * held_inverse_[k](r, r) < 1e12)) return false;
   }
-  held_inverse_[k] =
-      llt.solve(Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX>::Identity(m, m));
   held_multiplier_gain_[k] = held_inverse_[k] * (f + e * gain_[k]);
   gain_[k] -= w * held_multiplier_gain_[k];
   return gain_[k].allFinite();
@@ -252,7 +250,7 @@ void StructuredQpSolver<NX, NU>::BackwardPassHeld(const std::vector<StateVector>
     const int m = held_count_[k];
     if (m == 0) continue;
     // The held states' equalities: f + E k0, their multipliers' offset.
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, NX, 1> residual(m);
+    StateVector residual = StateVector::Zero();
     for (int r = 0; r < m; ++r) {
       const int i = held_components_[k][r];
       const double bound =
