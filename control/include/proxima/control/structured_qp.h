@@ -206,6 +206,9 @@ class StructuredQpSolver {
   bool ContinueActiveSet(HeldOutcome outcome);
   bool SolveActiveSet();
   static constexpr int kMaxActiveSetChanges = 3;
+  // How far (relative to 1 + |value|) a free variable may pass a bound
+  // before the sweep holds it: the sweep's roundoff.
+  static constexpr double kHeldSlack = 1e-12;
   // fixed_ from the remembered active set (QpOptions::warm_start); false
   // if there is none or it holds nothing.
   bool HoldRememberedActiveSet();

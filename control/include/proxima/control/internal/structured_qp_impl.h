@@ -372,7 +372,6 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
   // a free variable beyond a bound is held on it, a held one with a
   // negative multiplier is freed, a soft bound's multiplier beyond its l1
   // passes it, a passed one the variable no longer exceeds is held on it.
-  const double slack = 1e-12;
   bool optimal = true;
   for (int k = 0; k < horizon_; ++k) {
     const QpStage<NX, NU>& s = stages_[k];
@@ -380,7 +379,7 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
     InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
     for (int i = 0; i < NU; ++i) {
       if (!std::isfinite(du_[k][i])) return HeldOutcome::kFailed;
-      const double scale = slack * (1.0 + std::abs(du_[k][i]));
+      const double scale = kHeldSlack * (1.0 + std::abs(du_[k][i]));
       double& held = fixed_[k][i];
       if (std::isnan(held)) {
         if (du_[k][i] < s.lower[i] - scale) held = s.lower[i];
@@ -418,12 +417,11 @@ template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
   // x_k in dx_, the held bounds' multipliers in res_x_mod_ (lower) and
   // res_x_ (upper); a passed soft bound's multiplier l1 + l2 s is set here.
-  const double slack = 1e-12;
   const Box<NX>& box = state_boxes_[k];
   const StateVector& x = dx_[k];
   bool optimal = true;
   for (int i = 0; i < NX; ++i) {
-    const double scale = slack * (1.0 + std::abs(x[i]));
+    const double scale = kHeldSlack * (1.0 + std::abs(x[i]));
     int& mode = held_state_[k][i];
     const int before = mode;
     const double l1 = box.soft_l1[i], l2 = box.soft_l2[i];
@@ -448,7 +446,6 @@ bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
         break;
       }
     }
-
     optimal = optimal && mode == before;
   }
   return optimal;
