@@ -241,26 +241,27 @@ void StructuredQpSolver<NX, NU>::BackwardPassHeld(const std::vector<StateVector>
       if (!std::isnan(fixed_[k][i])) rhs[i] = -held[i];
     }
     feedforward_[k] = -input_hessian_inverse_[k] * rhs;
+    const int m = held_count_[k];
+    if (m > 0) {
+      // The held states' equalities: f + E k0, their multipliers' offset.
+      StateVector residual = StateVector::Zero();
+      for (int r = 0; r < m; ++r) {
+        const int i = held_components_[k][r];
+        const double bound =
+            held_state_[k + 1][i] > 0 ? state_boxes_[k + 1].upper[i] : state_boxes_[k + 1].lower[i];
+        residual[r] = offset[k][i] - bound + s.B.row(i).dot(feedforward_[k]);
+      }
+      held_multiplier_offset_[k] = held_inverse_[k] * residual;
+      feedforward_[k] -= held_direction_[k] * held_multiplier_offset_[k];
+    }
     StateVector q = k > 0 ? s.q : StateVector::Zero();
     if (state_bounded_ && k > 0) q += HeldPenaltySlope(k);
     // With some inputs held the feed-forward no longer cancels the gain's
     // term: p = q + A' carried + (B'PA)' k + K'(H k + g) in general, the
-    // last term zero where the gain minimises over the free inputs.
+    // last term zero where the gain minimises over the free inputs (no
+    // state held at this stage).
     p_[k] = q + s.A.transpose() * carried + fixed_cross_[k].transpose() * feedforward_[k];
-    const int m = held_count_[k];
-    if (m == 0) continue;
-    // The held states' equalities: f + E k0, their multipliers' offset.
-    StateVector residual = StateVector::Zero();
-    for (int r = 0; r < m; ++r) {
-      const int i = held_components_[k][r];
-      const double bound =
-          held_state_[k + 1][i] > 0 ? state_boxes_[k + 1].upper[i] : state_boxes_[k + 1].lower[i];
-      residual[r] = offset[k][i] - bound + s.B.row(i).dot(feedforward_[k]);
-    }
-    held_multiplier_offset_[k] = held_inverse_[k] * residual;
-    feedforward_[k] -= held_direction_[k] * held_multiplier_offset_[k];
-    p_[k] = q + s.A.transpose() * carried + fixed_cross_[k].transpose() * feedforward_[k] +
-            gain_[k].transpose() * (fixed_hessian_[k] * feedforward_[k] + g);
+    if (m > 0) p_[k] += gain_[k].transpose() * (fixed_hessian_[k] * feedforward_[k] + g);
   }
 }
 
@@ -363,8 +364,12 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
       const double lambda =
           held_multiplier_gain_[k].row(r).dot(dx_[k]) + held_multiplier_offset_[k][r];
       dnu_[k + 1][i] += lambda;
-      (held_state_[k + 1][i] > 0 ? res_x_[k + 1] : res_x_mod_[k + 1])[i] =
-          held_state_[k + 1][i] > 0 ? lambda : -lambda;
+      // The bound's multiplier: lambda on the upper, -lambda on the lower.
+      if (held_state_[k + 1][i] > 0) {
+        res_x_[k + 1][i] = lambda;
+      } else {
+        res_x_mod_[k + 1][i] = -lambda;
+      }
     }
   }
   // Feasible, and the held bounds' multipliers (from stationarity) >= 0?

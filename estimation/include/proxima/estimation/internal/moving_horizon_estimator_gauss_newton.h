@@ -76,10 +76,9 @@ void MovingHorizonEstimatorImpl<Model>::SolveWithGaussNewton(EstimatorSummary* s
 }
 
 // Half the robustified squared norm of a block's residual r (rows), with r
-// and the Jacobians (row-major, block b columns[b] wide; null ones
-// skipped) scaled
-// so that the Gauss-Newton normal equations are the robustified problem's,
-// as Ceres's Corrector does (Triggs et al., "Bundle adjustment: a modern
+// and the Jacobians (row-major, block b columns[b] wide; null ones skipped)
+// scaled so that the Gauss-Newton normal equations are the robustified
+// problem's, as Ceres's Corrector does (Triggs et al., "Bundle adjustment: a modern
 // synthesis", sec. 4.3): with s = |r|^2 and rho's derivatives, J becomes
 // sqrt(rho') (I - a r r' / s) J and r becomes sqrt(rho') / (1 - a) r,
 // a = 1 - sqrt(1 + 2 s rho'' / rho') where rho'' > 0 (else a = 0).
@@ -102,8 +101,9 @@ inline double RobustifyBlock(const ceres::LossFunction* loss, int rows, double* 
         double rj = 0.0;  // r' J's column c
         for (int i = 0; i < rows; ++i) rj += r[i] * j[i * n + c];
         const double projection = alpha == 0.0 ? 0.0 : alpha / s * rj;
-        for (int i = 0; i < rows; ++i)
+        for (int i = 0; i < rows; ++i) {
           j[i * n + c] = sqrt_rho1 * (j[i * n + c] - projection * r[i]);
+        }
       }
     }
   }

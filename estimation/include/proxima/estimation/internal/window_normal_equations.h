@@ -85,7 +85,6 @@ class WindowNormalEquations {
   bool Solve() {
     NodeVector v = -gradient_[0];
     for (int k = 0; k < n_; ++k) {
-      forward_[k] = v;
       if (k + 1 == n_) {
         // The newest node's inverse is its covariance.
         if (!InvertSpdSmall(hessian_[k], &newest_inverse_)) return false;
