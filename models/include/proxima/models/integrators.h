@@ -193,7 +193,7 @@ class GaussLegendre4 {
     Eigen::Matrix<double, kNumStates, 1> f;
     if (interval == nullptr || !model_(x, u, p, f.data())) return false;
     const Eigen::Matrix<double, kNumStates, 1> next =
-        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) + interval->weight * f;
+        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) + interval->weight.lazyProduct(f);
     return CopyIfFinite<kNumStates>(next.data(), x_next);
   }
 
@@ -222,10 +222,12 @@ class GaussLegendre4 {
       if (interval == nullptr || !EvaluateWithJacobian<1>(model_, x, u, p, f.data(), &fu)) {
         return false;
       }
+      // Coefficient-based products: at these sizes Eigen's GEMM and GEMV
+      // cost more than the arithmetic.
       const Eigen::Matrix<double, n, 1> next =
-          Eigen::Map<const Eigen::Matrix<double, n, 1>>(x) + interval->weight * f;
+          Eigen::Map<const Eigen::Matrix<double, n, 1>>(x) + interval->weight.lazyProduct(f);
       *state_jacobian = interval->transition;
-      *input_jacobian = interval->weight * fu;
+      *input_jacobian = interval->weight.lazyProduct(fu);
       return CopyIfFinite<n>(next.data(), x_next);
     }
     using StateMatrix = Eigen::Matrix<double, n, n>;
@@ -333,9 +335,9 @@ class GaussLegendre4 {
     StateMatrix power = StateMatrix::Identity(), sum = StateMatrix::Zero();
     for (int s = 0; s < options_.steps_per_interval; ++s) {
       sum += power;
-      power = (phi * power).eval();
+      power = phi.lazyProduct(power).eval();
     }
-    cache->weight = sum * solved.template rightCols<n_>();
+    cache->weight = sum.lazyProduct(solved.template rightCols<n_>());
     cache->transition = power;
     cache->dt = dt;
     cache->parameters = Eigen::Map<const decltype(cache->parameters)>(p);

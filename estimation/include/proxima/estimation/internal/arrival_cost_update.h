@@ -12,8 +12,9 @@ namespace proxima {
 /// entries, the outputs linearised) and the
 /// process model to x1, linearised at the current estimate (x0, u0), are
 /// marginalised over (x0, u0) by one QR factorisation. The result is the
-/// prior on x1, an EKF step in square-root information form. Returns false
-/// if the model fails at (x0, u0).
+/// prior on x1, an EKF step in square-root information form. `interval`
+/// caches the interval's discretisation (null: none). Returns false if the
+/// model fails at (x0, u0).
 template <class Model>
 bool MarginalizeFirstNode(
     const DiscreteDynamics<Model>& dynamics, const double* parameters,
@@ -21,13 +22,14 @@ bool MarginalizeFirstNode(
     const NodeData<kMeasurementSize<Model>>& node,
     const Eigen::Matrix<double, kMeasurementSize<Model>, 1>& measurement_sqrt_weight,
     const Eigen::Matrix<double, Model::kNumStates, 1>& process_sqrt_weight, double dt,
+    typename DiscreteDynamics<Model>::IntervalCache* interval,
     ArrivalCost<Model::kNumStates>* next) {
   constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, m = ModelOutputs<Model>::kSize,
                 ny = m + nu;
   constexpr int rows = nx + ny + nx, cols = nx + nu + nx + 1;
   typename DiscreteDynamics<Model>::Jacobians d;
   double predicted[nx];
-  if (!dynamics.LinearizeStateInput(x0, u0, parameters, dt, predicted, &d)) return false;
+  if (!dynamics.LinearizeStateInput(x0, u0, parameters, dt, predicted, &d, interval)) return false;
   const Eigen::Map<const Eigen::Matrix<double, nx, 1>> x(x0);
   const Eigen::Map<const Eigen::Matrix<double, nu, 1>> u(u0);
 

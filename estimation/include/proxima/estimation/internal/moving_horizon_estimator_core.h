@@ -55,11 +55,15 @@ class MovingHorizonEstimatorImpl {
   ceres::Problem& problem() { return *problem_; }
 
  private:
+  using IntervalCache = typename DiscreteDynamics<Model>::IntervalCache;
   struct Node {
     double x[kNx];
     double u[kNu];
     NodeData<kNy> data;
     ProcessResidual<Model>* process = nullptr;  // owned by the problem
+    // The discretisation of the interval to the next node (one of
+    // interval_caches_), which moves with the data as the window slides.
+    IntervalCache* interval = nullptr;
     ceres::ResidualBlockId measurement_block = nullptr;
     ceres::ResidualBlockId process_block = nullptr;  // to the next node
   };
@@ -104,7 +108,8 @@ class MovingHorizonEstimatorImpl {
   Eigen::Matrix<double, kNx, 1> process_sqrt_weight_;
   ArrivalCost<kNx> initial_arrival_;
   ArrivalCost<kNx> arrival_;
-  std::vector<Node> nodes_;  // reserved to the window: never reallocates
+  std::vector<Node> nodes_;                     // reserved to the window: never reallocates
+  std::vector<IntervalCache> interval_caches_;  // one per node of the window
   std::unique_ptr<ceres::Problem> problem_;
   ceres::ResidualBlockId arrival_block_ = nullptr;
   ceres::Solver::Options solver_options_;

@@ -31,6 +31,7 @@ MovingHorizonEstimatorImpl<Model>::MovingHorizonEstimatorImpl(const EstimatorOpt
   initial_arrival_.sqrt_information = options_.arrival_weight.cwiseSqrt().asDiagonal();
   internal::ConfigureEstimatorSolver(options_.max_iterations, &solver_options_);
   nodes_.reserve(options_.window);
+  interval_caches_.resize(options_.window);
   saved_values_.resize(static_cast<size_t>(options_.window) * kNz);
   Rebuild();
 }
@@ -92,6 +93,7 @@ void MovingHorizonEstimatorImpl<Model>::AddNode(double time, const Measurement& 
   const double* previous_u = nodes_.empty() ? zero_input : nodes_.back().u;
   nodes_.emplace_back();
   Node& node = nodes_.back();
+  node.interval = &interval_caches_[nodes_.size() - 1];
   StoreSample(time, y, mask, x_guess, previous_u, &node);
   problem_->AddParameterBlock(node.x, kNx);
   problem_->AddParameterBlock(node.u, kNu);
@@ -119,6 +121,7 @@ void MovingHorizonEstimatorImpl<Model>::AddNode(double time, const Measurement& 
   previous.data.dt_next = time - previous.data.time;
   previous.process = new ProcessResidual<Model>(&previous.data, &dynamics_, parameters_.data(),
                                                 process_sqrt_weight_, options_.dt);
+  previous.process->UseIntervalCache(previous.interval);
   previous.process_block =
       problem_->AddResidualBlock(previous.process, nullptr, previous.x, previous.u, node.x);
 }
@@ -134,7 +137,7 @@ void MovingHorizonEstimatorImpl<Model>::UpdateArrivalCost() {
   ArrivalCost<kNx> next;
   if (MarginalizeFirstNode(dynamics_, parameters_.data(), arrival_, first.x, first.u, first.data,
                            measurement_sqrt_weight_, first.process->ScaledSqrtWeight(),
-                           first.data.dt_next, &next)) {
+                           first.data.dt_next, first.interval, &next)) {
     arrival_ = next;
   } else {
     // The model failed at the estimate: keep the information, move the centre.
@@ -147,12 +150,19 @@ void MovingHorizonEstimatorImpl<Model>::Slide(double time, const Measurement& y,
                                               const MeasurementMask& mask, const double* x_guess) {
   UpdateArrivalCost();
   const int n = window_size();
+  // The intervals' discretisations move with the data; the oldest one's
+  // cache goes to the newest node (a cache is right for whatever (dt, p)
+  // it holds, so it needs no clearing).
+  IntervalCache* const oldest_interval = nodes_[0].interval;
   for (int k = 0; k + 1 < n; ++k) {
     std::copy(nodes_[k + 1].x, nodes_[k + 1].x + kNx, nodes_[k].x);
     std::copy(nodes_[k + 1].u, nodes_[k + 1].u + kNu, nodes_[k].u);
     nodes_[k].data = nodes_[k + 1].data;
+    nodes_[k].interval = nodes_[k + 1].interval;
+    if (nodes_[k].process != nullptr) nodes_[k].process->UseIntervalCache(nodes_[k].interval);
   }
   Node& newest = nodes_[n - 1];
+  newest.interval = oldest_interval;
   nodes_[n - 2].data.dt_next = time - nodes_[n - 2].data.time;
   StoreSample(time, y, mask, x_guess, nodes_[n - 2].u, &newest);
 }
@@ -191,7 +201,8 @@ bool MovingHorizonEstimatorImpl<Model>::AddSample(double time, const Measurement
   double guess[kNx];
   if (start) {
     std::copy(start->data(), start->data() + kNx, guess);
-  } else if (!dynamics_.Step(last.x, last.u, parameters_.data(), time - last.data.time, guess)) {
+  } else if (!dynamics_.Step(last.x, last.u, parameters_.data(), time - last.data.time, guess,
+                             last.interval)) {
     std::copy(last.x, last.x + kNx, guess);
   }
   ClampToBounds(guess, guess);

@@ -120,6 +120,14 @@ class ProcessResidual : public ceres::SizedCostFunction<Model::kNumStates, Model
         sqrt_weight_(sqrt_weight),
         nominal_dt_(nominal_dt) {}
 
+  using IntervalCache = typename DiscreteDynamics<Model>::IntervalCache;
+
+  /// Keeps the interval's discretisation in `cache` (not owned) instead of
+  /// the residual's own: an estimator whose node data slide through its
+  /// residuals moves the caches with them, so that each interval is
+  /// discretised once while it stays in the window.
+  void UseIntervalCache(IntervalCache* cache) { interval_cache_ = cache; }
+
   /// sqrt of the weight on the interval's residual.
   Eigen::Matrix<double, kNx, 1> ScaledSqrtWeight() const {
     return sqrt_weight_ * std::sqrt(nominal_dt_ / node_->dt_next);
@@ -137,8 +145,8 @@ class ProcessResidual : public ceres::SizedCostFunction<Model::kNumStates, Model
     const bool ok =
         need_jacobians
             ? dynamics_->LinearizeStateInput(x, u, parameters_, node_->dt_next, predicted, &d,
-                                             &interval_cache_)
-            : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted, &interval_cache_);
+                                             interval_cache_)
+            : dynamics_->Step(x, u, parameters_, node_->dt_next, predicted, interval_cache_);
     if (!ok) return false;
     for (int i = 0; i < kNx; ++i) {
       residuals[i] = w[i] * (x_next[i] - predicted[i]);
@@ -167,8 +175,10 @@ class ProcessResidual : public ceres::SizedCostFunction<Model::kNumStates, Model
   Eigen::Matrix<double, kNx, 1> sqrt_weight_;
   double nominal_dt_;
   // The interval's discretisation, kept between evaluations (Ceres evaluates
-  // a residual block on one thread at a time).
-  mutable typename DiscreteDynamics<Model>::IntervalCache interval_cache_;
+  // a residual block on one thread at a time): its own, or the one it is
+  // told to use.
+  mutable IntervalCache own_interval_cache_;
+  IntervalCache* interval_cache_ = &own_interval_cache_;
 };
 
 /// Quadratic prior on the first node, ||R (x - center)||^2, with R upper
