@@ -37,9 +37,10 @@ TEST(SolveSmallInPlace, RefusesASingularOrNonFiniteMatrixAndLeavesTheRightSide) 
   EXPECT_FALSE(SolveSmallInPlace(a, &x));
 }
 
-// The Cholesky-based solve and inverse against Eigen's LLT on symmetric
-// positive definite matrices spread over eight orders of magnitude.
-TEST(SolveSpdSmallInPlace, EqualsEigensCholeskyAndSoDoesTheInverse) {
+// The Cholesky factor's two triangular solves (L^-1, then L^-T) and the
+// inverse against Eigen's LLT on symmetric positive definite matrices
+// spread over eight orders of magnitude; only the lower triangle is read.
+TEST(SmallCholesky, SolvesAsEigensCholeskyAndSoDoesTheInverse) {
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::Matrix<double, 13, 13> g = Eigen::Matrix<double, 13, 13>::Random();
     Eigen::Matrix<double, 13, 1> scale;
@@ -47,10 +48,18 @@ TEST(SolveSpdSmallInPlace, EqualsEigensCholeskyAndSoDoesTheInverse) {
     const Eigen::Matrix<double, 13, 13> a =
         scale.asDiagonal() * (g * g.transpose() + Eigen::Matrix<double, 13, 13>::Identity()) *
         scale.asDiagonal();
+    Eigen::Matrix<double, 13, 13> lower_only = a;
+    lower_only.triangularView<Eigen::StrictlyUpper>().setConstant(1e300);
     const Eigen::Matrix<double, 13, 10> b = Eigen::Matrix<double, 13, 10>::Random();
+    SmallCholesky<13> factor;
+    ASSERT_TRUE(factor.Compute(lower_only));
+    const Eigen::LLT<Eigen::Matrix<double, 13, 13>> llt(a);
     Eigen::Matrix<double, 13, 10> x = b;
-    ASSERT_TRUE(SolveSpdSmallInPlace(a, &x));
-    const Eigen::Matrix<double, 13, 10> reference = a.llt().solve(b);
+    factor.SolveLowerInPlace(&x);
+    const Eigen::Matrix<double, 13, 10> half = llt.matrixL().solve(b);
+    EXPECT_LE((x - half).cwiseAbs().maxCoeff(), 1e-9 * half.cwiseAbs().maxCoeff());
+    factor.SolveUpperInPlace(&x);
+    const Eigen::Matrix<double, 13, 10> reference = llt.solve(b);
     EXPECT_LE((x - reference).cwiseAbs().maxCoeff(), 1e-9 * reference.cwiseAbs().maxCoeff());
     Eigen::Matrix<double, 13, 13> inverse;
     ASSERT_TRUE(InvertSpdSmall(a, &inverse));
@@ -59,18 +68,16 @@ TEST(SolveSpdSmallInPlace, EqualsEigensCholeskyAndSoDoesTheInverse) {
   }
 }
 
-TEST(SolveSpdSmallInPlace, RefusesAnIndefiniteOrNonFiniteMatrixAndLeavesTheRightSide) {
+TEST(SmallCholesky, RefusesAnIndefiniteOrNonFiniteMatrix) {
   Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
   a(2, 2) = -1e-12;
-  const Eigen::Vector3d b(1, 2, 3);
-  Eigen::Vector3d x = b;
+  SmallCholesky<3> factor;
   Eigen::Matrix3d inverse;
-  EXPECT_FALSE(SolveSpdSmallInPlace(a, &x));
+  EXPECT_FALSE(factor.Compute(a));
   EXPECT_FALSE(InvertSpdSmall(a, &inverse));
-  EXPECT_EQ(x, b);
   a(2, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(SolveSpdSmallInPlace(a, &x));
-  EXPECT_EQ(x, b);
+  EXPECT_FALSE(factor.Compute(a));
+  EXPECT_FALSE(InvertSpdSmall(a, &inverse));
 }
 
 }  // namespace

@@ -89,39 +89,68 @@ bool CholeskyInto(const Eigen::Matrix<double, N, N>& matrix, double (&l)[N][N]) 
 
 }  // namespace internal
 
-/// Solves A X = B for X, which overwrites B, with A symmetric positive
-/// definite (its lower triangle read), by its Cholesky factor and two
-/// triangular solves in loops: where only solves are needed, this saves
-/// forming the inverse (InvertSpdSmall). Returns false, B unchanged, if A
-/// is not positive definite to working precision or not finite.
-template <int N, int M>
-bool SolveSpdSmallInPlace(const Eigen::Matrix<double, N, N>& matrix,
-                          Eigen::Matrix<double, N, M>* b) {
-  double l[N][N] = {};
-  if (!internal::CholeskyInto(matrix, l)) return false;
-  double x[N][M];
-  for (int i = 0; i < N; ++i) {
-    for (int c = 0; c < M; ++c) x[i][c] = (*b)(i, c);
+/// The Cholesky factor A = L L' of a small symmetric positive definite
+/// matrix (its lower triangle read), in plain arrays and loops the compiler
+/// unrolls, with the two triangular solves: where a block elimination
+/// needs L^-1 B and, later, L^-T y, this saves the full solves and the
+/// inverse (InvertSpdSmall).
+template <int N>
+class SmallCholesky {
+ public:
+  /// Factorises A; false if it is not positive definite to working
+  /// precision or not finite (the factor is then undefined).
+  bool Compute(const Eigen::Matrix<double, N, N>& matrix) {
+    return internal::CholeskyInto(matrix, l_);
   }
-  for (int i = 0; i < N; ++i) {  // L y = b
-    for (int k = 0; k < i; ++k) {
-      for (int c = 0; c < M; ++c) x[i][c] -= l[i][k] * x[k][c];
+
+  /// B = L^-1 B (forward substitution, every column at once).
+  template <int M>
+  void SolveLowerInPlace(Eigen::Matrix<double, N, M>* b) const {
+    double x[N][M];
+    Load(*b, x);
+    for (int i = 0; i < N; ++i) {
+      for (int k = 0; k < i; ++k) {
+        for (int c = 0; c < M; ++c) x[i][c] -= l_[i][k] * x[k][c];
+      }
+      const double inverse_diagonal = 1.0 / l_[i][i];
+      for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
     }
-    const double inverse_diagonal = 1.0 / l[i][i];
-    for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
+    Store(x, b);
   }
-  for (int i = N - 1; i >= 0; --i) {  // L' x = y
-    for (int k = i + 1; k < N; ++k) {
-      for (int c = 0; c < M; ++c) x[i][c] -= l[k][i] * x[k][c];
+
+  /// B = L^-T B (back substitution, every column at once).
+  template <int M>
+  void SolveUpperInPlace(Eigen::Matrix<double, N, M>* b) const {
+    double x[N][M];
+    Load(*b, x);
+    for (int i = N - 1; i >= 0; --i) {
+      for (int k = i + 1; k < N; ++k) {
+        for (int c = 0; c < M; ++c) x[i][c] -= l_[k][i] * x[k][c];
+      }
+      const double inverse_diagonal = 1.0 / l_[i][i];
+      for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
     }
-    const double inverse_diagonal = 1.0 / l[i][i];
-    for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
+    Store(x, b);
   }
-  for (int i = 0; i < N; ++i) {
-    for (int c = 0; c < M; ++c) (*b)(i, c) = x[i][c];
+
+ private:
+  // Row by row in plain arrays: the columns are independent, so their
+  // updates overlap instead of waiting on each other.
+  template <int M>
+  static void Load(const Eigen::Matrix<double, N, M>& b, double (&x)[N][M]) {
+    for (int i = 0; i < N; ++i) {
+      for (int c = 0; c < M; ++c) x[i][c] = b(i, c);
+    }
   }
-  return true;
-}
+  template <int M>
+  static void Store(const double (&x)[N][M], Eigen::Matrix<double, N, M>* b) {
+    for (int i = 0; i < N; ++i) {
+      for (int c = 0; c < M; ++c) (*b)(i, c) = x[i][c];
+    }
+  }
+
+  double l_[N][N] = {};
+};
 
 /// The inverse of a symmetric positive definite matrix A (its lower
 /// triangle is read) by its Cholesky factor L: A^-1 = L^-T L^-1, in loops for

@@ -31,7 +31,8 @@ class WindowNormalEquations {
       : hessian_(max_nodes),
         coupling_(max_nodes),
         gradient_(max_nodes),
-        gain_(max_nodes),
+        factor_(max_nodes),
+        scaled_coupling_(max_nodes),
         forward_(max_nodes),
         step_(max_nodes) {}
 
@@ -49,7 +50,7 @@ class WindowNormalEquations {
   template <int R>
   void AddNode(int k, const Eigen::Matrix<double, R, kNz>& jz,
                const Eigen::Matrix<double, R, 1>& r) {
-    hessian_[k] += jz.transpose().lazyProduct(jz);
+    AddLowerGram(1.0, jz, &hessian_[k]);
     gradient_[k] += jz.transpose().lazyProduct(r);
   }
 
@@ -83,6 +84,9 @@ class WindowNormalEquations {
   /// Schur complements) and solves for the step. False if a Schur
   /// complement is not positive definite or the step is not finite.
   bool Solve() {
+    // Per node S_k = L L': the coupling and the right-hand side scaled by
+    // L^-1 (Y = L^-1 C, y = L^-1 v), so that the next Schur complement
+    // takes C' S^-1 C = Y'Y and the back substitution one solve with L'.
     NodeVector v = -gradient_[0];
     for (int k = 0; k < n_; ++k) {
       if (k + 1 == n_) {
@@ -91,21 +95,21 @@ class WindowNormalEquations {
         forward_[k] = newest_inverse_.lazyProduct(v);
         break;
       }
-      // The others need solves only: one Cholesky factorisation for the
-      // gain's and the forward step's right-hand sides together.
+      if (!factor_[k].Compute(hessian_[k])) return false;
       Eigen::Matrix<double, kNz, NX + 1> rhs;
       rhs << coupling_[k], v;
-      if (!SolveSpdSmallInPlace(hessian_[k], &rhs)) return false;
-      gain_[k] = rhs.template leftCols<NX>();
+      factor_[k].SolveLowerInPlace(&rhs);
+      scaled_coupling_[k] = rhs.template leftCols<NX>();
       forward_[k] = rhs.col(NX);
-      hessian_[k + 1].template topLeftCorner<NX, NX>() -=
-          coupling_[k].transpose().lazyProduct(gain_[k]);
+      AddLowerGram(-1.0, scaled_coupling_[k], &hessian_[k + 1]);
       v = -gradient_[k + 1];
-      v.template head<NX>() -= coupling_[k].transpose().lazyProduct(forward_[k]);
+      v.template head<NX>() -= scaled_coupling_[k].transpose().lazyProduct(forward_[k]);
     }
+    // dz_k = S^-1 (v_k - C dx_{k+1}) = L^-T (y_k - Y dx_{k+1}).
     step_[n_ - 1] = forward_[n_ - 1];
     for (int k = n_ - 2; k >= 0; --k) {
-      step_[k] = forward_[k] - gain_[k].lazyProduct(step_[k + 1].template head<NX>());
+      step_[k] = forward_[k] - scaled_coupling_[k].lazyProduct(step_[k + 1].template head<NX>());
+      factor_[k].SolveUpperInPlace(&step_[k]);
     }
     for (int k = 0; k < n_; ++k) {
       if (!step_[k].allFinite()) return false;
@@ -129,13 +133,27 @@ class WindowNormalEquations {
 
  private:
   using Coupling = Eigen::Matrix<double, kNz, NX>;
+
+  // A's leading C x C block += sign B'B, on its lower triangle alone: the
+  // factorisations read no other (and Fix keeps it so).
+  template <int R, int C>
+  static void AddLowerGram(double sign, const Eigen::Matrix<double, R, C>& b, NodeMatrix* a) {
+    for (int j = 0; j < C; ++j) {
+      for (int i = j; i < C; ++i) {
+        double sum = 0.0;
+        for (int r = 0; r < R; ++r) sum += b(r, i) * b(r, j);
+        (*a)(i, j) += sign * sum;
+      }
+    }
+  }
   int n_ = 0;
-  std::vector<NodeMatrix> hessian_;  // diagonal blocks, then Schur complements
+  std::vector<NodeMatrix> hessian_;  // diagonal blocks, then Schur complements: lower triangles
   std::vector<Coupling> coupling_;   // the x_{k+1} columns of block (k, k+1)
   std::vector<NodeVector> gradient_;
   NodeMatrix newest_inverse_ = NodeMatrix::Zero();  // S_{n-1}^-1
-  std::vector<Coupling> gain_;                      // S_k^-1 C_k
-  std::vector<NodeVector> forward_;                 // S_k^-1 v_k
+  std::vector<SmallCholesky<kNz>> factor_;          // S_k = L_k L_k'
+  std::vector<Coupling> scaled_coupling_;           // L_k^-1 C_k
+  std::vector<NodeVector> forward_;                 // L_k^-1 v_k; the newest's S^-1 v
   std::vector<NodeVector> step_;
 };
 
