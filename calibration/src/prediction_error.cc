@@ -89,12 +89,13 @@ class AxisRiccati {
     // Not positive definite: NaN gains, which fail the model's evaluation.
     if (!UpdateWithPositionAndVelocity(r0_, r1_, &p_, &update)) {
       update.gain.setConstant(std::nan(""));
-      update.w00 = update.w10 = update.w11 = update.log_det = std::nan("");
+      update.s00 = update.det = std::nan("");
     }
-    u.w00 = update.w00;
-    u.w10 = update.w10;
-    u.w11 = update.w11;
-    u.log_det = update.log_det;
+    const InnovationWhitening w = update.Whitening();
+    u.w00 = w.w00;
+    u.w10 = w.w10;
+    u.w11 = w.w11;
+    u.log_det = std::log(update.det);
     for (int r = 0; r < 4; ++r) {
       for (int c = 0; c < 2; ++c) u.gain[r][c] = update.gain(r, c);
     }

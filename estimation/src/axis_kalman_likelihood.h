@@ -143,6 +143,10 @@ class AxisKalmanLikelihood {
         const bool counted = k >= run.first_counted;
         const bool joint = s.has_position && s.has_velocity;
         double sample_nis = 0.0;
+        // The joint updates' det S over the axes, one logarithm per sample
+        // (det S >= r0 r1, above 1e-17 on the levels' search box: three
+        // such products are far from underflow).
+        double det_product = 1.0;
         const bool accelerometer = NB == 1 && s.has_specific_force;
         double sample_drag[3] = {0.0, 0.0, 0.0};  // at k, per mass, for the accelerometer
         if (accelerometer && (drag_h != 0.0 || drag_v != 0.0)) {
@@ -200,9 +204,11 @@ class AxisKalmanLikelihood {
             return -std::numeric_limits<double>::infinity();
           }
           if (counted) {
-            const double n0 = update.w00 * e0, n1 = update.w10 * e0 + update.w11 * e1;
-            log_likelihood -= 0.5 * (update.log_det + n0 * n0 + n1 * n1 + 2.0 * kLog2Pi);
+            det_product *= update.det;
+            log_likelihood -= 0.5 * (update.SquaredNorm(e0, e1) + 2.0 * kLog2Pi);
             if (check) {
+              const InnovationWhitening w = update.Whitening();
+              const double n0 = w.w00 * e0, n1 = w.w10 * e0 + w.w11 * e1;
               channels[i].Add(n0);
               channels[3 + i].Add(n1);
               sample_nis += n0 * n0 + n1 * n1;
@@ -210,6 +216,7 @@ class AxisKalmanLikelihood {
           }
           x[i] += update.gain * Eigen::Vector2d(e0, e1);
         }
+        log_likelihood -= 0.5 * std::log(det_product);
         if (check && counted && joint) {
           ++checked;
           outliers += sample_nis > kChiSquare6Quantile999;

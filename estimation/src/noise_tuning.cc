@@ -209,7 +209,8 @@ Candidate MakeModelCandidate(ForceModel model, const internal::TuningSamples& sa
 // a tenth of a likelihood unit: BOBYQA's runs can stop early in the flat
 // valleys of weakly identified levels (on a Force-NMPC flight's force-rate
 // fit, whose attitude level the data barely fix, the second large step
-// gained 9.7 units and kept the force-rate level off its floor).
+// gained 9.7 units and kept the force-rate level off its floor); then
+// puts levels left near a bound onto it where that is as likely.
 void Maximise(int max_evaluations, Candidate* c) {
   BoxSearchOptions search;
   search.initial_steps = {0.5, 0.05, 0.5, 0.05};
@@ -222,12 +223,67 @@ void Maximise(int max_evaluations, Candidate* c) {
                     c->upper, search, &c->x);
   c->evaluations += found.evaluations;
   c->failure = found.failure;
-  const double best = c->cost(c->x, nullptr);
+  double best = c->cost(c->x, nullptr);
   ++c->evaluations;
+  // A parameter the search left within the Hessian's step of a bound goes
+  // onto it where the bound is as likely (within ftol): in a flat valley
+  // BOBYQA stops wherever its last step fell, and whether such a level
+  // reads "on its floor" or "poorly identified" should not hang on that.
+  for (size_t j = 0; j < c->x.size() && best != std::numeric_limits<double>::max(); ++j) {
+    for (const double bound : {c->lower[j], c->upper[j]}) {
+      const double distance = std::abs(c->x[j] - bound);
+      if (distance == 0.0 || distance >= kHessianStep) continue;
+      std::vector<double> v = c->x;
+      v[j] = bound;
+      const double at_bound = c->cost(v, nullptr);
+      ++c->evaluations;
+      if (at_bound <= best + search.ftol) {
+        c->x = std::move(v);
+        best = at_bound;
+      }
+    }
+  }
   if (best == std::numeric_limits<double>::max()) {
     if (c->failure.empty()) c->failure = "the likelihood could not be evaluated";
   } else {
     c->log_likelihood = -best;
+  }
+}
+
+// Maximise, and for the force-rate model once more from the point found
+// with the force's random walk moved to its rate's (the force's level on
+// its floor, the rate's at least the force's over kForceRateNoiseTime, as
+// WithForceModel converts), keeping the better: the model explains a
+// wandering force two ways, the likelihood has a basin for each, and
+// BOBYQA ends in the one nearer its start (on a Force-NMPC flight's z axis
+// the force's walk, 9.7 likelihood units below the rate's).
+void MaximiseCandidate(int max_evaluations, Candidate* c) {
+  Maximise(max_evaluations, c);
+  if (c->model != ForceModel::kForceRate || !c->failure.empty()) return;
+  auto index_of = [c](int level) {
+    const auto it = std::find(c->levels.begin(), c->levels.end(), level);
+    return it == c->levels.end() ? -1 : static_cast<int>(it - c->levels.begin());
+  };
+  Candidate rate_basin = *c;
+  bool moved = false;
+  for (const auto [force_level, rate_level] :
+       {std::pair{L::kForceProcessXy, L::kForceRateProcessXy},
+        std::pair{L::kForceProcessZ, L::kForceRateProcessZ}}) {
+    const int force = index_of(force_level), rate = index_of(rate_level);
+    if (force < 0 || rate < 0 || c->x[force] <= c->lower[force] + kOnBound) continue;
+    const double converted = c->x[force] - std::log(kForceRateNoiseTime);
+    rate_basin.x[rate] =
+        std::clamp(std::max(c->x[rate], converted), c->lower[rate], c->upper[rate]);
+    rate_basin.x[force] = c->lower[force];
+    moved = true;
+  }
+  if (!moved) return;
+  rate_basin.evaluations = 0;
+  Maximise(max_evaluations - c->evaluations, &rate_basin);
+  c->evaluations += rate_basin.evaluations;
+  if (rate_basin.failure.empty() && rate_basin.log_likelihood > c->log_likelihood) {
+    c->x = rate_basin.x;
+    c->log_likelihood = rate_basin.log_likelihood;
   }
 }
 
@@ -345,7 +401,7 @@ std::optional<Candidate> FitDrag(const Candidate& chosen, const internal::Tuning
     Candidate c =
         MakeModelCandidate(chosen.model, samples, options, levels, components, options.drag);
     if (c.time_constant) c.x[c.levels.size()] = chosen.x[chosen.levels.size()];
-    Maximise(options.max_evaluations, &c);
+    MaximiseCandidate(options.max_evaluations, &c);
     result->evaluations += c.evaluations;
     if (!c.failure.empty()) {
       result->notes.push_back("rotor drag not fitted (" + c.failure + ")");
@@ -548,12 +604,12 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   if (options.parallel && candidates.size() > 1) {
     std::vector<std::future<void>> fits;
     for (Candidate& c : candidates) {
-      fits.push_back(std::async(std::launch::async,
-                                [&c, &options] { Maximise(options.max_evaluations, &c); }));
+      fits.push_back(std::async(
+          std::launch::async, [&c, &options] { MaximiseCandidate(options.max_evaluations, &c); }));
     }
     for (auto& f : fits) f.get();
   } else {
-    for (Candidate& c : candidates) Maximise(options.max_evaluations, &c);
+    for (Candidate& c : candidates) MaximiseCandidate(options.max_evaluations, &c);
   }
 
   // The lowest BIC of the models that fit: none with a level on its ceiling.

@@ -183,15 +183,19 @@ class GaussLegendre4 {
   }
 
   /// x_next = x + C f(x, u) for a model linear in the state, C from
-  /// `cache` where the state Jacobian depends on p alone and the cache holds
-  /// (dt, p), else computed for this interval.
+  /// `cache` (filled if it holds another (dt, p)) where the state Jacobian
+  /// depends on p alone; without a cache, or where J turns with u, the
+  /// steps are taken one by one.
   bool StepShared(const double* x, const double* u, const double* p, double dt, double* x_next,
                   IntervalCache* cache) const {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
-    IntervalCache local;
-    const IntervalCache* interval = IntervalOf(x, u, p, dt, cache, &local);
+    if (cache == nullptr || !StateJacobianFreeOfInput(model_, p)) {
+      return StepUncached(x, u, p, dt, x_next);
+    }
+    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
+    const IntervalCache* interval = cache;
     Eigen::Matrix<double, kNumStates, 1> f;
-    if (interval == nullptr || !model_(x, u, p, f.data())) return false;
+    if (!model_(x, u, p, f.data())) return false;
     const Eigen::Matrix<double, kNumStates, 1> next =
         Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) + interval->weight.lazyProduct(f);
     return CopyIfFinite<kNumStates>(next.data(), x_next);
@@ -343,6 +347,28 @@ class GaussLegendre4 {
     cache->parameters = Eigen::Map<const decltype(cache->parameters)>(p);
     cache->valid = cache->weight.allFinite() && cache->transition.allFinite();
     return cache->valid;
+  }
+
+  // x_next for a model linear in the state where no cache serves: each
+  // step x+ = x + h D^-1 f(x+'s start), f affine in the state with J fixed
+  // over the interval (FillIntervalCache's algebra), one small solve per
+  // step instead of forming C.
+  bool StepUncached(const double* x, const double* u, const double* p, double dt,
+                    double* x_next) const {
+    using StateVector = Eigen::Matrix<double, n_, 1>;
+    const double h = dt / options_.steps_per_interval;
+    StateVector f;
+    Eigen::Matrix<double, n_, n_> jac;
+    if (!EvaluateWithStateJacobian(model_, x, u, p, f.data(), &jac)) return false;
+    const Eigen::Matrix<double, n_, n_> d = ReducedStageMatrix(h * jac);
+    const Eigen::Map<const StateVector> start(x);
+    StateVector xs = start;
+    for (int s = 0; s < options_.steps_per_interval; ++s) {
+      StateVector increment = h * (f + jac.lazyProduct(xs - start));
+      if (!SolveSmallInPlace(d, &increment)) return false;
+      xs += increment;
+    }
+    return CopyIfFinite<n_>(xs.data(), x_next);
   }
 
   // Newton on G(K) = K - f(x + h A K) = 0 (models not linear in the state).
