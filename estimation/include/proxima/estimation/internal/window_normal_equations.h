@@ -50,8 +50,23 @@ class WindowNormalEquations {
   template <int R>
   void AddNode(int k, const Eigen::Matrix<double, R, kNz>& jz,
                const Eigen::Matrix<double, R, 1>& r) {
-    AddLowerGram(1.0, jz, &hessian_[k]);
-    gradient_[k] += jz.transpose().lazyProduct(r);
+    // Row by row over each row's nonzeros: the models' residual rows touch
+    // few variables (a position's measurement one, its process row the
+    // position, velocity, force and inputs), a quarter of a dense product.
+    for (int i = 0; i < R; ++i) {
+      int columns[kNz];
+      double values[kNz];
+      int n = 0;
+      for (int c = 0; c < kNz; ++c) {
+        if (jz(i, c) == 0.0) continue;
+        columns[n] = c;
+        values[n++] = jz(i, c);
+      }
+      for (int a = 0; a < n; ++a) {
+        gradient_[k][columns[a]] += values[a] * r[i];
+        for (int b = 0; b <= a; ++b) hessian_[k](columns[a], columns[b]) += values[a] * values[b];
+      }
+    }
   }
 
   /// Adds a process residual r(z_k, x_{k+1}) with Jacobians dr/dz_k and
