@@ -16,7 +16,8 @@ using Equations = WindowNormalEquations<kNx, kNu>;
 
 // Random residuals of a window: per node a measurement of z_k (4 rows), and
 // per interval a 3-row residual on (z_k, x_{k+1}), diagonal in x_{k+1} as a
-// whitened process residual is; the same rows stacked
+// whitened process residual is, a third of their entries zero (the models'
+// rows are sparse, and the equations skip zeros); the same rows stacked
 // into a dense Jacobian.
 struct RandomWindow {
   Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(0, kVars);
@@ -32,7 +33,10 @@ struct RandomWindow {
   explicit RandomWindow(Equations* equations, unsigned seed) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> normal;
-    auto random = [&](auto m) { return m.unaryExpr([&](double) { return normal(rng); }).eval(); };
+    int entry = 0;
+    auto random = [&](auto m) {
+      return m.unaryExpr([&](double) { return entry++ % 3 == 2 ? 0.0 : normal(rng); }).eval();
+    };
     equations->Reset(kNodes);
     for (int k = 0; k < kNodes; ++k) {
       const Eigen::Matrix<double, 4, kNz> jz = random(Eigen::Matrix<double, 4, kNz>());

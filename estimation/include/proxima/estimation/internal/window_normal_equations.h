@@ -116,7 +116,7 @@ class WindowNormalEquations {
       factor_[k].SolveLowerInPlace(&rhs);
       scaled_coupling_[k] = rhs.template leftCols<NX>();
       forward_[k] = rhs.col(NX);
-      AddLowerGram(-1.0, scaled_coupling_[k], &hessian_[k + 1]);
+      SubtractLowerGram(scaled_coupling_[k], &hessian_[k + 1]);
       v = -gradient_[k + 1];
       v.template head<NX>() -= scaled_coupling_[k].transpose().lazyProduct(forward_[k]);
     }
@@ -149,18 +149,18 @@ class WindowNormalEquations {
  private:
   using Coupling = Eigen::Matrix<double, kNz, NX>;
 
-  // A's leading C x C block += sign B'B, on its lower triangle alone: the
-  // factorisations read no other (and Fix keeps it so).
-  template <int R, int C>
-  static void AddLowerGram(double sign, const Eigen::Matrix<double, R, C>& b, NodeMatrix* a) {
-    for (int j = 0; j < C; ++j) {
-      for (int i = j; i < C; ++i) {
+  // S's leading NX x NX block -= Y'Y, on its lower triangle alone: the
+  // factorisations read no other.
+  static void SubtractLowerGram(const Coupling& y, NodeMatrix* s) {
+    for (int j = 0; j < NX; ++j) {
+      for (int i = j; i < NX; ++i) {
         double sum = 0.0;
-        for (int r = 0; r < R; ++r) sum += b(r, i) * b(r, j);
-        (*a)(i, j) += sign * sum;
+        for (int r = 0; r < kNz; ++r) sum += y(r, i) * y(r, j);
+        (*s)(i, j) -= sum;
       }
     }
   }
+
   int n_ = 0;
   std::vector<NodeMatrix> hessian_;  // diagonal blocks, then Schur complements: lower triangles
   std::vector<Coupling> coupling_;   // the x_{k+1} columns of block (k, k+1)
