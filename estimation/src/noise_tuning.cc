@@ -601,15 +601,40 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
     candidates.push_back(MakeModelCandidate(model, samples, options, first));
   }
   result.initial_log_likelihood = -candidates.front().cost(candidates.front().x, nullptr);
-  if (options.parallel && candidates.size() > 1) {
+  // The random walk first where other models are fitted too: they nest it
+  // (the force rate with its rate's walk on the floor, Gauss-Markov with a
+  // long tau), so they start from its maximum, the rate's level on its
+  // floor: far fewer evaluations than from the preset.
+  std::vector<Candidate*> pending;
+  for (Candidate& c : candidates) pending.push_back(&c);
+  const auto random_walk =
+      std::find_if(candidates.begin(), candidates.end(),
+                   [](const Candidate& c) { return c.model == ForceModel::kRandomWalk; });
+  if (random_walk != candidates.end() && candidates.size() > 1) {
+    MaximiseCandidate(options.max_evaluations, &*random_walk);
+    pending.erase(std::find(pending.begin(), pending.end(), &*random_walk));
+    if (random_walk->failure.empty()) {
+      NoiseLevels nested = random_walk->LevelsOf(random_walk->x, first);
+      const NoiseTuningBounds bounds = DefaultNoiseTuningBounds(options.mass);
+      for (int rate : {L::kForceRateProcessXy, L::kForceRateProcessZ}) {
+        nested[rate] = bounds.lower[rate];
+      }
+      for (Candidate* c : pending) {
+        const int evaluations = c->evaluations;
+        *c = MakeModelCandidate(c->model, samples, options, nested);
+        c->evaluations = evaluations;
+      }
+    }
+  }
+  if (options.parallel && pending.size() > 1) {
     std::vector<std::future<void>> fits;
-    for (Candidate& c : candidates) {
-      fits.push_back(std::async(
-          std::launch::async, [&c, &options] { MaximiseCandidate(options.max_evaluations, &c); }));
+    for (Candidate* c : pending) {
+      fits.push_back(std::async(std::launch::async,
+                                [c, &options] { MaximiseCandidate(options.max_evaluations, c); }));
     }
     for (auto& f : fits) f.get();
   } else {
-    for (Candidate& c : candidates) MaximiseCandidate(options.max_evaluations, &c);
+    for (Candidate* c : pending) MaximiseCandidate(options.max_evaluations, c);
   }
 
   // The lowest BIC of the models that fit: none with a level on its ceiling.
