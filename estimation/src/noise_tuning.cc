@@ -604,7 +604,8 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
   // The random walk first where other models are fitted too: they nest it
   // (the force rate with its rate's walk on the floor, Gauss-Markov with a
   // long tau), so they start from its maximum, the rate's level on its
-  // floor: far fewer evaluations than from the preset.
+  // floor and tau on its ceiling: far fewer evaluations than from the
+  // preset (the force rate's second basin is still tried, MaximiseCandidate).
   std::vector<Candidate*> pending;
   for (Candidate& c : candidates) pending.push_back(&c);
   const auto random_walk =
@@ -623,6 +624,7 @@ NoiseTuningResult TuneNoiseLevels(const std::vector<double>& times,
         const int evaluations = c->evaluations;
         *c = MakeModelCandidate(c->model, samples, options, nested);
         c->evaluations = evaluations;
+        if (c->time_constant) c->x[c->levels.size()] = c->upper[c->levels.size()];
       }
     }
   }
