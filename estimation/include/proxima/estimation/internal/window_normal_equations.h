@@ -32,8 +32,7 @@ class WindowNormalEquations {
         coupling_(max_nodes),
         gradient_(max_nodes),
         factor_(max_nodes),
-        scaled_coupling_(max_nodes),
-        forward_(max_nodes),
+        scaled_(max_nodes),
         step_(max_nodes) {}
 
   /// Clears the equations and sizes them for n <= max_nodes nodes.
@@ -107,23 +106,23 @@ class WindowNormalEquations {
       if (k + 1 == n_) {
         // The newest node's inverse is its covariance.
         if (!InvertSpdSmall(hessian_[k], &newest_inverse_)) return false;
-        forward_[k] = newest_inverse_.lazyProduct(v);
+        forward_newest_ = newest_inverse_.lazyProduct(v);
         break;
       }
       if (!factor_[k].Compute(hessian_[k])) return false;
-      Eigen::Matrix<double, kNz, NX + 1> rhs;
-      rhs << coupling_[k], v;
-      factor_[k].SolveLowerInPlace(&rhs);
-      scaled_coupling_[k] = rhs.template leftCols<NX>();
-      forward_[k] = rhs.col(NX);
-      SubtractLowerGram(scaled_coupling_[k], &hessian_[k + 1]);
+      Scaled& scaled = scaled_[k];
+      scaled << coupling_[k], v;
+      factor_[k].SolveLowerInPlace(&scaled);
+      const auto y = scaled.template leftCols<NX>();
+      SubtractLowerGram(y, &hessian_[k + 1]);
       v = -gradient_[k + 1];
-      v.template head<NX>() -= scaled_coupling_[k].transpose().lazyProduct(forward_[k]);
+      v.template head<NX>() -= y.transpose().lazyProduct(scaled.col(NX));
     }
     // dz_k = S^-1 (v_k - C dx_{k+1}) = L^-T (y_k - Y dx_{k+1}).
-    step_[n_ - 1] = forward_[n_ - 1];
+    step_[n_ - 1] = forward_newest_;
     for (int k = n_ - 2; k >= 0; --k) {
-      step_[k] = forward_[k] - scaled_coupling_[k].lazyProduct(step_[k + 1].template head<NX>());
+      step_[k] = scaled_[k].col(NX) -
+                 scaled_[k].template leftCols<NX>().lazyProduct(step_[k + 1].template head<NX>());
       factor_[k].SolveUpperInPlace(&step_[k]);
     }
     for (int k = 0; k < n_; ++k) {
@@ -151,7 +150,8 @@ class WindowNormalEquations {
 
   // S's leading NX x NX block -= Y'Y, on its lower triangle alone: the
   // factorisations read no other.
-  static void SubtractLowerGram(const Coupling& y, NodeMatrix* s) {
+  template <class Y>
+  static void SubtractLowerGram(const Y& y, NodeMatrix* s) {
     for (int j = 0; j < NX; ++j) {
       for (int i = j; i < NX; ++i) {
         double sum = 0.0;
@@ -166,9 +166,11 @@ class WindowNormalEquations {
   std::vector<Coupling> coupling_;   // the x_{k+1} columns of block (k, k+1)
   std::vector<NodeVector> gradient_;
   NodeMatrix newest_inverse_ = NodeMatrix::Zero();  // S_{n-1}^-1
-  std::vector<SmallCholesky<kNz>> factor_;          // S_k = L_k L_k'
-  std::vector<Coupling> scaled_coupling_;           // L_k^-1 C_k
-  std::vector<NodeVector> forward_;                 // L_k^-1 v_k; the newest's S^-1 v
+  // [L_k^-1 C_k, L_k^-1 v_k]: the scaled coupling and right-hand side.
+  using Scaled = Eigen::Matrix<double, kNz, NX + 1>;
+  std::vector<SmallCholesky<kNz>> factor_;  // S_k = L_k L_k'
+  std::vector<Scaled> scaled_;
+  NodeVector forward_newest_ = NodeVector::Zero();  // S_{n-1}^-1 v_{n-1}
   std::vector<NodeVector> step_;
 };
 
