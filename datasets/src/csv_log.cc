@@ -21,13 +21,17 @@ std::string Trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+// The comma-separated cells of a line, trimmed (none for an empty line; a
+// trailing comma ends with an empty cell).
 std::vector<std::string> SplitCells(const std::string& line) {
   std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream stream(line);
-  while (std::getline(stream, cell, ',')) cells.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
+  if (line.empty()) return cells;
+  for (std::size_t begin = 0;;) {
+    const std::size_t comma = line.find(',', begin);
+    cells.push_back(Trim(line.substr(begin, comma - begin)));
+    if (comma == std::string::npos) return cells;
+    begin = comma + 1;
+  }
 }
 
 bool IsMissing(const std::string& cell) {
@@ -36,6 +40,13 @@ bool IsMissing(const std::string& cell) {
 
 // Parses a whole cell as a double; false if it is not a number or overflows.
 bool ParseNumber(const std::string& cell, double* value, bool* out_of_range) {
+  // std::from_chars first (several times faster; both round correctly), and
+  // strtod where it does not take the whole cell: a '+' sign, hexadecimal,
+  // under- or overflow keep strtod's rules.
+  const char* const last = cell.data() + cell.size();
+  const auto [end_of_number, error] = std::from_chars(cell.data(), last, *value);
+  *out_of_range = false;
+  if (error == std::errc() && end_of_number == last && !cell.empty()) return true;
   errno = 0;
   char* end = nullptr;
   *value = std::strtod(cell.c_str(), &end);
