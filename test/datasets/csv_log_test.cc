@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -103,6 +104,18 @@ TEST(CsvLog, NonNumericCell) {
   ExpectError(Lines({kHeader, kRow0, "0.02,0,0,abc,0,0,0,0,0,0,13"}), 3, 4,
               "'abc' is not a number in column 'z'");
   ExpectError(Lines({kHeader, "0.02,0,0,1.5m,0,0,0,0,0,0,13"}), 2, 4, "'1.5m' is not a number");
+}
+
+// Every number form strtod reads is read, to the same double: a sign,
+// exponents, hexadecimal, an underflow to a denormal or zero.
+TEST(CsvLog, NumbersReadAsStrtodReadsThem) {
+  const char* const cells[] = {
+      "+1.5", "-0.25", "1e-3", "1E+2", "0x1p-2", "1e-310", "1e-400", "0.1", "13.700000000000001",
+      ".5",   "5."};
+  for (const char* cell : cells) {
+    const FlightLog log = Parse(Lines({kHeader, std::string("0,0,0,") + cell + ",0,0,0,0,0,0,13"}));
+    EXPECT_EQ(log.Column("z")[0], std::strtod(cell, nullptr)) << cell;
+  }
 }
 
 TEST(CsvLog, NonFiniteInRequiredColumn) {
