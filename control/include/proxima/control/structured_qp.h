@@ -308,10 +308,12 @@ class StructuredQpSolver {
   // Whether a state box bounds anything (SetupBarriers): else the
   // active-set method skips the states.
   bool state_bounded_ = false;
-  // The last interior-point solution's barrier iterates, shifted with the
-  // active set: the next interior point's start.
+  // The last interior-point solution's barrier iterates, the next interior
+  // point's start: stage k's is at min(k + iterate_shift_, last), the shift
+  // that ShiftActiveSet accumulated since they were saved.
   std::vector<typename BoxBarrier<NU>::Iterate> previous_input_iterate_;
   std::vector<typename BoxBarrier<NX>::Iterate> previous_state_iterate_;  // index k = 1..N
+  int iterate_shift_ = 0;
   bool has_previous_iterate_ = false;
 };
 

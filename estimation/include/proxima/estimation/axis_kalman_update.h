@@ -24,7 +24,7 @@ struct InnovationWhitening {
 template <int N>
 struct PositionVelocityUpdate {
   Eigen::Matrix<double, N, 2> gain;        ///< K = P H^T S^-1
-  double s00 = 0.0, s01 = 0.0, s11 = 0.0;  ///< S = H P H^T + R
+  double s00 = 0.0, s01 = 0.0;             ///< of S = H P H^T + R (its whitening)
   double i00 = 0.0, i01 = 0.0, i11 = 0.0;  ///< S^-1
   double det = 0.0;                        ///< det S
 
@@ -57,7 +57,6 @@ bool UpdateWithPositionAndVelocity(double r0, double r1, Eigen::Matrix<double, N
   const double inverse_det = 1.0 / det;
   update->s00 = s00;
   update->s01 = s01;
-  update->s11 = s11;
   update->det = det;
   update->i00 = s11 * inverse_det;
   update->i01 = -s01 * inverse_det;

@@ -326,11 +326,11 @@ void StructuredQpSolver<NX, NU>::RecordActiveSet() {
 template <int NX, int NU>
 void StructuredQpSolver<NX, NU>::ShiftActiveSet(int stages) {
   if (stages <= 0) return;
+  // The saved iterates are looked up with the accumulated shift instead of
+  // copied (RunInteriorPoint): shifting twice by one is shifting by two,
+  // the last stages repeating the last.
+  iterate_shift_ = std::min(iterate_shift_ + stages, horizon_);
   for (int k = 0; k < horizon_; ++k) {
-    if (has_previous_iterate_) {
-      previous_input_iterate_[k] = previous_input_iterate_[std::min(k + stages, horizon_ - 1)];
-      previous_state_iterate_[k + 1] = previous_state_iterate_[std::min(k + 1 + stages, horizon_)];
-    }
     active_set_[k] = active_set_[std::min(k + stages, horizon_ - 1)];
     state_active_set_[k + 1] = state_active_set_[std::min(k + 1 + stages, horizon_)];
   }
@@ -350,13 +350,8 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
   // interior point's iterate as it was; the held states' multipliers into
   // the costates (nu_{k+1} = P x + p + E' lambda: the equality on x_{k+1}
   // is stage k's, not part of the cost-to-go).
-  dx_[0] = x_[0];
-  for (int k = 0; k < horizon_; ++k) {
-    const QpStage<NX, NU>& s = stages_[k];
-    du_[k] = gain_[k] * dx_[k] + feedforward_[k];
-    dx_[k + 1] = s.A * dx_[k] + s.B * du_[k] + res_dyn_[k];
-    dnu_[k + 1] = P_[k + 1] * dx_[k + 1] + p_[k + 1];
-    if (!state_bounded_) continue;
+  ForwardSweep(res_dyn_, x_[0], &dx_, &du_, &dnu_);
+  for (int k = 0; k < horizon_ && state_bounded_; ++k) {
     res_x_mod_[k + 1].setZero();  // the interior point's scratch, free now
     res_x_[k + 1].setZero();
     for (int r = 0; r < held_count_[k]; ++r) {
@@ -708,8 +703,10 @@ QpStatus StructuredQpSolver<NX, NU>::RunInteriorPoint(const StateVector& x0, boo
     // does as well.
     constexpr double kFloor = 0.1;
     for (int k = 0; k < horizon_; ++k) {
-      input_barriers_[k].InitializeFrom(u_[k], previous_input_iterate_[k], kFloor);
-      state_barriers_[k + 1].InitializeFrom(x_[k + 1], previous_state_iterate_[k + 1], kFloor);
+      input_barriers_[k].InitializeFrom(
+          u_[k], previous_input_iterate_[std::min(k + iterate_shift_, horizon_ - 1)], kFloor);
+      state_barriers_[k + 1].InitializeFrom(
+          x_[k + 1], previous_state_iterate_[std::min(k + 1 + iterate_shift_, horizon_)], kFloor);
     }
   }
   // The tolerance is relative to the size of the problem's linear terms.
@@ -741,6 +738,7 @@ QpStatus StructuredQpSolver<NX, NU>::RunInteriorPoint(const StateVector& x0, boo
         state_barriers_[k + 1].SaveIterate(&previous_state_iterate_[k + 1]);
       }
       has_previous_iterate_ = true;
+      iterate_shift_ = 0;
       polished_ = options_.polish && Polish();
       RecordActiveSet();
       return QpStatus::kSolved;
