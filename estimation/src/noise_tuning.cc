@@ -266,7 +266,7 @@ void MaximiseCandidate(int max_evaluations, Candidate* c) {
   };
   Candidate rate_basin = *c;
   bool moved = false;
-  for (const auto [force_level, rate_level] :
+  for (const auto& [force_level, rate_level] :
        {std::pair{L::kForceProcessXy, L::kForceRateProcessXy},
         std::pair{L::kForceProcessZ, L::kForceRateProcessZ}}) {
     const int force = index_of(force_level), rate = index_of(rate_level);

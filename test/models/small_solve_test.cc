@@ -54,13 +54,25 @@ TEST(SmallCholesky, SolvesAsEigensCholeskyAndSoDoesTheInverse) {
     SmallCholesky<13> factor;
     ASSERT_TRUE(factor.Compute(lower_only));
     const Eigen::LLT<Eigen::Matrix<double, 13, 13>> llt(a);
-    Eigen::Matrix<double, 13, 10> x = b;
-    factor.SolveLowerInPlace(&x);
     const Eigen::Matrix<double, 13, 10> half = llt.matrixL().solve(b);
+    const Eigen::Matrix<double, 13, 10> reference = llt.solve(b);
+    // An even number of right-hand sides (in pairs), an odd one (a last
+    // single column) and a vector.
+    SmallCholesky<13>::RowMajorColumns<10> x = b;
+    factor.SolveLowerInPlace(&x);
     EXPECT_LE((x - half).cwiseAbs().maxCoeff(), 1e-9 * half.cwiseAbs().maxCoeff());
     factor.SolveUpperInPlace(&x);
-    const Eigen::Matrix<double, 13, 10> reference = llt.solve(b);
     EXPECT_LE((x - reference).cwiseAbs().maxCoeff(), 1e-9 * reference.cwiseAbs().maxCoeff());
+    SmallCholesky<13>::RowMajorColumns<3> odd = b.leftCols<3>();
+    factor.SolveLowerInPlace(&odd);
+    factor.SolveUpperInPlace(&odd);
+    EXPECT_LE((odd - reference.leftCols<3>()).cwiseAbs().maxCoeff(),
+              1e-9 * reference.cwiseAbs().maxCoeff());
+    Eigen::Matrix<double, 13, 1> vector = b.col(9);
+    factor.SolveLowerInPlace<1>(&vector);
+    factor.SolveUpperInPlace<1>(&vector);
+    EXPECT_LE((vector - reference.col(9)).cwiseAbs().maxCoeff(),
+              1e-9 * reference.cwiseAbs().maxCoeff());
     Eigen::Matrix<double, 13, 13> inverse;
     ASSERT_TRUE(InvertSpdSmall(a, &inverse));
     EXPECT_LE((inverse * b - reference).cwiseAbs().maxCoeff(),

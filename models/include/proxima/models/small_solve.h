@@ -2,6 +2,7 @@
 #define PROXIMA_MODELS_SMALL_SOLVE_H_
 
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include <Eigen/Core>
@@ -89,67 +90,92 @@ bool CholeskyInto(const Eigen::Matrix<double, N, N>& matrix, double (&l)[N][N]) 
 
 }  // namespace internal
 
+namespace internal {
+
+// Two doubles in one vector register (SSE2, NEON), by the GCC and Clang
+// vector extensions: the triangular loops below are too short and
+// irregular for the compiler to vectorise them itself. Loaded and stored
+// through memcpy, which compiles to unaligned moves.
+typedef double DoublePair __attribute__((vector_size(16)));
+
+inline DoublePair LoadPair(const double* from) {
+  DoublePair pair;
+  std::memcpy(&pair, from, sizeof pair);
+  return pair;
+}
+
+inline void StorePair(double* to, DoublePair pair) { std::memcpy(to, &pair, sizeof pair); }
+
+// y[0, n) -= a x[0, n).
+inline void SubtractScaled(int n, double a, const double* x, double* y) {
+  int i = 0;
+  for (; i + 1 < n; i += 2) StorePair(y + i, LoadPair(y + i) - a * LoadPair(x + i));
+  if (i < n) y[i] -= a * x[i];
+}
+
+// One row of a triangular solve over M right-hand sides stored row by row:
+// row i = (row i - sum over k in [first, last) of coefficient(k) row k) *
+// scale, accumulated in registers.
+template <int M, class Coefficient>
+void SolveRow(double* x, int i, int first, int last, const Coefficient& coefficient, double scale) {
+  constexpr int kPairs = M / 2;
+  DoublePair sums[kPairs > 0 ? kPairs : 1];
+  for (int c = 0; c < kPairs; ++c) sums[c] = LoadPair(x + i * M + 2 * c);
+  double tail = M % 2 ? x[i * M + M - 1] : 0.0;
+  for (int k = first; k < last; ++k) {
+    const double a = coefficient(k);
+    for (int c = 0; c < kPairs; ++c) sums[c] -= a * LoadPair(x + k * M + 2 * c);
+    if (M % 2) tail -= a * x[k * M + M - 1];
+  }
+  for (int c = 0; c < kPairs; ++c) StorePair(x + i * M + 2 * c, sums[c] * scale);
+  if (M % 2) x[i * M + M - 1] = tail * scale;
+}
+
+}  // namespace internal
+
 /// The Cholesky factor A = L L' of a small symmetric positive definite
 /// matrix (its lower triangle read), in plain arrays and loops the compiler
 /// unrolls, with the two triangular solves: where a block elimination
 /// needs L^-1 B and, later, L^-T y, this saves the full solves and the
-/// inverse (InvertSpdSmall).
+/// inverse (InvertSpdSmall). The right-hand sides are stored row by row
+/// (RowMajorColumns), so that a row's update runs over its columns two at a
+/// time.
 template <int N>
 class SmallCholesky {
  public:
+  /// M right-hand sides, row-major (a single one is a plain vector).
+  template <int M>
+  using RowMajorColumns = Eigen::Matrix<double, N, M, M == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+
   /// Factorises A; false if it is not positive definite to working
   /// precision or not finite (the factor is then undefined).
   bool Compute(const Eigen::Matrix<double, N, N>& matrix) {
-    return internal::CholeskyInto(matrix, l_);
+    if (!internal::CholeskyInto(matrix, l_)) return false;
+    for (int i = 0; i < N; ++i) inverse_diagonal_[i] = 1.0 / l_[i][i];
+    return true;
   }
 
   /// B = L^-1 B (forward substitution, every column at once).
   template <int M>
-  void SolveLowerInPlace(Eigen::Matrix<double, N, M>* b) const {
-    double x[N][M];
-    Load(*b, x);
+  void SolveLowerInPlace(RowMajorColumns<M>* b) const {
     for (int i = 0; i < N; ++i) {
-      for (int k = 0; k < i; ++k) {
-        for (int c = 0; c < M; ++c) x[i][c] -= l_[i][k] * x[k][c];
-      }
-      const double inverse_diagonal = 1.0 / l_[i][i];
-      for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
+      internal::SolveRow<M>(
+          b->data(), i, 0, i, [this, i](int k) { return l_[i][k]; }, inverse_diagonal_[i]);
     }
-    Store(x, b);
   }
 
   /// B = L^-T B (back substitution, every column at once).
   template <int M>
-  void SolveUpperInPlace(Eigen::Matrix<double, N, M>* b) const {
-    double x[N][M];
-    Load(*b, x);
+  void SolveUpperInPlace(RowMajorColumns<M>* b) const {
     for (int i = N - 1; i >= 0; --i) {
-      for (int k = i + 1; k < N; ++k) {
-        for (int c = 0; c < M; ++c) x[i][c] -= l_[k][i] * x[k][c];
-      }
-      const double inverse_diagonal = 1.0 / l_[i][i];
-      for (int c = 0; c < M; ++c) x[i][c] *= inverse_diagonal;
+      internal::SolveRow<M>(
+          b->data(), i, i + 1, N, [this, i](int k) { return l_[k][i]; }, inverse_diagonal_[i]);
     }
-    Store(x, b);
   }
 
  private:
-  // Row by row in plain arrays: the columns are independent, so their
-  // updates overlap instead of waiting on each other.
-  template <int M>
-  static void Load(const Eigen::Matrix<double, N, M>& b, double (&x)[N][M]) {
-    for (int i = 0; i < N; ++i) {
-      for (int c = 0; c < M; ++c) x[i][c] = b(i, c);
-    }
-  }
-  template <int M>
-  static void Store(const double (&x)[N][M], Eigen::Matrix<double, N, M>* b) {
-    for (int i = 0; i < N; ++i) {
-      for (int c = 0; c < M; ++c) (*b)(i, c) = x[i][c];
-    }
-  }
-
   double l_[N][N] = {};
+  double inverse_diagonal_[N] = {};
 };
 
 /// The inverse of a symmetric positive definite matrix A (its lower

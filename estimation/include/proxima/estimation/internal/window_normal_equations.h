@@ -150,14 +150,13 @@ class WindowNormalEquations {
 
   // S's leading NX x NX block -= Y'Y, on its lower triangle alone: the
   // factorisations read no other.
+  // Row by row of Y (stored so), each row's outer product down the
+  // columns of S, two entries at a time.
   template <class Y>
   static void SubtractLowerGram(const Y& y, NodeMatrix* s) {
-    for (int j = 0; j < NX; ++j) {
-      for (int i = j; i < NX; ++i) {
-        double sum = 0.0;
-        for (int r = 0; r < kNz; ++r) sum += y(r, i) * y(r, j);
-        (*s)(i, j) -= sum;
-      }
+    for (int r = 0; r < kNz; ++r) {
+      const double* row = &y(r, 0);
+      for (int j = 0; j < NX; ++j) internal::SubtractScaled(NX - j, row[j], row + j, &(*s)(j, j));
     }
   }
 
@@ -167,7 +166,7 @@ class WindowNormalEquations {
   std::vector<NodeVector> gradient_;
   NodeMatrix newest_inverse_ = NodeMatrix::Zero();  // S_{n-1}^-1
   // [L_k^-1 C_k, L_k^-1 v_k]: the scaled coupling and right-hand side.
-  using Scaled = Eigen::Matrix<double, kNz, NX + 1>;
+  using Scaled = typename SmallCholesky<kNz>::template RowMajorColumns<NX + 1>;
   std::vector<SmallCholesky<kNz>> factor_;  // S_k = L_k L_k'
   std::vector<Scaled> scaled_;
   NodeVector forward_newest_ = NodeVector::Zero();  // S_{n-1}^-1 v_{n-1}
