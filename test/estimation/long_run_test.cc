@@ -42,9 +42,14 @@ double ThreadCpuTime() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-double Median(std::vector<double> values) {
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
+// The fastest tenth's bound of a minute's step times: the thread's CPU time
+// still rises when other processes share the core's caches, and that
+// interference adds time to some steps, never takes it away, while a step
+// that grows with the run's length moves every quantile.
+double FastTenth(std::vector<double> values) {
+  const auto tenth = values.begin() + static_cast<long>(values.size() / 10);
+  std::nth_element(values.begin(), tenth, values.end());
+  return *tenth;
 }
 
 TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
@@ -59,7 +64,7 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
   // every 130 s the clock steps back (a reset), 2 % of samples dropped.
   const long steps = static_cast<long>(minutes * 60.0 * kRate);
   std::vector<double> minute_times;  // step CPU times of the current minute
-  double first_minute_median = 0.0, last_minute_median = 0.0;
+  double first_minute_fast = 0.0, last_minute_fast = 0.0;
   std::size_t memory_after_first_minute = 0;
   int resets = 0, failures = 0;
   double time = 0.0;
@@ -82,10 +87,10 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
     if ((k + 1) % static_cast<long>(60 * kRate) == 0) {  // a minute's end
       const long minute = (k + 1) / static_cast<long>(60 * kRate);
       if (minute == 1) {
-        first_minute_median = Median(minute_times);
+        first_minute_fast = FastTenth(minute_times);
         memory_after_first_minute = HeapInUse();
       }
-      last_minute_median = Median(minute_times);
+      last_minute_fast = FastTenth(minute_times);
       minute_times.clear();
     }
   }
@@ -93,13 +98,14 @@ TEST(LongRun, MheMemoryFlatAndStepTimeSteady) {
   const double growth = static_cast<double>(memory_at_end) - memory_after_first_minute;
   std::printf(
       "%.0f min at %.0f Hz: %d resets, %d solver failures; heap in use %+.1f kB after "
-      "the first minute; median step %.3f ms of CPU in the first minute, %.3f ms in the last\n",
-      minutes, kRate, resets, failures, growth / 1024.0, 1e3 * first_minute_median,
-      1e3 * last_minute_median);
+      "the first minute; the fastest tenth of steps under %.3f ms of CPU in the first minute, "
+      "%.3f ms in the last\n",
+      minutes, kRate, resets, failures, growth / 1024.0, 1e3 * first_minute_fast,
+      1e3 * last_minute_fast);
   EXPECT_GE(resets, static_cast<int>(minutes * 60.0 / 50.0));
   EXPECT_EQ(failures, 0);
   EXPECT_LT(growth, 64.0 * 1024.0);  // flat: no per-step or per-reset leak
-  EXPECT_LT(last_minute_median, 1.5 * first_minute_median);
+  EXPECT_LT(last_minute_fast, 1.5 * first_minute_fast);
 }
 
 }  // namespace

@@ -197,7 +197,8 @@ class GaussLegendre4 {
     Eigen::Matrix<double, kNumStates, 1> f;
     if (!model_(x, u, p, f.data())) return false;
     const Eigen::Matrix<double, kNumStates, 1> next =
-        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) + interval->weight.lazyProduct(f);
+        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) +
+        TimesNonzeroRows(interval->weight, f);
     return CopyIfFinite<kNumStates>(next.data(), x_next);
   }
 
@@ -229,9 +230,9 @@ class GaussLegendre4 {
       // Coefficient-based products: at these sizes Eigen's GEMM and GEMV
       // cost more than the arithmetic.
       const Eigen::Matrix<double, n, 1> next =
-          Eigen::Map<const Eigen::Matrix<double, n, 1>>(x) + interval->weight.lazyProduct(f);
+          Eigen::Map<const Eigen::Matrix<double, n, 1>>(x) + TimesNonzeroRows(interval->weight, f);
       *state_jacobian = interval->transition;
-      *input_jacobian = interval->weight.lazyProduct(fu);
+      *input_jacobian = TimesNonzeroRows(interval->weight, fu);
       return CopyIfFinite<n>(next.data(), x_next);
     }
     using StateMatrix = Eigen::Matrix<double, n, n>;
@@ -283,6 +284,20 @@ class GaussLegendre4 {
   // The derivative vector type of a Jet (its size fixes the solve's width).
   template <typename J>
   static auto ScalarDerivatives(const J& jet) -> decltype(jet.v);
+
+  // W B over the rows of B that are not zero: a model's derivative and
+  // input Jacobian have zero rows (a random-walk force's, the positions'
+  // in u), a third to two thirds of the product.
+  template <int M>
+  static Eigen::Matrix<double, n_, M> TimesNonzeroRows(const Eigen::Matrix<double, n_, n_>& w,
+                                                       const Eigen::Matrix<double, n_, M>& b) {
+    Eigen::Matrix<double, n_, M> product = Eigen::Matrix<double, n_, M>::Zero();
+    for (int k = 0; k < n_; ++k) {
+      if ((b.row(k).array() == 0.0).all()) continue;
+      product.noalias() += w.col(k) * b.row(k);
+    }
+    return product;
+  }
 
   // Butcher tableau of the two-stage Gauss-Legendre method.
   static double A(int i, int j) {

@@ -92,6 +92,9 @@ inline double RobustifyBlock(const ceres::LossFunction* loss, int rows, double* 
   const double sqrt_rho1 = std::sqrt(rho[1]);
   double alpha = 0.0;
   if (s > 0.0 && rho[2] > 0.0) alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho[2] / rho[1]);
+  // In the loss's quadratic region (Huber's inside its threshold: rho' = 1,
+  // rho'' = 0) the block is as it is.
+  if (rho[1] == 1.0 && alpha == 0.0) return 0.5 * rho[0];
   if (jacobians != nullptr) {
     for (int b = 0; b < blocks; ++b) {
       double* j = jacobians[b];
