@@ -38,9 +38,12 @@ class WindowNormalEquations {
   /// Clears the equations and sizes them for n <= max_nodes nodes.
   void Reset(int n) {
     n_ = n;
+    // Column by column: a whole block's setZero compiles to `rep stos`,
+    // whose start-up costs more than the stores at a kilobyte (a third of
+    // the time, measured).
     for (int k = 0; k < n; ++k) {
-      hessian_[k].setZero();
-      coupling_[k].setZero();
+      for (int j = 0; j < kNz; ++j) hessian_[k].col(j).setZero();
+      for (int j = 0; j < NX; ++j) coupling_[k].col(j).setZero();
       gradient_[k].setZero();
     }
   }
