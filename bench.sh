@@ -9,9 +9,24 @@
 # one table of the Google Benchmark figures (median and p99 per call, the
 # core count, the commit: test/benchmarks/bench_table.py).
 # `./bench.sh --fuzz` instead runs every fuzz target for five minutes in the
-# sanitizer build (after ./test.sh has built it).
+# sanitizer build (after ./test.sh has built it); `./bench.sh --monte-carlo`
+# flies the Monte Carlo of docs/reliability.md (100 draws on seeds 11 to 13,
+# the NMPCs with the delay compensation and a 5 mm clearance) and prints
+# each seed's outcomes per controller.
 set -euo pipefail
 cd "$(dirname "$0")"
+if [ "${1:-}" = "--monte-carlo" ]; then
+  ./build.sh
+  out=$(mktemp -d)
+  for seed in 11 12 13; do
+    ./build/apps/cli/proxima experiment monte-carlo --draws 100 --seed "$seed" \
+      --controllers pid,force-nmpc,force-nmpc-proximity --delay-compensation \
+      --nmpc-clearance 0.005 --no-figures -o "$out/seed-$seed" >/dev/null
+    sed -n '1,7p' "$out/seed-$seed/summary.md"
+  done
+  echo "tables and flights: $out"
+  exit 0
+fi
 if [ "${1:-}" = "--fuzz" ]; then
   corpus=$(mktemp -d)
   sh test/fuzz/seed_corpus.sh test/data "$corpus"
