@@ -92,5 +92,36 @@ TEST(SmallCholesky, RefusesAnIndefiniteOrNonFiniteMatrix) {
   EXPECT_FALSE(InvertSpdSmall(a, &inverse));
 }
 
+// The 4 x 4 inverse (by 2 x 2 blocks) against Eigen's on symmetric
+// positive definite matrices over eight orders of magnitude, the upper
+// triangle unread; indefinite in the leading block, in the Schur
+// complement only, or not finite: refused.
+TEST(InvertSpdSmall, FourByFourByBlocksAsEigensInverse) {
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Matrix4d g = Eigen::Matrix4d::Random();
+    Eigen::Vector4d scale;
+    for (int i = 0; i < 4; ++i) scale[i] = std::pow(10.0, ((trial + 3 * i) % 9) - 4);
+    const Eigen::Matrix4d a = scale.asDiagonal() *
+                              (g * g.transpose() + 0.1 * Eigen::Matrix4d::Identity()) *
+                              scale.asDiagonal();
+    Eigen::Matrix4d lower_only = a;
+    lower_only.triangularView<Eigen::StrictlyUpper>().setConstant(1e300);
+    Eigen::Matrix4d inverse;
+    ASSERT_TRUE(InvertSpdSmall(lower_only, &inverse));
+    const Eigen::Matrix4d reference = a.inverse();
+    EXPECT_LE((inverse - reference).norm(), 1e-9 * reference.norm()) << "trial " << trial;
+    EXPECT_EQ(inverse, inverse.transpose());
+  }
+  Eigen::Matrix4d inverse;
+  Eigen::Matrix4d leading = Eigen::Matrix4d::Identity();
+  leading(1, 0) = leading(0, 1) = 1.0 + 1e-12;  // det of the leading block < 0
+  EXPECT_FALSE(InvertSpdSmall(leading, &inverse));
+  Eigen::Matrix4d schur = Eigen::Matrix4d::Identity();
+  schur(3, 0) = schur(0, 3) = 1.0 + 1e-12;  // S's last entry < 0
+  EXPECT_FALSE(InvertSpdSmall(schur, &inverse));
+  schur(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(InvertSpdSmall(schur, &inverse));
+}
+
 }  // namespace
 }  // namespace proxima

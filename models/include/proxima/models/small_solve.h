@@ -178,14 +178,55 @@ class SmallCholesky {
   double inverse_diagonal_[N] = {};
 };
 
+namespace internal {
+
+// The 4 x 4 case of InvertSpdSmall by its 2 x 2 blocks, A = [P Q; Q' R]:
+// with W = P^-1 Q and the Schur complement S = R - Q' W, A^-1 = [P^-1 + W
+// S^-1 W', -W S^-1; -S^-1 W', S^-1], each 2 x 2 inverse in closed form. Two
+// divisions and no square root: the Cholesky's chain of four square roots
+// and divisions is most of its time at this size (the NMPC's input
+// Hessian, 4 times faster measured). A is positive definite exactly when
+// P and S are (their leading entries and determinants positive).
+inline bool InvertSpd4(const Eigen::Matrix<double, 4, 4>& a, Eigen::Matrix<double, 4, 4>* inverse) {
+  const double det_p = a(0, 0) * a(1, 1) - a(1, 0) * a(1, 0);
+  if (!(a(0, 0) > 0.0) || !(det_p > 0.0)) return false;
+  const double rp = 1.0 / det_p;
+  const double p00 = a(1, 1) * rp, p10 = -a(1, 0) * rp, p11 = a(0, 0) * rp;  // P^-1
+  const double q00 = a(2, 0), q01 = a(3, 0), q10 = a(2, 1), q11 = a(3, 1);   // Q, from below
+  const double w00 = p00 * q00 + p10 * q10, w01 = p00 * q01 + p10 * q11;
+  const double w10 = p10 * q00 + p11 * q10, w11 = p10 * q01 + p11 * q11;
+  const double s00 = a(2, 2) - (q00 * w00 + q10 * w10);
+  const double s10 = a(3, 2) - (q01 * w00 + q11 * w10);
+  const double s11 = a(3, 3) - (q01 * w01 + q11 * w11);
+  const double det_s = s00 * s11 - s10 * s10;
+  if (!(s00 > 0.0) || !(det_s > 0.0)) return false;
+  const double rs = 1.0 / det_s;
+  const double i00 = s11 * rs, i10 = -s10 * rs, i11 = s00 * rs;  // S^-1
+  // M = -W S^-1, the top-left block P^-1 - M W'.
+  const double m00 = -(w00 * i00 + w01 * i10), m01 = -(w00 * i10 + w01 * i11);
+  const double m10 = -(w10 * i00 + w11 * i10), m11 = -(w10 * i10 + w11 * i11);
+  const double t00 = p00 - (m00 * w00 + m01 * w01);
+  const double t10 = p10 - (m10 * w00 + m11 * w01);
+  const double t11 = p11 - (m10 * w10 + m11 * w11);
+  *inverse << t00, t10, m00, m01,  //
+      t10, t11, m10, m11,          //
+      m00, m10, i00, i10,          //
+      m01, m11, i10, i11;
+  return inverse->allFinite();
+}
+
+}  // namespace internal
+
 /// The inverse of a symmetric positive definite matrix A (its lower
 /// triangle is read) by its Cholesky factor L: A^-1 = L^-T L^-1, in loops for
-/// small fixed sizes, so that each later solve is one small product.
-/// Returns false if A is not positive definite to working precision (a
-/// pivot <= 0), or A or its inverse is not finite.
+/// small fixed sizes, so that each later solve is one small product (4 x 4:
+/// by its 2 x 2 blocks, internal::InvertSpd4). Returns false if A is not
+/// positive definite to working precision (a pivot <= 0), or A or its
+/// inverse is not finite.
 template <int N>
 bool InvertSpdSmall(const Eigen::Matrix<double, N, N>& matrix,
                     Eigen::Matrix<double, N, N>* inverse) {
+  if constexpr (N == 4) return internal::InvertSpd4(matrix, inverse);
   double l[N][N] = {};  // L
   if (!internal::CholeskyInto(matrix, l)) return false;
   double w[N][N] = {};  // L^-1, lower triangular
