@@ -193,12 +193,11 @@ class GaussLegendre4 {
       return StepUncached(x, u, p, dt, x_next);
     }
     if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
-    const IntervalCache* interval = cache;
     Eigen::Matrix<double, kNumStates, 1> f;
     if (!model_(x, u, p, f.data())) return false;
     const Eigen::Matrix<double, kNumStates, 1> next =
         Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) +
-        TimesNonzeroRows(interval->weight, f);
+        TimesNonzeroRows(cache->weight, f);
     return CopyIfFinite<kNumStates>(next.data(), x_next);
   }
 

@@ -88,10 +88,6 @@ bool CholeskyInto(const Eigen::Matrix<double, N, N>& matrix, double (&l)[N][N]) 
   return true;
 }
 
-}  // namespace internal
-
-namespace internal {
-
 // Two doubles in one vector register (SSE2, NEON), by the GCC and Clang
 // vector extensions: the triangular loops below are too short and
 // irregular for the compiler to vectorise them itself. Loaded and stored

@@ -116,10 +116,10 @@ class WindowNormalEquations {
       Scaled& scaled = scaled_[k];
       scaled << coupling_[k], v;
       factor_[k].SolveLowerInPlace(&scaled);
-      const auto y = scaled.template leftCols<NX>();
-      SubtractLowerGram(y, &hessian_[k + 1]);
+      SubtractLowerGram(scaled, &hessian_[k + 1]);
       v = -gradient_[k + 1];
-      v.template head<NX>() -= y.transpose().lazyProduct(scaled.col(NX));
+      v.template head<NX>() -=
+          scaled.template leftCols<NX>().transpose().lazyProduct(scaled.col(NX));
     }
     // dz_k = S^-1 (v_k - C dx_{k+1}) = L^-T (y_k - Y dx_{k+1}).
     step_[n_ - 1] = forward_newest_;
@@ -150,15 +150,17 @@ class WindowNormalEquations {
 
  private:
   using Coupling = Eigen::Matrix<double, kNz, NX>;
+  // [L_k^-1 C_k, L_k^-1 v_k]: the scaled coupling and right-hand side, row
+  // by row (SmallCholesky's solves and SubtractLowerGram read rows).
+  using Scaled = typename SmallCholesky<kNz>::template RowMajorColumns<NX + 1>;
 
-  // S's leading NX x NX block -= Y'Y, on its lower triangle alone: the
-  // factorisations read no other.
-  // Row by row of Y (stored so), each row's outer product down the
-  // columns of S, two entries at a time.
-  template <class Y>
-  static void SubtractLowerGram(const Y& y, NodeMatrix* s) {
+  // S's leading NX x NX block -= Y'Y for Y = L^-1 C, the first NX columns
+  // of `scaled`, on its lower triangle alone (the factorisations read no
+  // other): row by row of Y, each row's outer product down the columns of
+  // S, two entries at a time.
+  static void SubtractLowerGram(const Scaled& scaled, NodeMatrix* s) {
     for (int r = 0; r < kNz; ++r) {
-      const double* row = &y(r, 0);
+      const double* row = &scaled(r, 0);
       for (int j = 0; j < NX; ++j) internal::SubtractScaled(NX - j, row[j], row + j, &(*s)(j, j));
     }
   }
@@ -168,9 +170,7 @@ class WindowNormalEquations {
   std::vector<Coupling> coupling_;   // the x_{k+1} columns of block (k, k+1)
   std::vector<NodeVector> gradient_;
   NodeMatrix newest_inverse_ = NodeMatrix::Zero();  // S_{n-1}^-1
-  // [L_k^-1 C_k, L_k^-1 v_k]: the scaled coupling and right-hand side.
-  using Scaled = typename SmallCholesky<kNz>::template RowMajorColumns<NX + 1>;
-  std::vector<SmallCholesky<kNz>> factor_;  // S_k = L_k L_k'
+  std::vector<SmallCholesky<kNz>> factor_;          // S_k = L_k L_k'
   std::vector<Scaled> scaled_;
   NodeVector forward_newest_ = NodeVector::Zero();  // S_{n-1}^-1 v_{n-1}
   std::vector<NodeVector> step_;
