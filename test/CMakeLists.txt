@@ -134,7 +134,9 @@ proxima_add_test(control_test
   DEPENDS proxima::control)
 
 proxima_add_test(qp_test SANITIZE
-  SOURCES control/structured_qp_test.cc
+  SOURCES
+    control/stage_transition_test.cc
+    control/structured_qp_test.cc
   DEPENDS proxima::control NLopt::nlopt)
 
 # Its own binary: it replaces the global operator new to count allocations.

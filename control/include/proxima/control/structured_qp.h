@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "proxima/control/internal/box_barrier.h"
+#include "proxima/control/internal/stage_transition.h"
 
 namespace proxima {
 
@@ -163,6 +164,9 @@ class StructuredQpSolver {
   int horizon() const { return horizon_; }
 
  private:
+  // Reads the structure of each stage's A into transitions_, for every
+  // product with A until the next problem.
+  void ClassifyTransitions();
   // Factorises the Riccati recursion, with the barriers' diagonals added to
   // the stage Hessians or not.
   bool Factorize(bool with_barrier);
@@ -267,7 +271,9 @@ class StructuredQpSolver {
   // Residuals, the barriers' condensed terms and Newton steps.
   std::vector<StateVector> res_x_, res_x_mod_, res_dyn_, dx_, dnu_, state_diagonal_;
   std::vector<InputVector> res_u_, res_u_mod_, du_, input_diagonal_;
-  // Riccati recursion.
+  // Riccati recursion; each stage's A classified (ClassifyTransitions) when
+  // a problem's solve or preparation starts.
+  std::vector<internal::StageTransition<NX>> transitions_;
   std::vector<StateMatrix> P_;
   std::vector<StateVector> p_;
   std::vector<Eigen::Matrix<double, NU, NX>> gain_;

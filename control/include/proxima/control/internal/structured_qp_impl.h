@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include "proxima/control/internal/stage_transition.h"
 #include "proxima/control/structured_qp.h"
 #include "proxima/models/small_solve.h"
 
@@ -33,6 +34,7 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   gain_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
   input_hessian_inverse_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
   fixed_.assign(n, InputVector::Zero());
+  transitions_.resize(n);
   active_set_.assign(n, Eigen::Matrix<int, NU, 1>::Zero());
   fixed_hessian_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
   fixed_cross_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
@@ -54,15 +56,15 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier) {
   if (with_barrier) P_[horizon_].diagonal() += state_diagonal_[horizon_];
   for (int k = horizon_ - 1; k >= 0; --k) {
     const QpStage<NX, NU>& s = stages_[k];
+    const internal::StageTransition<NX>& a = transitions_[k];
     const StateMatrix& P = P_[k + 1];
     const Eigen::Matrix<double, NU, NX> bp = s.B.transpose() * P;
     Eigen::Matrix<double, NU, NU> h = s.R + bp * s.B;
     if (with_barrier) h.diagonal() += input_diagonal_[k];
-    const Eigen::Matrix<double, NU, NX> g = bp * s.A;
+    const Eigen::Matrix<double, NU, NX> g = a.RightOf(s.A, bp);
     if (!InvertSpdSmall(h, &input_hessian_inverse_[k])) return false;
     gain_[k] = -input_hessian_inverse_[k] * g;
-    const StateMatrix pa = P * s.A;
-    StateMatrix next = s.Q + s.A.transpose() * pa + g.transpose() * gain_[k];
+    StateMatrix next = s.Q + a.TransposeTimes(s.A, a.RightOf(s.A, P)) + g.transpose() * gain_[k];
     if (with_barrier && k > 0) next.diagonal() += state_diagonal_[k];
     P_[k] = 0.5 * (next + next.transpose());
   }
@@ -75,10 +77,11 @@ bool StructuredQpSolver<NX, NU>::FactorizeHeld() {
   if (state_bounded_) P_[horizon_].diagonal() += HeldPenaltyCurvature(horizon_);
   for (int k = horizon_ - 1; k >= 0; --k) {
     const QpStage<NX, NU>& s = stages_[k];
+    const internal::StageTransition<NX>& a = transitions_[k];
     const StateMatrix& P = P_[k + 1];
     const Eigen::Matrix<double, NU, NX> bp = s.B.transpose() * P;
     fixed_hessian_[k] = s.R + bp * s.B;
-    fixed_cross_[k] = bp * s.A;
+    fixed_cross_[k] = a.RightOf(s.A, bp);
     // A held input leaves the Hessian and the gain (its row of the system
     // becomes u_i = value).
     Eigen::Matrix<double, NU, NU> h = fixed_hessian_[k];
@@ -93,8 +96,7 @@ bool StructuredQpSolver<NX, NU>::FactorizeHeld() {
     if (!InvertSpdSmall(h, &input_hessian_inverse_[k])) return false;
     gain_[k] = -input_hessian_inverse_[k] * gain_rhs;
     CollectHeldStates(k);
-    const StateMatrix pa = P * s.A;
-    StateMatrix next = s.Q + s.A.transpose() * pa;
+    StateMatrix next = s.Q + a.TransposeTimes(s.A, a.RightOf(s.A, P));
     if (held_count_[k] == 0) {
       // The gain minimises over the free inputs: the cost-to-go's form as
       // without holds (the held rows of the gain are zero).
@@ -219,7 +221,7 @@ void StructuredQpSolver<NX, NU>::BackwardPass(const std::vector<StateVector>& li
     const StateVector carried = P_[k + 1] * offset[k] + p_[k + 1];
     const InputVector g = lin_u[k] + s.B.transpose() * carried;
     feedforward_[k] = -input_hessian_inverse_[k] * g;
-    p_[k] = lin_x[k] + s.A.transpose() * carried + gain_[k].transpose() * g;
+    p_[k] = lin_x[k] + transitions_[k].TransposeTimes(s.A, carried) + gain_[k].transpose() * g;
   }
 }
 
@@ -260,7 +262,8 @@ void StructuredQpSolver<NX, NU>::BackwardPassHeld(const std::vector<StateVector>
     // term: p = q + A' carried + (B'PA)' k + K'(H k + g) in general, the
     // last term zero where the gain minimises over the free inputs (no
     // state held at this stage).
-    p_[k] = q + s.A.transpose() * carried + fixed_cross_[k].transpose() * feedforward_[k];
+    p_[k] = q + transitions_[k].TransposeTimes(s.A, carried) +
+            fixed_cross_[k].transpose() * feedforward_[k];
     if (m > 0) p_[k] += gain_[k].transpose() * (fixed_hessian_[k] * feedforward_[k] + g);
   }
 }
@@ -484,11 +487,20 @@ bool StructuredQpSolver<NX, NU>::HoldRememberedActiveSet() {
 }
 
 template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::ClassifyTransitions() {
+  for (int k = 0; k < horizon_; ++k) transitions_[k].Classify(stages_[k].A);
+}
+
+template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::Prepare() {
   // The barriers only where a remembered set is held (the unconstrained
   // preparation needs none).
   held_prepared_ = options_.warm_start && has_active_set_ && SetupBarriers() &&
-                   num_inequalities_ > 0 && HoldRememberedActiveSet() && PrepareHeld();
+                   num_inequalities_ > 0 && HoldRememberedActiveSet();
+  if (held_prepared_) {
+    ClassifyTransitions();
+    held_prepared_ = PrepareHeld();
+  }
   if (held_prepared_) {
     iterations_ = 0;
     return QpStatus::kSolved;
@@ -531,7 +543,7 @@ void StructuredQpSolver<NX, NU>::ForwardSweep(const std::vector<StateVector>& of
   for (int k = 0; k < horizon_; ++k) {
     const QpStage<NX, NU>& s = stages_[k];
     (*us)[k] = gain_[k] * (*xs)[k] + feedforward_[k];
-    (*xs)[k + 1] = s.A * (*xs)[k] + s.B * (*us)[k] + offset[k];
+    (*xs)[k + 1] = transitions_[k].Times(s.A, (*xs)[k]) + s.B * (*us)[k] + offset[k];
     (*costates)[k + 1] = P_[k + 1] * (*xs)[k + 1] + p_[k + 1];
   }
 }
@@ -539,6 +551,7 @@ void StructuredQpSolver<NX, NU>::ForwardSweep(const std::vector<StateVector>& of
 template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::PrepareUnconstrained() {
   iterations_ = 1;
+  ClassifyTransitions();
   if (!Factorize(false)) return QpStatus::kNumericalFailure;
   for (int k = 1; k < horizon_; ++k) res_x_[k] = stages_[k].q;
   res_x_[horizon_] = terminal_q_;
@@ -584,10 +597,11 @@ double StructuredQpSolver<NX, NU>::ComputeResiduals() {
   double box_residual = 0.0;
   for (int k = 0; k < horizon_; ++k) {
     const QpStage<NX, NU>& s = stages_[k];
-    res_dyn_[k] = s.A * x_[k] + s.B * u_[k] + s.b - x_[k + 1];
+    const internal::StageTransition<NX>& a = transitions_[k];
+    res_dyn_[k] = a.Times(s.A, x_[k]) + s.B * u_[k] + s.b - x_[k + 1];
     res_u_[k] = s.R * u_[k] + s.r + s.B.transpose() * nu_[k + 1];
     box_residual = std::max(box_residual, input_barriers_[k].AddResiduals(u_[k], &res_u_[k]));
-    if (k > 0) res_x_[k] = s.Q * x_[k] + s.q + s.A.transpose() * nu_[k + 1] - nu_[k];
+    if (k > 0) res_x_[k] = s.Q * x_[k] + s.q + a.TransposeTimes(s.A, nu_[k + 1]) - nu_[k];
   }
   res_x_[horizon_] = terminal_Q_ * x_[horizon_] + terminal_q_ - nu_[horizon_];
   for (int k = 1; k <= horizon_; ++k) {
@@ -676,6 +690,7 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
   polished_ = false;
   if (!SetupBarriers()) return QpStatus::kInfeasible;
   if (num_inequalities_ == 0) return SolveUnconstrained(x0);
+  ClassifyTransitions();
   if (HoldRememberedActiveSet()) {
     x_[0] = x0;
     if (SolveActiveSet()) return AcceptActiveSet();
