@@ -138,6 +138,7 @@ bool NonlinearMpc::Linearize() {
   auto& stages = qp_.stages();
   const double unit = mass_ * kGravity;
   Jacobians jac;
+  Eigen::Vector4d nominal = Eigen::Vector4d::Zero();
   for (int k = 0; k < options_.horizon; ++k) {
     QpStage<6, 4>& s = stages[k];
     State next;
@@ -146,7 +147,13 @@ bool NonlinearMpc::Linearize() {
     s.B = jac.input;
     s.b = next - x_[k + 1];
     s.q = options_.state_weight.cwiseProduct(x_[k] - reference_[k]);
-    s.r = input_weight_.cwiseProduct(u_[k] - NominalInputAt(k));
+    // A node's nominal input depends on its reference alone (the model's
+    // parameters are the horizon's): a set-point's nodes share one.
+    if (k == 0 || reference_[k] != reference_[k - 1] ||
+        reference_yaw_[k] != reference_yaw_[k - 1]) {
+      nominal = NominalInputAt(k);
+    }
+    s.r = input_weight_.cwiseProduct(u_[k] - nominal);
     const double yaw = reference_yaw_[k];
     lower_[k] << options_.min_thrust * unit, -options_.max_tilt, -options_.max_tilt,
         yaw - options_.max_yaw_error;
