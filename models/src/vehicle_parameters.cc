@@ -50,13 +50,4 @@ bool VehicleParameters::IsValid(std::string* error) const {
   return true;
 }
 
-RotorGeometry RotorGeometry::QuadX(double arm_length) {
-  const double a = arm_length / std::sqrt(2.0);
-  RotorGeometry g;
-  g.positions = {Eigen::Vector3d(a, -a, 0.0), Eigen::Vector3d(-a, a, 0.0),
-                 Eigen::Vector3d(a, a, 0.0), Eigen::Vector3d(-a, -a, 0.0)};
-  g.yaw_torque_sign = {1.0, 1.0, -1.0, -1.0};
-  return g;
-}
-
 }  // namespace proxima
