@@ -45,10 +45,13 @@ void FillCosts(Qp* qp, std::mt19937* rng) {
   qp->terminal_q().setZero();
 }
 
-TEST(StructuredQp, UnconstrainedLqEqualsTheInfiniteHorizonLqr) {
-  // With the DARE solution as terminal cost, every stage's gain is the LQR gain.
+// With the DARE solution as terminal cost, every stage's gain is the LQR
+// gain; `damping` on the velocities makes A other than a double integrator
+// (the solver's dense products instead of the structured ones).
+void ExpectUnconstrainedLqEqualsTheInfiniteHorizonLqr(double damping) {
   QpStage<6, 4> stage;
   HoverDynamics(&stage, 0.05);
+  stage.A.bottomRightCorner<3, 3>() *= 1.0 - damping;
   stage.Q = Eigen::Matrix<double, 6, 1>(30, 30, 10, 1, 1, 2.5).asDiagonal();
   stage.R = Eigen::Vector4d(0.5, 30, 30, 0.04).asDiagonal();
   Eigen::Matrix<double, 6, 6> p = stage.Q;
@@ -74,6 +77,11 @@ TEST(StructuredQp, UnconstrainedLqEqualsTheInfiniteHorizonLqr) {
   const Eigen::Vector4d u0 = qp.u(0);
   ASSERT_EQ(qp.Solve(x0), QpStatus::kSolved);
   EXPECT_LE((qp.u(0) - u0).norm(), 1e-12);
+}
+
+TEST(StructuredQp, UnconstrainedLqEqualsTheInfiniteHorizonLqr) {
+  ExpectUnconstrainedLqEqualsTheInfiniteHorizonLqr(0.0);
+  ExpectUnconstrainedLqEqualsTheInfiniteHorizonLqr(0.02);
 }
 
 TEST(StructuredQp, ConstrainedSolutionMeetsKktAndMatchesADenseSolver) {
