@@ -74,6 +74,24 @@ TEST(TranslationalModel, RotorDragIsDiagonalInTheBodyFrame) {
   }
 }
 
+// Zero coefficients skip the drag, but only where their derivatives are
+// zero too: a calibration that differentiates by them at zero still gets
+// the drag's sensitivity, -v_b along each body axis.
+TEST(RotorDragForce, ZeroCoefficientsKeepTheirDerivatives) {
+  using Jet = ceres::Jet<double, 2>;
+  const Jet body_z[3] = {Jet(0.0), Jet(0.0), Jet(1.0)};
+  const Jet v[3] = {Jet(1.5), Jet(-0.7), Jet(0.4)};
+  Jet force[3];
+  RotorDragForce(body_z, v, Jet(0.0), Jet(0.0), force);
+  for (const Jet& f : force) EXPECT_TRUE(f.a == 0.0 && f.v.isZero());
+  RotorDragForce(body_z, v, Jet(0.0, 0), Jet(0.0, 1), force);  // d/dk_h, d/dk_v
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(force[i].a, 0.0);
+    EXPECT_EQ(force[i].v[0], i < 2 ? -v[i].a : 0.0) << i;
+    EXPECT_EQ(force[i].v[1], i == 2 ? -v[i].a : 0.0) << i;
+  }
+}
+
 TEST(TranslationalModel, RejectsNonPositiveMass) {
   const TranslationalModel model;
   const auto p = MakeModelParameters(0.0);

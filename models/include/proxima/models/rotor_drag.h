@@ -2,6 +2,7 @@
 #define PROXIMA_MODELS_ROTOR_DRAG_H_
 
 #include <string>
+#include <type_traits>
 
 namespace proxima {
 
@@ -21,11 +22,28 @@ struct RotorDrag {
   bool IsValid(std::string* error) const;
 };
 
+/// Whether a scalar (double, or a ceres::Jet: its value and every
+/// derivative) is exactly zero.
+template <typename T>
+bool IsExactlyZero(const T& x) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return x == 0.0;
+  } else {
+    return x.a == 0.0 && (x.v.array() == 0.0).all();
+  }
+}
+
 /// The world-frame drag force of a body whose z axis is `body_z` (unit) at
 /// world velocity `v`, with the coefficients k_h, k_v: into `force`.
 /// Templated on the scalar for the models' exact Jacobians.
 template <typename T>
 void RotorDragForce(const T* body_z, const T* v, const T& horizontal, const T& vertical, T* force) {
+  // Without drag (value and derivatives zero: the models' default) the
+  // force is zero: skipped, as most evaluations with Jets would pay for it.
+  if (IsExactlyZero(horizontal) && IsExactlyZero(vertical)) {
+    for (int i = 0; i < 3; ++i) force[i] = T(0.0);
+    return;
+  }
   const T along =
       (vertical - horizontal) * (body_z[0] * v[0] + body_z[1] * v[1] + body_z[2] * v[2]);
   for (int i = 0; i < 3; ++i) force[i] = -(horizontal * v[i] + along * body_z[i]);
