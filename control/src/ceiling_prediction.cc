@@ -1,7 +1,5 @@
 #include "proxima/control/ceiling_prediction.h"
 
-#include <ceres/jet.h>
-
 namespace proxima {
 
 Eigen::Vector4d CeilingIntervalDynamics::DeliveredInput(const double* x, const double* u) const {
@@ -20,19 +18,18 @@ bool CeilingIntervalDynamics::Step(const double* x, const double* u, const doubl
 bool CeilingIntervalDynamics::LinearizeStateInput(const double* x, const double* u, const double* p,
                                                   double dt, double* x_next, Jacobians* jacobians,
                                                   Dynamics::IntervalCache* cache) const {
-  using Jet = ceres::Jet<double, 3>;  // d/d(height, roll, pitch)
-  const Jet gain = CeilingThrustGain(ceiling_, Jet(x[state::kPz], 0), Jet(u[input::kRoll], 1),
-                                     Jet(u[input::kPitch], 2));
-  const double delivered[input::kSize] = {u[input::kThrust] * gain.a, u[input::kRoll],
+  const CeilingGainWithGradient gain =
+      CeilingThrustGainAndGradient(ceiling_, x[state::kPz], u[input::kRoll], u[input::kPitch]);
+  const double delivered[input::kSize] = {u[input::kThrust] * gain.gain, u[input::kRoll],
                                           u[input::kPitch], u[input::kYaw]};
   if (!dynamics_.LinearizeStateInput(x, delivered, p, dt, x_next, jacobians, cache)) return false;
   const Eigen::Matrix<double, ForceParameterizedModel::kNumStates, 1> per_thrust =
       jacobians->input.col(input::kThrust);
   const double thrust = u[input::kThrust];
-  jacobians->input.col(input::kThrust) = gain.a * per_thrust;
-  jacobians->state.col(state::kPz) += thrust * gain.v[0] * per_thrust;
-  jacobians->input.col(input::kRoll) += thrust * gain.v[1] * per_thrust;
-  jacobians->input.col(input::kPitch) += thrust * gain.v[2] * per_thrust;
+  jacobians->input.col(input::kThrust) = gain.gain * per_thrust;
+  jacobians->state.col(state::kPz) += thrust * gain.gradient[0] * per_thrust;
+  jacobians->input.col(input::kRoll) += thrust * gain.gradient[1] * per_thrust;
+  jacobians->input.col(input::kPitch) += thrust * gain.gradient[2] * per_thrust;
   return true;
 }
 

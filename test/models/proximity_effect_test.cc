@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include "proxima/models/ceiling_thrust_gain.h"
@@ -77,6 +78,35 @@ TEST(CeilingThrustGain, IsTheMeanOfThePlantsRotorFactors) {
   bad.rotor_radius = 0.0;
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
+}
+
+// The closed-form gradient is the template's Jets to rounding, for every
+// form: far below, steep (4 cm), with some rotors inside the clamp (tilted
+// 2 cm below) and all of them (above the ceiling: a zero gradient).
+TEST(CeilingThrustGain, ClosedFormGradientIsTheJets) {
+  using Jet = ceres::Jet<double, 3>;
+  for (CeilingModel form : {CeilingModel::kNone, CeilingModel::kMomentumTheory,
+                            CeilingModel::kInvertedCheesemanBennett}) {
+    CeilingKnowledge c;
+    c.height = 2.0;
+    c.proximity.ceiling_model = form;
+    c.proximity.alpha = 1.4;
+    for (double below : {1.0, 0.04, 0.02, -0.05}) {
+      SCOPED_TRACE(CeilingModelName(form) + " " + std::to_string(below));
+      const double z = c.height - below, roll = 0.15, pitch = -0.2;
+      const Jet jets = CeilingThrustGain(c, Jet(z, 0), Jet(roll, 1), Jet(pitch, 2));
+      const CeilingGainWithGradient closed = CeilingThrustGainAndGradient(c, z, roll, pitch);
+      EXPECT_NEAR(closed.gain, jets.a, 1e-15 * jets.a);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(closed.gradient[i], jets.v[i], 1e-13 * (1.0 + std::abs(jets.v[i]))) << i;
+      }
+      if (below < 0.0 || form == CeilingModel::kNone) {
+        EXPECT_EQ(closed.gradient, Eigen::Vector3d::Zero());
+      } else if (below < 0.05) {
+        EXPECT_GT(closed.gradient[0], 1.0);  // the pull grows steeply as the gap closes
+      }
+    }
+  }
 }
 
 TEST(GroundThrustFactor, CheesemanBennettWithClamp) {

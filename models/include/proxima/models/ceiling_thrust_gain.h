@@ -60,6 +60,18 @@ T CeilingThrustGain(const CeilingKnowledge& ceiling, const T& z, const T& roll, 
   return sum / double(RotorGeometry::kNumRotors);
 }
 
+/// CeilingThrustGain and its derivatives, in closed form: what the NMPC's
+/// linearisation chains through at every node (a fifth of the cost of
+/// pushing Jets through the template; equal to them to rounding).
+struct CeilingGainWithGradient {
+  double gain = 1.0;
+  /// d gain / d(z, roll, pitch) [1/m, 1/rad, 1/rad]; zero where a rotor's
+  /// distance is clamped, as the template's Jets are.
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+};
+CeilingGainWithGradient CeilingThrustGainAndGradient(const CeilingKnowledge& ceiling, double z,
+                                                     double roll, double pitch);
+
 /// CeilingRotorFactors over their mean at the centre height z [m] and the
 /// attitude: what a mixer divides by so that the ceiling's differences
 /// between the rotors do not become a torque.
