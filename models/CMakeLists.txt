@@ -1,5 +1,6 @@
 proxima_add_library(models
   SOURCES
+    src/accelerometer_model.cc
     src/battery.cc
     src/discrete_dynamics_accelerometer.cc
     src/discrete_dynamics_force_rate.cc

@@ -75,6 +75,7 @@ endfunction()
 
 proxima_add_test(models_test
   SOURCES
+    models/accelerometer_model_test.cc
     models/battery_test.cc
     models/discretisation_test.cc
     models/information_test.cc

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <Eigen/Core>
+
 #include "proxima/models/constants.h"
 #include "proxima/models/state_layout.h"
 #include "proxima/models/translational_model.h"
@@ -69,6 +71,15 @@ struct AccelerometerModel {
     }
     return true;
   }
+
+  /// Output() with its Jacobians in closed form, what LinearizeOutputs
+  /// uses for this model (the Jets of 16 it replaces were a fifth of the
+  /// accelerometer MHE's step). In the body frame the drag is -K v_b, K =
+  /// diag(k_h, k_h, k_v), so a = (e_z thrust + R^T F - K R^T v) / m + b.
+  /// Returns false if the mass is not positive.
+  bool LinearizeOutput(const double* x, const double* u, const double* p, double* y,
+                       Eigen::Matrix<double, kNumOutputs, kNumStates>* state_jacobian,
+                       Eigen::Matrix<double, kNumOutputs, kNumInputs>* input_jacobian) const;
 };
 
 }  // namespace proxima

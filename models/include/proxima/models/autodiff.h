@@ -3,6 +3,9 @@
 
 #include <ceres/jet.h>
 
+#include <type_traits>
+#include <utility>
+
 #include <Eigen/Core>
 
 #include "proxima/models/model_outputs.h"
@@ -46,26 +49,46 @@ bool EvaluateWithStateJacobian(
   return EvaluateWithJacobian<0>(model, x, u, p, xdot, jacobian);
 }
 
-/// The outputs and their Jacobians with respect to x and u (exact, by
-/// forward-mode automatic differentiation). Returns false if the model does.
+/// Models with outputs may also declare `bool LinearizeOutput(x, u, p, y,
+/// state_jacobian, input_jacobian) const`, the outputs' Jacobians in
+/// closed form, which LinearizeOutputs then uses instead of Jets.
+template <class Model, class = void>
+struct DeclaresOutputJacobians : std::false_type {};
+template <class Model>
+struct DeclaresOutputJacobians<
+    Model,
+    std::void_t<decltype(std::declval<const Model&>().LinearizeOutput(
+        static_cast<const double*>(nullptr), static_cast<const double*>(nullptr),
+        static_cast<const double*>(nullptr), static_cast<double*>(nullptr),
+        static_cast<Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumStates>*>(nullptr),
+        static_cast<Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumInputs>*>(
+            nullptr)))>> : std::true_type {};
+
+/// The outputs and their Jacobians with respect to x and u (exact: the
+/// model's closed form where it declares one, else forward-mode automatic
+/// differentiation). Returns false if the model does.
 template <class Model>
 bool LinearizeOutputs(
     const Model& model, const double* x, const double* u, const double* p, double* y,
     Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumStates>* state_jacobian,
     Eigen::Matrix<double, ModelOutputs<Model>::kSize, Model::kNumInputs>* input_jacobian) {
-  constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, ny = ModelOutputs<Model>::kSize;
-  using Jet = ceres::Jet<double, nx + nu>;
-  Jet xj[nx], uj[nu], pj[Model::kNumParameters], yj[ny];
-  for (int i = 0; i < nx; ++i) xj[i] = Jet(x[i], i);
-  for (int i = 0; i < nu; ++i) uj[i] = Jet(u[i], nx + i);
-  for (int i = 0; i < Model::kNumParameters; ++i) pj[i] = Jet(p[i]);
-  if (!ModelOutputs<Model>::Evaluate(model, xj, uj, pj, yj)) return false;
-  for (int i = 0; i < ny; ++i) {
-    y[i] = yj[i].a;
-    state_jacobian->row(i) = yj[i].v.template head<nx>().transpose();
-    input_jacobian->row(i) = yj[i].v.template tail<nu>().transpose();
+  if constexpr (DeclaresOutputJacobians<Model>::value) {
+    return model.LinearizeOutput(x, u, p, y, state_jacobian, input_jacobian);
+  } else {
+    constexpr int nx = Model::kNumStates, nu = Model::kNumInputs, ny = ModelOutputs<Model>::kSize;
+    using Jet = ceres::Jet<double, nx + nu>;
+    Jet xj[nx], uj[nu], pj[Model::kNumParameters], yj[ny];
+    for (int i = 0; i < nx; ++i) xj[i] = Jet(x[i], i);
+    for (int i = 0; i < nu; ++i) uj[i] = Jet(u[i], nx + i);
+    for (int i = 0; i < Model::kNumParameters; ++i) pj[i] = Jet(p[i]);
+    if (!ModelOutputs<Model>::Evaluate(model, xj, uj, pj, yj)) return false;
+    for (int i = 0; i < ny; ++i) {
+      y[i] = yj[i].a;
+      state_jacobian->row(i) = yj[i].v.template head<nx>().transpose();
+      input_jacobian->row(i) = yj[i].v.template tail<nu>().transpose();
+    }
+    return true;
   }
-  return true;
 }
 
 }  // namespace proxima

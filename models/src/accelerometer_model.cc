@@ -1,0 +1,95 @@
+#include "proxima/models/accelerometer_model.h"
+
+#include <cmath>
+
+namespace proxima {
+
+namespace {
+
+// R^T w for R = Rz(yaw) Ry(pitch) Rx(roll), one rotation at a time, with
+// the partial products that its angle derivatives need: yawed = Rz^T w,
+// pitched = Ry^T yawed, body = Rx^T pitched.
+struct BodyFrameView {
+  Eigen::Vector3d yawed, pitched, body;
+};
+
+struct AngleSines {
+  double cr, sr, cp, sp, cy, sy;
+};
+
+BodyFrameView ToBody(const AngleSines& a, const Eigen::Vector3d& w) {
+  BodyFrameView view;
+  view.yawed = {a.cy * w.x() + a.sy * w.y(), -a.sy * w.x() + a.cy * w.y(), w.z()};
+  const Eigen::Vector3d& w1 = view.yawed;
+  view.pitched = {a.cp * w1.x() - a.sp * w1.z(), w1.y(), a.sp * w1.x() + a.cp * w1.z()};
+  const Eigen::Vector3d& w2 = view.pitched;
+  view.body = {w2.x(), a.cr * w2.y() + a.sr * w2.z(), -a.sr * w2.y() + a.cr * w2.z()};
+  return view;
+}
+
+Eigen::Vector3d RollTransposed(const AngleSines& a, const Eigen::Vector3d& w) {
+  return {w.x(), a.cr * w.y() + a.sr * w.z(), -a.sr * w.y() + a.cr * w.z()};
+}
+
+// d(R^T w) / d(roll, pitch, yaw) as columns. For one axis e, d(R_e(t)^T
+// w) / dt = -e x (R_e(t)^T w): each angle's derivative is that cross
+// product at its place in the chain.
+Eigen::Matrix3d AngleDerivatives(const AngleSines& a, const BodyFrameView& view) {
+  const Eigen::Vector3d& w1 = view.yawed;
+  const Eigen::Vector3d& w2 = view.pitched;
+  const Eigen::Vector3d& w3 = view.body;
+  Eigen::Matrix3d d;
+  d.col(0) = Eigen::Vector3d(0.0, w3.z(), -w3.y());
+  d.col(1) = RollTransposed(a, Eigen::Vector3d(-w2.z(), 0.0, w2.x()));
+  const Eigen::Vector3d yaw_cross(w1.y(), -w1.x(), 0.0);  // -e_z x w1
+  d.col(2) =
+      RollTransposed(a, Eigen::Vector3d(a.cp * yaw_cross.x() - a.sp * yaw_cross.z(), yaw_cross.y(),
+                                        a.sp * yaw_cross.x() + a.cp * yaw_cross.z()));
+  return d;
+}
+
+}  // namespace
+
+bool AccelerometerModel::LinearizeOutput(
+    const double* x, const double* u, const double* p, double* y,
+    Eigen::Matrix<double, kNumOutputs, kNumStates>* state_jacobian,
+    Eigen::Matrix<double, kNumOutputs, kNumInputs>* input_jacobian) const {
+  const double mass = p[parameter::kMass];
+  if (!(mass > 0.0)) return false;
+  const AngleSines a{std::cos(u[input::kRoll]),  std::sin(u[input::kRoll]),
+                     std::cos(u[input::kPitch]), std::sin(u[input::kPitch]),
+                     std::cos(u[input::kYaw]),   std::sin(u[input::kYaw])};
+  const Eigen::Map<const Eigen::Vector3d> velocity(x + state::kVelocity), force(x + state::kForce),
+      bias(x + kBias);
+  const Eigen::Array3d drag(p[parameter::kDragHorizontal], p[parameter::kDragHorizontal],
+                            p[parameter::kDragVertical]);
+  const BodyFrameView f = ToBody(a, force), v = ToBody(a, velocity);
+  Eigen::Vector3d specific = f.body - (drag * v.body.array()).matrix();
+  specific.z() += u[input::kThrust];
+  specific = specific / mass + bias;
+
+  for (int i = 0; i < kNumMeasuredStates; ++i) y[i] = x[i];
+  for (int i = 0; i < 3; ++i) y[kSpecificForce + i] = specific[i];
+
+  // R^T, row by row from the columns of R = Rz Ry Rx (ToBody of e_x, e_y, e_z).
+  Eigen::Matrix3d world_to_body;
+  for (int j = 0; j < 3; ++j) world_to_body.col(j) = ToBody(a, Eigen::Vector3d::Unit(j)).body;
+  state_jacobian->setZero();
+  state_jacobian->topLeftCorner<kNumMeasuredStates, kNumMeasuredStates>().setIdentity();
+  auto rows = state_jacobian->middleRows<3>(kSpecificForce);
+  rows.middleCols<3>(state::kVelocity) = -(drag.matrix().asDiagonal() * world_to_body) / mass;
+  rows.middleCols<3>(state::kForce) = world_to_body / mass;
+  rows.middleCols<3>(kBias).setIdentity();
+
+  input_jacobian->setZero();
+  auto input_rows = input_jacobian->middleRows<3>(kSpecificForce);
+  input_rows(2, input::kThrust) = 1.0 / mass;
+  const Eigen::Matrix3d angles =
+      (AngleDerivatives(a, f) - drag.matrix().asDiagonal() * AngleDerivatives(a, v)) / mass;
+  input_rows.col(input::kRoll) = angles.col(0);
+  input_rows.col(input::kPitch) = angles.col(1);
+  input_rows.col(input::kYaw) = angles.col(2);
+  return true;
+}
+
+}  // namespace proxima
