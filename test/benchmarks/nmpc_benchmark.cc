@@ -153,15 +153,27 @@ void TimeBoundFeedback(benchmark::State& state, Scenario* s) {
       });
 }
 
-// The feedback when an input bound binds.
-void BM_NmpcFeedbackConstrained(benchmark::State& state) {
-  Scenario s;
+// The feedback when an input bound binds: a set-point far above (free
+// air) or, under the ceiling, far below, the thrust on its bound.
+void FeedbackConstrained(benchmark::State& state, const std::optional<CeilingKnowledge>& ceiling) {
+  Scenario s(NmpcOptions(), ceiling);
   State far = State::Zero();
-  far[2] = 4.0;
+  far[2] = ceiling ? 0.37 : 4.0;
   s.mpc.SetSetpoint(far, 0.0);
   TimeBoundFeedback(state, &s);
 }
+void BM_NmpcFeedbackConstrained(benchmark::State& state) {
+  FeedbackConstrained(state, std::nullopt);
+}
 BENCHMARK(BM_NmpcFeedbackConstrained)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+void BM_NmpcFeedbackConstrainedProximity(benchmark::State& state) {
+  FeedbackConstrained(state, CeilingAboveHover());
+}
+BENCHMARK(BM_NmpcFeedbackConstrainedProximity)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
@@ -185,10 +197,11 @@ BENCHMARK(BM_NmpcFeedbackSoftStateBound)
 // set-point 1 cm above it): the state is the plan's own next state with a
 // small disturbance (0.1 mm, 1 mm/s per step), as where the controller
 // keeps its clearance, instead of the scenario's state 1 cm past the bound.
-void BM_NmpcFeedbackSoftStateBoundClosedLoop(benchmark::State& state) {
+void FeedbackSoftStateBoundClosedLoop(benchmark::State& state,
+                                      const std::optional<CeilingKnowledge>& ceiling) {
   NmpcOptions options;
   options.state_upper[2] = 2.36;
-  Scenario s(options);
+  Scenario s(options, ceiling);
   auto advance = [&s] {
     ++s.k;
     s.x = s.mpc.PredictedState(1);
@@ -209,7 +222,19 @@ void BM_NmpcFeedbackSoftStateBoundClosedLoop(benchmark::State& state) {
   });
   state.counters["active_share"] = static_cast<double>(active) / std::max(feedbacks, 1);
 }
+void BM_NmpcFeedbackSoftStateBoundClosedLoop(benchmark::State& state) {
+  FeedbackSoftStateBoundClosedLoop(state, std::nullopt);
+}
 BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoop)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+// The same 2 cm below the ceiling the proximity prediction knows.
+void BM_NmpcFeedbackSoftStateBoundClosedLoopProximity(benchmark::State& state) {
+  FeedbackSoftStateBoundClosedLoop(state, CeilingAboveHover());
+}
+BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoopProximity)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
