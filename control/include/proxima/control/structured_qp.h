@@ -173,8 +173,10 @@ class StructuredQpSolver {
   // The factorisation of the equality QP of the held set (fixed_ and
   // held_state_): held inputs leave the stage Hessians, a soft bound passed
   // adds its penalty's curvature, a state held on its bound is eliminated
-  // from its stage's input minimisation (EliminateHeldStates).
-  bool FactorizeHeld();
+  // from its stage's input minimisation (EliminateHeldStates). Stages
+  // `last_stale` down to 0 alone where those above kept their factors
+  // (horizon_: all, the terminal cost included).
+  bool FactorizeHeld(int last_stale);
   // Stage k's equalities on the components of x_{k+1} held on a bound, E u
   // + F x + f = 0 (E, F those rows of B, A): with the input Hessian's
   // inverse and the gain of the inputs alone in place, the constrained gain,
@@ -189,8 +191,9 @@ class StructuredQpSolver {
                     std::vector<StateVector>* costates);
   void BackwardPass(const std::vector<StateVector>& lin_x, const std::vector<InputVector>& lin_u,
                     const std::vector<StateVector>& offset);
-  // The backward pass of the held set.
-  void BackwardPassHeld(const std::vector<StateVector>& offset);
+  // The backward pass of the held set, from stage `last_stale` down
+  // (FactorizeHeld's).
+  void BackwardPassHeld(const std::vector<StateVector>& offset, int last_stale);
   // A held soft bound's penalty on x_k beyond it: its curvature and its
   // gradient at x = 0 (zero where not passed).
   StateVector HeldPenaltyCurvature(int k) const;
@@ -202,11 +205,14 @@ class StructuredQpSolver {
   // and the check, which keeps the solution where it is feasible with
   // multipliers of the right sign (the QP's solution, kOptimal) and else
   // changes the set (kChanged) or gives up (kFailed: a state bound binds).
+  // PrepareHeld(last_stale) refactorises stages last_stale..0 alone.
   enum class HeldOutcome { kOptimal, kChanged, kFailed };
-  bool PrepareHeld();
+  bool PrepareHeld(int last_stale);
   HeldOutcome SweepHeld();
-  // Changes the set up to kMaxActiveSetChanges times (each one Riccati
-  // recursion) while the outcome is kChanged; true on kOptimal.
+  // Changes the set up to kMaxActiveSetChanges times while the outcome is
+  // kChanged, each one Riccati recursion over the stages up to the last
+  // one the change touched (SweepHeld's last_stale_): the later stages'
+  // factors and costs-to-go do not depend on it. True on kOptimal.
   bool ContinueActiveSet(HeldOutcome outcome);
   bool SolveActiveSet();
   static constexpr int kMaxActiveSetChanges = 3;
@@ -296,6 +302,11 @@ class StructuredQpSolver {
     kBeyondUpper = 2
   };
   std::vector<Eigen::Matrix<int, NX, 1>> held_state_, state_active_set_;
+  // The last stage whose held-set factorisation SweepHeld's changes made
+  // stale (-1: none): an input held or freed at stage k stales stage k, a
+  // state hold changed on x_k stages k (its penalty in P_k) and k - 1 (its
+  // equality), horizon_ the terminal cost.
+  int last_stale_ = -1;
   // Stage k's equalities on x_{k+1} (EliminateHeldStates): their count and
   // components, W = H^-1 E' over the free inputs, (E W)^-1, and the
   // multipliers lambda = G x_k + g (gain and offset); the first count rows

@@ -72,10 +72,12 @@ bool StructuredQpSolver<NX, NU>::Factorize(bool with_barrier) {
 }
 
 template <int NX, int NU>
-bool StructuredQpSolver<NX, NU>::FactorizeHeld() {
-  P_[horizon_] = terminal_Q_;
-  if (state_bounded_) P_[horizon_].diagonal() += HeldPenaltyCurvature(horizon_);
-  for (int k = horizon_ - 1; k >= 0; --k) {
+bool StructuredQpSolver<NX, NU>::FactorizeHeld(int last_stale) {
+  if (last_stale >= horizon_) {
+    P_[horizon_] = terminal_Q_;
+    if (state_bounded_) P_[horizon_].diagonal() += HeldPenaltyCurvature(horizon_);
+  }
+  for (int k = std::min(last_stale, horizon_ - 1); k >= 0; --k) {
     const QpStage<NX, NU>& s = stages_[k];
     const internal::StageTransition<NX>& a = transitions_[k];
     const StateMatrix& P = P_[k + 1];
@@ -226,10 +228,13 @@ void StructuredQpSolver<NX, NU>::BackwardPass(const std::vector<StateVector>& li
 }
 
 template <int NX, int NU>
-void StructuredQpSolver<NX, NU>::BackwardPassHeld(const std::vector<StateVector>& offset) {
-  p_[horizon_] = terminal_q_;
-  if (state_bounded_) p_[horizon_] += HeldPenaltySlope(horizon_);
-  for (int k = horizon_ - 1; k >= 0; --k) {
+void StructuredQpSolver<NX, NU>::BackwardPassHeld(const std::vector<StateVector>& offset,
+                                                  int last_stale) {
+  if (last_stale >= horizon_) {
+    p_[horizon_] = terminal_q_;
+    if (state_bounded_) p_[horizon_] += HeldPenaltySlope(horizon_);
+  }
+  for (int k = std::min(last_stale, horizon_ - 1); k >= 0; --k) {
     const QpStage<NX, NU>& s = stages_[k];
     const StateVector carried = P_[k + 1] * offset[k] + p_[k + 1];
     const InputVector g = s.r + s.B.transpose() * carried;
@@ -340,10 +345,10 @@ void StructuredQpSolver<NX, NU>::ShiftActiveSet(int stages) {
 }
 
 template <int NX, int NU>
-bool StructuredQpSolver<NX, NU>::PrepareHeld() {
-  if (!FactorizeHeld()) return false;
+bool StructuredQpSolver<NX, NU>::PrepareHeld(int last_stale) {
+  if (!FactorizeHeld(last_stale)) return false;
   for (int k = 0; k < horizon_; ++k) res_dyn_[k] = stages_[k].b;
-  BackwardPassHeld(res_dyn_);
+  BackwardPassHeld(res_dyn_, last_stale);
   return p_[0].allFinite();
 }
 
@@ -376,9 +381,11 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
   // negative multiplier is freed, a soft bound's multiplier beyond its l1
   // passes it, a passed one the variable no longer exceeds is held on it.
   bool optimal = true;
+  last_stale_ = -1;
   for (int k = 0; k < horizon_; ++k) {
     const QpStage<NX, NU>& s = stages_[k];
     const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
+    const InputVector held_before = fixed_[k];
     InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
     for (int i = 0; i < NU; ++i) {
       if (!std::isfinite(du_[k][i])) return HeldOutcome::kFailed;
@@ -400,8 +407,18 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
     }
     res_u_mod_[k] = lower;  // the interior point's scratch, free now
     res_u_[k] = upper;
+    for (int i = 0; i < NU; ++i) {
+      // NaN (free) compares unequal to itself: compare the bit of freedom too.
+      if (std::isnan(held_before[i]) != std::isnan(fixed_[k][i]) ||
+          (!std::isnan(held_before[i]) && held_before[i] != fixed_[k][i])) {
+        last_stale_ = std::max(last_stale_, k);
+      }
+    }
     if (!dx_[k + 1].allFinite()) return HeldOutcome::kFailed;
-    if (state_bounded_) optimal = CheckHeldStates(k + 1) && optimal;
+    if (state_bounded_ && !CheckHeldStates(k + 1)) {
+      optimal = false;
+      last_stale_ = std::max(last_stale_, k + 1);
+    }
   }
   if (!optimal) return HeldOutcome::kChanged;
   for (int k = 0; k < horizon_; ++k) {
@@ -458,14 +475,14 @@ template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::ContinueActiveSet(HeldOutcome outcome) {
   for (int change = 0; outcome == HeldOutcome::kChanged && change < kMaxActiveSetChanges;
        ++change) {
-    outcome = PrepareHeld() ? SweepHeld() : HeldOutcome::kFailed;
+    outcome = PrepareHeld(last_stale_) ? SweepHeld() : HeldOutcome::kFailed;
   }
   return outcome == HeldOutcome::kOptimal;
 }
 
 template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::SolveActiveSet() {
-  return PrepareHeld() && ContinueActiveSet(SweepHeld());
+  return PrepareHeld(horizon_) && ContinueActiveSet(SweepHeld());
 }
 
 template <int NX, int NU>
@@ -499,7 +516,7 @@ QpStatus StructuredQpSolver<NX, NU>::Prepare() {
                    num_inequalities_ > 0 && HoldRememberedActiveSet();
   if (held_prepared_) {
     ClassifyTransitions();
-    held_prepared_ = PrepareHeld();
+    held_prepared_ = PrepareHeld(horizon_);
   }
   if (held_prepared_) {
     iterations_ = 0;
