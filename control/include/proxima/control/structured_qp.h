@@ -64,8 +64,9 @@ struct QpOptions {
   /// it is the exact solution, found by one Riccati recursion and no
   /// interior point iteration (iterations() 0); where it is not, the set
   /// changes (a violated bound held, a negative multiplier's released, a
-  /// soft bound whose multiplier exceeds l1 passed) up to three times, each
-  /// one more recursion, before the interior point runs. Where a state
+  /// soft bound whose multiplier exceeds l1 passed), each change one more
+  /// recursion over the stages up to the last one it touched, within the
+  /// work of three full recursions, before the interior point runs. Where a state
   /// equality is not met by its stage's free inputs (say the thrust held on
   /// its bound and a height equality), the hold is released. The interior
   /// point then starts from the last interior-point solution's multipliers
@@ -209,13 +210,17 @@ class StructuredQpSolver {
   enum class HeldOutcome { kOptimal, kChanged, kFailed };
   bool PrepareHeld(int last_stale);
   HeldOutcome SweepHeld();
-  // Changes the set up to kMaxActiveSetChanges times while the outcome is
-  // kChanged, each one Riccati recursion over the stages up to the last
-  // one the change touched (SweepHeld's last_stale_): the later stages'
-  // factors and costs-to-go do not depend on it. True on kOptimal.
+  // Changes the set while the outcome is kChanged, each change one Riccati
+  // recursion over the stages up to the last one it touched (SweepHeld's
+  // last_stale_: the later stages' factors and costs-to-go do not depend
+  // on it) and a sweep. The changes stop at a work budget of
+  // kActiveSetChangeBudget full recursions with their sweeps (so that a
+  // set that does not settle costs the interior point little) or after
+  // kMaxActiveSetChanges. True on kOptimal.
   bool ContinueActiveSet(HeldOutcome outcome);
   bool SolveActiveSet();
-  static constexpr int kMaxActiveSetChanges = 3;
+  static constexpr int kActiveSetChangeBudget = 3;
+  static constexpr int kMaxActiveSetChanges = 20;
   // How far (relative to 1 + |value|) a free variable may pass a bound
   // before the sweep holds it: the sweep's roundoff.
   static constexpr double kHeldSlack = 1e-12;

@@ -473,8 +473,15 @@ bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
 
 template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::ContinueActiveSet(HeldOutcome outcome) {
+  // A change costs the stages it refactorises plus a sweep (about a
+  // quarter of a full recursion, in stages); the budget is
+  // kActiveSetChangeBudget full recursions with their sweeps.
+  const int sweep = std::max(horizon_ / 4, 1);
+  int budget = kActiveSetChangeBudget * (horizon_ + sweep);
   for (int change = 0; outcome == HeldOutcome::kChanged && change < kMaxActiveSetChanges;
        ++change) {
+    budget -= std::min(last_stale_, horizon_ - 1) + 1 + sweep;
+    if (budget < 0) break;
     outcome = PrepareHeld(last_stale_) ? SweepHeld() : HeldOutcome::kFailed;
   }
   return outcome == HeldOutcome::kOptimal;
