@@ -1,6 +1,7 @@
 #include "proxima/control/nonlinear_mpc.h"
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <string>
@@ -236,6 +237,37 @@ TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
   // From the second constrained step on, the remembered active set (or a
   // few changes of it) solves them without the interior point.
   EXPECT_GE(warm, constrained - 2);
+}
+
+// A state kept past the soft height bound (the set-point 1 cm above it,
+// the height disturbed by 1 mm every step): the remembered set, shifted,
+// holds the height at consecutive nodes and needs several changes, most of
+// them at the first stages, which cost little (a change refactorises only
+// the stages up to the last it touched). Within the changes' budget the
+// active set solves most steps exactly, without the interior point.
+TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
+  NmpcOptions options;
+  options.state_upper[2] = 2.36;
+  NonlinearMpc mpc(options, kMass);
+  mpc.SetSetpoint(StateOf(0, 0, 2.37), 0.0);
+  mpc.SetForce(Eigen::Vector3d(0.0, 0.0, 1.2));
+  State x = StateOf(0, 0, 2.37);
+  int constrained = 0, warm = 0;
+  for (int k = 0; k < 200; ++k) {
+    x[0] = 1e-3 * std::sin(0.3 * k);
+    x[2] = 2.37 + 1e-3 * std::cos(0.2 * k);
+    x[5] = 5e-3 * std::sin(0.5 * k);
+    const NmpcSummary s = mpc.Feedback(x);
+    ASSERT_EQ(s.status, NmpcStatus::kSolved) << k;
+    ASSERT_TRUE(s.constraints_active) << k;
+    ++constrained;
+    const StructuredQpSolver<6, 4>& qp = mpc.qp();
+    SCOPED_TRACE("step " + std::to_string(k));
+    testing::ExpectKkt(qp, qp.x(0), qp.polished() ? 1e-8 : 1e-6);
+    warm += qp.iterations() == 0;
+    mpc.Preparation();
+  }
+  EXPECT_GE(warm, 0.5 * constrained);
 }
 
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {
