@@ -338,7 +338,9 @@ void StructuredQpSolver<NX, NU>::ShiftActiveSet(int stages) {
   // copied (RunInteriorPoint): shifting twice by one is shifting by two,
   // the last stages repeating the last.
   iterate_shift_ = std::min(iterate_shift_ + stages, horizon_);
-  for (int k = 0; k < horizon_; ++k) {
+  // The last stages keep their modes: they follow the horizon's end (the
+  // terminal cost bends the plan there), not the time that passed.
+  for (int k = 0; k < horizon_ - kEndAlignedStages; ++k) {
     active_set_[k] = active_set_[std::min(k + stages, horizon_ - 1)];
     state_active_set_[k + 1] = state_active_set_[std::min(k + 1 + stages, horizon_)];
   }
