@@ -270,6 +270,38 @@ TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
   EXPECT_GE(warm, 0.5 * constrained);
 }
 
+// The closed loop held on a soft height bound (the plan's own next state,
+// disturbed by 0.1 mm and 1 mm/s): the remembered set, shifted with its
+// last stages left in place (they follow the horizon's end), holds as it
+// is on most steps that it solves, KKT-exact (240 of 260 over 7 s; 8 of
+// 270 with the whole set shifted).
+TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
+  NmpcOptions options;
+  options.state_upper[2] = 2.36;
+  NonlinearMpc mpc(options, kMass);
+  mpc.SetSetpoint(StateOf(0, 0, 2.37), 0.0);
+  mpc.SetForce(Eigen::Vector3d(0.0, 0.0, 1.2));
+  State x = StateOf(0, 0, 2.37);
+  int held = 0, unchanged = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const NmpcSummary s = mpc.Feedback(x);
+    ASSERT_EQ(s.status, NmpcStatus::kSolved) << k;
+    const StructuredQpSolver<6, 4>& qp = mpc.qp();
+    if (k >= 300 && s.constraints_active && qp.iterations() == 0) {  // 3 s onto the bound
+      SCOPED_TRACE("step " + std::to_string(k));
+      testing::ExpectKkt(qp, qp.x(0), 1e-8);
+      ++held;
+      unchanged += qp.active_set_changes() == 0;
+    }
+    x = mpc.PredictedState(1);
+    x[2] += 1e-4 * std::sin(0.3 * k);
+    x[5] += 1e-3 * std::cos(0.2 * k);
+    mpc.Preparation();
+  }
+  EXPECT_GT(held, 50);
+  EXPECT_GE(unchanged, 0.8 * held);
+}
+
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {
   NonlinearMpc mpc(NmpcOptions(), kMass);
   const Eigen::Vector3d force(0.5, 0.0, 1.2);

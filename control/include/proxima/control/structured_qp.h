@@ -160,6 +160,10 @@ class StructuredQpSolver {
   const Eigen::Matrix<double, NU, NX>& gain(int k) const { return gain_[k]; }
   const InputVector& feedforward(int k) const { return feedforward_[k]; }
   int iterations() const { return iterations_; }
+  /// How many changes of an active set the last Solve() or Feedback()
+  /// made: of the remembered one (QpOptions::warm_start; 0 where it held as
+  /// shifted) and of the polish's.
+  int active_set_changes() const { return active_set_changes_; }
   /// Whether the last Solve() or Feedback() ended on the exact solution of
   /// its active set (the polish or the warm start).
   bool polished() const { return polished_; }
@@ -319,6 +323,7 @@ class StructuredQpSolver {
   // state hold changed on x_k stages k (its penalty in P_k) and k - 1 (its
   // equality), horizon_ the terminal cost.
   int last_stale_ = -1;
+  int active_set_changes_ = 0;
   // Stage k's equalities on x_{k+1} (EliminateHeldStates): their count and
   // components, W = H^-1 E' over the free inputs, (E W)^-1, and the
   // multipliers lambda = G x_k + g (gain and offset); the first count rows

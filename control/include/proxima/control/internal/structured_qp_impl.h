@@ -484,6 +484,7 @@ bool StructuredQpSolver<NX, NU>::ContinueActiveSet(HeldOutcome outcome) {
        ++change) {
     budget -= std::min(last_stale_, horizon_ - 1) + 1 + sweep;
     if (budget < 0) break;
+    ++active_set_changes_;
     outcome = PrepareHeld(last_stale_) ? SweepHeld() : HeldOutcome::kFailed;
   }
   return outcome == HeldOutcome::kOptimal;
@@ -538,6 +539,7 @@ template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::Feedback(const StateVector& x0) {
   constraints_active_ = false;
   polished_ = false;
+  active_set_changes_ = 0;
   if (held_prepared_) {
     held_prepared_ = false;
     x_[0] = x0;
@@ -714,6 +716,7 @@ void StructuredQpSolver<NX, NU>::NewtonDirection(double sigma_mu, bool corrector
 template <int NX, int NU>
 QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
   polished_ = false;
+  active_set_changes_ = 0;
   if (!SetupBarriers()) return QpStatus::kInfeasible;
   if (num_inequalities_ == 0) return SolveUnconstrained(x0);
   ClassifyTransitions();
