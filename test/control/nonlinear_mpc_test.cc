@@ -239,6 +239,18 @@ TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
   EXPECT_GE(warm, constrained - 2);
 }
 
+// A soft upper bound on the height at 2.36 m, and the hover the next two
+// tests ask for 1 cm above it, against a 1.2 N upward force.
+NmpcOptions SoftHeightBound() {
+  NmpcOptions options;
+  options.state_upper[2] = 2.36;
+  return options;
+}
+void HoverAboveTheSoftBound(NonlinearMpc* mpc) {
+  mpc->SetSetpoint(StateOf(0, 0, 2.37), 0.0);
+  mpc->SetForce(Eigen::Vector3d(0.0, 0.0, 1.2));
+}
+
 // A state kept past the soft height bound (the set-point 1 cm above it,
 // the height disturbed by 1 mm every step): the remembered set, shifted,
 // holds the height at consecutive nodes and needs several changes, most of
@@ -246,11 +258,8 @@ TEST(NonlinearMpc, BoundActivityIsExactAtEveryStep) {
 // the stages up to the last it touched). Within the changes' budget the
 // active set solves most steps exactly, without the interior point.
 TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
-  NmpcOptions options;
-  options.state_upper[2] = 2.36;
-  NonlinearMpc mpc(options, kMass);
-  mpc.SetSetpoint(StateOf(0, 0, 2.37), 0.0);
-  mpc.SetForce(Eigen::Vector3d(0.0, 0.0, 1.2));
+  NonlinearMpc mpc(SoftHeightBound(), kMass);
+  HoverAboveTheSoftBound(&mpc);
   State x = StateOf(0, 0, 2.37);
   int constrained = 0, warm = 0;
   for (int k = 0; k < 200; ++k) {
@@ -276,11 +285,8 @@ TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
 // is on most steps that it solves, KKT-exact (240 of 260 over 7 s; 8 of
 // 270 with the whole set shifted).
 TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
-  NmpcOptions options;
-  options.state_upper[2] = 2.36;
-  NonlinearMpc mpc(options, kMass);
-  mpc.SetSetpoint(StateOf(0, 0, 2.37), 0.0);
-  mpc.SetForce(Eigen::Vector3d(0.0, 0.0, 1.2));
+  NonlinearMpc mpc(SoftHeightBound(), kMass);
+  HoverAboveTheSoftBound(&mpc);
   State x = StateOf(0, 0, 2.37);
   int held = 0, unchanged = 0;
   for (int k = 0; k < 1000; ++k) {
