@@ -6,29 +6,34 @@ namespace proxima {
 
 namespace {
 
-// R^T w for R = Rz(yaw) Ry(pitch) Rx(roll), one rotation at a time, with
-// the partial products that its angle derivatives need: yawed = Rz^T w,
-// pitched = Ry^T yawed, body = Rx^T pitched.
-struct BodyFrameView {
-  Eigen::Vector3d yawed, pitched, body;
-};
-
 struct AngleSines {
   double cr, sr, cp, sp, cy, sy;
 };
 
-BodyFrameView ToBody(const AngleSines& a, const Eigen::Vector3d& w) {
-  BodyFrameView view;
-  view.yawed = {a.cy * w.x() + a.sy * w.y(), -a.sy * w.x() + a.cy * w.y(), w.z()};
-  const Eigen::Vector3d& w1 = view.yawed;
-  view.pitched = {a.cp * w1.x() - a.sp * w1.z(), w1.y(), a.sp * w1.x() + a.cp * w1.z()};
-  const Eigen::Vector3d& w2 = view.pitched;
-  view.body = {w2.x(), a.cr * w2.y() + a.sr * w2.z(), -a.sr * w2.y() + a.cr * w2.z()};
-  return view;
+// The transposed elementary rotations of R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Vector3d YawTransposed(const AngleSines& a, const Eigen::Vector3d& w) {
+  return {a.cy * w.x() + a.sy * w.y(), -a.sy * w.x() + a.cy * w.y(), w.z()};
 }
-
+Eigen::Vector3d PitchTransposed(const AngleSines& a, const Eigen::Vector3d& w) {
+  return {a.cp * w.x() - a.sp * w.z(), w.y(), a.sp * w.x() + a.cp * w.z()};
+}
 Eigen::Vector3d RollTransposed(const AngleSines& a, const Eigen::Vector3d& w) {
   return {w.x(), a.cr * w.y() + a.sr * w.z(), -a.sr * w.y() + a.cr * w.z()};
+}
+
+// R^T w one rotation at a time, with the partial products that its angle
+// derivatives need: yawed = Rz^T w, pitched = Ry^T yawed, body = Rx^T
+// pitched.
+struct BodyFrameView {
+  Eigen::Vector3d yawed, pitched, body;
+};
+
+BodyFrameView ToBody(const AngleSines& a, const Eigen::Vector3d& w) {
+  BodyFrameView view;
+  view.yawed = YawTransposed(a, w);
+  view.pitched = PitchTransposed(a, view.yawed);
+  view.body = RollTransposed(a, view.pitched);
+  return view;
 }
 
 // d(R^T w) / d(roll, pitch, yaw) as columns. For one axis e, d(R_e(t)^T
@@ -39,12 +44,9 @@ Eigen::Matrix3d AngleDerivatives(const AngleSines& a, const BodyFrameView& view)
   const Eigen::Vector3d& w2 = view.pitched;
   const Eigen::Vector3d& w3 = view.body;
   Eigen::Matrix3d d;
-  d.col(0) = Eigen::Vector3d(0.0, w3.z(), -w3.y());
-  d.col(1) = RollTransposed(a, Eigen::Vector3d(-w2.z(), 0.0, w2.x()));
-  const Eigen::Vector3d yaw_cross(w1.y(), -w1.x(), 0.0);  // -e_z x w1
-  d.col(2) =
-      RollTransposed(a, Eigen::Vector3d(a.cp * yaw_cross.x() - a.sp * yaw_cross.z(), yaw_cross.y(),
-                                        a.sp * yaw_cross.x() + a.cp * yaw_cross.z()));
+  d.col(0) = Eigen::Vector3d(0.0, w3.z(), -w3.y());                          // -e_x x w3
+  d.col(1) = RollTransposed(a, Eigen::Vector3d(-w2.z(), 0.0, w2.x()));       // -e_y x w2
+  d.col(2) = RollTransposed(a, PitchTransposed(a, {w1.y(), -w1.x(), 0.0}));  // -e_z x w1
   return d;
 }
 

@@ -26,9 +26,7 @@ void CeilingFactorsAndSlopes(CeilingModel model, const Array4& s, double alpha,
                              Array4* slopes) {
   switch (model) {
     case CeilingModel::kNone:
-      factors->setOnes();
-      slopes->setZero();
-      return;
+      break;
     case CeilingModel::kMomentumTheory: {
       // k = 1/2 + 1/2 sqrt(1 + q), q = alpha / (8 s^2): dk/ds = -q / (2 s sqrt(1 + q)).
       const auto free = s > options.min_ceiling_ratio;

@@ -52,6 +52,8 @@ TEST(AccelerometerModel, ClosedFormOutputJacobiansAreTheJets) {
       Eigen::Matrix<double, kNy, kNu> hu_dispatched;
       ASSERT_TRUE(
           LinearizeOutputs(model, x, u, p.data(), y_dispatched, &hx_dispatched, &hu_dispatched));
+      for (int i = 0; i < kNy; ++i) EXPECT_EQ(y_dispatched[i], y[i]);
+      EXPECT_EQ(hx_dispatched, hx);
       EXPECT_EQ(hu_dispatched, hu);
     }
   }

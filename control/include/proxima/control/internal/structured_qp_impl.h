@@ -387,8 +387,8 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
   for (int k = 0; k < horizon_; ++k) {
     const QpStage<NX, NU>& s = stages_[k];
     const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
-    const InputVector held_before = fixed_[k];
     InputVector lower = InputVector::Zero(), upper = InputVector::Zero();
+    bool inputs_changed = false;
     for (int i = 0; i < NU; ++i) {
       if (!std::isfinite(du_[k][i])) return HeldOutcome::kFailed;
       const double scale = kHeldSlack * (1.0 + std::abs(du_[k][i]));
@@ -396,7 +396,7 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
       if (std::isnan(held)) {
         if (du_[k][i] < s.lower[i] - scale) held = s.lower[i];
         if (du_[k][i] > s.upper[i] + scale) held = s.upper[i];
-        optimal = optimal && std::isnan(held);
+        inputs_changed = inputs_changed || !std::isnan(held);
       } else if (held == s.lower[i]) {
         lower[i] = gradient[i];
       } else {
@@ -404,17 +404,14 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
       }
       if (lower[i] < 0.0 || upper[i] < 0.0) {
         held = std::numeric_limits<double>::quiet_NaN();
-        optimal = false;
+        inputs_changed = true;
       }
     }
     res_u_mod_[k] = lower;  // the interior point's scratch, free now
     res_u_[k] = upper;
-    for (int i = 0; i < NU; ++i) {
-      // NaN (free) compares unequal to itself: compare the bit of freedom too.
-      if (std::isnan(held_before[i]) != std::isnan(fixed_[k][i]) ||
-          (!std::isnan(held_before[i]) && held_before[i] != fixed_[k][i])) {
-        last_stale_ = std::max(last_stale_, k);
-      }
+    if (inputs_changed) {
+      optimal = false;
+      last_stale_ = std::max(last_stale_, k);
     }
     if (!dx_[k + 1].allFinite()) return HeldOutcome::kFailed;
     if (state_bounded_ && !CheckHeldStates(k + 1)) {
