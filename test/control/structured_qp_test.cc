@@ -192,8 +192,10 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
 // predicted (disturbed by 1 mm, 1 mm/s) with the active set shifted by a
 // stage, starts from the remembered holds (heights on the bound, or beyond
 // it where l1 is too small to hold them). Every solution ends exact where
-// it is polished (KKT to roundoff, the interior point's own solution), and
-// on the interior point's tolerance where not; the remembered set serves
+// it is polished (KKT to 1e-8: roundoff, amplified where held heights'
+// equalities rest on the thrust's small entry in B; the interior point's
+// own solution), in at least `polished_share` of the warm solves, and on
+// the interior point's tolerance where not; the remembered set serves
 // without an interior-point iteration in at least `warm_share` of the
 // steps, and where the interior point runs it takes fewer iterations from
 // the last one's iterate than from the usual start. Heights held on the
@@ -201,7 +203,8 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
 // step to step under the disturbances: the equalities at consecutive nodes
 // reverse the vertical speed at each node unless it is zero, so the exact
 // set interleaves held and free nodes.
-void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double warm_share) {
+void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double warm_share,
+                                            double polished_share) {
   std::mt19937 rng(11);
   const int n = 20;  // 1 s
   Qp warm(n), cold(n, [] {
@@ -233,20 +236,21 @@ void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double
   x0 << 0.1, -0.1, 0.0, 0.0, 0.0, 0.3;  // climbing to the ceiling: 10 steps
   std::normal_distribution<double> disturbance(0.0, 1e-3);
   const int steps = 30;
-  int without_iterations = 0, held = 0, warm_iterations = 0, cold_iterations = 0;
+  int without_iterations = 0, held = 0, warm_iterations = 0, cold_iterations = 0, polished = 0;
   for (int step = 0; step < steps; ++step) {
     ASSERT_EQ(warm.Solve(x0), QpStatus::kSolved) << step;
     ASSERT_EQ(cold.Solve(x0), QpStatus::kSolved) << step;
     // Exact where both are polished; else the interior point's own KKT
     // tolerance, which at weakly active bounds leaves the inputs as
     // accurate as its square root.
+    polished += warm.polished();
     if (warm.polished() && cold.polished()) {
-      ExpectKkt(warm, x0, 1e-9);
+      ExpectKkt(warm, x0, 1e-8);
       for (int k = 0; k < n; ++k) {
         EXPECT_LE((warm.u(k) - cold.u(k)).cwiseAbs().maxCoeff(), 1e-8) << step << " " << k;
       }
     } else {
-      for (const Qp* qp : {&warm, &cold}) ExpectKkt(*qp, x0, qp->polished() ? 1e-9 : 1e-6);
+      for (const Qp* qp : {&warm, &cold}) ExpectKkt(*qp, x0, qp->polished() ? 1e-8 : 1e-6);
     }
     for (int k = 1; k <= n; ++k) {
       const bool on = std::abs(warm.x(k)[2] - 0.05) < 1e-9;
@@ -264,17 +268,18 @@ void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double
   }
   EXPECT_GT(held, steps);  // the ceiling binds in the mode asked for
   EXPECT_GE(without_iterations, warm_share * (steps - 1));
+  EXPECT_GE(polished, polished_share * steps);
   // Where the interior point runs, from the last one's multipliers and
   // slacks: fewer iterations than from the usual start.
   EXPECT_LT(warm_iterations, cold_iterations);
 }
 
 TEST(StructuredQp, WarmStartsAreExactWithHeightsHeldOnASoftBound) {
-  ExpectWarmStartsExactUnderASoftCeiling(1e3, 1, 0.2);
+  ExpectWarmStartsExactUnderASoftCeiling(1e3, 1, 0.2, 0.9);
 }
 
 TEST(StructuredQp, WarmStartsAreExactWithHeightsBeyondASoftBound) {
-  ExpectWarmStartsExactUnderASoftCeiling(0.5, 2, 0.6);
+  ExpectWarmStartsExactUnderASoftCeiling(0.5, 2, 0.6, 0.9);
 }
 
 TEST(StructuredQp, ReportsInfeasibleBounds) {

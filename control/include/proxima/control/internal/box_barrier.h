@@ -197,6 +197,7 @@ class BoxBarrier {
   }
 
   void Step(double alpha) {
+    last_alpha_ = alpha;
     if (count_ == 0) return;
     for (Side& s : sides_) {
       s.t += alpha * s.dt;
@@ -208,6 +209,7 @@ class BoxBarrier {
 
   /// Zero multipliers and violations (the unconstrained solution's).
   void Clear() {
+    last_alpha_ = 0.0;
     for (Side& s : sides_) {
       s.lambda.setZero();
       s.s.setZero();
@@ -215,24 +217,27 @@ class BoxBarrier {
   }
 
   /// The side of component i that the iterate treats as binding: -1 the
-  /// lower, +1 the upper, 0 neither. A side binds when its multiplier
-  /// exceeds its slack: towards a strictly complementary solution the one
-  /// tends to a positive limit and the other to zero.
+  /// lower, +1 the upper, 0 neither. A side binds when its multiplier, not
+  /// its slack, tends to a positive limit (Outlasts).
   int BindingSide(int i) const {
     for (int side = 0; side < 2; ++side) {
       const Side& s = sides_[side];
-      if (s.active[i] > 0 && s.lambda[i] > s.t[i]) return side == 0 ? -1 : 1;
+      if (s.active[i] > 0 && Outlasts(s.lambda[i], s.dlambda[i], s.t[i], s.dt[i])) {
+        return side == 0 ? -1 : 1;
+      }
     }
     return 0;
   }
 
   /// The soft side of component i that the iterate treats as passed (its
-  /// violation exceeds the violation's multiplier): -1 the lower, +1 the
-  /// upper, 0 neither.
+  /// violation, not the violation's multiplier, tends to a positive limit):
+  /// -1 the lower, +1 the upper, 0 neither.
   int PassedSide(int i) const {
     for (int side = 0; side < 2; ++side) {
       const Side& s = sides_[side];
-      if (s.soft[i] > 0 && s.s[i] > s.kappa[i]) return side == 0 ? -1 : 1;
+      if (s.soft[i] > 0 && Outlasts(s.s[i], s.ds[i], s.kappa[i], s.dkappa[i])) {
+        return side == 0 ? -1 : 1;
+      }
     }
     return 0;
   }
@@ -241,6 +246,7 @@ class BoxBarrier {
   /// violation, the slacks and the violations' multipliers follow from v.
   void SetSolution(const Vector& v, const Vector& lower_multiplier,
                    const Vector& upper_multiplier) {
+    last_alpha_ = 0.0;  // no step led here
     if (count_ == 0) return;
     for (int side = 0; side < 2; ++side) {
       Side& s = sides_[side];
@@ -297,6 +303,7 @@ class BoxBarrier {
   // and the bound's multiplier; the slack is gap + s, at least `floor`.
   template <class Start>
   void StartFrom(const Vector& v, double floor, Start start) {
+    last_alpha_ = 0.0;
     if (count_ == 0) return;
     for (int side = 0; side < 2; ++side) {
       Side& s = sides_[side];
@@ -322,6 +329,22 @@ class BoxBarrier {
     Vector r_primal = Vector::Zero(), r_soft = Vector::Zero(), r_comp = Vector::Zero(),
            r_comp_soft = Vector::Zero(), soft_rhs = Vector::Zero();
   };
+  // Of a complementary pair a b -> 0 (a and b positive, da and db the last
+  // steps), whether a is the one tending to a positive limit. After a long
+  // step, by their ratios to their values before it: the vanishing one's
+  // tends to 0, the other's to 1, whatever the two's units. Comparing a
+  // with b instead calls a bound binding wherever its slack is below
+  // sqrt(mu): on a height approaching a soft bound (slacks 1e-5 m, mu
+  // 4e-10) the polish then held seven nodes too many and failed, where the
+  // ratios name the nodes of the exact solution (the proximity loop's
+  // polished interior-point steps 86 -> 486 of about 1,000).
+  bool Outlasts(double a, double da, double b, double db) const {
+    if (last_alpha_ < kIndicatorStep) return a > b;
+    return a * (b - last_alpha_ * db) > b * (a - last_alpha_ * da);
+  }
+  // The shortest last step whose ratios Outlasts reads: a short one leaves
+  // both ratios near 1.
+  static constexpr double kIndicatorStep = 0.5;
   // lambda / t: the barrier's curvature on the constraint.
   static double SlackRatio(const Side& s, int i) { return s.lambda[i] / s.t[i]; }
   // l2 + kappa / s: a soft violation's own curvature (penalty and barrier).
@@ -329,6 +352,7 @@ class BoxBarrier {
 
   Side sides_[2];
   int count_ = 0;
+  double last_alpha_ = 0.0;  // the last Step's length (0 after a start)
 };
 
 }  // namespace proxima
