@@ -235,30 +235,41 @@ class GaussLegendre4 {
       return CopyIfFinite<n>(next.data(), x_next);
     }
     using StateMatrix = Eigen::Matrix<double, n, n>;
+    using StateVector = Eigen::Matrix<double, n, 1>;
+    // M^-1's blocks are polynomials in J over D (InvertLinearStages), and
+    // the two commute: with r = a21 - a11 = a22 - a12, the stages are K_1,2
+    // = D^-1 (I -+ r h J) f(x), (h/2) [I I] M^-1 = (h/2) [(I + r h J) D^-1,
+    // (I - r h J) D^-1], so a step's transition is Phi = I + h D^-1 J and
+    // its input Jacobian (h/2) D^-1 (f_u(X_1) + f_u(X_2) + r h J (f_u(X_1)
+    // - f_u(X_2))): solves with D's one factorisation instead of forming
+    // the 2n x 2n inverse.
     const double h = dt / options_.steps_per_interval;
-    double xs[n];
-    std::copy(x, x + n, xs);
-    StageMatrix inverse;
-    StageVector k;
+    const double r = A(1, 0) - A(0, 0);
+    StateVector f;
     StateMatrix jac;  // constant in the state
-    if (!InvertLinearStages(xs, u, p, h, &k, &inverse, &jac)) return false;
-    // [I I] M^-1.
-    const Eigen::Matrix<double, n, 2 * n> sum =
-        inverse.template topRows<n>() + inverse.template bottomRows<n>();
-    double f[n];
-    const StateMatrix phi =
-        StateMatrix::Identity() +
-        0.5 * h * (sum.template leftCols<n>() + sum.template rightCols<n>()).lazyProduct(jac);
+    if (!EvaluateWithStateJacobian(model_, x, u, p, f.data(), &jac)) return false;
+    const StateMatrix hj = h * jac;
+    SmallLu<n> d;
+    if (!d.Compute(ReducedStageMatrix(hj))) return false;
+    StateMatrix phi = hj;
+    d.SolveInPlace(&phi);
+    phi += StateMatrix::Identity();
+    StateVector xs = Eigen::Map<const StateVector>(x);
     for (int s = 0; s < options_.steps_per_interval; ++s) {
-      if (s > 0 && !LinearStages(xs, u, p, inverse, &k)) return false;
-      Eigen::Matrix<double, n, nu> gamma = Eigen::Matrix<double, n, nu>::Zero();
+      if (s > 0 && !model_(xs.data(), u, p, f.data())) return false;
+      const StateVector skew = r * hj.lazyProduct(f);
+      Eigen::Matrix<double, n, 2> stages;
+      stages << f - skew, f + skew;
+      d.SolveInPlace(&stages);
+      const StageVector k = Eigen::Map<const StageVector>(stages.data());
+      Eigen::Matrix<double, n, nu> fu[2];
       for (int i = 0; i < 2; ++i) {
-        double stage[n];
-        StageState(xs, k, h, i, stage);
-        Eigen::Matrix<double, n, nu> fu;
-        if (!EvaluateWithJacobian<1>(model_, stage, u, p, f, &fu)) return false;
-        gamma.noalias() += sum.template middleCols<n>(i * n).lazyProduct(fu);
+        double stage[n], f_stage[n];
+        StageState(xs.data(), k, h, i, stage);
+        if (!EvaluateWithJacobian<1>(model_, stage, u, p, f_stage, &fu[i])) return false;
       }
+      Eigen::Matrix<double, n, nu> gamma = fu[0] + fu[1] + r * hj.lazyProduct(fu[0] - fu[1]);
+      d.SolveInPlace(&gamma);
       if (s == 0) {
         *state_jacobian = phi;
         *input_jacobian = 0.5 * h * gamma;
@@ -266,9 +277,9 @@ class GaussLegendre4 {
         *state_jacobian = phi.lazyProduct(*state_jacobian).eval();
         *input_jacobian = (phi.lazyProduct(*input_jacobian) + 0.5 * h * gamma).eval();
       }
-      for (int r = 0; r < n; ++r) xs[r] += h * 0.5 * (k[r] + k[n + r]);
+      xs += 0.5 * h * (stages.col(0) + stages.col(1));
     }
-    return CopyIfFinite<n>(xs, x_next);
+    return CopyIfFinite<n>(xs.data(), x_next);
   }
 
   const Model& model() const { return model_; }
@@ -365,8 +376,8 @@ class GaussLegendre4 {
 
   // x_next for a model linear in the state where no cache serves: each
   // step x+ = x + h D^-1 f(x+'s start), f affine in the state with J fixed
-  // over the interval (FillIntervalCache's algebra), one small solve per
-  // step instead of forming C.
+  // over the interval (FillIntervalCache's algebra): D factorised once, one
+  // small solve per step instead of forming C.
   bool StepUncached(const double* x, const double* u, const double* p, double dt,
                     double* x_next) const {
     using StateVector = Eigen::Matrix<double, n_, 1>;
@@ -374,12 +385,13 @@ class GaussLegendre4 {
     StateVector f;
     Eigen::Matrix<double, n_, n_> jac;
     if (!EvaluateWithStateJacobian(model_, x, u, p, f.data(), &jac)) return false;
-    const Eigen::Matrix<double, n_, n_> d = ReducedStageMatrix(h * jac);
+    SmallLu<n_> d;
+    if (!d.Compute(ReducedStageMatrix(h * jac))) return false;
     const Eigen::Map<const StateVector> start(x);
     StateVector xs = start;
     for (int s = 0; s < options_.steps_per_interval; ++s) {
       StateVector increment = h * (f + jac.lazyProduct(xs - start));
-      if (!SolveSmallInPlace(d, &increment)) return false;
+      d.SolveInPlace(&increment);
       xs += increment;
     }
     return CopyIfFinite<n_>(xs.data(), x_next);

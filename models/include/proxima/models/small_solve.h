@@ -9,61 +9,84 @@
 
 namespace proxima {
 
-/// Solves A X = B for X, which overwrites B, by an LU factorisation with
-/// partial pivoting. For the small fixed sizes of the integrators (n <= 12),
-/// where loops the compiler unrolls are several times faster than Eigen's
-/// LU solve, which takes its general blocked path for several right-hand
-/// sides. Returns false, B unchanged, if a pivot is zero or not finite (A
-/// singular, or not finite).
+/// An LU factorisation with partial pivoting of a small fixed-size matrix,
+/// for the sizes of the integrators (n <= 12), where loops the compiler
+/// unrolls are several times faster than Eigen's LU solve, which takes its
+/// general blocked path for several right-hand sides. Factorised once, it
+/// solves for right-hand sides that are known only one after the other
+/// (the steps of an interval).
+template <int N>
+class SmallLu {
+ public:
+  /// Factorises A; false if a pivot is zero or not finite (A singular, or
+  /// not finite).
+  bool Compute(const Eigen::Matrix<double, N, N>& matrix) {
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) a_[i][j] = matrix(i, j);
+    }
+    for (int k = 0; k < N; ++k) {
+      int pivot = k;
+      for (int i = k + 1; i < N; ++i) {
+        if (std::abs(a_[i][k]) > std::abs(a_[pivot][k])) pivot = i;
+      }
+      if (!(std::abs(a_[pivot][k]) > 0.0) || !std::isfinite(a_[pivot][k])) return false;
+      pivots_[k] = pivot;
+      if (pivot != k) {
+        for (int j = 0; j < N; ++j) std::swap(a_[k][j], a_[pivot][j]);
+      }
+      const double inverse_pivot = 1.0 / a_[k][k];
+      for (int i = k + 1; i < N; ++i) {
+        a_[i][k] *= inverse_pivot;  // L below the diagonal
+        for (int j = k + 1; j < N; ++j) a_[i][j] -= a_[i][k] * a_[k][j];
+      }
+    }
+    return true;
+  }
+
+  /// Overwrites B with A^-1 B, after Compute() succeeded.
+  template <int M>
+  void SolveInPlace(Eigen::Matrix<double, N, M>* b) const {
+    // All right-hand sides at once, row by row: the columns are
+    // independent, so their updates overlap instead of waiting on each
+    // other.
+    double x[N][M];
+    for (int i = 0; i < N; ++i) {
+      for (int c = 0; c < M; ++c) x[i][c] = (*b)(i, c);
+    }
+    for (int k = 0; k < N; ++k) {  // L's rows were swapped too: permute first
+      if (pivots_[k] == k) continue;
+      for (int c = 0; c < M; ++c) std::swap(x[k][c], x[pivots_[k]][c]);
+    }
+    for (int k = 0; k < N; ++k) {
+      for (int i = k + 1; i < N; ++i) {
+        for (int c = 0; c < M; ++c) x[i][c] -= a_[i][k] * x[k][c];
+      }
+    }
+    for (int k = N - 1; k >= 0; --k) {
+      const double inverse_pivot = 1.0 / a_[k][k];
+      for (int c = 0; c < M; ++c) x[k][c] *= inverse_pivot;
+      for (int i = 0; i < k; ++i) {
+        for (int c = 0; c < M; ++c) x[i][c] -= a_[i][k] * x[k][c];
+      }
+    }
+    for (int i = 0; i < N; ++i) {
+      for (int c = 0; c < M; ++c) (*b)(i, c) = x[i][c];
+    }
+  }
+
+ private:
+  // Plain arrays, so that the compiler sees no aliasing and unrolls.
+  double a_[N][N];  // L (unit diagonal, below) and U, rows swapped
+  int pivots_[N];
+};
+
+/// Solves A X = B for X, which overwrites B, by SmallLu. Returns false, B
+/// unchanged, if a pivot is zero or not finite (A singular, or not finite).
 template <int N, int M>
 bool SolveSmallInPlace(const Eigen::Matrix<double, N, N>& matrix, Eigen::Matrix<double, N, M>* b) {
-  // Plain arrays, so that the compiler sees no aliasing and unrolls.
-  double a[N][N];
-  for (int i = 0; i < N; ++i) {
-    for (int j = 0; j < N; ++j) a[i][j] = matrix(i, j);
-  }
-  int pivots[N];
-  for (int k = 0; k < N; ++k) {
-    int pivot = k;
-    for (int i = k + 1; i < N; ++i) {
-      if (std::abs(a[i][k]) > std::abs(a[pivot][k])) pivot = i;
-    }
-    if (!(std::abs(a[pivot][k]) > 0.0) || !std::isfinite(a[pivot][k])) return false;
-    pivots[k] = pivot;
-    if (pivot != k) {
-      for (int j = 0; j < N; ++j) std::swap(a[k][j], a[pivot][j]);
-    }
-    const double inverse_pivot = 1.0 / a[k][k];
-    for (int i = k + 1; i < N; ++i) {
-      a[i][k] *= inverse_pivot;  // L below the diagonal
-      for (int j = k + 1; j < N; ++j) a[i][j] -= a[i][k] * a[k][j];
-    }
-  }
-  // All right-hand sides at once, row by row: the columns are independent,
-  // so their updates overlap instead of waiting on each other.
-  double x[N][M];
-  for (int i = 0; i < N; ++i) {
-    for (int c = 0; c < M; ++c) x[i][c] = (*b)(i, c);
-  }
-  for (int k = 0; k < N; ++k) {  // L's rows were swapped too: permute first
-    if (pivots[k] == k) continue;
-    for (int c = 0; c < M; ++c) std::swap(x[k][c], x[pivots[k]][c]);
-  }
-  for (int k = 0; k < N; ++k) {
-    for (int i = k + 1; i < N; ++i) {
-      for (int c = 0; c < M; ++c) x[i][c] -= a[i][k] * x[k][c];
-    }
-  }
-  for (int k = N - 1; k >= 0; --k) {
-    const double inverse_pivot = 1.0 / a[k][k];
-    for (int c = 0; c < M; ++c) x[k][c] *= inverse_pivot;
-    for (int i = 0; i < k; ++i) {
-      for (int c = 0; c < M; ++c) x[i][c] -= a[i][k] * x[k][c];
-    }
-  }
-  for (int i = 0; i < N; ++i) {
-    for (int c = 0; c < M; ++c) (*b)(i, c) = x[i][c];
-  }
+  SmallLu<N> lu;
+  if (!lu.Compute(matrix)) return false;
+  lu.SolveInPlace(b);
   return true;
 }
 
