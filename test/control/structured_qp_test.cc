@@ -137,24 +137,52 @@ TEST(StructuredQp, ConstrainedSolutionMeetsKktAndMatchesADenseSolver) {
 // KKT holds, with the soft violations' own conditions, and the dense
 // formulation (SLSQP over the inputs and the violations) finds nothing
 // better.
-TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
+// The input-bounded QP of the state-box tests below, solved from the x0 it
+// returns.
+Eigen::Matrix<double, 6, 1> SolveInputBoundedQp(Qp* qp) {
   std::mt19937 rng(5);
-  QpOptions tight;
-  tight.tolerance = 1e-12;
-  const int n = 12;
-  Qp qp(n, tight);
-  FillCosts(&qp, &rng);
-  for (auto& s : qp.stages()) {
+  FillCosts(qp, &rng);
+  for (auto& s : qp->stages()) {
     s.lower = Eigen::Vector4d(-5.0, -0.3, -0.3, -0.2);
     s.upper = Eigen::Vector4d(5.0, 0.3, 0.3, 0.2);
   }
   Eigen::Matrix<double, 6, 1> x0;
   x0 << 1.0, -1.0, 0.5, 0.5, -0.5, 0.2;
-  ASSERT_EQ(qp.Solve(x0), QpStatus::kSolved);
+  EXPECT_EQ(qp->Solve(x0), QpStatus::kSolved);
+  return x0;
+}
+
+// The largest x_k[i] of the solution over k >= from.
+double Largest(const Qp& qp, int i, int from) {
+  double largest = -1e9;
+  for (int k = from; k <= qp.horizon(); ++k) largest = std::max(largest, qp.x(k)[i]);
+  return largest;
+}
+
+// The polished solution is exact (KKT to roundoff) and SLSQP on the
+// condensed QP finds nothing better.
+void ExpectExactAndTheDenseSolversOptimum(const Qp& qp, const Eigen::Matrix<double, 6, 1>& x0) {
+  EXPECT_TRUE(qp.polished());
+  ExpectKkt(qp, x0, 1e-9);
+  const int n = qp.horizon();
+  const DenseQp dense = Condense(qp, x0);
+  Eigen::VectorXd u(4 * n);
+  for (int k = 0; k < n; ++k) u.segment(4 * k, 4) = qp.u(k);
+  const Eigen::VectorXd reference = SolveWithSlsqp(dense);
+  const double cost = dense.CostWithPenalties(u);
+  EXPECT_LE(cost, dense.CostWithPenalties(reference) + 1e-9 * std::abs(cost));
+  EXPECT_LE((u - reference).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(qp.iterations(), 40);
+}
+
+TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
+  QpOptions tight;
+  tight.tolerance = 1e-12;
+  const int n = 12;
+  Qp qp(n, tight);
+  const Eigen::Matrix<double, 6, 1> x0 = SolveInputBoundedQp(&qp);
   // 3 mm below the plan's highest point: reachable with the thrust bound.
-  double highest = -1e9;
-  for (int k = 4; k <= n; ++k) highest = std::max(highest, qp.x(k)[2]);
-  const double ceiling = highest - 0.003;
+  const double ceiling = Largest(qp, 2, 4) - 0.003;
   for (int k = 1; k <= n; ++k) {
     Box<6>& box = qp.state_box(k);
     if (k >= 4) box.upper[2] = ceiling;  // hard
@@ -164,9 +192,8 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
   }
   ASSERT_EQ(qp.Solve(x0), QpStatus::kSolved) << qp.iterations();
   // The polish holds the state bounds too (the height on its hard bound,
-  // vy beyond its soft one): KKT to roundoff.
-  EXPECT_TRUE(qp.polished());
-  ExpectKkt(qp, x0, 1e-9);
+  // vy beyond its soft one).
+  ExpectExactAndTheDenseSolversOptimum(qp, x0);
   int height_active = 0, soft_violated = 0;
   for (int k = 1; k <= n; ++k) {
     if (k >= 4) {
@@ -177,14 +204,32 @@ TEST(StructuredQp, HardAndSoftStateBoxesMeetKktAndMatchADenseSolver) {
   }
   EXPECT_GT(height_active, 0);
   EXPECT_GT(soft_violated, 0);
-  const DenseQp dense = Condense(qp, x0);
-  Eigen::VectorXd u(4 * n);
-  for (int k = 0; k < n; ++k) u.segment(4 * k, 4) = qp.u(k);
-  const Eigen::VectorXd reference = SolveWithSlsqp(dense);
-  const double cost = dense.CostWithPenalties(u);
-  EXPECT_LE(cost, dense.CostWithPenalties(reference) + 1e-9 * std::abs(cost));
-  EXPECT_LE((u - reference).cwiseAbs().maxCoeff(), 1e-3);
-  EXPECT_LT(qp.iterations(), 40);
+}
+
+// A wall in x and a ceiling from node 10 (the pitch is on its bound
+// until node 8), both hard and 3 mm inside the plan's extremes there: both
+// bind on node 10, whose stage's inputs (pitch and thrust) then meet two
+// equalities at once.
+TEST(StructuredQp, TwoStatesHeldOnOneNodeMeetKktAndMatchADenseSolver) {
+  QpOptions tight;
+  tight.tolerance = 1e-12;
+  const int n = 12, from = 10;
+  Qp qp(n, tight);
+  const Eigen::Matrix<double, 6, 1> x0 = SolveInputBoundedQp(&qp);
+  const double wall = Largest(qp, 0, from) - 0.003, ceiling = Largest(qp, 2, from) - 0.003;
+  for (int k = from; k <= n; ++k) {
+    qp.state_box(k).upper[0] = wall;
+    qp.state_box(k).upper[2] = ceiling;
+  }
+  ASSERT_EQ(qp.Solve(x0), QpStatus::kSolved) << qp.iterations();
+  ExpectExactAndTheDenseSolversOptimum(qp, x0);
+  int both = 0;
+  for (int k = from; k <= n; ++k) {
+    EXPECT_LE(qp.x(k)[0], wall + 1e-9);
+    EXPECT_LE(qp.x(k)[2], ceiling + 1e-9);
+    both += qp.state_upper_multiplier(k)[0] > 1e-6 && qp.state_upper_multiplier(k)[2] > 1e-6;
+  }
+  EXPECT_GT(both, 0);
 }
 
 // A receding horizon under a soft ceiling on the height: the first solve

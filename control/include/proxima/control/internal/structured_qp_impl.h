@@ -162,6 +162,20 @@ bool StructuredQpSolver<NX, NU>::EliminateHeldStates(int k) {
     if (!std::isnan(fixed_[k][i])) e_free.col(i).setZero();
   }
   Eigen::Matrix<double, NU, NX>& w = held_direction_[k];
+  if (m == 1) {
+    // One equality (the common case: the height alone): a scalar Schur
+    // complement, and the products over its row alone.
+    w.setZero();
+    w.col(0) = input_hessian_inverse_[k] * e_free.row(0).transpose();
+    const double schur = e.row(0).dot(w.col(0));
+    if (!(schur > 0.0) || !std::isfinite(schur)) return false;
+    held_inverse_[k].setIdentity();
+    held_inverse_[k](0, 0) = 1.0 / schur;
+    held_multiplier_gain_[k].setZero();
+    held_multiplier_gain_[k].row(0) = (f.row(0) + e.row(0) * gain_[k]) / schur;
+    gain_[k] -= w.col(0) * held_multiplier_gain_[k].row(0);
+    return gain_[k].allFinite();
+  }
   w = input_hessian_inverse_[k] * e_free.transpose();
   StateMatrix schur = e * w;
   for (int r = m; r < NX; ++r) schur(r, r) = 1.0;
