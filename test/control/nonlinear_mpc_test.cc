@@ -253,10 +253,12 @@ void HoverAboveTheSoftBound(NonlinearMpc* mpc) {
 
 // A state kept past the soft height bound (the set-point 1 cm above it,
 // the height disturbed by 1 mm every step): the remembered set, shifted,
-// holds the height at consecutive nodes and needs several changes, most of
-// them at the first stages, which cost little (a change refactorises only
-// the stages up to the last it touched). Within the changes' budget the
-// active set solves most steps exactly, without the interior point.
+// needs several changes, most of them at the first stages, which cost
+// little (a change refactorises only the stages up to the last it
+// touched). Holding of each run of nodes past the bound the most violated
+// alone (MarkViolationPeaks), the active set solves 199 of the 200 steps
+// exactly within the changes' budget, without the interior point (129
+// when every node past the bound is held at once, which fails).
 TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
   NonlinearMpc mpc(SoftHeightBound(), kMass);
   HoverAboveTheSoftBound(&mpc);
@@ -276,7 +278,7 @@ TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
     warm += qp.iterations() == 0;
     mpc.Preparation();
   }
-  EXPECT_GE(warm, 0.5 * constrained);
+  EXPECT_GE(warm, 0.9 * constrained);
 }
 
 // The closed loop held on a soft height bound (the plan's own next state,

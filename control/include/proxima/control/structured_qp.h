@@ -248,6 +248,20 @@ class StructuredQpSolver {
   int IterateStateMode(int k, int i) const;
   // Sets the held state components of stage k's equalities from held_state_.
   void CollectHeldStates(int k);
+  // Before SweepHeld's check: of each run of consecutive free nodes past
+  // the same side of a component's bound, the node most past it
+  // (violation_peak_), the one node of the run the check holds. Holding the
+  // whole run at once, on a state of relative degree 2 like the height,
+  // starts the held arc where the trajectory crosses the bound with
+  // nonzero speed: the equalities then reverse the speed at every node,
+  // their multipliers alternate in sign and the changes that follow
+  // alternate too, until the budget runs out. The most violated node is
+  // where the trajectory turns, and its neighbours follow in later changes
+  // as the solution asks (an exchange method's rule). With the state 1 cm
+  // past a soft bound at every step the feedback's p90 fell from 442 to
+  // 25 us and its p99 from 616 to 43 (fixed 2,000-step sequence), the
+  // proximity closed loop's held steps from 910 to 950 of 2,000.
+  void MarkViolationPeaks();
   // SweepHeld's check of x_k's holds (changing them where not optimal);
   // true if none changed.
   bool CheckHeldStates(int k);
@@ -318,6 +332,9 @@ class StructuredQpSolver {
     kBeyondUpper = 2
   };
   std::vector<Eigen::Matrix<int, NX, 1>> held_state_, state_active_set_;
+  // Per component of x_k: -1 or +1 where x_k is its run's node most past
+  // the lower or upper bound (MarkViolationPeaks), else 0.
+  std::vector<Eigen::Matrix<int, NX, 1>> violation_peak_;
   // The last stage whose held-set factorisation SweepHeld's changes made
   // stale (-1: none): an input held or freed at stage k stales stage k, a
   // state hold changed on x_k stages k (its penalty in P_k) and k - 1 (its

@@ -39,6 +39,7 @@ StructuredQpSolver<NX, NU>::StructuredQpSolver(int horizon, QpOptions options)
   fixed_hessian_.assign(n, Eigen::Matrix<double, NU, NU>::Zero());
   fixed_cross_.assign(n, Eigen::Matrix<double, NU, NX>::Zero());
   held_state_.assign(n + 1, Eigen::Matrix<int, NX, 1>::Zero());
+  violation_peak_.assign(n + 1, Eigen::Matrix<int, NX, 1>::Zero());
   state_active_set_.assign(n + 1, Eigen::Matrix<int, NX, 1>::Zero());
   held_count_.assign(n, 0);
   previous_input_iterate_.resize(n);
@@ -398,6 +399,7 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
   // passes it, a passed one the variable no longer exceeds is held on it.
   bool optimal = true;
   last_stale_ = -1;
+  if (state_bounded_) MarkViolationPeaks();
   for (int k = 0; k < horizon_; ++k) {
     const QpStage<NX, NU>& s = stages_[k];
     const InputVector gradient = s.R * du_[k] + s.r + s.B.transpose() * dnu_[k + 1];
@@ -447,6 +449,41 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
 }
 
 template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::MarkViolationPeaks() {
+  for (int i = 0; i < NX; ++i) {
+    int run_side = 0, peak = 0;
+    double worst = -1.0;
+    // Node horizon_ + 1 ends the last run.
+    for (int k = 1; k <= horizon_ + 1; ++k) {
+      int side = 0;
+      double past = 0.0;
+      if (k <= horizon_) {
+        violation_peak_[k][i] = 0;
+        const double x = dx_[k][i];
+        const double scale = kHeldSlack * (1.0 + std::abs(x));
+        const Box<NX>& box = state_boxes_[k];
+        if (held_state_[k][i] == kFree && x > box.upper[i] + scale) {
+          side = 1;
+          past = x - box.upper[i];
+        } else if (held_state_[k][i] == kFree && x < box.lower[i] - scale) {
+          side = -1;
+          past = box.lower[i] - x;
+        }
+      }
+      if (side != run_side) {
+        if (run_side != 0) violation_peak_[peak][i] = run_side;
+        run_side = side;
+        worst = -1.0;
+      }
+      if (side != 0 && past > worst) {
+        worst = past;
+        peak = k;
+      }
+    }
+  }
+}
+
+template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
   // x_k in dx_, the held bounds' multipliers in res_x_mod_ (lower) and
   // res_x_ (upper); a passed soft bound's multiplier l1 + l2 s is set here.
@@ -460,9 +497,9 @@ bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
     const double l1 = box.soft_l1[i], l2 = box.soft_l2[i];
     const bool soft = l1 > 0 || l2 > 0;
     switch (mode) {
-      case kFree:
-        if (x[i] < box.lower[i] - scale) mode = kOnLower;
-        if (x[i] > box.upper[i] + scale) mode = kOnUpper;
+      case kFree:  // held where most past a bound of its run (MarkViolationPeaks)
+        if (violation_peak_[k][i] < 0) mode = kOnLower;
+        if (violation_peak_[k][i] > 0) mode = kOnUpper;
         break;
       case kOnLower:
       case kOnUpper: {
