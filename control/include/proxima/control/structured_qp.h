@@ -63,7 +63,8 @@ struct QpOptions {
   /// multipliers of the right sign (a soft bound's no larger than its l1),
   /// it is the exact solution, found by one Riccati recursion and no
   /// interior point iteration (iterations() 0); where it is not, the set
-  /// changes (a violated bound held, a negative multiplier's released, a
+  /// changes (a violated bound held, of consecutive nodes past a state's
+  /// bound the most violated first; a negative multiplier's released; a
   /// soft bound whose multiplier exceeds l1 passed), each change one more
   /// recursion over the stages up to the last one it touched, within the
   /// work of three full recursions, before the interior point runs. Where a state
