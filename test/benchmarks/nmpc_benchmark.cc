@@ -77,15 +77,17 @@ void TimeRtiStep(benchmark::State& state, Scenario* s) {
       });
 }
 
+// The settings of the benchmarks that time one phase by hand (TimePhase):
+// microseconds, five repetitions reported as their aggregates.
+void PhaseTimed(benchmark::internal::Benchmark* b) {
+  b->UseManualTime()->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+}
+
 void BM_NmpcRtiStep(benchmark::State& state) {
   Scenario s;
   TimeRtiStep(state, &s);
 }
-BENCHMARK(BM_NmpcRtiStep)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcRtiStep)->Apply(PhaseTimed);
 
 // The ceiling the proximity-aware scenarios know: the plant's default
 // momentum model 1 cm above the hover.
@@ -100,11 +102,7 @@ void BM_NmpcRtiStepProximity(benchmark::State& state) {
   Scenario s(NmpcOptions(), CeilingAboveHover());
   TimeRtiStep(state, &s);
 }
-BENCHMARK(BM_NmpcRtiStepProximity)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcRtiStepProximity)->Apply(PhaseTimed);
 
 void BM_NmpcPreparation(benchmark::State& state) {
   Scenario s;
@@ -116,11 +114,7 @@ void BM_NmpcPreparation(benchmark::State& state) {
       },
       [&] { s.mpc.Preparation(); });
 }
-BENCHMARK(BM_NmpcPreparation)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcPreparation)->Apply(PhaseTimed);
 
 void BM_NmpcFeedback(benchmark::State& state) {
   Scenario s;
@@ -132,11 +126,7 @@ void BM_NmpcFeedback(benchmark::State& state) {
       },
       [&] { benchmark::DoNotOptimize(s.mpc.Feedback(s.x).input.data()); });
 }
-BENCHMARK(BM_NmpcFeedback)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedback)->Apply(PhaseTimed);
 
 // Times the feedback of a scenario where a bound binds (the interior point
 // runs).
@@ -165,19 +155,11 @@ void FeedbackConstrained(benchmark::State& state, const std::optional<CeilingKno
 void BM_NmpcFeedbackConstrained(benchmark::State& state) {
   FeedbackConstrained(state, std::nullopt);
 }
-BENCHMARK(BM_NmpcFeedbackConstrained)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedbackConstrained)->Apply(PhaseTimed);
 void BM_NmpcFeedbackConstrainedProximity(benchmark::State& state) {
   FeedbackConstrained(state, CeilingAboveHover());
 }
-BENCHMARK(BM_NmpcFeedbackConstrainedProximity)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedbackConstrainedProximity)->Apply(PhaseTimed);
 
 // The feedback at the hover when a soft upper bound on the height binds
 // (the set-point lies 1 cm above it).
@@ -187,11 +169,7 @@ void BM_NmpcFeedbackSoftStateBound(benchmark::State& state) {
   Scenario s(options);
   TimeBoundFeedback(state, &s);
 }
-BENCHMARK(BM_NmpcFeedbackSoftStateBound)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedbackSoftStateBound)->Apply(PhaseTimed);
 
 // The feedback in a closed loop that holds the soft height bound (the
 // set-point 1 cm above it): the state is the plan's own next state with a
@@ -225,20 +203,12 @@ void FeedbackSoftStateBoundClosedLoop(benchmark::State& state,
 void BM_NmpcFeedbackSoftStateBoundClosedLoop(benchmark::State& state) {
   FeedbackSoftStateBoundClosedLoop(state, std::nullopt);
 }
-BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoop)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoop)->Apply(PhaseTimed);
 // The same 2 cm below the ceiling the proximity prediction knows.
 void BM_NmpcFeedbackSoftStateBoundClosedLoopProximity(benchmark::State& state) {
   FeedbackSoftStateBoundClosedLoop(state, CeilingAboveHover());
 }
-BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoopProximity)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoopProximity)->Apply(PhaseTimed);
 
 // Parts of the preparation: one interval's GL4 sensitivities (shared:1 with
 // the interval cache the horizon's intervals share, as the NMPC's; 0 alone),

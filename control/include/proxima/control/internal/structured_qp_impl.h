@@ -462,12 +462,10 @@ void StructuredQpSolver<NX, NU>::MarkViolationPeaks() {
         const double x = dx_[k][i];
         const double scale = kHeldSlack * (1.0 + std::abs(x));
         const Box<NX>& box = state_boxes_[k];
-        if (held_state_[k][i] == kFree && x > box.upper[i] + scale) {
-          side = 1;
-          past = x - box.upper[i];
-        } else if (held_state_[k][i] == kFree && x < box.lower[i] - scale) {
-          side = -1;
-          past = box.lower[i] - x;
+        const double above = x - box.upper[i], below = box.lower[i] - x;
+        if (held_state_[k][i] == kFree && std::max(above, below) > scale) {
+          side = above > scale ? 1 : -1;
+          past = std::max(above, below);
         }
       }
       if (side != run_side) {
