@@ -211,15 +211,17 @@ void BM_NmpcFeedbackSoftStateBoundClosedLoopProximity(benchmark::State& state) {
 BENCHMARK(BM_NmpcFeedbackSoftStateBoundClosedLoopProximity)->Apply(PhaseTimed);
 
 // Parts of the preparation: one interval's GL4 sensitivities (shared:1 with
-// the interval cache the horizon's intervals share, as the NMPC's; 0 alone),
-// and the Riccati factorisation of the whole horizon.
+// the interval cache the horizon's intervals share, as the NMPC's; 0 alone;
+// drag:1 with a rotor drag, the cache then the body frame's), and the
+// Riccati factorisation of the whole horizon.
 void BM_Gl4Sensitivities(benchmark::State& state) {
   const DiscreteDynamics<ForceParameterizedModel> dynamics;
   DiscreteDynamics<ForceParameterizedModel>::IntervalCache cache;
   State x = State::Zero();
   const Eigen::Vector4d u(14.0, 0.01, -0.02, 0.0);
-  Eigen::Matrix<double, 5, 1> p;
-  p << 1.4, 0.0, 0.0, 0.0, 1.2;
+  const double drag = state.range(1) ? 0.25 : 0.0;
+  Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
+  p << 1.4, drag, 0.4 * drag, 0.0, 0.0, 1.2;
   DiscreteDynamics<ForceParameterizedModel>::Jacobians jac;
   State next;
   for (auto _ : state) {
@@ -228,7 +230,10 @@ void BM_Gl4Sensitivities(benchmark::State& state) {
     benchmark::DoNotOptimize(jac.state.data());
   }
 }
-BENCHMARK(BM_Gl4Sensitivities)->ArgName("shared")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Gl4Sensitivities)
+    ->ArgNames({"shared", "drag"})
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 // The same under the ceiling (CeilingIntervalDynamics), 1 cm below it, with
 // the shared interval cache.
@@ -238,8 +243,8 @@ void BM_Gl4SensitivitiesProximity(benchmark::State& state) {
   State x = State::Zero();
   x[2] = 2.37;
   const Eigen::Vector4d u(14.0, 0.01, -0.02, 0.0);
-  Eigen::Matrix<double, 5, 1> p;
-  p << 1.4, 0.0, 0.0, 0.0, 1.2;
+  Eigen::Matrix<double, ForceParameterizedModel::kNumParameters, 1> p;
+  p << 1.4, 0.0, 0.0, 0.0, 0.0, 1.2;
   CeilingIntervalDynamics::Jacobians jac;
   CeilingIntervalDynamics::Dynamics::IntervalCache cache;
   State next;

@@ -1,6 +1,7 @@
 #include "proxima/models/integrators.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -190,6 +191,49 @@ TEST(GaussLegendre4, IntervalCacheServesEveryIntervalAsAlone) {
     EXPECT_EQ(shared_state, alone_state);
     EXPECT_EQ(shared_input, alone_input);
     EXPECT_TRUE(cache.Holds(p.data(), intervals[k]));
+  }
+}
+
+// With rotor drag the state Jacobian turns with the attitude, but not in the
+// body axes (StateFrame): one cache of the frame's matrices, filled at the
+// first interval's attitude, gives every later interval, at other
+// attitudes, what it would get alone (the direct path, one factorisation
+// of its own). Each model with a frame; the drag is then removed (the
+// cache refills in the world's coordinates).
+template <class Model>
+class StateFrameTest : public ::testing::Test {};
+using ModelsWithFrames =
+    ::testing::Types<TranslationalModel, ForceRateModel, GaussMarkovForceModel, AccelerometerModel>;
+TYPED_TEST_SUITE(StateFrameTest, ModelsWithFrames, ::testing::internal::DefaultNameGenerator);
+
+TYPED_TEST(StateFrameTest, SharedFrameMatricesServeEveryAttitude) {
+  constexpr int n = TypeParam::kNumStates;
+  using Vector = Eigen::Matrix<double, n, 1>;
+  const DiscreteDynamics<TypeParam> dynamics(IntegratorKind::kGaussLegendre4,
+                                             IntegratorOptions::WithSteps(2));
+  typename DiscreteDynamics<TypeParam>::IntervalCache cache;
+  for (const RotorDrag& drag : {RotorDrag{0.4, 0.15}, RotorDrag{}}) {
+    const auto p = MakeModelParameters(1.3, drag);
+    for (int k = 0; k < 8; ++k) {
+      SCOPED_TRACE("interval " + std::to_string(k) + ", drag " + std::to_string(drag.horizontal));
+      Vector x;
+      for (int i = 0; i < n; ++i) x[i] = 0.8 * std::sin(1.7 * i + 2.3 * k);
+      const Eigen::Vector4d u(12.0 + k, 0.35 * std::sin(k), -0.3 * std::cos(2.0 * k),
+                              0.9 * k - 3.0);
+      Vector shared, alone, stepped, stepped_alone;
+      typename DiscreteDynamics<TypeParam>::Jacobians shared_jacobians, alone_jacobians;
+      ASSERT_TRUE(dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.02, shared.data(),
+                                               &shared_jacobians, &cache));
+      ASSERT_TRUE(dynamics.LinearizeStateInput(x.data(), u.data(), p.data(), 0.02, alone.data(),
+                                               &alone_jacobians));
+      ASSERT_TRUE(dynamics.Step(x.data(), u.data(), p.data(), 0.02, stepped.data(), &cache));
+      ASSERT_TRUE(dynamics.Step(x.data(), u.data(), p.data(), 0.02, stepped_alone.data()));
+      EXPECT_LE((shared - alone).cwiseAbs().maxCoeff(), 1e-14);
+      EXPECT_LE((stepped - stepped_alone).cwiseAbs().maxCoeff(), 1e-14);
+      EXPECT_LE((shared_jacobians.state - alone_jacobians.state).cwiseAbs().maxCoeff(), 1e-13);
+      EXPECT_LE((shared_jacobians.input - alone_jacobians.input).cwiseAbs().maxCoeff(), 1e-13);
+      EXPECT_TRUE(cache.Holds(p.data(), 0.02));
+    }
   }
 }
 

@@ -21,6 +21,11 @@ struct ForceParameterizedModel {
   bool StateJacobianFreeOfInput(const double* p) const {
     return TranslationalJacobianFreeOfInput(p);
   }
+  /// The body axes, where the drag and so df/dx are free of the input (StateFrame).
+  template <typename T>
+  void StateFrame(const T* u, T* rotation) const {
+    BodyToWorld(u, rotation);
+  }
 
   template <typename T>
   bool operator()(const T* x, const T* u, const T* p, T* xdot) const {

@@ -32,6 +32,11 @@ struct AccelerometerModel {
   bool StateJacobianFreeOfInput(const double* p) const {
     return TranslationalJacobianFreeOfInput(p);
   }
+  /// The body axes, where the drag and so df/dx are free of the input (StateFrame).
+  template <typename T>
+  void StateFrame(const T* u, T* rotation) const {
+    BodyToWorld(u, rotation);
+  }
   static constexpr int kBias = state::kSize;  ///< first index of b [m/s^2]
   static constexpr int kSpecificForce = 6;    ///< first output of a [m/s^2]
 
@@ -47,25 +52,18 @@ struct AccelerometerModel {
   /// y = [p, v, a]. Returns false if the mass is not positive.
   template <typename T>
   bool Output(const T* x, const T* u, const T* p, T* y) const {
-    using std::cos;
-    using std::sin;
     const T& mass = p[parameter::kMass];
     if (!(mass > T(0.0))) return false;
     for (int i = 0; i < kNumMeasuredStates; ++i) y[i] = x[i];
-    const T cr = cos(u[input::kRoll]), sr = sin(u[input::kRoll]);
-    const T cp = cos(u[input::kPitch]), sp = sin(u[input::kPitch]);
-    const T cy = cos(u[input::kYaw]), sy = sin(u[input::kYaw]);
-    // R = Rz(yaw) Ry(pitch) Rx(roll), body to world; rows of R^T are its columns.
-    const T r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
-                       {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
-                       {-sp, cp * sr, cp * cr}};
-    const T body_z[3] = {r[0][2], r[1][2], r[2][2]};
+    T r[9];  // R, body to world: its columns are the body axes
+    BodyToWorld(u, r);
+    const T body_z[3] = {r[2], r[5], r[8]};
     T world[3];
     RotorDragForce(body_z, x + state::kVelocity, p[parameter::kDragHorizontal],
                    p[parameter::kDragVertical], world);
     for (int i = 0; i < 3; ++i) world[i] += x[state::kForce + i];
     for (int j = 0; j < 3; ++j) {
-      T body = r[0][j] * world[0] + r[1][j] * world[1] + r[2][j] * world[2];
+      T body = r[j] * world[0] + r[3 + j] * world[1] + r[6 + j] * world[2];
       if (j == 2) body += u[input::kThrust];
       y[kSpecificForce + j] = body / mass + x[kBias + j];
     }

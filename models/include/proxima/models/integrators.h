@@ -44,6 +44,22 @@ bool StateJacobianFreeOfInput(const Model& model, const double* p) {
   }
 }
 
+/// Models linear in the state whose state Jacobian turns with the input may
+/// declare `template <typename T> void StateFrame(const T* u, T* rotation)
+/// const`: a rotation Q(u) (3 x 3, row-major, frame to world) such that,
+/// with every 3-vector of the state (kNumStates a multiple of 3) taken into
+/// the frame, the state Jacobian there, T^T J(u) T with T = I kron Q,
+/// depends on the parameters alone: a drag diagonal in the body axes.
+/// GL4's interval matrices are then shared in the frame and rotated per
+/// interval (GaussLegendre4::IntervalCache).
+template <class Model, class = void>
+struct DeclaresStateFrame : std::false_type {};
+template <class Model>
+struct DeclaresStateFrame<Model,
+                          std::void_t<decltype(std::declval<const Model&>().StateFrame(
+                              static_cast<const double*>(nullptr), static_cast<double*>(nullptr)))>>
+    : std::true_type {};
+
 /// Copies a step's result out; false (and nothing copied) if it is not finite.
 template <int N, typename T>
 bool CopyIfFinite(const T* from, T* to) {
@@ -116,9 +132,12 @@ class GaussLegendre4 {
   /// Jacobian depends on the parameters alone (StateJacobianFreeOfInput):
   /// over an interval x_next = x + C f(x, u) and dx_next/dx = Phi^S, where
   /// Phi = I + h D^-1 J is one step's transition and C = h (I + Phi + ... +
-  /// Phi^(S-1)) D^-1, both fixed by dt and p. A caller that linearises many
-  /// intervals passes one to LinearizeStateInput (one per thread); it is
-  /// recomputed whenever dt or p differ from the ones it holds.
+  /// Phi^(S-1)) D^-1, both fixed by dt and p. For a model whose Jacobian
+  /// does so only in its StateFrame, C and Phi^S are the frame's, T^T C T
+  /// and T^T Phi^S T: matrix functions of J, they rotate with it. A caller
+  /// that linearises many intervals passes one to LinearizeStateInput (one
+  /// per thread); it is recomputed whenever dt or p differ from the ones it
+  /// holds.
   struct IntervalCache {
     bool valid = false;
     double dt = 0.0;
@@ -189,6 +208,11 @@ class GaussLegendre4 {
   bool StepShared(const double* x, const double* u, const double* p, double dt, double* x_next,
                   IntervalCache* cache) const {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
+    if constexpr (DeclaresStateFrame<Model>::value) {
+      if (cache != nullptr && !StateJacobianFreeOfInput(model_, p)) {
+        return StepInFrame(x, u, p, dt, x_next, cache);
+      }
+    }
     if (cache == nullptr || !StateJacobianFreeOfInput(model_, p)) {
       return StepUncached(x, u, p, dt, x_next);
     }
@@ -206,7 +230,9 @@ class GaussLegendre4 {
   /// the state Jacobian depends on p alone: x_next = x + C f(x, u),
   /// dx_next/dx = Phi^S and dx_next/du = C f_u, with C and Phi^S from
   /// `cache` (IntervalCache; without one, computed for this interval alone):
-  /// one model evaluation with Jets over u. Otherwise each step's transition
+  /// one model evaluation with Jets over u. Where it depends on p alone in
+  /// the model's StateFrame, with a cache: the same in the frame, rotated
+  /// by the interval's T(u) (LinearizeInFrame). Otherwise each step's transition
   /// is x+ = x + (h/2) [I I] K with dK/dx = M^-1 [J; J] and dK/du =
   /// M^-1 [f_u(X_1); f_u(X_2)], M = dG/dK, and since M and J do not depend
   /// on x, one factorisation and one transition matrix serve every step of
@@ -234,8 +260,13 @@ class GaussLegendre4 {
       *input_jacobian = TimesNonzeroRows(interval->weight, fu);
       return CopyIfFinite<n>(next.data(), x_next);
     }
+    if constexpr (DeclaresStateFrame<Model>::value) {
+      if (cache != nullptr) {
+        return LinearizeInFrame(x, u, p, dt, x_next, state_jacobian, input_jacobian, cache);
+      }
+    }
+    // One interval alone: cheaper than filling a cache.
     using StateMatrix = Eigen::Matrix<double, n, n>;
-    using StateVector = Eigen::Matrix<double, n, 1>;
     // M^-1's blocks are polynomials in J over D (InvertLinearStages), and
     // the two commute: with r = a21 - a11 = a22 - a12, the stages are K_1,2
     // = D^-1 (I -+ r h J) f(x), (h/2) [I I] M^-1 = (h/2) [(I + r h J) D^-1,
@@ -343,6 +374,96 @@ class GaussLegendre4 {
     return nullptr;
   }
 
+  using Rotation = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  using StateVector = Eigen::Matrix<double, n_, 1>;
+
+  // The model's StateFrame at u (for models that declare one).
+  Rotation FrameOf(const double* u) const {
+    Rotation q;
+    model_.StateFrame(u, q.data());
+    return q;
+  }
+
+  // T^T B (`to_frame`) or T B, T = I kron Q: each 3-vector of the state
+  // in B's columns rotated into the frame or back to the world.
+  template <int M>
+  static Eigen::Matrix<double, n_, M> Rotated(const Rotation& q,
+                                              const Eigen::Matrix<double, n_, M>& b,
+                                              bool to_frame) {
+    static_assert(n_ % 3 == 0, "a StateFrame rotates a state of 3-vectors");
+    Eigen::Matrix<double, n_, M> out;
+    for (int i = 0; i < n_; i += 3) {
+      const auto block = b.template middleRows<3>(i);
+      out.template middleRows<3>(i) =
+          to_frame ? (q.transpose() * block).eval() : (q * block).eval();
+    }
+    return out;
+  }
+
+  // T M T^T, T = I kron q: with q the frame's rotation, a matrix of the
+  // frame in the world; with its transpose, one of the world in the frame.
+  static Eigen::Matrix<double, n_, n_> Conjugated(const Rotation& q,
+                                                  const Eigen::Matrix<double, n_, n_>& m) {
+    return Rotated(q, Eigen::Matrix<double, n_, n_>(Rotated(q, m, false).transpose()), false)
+        .transpose();
+  }
+
+  // x_next = x + T C T^T f(x, u) with the frame's C from `cache`.
+  bool StepInFrame(const double* x, const double* u, const double* p, double dt, double* x_next,
+                   IntervalCache* cache) const {
+    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
+    StateVector f;
+    if (!model_(x, u, p, f.data())) return false;
+    const Rotation q = FrameOf(u);
+    const StateVector next =
+        Eigen::Map<const StateVector>(x) +
+        Rotated(q, TimesNonzeroRows(cache->weight, Rotated(q, f, true)), false);
+    return CopyIfFinite<n_>(next.data(), x_next);
+  }
+
+  // LinearizeStateInput with the frame's C and Phi^S from `cache`: x_next =
+  // x + T(u) C T(u)^T f(x, u), with Jets over u through f and the rotation
+  // (C is fixed by dt and p), and dx_next/dx = T Phi^S T^T.
+  bool LinearizeInFrame(const double* x, const double* u, const double* p, double dt,
+                        double* x_next, Eigen::Matrix<double, n_, n_>* state_jacobian,
+                        Eigen::Matrix<double, n_, Model::kNumInputs>* input_jacobian,
+                        IntervalCache* cache) const {
+    constexpr int nu = Model::kNumInputs;
+    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
+    using Jet = ceres::Jet<double, nu>;
+    Jet xj[n_], uj[nu], pj[Model::kNumParameters], f[n_], q[9];
+    for (int i = 0; i < n_; ++i) xj[i] = Jet(x[i]);
+    for (int i = 0; i < nu; ++i) uj[i] = Jet(u[i], i);
+    for (int i = 0; i < Model::kNumParameters; ++i) pj[i] = Jet(p[i]);
+    if (!model_(xj, uj, pj, f)) return false;
+    model_.StateFrame(uj, q);
+    // T^T f, its value and derivatives as columns, then C on all of them.
+    Eigen::Matrix<double, n_, 1 + nu> in_frame;
+    for (int b = 0; b < n_; b += 3) {
+      for (int i = 0; i < 3; ++i) {
+        const Jet g = q[i] * f[b] + q[3 + i] * f[b + 1] + q[6 + i] * f[b + 2];
+        in_frame(b + i, 0) = g.a;
+        in_frame.row(b + i).template tail<nu>() = g.v.transpose();
+      }
+    }
+    const Eigen::Matrix<double, n_, 1 + nu> step = TimesNonzeroRows(cache->weight, in_frame);
+    StateVector next;
+    for (int b = 0; b < n_; b += 3) {
+      for (int i = 0; i < 3; ++i) {
+        Jet world(0.0);
+        for (int c = 0; c < 3; ++c) {
+          world += q[3 * i + c] * Jet(step(b + c, 0), step.row(b + c).template tail<nu>());
+        }
+        next[b + i] = x[b + i] + world.a;
+        input_jacobian->row(b + i) = world.v.transpose();
+      }
+    }
+    Rotation rotation;
+    for (int i = 0; i < 9; ++i) rotation.data()[i] = q[i].a;
+    *state_jacobian = Conjugated(rotation, cache->transition);
+    return CopyIfFinite<n_>(next.data(), x_next);
+  }
+
   // C and Phi^S from J at (x, u), for a model linear in the state, f(X) =
   // f(x) + J (X - x) with J fixed over the interval: summing the stages,
   // each step is x+ = x + h D^-1 f(x) (M^-1's blocks in InvertLinearStages
@@ -356,6 +477,10 @@ class GaussLegendre4 {
     double f[n_];
     StateMatrix jac;
     if (!EvaluateWithStateJacobian(model_, x, u, p, f, &jac)) return false;
+    if constexpr (DeclaresStateFrame<Model>::value) {
+      // J in the frame, T^T J T, the same at every u.
+      if (!StateJacobianFreeOfInput(model_, p)) jac = Conjugated(FrameOf(u).transpose(), jac);
+    }
     const StateMatrix hj = h * jac;
     Eigen::Matrix<double, n_, 2 * n_> solved;  // D^-1 [h J, h I]
     solved << hj, h * StateMatrix::Identity();
@@ -380,7 +505,6 @@ class GaussLegendre4 {
   // small solve per step instead of forming C.
   bool StepUncached(const double* x, const double* u, const double* p, double dt,
                     double* x_next) const {
-    using StateVector = Eigen::Matrix<double, n_, 1>;
     const double h = dt / options_.steps_per_interval;
     StateVector f;
     Eigen::Matrix<double, n_, n_> jac;

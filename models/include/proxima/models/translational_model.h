@@ -10,6 +10,27 @@
 
 namespace proxima {
 
+/// R = Rz(yaw) Ry(pitch) Rx(roll), the body-to-world rotation of u's ZYX
+/// angles, row-major into `r` (its columns are the body axes in the world).
+template <typename T>
+void BodyToWorld(const T* u, T* r) {
+  using std::cos;
+  using std::sin;
+  const T cr = cos(u[input::kRoll]), sr = sin(u[input::kRoll]);
+  const T cp = cos(u[input::kPitch]), sp = sin(u[input::kPitch]);
+  const T cy = cos(u[input::kYaw]), sy = sin(u[input::kYaw]);
+  const T rows[9] = {cy * cp,
+                     cy * sp * sr - sy * cr,
+                     cy * sp * cr + sy * sr,
+                     sy * cp,
+                     sy * sp * sr + cy * cr,
+                     sy * sp * cr - cy * sr,
+                     -sp,
+                     cp * sr,
+                     cp * cr};
+  for (int i = 0; i < 9; ++i) r[i] = rows[i];
+}
+
 /// The translational part every force model shares (the paper's Section
 /// III): p' = v and m v' = R(roll, pitch, yaw) [0, 0, thrust]^T - m g e_z
 /// + F_drag + F, with R the ZYX (yaw, pitch, roll) body-to-world rotation,
@@ -61,6 +82,11 @@ struct TranslationalModel {
   bool StateJacobianFreeOfInput(const double* p) const {
     return TranslationalJacobianFreeOfInput(p);
   }
+  /// The body axes, where the drag and so df/dx are free of the input (StateFrame).
+  template <typename T>
+  void StateFrame(const T* u, T* rotation) const {
+    BodyToWorld(u, rotation);
+  }
 
   /// Evaluates xdot = f(x, u, p). Returns false if the mass is not positive.
   template <typename T>
@@ -82,6 +108,11 @@ struct ForceRateModel {
   /// df/dx is free of the input without rotor drag (StateJacobianFreeOfInput).
   bool StateJacobianFreeOfInput(const double* p) const {
     return TranslationalJacobianFreeOfInput(p);
+  }
+  /// The body axes, where the drag and so df/dx are free of the input (StateFrame).
+  template <typename T>
+  void StateFrame(const T* u, T* rotation) const {
+    BodyToWorld(u, rotation);
   }
   static constexpr int kForceRate = state::kSize;  ///< first index of dF [N/s]
 
@@ -107,6 +138,11 @@ struct GaussMarkovForceModel {
   /// df/dx is free of the input without rotor drag (StateJacobianFreeOfInput).
   bool StateJacobianFreeOfInput(const double* p) const {
     return TranslationalJacobianFreeOfInput(p);
+  }
+  /// The body axes, where the drag and so df/dx are free of the input (StateFrame).
+  template <typename T>
+  void StateFrame(const T* u, T* rotation) const {
+    BodyToWorld(u, rotation);
   }
 
   double time_constant = 1.0;  ///< tau [s], > 0
