@@ -155,10 +155,12 @@ void BM_MheRk4(benchmark::State& state) {
 }
 BENCHMARK(BM_MheRk4)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The EKF without (0) and with (1) a rotor drag in its model.
 void BM_Ekf(benchmark::State& state) {
-  RunUpdates<EkfForceObserver>(state, Options(1, true, IntegratorKind::kGaussLegendre4));
+  const RotorDrag drag = state.range(0) ? RotorDrag{0.25, 0.1} : RotorDrag{};
+  RunUpdates<EkfForceObserver>(state, Options(1, true, IntegratorKind::kGaussLegendre4), 1, drag);
 }
-BENCHMARK(BM_Ekf)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Ekf)->ArgName("drag")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The Jacobians of one interval's discrete map (GL4, 2 steps) for the
 // estimator's model: Jets over the state and input pushed through the

@@ -67,6 +67,9 @@ class BasicEkfObserver {
   EstimatorOptions options_;
   Eigen::VectorXd parameters_;
   DiscreteDynamics<Model> dynamics_;
+  // GL4's interval matrices, kept across predictions (refilled when dt or
+  // the parameters change).
+  typename DiscreteDynamics<Model>::IntervalCache interval_cache_;
   Eigen::Matrix<double, kNx, 1> x_ = Eigen::Matrix<double, kNx, 1>::Zero();
   static constexpr double kAbsentInputVarianceFactor =
       1.0 / (kAbsentInputSqrtWeight * kAbsentInputSqrtWeight);

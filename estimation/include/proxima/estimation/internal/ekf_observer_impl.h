@@ -75,7 +75,7 @@ bool BasicEkfObserver<Model>::Predict(double dt) {
   typename DiscreteDynamics<Model>::Jacobians d;
   Eigen::Matrix<double, kNx, 1> next;
   if (!dynamics_.LinearizeStateInput(x_.data(), input_.data(), parameters_.data(), dt, next.data(),
-                                     &d)) {
+                                     &d, &interval_cache_)) {
     return false;
   }
   const Eigen::Matrix<double, kNx, 1> process_variance =
