@@ -267,6 +267,21 @@ void BM_RiccatiFactorization(benchmark::State& state) {
 }
 BENCHMARK(BM_RiccatiFactorization)->Unit(benchmark::kMicrosecond);
 
+// The machine's floor for the p99 / median ratios above: a fixed chain of
+// arithmetic about as long as an RTI step, no memory, no branches that
+// depend on data, timed as the steps are. Its p99 over its median is what
+// interrupts and other tenants add to a step that never changes.
+void BM_FixedWorkJitter(benchmark::State& state) {
+  double value = 1.0;
+  TimePhase(
+      state, [] {},
+      [&] {
+        for (int i = 0; i < 5500; ++i) value = value * 0.999999 + 1e-9;
+        benchmark::DoNotOptimize(value);
+      });
+}
+BENCHMARK(BM_FixedWorkJitter)->Apply(PhaseTimed);
+
 }  // namespace
 }  // namespace proxima
 
