@@ -400,12 +400,23 @@ class GaussLegendre4 {
     return out;
   }
 
-  // T M T^T, T = I kron q: with q the frame's rotation, a matrix of the
-  // frame in the world; with its transpose, one of the world in the frame.
+  // T M T^T, T = I kron q, block by block: with q the frame's rotation, a
+  // matrix of the frame in the world; with its transpose, one of the world
+  // in the frame. A block that is a multiple of I (zero included) is the
+  // same in every frame: kept exactly, so that the Jacobians keep their
+  // zeros (the estimator's normal equations skip them).
   static Eigen::Matrix<double, n_, n_> Conjugated(const Rotation& q,
                                                   const Eigen::Matrix<double, n_, n_>& m) {
-    return Rotated(q, Eigen::Matrix<double, n_, n_>(Rotated(q, m, false).transpose()), false)
-        .transpose();
+    Eigen::Matrix<double, n_, n_> out;
+    for (int i = 0; i < n_; i += 3) {
+      for (int j = 0; j < n_; j += 3) {
+        const Eigen::Matrix3d block = m.template block<3, 3>(i, j);
+        const bool scalar =
+            ((block - block(0, 0) * Eigen::Matrix3d::Identity()).array() == 0.0).all();
+        out.template block<3, 3>(i, j) = scalar ? block : (q * block * q.transpose()).eval();
+      }
+    }
+    return out;
   }
 
   // x_next = x + T C T^T f(x, u) with the frame's C from `cache`.
