@@ -15,6 +15,7 @@
 #include "proxima/control/nonlinear_mpc.h"
 #include "proxima/control/structured_qp.h"
 #include "proxima/models/constants.h"
+#include "proxima/models/rotor_drag.h"
 
 namespace proxima {
 namespace {
@@ -28,8 +29,9 @@ struct Scenario {
   State x = State::Zero();
   int k = 0;
   explicit Scenario(const NmpcOptions& options = NmpcOptions(),
-                    const std::optional<CeilingKnowledge>& ceiling = std::nullopt)
-      : mpc(options, 1.4) {
+                    const std::optional<CeilingKnowledge>& ceiling = std::nullopt,
+                    const RotorDrag& drag = {})
+      : mpc(options, 1.4, drag) {
     mpc.SetCeiling(ceiling);
     State reference = State::Zero();
     reference[2] = 2.37;
@@ -103,6 +105,14 @@ void BM_NmpcRtiStepProximity(benchmark::State& state) {
   TimeRtiStep(state, &s);
 }
 BENCHMARK(BM_NmpcRtiStepProximity)->Apply(PhaseTimed);
+
+// The same step with a rotor drag in the model (its state Jacobian turns
+// with the attitude; GL4's matrices are shared in the body frame).
+void BM_NmpcRtiStepRotorDrag(benchmark::State& state) {
+  Scenario s(NmpcOptions(), std::nullopt, RotorDrag{0.25, 0.1});
+  TimeRtiStep(state, &s);
+}
+BENCHMARK(BM_NmpcRtiStepRotorDrag)->Apply(PhaseTimed);
 
 void BM_NmpcPreparation(benchmark::State& state) {
   Scenario s;
