@@ -19,16 +19,12 @@ void BodyToWorld(const T* u, T* r) {
   const T cr = cos(u[input::kRoll]), sr = sin(u[input::kRoll]);
   const T cp = cos(u[input::kPitch]), sp = sin(u[input::kPitch]);
   const T cy = cos(u[input::kYaw]), sy = sin(u[input::kYaw]);
-  const T rows[9] = {cy * cp,
-                     cy * sp * sr - sy * cr,
-                     cy * sp * cr + sy * sr,
-                     sy * cp,
-                     sy * sp * sr + cy * cr,
-                     sy * sp * cr - cy * sr,
-                     -sp,
-                     cp * sr,
-                     cp * cr};
-  for (int i = 0; i < 9; ++i) r[i] = rows[i];
+  const T rows[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                        {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                        {-sp, cp * sr, cp * cr}};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r[3 * i + j] = rows[i][j];
+  }
 }
 
 /// The translational part every force model shares (the paper's Section
