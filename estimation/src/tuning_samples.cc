@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "proxima/models/constants.h"
+#include "proxima/models/translational_model.h"
 
 namespace proxima::internal {
 
@@ -18,12 +19,11 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
     const double thrust = y[6], roll = y[7], pitch = y[8], yaw = y[9];
     const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch),
                  sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
-    // R = Rz(yaw) Ry(pitch) Rx(roll); the body z axis (its third column)
-    // and that axis' angle derivatives.
-    const double r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
-                            {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
-                            {-sp, cp * sr, cp * cr}};
-    const double body_z[3] = {r[0][2], r[1][2], r[2][2]};
+    // R = Rz(yaw) Ry(pitch) Rx(roll) (y[6..9] are an input u); the body z
+    // axis (its third column) and that axis' angle derivatives.
+    double r[9];
+    BodyToWorld(y.data() + 6, r);
+    const double body_z[3] = {r[2], r[5], r[8]};
     const double d_roll[3] = {-cy * sp * sr + sy * cr, -sy * sp * sr - cy * cr, -cp * sr};
     const double d_pitch[3] = {cy * cp * cr, sy * cp * cr, -sp * cr};
     const double d_yaw[3] = {-sy * sp * cr + cy * sr, cy * sp * cr + sy * sr, 0.0};
@@ -40,8 +40,8 @@ TuningSamples::TuningSamples(const std::vector<double>& times,
       s.attitude_gain[i] = thrust * thrust * per_mass * per_mass *
                            (d_roll[i] * d_roll[i] + d_pitch[i] * d_pitch[i] + d_yaw[i] * d_yaw[i]);
       s.body_z[i] = body_z[i];
-      s.specific_force[i] =
-          r[i][0] * y[10] + r[i][1] * y[11] + r[i][2] * y[12] - thrust * body_z[i] * per_mass;
+      s.specific_force[i] = r[3 * i] * y[10] + r[3 * i + 1] * y[11] + r[3 * i + 2] * y[12] -
+                            thrust * body_z[i] * per_mass;
     }
     samples_.push_back(s);
   }

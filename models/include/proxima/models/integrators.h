@@ -203,26 +203,22 @@ class GaussLegendre4 {
 
   /// x_next = x + C f(x, u) for a model linear in the state, C from
   /// `cache` (filled if it holds another (dt, p)) where the state Jacobian
-  /// depends on p alone; without a cache, or where J turns with u, the
-  /// steps are taken one by one.
+  /// depends on p alone, or does in the model's StateFrame (then rotated by
+  /// the interval's T(u)); without a cache, the steps are taken one by one.
   bool StepShared(const double* x, const double* u, const double* p, double dt, double* x_next,
                   IntervalCache* cache) const {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
+    if (cache != nullptr && StateJacobianFreeOfInput(model_, p)) {
+      StateVector f;
+      if (!Ready(x, u, p, dt, cache) || !model_(x, u, p, f.data())) return false;
+      const StateVector next =
+          Eigen::Map<const StateVector>(x) + TimesNonzeroRows(cache->weight, f);
+      return CopyIfFinite<kNumStates>(next.data(), x_next);
+    }
     if constexpr (DeclaresStateFrame<Model>::value) {
-      if (cache != nullptr && !StateJacobianFreeOfInput(model_, p)) {
-        return StepInFrame(x, u, p, dt, x_next, cache);
-      }
+      if (cache != nullptr) return StepInFrame(x, u, p, dt, x_next, cache);
     }
-    if (cache == nullptr || !StateJacobianFreeOfInput(model_, p)) {
-      return StepUncached(x, u, p, dt, x_next);
-    }
-    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
-    Eigen::Matrix<double, kNumStates, 1> f;
-    if (!model_(x, u, p, f.data())) return false;
-    const Eigen::Matrix<double, kNumStates, 1> next =
-        Eigen::Map<const Eigen::Matrix<double, kNumStates, 1>>(x) +
-        TimesNonzeroRows(cache->weight, f);
-    return CopyIfFinite<kNumStates>(next.data(), x_next);
+    return StepUncached(x, u, p, dt, x_next);
   }
 
   /// For a model linear in the state: x_next = F(x, u, p) and its
@@ -245,11 +241,12 @@ class GaussLegendre4 {
     static_assert(IsLinearInState<Model>::value, "for models linear in the state");
     constexpr int n = kNumStates, nu = Model::kNumInputs;
     if (StateJacobianFreeOfInput(model_, p)) {
-      IntervalCache local;
-      const IntervalCache* interval = IntervalOf(x, u, p, dt, cache, &local);
+      IntervalCache local;  // without a cache, C and Phi^S for this interval alone
+      IntervalCache* interval = cache != nullptr ? cache : &local;
       Eigen::Matrix<double, n, 1> f;
       Eigen::Matrix<double, n, nu> fu;
-      if (interval == nullptr || !EvaluateWithJacobian<1>(model_, x, u, p, f.data(), &fu)) {
+      if (!Ready(x, u, p, dt, interval) ||
+          !EvaluateWithJacobian<1>(model_, x, u, p, f.data(), &fu)) {
         return false;
       }
       // Coefficient-based products: at these sizes Eigen's GEMM and GEMV
@@ -363,15 +360,11 @@ class GaussLegendre4 {
     return Eigen::Matrix<double, n_, n_>::Identity() - trace * hj + det * hj.lazyProduct(hj);
   }
 
-  // The C and Phi^S of the interval: `cache`'s where the state Jacobian
-  // depends on p alone (filled if it holds another dt or p), else computed
-  // into `local`, since J then turns with u. Null if the model fails.
-  const IntervalCache* IntervalOf(const double* x, const double* u, const double* p, double dt,
-                                  IntervalCache* cache, IntervalCache* local) const {
-    IntervalCache* interval =
-        cache != nullptr && StateJacobianFreeOfInput(model_, p) ? cache : local;
-    if (interval->Holds(p, dt) || FillIntervalCache(x, u, p, dt, interval)) return interval;
-    return nullptr;
+  // Whether `cache` holds the C and Phi^S of (dt, p), filling it at
+  // (x, u) if it holds another's. False if the model fails.
+  bool Ready(const double* x, const double* u, const double* p, double dt,
+             IntervalCache* cache) const {
+    return cache->Holds(p, dt) || FillIntervalCache(x, u, p, dt, cache);
   }
 
   using Rotation = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
@@ -384,19 +377,15 @@ class GaussLegendre4 {
     return q;
   }
 
-  // T^T B (`to_frame`) or T B, T = I kron Q: each 3-vector of the state
-  // in B's columns rotated into the frame or back to the world.
+  // T B, T = I kron q: each 3-vector of the state in B's columns rotated
+  // by q (with the frame's rotation, back to the world; with its
+  // transpose, into the frame).
   template <int M>
   static Eigen::Matrix<double, n_, M> Rotated(const Rotation& q,
-                                              const Eigen::Matrix<double, n_, M>& b,
-                                              bool to_frame) {
+                                              const Eigen::Matrix<double, n_, M>& b) {
     static_assert(n_ % 3 == 0, "a StateFrame rotates a state of 3-vectors");
     Eigen::Matrix<double, n_, M> out;
-    for (int i = 0; i < n_; i += 3) {
-      const auto block = b.template middleRows<3>(i);
-      out.template middleRows<3>(i) =
-          to_frame ? (q.transpose() * block).eval() : (q * block).eval();
-    }
+    for (int i = 0; i < n_; i += 3) out.template middleRows<3>(i) = q * b.template middleRows<3>(i);
     return out;
   }
 
@@ -422,13 +411,12 @@ class GaussLegendre4 {
   // x_next = x + T C T^T f(x, u) with the frame's C from `cache`.
   bool StepInFrame(const double* x, const double* u, const double* p, double dt, double* x_next,
                    IntervalCache* cache) const {
-    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
+    if (!Ready(x, u, p, dt, cache)) return false;
     StateVector f;
     if (!model_(x, u, p, f.data())) return false;
     const Rotation q = FrameOf(u);
-    const StateVector next =
-        Eigen::Map<const StateVector>(x) +
-        Rotated(q, TimesNonzeroRows(cache->weight, Rotated(q, f, true)), false);
+    const StateVector next = Eigen::Map<const StateVector>(x) +
+                             Rotated(q, TimesNonzeroRows(cache->weight, Rotated(q.transpose(), f)));
     return CopyIfFinite<n_>(next.data(), x_next);
   }
 
@@ -440,7 +428,7 @@ class GaussLegendre4 {
                         Eigen::Matrix<double, n_, Model::kNumInputs>* input_jacobian,
                         IntervalCache* cache) const {
     constexpr int nu = Model::kNumInputs;
-    if (!cache->Holds(p, dt) && !FillIntervalCache(x, u, p, dt, cache)) return false;
+    if (!Ready(x, u, p, dt, cache)) return false;
     using Jet = ceres::Jet<double, nu>;
     Jet xj[n_], uj[nu], pj[Model::kNumParameters], f[n_], q[9];
     for (int i = 0; i < n_; ++i) xj[i] = Jet(x[i]);
