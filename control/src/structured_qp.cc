@@ -23,6 +23,10 @@ bool QpOptions::IsValid(std::string* error) const {
     *error = "QP options need max_iterations >= 1 and tolerance > 0";
     return false;
   }
+  if (active_set_budget < 0) {
+    *error = "QP option active_set_budget must be >= 0";
+    return false;
+  }
   return true;
 }
 

@@ -284,17 +284,19 @@ TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
 // The closed loop held on a soft height bound (the plan's own next state,
 // disturbed by 0.1 mm and 1 mm/s): the remembered set, shifted with its
 // last stages left in place (they follow the horizon's end), holds as it
-// is on most steps that it solves, KKT-exact (240 of 260 over 7 s; 8 of
-// 270 with the whole set shifted).
+// is on half the steps (252 of 495 over 7 s; 11 with the whole set
+// shifted), and the changes solve the rest: every constrained step
+// KKT-exact without the interior point.
 TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
   NonlinearMpc mpc(SoftHeightBound(), kMass);
   HoverAboveTheSoftBound(&mpc);
   State x = StateOf(0, 0, 2.37);
-  int held = 0, unchanged = 0;
+  int held = 0, unchanged = 0, constrained = 0;
   for (int k = 0; k < 1000; ++k) {
     const NmpcSummary s = mpc.Feedback(x);
     ASSERT_EQ(s.status, NmpcStatus::kSolved) << k;
     const StructuredQpSolver<6, 4>& qp = mpc.qp();
+    constrained += k >= 300 && s.constraints_active;
     if (k >= 300 && s.constraints_active && qp.iterations() == 0) {  // 3 s onto the bound
       SCOPED_TRACE("step " + std::to_string(k));
       testing::ExpectKkt(qp, qp.x(0), 1e-8);
@@ -307,7 +309,8 @@ TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
     mpc.Preparation();
   }
   EXPECT_GT(held, 50);
-  EXPECT_GE(unchanged, 0.8 * held);
+  EXPECT_EQ(held, constrained);
+  EXPECT_GE(unchanged, 0.4 * held);
 }
 
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {
@@ -413,6 +416,10 @@ TEST(NmpcOptions, RejectsBadOptionsAndMass) {
   hard.state_bound_l2 = 0.0;
   EXPECT_FALSE(hard.IsValid(&error));
   EXPECT_NE(error.find("soft"), std::string::npos) << error;
+  NmpcOptions budget;
+  budget.qp.active_set_budget = -1;
+  EXPECT_FALSE(budget.IsValid(&error));
+  EXPECT_NE(error.find("active_set_budget"), std::string::npos) << error;
 }
 
 }  // namespace

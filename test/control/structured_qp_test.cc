@@ -252,12 +252,21 @@ void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double
                                             double polished_share) {
   std::mt19937 rng(11);
   const int n = 20;  // 1 s
-  Qp warm(n), cold(n, [] {
-    QpOptions o;
-    o.warm_start = false;
-    return o;
-  }());
-  for (Qp* qp : {&warm, &cold}) {
+  // `interior` changes no set: where the shifted one fails, its interior
+  // point runs from the last one's multipliers and slacks.
+  Qp warm(n),
+      cold(n,
+           [] {
+             QpOptions o;
+             o.warm_start = false;
+             return o;
+           }()),
+      interior(n, [] {
+        QpOptions o;
+        o.active_set_budget = 0;
+        return o;
+      }());
+  for (Qp* qp : {&warm, &cold, &interior}) {
     // A time-invariant problem, as a receding horizon's near a set-point:
     // the height's target 5 cm above the ceiling.
     std::mt19937 same(3);
@@ -285,6 +294,7 @@ void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double
   for (int step = 0; step < steps; ++step) {
     ASSERT_EQ(warm.Solve(x0), QpStatus::kSolved) << step;
     ASSERT_EQ(cold.Solve(x0), QpStatus::kSolved) << step;
+    ASSERT_EQ(interior.Solve(x0), QpStatus::kSolved) << step;
     // Exact where both are polished; else the interior point's own KKT
     // tolerance, which at weakly active bounds leaves the inputs as
     // accurate as its square root.
@@ -303,13 +313,14 @@ void ExpectWarmStartsExactUnderASoftCeiling(double l1, int expected_mode, double
       held += expected_mode == 1 ? on && !beyond : beyond;
     }
     if (step > 0) without_iterations += warm.iterations() == 0;
-    if (step > 0 && warm.iterations() > 0) {
-      warm_iterations += warm.iterations();
+    if (step > 0 && interior.iterations() > 0) {
+      warm_iterations += interior.iterations();
       cold_iterations += cold.iterations();
     }
     x0 = warm.x(1);
     for (int i = 0; i < 6; ++i) x0[i] += disturbance(rng);
     warm.ShiftActiveSet(1);
+    interior.ShiftActiveSet(1);
   }
   EXPECT_GT(held, steps);  // the ceiling binds in the mode asked for
   EXPECT_GE(without_iterations, warm_share * (steps - 1));

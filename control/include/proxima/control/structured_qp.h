@@ -56,7 +56,8 @@ struct QpOptions {
   /// bounds it should touch. polished() says whether it was kept.
   bool polish = true;
   /// Solve() first tries the active bounds of the last solution
-  /// (ShiftActiveSet moves them with a receding horizon): inputs held on
+  /// (ShiftActiveSet moves them with a receding horizon; without one, no
+  /// bound at all, i.e. the unconstrained solution): inputs held on
   /// their bounds, state components held on theirs (an equality on x_{k+1}
   /// that stage k's free inputs meet) or beyond a soft one (its penalty
   /// then a quadratic). If the equality QP of that set is feasible with
@@ -66,14 +67,26 @@ struct QpOptions {
   /// changes (a violated bound held, of consecutive nodes past a state's
   /// bound the most violated first; a negative multiplier's released; a
   /// soft bound whose multiplier exceeds l1 passed), each change one more
-  /// recursion over the stages up to the last one it touched, within the
-  /// work of three full recursions, before the interior point runs. Where a state
+  /// recursion over the stages up to the last one it touched, within
+  /// active_set_budget, before the interior point runs. Where a state
   /// equality is not met by its stage's free inputs (say the thrust held on
   /// its bound and a height equality), the hold is released. The interior
   /// point then starts from the last interior-point solution's multipliers
   /// and slacks (shifted with the set), and from the usual start if that
   /// fails to converge.
   bool warm_start = true;
+  /// The work the changes of warm_start's set may take before the
+  /// interior point runs, in full Riccati recursions with their sweeps (0:
+  /// the set as remembered or nothing). The default is about what a
+  /// warm-started interior point costs (12-16 iterations of a
+  /// factorisation and two solves each), so that a set that does not
+  /// settle costs at most twice the better of the two. On a soft height
+  /// bound the set is degenerate (the held arc's nodes sit on the bound
+  /// with multipliers near zero) and a shifted set takes 5-30 changes,
+  /// each a near-full recursion: with a budget of 3, half the proximity
+  /// loop's held steps ended in the interior point; with 30, one in 2,000
+  /// (docs/controller.md).
+  int active_set_budget = 30;
   bool IsValid(std::string* error) const;
 };
 
@@ -219,26 +232,24 @@ class StructuredQpSolver {
   // Changes the set while the outcome is kChanged, each change one Riccati
   // recursion over the stages up to the last one it touched (SweepHeld's
   // last_stale_: the later stages' factors and costs-to-go do not depend
-  // on it) and a sweep. The changes stop at a work budget of
-  // kActiveSetChangeBudget full recursions with their sweeps (so that a
-  // set that does not settle costs the interior point little) or after
-  // kMaxActiveSetChanges. True on kOptimal.
+  // on it) and a sweep, within QpOptions::active_set_budget. True on
+  // kOptimal.
   bool ContinueActiveSet(HeldOutcome outcome);
   bool SolveActiveSet();
-  static constexpr int kActiveSetChangeBudget = 3;
   // ShiftActiveSet leaves the modes of the last two stages' inputs and of
   // x_(N-1), x_N in place. On the closed loop held on a soft height bound
   // the shifted set then holds without a change on most steps (the
   // feedback's median 22 -> 5 us); one stage gains nothing, three lose on
   // the state kept past the bound.
   static constexpr int kEndAlignedStages = 2;
-  static constexpr int kMaxActiveSetChanges = 20;
   // How far (relative to 1 + |value|) a free variable may pass a bound
   // before the sweep holds it: the sweep's roundoff.
   static constexpr double kHeldSlack = 1e-12;
   // fixed_ from the remembered active set (QpOptions::warm_start); false
   // if there is none or it holds nothing.
   bool HoldRememberedActiveSet();
+  // Frees every input and state component (the empty set).
+  void HoldNothing();
   // Input i of stage k held on its bound `side` (-1 lower, +1 upper): the
   // bound, or NaN (free) for side 0 or an infinite bound.
   double HeldBound(int k, int i, int side) const;

@@ -522,12 +522,10 @@ bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
 template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::ContinueActiveSet(HeldOutcome outcome) {
   // A change costs the stages it refactorises plus a sweep (about a
-  // quarter of a full recursion, in stages); the budget is
-  // kActiveSetChangeBudget full recursions with their sweeps.
+  // quarter of a full recursion, in stages).
   const int sweep = std::max(horizon_ / 4, 1);
-  int budget = kActiveSetChangeBudget * (horizon_ + sweep);
-  for (int change = 0; outcome == HeldOutcome::kChanged && change < kMaxActiveSetChanges;
-       ++change) {
+  int budget = options_.active_set_budget * (horizon_ + sweep);
+  while (outcome == HeldOutcome::kChanged) {
     budget -= std::min(last_stale_, horizon_ - 1) + 1 + sweep;
     if (budget < 0) break;
     ++active_set_changes_;
@@ -539,6 +537,14 @@ bool StructuredQpSolver<NX, NU>::ContinueActiveSet(HeldOutcome outcome) {
 template <int NX, int NU>
 bool StructuredQpSolver<NX, NU>::SolveActiveSet() {
   return PrepareHeld(horizon_) && ContinueActiveSet(SweepHeld());
+}
+
+template <int NX, int NU>
+void StructuredQpSolver<NX, NU>::HoldNothing() {
+  for (int k = 0; k < horizon_; ++k) {
+    fixed_[k].setConstant(std::numeric_limits<double>::quiet_NaN());
+    held_state_[k + 1].setConstant(kFree);
+  }
 }
 
 template <int NX, int NU>
@@ -586,6 +592,7 @@ QpStatus StructuredQpSolver<NX, NU>::Feedback(const StateVector& x0) {
   constraints_active_ = false;
   polished_ = false;
   active_set_changes_ = 0;
+  const bool held_tried = held_prepared_;
   if (held_prepared_) {
     held_prepared_ = false;
     x_[0] = x0;
@@ -604,7 +611,14 @@ QpStatus StructuredQpSolver<NX, NU>::Feedback(const StateVector& x0) {
     return QpStatus::kSolved;
   }
   constraints_active_ = true;
-  return SetupBarriers() ? SolveInteriorPoint(x0) : QpStatus::kInfeasible;
+  if (!SetupBarriers()) return QpStatus::kInfeasible;
+  // A remembered set that did not settle has spent the budget; without
+  // one the changes start from the empty set, at the solution just swept.
+  if (options_.warm_start && !held_tried) {
+    HoldNothing();
+    if (SolveActiveSet()) return AcceptActiveSet();
+  }
+  return SolveInteriorPoint(x0);
 }
 
 template <int NX, int NU>
@@ -766,7 +780,8 @@ QpStatus StructuredQpSolver<NX, NU>::Solve(const StateVector& x0) {
   if (!SetupBarriers()) return QpStatus::kInfeasible;
   if (num_inequalities_ == 0) return SolveUnconstrained(x0);
   ClassifyTransitions();
-  if (HoldRememberedActiveSet()) {
+  if (options_.warm_start) {
+    if (!HoldRememberedActiveSet()) HoldNothing();
     x_[0] = x0;
     if (SolveActiveSet()) return AcceptActiveSet();
   }
