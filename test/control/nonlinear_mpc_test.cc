@@ -256,9 +256,10 @@ void HoverAboveTheSoftBound(NonlinearMpc* mpc) {
 // needs several changes, most of them at the first stages, which cost
 // little (a change refactorises only the stages up to the last it
 // touched). Holding of each run of nodes past the bound the most violated
-// alone (MarkViolationPeaks), the active set solves 199 of the 200 steps
-// exactly within the changes' budget, without the interior point (129
-// when every node past the bound is held at once, which fails).
+// alone (MarkViolationPeaks), the active set solves all 200 steps
+// exactly within the changes' budget, without the interior point (199
+// with a budget of three recursions; 129 with that budget when every node
+// past the bound is held at once, which fails).
 TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
   NonlinearMpc mpc(SoftHeightBound(), kMass);
   HoverAboveTheSoftBound(&mpc);

@@ -272,7 +272,8 @@ class StructuredQpSolver {
   // as the solution asks (an exchange method's rule). With the state 1 cm
   // past a soft bound at every step the feedback's p90 fell from 442 to
   // 25 us and its p99 from 616 to 43 (fixed 2,000-step sequence), the
-  // proximity closed loop's held steps from 910 to 950 of 2,000.
+  // proximity closed loop's held steps from 910 to 950 of 2,000 (both
+  // under a budget of three recursions; docs/controller.md).
   void MarkViolationPeaks();
   // SweepHeld's check of x_k's holds (changing them where not optimal);
   // true if none changed.
