@@ -22,6 +22,7 @@ pybind11_add_module(_proxima MODULE NO_EXTRAS
   src/estimator_options.cc
   src/estimate.cc
   src/real_time.cc
+  src/nmpc.cc
   src/flights.cc
   src/calibration.cc)
 target_link_libraries(_proxima PRIVATE proxima::offline proxima::closed_loop)

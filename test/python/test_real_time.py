@@ -101,3 +101,69 @@ def test_nmpc_options_are_checked_by_the_constructor():
         proxima.NonlinearMpc(proxima.nmpc_options(horizon=0), mass=1.4)
     with pytest.raises(ValueError):
         proxima.NonlinearMpc(proxima.NmpcOptions(), mass=-1.0)
+
+
+def test_nmpc_under_a_known_ceiling_balances_gravity_with_the_ceilings_gain():
+    """The proximity-aware NMPC: at a set-point 5 cm below the ceiling the plan's thrust times
+    the ceiling's gain there carries the weight, less thrust than in free air."""
+    mass, g = 1.4, 9.80665
+    setpoint = np.array([0.0, 0.0, 2.45, 0.0, 0.0, 0.0])
+    ceiling = proxima.CeilingKnowledge(height=2.5, alpha=1.1)
+    nmpc = proxima.NonlinearMpc(proxima.nmpc_options(), mass=mass)
+    nmpc.set_setpoint(setpoint)
+    nmpc.set_ceiling(ceiling)
+    assert nmpc.has_ceiling
+    for _ in range(50):
+        nmpc.preparation()
+        step = nmpc.feedback(setpoint)
+    assert step.status == "solved"
+    thrust, roll, pitch, _ = step.input
+    gain = proxima.ceiling_thrust_gain(ceiling, setpoint[2], roll, pitch)
+    assert gain > 1.1  # the pull is strong at 5 cm
+    np.testing.assert_allclose(thrust * gain, mass * g, rtol=1e-6)
+    nmpc.set_ceiling(None)  # the force alone: the free-air balance again
+    nmpc.reset()
+    for _ in range(50):
+        nmpc.preparation()
+        step = nmpc.feedback(setpoint)
+    np.testing.assert_allclose(step.input[0], mass * g, rtol=1e-6)
+    with pytest.raises(ValueError, match="rotor radius"):
+        nmpc.set_ceiling(proxima.CeilingKnowledge(height=2.5, rotor_radius=0.0))
+    with pytest.raises(ValueError, match="ceiling model"):
+        proxima.CeilingKnowledge(height=2.5, ceiling_model="wall")
+
+
+def _constrained_steps(options):
+    """(steps with a bound binding, of them solved by the active set) in a closed loop held on
+    a soft height bound 5 cm below the set-point."""
+    upper = np.array(options.state_upper)
+    upper[2] = 0.95
+    options.state_upper = upper
+    nmpc = proxima.NonlinearMpc(options, mass=1.4)
+    nmpc.set_setpoint([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    x = np.array([0.0, 0.0, 0.9, 0.0, 0.0, 0.0])
+    constrained = by_active_set = 0
+    for k in range(300):
+        step = nmpc.feedback(x)
+        assert step.status == "solved", k
+        if k >= 100 and step.constraints_active:
+            constrained += 1
+            by_active_set += step.qp_iterations == 0
+        x = nmpc.predicted_state(1)
+        nmpc.preparation()
+    return constrained, by_active_set
+
+
+def test_qp_options_reach_the_nmpcs_solver():
+    """Warm-started, the active set solves the held steps; without the warm start every one
+    runs the interior point. A negative budget is refused by name."""
+    constrained, by_active_set = _constrained_steps(proxima.nmpc_options())
+    assert constrained >= 150 and by_active_set >= 0.9 * constrained
+    cold = proxima.nmpc_options()
+    cold.qp.warm_start = False
+    constrained, by_active_set = _constrained_steps(cold)
+    assert constrained >= 150 and by_active_set == 0
+    bad = proxima.nmpc_options()
+    bad.qp.active_set_budget = -1
+    with pytest.raises(ValueError, match="active_set_budget"):
+        proxima.NonlinearMpc(bad, mass=1.4)

@@ -15,6 +15,7 @@ C++ work runs without the GIL, so threads estimate logs in parallel;
 """
 
 from ._proxima import (  # noqa: F401
+    CeilingKnowledge,
     EkfForceObserver,
     EstimateOptions,
     EstimatorOptions,
@@ -27,6 +28,8 @@ from ._proxima import (  # noqa: F401
     NmpcStep,
     NonlinearMpc,
     OptionError,
+    QpOptions,
+    ceiling_thrust_gain,
     estimator_presets,
     read_log,
 )
@@ -35,12 +38,12 @@ from ._options import apply_keywords as _apply_keywords
 from ._results import Calibration, Estimate, EstimateFailure, EstimateSummary, Flight, Tuning
 
 __all__ = [
-    "Calibration", "EkfForceObserver", "Estimate", "EstimateFailure", "EstimateOptions",
-    "EstimateSummary", "EstimatorOptions", "EstimatorUpdate", "Flight", "FlightOptions",
-    "InputError", "Log", "MovingHorizonEstimator", "NmpcOptions", "NmpcStep", "NonlinearMpc",
-    "OptionError", "Tuning", "calibrate", "estimate", "estimate_options", "estimator_options",
-    "estimator_presets", "flight_options", "nmpc_options", "read_log", "simulate",
-    "summary_table", "tune",
+    "Calibration", "CeilingKnowledge", "EkfForceObserver", "Estimate", "EstimateFailure",
+    "EstimateOptions", "EstimateSummary", "EstimatorOptions", "EstimatorUpdate", "Flight",
+    "FlightOptions", "InputError", "Log", "MovingHorizonEstimator", "NmpcOptions", "NmpcStep",
+    "NonlinearMpc", "OptionError", "QpOptions", "Tuning", "calibrate", "ceiling_thrust_gain",
+    "estimate", "estimate_options", "estimator_options", "estimator_presets", "flight_options",
+    "nmpc_options", "read_log", "simulate", "summary_table", "tune",
 ]
 
 

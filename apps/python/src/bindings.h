@@ -34,6 +34,7 @@ void BindLogs(pybind11::module_& m);
 void BindEstimatorOptions(pybind11::module_& m);
 void BindEstimate(pybind11::module_& m);
 void BindRealTime(pybind11::module_& m);
+void BindNmpc(pybind11::module_& m);
 void BindFlights(pybind11::module_& m);
 void BindCalibration(pybind11::module_& m);
 

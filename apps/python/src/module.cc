@@ -8,6 +8,7 @@ PYBIND11_MODULE(_proxima, m) {
   proxima::python::BindEstimatorOptions(m);
   proxima::python::BindEstimate(m);
   proxima::python::BindRealTime(m);
+  proxima::python::BindNmpc(m);
   proxima::python::BindFlights(m);
   proxima::python::BindCalibration(m);
 }

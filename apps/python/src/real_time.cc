@@ -1,4 +1,4 @@
-// The real-time pieces: the force estimators and the NMPC, step by step.
+// The real-time force estimators, sample by sample.
 #include <memory>
 #include <optional>
 
@@ -6,7 +6,6 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
-#include "proxima/control/nonlinear_mpc.h"
 #include "proxima/estimation/force_estimator.h"
 
 namespace py = pybind11;
@@ -93,109 +92,6 @@ void BindEstimatorUpdate(py::module_& m) {
       .def_readonly("solve_time", &EstimatorSummary::solve_time);
 }
 
-// IndexError beyond the plan's nodes.
-void CheckNode(const NonlinearMpc&, int k, int last) {
-  if (k < 0 || k > last) {
-    throw py::index_error("node " + std::to_string(k) + " is outside 0.." + std::to_string(last));
-  }
-}
-
-void BindNmpc(py::module_& m) {
-  py::class_<NmpcOptions>(m, "NmpcOptions", R"(Options of the NMPC (weights on squared errors;
-thrust in units of m g). Checked by NonlinearMpc's constructor (ValueError with the rule).)")
-      .def(py::init<>())
-      .def_static("paper", &PaperNmpcOptions, "Table II of the paper.")
-      .def_readwrite("horizon", &NmpcOptions::horizon)
-      .def_readwrite("dt", &NmpcOptions::dt)
-      .def_readwrite("integrator_steps", &NmpcOptions::integrator_steps)
-      .def_readwrite("state_weight", &NmpcOptions::state_weight)
-      .def_readwrite("terminal_weight", &NmpcOptions::terminal_weight)
-      .def_readwrite("input_weight", &NmpcOptions::input_weight)
-      .def_readwrite("min_thrust", &NmpcOptions::min_thrust)
-      .def_readwrite("max_thrust", &NmpcOptions::max_thrust)
-      .def_readwrite("max_tilt", &NmpcOptions::max_tilt)
-      .def_readwrite("max_yaw_error", &NmpcOptions::max_yaw_error)
-      .def_readwrite("state_lower", &NmpcOptions::state_lower)
-      .def_readwrite("state_upper", &NmpcOptions::state_upper)
-      .def_readwrite("state_bound_l1", &NmpcOptions::state_bound_l1)
-      .def_readwrite("state_bound_l2", &NmpcOptions::state_bound_l2)
-      .def_readwrite("max_sqp_iterations", &NmpcOptions::max_sqp_iterations)
-      .def_readwrite("sqp_tolerance", &NmpcOptions::sqp_tolerance)
-      .def_property(
-          "nominal_input",
-          [](const NmpcOptions& o) {
-            return o.nominal_input == NominalInput::kHover ? "hover" : "equilibrium";
-          },
-          [](NmpcOptions& o, const std::string& n) { o.nominal_input = ParseNominalInput(n); })
-      .def_property(
-          "input_weight_order",
-          [](const NmpcOptions& o) {
-            return o.input_weight_order == InputWeightOrder::kPaper ? "paper" : "symmetric";
-          },
-          [](NmpcOptions& o, const std::string& n) {
-            o.input_weight_order = ParseInputWeightOrder(n);
-          });
-
-  py::class_<NmpcSummary>(m, "NmpcStep", "What a feedback step returns.")
-      .def_property_readonly("status",
-                             [](const NmpcSummary& s) { return NmpcStatusName(s.status); })
-      .def_property_readonly("qp_status",
-                             [](const NmpcSummary& s) { return QpStatusName(s.qp_status); })
-      .def_readonly("input", &NmpcSummary::input, "[thrust N, roll, pitch, yaw rad] to apply")
-      .def_readonly("fallback_used", &NmpcSummary::fallback_used)
-      .def_readonly("constraints_active", &NmpcSummary::constraints_active)
-      .def_readonly("sqp_iterations", &NmpcSummary::sqp_iterations)
-      .def_readonly("qp_iterations", &NmpcSummary::qp_iterations)
-      .def_readonly("step_norm", &NmpcSummary::step_norm);
-
-  using State = NonlinearMpc::State;
-  py::class_<NonlinearMpc>(m, "NonlinearMpc", R"(The Gauss-Newton real-time-iteration NMPC.
-
-Call preparation() between samples and feedback(x) when the state [p, v] arrives.)")
-      .def(
-          py::init([](const NmpcOptions& options, double mass, double horizontal, double vertical) {
-            return NonlinearMpc(options, mass, {horizontal, vertical});
-          }),
-          py::arg("options"), py::arg("mass"), py::arg("drag_horizontal") = 0.0,
-          py::arg("drag_vertical") = 0.0,
-          "For a vehicle of `mass` [kg] and rotor drag [N s/m], which it predicts; ValueError "
-          "for invalid options.")
-      .def("set_setpoint", &NonlinearMpc::SetSetpoint, py::arg("state"), py::arg("yaw") = 0.0,
-           "The same reference [p, v] and yaw at every node.")
-      .def(
-          "set_reference",
-          [](NonlinearMpc& n, int k, const State& x, double yaw) {
-            CheckNode(n, k, n.horizon());
-            n.SetReference(k, x, yaw);
-          },
-          py::arg("k"), py::arg("state"), py::arg("yaw"), "The reference of node k (0..horizon).")
-      .def("set_force", &NonlinearMpc::SetForce, py::arg("force"),
-           "The external force held over the horizon (world frame) [N].")
-      .def("preparation", &NonlinearMpc::Preparation, py::call_guard<py::gil_scoped_release>(),
-           "Shifts the last solution and linearises along it.")
-      .def(
-          "feedback", [](NonlinearMpc& n, const State& x) { return n.Feedback(x); }, py::arg("x"),
-          py::call_guard<py::gil_scoped_release>(),
-          "Solves for the measured state [p, v] and returns the step (NmpcStep).")
-      .def("reset", &NonlinearMpc::Reset)
-      .def(
-          "predicted_state",
-          [](const NonlinearMpc& n, int k) -> State {
-            CheckNode(n, k, n.horizon());
-            return n.PredictedState(k);
-          },
-          py::arg("k"), "[p, v] of node k (0..horizon) of the current plan.")
-      .def(
-          "planned_input",
-          [](const NonlinearMpc& n, int k) -> Eigen::Vector4d {
-            CheckNode(n, k, n.horizon() - 1);
-            return n.PlannedInput(k);
-          },
-          py::arg("k"), "The input of interval k (0..horizon-1) of the current plan.")
-      .def_property_readonly("horizon", &NonlinearMpc::horizon)
-      .def_property_readonly("options", &NonlinearMpc::options);
-}
-
 }  // namespace
 
 void BindRealTime(py::module_& m) {
@@ -205,7 +101,6 @@ void BindRealTime(py::module_& m) {
       "The moving-horizon estimator of the external force (the options' force model).");
   BindEstimator<EstimatorKind::kEkf>(m, "EkfForceObserver",
                                      "The EKF force observer (the options' force model).");
-  BindNmpc(m);
 }
 
 }  // namespace proxima::python

@@ -33,7 +33,9 @@ struct NmpcSummary {
   /// On failure the input is the previous plan's next input, clipped to
   /// the bounds, and the guess is reset to hover at the measured state.
   bool fallback_used = false;
-  bool constraints_active = false;  ///< the interior point was needed
+  /// A bound binds in the QP (solved by the active set where qp_iterations
+  /// is 0, else by the interior point).
+  bool constraints_active = false;
   int sqp_iterations = 0;
   int qp_iterations = 0;
   double step_norm = 0.0;  ///< max |delta| of the last SQP step
