@@ -13,11 +13,17 @@ import sys
 
 
 def rows(report):
-    """(name, median, p99, unit) for each benchmark of one JSON report."""
-    for b in report["benchmarks"]:
-        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
-            continue
+    """(name, median, p99, unit) for each benchmark of one JSON report: a benchmark with
+    repetitions by its median aggregate alone, not each repetition."""
+    benchmarks = report["benchmarks"]
+    aggregated = {b.get("run_name") for b in benchmarks if b.get("run_type") == "aggregate"}
+    for b in benchmarks:
         name = b.get("run_name", b["name"])
+        if b.get("run_type") == "aggregate":
+            if b.get("aggregate_name") != "median":
+                continue
+        elif name in aggregated:
+            continue
         counters = {k: v for k, v in b.items() if k.startswith(("median_", "p99_"))}
         unit = next((k[len("median_"):] for k in counters if k.startswith("median_")), None)
         if unit:
