@@ -287,12 +287,14 @@ TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
 // last stages left in place (they follow the horizon's end), holds as it
 // is on half the steps (252 of 495 over 7 s; 11 with the whole set
 // shifted), and the changes solve the rest: every constrained step
-// KKT-exact without the interior point.
+// KKT-exact without the interior point. Where the held arc grows, a run
+// past the bound next to it is held midway between its peak and the arc
+// (MarkViolationPeaks): 1441 changes in all (1812 holding the peak).
 TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
   NonlinearMpc mpc(SoftHeightBound(), kMass);
   HoverAboveTheSoftBound(&mpc);
   State x = StateOf(0, 0, 2.37);
-  int held = 0, unchanged = 0, constrained = 0;
+  int held = 0, unchanged = 0, constrained = 0, changes = 0;
   for (int k = 0; k < 1000; ++k) {
     const NmpcSummary s = mpc.Feedback(x);
     ASSERT_EQ(s.status, NmpcStatus::kSolved) << k;
@@ -303,6 +305,7 @@ TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
       testing::ExpectKkt(qp, qp.x(0), 1e-8);
       ++held;
       unchanged += qp.active_set_changes() == 0;
+      changes += qp.active_set_changes();
     }
     x = mpc.PredictedState(1);
     x[2] += 1e-4 * std::sin(0.3 * k);
@@ -312,6 +315,7 @@ TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
   EXPECT_GT(held, 50);
   EXPECT_EQ(held, constrained);
   EXPECT_GE(unchanged, 0.4 * held);
+  EXPECT_LT(changes, 3.2 * held);
 }
 
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {

@@ -261,19 +261,23 @@ class StructuredQpSolver {
   // Sets the held state components of stage k's equalities from held_state_.
   void CollectHeldStates(int k);
   // Before SweepHeld's check: of each run of consecutive free nodes past
-  // the same side of a component's bound, the node most past it
-  // (violation_peak_), the one node of the run the check holds. Holding the
-  // whole run at once, on a state of relative degree 2 like the height,
-  // starts the held arc where the trajectory crosses the bound with
-  // nonzero speed: the equalities then reverse the speed at every node,
-  // their multipliers alternate in sign and the changes that follow
-  // alternate too, until the budget runs out. The most violated node is
-  // where the trajectory turns, and its neighbours follow in later changes
-  // as the solution asks (an exchange method's rule). With the state 1 cm
-  // past a soft bound at every step the feedback's p90 fell from 442 to
-  // 25 us and its p99 from 616 to 43 (fixed 2,000-step sequence), the
-  // proximity closed loop's held steps from 910 to 950 of 2,000 (both
-  // under a budget of three recursions; docs/controller.md).
+  // the same side of a component's bound, the one node the check holds
+  // (violation_peak_): the node most past it, or, where the run borders a
+  // node held on that bound, the node midway between the peak and that
+  // node. Holding the whole run at once, on a state of relative degree 2
+  // like the height, starts the held arc where the trajectory crosses the
+  // bound with nonzero speed: the equalities then reverse the speed at
+  // every node, their multipliers alternate in sign and the changes that
+  // follow alternate too, until the budget runs out. The most violated
+  // node is where the trajectory turns, and its neighbours follow in later
+  // changes as the solution asks (an exchange method's rule). With the
+  // state 1 cm past a soft bound at every step the feedback's p90 fell
+  // from 442 to 25 us and its p99 from 616 to 43 (fixed 2,000-step
+  // sequence; under a budget of three recursions). Where a held arc grows
+  // towards the peak, the peak's hold takes a negative multiplier and the
+  // arc's entry is then found one node per change; the midpoint halves that
+  // walk: 20 % fewer changes in the closed loop on the soft bound, its p99
+  // 330 -> 273 us (docs/controller.md).
   void MarkViolationPeaks();
   // SweepHeld's check of x_k's holds (changing them where not optimal);
   // true if none changed.

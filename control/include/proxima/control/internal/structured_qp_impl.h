@@ -451,7 +451,7 @@ typename StructuredQpSolver<NX, NU>::HeldOutcome StructuredQpSolver<NX, NU>::Swe
 template <int NX, int NU>
 void StructuredQpSolver<NX, NU>::MarkViolationPeaks() {
   for (int i = 0; i < NX; ++i) {
-    int run_side = 0, peak = 0;
+    int run_side = 0, peak = 0, run_start = 0;
     double worst = -1.0;
     // Node horizon_ + 1 ends the last run.
     for (int k = 1; k <= horizon_ + 1; ++k) {
@@ -469,8 +469,17 @@ void StructuredQpSolver<NX, NU>::MarkViolationPeaks() {
         }
       }
       if (side != run_side) {
-        if (run_side != 0) violation_peak_[peak][i] = run_side;
+        if (run_side != 0) {
+          int hold = peak;
+          if (k <= horizon_ && held_state_[k][i] == run_side) {
+            hold = (peak + k) / 2;  // between the peak and the held node after the run
+          } else if (run_start > 1 && held_state_[run_start - 1][i] == run_side) {
+            hold = (run_start + peak) / 2;  // between the held node before it and the peak
+          }
+          violation_peak_[hold][i] = run_side;
+        }
         run_side = side;
+        run_start = k;
         worst = -1.0;
       }
       if (side != 0 && past > worst) {
