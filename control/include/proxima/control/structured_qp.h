@@ -85,7 +85,8 @@ struct QpOptions {
   /// with multipliers near zero) and a shifted set takes 5-30 changes,
   /// each a near-full recursion: with a budget of 3, half the proximity
   /// loop's held steps ended in the interior point; with 30, one in 2,000
-  /// (docs/controller.md).
+  /// (at 592bf60; none since runs next to a held arc are held at their
+  /// middle, MarkViolationPeaks; docs/controller.md).
   int active_set_budget = 30;
   bool IsValid(std::string* error) const;
 };

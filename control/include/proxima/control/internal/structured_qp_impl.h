@@ -470,10 +470,11 @@ void StructuredQpSolver<NX, NU>::MarkViolationPeaks() {
       }
       if (side != run_side) {
         if (run_side != 0) {
+          const int on_bound = run_side > 0 ? kOnUpper : kOnLower;
           int hold = peak;
-          if (k <= horizon_ && held_state_[k][i] == run_side) {
+          if (k <= horizon_ && held_state_[k][i] == on_bound) {
             hold = (peak + k) / 2;  // between the peak and the held node after the run
-          } else if (run_start > 1 && held_state_[run_start - 1][i] == run_side) {
+          } else if (run_start > 1 && held_state_[run_start - 1][i] == on_bound) {
             hold = (run_start + peak) / 2;  // between the held node before it and the peak
           }
           violation_peak_[hold][i] = run_side;
