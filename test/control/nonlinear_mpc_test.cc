@@ -289,7 +289,9 @@ TEST(NonlinearMpc, StatesPastASoftBoundAreSolvedByTheActiveSet) {
 // shifted), and the changes solve the rest: every constrained step
 // KKT-exact without the interior point. Where the held arc grows, a run
 // past the bound next to it is held midway between its peak and the arc
-// (MarkViolationPeaks): 1441 changes in all (1812 holding the peak).
+// (MarkViolationPeaks), and a state that grazes the bound by less than
+// the primal tolerance is left free: 1250 changes in all (1441 holding
+// every graze, 1812 also holding a run at its peak).
 TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
   NonlinearMpc mpc(SoftHeightBound(), kMass);
   HoverAboveTheSoftBound(&mpc);
@@ -315,7 +317,7 @@ TEST(NonlinearMpc, OnASoftBoundTheShiftedSetHoldsWithoutChanges) {
   EXPECT_GT(held, 50);
   EXPECT_EQ(held, constrained);
   EXPECT_GE(unchanged, 0.4 * held);
-  EXPECT_LT(changes, 3.2 * held);
+  EXPECT_LT(changes, 2.8 * held);
 }
 
 TEST(NonlinearMpc, HoversAtTheEquilibriumOfTheForce) {

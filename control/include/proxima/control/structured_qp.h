@@ -243,9 +243,15 @@ class StructuredQpSolver {
   // feedback's median 22 -> 5 us); one stage gains nothing, three lose on
   // the state kept past the bound.
   static constexpr int kEndAlignedStages = 2;
-  // How far (relative to 1 + |value|) a free variable may pass a bound
+  // How far (relative to 1 + |value|) a free input may pass a bound
   // before the sweep holds it: the sweep's roundoff.
   static constexpr double kHeldSlack = 1e-12;
+  // The same for a state (and how far a state held past a soft bound may
+  // come back inside it before it is held on it), a primal tolerance: a
+  // bound's arc alternates between held nodes and nodes that graze the
+  // bound by 1e-11 to 1e-8 (the sampled double integrator's zero at -1 makes
+  // a run of held heights ring), and holding those costs a change each.
+  static constexpr double kStateHeldTolerance = 1e-9;
   // fixed_ from the remembered active set (QpOptions::warm_start); false
   // if there is none or it holds nothing.
   bool HoldRememberedActiveSet();

@@ -244,6 +244,10 @@ class BoxBarrier {
 
   /// Takes an exact solution v with its bounds' multipliers; a soft side's
   /// violation, the slacks and the violations' multipliers follow from v.
+  /// A soft side is violated only where its multiplier has reached l1 (the
+  /// violation priced): where a free v grazes past the bound within the
+  /// solver's primal tolerance the violation is zero and the slack that
+  /// small amount negative.
   void SetSolution(const Vector& v, const Vector& lower_multiplier,
                    const Vector& upper_multiplier) {
     last_alpha_ = 0.0;  // no step led here
@@ -254,7 +258,7 @@ class BoxBarrier {
       for (int i = 0; i < N; ++i) {
         if (s.active[i] == 0) continue;
         const double gap = Sign(side) * (v[i] - s.bound[i]);
-        s.s[i] = s.soft[i] > 0 ? std::max(0.0, -gap) : 0.0;
+        s.s[i] = s.soft[i] > 0 && lambda[i] >= s.l1[i] ? std::max(0.0, -gap) : 0.0;
         s.t[i] = gap + s.s[i];
         s.lambda[i] = lambda[i];
         s.kappa[i] = s.soft[i] > 0 ? s.l1[i] + s.l2[i] * s.s[i] - lambda[i] : 0.0;

@@ -460,7 +460,7 @@ void StructuredQpSolver<NX, NU>::MarkViolationPeaks() {
       if (k <= horizon_) {
         violation_peak_[k][i] = 0;
         const double x = dx_[k][i];
-        const double scale = kHeldSlack * (1.0 + std::abs(x));
+        const double scale = kStateHeldTolerance * (1.0 + std::abs(x));
         const Box<NX>& box = state_boxes_[k];
         const double above = x - box.upper[i], below = box.lower[i] - x;
         if (held_state_[k][i] == kFree && std::max(above, below) > scale) {
@@ -499,7 +499,7 @@ bool StructuredQpSolver<NX, NU>::CheckHeldStates(int k) {
   const StateVector& x = dx_[k];
   bool optimal = true;
   for (int i = 0; i < NX; ++i) {
-    const double scale = kHeldSlack * (1.0 + std::abs(x[i]));
+    const double scale = kStateHeldTolerance * (1.0 + std::abs(x[i]));
     int& mode = held_state_[k][i];
     const int before = mode;
     const double l1 = box.soft_l1[i], l2 = box.soft_l2[i];
