@@ -96,17 +96,24 @@ namespace internal {
 // loops the compiler unrolls; false if a pivot is <= 0 or not finite.
 template <int N>
 bool CholeskyInto(const Eigen::Matrix<double, N, N>& matrix, double (&l)[N][N]) {
+  // Each dot product in two partial sums (even and odd k): the chain of
+  // dependent subtractions, what a column's pivot waits on, half as long.
+  auto row_dot = [&l](int i, int j) {
+    double even = 0.0, odd = 0.0;
+    int k = 0;
+    for (; k + 1 < j; k += 2) {
+      even += l[i][k] * l[j][k];
+      odd += l[i][k + 1] * l[j][k + 1];
+    }
+    if (k < j) even += l[i][k] * l[j][k];
+    return even + odd;
+  };
   for (int j = 0; j < N; ++j) {
-    double pivot = matrix(j, j);
-    for (int k = 0; k < j; ++k) pivot -= l[j][k] * l[j][k];
+    const double pivot = matrix(j, j) - row_dot(j, j);
     if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
     l[j][j] = std::sqrt(pivot);
     const double inverse_diagonal = 1.0 / l[j][j];
-    for (int i = j + 1; i < N; ++i) {
-      double v = matrix(i, j);
-      for (int k = 0; k < j; ++k) v -= l[i][k] * l[j][k];
-      l[i][j] = v * inverse_diagonal;
-    }
+    for (int i = j + 1; i < N; ++i) l[i][j] = (matrix(i, j) - row_dot(i, j)) * inverse_diagonal;
   }
   return true;
 }

@@ -1,6 +1,8 @@
 #ifndef PROXIMA_ESTIMATION_INTERNAL_WINDOW_NORMAL_EQUATIONS_H_
 #define PROXIMA_ESTIMATION_INTERNAL_WINDOW_NORMAL_EQUATIONS_H_
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,22 +54,9 @@ class WindowNormalEquations {
   template <int R>
   void AddNode(int k, const Eigen::Matrix<double, R, kNz>& jz,
                const Eigen::Matrix<double, R, 1>& r) {
-    // Row by row over each row's nonzeros: the models' residual rows touch
-    // few variables (a position's measurement one, its process row the
-    // position, velocity, force and inputs), a quarter of a dense product.
     for (int i = 0; i < R; ++i) {
-      int columns[kNz];
-      double values[kNz];
-      int n = 0;
-      for (int c = 0; c < kNz; ++c) {
-        if (jz(i, c) == 0.0) continue;
-        columns[n] = c;
-        values[n++] = jz(i, c);
-      }
-      for (int a = 0; a < n; ++a) {
-        gradient_[k][columns[a]] += values[a] * r[i];
-        for (int b = 0; b <= a; ++b) hessian_[k](columns[a], columns[b]) += values[a] * values[b];
-      }
+      RowNonzeros row(jz, i);
+      AddRow(k, row, r[i]);
     }
   }
 
@@ -76,10 +65,17 @@ class WindowNormalEquations {
   void AddInterval(int k, const Eigen::Matrix<double, NX, kNz>& jz,
                    const Eigen::Matrix<double, NX, 1>& jx_next,
                    const Eigen::Matrix<double, NX, 1>& r) {
-    AddNode(k, jz, r);
+    for (int i = 0; i < NX; ++i) {
+      RowNonzeros row(jz, i);
+      AddRow(k, row, r[i]);
+      // Row i's block (k, k+1) term: column i of the coupling, the same
+      // nonzeros times x_{k+1,i}'s coefficient.
+      for (int a = 0; a < row.count; ++a) {
+        coupling_[k](row.columns[a], i) += jx_next[i] * row.values[a];
+      }
+    }
     hessian_[k + 1].template topLeftCorner<NX, NX>().diagonal() += jx_next.cwiseAbs2();
     gradient_[k + 1].template head<NX>() += jx_next.cwiseProduct(r);
-    for (int j = 0; j < NX; ++j) coupling_[k].col(j) += jx_next[j] * jz.row(j).transpose();
   }
 
   /// The gradient J'r of node k's variables, before Solve().
@@ -116,7 +112,7 @@ class WindowNormalEquations {
       Scaled& scaled = scaled_[k];
       scaled << coupling_[k], v;
       factor_[k].SolveLowerInPlace(&scaled);
-      SubtractLowerGram(scaled, &hessian_[k + 1]);
+      SubtractLowerGram(scaled, FilledColumns(coupling_[k]), &hessian_[k + 1]);
       v = -gradient_[k + 1];
       v.template head<NX>() -=
           scaled.template leftCols<NX>().transpose().lazyProduct(scaled.col(NX));
@@ -154,15 +150,58 @@ class WindowNormalEquations {
   // by row (SmallCholesky's solves and SubtractLowerGram read rows).
   using Scaled = typename SmallCholesky<kNz>::template RowMajorColumns<NX + 1>;
 
+  // A residual row's nonzero Jacobian entries: the models' rows touch few
+  // variables (a position's measurement one, its process row the position,
+  // velocity, force and inputs), a quarter of a dense product.
+  struct RowNonzeros {
+    template <int R>
+    RowNonzeros(const Eigen::Matrix<double, R, kNz>& jz, int i) {
+      for (int c = 0; c < kNz; ++c) {
+        if (jz(i, c) == 0.0) continue;
+        columns[count] = c;
+        values[count++] = jz(i, c);
+      }
+    }
+    int columns[kNz];
+    double values[kNz];
+    int count = 0;
+  };
+
+  // The row's terms of node k's gradient and Hessian (lower triangle).
+  void AddRow(int k, const RowNonzeros& row, double r) {
+    for (int a = 0; a < row.count; ++a) {
+      gradient_[k][row.columns[a]] += row.values[a] * r;
+      for (int b = 0; b <= a; ++b) {
+        hessian_[k](row.columns[a], row.columns[b]) += row.values[a] * row.values[b];
+      }
+    }
+  }
+
   // S's leading NX x NX block -= Y'Y for Y = L^-1 C, the first NX columns
   // of `scaled`, on its lower triangle alone (the factorisations read no
   // other): row by row of Y, each row's outer product down the columns of
   // S, two entries at a time.
-  static void SubtractLowerGram(const Scaled& scaled, NodeMatrix* s) {
+  static void SubtractLowerGram(const Scaled& scaled, const std::array<int, kNz>& filled,
+                                NodeMatrix* s) {
     for (int r = 0; r < kNz; ++r) {
       const double* row = &scaled(r, 0);
-      for (int j = 0; j < NX; ++j) internal::SubtractScaled(NX - j, row[j], row + j, &(*s)(j, j));
+      const int m = filled[r];
+      for (int j = 0; j < m; ++j) internal::SubtractScaled(m - j, row[j], row + j, &(*s)(j, j));
     }
+  }
+
+  // How many leading columns of each row of Y = L^-1 C can be nonzero: C's
+  // column j is zero above the first variable x_{k+1,j} depends on, and a
+  // forward substitution keeps those zeros.
+  static std::array<int, kNz> FilledColumns(const Coupling& coupling) {
+    std::array<int, kNz> filled{};
+    for (int j = 0; j < NX; ++j) {
+      int first = 0;
+      while (first < kNz && coupling(first, j) == 0.0) ++first;
+      if (first < kNz) filled[first] = j + 1;
+    }
+    for (int r = 1; r < kNz; ++r) filled[r] = std::max(filled[r], filled[r - 1]);
+    return filled;
   }
 
   int n_ = 0;
