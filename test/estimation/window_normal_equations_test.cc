@@ -30,7 +30,10 @@ struct RandomWindow {
     residual.tail(r.size()) = r;
   }
 
-  explicit RandomWindow(Equations* equations, unsigned seed) {
+  // `lower_triangular`: x_{k+1}'s component j depends on z_k's components
+  // j on alone, as in the models' layout (the elimination then skips the
+  // scaled coupling's zero columns).
+  explicit RandomWindow(Equations* equations, unsigned seed, bool lower_triangular = false) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> normal;
     int entry = 0;
@@ -46,7 +49,10 @@ struct RandomWindow {
       rows.middleCols(k * kNz, kNz) = jz;
       Append(rows, r);
       if (k + 1 == kNodes) break;
-      const Eigen::Matrix<double, 3, kNz> jk = random(Eigen::Matrix<double, 3, kNz>());
+      Eigen::Matrix<double, 3, kNz> jk = random(Eigen::Matrix<double, 3, kNz>());
+      if (lower_triangular) {
+        for (int j = 0; j < kNx; ++j) jk.row(j).head(j).setZero();
+      }
       const Eigen::Matrix<double, 3, 1> jn = random(Eigen::Matrix<double, 3, 1>());
       const Eigen::Matrix<double, 3, 1> ri = random(Eigen::Matrix<double, 3, 1>());
       equations->AddInterval(k, jk, jn, ri);
@@ -59,9 +65,9 @@ struct RandomWindow {
 };
 
 TEST(WindowNormalEquations, StepAndNewestCovarianceEqualTheDenseSolve) {
-  for (unsigned seed : {1u, 2u, 3u}) {
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
     Equations equations(kNodes);
-    const RandomWindow window(&equations, seed);
+    const RandomWindow window(&equations, seed, seed > 3);
     const Eigen::MatrixXd hessian = window.jacobian.transpose() * window.jacobian;
     const Eigen::VectorXd gradient = window.jacobian.transpose() * window.residual;
     const Eigen::VectorXd step = hessian.ldlt().solve(-gradient);

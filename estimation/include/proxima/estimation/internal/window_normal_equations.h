@@ -179,8 +179,11 @@ class WindowNormalEquations {
 
   // S's leading NX x NX block -= Y'Y for Y = L^-1 C, the first NX columns
   // of `scaled`, on its lower triangle alone (the factorisations read no
-  // other): row by row of Y, each row's outer product down the columns of
-  // S, two entries at a time.
+  // other): row by row of Y over its filled columns, each row's outer
+  // product down the columns of S, two entries at a time. In the models'
+  // layout C is lower triangular (a state depends on no component of z_k
+  // before its own: a position on itself, its velocity, force and the
+  // inputs, a random walk on itself), so Y'Y is half the dense product.
   static void SubtractLowerGram(const Scaled& scaled, const std::array<int, kNz>& filled,
                                 NodeMatrix* s) {
     for (int r = 0; r < kNz; ++r) {
