@@ -52,8 +52,10 @@ struct QpOptions {
   /// its active bounds (inputs and states held on them, see warm_start) by
   /// one more Riccati recursion and keep that solution where it is feasible
   /// with multipliers of the right sign: it is then the QP's exact solution
-  /// (KKT to roundoff), where the interior point's sits a little inside the
-  /// bounds it should touch. polished() says whether it was kept.
+  /// (KKT to roundoff; a free state may pass its bound by the primal
+  /// tolerance 1e-9 relative to 1 + |x|), where the interior point's sits a
+  /// little inside the bounds it should touch. polished() says whether it
+  /// was kept.
   bool polish = true;
   /// Solve() first tries the active bounds of the last solution
   /// (ShiftActiveSet moves them with a receding horizon; without one, no
