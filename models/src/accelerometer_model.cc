@@ -65,8 +65,18 @@ bool AccelerometerModel::LinearizeOutput(
       bias(x + kBias);
   const Eigen::Array3d drag(p[parameter::kDragHorizontal], p[parameter::kDragHorizontal],
                             p[parameter::kDragVertical]);
-  const BodyFrameView f = ToBody(a, force), v = ToBody(a, velocity);
-  Eigen::Vector3d specific = f.body - (drag * v.body.array()).matrix();
+  // Without drag (the default) the velocity's rotation and its angle
+  // derivatives are multiplied by zero: skipped.
+  const bool drag_free = TranslationalJacobianFreeOfInput(p);
+  const BodyFrameView f = ToBody(a, force);
+  Eigen::Vector3d specific = f.body;
+  Eigen::Matrix3d angles = AngleDerivatives(a, f);
+  if (!drag_free) {
+    const BodyFrameView v = ToBody(a, velocity);
+    specific -= (drag * v.body.array()).matrix();
+    angles -= drag.matrix().asDiagonal() * AngleDerivatives(a, v);
+  }
+  angles /= mass;
   specific.z() += u[input::kThrust];
   specific = specific / mass + bias;
 
@@ -79,15 +89,15 @@ bool AccelerometerModel::LinearizeOutput(
   state_jacobian->setZero();
   state_jacobian->topLeftCorner<kNumMeasuredStates, kNumMeasuredStates>().setIdentity();
   auto rows = state_jacobian->middleRows<3>(kSpecificForce);
-  rows.middleCols<3>(state::kVelocity) = -(drag.matrix().asDiagonal() * world_to_body) / mass;
+  if (!drag_free) {
+    rows.middleCols<3>(state::kVelocity) = -(drag.matrix().asDiagonal() * world_to_body) / mass;
+  }
   rows.middleCols<3>(state::kForce) = world_to_body / mass;
   rows.middleCols<3>(kBias).setIdentity();
 
   input_jacobian->setZero();
   auto input_rows = input_jacobian->middleRows<3>(kSpecificForce);
   input_rows(2, input::kThrust) = 1.0 / mass;
-  const Eigen::Matrix3d angles =
-      (AngleDerivatives(a, f) - drag.matrix().asDiagonal() * AngleDerivatives(a, v)) / mass;
   input_rows.col(input::kRoll) = angles.col(0);
   input_rows.col(input::kPitch) = angles.col(1);
   input_rows.col(input::kYaw) = angles.col(2);
