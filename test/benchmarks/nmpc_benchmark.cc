@@ -286,7 +286,7 @@ void BM_FixedWorkJitter(benchmark::State& state) {
   TimePhase(
       state, [] {},
       [&] {
-        for (int i = 0; i < 5500; ++i) value = value * 0.999999 + 1e-9;
+        for (int i = 0; i < 4300; ++i) value = value * 0.999999 + 1e-9;
         benchmark::DoNotOptimize(value);
       });
 }
