@@ -16,7 +16,7 @@ namespace proxima::python {
 namespace {
 
 // IndexError beyond the plan's nodes.
-void CheckNode(const NonlinearMpc&, int k, int last) {
+void CheckNode(int k, int last) {
   if (k < 0 || k > last) {
     throw py::index_error("node " + std::to_string(k) + " is outside 0.." + std::to_string(last));
   }
@@ -153,7 +153,7 @@ Call preparation() between samples and feedback(x) when the state [p, v] arrives
       .def(
           "set_reference",
           [](NonlinearMpc& n, int k, const State& x, double yaw) {
-            CheckNode(n, k, n.horizon());
+            CheckNode(k, n.horizon());
             n.SetReference(k, x, yaw);
           },
           py::arg("k"), py::arg("state"), py::arg("yaw"), "The reference of node k (0..horizon).")
@@ -174,14 +174,14 @@ Call preparation() between samples and feedback(x) when the state [p, v] arrives
       .def(
           "predicted_state",
           [](const NonlinearMpc& n, int k) -> State {
-            CheckNode(n, k, n.horizon());
+            CheckNode(k, n.horizon());
             return n.PredictedState(k);
           },
           py::arg("k"), "[p, v] of node k (0..horizon) of the current plan.")
       .def(
           "planned_input",
           [](const NonlinearMpc& n, int k) -> Eigen::Vector4d {
-            CheckNode(n, k, n.horizon() - 1);
+            CheckNode(k, n.horizon() - 1);
             return n.PlannedInput(k);
           },
           py::arg("k"), "The input of interval k (0..horizon-1) of the current plan.")

@@ -85,10 +85,8 @@ struct QpOptions {
   /// settle costs at most twice the better of the two. On a soft height
   /// bound the set is degenerate (the held arc's nodes sit on the bound
   /// with multipliers near zero) and a shifted set takes 5-30 changes,
-  /// each a near-full recursion: with a budget of 3, half the proximity
-  /// loop's held steps ended in the interior point; with 30, one in 2,000
-  /// (at 592bf60; none since runs next to a held arc are held at their
-  /// middle, MarkViolationPeaks; docs/controller.md).
+  /// each a near-full recursion; the measurements behind the default are
+  /// in docs/controller.md.
   int active_set_budget = 30;
   bool IsValid(std::string* error) const;
 };
@@ -285,8 +283,7 @@ class StructuredQpSolver {
   // sequence; under a budget of three recursions). Where a held arc grows
   // towards the peak, the peak's hold takes a negative multiplier and the
   // arc's entry is then found one node per change; the midpoint halves that
-  // walk: 20 % fewer changes in the closed loop on the soft bound, its p99
-  // 330 -> 273 us (docs/controller.md).
+  // walk (measured in docs/controller.md).
   void MarkViolationPeaks();
   // SweepHeld's check of x_k's holds (changing them where not optimal);
   // true if none changed.
